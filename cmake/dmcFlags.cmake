@@ -1,0 +1,10 @@
+# Warnings for the project's own targets (never exported: consumers choose their own flags).
+add_library(dmc_warnings INTERFACE)
+target_compile_options(dmc_warnings INTERFACE
+  $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic -Werror>
+  $<$<COMPILE_LANG_AND_ID:C,GNU,Clang>:-Wall -Wextra -Wpedantic -Werror>)
+
+# Debian's Simbody 3.7 was built without NDEBUG; its headers change object layout with NDEBUG, and a
+# consumer built with -DNDEBUG crashes in realizeTopology(). Everything that includes Simbody links this.
+add_library(dmc_simbody_abi INTERFACE)
+target_compile_options(dmc_simbody_abi INTERFACE -UNDEBUG)

@@ -1,0 +1,88 @@
+// Joint and frame Jacobians, and the drift term Jdot*v.
+#pragma once
+
+#include <dmc/forward_kinematics.hpp>
+
+namespace dmc {
+
+namespace detail {
+/// World-origin twist of the k-th subspace column of body b.
+inline Motion worldColumn(const Model& m, const Data& d, Index b, int k) {
+  return d.oMi[b].act(jointSubspaceColumn(m, b, k));
+}
+}  // namespace detail
+
+/// Placements and data.J: every joint's motion-subspace columns as twists at the world origin.
+inline void computeJointJacobians(const Model& m, Data& d, ConstVecRef q) {
+  forwardKinematics(m, d, q);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    const int i = m.idxV[b];
+    for (int k = 0; k < m.jointNv[b]; ++k) d.J.col(i + k) = detail::worldColumn(m, d, b, k).toVector();
+  }
+}
+
+/// Jacobian of a frame (after computeJointJacobians): J * v is frameVelocity(frame, rf).
+/// J must be 6 x nv; columns of joints that do not move the frame are zero.
+template <class Mat>
+inline void getFrameJacobian(const Model& m, Data& d, Index frame, ReferenceFrame rf, Eigen::MatrixBase<Mat>& J) {
+  const Frame& f = m.frames[frame];
+  const SE3& oMf = updateFramePlacement(m, d, frame);
+  J.derived().setZero();
+  for (Index b = f.body; b >= 0; b = m.parent[b]) {
+    for (int k = 0; k < m.jointNv[b]; ++k) {
+      const int c = m.idxV[b] + k;
+      const Vec3 w = d.J.template block<3, 1>(3, c);
+      const Vec3 vo = d.J.template block<3, 1>(0, c);
+      switch (rf) {
+        case ReferenceFrame::World:
+          J.col(c) = d.J.col(c);
+          break;
+        case ReferenceFrame::WorldAligned:
+          J.template block<3, 1>(0, c) = vo + w.cross(oMf.p);
+          J.template block<3, 1>(3, c) = w;
+          break;
+        case ReferenceFrame::Local:
+          J.template block<3, 1>(0, c) = oMf.R.transpose() * (vo + w.cross(oMf.p));
+          J.template block<3, 1>(3, c) = oMf.R.transpose() * w;
+          break;
+      }
+    }
+  }
+}
+
+template <class Mat>
+inline void getFrameJacobian(const Model& m, Data& d, Index frame, ReferenceFrame rf, Eigen::MatrixBase<Mat>&& J) {
+  getFrameJacobian(m, d, frame, rf, J);
+}
+
+/// Jacobian of a frame from scratch.
+template <class Mat>
+inline void computeFrameJacobian(const Model& m, Data& d, ConstVecRef q, Index frame, ReferenceFrame rf,
+                                 Eigen::MatrixBase<Mat>& J) {
+  computeJointJacobians(m, d, q);
+  getFrameJacobian(m, d, frame, rf, J);
+}
+
+/// Jdot * v of a frame: d/dt(J_rf(q)) v at qdd = 0, so that the frame acceleration in `rf` is
+/// J_rf qdd + Jdot v. For WorldAligned this is the classical acceleration [p-ddot; w-dot] in world axes.
+/// Runs forwardKinematics(q, v, 0) into data (data.a is overwritten).
+inline Motion frameJdotV(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, Index frame, ReferenceFrame rf) {
+  for (Index b = 0; b < m.nbodies; ++b) {
+    d.liMi[b] = detail::jointTransform(m, b, q);
+    const Index p = m.parent[b];
+    const Motion vj = detail::jointMotion(m, b, v);
+    if (p >= 0) {
+      d.oMi[b] = d.oMi[p] * d.liMi[b];
+      d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
+      d.a[b] = d.liMi[b].actInv(d.a[p]) + d.v[b].cross(vj);
+    } else {
+      d.oMi[b] = d.liMi[b];
+      d.v[b] = vj;
+      d.a[b] = Motion::Zero();
+    }
+  }
+  if (rf == ReferenceFrame::WorldAligned) return frameClassicalAcceleration(m, d, frame, rf);
+  return frameAcceleration(m, d, frame, rf);
+}
+
+}  // namespace dmc

@@ -1,0 +1,79 @@
+// Joint motion models used by every algorithm: placement, motion subspace and their products.
+#pragma once
+
+#include <dmc/model.hpp>
+
+namespace dmc::detail {
+
+/// Placement of body b in its parent body (root: in the world) for configuration q.
+template <class VecQ>
+inline SE3 jointTransform(const Model& m, Index b, const VecQ& q) {
+  const SE3& X = m.jointPlacement[b];
+  switch (m.jointType[b]) {
+    case JointType::Revolute: {
+      const Mat3 R = axisRotation(m.jointAxis[b], q[m.idxQ[b]]);
+      return {X.R * R, X.p};
+    }
+    case JointType::Prismatic:
+      return {X.R, X.p + X.R * (m.jointAxis[b] * q[m.idxQ[b]])};
+    case JointType::FreeFlyer: {
+      const int i = m.idxQ[b];
+      const Quat Q(q[i + 6], q[i + 3], q[i + 4], q[i + 5]);  // Eigen ctor order is (w, x, y, z)
+      return {Q.normalized().toRotationMatrix(), Vec3(q[i], q[i + 1], q[i + 2])};
+    }
+    case JointType::Fixed:
+      break;
+  }
+  return m.rootPlacement;
+}
+
+/// Joint twist S(b) * qd in the body frame (free flyer: the 6 velocity coordinates themselves).
+template <class VecV>
+inline Motion jointMotion(const Model& m, Index b, const VecV& qd) {
+  const int i = m.idxV[b];
+  switch (m.jointType[b]) {
+    case JointType::Revolute: return {Vec3::Zero(), m.jointAxis[b] * qd[i]};
+    case JointType::Prismatic: return {m.jointAxis[b] * qd[i], Vec3::Zero()};
+    case JointType::FreeFlyer:
+      return {Vec3(qd[i], qd[i + 1], qd[i + 2]), Vec3(qd[i + 3], qd[i + 4], qd[i + 5])};
+    case JointType::Fixed: break;
+  }
+  return {};
+}
+
+/// Column k (0 <= k < jointNv) of the motion subspace of body b, in the body frame.
+inline Motion jointSubspaceColumn(const Model& m, Index b, int k) {
+  switch (m.jointType[b]) {
+    case JointType::Revolute: return {Vec3::Zero(), m.jointAxis[b]};
+    case JointType::Prismatic: return {m.jointAxis[b], Vec3::Zero()};
+    case JointType::FreeFlyer: {
+      Motion s;
+      if (k < 3) s.lin[k] = 1.0; else s.ang[k - 3] = 1.0;
+      return s;
+    }
+    case JointType::Fixed: break;
+  }
+  return {};
+}
+
+/// S(b)^T f: the joint-space projection of a body-frame wrench, written into out[idxV..].
+template <class VecOut>
+inline void jointProjectForce(const Model& m, Index b, const Force& f, VecOut& out) {
+  const int i = m.idxV[b];
+  switch (m.jointType[b]) {
+    case JointType::Revolute: out[i] = m.jointAxis[b].dot(f.ang); break;
+    case JointType::Prismatic: out[i] = m.jointAxis[b].dot(f.lin); break;
+    case JointType::FreeFlyer:
+      for (int k = 0; k < 3; ++k) { out[i + k] = f.lin[k]; out[i + 3 + k] = f.ang[k]; }
+      break;
+    case JointType::Fixed: break;
+  }
+}
+
+/// One past the last velocity index of the subtree of body b.
+inline int subtreeVelocityEnd(const Model& m, Index b) {
+  const Index e = m.subtreeEnd[b];
+  return e < m.nbodies ? m.idxV[e] : m.nv;
+}
+
+}  // namespace dmc::detail

@@ -1,0 +1,162 @@
+// Model: the immutable description of a robot's kinematic tree, inertias, limits, actuators, sensors and
+// contact surfaces. Built once (ModelBuilder, or dmc::urdf::loadRobot); algorithms never modify it.
+//
+// Body ordering: bodies are numbered in depth-first pre-order from the root (body 0), so the bodies of the
+// subtree of body i are exactly i .. subtreeEnd[i]-1, and their velocity indices are contiguous too.
+// A body is a set of links rigidly connected by fixed joints (merged at build time); its frame is the
+// frame of the link that the moving joint (or the root) attaches to.
+#pragma once
+
+#include <dmc/spatial.hpp>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dmc {
+
+using Index = int;
+constexpr Index kInvalidIndex = -1;
+
+/// A description that cannot be turned into a valid model; the message names the source and element.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The joint that connects a body to its parent. FreeFlyer and Fixed occur only at the root.
+enum class JointType : unsigned char { FreeFlyer, Fixed, Revolute, Prismatic };
+
+/// Actuator data of one joint (SI). Present only when a side file describes the joint's motor.
+struct MotorData {
+  bool present = false;
+  std::string type;              ///< motor type name from the side file
+  double torque_constant = 0.0;  ///< Kt, Nm/A (equals the back-EMF constant, V s/rad)
+  double rotor_inertia = 0.0;    ///< kg m^2, at the motor shaft
+  double resistance = 0.0;       ///< ohm, terminal
+  double inductance = 0.0;       ///< H, terminal
+  double bus_voltage = 0.0;      ///< V, nominal driver supply
+  double gear_ratio = 0.0;       ///< motor turns per joint turn
+  /// Rotor inertia seen at the joint.
+  double reflectedInertia() const { return gear_ratio * gear_ratio * rotor_inertia; }
+  /// Motor current that produces a joint torque (ideal gear).
+  double currentForTorque(double tau) const { return tau / (torque_constant * gear_ratio); }
+};
+
+enum class FrameType : unsigned char { Link, Sensor, Imu, Contact };
+
+/// A frame rigidly attached to a body.
+struct Frame {
+  std::string name;
+  Index body = kInvalidIndex;
+  SE3 placement;  ///< placement of the frame in the body frame
+  FrameType type = FrameType::Link;
+};
+
+/// 6-axis force/torque sensor: it measures the wrench that the rest of the world applies to the robot
+/// beyond the sensor, expressed in the sensor frame (moment about the sensor origin).
+struct ForceSensor {
+  std::string name;
+  Index frame = kInvalidIndex;
+};
+
+struct Imu {
+  std::string name;
+  Index frame = kInvalidIndex;
+};
+
+/// A planned contact surface: a rectangle in the x-y plane of its frame, z pointing from the environment
+/// into the robot (see docs/robot-description.md).
+struct ContactSurface {
+  std::string name;
+  Index frame = kInvalidIndex;
+  double size_x = 0.0, size_y = 0.0;  ///< m, full side lengths
+  Index sensor = kInvalidIndex;       ///< force sensor that measures this contact, or kInvalidIndex
+  bool sensed() const { return sensor != kInvalidIndex; }
+};
+
+/// Simulator contact geometry: a sphere fixed to a body.
+struct ContactSphere {
+  Index body = kInvalidIndex;
+  Vec3 center = Vec3::Zero();  ///< in the body frame
+  double radius = 0.0;
+};
+
+struct Model {
+  std::string name;
+  int nq = 0;       ///< configuration size
+  int nv = 0;       ///< velocity size
+  int nbodies = 0;  ///< bodies including the root
+
+  JointType rootJoint = JointType::FreeFlyer;
+  SE3 rootPlacement;  ///< world placement of the root when rootJoint == Fixed
+
+  // Per body (index 0 is the root).
+  std::vector<Index> parent;          ///< parent body, kInvalidIndex for the root
+  std::vector<JointType> jointType;   ///< joint above the body
+  std::vector<SE3> jointPlacement;    ///< joint frame in the parent body frame (at q = 0)
+  std::vector<Vec3> jointAxis;        ///< unit axis in the body frame (revolute / prismatic)
+  std::vector<int> idxQ, idxV, jointNv;
+  std::vector<Index> subtreeEnd;      ///< one past the last body of the subtree
+  std::vector<Inertia> inertia;       ///< body inertia in the body frame (fixed links merged)
+  std::vector<std::string> bodyNames; ///< the link that defines the body frame
+  std::vector<std::string> jointNames;///< joint above the body ("root_joint" for the root)
+  std::vector<MotorData> motors;      ///< per body: the motor of the joint above it
+
+  // Per configuration / velocity coordinate.
+  VecX lowerPositionLimit, upperPositionLimit;  ///< size nq (free flyer: -inf / +inf)
+  VecX velocityLimit, effortLimit;              ///< size nv (free flyer: +inf)
+
+  std::vector<Frame> frames;  ///< every link, sensor, IMU and contact frame
+  std::vector<ForceSensor> forceSensors;
+  std::vector<Imu> imus;
+  std::vector<ContactSurface> contacts;
+  std::vector<ContactSphere> contactSpheres;
+
+  Vec3 gravity = Vec3(0.0, 0.0, -9.80665);
+
+  bool hasFreeFlyer() const { return rootJoint == JointType::FreeFlyer; }
+  /// Number of actuated joints (all non-root joints with one DOF).
+  int numActuated() const { return nv - (hasFreeFlyer() ? 6 : 0); }
+  /// First velocity index of the actuated joints.
+  int actuatedOffset() const { return hasFreeFlyer() ? 6 : 0; }
+
+  double totalMass() const {
+    double m = 0.0;
+    for (const auto& I : inertia) m += I.mass;
+    return m;
+  }
+
+  Index bodyId(const std::string& n) const { return find(bodyNames, n, "body"); }
+  Index jointId(const std::string& n) const { return find(jointNames, n, "joint"); }
+  Index frameId(const std::string& n) const {
+    for (Index i = 0; i < static_cast<Index>(frames.size()); ++i)
+      if (frames[i].name == n) return i;
+    throw std::out_of_range("model '" + name + "' has no frame '" + n + "'");
+  }
+  bool hasFrame(const std::string& n) const {
+    for (const auto& f : frames)
+      if (f.name == n) return true;
+    return false;
+  }
+  Index contactId(const std::string& n) const {
+    for (Index i = 0; i < static_cast<Index>(contacts.size()); ++i)
+      if (contacts[i].name == n) return i;
+    throw std::out_of_range("model '" + name + "' has no contact '" + n + "'");
+  }
+  Index forceSensorId(const std::string& n) const {
+    for (Index i = 0; i < static_cast<Index>(forceSensors.size()); ++i)
+      if (forceSensors[i].name == n) return i;
+    throw std::out_of_range("model '" + name + "' has no force sensor '" + n + "'");
+  }
+
+ private:
+  Index find(const std::vector<std::string>& v, const std::string& n, const char* what) const {
+    for (Index i = 0; i < static_cast<Index>(v.size()); ++i)
+      if (v[i] == n) return i;
+    throw std::out_of_range("model '" + name + "' has no " + what + " '" + n + "'");
+  }
+};
+
+}  // namespace dmc

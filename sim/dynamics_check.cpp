@@ -1,0 +1,128 @@
+#include "dynamics_check.hpp"
+
+#include "urdf_simbody.hpp"
+
+#include <dmc/dmc.hpp>
+
+#include <random>
+#include <stdexcept>
+
+namespace dmc::sim {
+namespace {
+
+SimTK::Vec3 toSim(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 fromSim(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+double relErr(const MatX& a, const MatX& ref) {
+  const double n = ref.norm();
+  return (a - ref).norm() / (n > 1e-300 ? n : 1.0);
+}
+
+}  // namespace
+
+DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::string& urdfPath, int samples,
+                                                std::uint64_t seed) {
+  const auto tree = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity));
+  SimTK::State s = tree->system.getDefaultState();
+  const int nu = s.getNU();
+  if (nu != model.nv)
+    throw std::runtime_error(urdfPath + ": Simbody tree has " + std::to_string(nu) + " mobilities, dmc model " +
+                             std::to_string(model.nv));
+  std::vector<SimTK::MobilizedBodyIndex> mob(model.nbodies);
+  for (Index b = 0; b < model.nbodies; ++b)
+    mob[b] = b == 0 ? tree->root : tree->jointBody.at(model.jointNames[b]);
+
+  Data d(model);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  DynamicsCheckResult r;
+  r.samples = samples;
+  // External wrenches on every contact and sensor frame (or on the last body's frame if there are none).
+  std::vector<FrameWrench> fext;
+  for (Index f = 0; f < static_cast<Index>(model.frames.size()); ++f)
+    if (model.frames[f].type == FrameType::Contact || model.frames[f].type == FrameType::Sensor)
+      fext.push_back({f, Force::Zero(), ReferenceFrame::Local});
+  if (fext.empty()) fext.push_back({static_cast<Index>(model.frames.size() - 1), Force::Zero(), ReferenceFrame::Local});
+
+  for (int k = 0; k < samples; ++k) {
+    const VecX q = randomConfiguration(model, rng);
+    VecX v(model.nv), a(model.nv);
+    for (int i = 0; i < model.nv; ++i) { v[i] = n01(rng); a[i] = n01(rng); }
+    for (auto& w : fext) {
+      w.wrench = Force(Vec3(n01(rng), n01(rng), n01(rng)) * 50.0, Vec3(n01(rng), n01(rng), n01(rng)) * 5.0);
+      w.reference = static_cast<ReferenceFrame>(k % 3);
+    }
+
+    // dmc -> Simbody state. T maps dmc velocities to Simbody's u (root: [w; v] in ground).
+    MatX T = MatX::Zero(nu, model.nv);
+    VecX udot = VecX::Zero(nu);
+    for (Index b = 0; b < model.nbodies; ++b) {
+      const SimTK::MobilizedBody& mb = tree->matter.getMobilizedBody(mob[b]);
+      const int iu = mb.getFirstUIndex(s), iv = model.idxV[b], iq = model.idxQ[b];
+      if (model.jointType[b] == JointType::FreeFlyer) {
+        const Quat Q(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
+        const Mat3 R = Q.normalized().toRotationMatrix();
+        mb.setQToFitTransform(s, SimTK::Transform(SimTK::Rotation(SimTK::Quaternion(Q.w(), Q.x(), Q.y(), Q.z())),
+                                                  toSim(q.segment<3>(iq))));
+        const Vec3 vl = v.segment<3>(iv), wl = v.segment<3>(iv + 3);
+        mb.setUToFitVelocity(s, SimTK::SpatialVec(toSim(R * wl), toSim(R * vl)));
+        T.block<3, 3>(iu, iv + 3) = R;
+        T.block<3, 3>(iu + 3, iv) = R;
+        udot.segment<3>(iu) = R * a.segment<3>(iv + 3);
+        udot.segment<3>(iu + 3) = R * (a.segment<3>(iv) + wl.cross(vl));
+      } else if (model.jointNv[b] == 1) {
+        mb.setOneQ(s, 0, q[iq]);
+        mb.setOneU(s, 0, v[iv]);
+        T(iu, iv) = 1.0;
+        udot[iu] = a[iv];
+      }
+    }
+    tree->system.realize(s, SimTK::Stage::Velocity);
+
+    // Mass matrix.
+    SimTK::Matrix Ms;
+    tree->matter.calcM(s, Ms);
+    MatX Mref(nu, nu);
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nu; ++j) Mref(i, j) = Ms(i, j);
+    crba(model, d, q);
+    r.massMatrix = std::max(r.massMatrix, relErr(d.M, T.transpose() * Mref * T));
+
+    // Inverse dynamics with gravity and external wrenches.
+    SimTK::Vector_<SimTK::SpatialVec> bodyForces = tree->gravity->getBodyForces(s);
+    forwardKinematics(model, d, q);
+    for (const auto& w : fext) {
+      const Frame& fr = model.frames[w.frame];
+      const SE3 oMf = d.oMi[fr.body] * fr.placement;
+      Vec3 fw = Vec3::Zero(), nw = Vec3::Zero();  // world axes, moment about the frame origin
+      switch (w.reference) {
+        case ReferenceFrame::Local: fw = oMf.R * w.wrench.lin; nw = oMf.R * w.wrench.ang; break;
+        case ReferenceFrame::WorldAligned: fw = w.wrench.lin; nw = w.wrench.ang; break;
+        case ReferenceFrame::World: fw = w.wrench.lin; nw = w.wrench.ang - oMf.p.cross(fw); break;
+      }
+      // Simbody applies body forces at the body origin, in ground axes.
+      const SimTK::MobilizedBodyIndex mi = tree->linkBody.at(model.bodyNames[fr.body]);
+      const Vec3 origin = fromSim(tree->matter.getMobilizedBody(mi).getBodyOriginLocation(s));
+      bodyForces[mi] += SimTK::SpatialVec(toSim(nw + (oMf.p - origin).cross(fw)), toSim(fw));
+    }
+    SimTK::Vector udotS(nu), res;
+    for (int i = 0; i < nu; ++i) udotS[i] = udot[i];
+    tree->matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(nu, 0.0), bodyForces, udotS, res);
+    VecX tauRef(nu);
+    for (int i = 0; i < nu; ++i) tauRef[i] = res[i];
+    rnea(model, d, q, v, a, fext);
+    r.inverseDynamics = std::max(r.inverseDynamics, relErr(d.tau, T.transpose() * tauRef));
+
+    // Generalized gravity: residual at rest with gravity only.
+    s.updU() = 0.0;
+    tree->system.realize(s, SimTK::Stage::Velocity);
+    tree->matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(nu, 0.0), tree->gravity->getBodyForces(s),
+                                                      SimTK::Vector(nu, 0.0), res);
+    for (int i = 0; i < nu; ++i) tauRef[i] = res[i];
+    computeGeneralizedGravity(model, d, q);
+    r.gravity = std::max(r.gravity, relErr(d.g, T.transpose() * tauRef));
+  }
+  return r;
+}
+
+}  // namespace dmc::sim

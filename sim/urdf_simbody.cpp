@@ -1,0 +1,100 @@
+#include "urdf_simbody.hpp"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+namespace dmc::sim {
+namespace {
+
+SimTK::Transform toTransform(const urdf::Pose& p) {
+  const SimTK::Quaternion q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  return {SimTK::Rotation(q), SimTK::Vec3(p.position.x, p.position.y, p.position.z)};
+}
+
+SimTK::Body::Rigid bodyOf(const urdf::Link& l) {
+  if (!l.inertial) return SimTK::Body::Rigid(SimTK::MassProperties(0, SimTK::Vec3(0), SimTK::Inertia(0)));
+  const auto& in = *l.inertial;
+  const SimTK::Transform X = toTransform(in.origin);  // inertial frame in the link frame
+  const SimTK::Mat33 Iin(in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz);
+  const SimTK::Mat33 Ic = X.R() * Iin * ~X.R();  // about the CoM, link axes
+  const SimTK::Inertia Io = SimTK::Inertia(Ic).shiftFromMassCenter(X.p(), in.mass);
+  return SimTK::Body::Rigid(SimTK::MassProperties(in.mass, X.p(), Io));
+}
+
+// Frame whose `axisIndex` axis (z for Pin, x for Slider) points along a.
+SimTK::Rotation alignAxis(const urdf::Vector3& a, SimTK::CoordinateAxis which) {
+  const SimTK::UnitVec3 u(SimTK::Vec3(a.x, a.y, a.z));
+  return SimTK::Rotation(u, which);
+}
+
+}  // namespace
+
+std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot, const SimTK::Vec3& g) {
+  std::ifstream in(urdfPath);
+  if (!in) throw std::runtime_error(urdfPath + ": cannot be opened");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(ss.str());
+  if (!u || !u->getRoot()) throw std::runtime_error(urdfPath + ": not a valid URDF");
+
+  auto t = std::make_unique<SimbodyTree>();
+  t->freeRoot = freeRoot;
+  t->gravity = std::make_unique<SimTK::Force::Gravity>(t->forces, t->matter, g);
+  const urdf::LinkConstSharedPtr root = u->getRoot();
+  t->rootLink = root->name;
+  SimTK::MobilizedBody& ground = t->matter.Ground();
+  SimTK::MobilizedBodyIndex rootIdx;
+  if (freeRoot) {
+    SimTK::MobilizedBody::Free m(ground, SimTK::Transform(), bodyOf(*root), SimTK::Transform());
+    rootIdx = m.getMobilizedBodyIndex();
+  } else {
+    SimTK::MobilizedBody::Weld m(ground, SimTK::Transform(), bodyOf(*root), SimTK::Transform());
+    rootIdx = m.getMobilizedBodyIndex();
+  }
+  t->root = rootIdx;
+  t->linkBody[root->name] = rootIdx;
+
+  std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& l) {
+    SimTK::MobilizedBody& parent = t->matter.updMobilizedBody(t->linkBody.at(l.name));
+    for (const auto& j : l.child_joints) {
+      const urdf::LinkConstSharedPtr child = u->getLink(j->child_link_name);
+      const SimTK::Transform X_PJ = toTransform(j->parent_to_joint_origin_transform);
+      SimTK::MobilizedBodyIndex idx;
+      switch (j->type) {
+        case urdf::Joint::FIXED: {
+          SimTK::MobilizedBody::Weld m(parent, X_PJ, bodyOf(*child), SimTK::Transform());
+          idx = m.getMobilizedBodyIndex();
+          break;
+        }
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS: {
+          const SimTK::Rotation Ra = alignAxis(j->axis, SimTK::ZAxis);
+          SimTK::MobilizedBody::Pin m(parent, X_PJ * SimTK::Transform(Ra), bodyOf(*child), SimTK::Transform(Ra));
+          idx = m.getMobilizedBodyIndex();
+          t->jointBody[j->name] = idx;
+          break;
+        }
+        case urdf::Joint::PRISMATIC: {
+          const SimTK::Rotation Ra = alignAxis(j->axis, SimTK::XAxis);
+          SimTK::MobilizedBody::Slider m(parent, X_PJ * SimTK::Transform(Ra), bodyOf(*child), SimTK::Transform(Ra));
+          idx = m.getMobilizedBodyIndex();
+          t->jointBody[j->name] = idx;
+          break;
+        }
+        default:
+          throw std::runtime_error(urdfPath + ": joint '" + j->name + "': type not supported by the Simbody plant");
+      }
+      t->linkBody[child->name] = idx;
+      visit(*child);
+    }
+  };
+  visit(*root);
+  t->system.realizeTopology();
+  return t;
+}
+
+}  // namespace dmc::sim

@@ -1,0 +1,34 @@
+// A Simbody multibody tree built directly from a URDF (through urdfdom, not through dmc::Model), so that it
+// is an independent reference for dmc's dynamics and, later, the plant of the co-simulation.
+//
+// Every link becomes a Simbody body (fixed joints are Welds, not merged); revolute and continuous joints
+// are Pins, prismatic joints Sliders; the root is a Free mobilizer (or welded to ground).
+#pragma once
+
+#include <Simbody.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dmc::sim {
+
+struct SimbodyTree {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  std::unique_ptr<SimTK::Force::Gravity> gravity;
+  std::string rootLink;
+  std::map<std::string, SimTK::MobilizedBodyIndex> linkBody;   ///< every URDF link
+  std::map<std::string, SimTK::MobilizedBodyIndex> jointBody;  ///< moving joints -> their child body
+  SimTK::MobilizedBodyIndex root;
+  bool freeRoot = true;
+};
+
+/// Builds (and realizes the topology of) a Simbody tree from a URDF file or a dmc side file naming one.
+/// Throws std::runtime_error naming the file on a URDF that urdfdom cannot parse.
+std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot = true,
+                                              const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665));
+
+}  // namespace dmc::sim

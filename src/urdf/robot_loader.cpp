@@ -1,0 +1,395 @@
+// URDF + side-file loader. Every error names the file and the element or key.
+#include <dmc/model_builder.hpp>
+#include <dmc/urdf.hpp>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+namespace dmc::urdf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// urdfdom reports parse errors through console_bridge; collect them so the exception can carry them.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!text_.empty()) text_ += "; ";
+      text_ += text;
+    }
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+std::mutex& consoleMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string readFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ModelError(path + ": file does not exist");
+  if (fs::is_directory(path, ec)) throw ModelError(path + ": is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path + ": cannot be opened");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+SE3 toSE3(const ::urdf::Pose& p) {
+  const Quat Q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  return {Q.normalized().toRotationMatrix(), Vec3(p.position.x, p.position.y, p.position.z)};
+}
+
+Model buildFromUrdf(const std::string& xml, const std::string& source, const LoadOptions& options,
+                    const std::string& rootLink = "") {
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) throw ModelError(source + ": the file is empty");
+  ::urdf::ModelInterfaceSharedPtr u;
+  std::string messages;
+  {
+    std::lock_guard<std::mutex> lock(consoleMutex());
+    CollectingHandler h;
+    console_bridge::useOutputHandler(&h);
+    try {
+      u = ::urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      console_bridge::restorePreviousOutputHandler();
+      throw ModelError(source + ": not a valid URDF: " + e.what());
+    }
+    console_bridge::restorePreviousOutputHandler();
+    messages = h.text();
+  }
+  if (!u) throw ModelError(source + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
+
+  ModelBuilder b(source, u->getName());
+  std::vector<::urdf::LinkSharedPtr> links;
+  u->getLinks(links);
+  // urdfdom keeps links in a map; keep the file's order for a stable, readable model.
+  std::vector<std::string> order;
+  {
+    std::size_t pos = 0;
+    while ((pos = xml.find("<link", pos)) != std::string::npos) {
+      const std::size_t q1 = xml.find("name=", pos);
+      if (q1 == std::string::npos) break;
+      const char quote = xml[q1 + 5];
+      const std::size_t q2 = xml.find(quote, q1 + 6);
+      if (q2 == std::string::npos) break;
+      order.push_back(xml.substr(q1 + 6, q2 - q1 - 6));
+      pos = q2;
+    }
+  }
+  std::set<std::string> added;
+  auto addLink = [&](const ::urdf::LinkConstSharedPtr& l) {
+    LinkSpec s;
+    s.name = l->name;
+    if (l->inertial) {
+      const auto& in = *l->inertial;
+      Mat3 I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const SE3 X = toSE3(in.origin);  // inertial frame in the link frame
+      s.inertia = Inertia(in.mass, X.p, X.R * I * X.R.transpose());
+    }
+    b.addLink(std::move(s));
+    added.insert(l->name);
+  };
+  for (const auto& n : order) {
+    auto l = u->getLink(n);
+    if (l && !added.count(n)) addLink(l);
+  }
+  for (const auto& l : links)
+    if (!added.count(l->name)) addLink(l);
+
+  // Joints in file order too (children order = declaration order).
+  std::vector<std::string> jorder;
+  {
+    std::size_t pos = 0;
+    while ((pos = xml.find("<joint", pos)) != std::string::npos) {
+      const std::size_t end = xml.find('>', pos);
+      const std::size_t q1 = xml.find("name=", pos);
+      if (q1 == std::string::npos || q1 > end) { pos += 6; continue; }
+      const char quote = xml[q1 + 5];
+      const std::size_t q2 = xml.find(quote, q1 + 6);
+      if (q2 == std::string::npos) break;
+      jorder.push_back(xml.substr(q1 + 6, q2 - q1 - 6));
+      pos = q2;
+    }
+  }
+  std::set<std::string> jadded;
+  auto addJoint = [&](const ::urdf::JointConstSharedPtr& j) {
+    JointSpec s;
+    s.name = j->name;
+    s.parent = j->parent_link_name;
+    s.child = j->child_link_name;
+    s.origin = toSE3(j->parent_to_joint_origin_transform);
+    s.axis = Vec3(j->axis.x, j->axis.y, j->axis.z);
+    switch (j->type) {
+      case ::urdf::Joint::FIXED: s.type = JointSpecType::Fixed; break;
+      case ::urdf::Joint::REVOLUTE: s.type = JointSpecType::Revolute; break;
+      case ::urdf::Joint::CONTINUOUS: s.type = JointSpecType::Continuous; break;
+      case ::urdf::Joint::PRISMATIC: s.type = JointSpecType::Prismatic; break;
+      case ::urdf::Joint::FLOATING:
+        throw ModelError(source + ": joint '" + j->name + "': unsupported joint type 'floating' (only the root may float)");
+      case ::urdf::Joint::PLANAR:
+        throw ModelError(source + ": joint '" + j->name + "': unsupported joint type 'planar'");
+      default:
+        throw ModelError(source + ": joint '" + j->name + "': unknown joint type");
+    }
+    if (j->limits) {
+      if (s.type != JointSpecType::Continuous) {
+        s.lower = j->limits->lower;
+        s.upper = j->limits->upper;
+      }
+      if (j->limits->velocity > 0.0) s.velocity = j->limits->velocity;
+      if (j->limits->effort > 0.0) s.effort = j->limits->effort;
+      if (std::isnan(j->limits->velocity) || std::isnan(j->limits->effort)) s.velocity = std::nan("");
+    }
+    b.addJoint(std::move(s));
+    jadded.insert(j->name);
+  };
+  for (const auto& n : jorder) {
+    auto j = u->getJoint(n);
+    if (j && !jadded.count(n)) addJoint(j);
+  }
+  for (const auto& [n, j] : u->joints_)
+    if (!jadded.count(n)) addJoint(j);
+
+  return b.build(options.root, rootLink);
+}
+
+// ---- side file -------------------------------------------------------------------------------------
+
+class Yaml {
+ public:
+  Yaml(YAML::Node n, std::string file, std::string path) : n_(std::move(n)), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ModelError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": " + what);
+  }
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  bool has(const std::string& k) const { return n_.IsMap() && n_[k]; }
+  Yaml child(const std::string& k) const {
+    if (!n_.IsMap()) fail("must be a mapping");
+    YAML::Node c = n_[k];
+    if (!c) Yaml(n_, file_, key(k)).fail("required key is missing");
+    return {c, file_, key(k)};
+  }
+  void allowOnly(std::initializer_list<const char*> keys) const {
+    if (!n_.IsMap()) fail("must be a mapping");
+    for (const auto& kv : n_) {
+      const std::string k = kv.first.as<std::string>();
+      bool ok = false;
+      for (const char* a : keys) ok = ok || k == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
+        Yaml(kv.second, file_, key(k)).fail("unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+  std::string str() const {
+    if (!n_.IsScalar()) fail("must be a string");
+    return n_.as<std::string>();
+  }
+  double num() const {
+    if (!n_.IsScalar()) fail("must be a number");
+    double v;
+    try {
+      v = n_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("'" + n_.as<std::string>() + "' is not a number");
+    }
+    if (!std::isfinite(v)) fail("must be finite");
+    return v;
+  }
+  double positive() const {
+    const double v = num();
+    if (!(v > 0.0)) fail("must be > 0 (is " + std::to_string(v) + ")");
+    return v;
+  }
+  Vec3 vec3() const {
+    if (!n_.IsSequence() || n_.size() != 3) fail("must be a list of 3 numbers");
+    Vec3 v;
+    for (int i = 0; i < 3; ++i) v[i] = Yaml(n_[i], file_, path_ + "[" + std::to_string(i) + "]").num();
+    return v;
+  }
+  const YAML::Node& node() const { return n_; }
+  template <class F>
+  void forEachMapItem(F&& f) const {
+    if (!n_.IsMap()) fail("must be a mapping");
+    for (const auto& kv : n_) f(kv.first.as<std::string>(), Yaml(kv.second, file_, key(kv.first.as<std::string>())));
+  }
+  template <class F>
+  void forEachListItem(F&& f) const {
+    if (!n_.IsSequence()) fail("must be a list");
+    for (std::size_t i = 0; i < n_.size(); ++i) f(Yaml(n_[i], file_, path_ + "[" + std::to_string(i) + "]"));
+  }
+
+ private:
+  YAML::Node n_;
+  std::string file_, path_;
+};
+
+SE3 placementOf(const Yaml& y) {
+  const Vec3 xyz = y.has("xyz") ? y.child("xyz").vec3() : Vec3::Zero();
+  const Vec3 rpy = y.has("rpy") ? y.child("rpy").vec3() : Vec3::Zero();
+  return {rpyToMatrix(rpy[0], rpy[1], rpy[2]), xyz};
+}
+
+/// The frame of `link` (possibly merged into a body) and its placement in that body.
+const Frame& linkFrame(const Model& m, const Yaml& y, const std::string& link) {
+  for (const auto& f : m.frames)
+    if (f.type == FrameType::Link && f.name == link) return f;
+  y.fail("link '" + link + "' is not in the URDF");
+}
+
+void addFrame(Model& m, const Yaml& y, const std::string& name, FrameType type, const SE3& inLink, const Frame& lf) {
+  if (m.hasFrame(name)) y.fail("frame name '" + name + "' is already used");
+  m.frames.push_back({name, lf.body, lf.placement * inLink, type});
+}
+
+YAML::Node parseYaml(const std::string& path) {
+  const std::string text = readFile(path);
+  try {
+    YAML::Node n = YAML::Load(text);
+    if (!n || n.IsNull()) throw ModelError(path + ": the file is empty");
+    return n;
+  } catch (const YAML::Exception& e) {
+    throw ModelError(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+std::string urdfPathOf(const Yaml& top, const std::string& sidePath) {
+  const fs::path rel = top.child("urdf").str();
+  return (fs::path(sidePath).parent_path() / rel).lexically_normal().string();
+}
+
+bool isSideFile(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+Model loadSideFile(const std::string& path, const LoadOptions& options) {
+  const Yaml top(parseYaml(path), path, "");
+  top.allowOnly({"format", "urdf", "root_link", "motors", "joints", "force_sensors", "imus", "contacts",
+                 "contact_geometry"});
+  if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
+  const std::string urdfPath = urdfPathOf(top, path);
+  if (!fs::is_regular_file(urdfPath)) top.child("urdf").fail(urdfPath + ": file does not exist");
+  const std::string rootLink = top.has("root_link") ? top.child("root_link").str() : "";
+  Model m = buildFromUrdf(readFile(urdfPath), urdfPath, options, rootLink);
+
+  std::map<std::string, MotorData> motorTypes;
+  if (top.has("motors"))
+    top.child("motors").forEachMapItem([&](const std::string& n, const Yaml& y) {
+      y.allowOnly({"torque_constant", "rotor_inertia", "resistance", "inductance", "bus_voltage"});
+      MotorData md;
+      md.present = true;
+      md.type = n;
+      md.torque_constant = y.child("torque_constant").positive();
+      md.rotor_inertia = y.child("rotor_inertia").positive();
+      md.resistance = y.child("resistance").positive();
+      md.inductance = y.child("inductance").positive();
+      md.bus_voltage = y.child("bus_voltage").positive();
+      motorTypes[n] = md;
+    });
+  const Yaml joints = top.child("joints");
+  joints.forEachMapItem([&](const std::string& n, const Yaml& y) {
+    y.allowOnly({"motor", "gear_ratio"});
+    Index b = kInvalidIndex;
+    for (Index i = 1; i < m.nbodies; ++i)
+      if (m.jointNames[i] == n) b = i;
+    if (b == kInvalidIndex) y.fail("no moving joint of that name in the URDF");
+    const std::string type = y.child("motor").str();
+    auto it = motorTypes.find(type);
+    if (it == motorTypes.end()) y.child("motor").fail("unknown motor type '" + type + "' (not under motors)");
+    MotorData md = it->second;
+    md.gear_ratio = y.child("gear_ratio").positive();
+    m.motors[b] = md;
+  });
+  for (Index b = 1; b < m.nbodies; ++b)
+    if (!m.motors[b].present) joints.fail("joint '" + m.jointNames[b] + "' of the URDF has no entry");
+
+  if (top.has("force_sensors"))
+    top.child("force_sensors").forEachMapItem([&](const std::string& n, const Yaml& y) {
+      y.allowOnly({"link", "xyz", "rpy"});
+      const Frame& lf = linkFrame(m, y.child("link"), y.child("link").str());
+      const Frame copy = lf;
+      addFrame(m, y, n, FrameType::Sensor, placementOf(y), copy);
+      m.forceSensors.push_back({n, static_cast<Index>(m.frames.size() - 1)});
+    });
+  if (top.has("imus"))
+    top.child("imus").forEachMapItem([&](const std::string& n, const Yaml& y) {
+      y.allowOnly({"link", "xyz", "rpy"});
+      const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
+      addFrame(m, y, n, FrameType::Imu, placementOf(y), copy);
+      m.imus.push_back({n, static_cast<Index>(m.frames.size() - 1)});
+    });
+  if (top.has("contacts"))
+    top.child("contacts").forEachMapItem([&](const std::string& n, const Yaml& y) {
+      y.allowOnly({"link", "xyz", "rpy", "size", "sensor"});
+      const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
+      addFrame(m, y, n, FrameType::Contact, placementOf(y), copy);
+      ContactSurface c;
+      c.name = n;
+      c.frame = static_cast<Index>(m.frames.size() - 1);
+      const Yaml size = y.child("size");
+      if (!size.node().IsSequence() || size.node().size() != 2) size.fail("must be a list of 2 numbers [x, y]");
+      c.size_x = Yaml(size.node()[0], "", "").num();
+      c.size_y = Yaml(size.node()[1], "", "").num();
+      if (!(c.size_x > 0.0) || !(c.size_y > 0.0)) size.fail("sides must be > 0");
+      if (y.has("sensor")) {
+        const std::string s = y.child("sensor").str();
+        for (Index i = 0; i < static_cast<Index>(m.forceSensors.size()); ++i)
+          if (m.forceSensors[i].name == s) c.sensor = i;
+        if (c.sensor == kInvalidIndex) y.child("sensor").fail("unknown force sensor '" + s + "'");
+        if (m.frames[m.forceSensors[c.sensor].frame].body != copy.body)
+          y.child("sensor").fail("sensor '" + s + "' is not on the same body as the contact");
+      }
+      m.contacts.push_back(c);
+    });
+  if (top.has("contact_geometry"))
+    top.child("contact_geometry").forEachListItem([&](const Yaml& y) {
+      y.allowOnly({"link", "radius", "xyz"});
+      const Frame& lf = linkFrame(m, y.child("link"), y.child("link").str());
+      ContactSphere s;
+      s.body = lf.body;
+      s.center = lf.placement.act(y.has("xyz") ? y.child("xyz").vec3() : Vec3::Zero());
+      s.radius = y.child("radius").positive();
+      m.contactSpheres.push_back(s);
+    });
+  return m;
+}
+
+}  // namespace
+
+Model loadUrdf(const std::string& path, const LoadOptions& options) {
+  return buildFromUrdf(readFile(path), path, options);
+}
+
+Model loadUrdfString(const std::string& xml, const std::string& source, const LoadOptions& options) {
+  return buildFromUrdf(xml, source, options);
+}
+
+Model loadRobot(const std::string& path, const LoadOptions& options) {
+  return isSideFile(path) ? loadSideFile(path, options) : loadUrdf(path, options);
+}
+
+std::string resolveUrdfPath(const std::string& path) {
+  if (!isSideFile(path)) return path;
+  const Yaml top(parseYaml(path), path, "");
+  return urdfPathOf(top, path);
+}
+
+}  // namespace dmc::urdf

@@ -1,0 +1,53 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Host unit tests of the header library and the loader.
+add_executable(dmc_tests test_spatial.cpp test_model_loading.cpp test_dynamics_properties.cpp)
+target_link_libraries(dmc_tests PRIVATE dmc dmc_urdf GTest::gtest_main dmc_warnings)
+target_compile_definitions(dmc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(dmc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
+
+# Allocation counting: asserts are kept on (-UNDEBUG) so Eigen's runtime malloc check is live in every preset.
+add_executable(dmc_noalloc_tests test_no_allocation.cpp)
+target_link_libraries(dmc_noalloc_tests PRIVATE dmc dmc_urdf GTest::gtest_main dmc_warnings)
+target_compile_definitions(dmc_noalloc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EIGEN_RUNTIME_NO_MALLOC)
+# The replaced operator new/delete pair malloc/free on purpose; GCC cannot see that they match.
+target_compile_options(dmc_noalloc_tests PRIVATE -UNDEBUG -Wno-mismatched-new-delete)
+gtest_discover_tests(dmc_noalloc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
+
+if(DMC_BUILD_SIM)
+  add_executable(dmc_simbody_tests test_dynamics_simbody.cpp)
+  target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim GTest::gtest_main dmc_warnings)
+  target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
+
+  # The inspector on every broken URDF: a non-zero exit (not a crash) and a message naming the file.
+  file(GLOB broken_urdfs ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/*.urdf)
+  foreach(f ${broken_urdfs})
+    get_filename_component(n ${f} NAME_WE)
+    get_filename_component(fn ${f} NAME)
+    add_test(NAME inspector.rejects.${n}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 1 "error: .*${fn}" $<TARGET_FILE:dmc-model> info ${f})
+    set_tests_properties(inspector.rejects.${n} PROPERTIES LABELS "core;cli")
+  endforeach()
+  add_test(NAME inspector.info.dmc_jaxon
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "total mass 119" $<TARGET_FILE:dmc-model> info
+                   ${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml)
+  add_test(NAME inspector.check_dynamics.dmc_jaxon
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "PASS" $<TARGET_FILE:dmc-model> check-dynamics
+                   ${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml --samples 100)
+  add_test(NAME inspector.usage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "usage" $<TARGET_FILE:dmc-model> check-dynamics)
+  add_test(NAME inspector.bad_option
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "samples" $<TARGET_FILE:dmc-model> check-dynamics
+                   ${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml --samples 0)
+  set_tests_properties(inspector.info.dmc_jaxon inspector.check_dynamics.dmc_jaxon inspector.usage inspector.bad_option
+                       PROPERTIES LABELS "core;cli")
+endif()
+
+# Install the package into a scratch prefix and build a small consumer against find_package(dmc).
+add_test(NAME package.consumer
+         COMMAND ${CMAKE_COMMAND} -DDMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check -DROBOT=${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(package.consumer PROPERTIES LABELS "package" TIMEOUT 600)

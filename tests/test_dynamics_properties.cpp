@@ -1,0 +1,246 @@
+// Kinematics and dynamics against finite differences, analytic cases and physical identities.
+#include "test_support.hpp"
+
+using namespace dmc;
+
+namespace {
+
+struct Models {
+  static const std::vector<std::pair<std::string, Model>>& all() {
+    static const std::vector<std::pair<std::string, Model>> v = [] {
+      std::vector<std::pair<std::string, Model>> r;
+      r.emplace_back("dmc_jaxon", urdf::loadRobot(test::dmcJaxonSide()));
+      r.emplace_back("mixed_free", urdf::loadUrdf(test::sourcePath("tests/data/mixed_joints.urdf")));
+      r.emplace_back("mixed_fixed", urdf::loadUrdf(test::sourcePath("tests/data/mixed_joints.urdf"), {JointType::Fixed}));
+      if (test::haveJaxon()) r.emplace_back("jaxon", urdf::loadRobot(test::jaxonSide()));
+      return r;
+    }();
+    return v;
+  }
+};
+
+VecX along(const Model& m, const VecX& q, const VecX& v, double t) { return integrate(m, q, VecX(v * t)); }
+
+Motion placementRate(const SE3& Mm, const SE3& Mp, double h) {  // body twist of a placement path, central
+  return log6(Mm.inverse() * Mp) * (0.5 / h);
+}
+
+constexpr double kH = 1e-6;
+
+}  // namespace
+
+TEST(Kinematics, FrameJacobiansAreFrameVelocitiesAndMatchFiniteDifferences) {
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(7);
+    Mat6X J(6, m.nv);
+    for (int k = 0; k < 10; ++k) {
+      const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng);
+      for (Index f = 0; f < static_cast<Index>(m.frames.size()); ++f) {
+        forwardKinematics(m, d, along(m, q, v, -kH));
+        const SE3 Mm = updateFramePlacement(m, d, f);
+        forwardKinematics(m, d, along(m, q, v, kH));
+        const SE3 Mp = updateFramePlacement(m, d, f);
+        const Motion local = placementRate(Mm, Mp, kH);
+        forwardKinematics(m, d, q, v);
+        const SE3 oMf = updateFramePlacement(m, d, f);
+        const Motion expect[3] = {local, Motion(oMf.R * local.lin, oMf.R * local.ang), oMf.act(local)};
+        computeJointJacobians(m, d, q);
+        for (int r = 0; r < 3; ++r) {
+          const auto rf = static_cast<ReferenceFrame>(r);
+          getFrameJacobian(m, d, f, rf, J);
+          EXPECT_LT((J * v - expect[r].toVector()).norm(), 1e-6 * (1 + v.norm())) << name << " " << m.frames[f].name << " rf " << r;
+          forwardKinematics(m, d, q, v);
+          EXPECT_LT((frameVelocity(m, d, f, rf).toVector() - J * v).norm(), 1e-12 * (1 + v.norm()));
+        }
+      }
+    }
+  }
+}
+
+TEST(Kinematics, JdotVMatchesFiniteDifferenceOfJv) {
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(8);
+    Mat6X Jm(6, m.nv), Jp(6, m.nv);
+    const double h = 1e-5;
+    for (int k = 0; k < 10; ++k) {
+      const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng);
+      for (const auto& c : m.frames) {
+        const Index f = m.frameId(c.name);
+        for (int r = 0; r < 3; ++r) {
+          const auto rf = static_cast<ReferenceFrame>(r);
+          computeFrameJacobian(m, d, along(m, q, v, -h), f, rf, Jm);
+          computeFrameJacobian(m, d, along(m, q, v, h), f, rf, Jp);
+          const Vec6 fd = (Jp * v - Jm * v) / (2 * h);
+          const Vec6 an = frameJdotV(m, d, q, v, f, rf).toVector();
+          EXPECT_LT((an - fd).norm(), 1e-5 * (1 + fd.norm())) << name << " " << c.name << " rf " << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(Kinematics, ClassicalAccelerationIsJqddPlusJdotV) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  std::mt19937_64 rng(9);
+  Mat6X J(6, m.nv);
+  const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng), a = test::randomVector(m.nv, rng);
+  for (const auto& c : m.contacts) {
+    const Vec6 drift = frameJdotV(m, d, q, v, c.frame, ReferenceFrame::WorldAligned).toVector();
+    computeFrameJacobian(m, d, q, c.frame, ReferenceFrame::WorldAligned, J);
+    forwardKinematics(m, d, q, v, a);
+    const Vec6 acc = frameClassicalAcceleration(m, d, c.frame, ReferenceFrame::WorldAligned).toVector();
+    EXPECT_LT((acc - (J * a + drift)).norm(), 1e-10 * (1 + acc.norm())) << c.name;
+  }
+}
+
+TEST(CenterOfMass, JacobianAndVelocityMatchFiniteDifferences) {
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(10);
+    for (int k = 0; k < 20; ++k) {
+      const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng);
+      const Vec3 cm = centerOfMass(m, d, along(m, q, v, -kH));
+      const Vec3 cp = centerOfMass(m, d, along(m, q, v, kH));
+      const Vec3 fd = (cp - cm) / (2 * kH);
+      jacobianCenterOfMass(m, d, q);
+      const Vec3 jv = d.Jcom * v;
+      EXPECT_LT((jv - fd).norm(), 1e-6 * (1 + fd.norm())) << name;
+      centerOfMass(m, d, q, v);
+      EXPECT_LT((d.vcom - jv).norm(), 1e-12 * (1 + jv.norm())) << name;
+    }
+  }
+}
+
+TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAndConsistentWithRnea) {
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(11);
+    for (int k = 0; k < 20; ++k) {
+      const VecX q = randomConfiguration(m, rng);
+      const MatX M = crba(m, d, q);
+      EXPECT_EQ((M - M.transpose()).cwiseAbs().maxCoeff(), 0.0) << name;
+      Eigen::SelfAdjointEigenSolver<MatX> es(M);
+      EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << name;
+      const VecX zero = VecX::Zero(m.nv);
+      const VecX g = rnea(m, d, q, zero, zero);
+      EXPECT_LT((computeGeneralizedGravity(m, d, q) - g).norm(), 1e-11 * (1 + g.norm())) << name;
+      const VecX a = test::randomVector(m.nv, rng);
+      const VecX Ma = rnea(m, d, q, zero, a) - g;
+      EXPECT_LT((M * a - Ma).norm(), 1e-11 * (1 + Ma.norm())) << name;
+    }
+  }
+}
+
+TEST(Dynamics, KineticEnergyRateEqualsPowerOfGeneralizedForces) {
+  // Along q(t) = q (+) (v t + a t^2 / 2), v(t) = v + a t: dT/dt = v . (ID(q, v, a) - g(q)).
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(12);
+    const double h = 1e-5;
+    for (int k = 0; k < 20; ++k) {
+      const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng), a = test::randomVector(m.nv, rng);
+      auto T = [&](double t) {
+        return kineticEnergy(m, d, integrate(m, q, VecX(v * t + 0.5 * a * t * t)), VecX(v + a * t));
+      };
+      const double rate = (T(h) - T(-h)) / (2 * h);
+      const VecX tau = rnea(m, d, q, v, a);
+      const double power = v.dot(tau - computeGeneralizedGravity(m, d, q));
+      EXPECT_NEAR(rate, power, 1e-6 * (1 + std::abs(power))) << name;
+    }
+  }
+}
+
+TEST(Dynamics, PotentialEnergyGradientIsGravity) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  std::mt19937_64 rng(13);
+  const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng);
+  const double dV = (potentialEnergy(m, d, along(m, q, v, kH)) - potentialEnergy(m, d, along(m, q, v, -kH))) / (2 * kH);
+  EXPECT_NEAR(dV, computeGeneralizedGravity(m, d, q).dot(v), 1e-6);
+}
+
+TEST(Dynamics, FreeFallNeedsNoForce) {
+  // Every body accelerating with gravity, at rest: no joint or root force is needed.
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  std::mt19937_64 rng(14);
+  const VecX q = randomConfiguration(m, rng);
+  forwardKinematics(m, d, q);
+  VecX a = VecX::Zero(m.nv);
+  a.head<3>() = d.oMi[0].R.transpose() * m.gravity;
+  EXPECT_LT(rnea(m, d, q, VecX::Zero(m.nv), a).norm(), 1e-10);
+}
+
+TEST(Dynamics, PendulumMatchesTheAnalyticEquation) {
+  // Fixed base, one revolute joint about y, rod of mass mr and length l hanging along -z.
+  ModelBuilder b("pendulum");
+  const double mr = 2.0, l = 0.5, Ic = mr * l * l / 12.0;
+  b.addLink({"base", Inertia(1.0, Vec3::Zero(), Mat3::Identity() * 0.01)});
+  b.addLink({"rod", Inertia(mr, Vec3(0, 0, -l / 2), Vec3(Ic, Ic, 1e-6).asDiagonal().toDenseMatrix())});
+  JointSpec j;
+  j.name = "hinge"; j.parent = "base"; j.child = "rod"; j.axis = Vec3::UnitY();
+  b.addJoint(j);
+  const Model m = b.build(JointType::Fixed);
+  ASSERT_EQ(m.nv, 1);
+  Data d(m);
+  const double g = 9.80665;
+  for (double th : {0.0, 0.3, -1.2, 2.5}) {
+    VecX q(1), v(1), a(1);
+    q << th; v << 1.7; a << -0.4;
+    // Rotating about +y moves the rod's end toward -x; gravity torque about +y is -mr g (l/2) sin(th).
+    const double expect = (Ic + mr * l * l / 4) * a[0] + mr * g * (l / 2) * std::sin(th);
+    EXPECT_NEAR(rnea(m, d, q, v, a)[0], expect, 1e-12);
+    EXPECT_NEAR(crba(m, d, q)(0, 0), Ic + mr * l * l / 4, 1e-14);
+  }
+}
+
+TEST(Dynamics, ExternalWrenchEntersAsMinusJacobianTranspose) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  std::mt19937_64 rng(15);
+  const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng), a = test::randomVector(m.nv, rng);
+  const VecX tau0 = rnea(m, d, q, v, a);
+  Mat6X J(6, m.nv);
+  for (const auto& c : m.contacts)
+    for (int r = 0; r < 3; ++r) {
+      const auto rf = static_cast<ReferenceFrame>(r);
+      const Force w = Force::fromVector(test::randomVector(6, rng, 30.0));
+      const std::vector<FrameWrench> fext{{c.frame, w, rf}};
+      const VecX tau = rnea(m, d, q, v, a, fext);
+      computeFrameJacobian(m, d, q, c.frame, rf, J);
+      EXPECT_LT((tau - (tau0 - J.transpose() * w.toVector())).norm(), 1e-10 * (1 + tau.norm())) << c.name << " rf " << r;
+    }
+}
+
+TEST(Configuration, IntegrateAndDifferenceAreInverse) {
+  for (const auto& [name, m] : Models::all()) {
+    std::mt19937_64 rng(16);
+    for (int k = 0; k < 50; ++k) {
+      const VecX q0 = randomConfiguration(m, rng);
+      const VecX v = test::randomVector(m.nv, rng, 0.5);
+      const VecX q1 = integrate(m, q0, v);
+      EXPECT_NEAR(q1.segment<4>(3).norm(), m.hasFreeFlyer() ? 1.0 : q1.segment<4>(3).norm(), 1e-12);
+      EXPECT_LT((difference(m, q0, q1) - v).norm(), 1e-9) << name;
+      const VecX q2 = randomConfiguration(m, rng);
+      const VecX back = integrate(m, q0, difference(m, q0, q2));
+      EXPECT_LT(difference(m, q2, back).norm(), 1e-9) << name;
+    }
+  }
+}
+
+TEST(Configuration, NeutralAndRandomRespectLimits) {
+  for (const auto& [name, m] : Models::all()) {
+    std::mt19937_64 rng(17);
+    for (int k = 0; k < 20; ++k) {
+      const VecX q = k == 0 ? neutral(m) : randomConfiguration(m, rng);
+      for (Index b = 1; b < m.nbodies; ++b) {
+        const int i = m.idxQ[b];
+        EXPECT_GE(q[i], m.lowerPositionLimit[i]) << name << " " << m.jointNames[b];
+        EXPECT_LE(q[i], m.upperPositionLimit[i]) << name << " " << m.jointNames[b];
+      }
+    }
+  }
+}

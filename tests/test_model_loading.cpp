@@ -1,0 +1,199 @@
+// The robot descriptions: the project's JAXON-class model, the shared JAXON, side-file validation and the
+// rejection of broken URDFs.
+#include "test_support.hpp"
+
+#include <fstream>
+
+using namespace dmc;
+
+TEST(DmcJaxon, IsAJaxonClassHumanoid) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  EXPECT_EQ(m.numActuated(), 33);
+  EXPECT_EQ(m.nv, 39);
+  EXPECT_EQ(m.nq, 40);
+  EXPECT_TRUE(m.hasFreeFlyer());
+  EXPECT_GE(m.totalMass(), 110.0);
+  EXPECT_LE(m.totalMass(), 130.0);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    EXPECT_GT(m.inertia[b].mass, 0.1) << m.bodyNames[b];
+    EXPECT_TRUE(checkRotationalInertia(m.inertia[b].Ic).empty()) << m.bodyNames[b];
+  }
+  Data d(m);
+  forwardKinematics(m, d, neutral(m));
+  updateFramePlacements(m, d);
+  const double sole = d.oMf[m.frameId("rleg_sole")].p.z();
+  const double head = d.oMf[m.frameId("HEAD_LINK1")].p.z();
+  EXPECT_GT(head - sole, 1.55);  // head link origin; the head top is above it
+  EXPECT_LT(head - sole, 1.9);
+  // Fixed links are merged, with their mass, into the wrist body.
+  EXPECT_EQ(m.frames[m.frameId("RARM_HAND")].body, m.bodyId("RARM_LINK7"));
+}
+
+TEST(DmcJaxon, CarriesTheMotorDataAndLimitsOfTheRealRobot) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  const std::map<std::string, std::pair<double, double>> gearEffort = {
+      {"RLEG_JOINT0", {240, 246}}, {"RLEG_JOINT1", {384, 394}}, {"RLEG_JOINT2", {240, 492}},
+      {"RLEG_JOINT3", {240, 492}}, {"RLEG_JOINT4", {288, 295}}, {"RLEG_JOINT5", {241.5, 248}},
+      {"CHEST_JOINT0", {384, 787}}, {"CHEST_JOINT1", {384, 787}}, {"CHEST_JOINT2", {384, 394}},
+      {"RARM_JOINT4", {460.8, 472}}, {"RARM_JOINT7", {463.68, 472}}, {"HEAD_JOINT0", {460.8, 472}}};
+  for (const auto& [j, ge] : gearEffort) {
+    const Index b = m.jointId(j);
+    EXPECT_DOUBLE_EQ(m.motors[b].gear_ratio, ge.first) << j;
+    EXPECT_NEAR(m.effortLimit[m.idxV[b]], ge.second, 1.0) << j;
+  }
+  for (Index b = 1; b < m.nbodies; ++b) {
+    const auto& mo = m.motors[b];
+    ASSERT_TRUE(mo.present) << m.jointNames[b];
+    EXPECT_DOUBLE_EQ(mo.torque_constant, 0.0205);
+    EXPECT_DOUBLE_EQ(mo.rotor_inertia, 7e-6);
+    EXPECT_GT(mo.resistance, 0.0);
+    EXPECT_GT(mo.inductance, 0.0);
+    const bool leg = m.jointNames[b].find("LEG") != std::string::npos;
+    EXPECT_DOUBLE_EQ(m.velocityLimit[m.idxV[b]], leg ? 17.0 : 4.0) << m.jointNames[b];
+    EXPECT_LT(m.lowerPositionLimit[m.idxQ[b]], m.upperPositionLimit[m.idxQ[b]]);
+  }
+}
+
+TEST(DmcJaxon, DeclaresSensorsAndContacts) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  ASSERT_EQ(m.forceSensors.size(), 4u);
+  ASSERT_EQ(m.imus.size(), 1u);
+  EXPECT_EQ(m.frames[m.imus[0].frame].body, 0);
+  const std::map<std::string, std::pair<std::string, bool>> contacts = {
+      {"rleg_sole", {"RLEG_LINK5", true}}, {"lleg_sole", {"LLEG_LINK5", true}},
+      {"rarm_palm", {"RARM_LINK7", true}}, {"larm_palm", {"LARM_LINK7", true}},
+      {"rleg_thigh_back", {"RLEG_LINK2", false}}, {"lleg_thigh_back", {"LLEG_LINK2", false}}};
+  for (const auto& [n, bs] : contacts) {
+    const auto& c = m.contacts[m.contactId(n)];
+    EXPECT_EQ(m.bodyNames[m.frames[c.frame].body], bs.first) << n;
+    EXPECT_EQ(c.sensed(), bs.second) << n;
+    EXPECT_GT(c.size_x, 0.0);
+    EXPECT_GT(c.size_y, 0.0);
+  }
+  // Sitting: thighs horizontal (hip pitch -pi/2), knees bent; the thigh-back normal must point up.
+  VecX q = neutral(m);
+  q[m.idxQ[m.jointId("RLEG_JOINT2")]] = -M_PI / 2;
+  q[m.idxQ[m.jointId("RLEG_JOINT3")]] = M_PI / 2;
+  Data d(m);
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  EXPECT_GT(d.oMf[m.frameId("rleg_thigh_back")].R.col(2).z(), 0.99);
+  EXPECT_GT(m.contactSpheres.size(), 10u);
+}
+
+TEST(SharedJaxon, LoadsWithItsSideFile) {
+  DMC_REQUIRE_JAXON();
+  const Model m = urdf::loadRobot(test::jaxonSide());
+  EXPECT_EQ(m.nv, 44);
+  EXPECT_NEAR(m.totalMass(), 131.7, 0.5);
+  EXPECT_EQ(m.contacts.size(), 6u);
+  const Model bare = urdf::loadUrdf(test::jaxonUrdf());
+  EXPECT_EQ(bare.nv, 44);
+  EXPECT_FALSE(bare.motors[1].present);
+}
+
+namespace {
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string dir = testing::TempDir() + "dmc_side_files";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(test::sourcePath("tests/data/tiny_arm.urdf"), dir + "/tiny_arm.urdf",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string p = dir + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string sideFile() {
+  std::ifstream in(test::sourcePath("tests/data/tiny_arm.yaml"));
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+void expectError(const std::string& path, const std::vector<std::string>& parts) {
+  try {
+    urdf::loadRobot(path);
+    ADD_FAILURE() << path << " loaded";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(std::filesystem::path(path).filename().string()), std::string::npos) << msg;
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+  }
+}
+}  // namespace
+
+TEST(SideFile, TheValidOneLoads) {
+  const Model m = urdf::loadRobot(writeTemp("ok.yaml", sideFile()));
+  EXPECT_EQ(m.numActuated(), 3);
+  EXPECT_EQ(m.contacts.size(), 1u);
+  EXPECT_TRUE(m.contacts[0].sensed());
+  EXPECT_DOUBLE_EQ(m.motors[m.jointId("joint2")].gear_ratio, 120.0);
+}
+
+TEST(SideFile, EveryMistakeNamesFileAndKey) {
+  const std::string s = sideFile();
+  expectError(writeTemp("unknown_top.yaml", s + "colour: red\n"), {"colour", "unknown key"});
+  expectError(writeTemp("unknown_motor_key.yaml", replaced(s, "bus_voltage: 48.0", "bus_voltage: 48.0\n    kv: 3")),
+              {"motors.small_motor.kv", "unknown key"});
+  expectError(writeTemp("negative_r.yaml", replaced(s, "resistance: 0.8", "resistance: -0.8")),
+              {"motors.small_motor.resistance", "> 0"});
+  expectError(writeTemp("not_number.yaml", replaced(s, "gear_ratio: 120", "gear_ratio: lots")),
+              {"joints.joint2.gear_ratio", "not a number"});
+  expectError(writeTemp("missing_gear.yaml", replaced(s, "{motor: small_motor, gear_ratio: 80}", "{motor: small_motor}")),
+              {"joints.joint3.gear_ratio", "missing"});
+  expectError(writeTemp("missing_joint.yaml", replaced(s, "  joint3: {motor: small_motor, gear_ratio: 80}\n", "")),
+              {"joints", "joint3"});
+  expectError(writeTemp("unknown_joint.yaml", replaced(s, "joint3:", "joint9:")), {"joints.joint9"});
+  expectError(writeTemp("unknown_motor.yaml", replaced(s, "{motor: small_motor, gear_ratio: 80}", "{motor: big, gear_ratio: 80}")),
+              {"joints.joint3.motor", "big"});
+  expectError(writeTemp("unknown_link.yaml", replaced(s, "{link: link3, xyz: [0, 0, 0.24]", "{link: link7, xyz: [0, 0, 0.24]")),
+              {"force_sensors.wrist_fs.link", "link7"});
+  expectError(writeTemp("unknown_sensor.yaml", replaced(s, "sensor: wrist_fs", "sensor: ankle_fs")),
+              {"contacts.tool_tip.sensor", "ankle_fs"});
+  expectError(writeTemp("bad_xyz.yaml", replaced(s, "xyz: [0, 0, 0.02]", "xyz: [0, 0]")), {"imus.base_imu.xyz", "3 numbers"});
+  expectError(writeTemp("bad_size.yaml", replaced(s, "size: [0.05, 0.05]", "size: [0.05, -1]")), {"contacts.tool_tip.size"});
+  expectError(writeTemp("format.yaml", replaced(s, "format: 1", "format: 2")), {"format", "unsupported"});
+  expectError(writeTemp("syntax.yaml", s + "joints: [unclosed\n"), {"YAML"});
+  expectError(writeTemp("no_urdf.yaml", replaced(s, "urdf: tiny_arm.urdf", "urdf: nowhere.urdf")), {"nowhere.urdf", "does not exist"});
+  expectError(writeTemp("empty.yaml", ""), {"empty"});
+}
+
+TEST(BrokenUrdf, EveryDefectIsRejectedWithAClearMessage) {
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"bad_limit.urdf", {"joint2", "lower limit"}},
+      {"empty.urdf", {"empty"}},
+      {"loop.urdf", {"link2", "loop"}},
+      {"missing_inertial.urdf", {"link1", "<inertial>"}},
+      {"nan_mass.urdf", {"link1", "mass"}},
+      {"negative_mass.urdf", {"link1", "mass"}},
+      {"no_links.urdf", {"link"}},
+      {"not_positive_definite_inertia.urdf", {"link1", "positive definite"}},
+      {"not_xml.urdf", {"not a valid URDF"}},
+      {"triangle_inequality_inertia.urdf", {"link1", "triangle inequality"}},
+      {"truncated.urdf", {"not a valid URDF"}},
+      {"unknown_child_link.urdf", {"ghost"}},
+      {"unknown_parent_link.urdf", {"ghost"}},
+      {"unsupported_joint_floating.urdf", {"joint2", "floating"}},
+      {"unsupported_joint_planar.urdf", {"joint2", "planar"}},
+      {"zero_axis.urdf", {"joint2", "axis"}},
+      {"zero_mass.urdf", {"link1", "mass"}},
+  };
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::sourcePath("tests/data/broken"))) {
+    if (e.path().extension() != ".urdf") continue;
+    ++files;
+    const auto it = expected.find(e.path().filename().string());
+    ASSERT_NE(it, expected.end()) << "no expectation for " << e.path();
+    expectError(e.path().string(), it->second);
+  }
+  EXPECT_EQ(files, static_cast<int>(expected.size()));
+}
+
+TEST(BrokenUrdf, MissingFileAndDirectory) {
+  expectError(test::sourcePath("tests/data/does_not_exist.urdf"), {"does not exist"});
+  EXPECT_THROW(urdf::loadRobot(test::sourcePath("tests/data")), ModelError);
+}
