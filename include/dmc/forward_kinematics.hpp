@@ -12,23 +12,19 @@ using ConstVecRef = const Eigen::Ref<const VecX>&;
 /// Placements: data.liMi, data.oMi.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q) {
   for (Index b = 0; b < m.nbodies; ++b) {
-    d.liMi[b] = detail::jointTransform(m, b, q);
-    const Index p = m.parent[b];
-    d.oMi[b] = p >= 0 ? d.oMi[p] * d.liMi[b] : d.liMi[b];
+    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
   }
 }
 
 /// Placements and body twists data.v.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v) {
   for (Index b = 0; b < m.nbodies; ++b) {
-    d.liMi[b] = detail::jointTransform(m, b, q);
+    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const Index p = m.parent[b];
     const Motion vj = detail::jointMotion(m, b, v);
     if (p >= 0) {
-      d.oMi[b] = d.oMi[p] * d.liMi[b];
       d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
     } else {
-      d.oMi[b] = d.liMi[b];
       d.v[b] = vj;
     }
   }
@@ -37,16 +33,14 @@ inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRe
 /// Placements, twists and spatial accelerations data.a (no gravity; body frame).
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
   for (Index b = 0; b < m.nbodies; ++b) {
-    d.liMi[b] = detail::jointTransform(m, b, q);
+    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const Index p = m.parent[b];
     const Motion vj = detail::jointMotion(m, b, v);
     const Motion aj = detail::jointMotion(m, b, a);
     if (p >= 0) {
-      d.oMi[b] = d.oMi[p] * d.liMi[b];
       d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
       d.a[b] = d.liMi[b].actInv(d.a[p]) + aj + d.v[b].cross(vj);
     } else {
-      d.oMi[b] = d.liMi[b];
       d.v[b] = vj;
       d.a[b] = aj;  // free flyer: vj x vj = 0
     }

@@ -14,10 +14,18 @@ inline Motion worldColumn(const Model& m, const Data& d, Index b, int k) {
 
 /// Placements and data.J: every joint's motion-subspace columns as twists at the world origin.
 inline void computeJointJacobians(const Model& m, Data& d, ConstVecRef q) {
-  forwardKinematics(m, d, q);
   for (Index b = 0; b < m.nbodies; ++b) {
+    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const int i = m.idxV[b];
-    for (int k = 0; k < m.jointNv[b]; ++k) d.J.col(i + k) = detail::worldColumn(m, d, b, k).toVector();
+    const SE3& O = d.oMi[b];
+    if (m.jointType[b] == JointType::Revolute) {  // [p x w; w], w the world axis
+      const Vec3 w = m.jointAxisKind[b] < 3 ? Vec3(m.jointAxisSign[b] * O.R.col(m.jointAxisKind[b]))
+                                            : Vec3(O.R * m.jointAxis[b]);
+      d.J.block<3, 1>(0, i) = O.p.cross(w);
+      d.J.block<3, 1>(3, i) = w;
+    } else {
+      for (int k = 0; k < m.jointNv[b]; ++k) d.J.col(i + k) = detail::worldColumn(m, d, b, k).toVector();
+    }
   }
 }
 
@@ -68,15 +76,13 @@ inline void computeFrameJacobian(const Model& m, Data& d, ConstVecRef q, Index f
 /// Runs forwardKinematics(q, v, 0) into data (data.a is overwritten).
 inline Motion frameJdotV(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, Index frame, ReferenceFrame rf) {
   for (Index b = 0; b < m.nbodies; ++b) {
-    d.liMi[b] = detail::jointTransform(m, b, q);
+    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const Index p = m.parent[b];
     const Motion vj = detail::jointMotion(m, b, v);
     if (p >= 0) {
-      d.oMi[b] = d.oMi[p] * d.liMi[b];
       d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
       d.a[b] = d.liMi[b].actInv(d.a[p]) + d.v[b].cross(vj);
     } else {
-      d.oMi[b] = d.liMi[b];
       d.v[b] = vj;
       d.a[b] = Motion::Zero();
     }

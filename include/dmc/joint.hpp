@@ -3,6 +3,8 @@
 
 #include <dmc/model.hpp>
 
+#include <vector>
+
 namespace dmc::detail {
 
 /// Placement of body b in its parent body (root: in the world) for configuration q.
@@ -74,6 +76,46 @@ inline void jointProjectForce(const Model& m, Index b, const Force& f, VecOut& o
 inline int subtreeVelocityEnd(const Model& m, Index b) {
   const Index e = m.subtreeEnd[b];
   return e < m.nbodies ? m.idxV[e] : m.nv;
+}
+
+/// out = A * R_k(angle) for a rotation about coordinate axis k, by mixing two columns of A (out may be A).
+inline void rotateColumns(const Mat3& A, int k, double c, double s, Mat3& out) {
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const Vec3 ai = A.col(i), aj = A.col(j);
+  out.col(k) = A.col(k);
+  out.col(i) = c * ai + s * aj;
+  out.col(j) = c * aj - s * ai;
+}
+
+/// Placement of body b in its parent (liMi) and in the world (oMi), exploiting axis-aligned joints and
+/// pure-translation placements (the common case in humanoid descriptions).
+template <class VecQ>
+inline void updateBodyPlacement(const Model& m, std::vector<SE3>& liMi, std::vector<SE3>& oMi, Index b,
+                                const VecQ& q) {
+  const Index p = m.parent[b];
+  SE3& L = liMi[b];
+  SE3& O = oMi[b];
+  const int kind = m.jointAxisKind[b];
+  if (p >= 0 && kind < 3 && m.jointType[b] == JointType::Revolute) {
+    const SE3& X = m.jointPlacement[b];
+    const double th = m.jointAxisSign[b] * q[m.idxQ[b]];
+    const double c = std::cos(th), s = std::sin(th);
+    const SE3& P = oMi[p];
+    L.p = X.p;
+    O.p.noalias() = P.R * X.p;
+    O.p += P.p;
+    if (m.jointPlacementIsTranslation[b]) {
+      L.R.setIdentity();
+      rotateColumns(L.R, kind, c, s, L.R);
+      rotateColumns(P.R, kind, c, s, O.R);
+    } else {
+      rotateColumns(X.R, kind, c, s, L.R);
+      O.R.noalias() = P.R * L.R;
+    }
+    return;
+  }
+  L = jointTransform(m, b, q);
+  O = p >= 0 ? oMi[p] * L : L;
 }
 
 }  // namespace dmc::detail

@@ -97,6 +97,11 @@ struct Model {
   std::vector<JointType> jointType;   ///< joint above the body
   std::vector<SE3> jointPlacement;    ///< joint frame in the parent body frame (at q = 0)
   std::vector<Vec3> jointAxis;        ///< unit axis in the body frame (revolute / prismatic)
+  /// Derived from jointAxis / jointPlacement for speed: 0, 1, 2 when the axis is +-x, +-y, +-z (sign in
+  /// jointAxisSign), 3 otherwise; and whether the joint placement is a pure translation.
+  std::vector<unsigned char> jointAxisKind;
+  std::vector<double> jointAxisSign;
+  std::vector<unsigned char> jointPlacementIsTranslation;
   std::vector<int> idxQ, idxV, jointNv;
   std::vector<Index> subtreeEnd;      ///< one past the last body of the subtree
   std::vector<Inertia> inertia;       ///< body inertia in the body frame (fixed links merged)
@@ -115,6 +120,24 @@ struct Model {
   std::vector<ContactSphere> contactSpheres;
 
   Vec3 gravity = Vec3(0.0, 0.0, -9.80665);
+
+  /// Recompute the derived joint classification (call after editing jointAxis or jointPlacement).
+  void classifyJoints() {
+    jointAxisKind.assign(nbodies, 3);
+    jointAxisSign.assign(nbodies, 1.0);
+    jointPlacementIsTranslation.assign(nbodies, 0);
+    for (int b = 0; b < nbodies; ++b) {
+      for (int k = 0; k < 3; ++k) {
+        for (double sg : {1.0, -1.0}) {
+          if ((jointAxis[b] - sg * Vec3::Unit(k)).cwiseAbs().maxCoeff() == 0.0) {
+            jointAxisKind[b] = static_cast<unsigned char>(k);
+            jointAxisSign[b] = sg;
+          }
+        }
+      }
+      jointPlacementIsTranslation[b] = jointPlacement[b].R == Mat3::Identity() ? 1 : 0;
+    }
+  }
 
   bool hasFreeFlyer() const { return rootJoint == JointType::FreeFlyer; }
   /// Number of actuated joints (all non-root joints with one DOF).

@@ -162,6 +162,9 @@ class ModelBuilder {
           } else {
             const JointType t = js.type == JointSpecType::Prismatic ? JointType::Prismatic : JointType::Revolute;
             const Index nb = mk(body, js.child, js.name, t, X, js.axis.normalized());
+            // A URDF rpy of 0 gives an exact identity; keep near-identity rotations exact too.
+            if ((m.jointPlacement[nb].R - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-15)
+              m.jointPlacement[nb].R.setIdentity();
             bodyJoint.push_back(&js);
             visit(child, nb, SE3::Identity());
           }
@@ -231,6 +234,7 @@ class ModelBuilder {
       m.effortLimit(m.idxV[b]) = js.effort;
     }
     m.motors.assign(m.nbodies, MotorData{});
+    m.classifyJoints();
     return m;
   }
 

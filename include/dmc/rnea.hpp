@@ -17,16 +17,14 @@ struct FrameWrench {
 namespace detail {
 inline void rneaForward(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
   for (Index b = 0; b < m.nbodies; ++b) {
-    d.liMi[b] = jointTransform(m, b, q);
+    updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const Index p = m.parent[b];
     const Motion vj = jointMotion(m, b, v);
     const Motion aj = jointMotion(m, b, a);
     if (p >= 0) {
-      d.oMi[b] = d.oMi[p] * d.liMi[b];
       d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
       d.a[b] = d.liMi[b].actInv(d.a[p]) + aj + d.v[b].cross(vj);
     } else {
-      d.oMi[b] = d.liMi[b];
       d.v[b] = vj;
       // Gravity as a fictitious upward acceleration of the world, seen in the root frame.
       d.a[b] = aj + Motion(-(d.oMi[b].R.transpose() * m.gravity), Vec3::Zero());
