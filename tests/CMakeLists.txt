@@ -49,5 +49,6 @@ endif()
 add_test(NAME package.consumer
          COMMAND ${CMAKE_COMMAND} -DDMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check -DROBOT=${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml
+                 "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(package.consumer PROPERTIES LABELS "package" TIMEOUT 600)

@@ -222,7 +222,9 @@ TEST(Configuration, IntegrateAndDifferenceAreInverse) {
       const VecX q0 = randomConfiguration(m, rng);
       const VecX v = test::randomVector(m.nv, rng, 0.5);
       const VecX q1 = integrate(m, q0, v);
-      EXPECT_NEAR(q1.segment<4>(3).norm(), m.hasFreeFlyer() ? 1.0 : q1.segment<4>(3).norm(), 1e-12);
+      if (m.hasFreeFlyer()) {
+        EXPECT_NEAR(q1.segment<4>(3).norm(), 1.0, 1e-12);
+      }
       EXPECT_LT((difference(m, q0, q1) - v).norm(), 1e-9) << name;
       const VecX q2 = randomConfiguration(m, rng);
       const VecX back = integrate(m, q0, difference(m, q0, q2));
