@@ -10,7 +10,7 @@ namespace dmc {
 
 struct Data {
   explicit Data(const Model& m)
-      : liMi(m.nbodies), oMi(m.nbodies), v(m.nbodies), a(m.nbodies), f(m.nbodies), fext(m.nbodies),
+      : liMi(m.nbodies), oMi(m.nbodies), v(m.nbodies), a(m.nbodies), f(m.nbodies),
         oYcrb(m.nbodies), subtreeMass(m.nbodies, 0.0), subtreeFirstMoment(m.nbodies, Vec3::Zero()),
         oMf(m.frames.size()),
         J(Mat6X::Zero(6, m.nv)), Fcrb(Mat6X::Zero(6, m.nv)), M(MatX::Zero(m.nv, m.nv)),
@@ -22,7 +22,6 @@ struct Data {
   std::vector<Motion> v;      ///< body twist
   std::vector<Motion> a;      ///< body spatial acceleration (rnea: includes -gravity)
   std::vector<Force> f;       ///< rnea: wrench transmitted by the joint above the body
-  std::vector<Force> fext;    ///< rnea: external wrench on the body (scratch)
   std::vector<WorldInertia> oYcrb;  ///< crba: composite inertia of the subtree, world frame
   std::vector<double> subtreeMass;
   std::vector<Vec3> subtreeFirstMoment;  ///< sum m c over the subtree, world frame

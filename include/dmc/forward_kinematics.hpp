@@ -9,42 +9,41 @@ namespace dmc {
 
 using ConstVecRef = const Eigen::Ref<const VecX>&;
 
+namespace detail {
+enum class Accel { None, Given, Zero };
+/// One forward pass: placements always; twists when `v` is given; accelerations as `A` says
+/// (Zero: the drift of the joint velocities alone, as used for Jdot v).
+template <Accel A>
+inline void forwardPass(const Model& m, Data& d, ConstVecRef q, const Eigen::Ref<const VecX>* v,
+                        const Eigen::Ref<const VecX>* a) {
+  for (Index b = 0; b < m.nbodies; ++b) {
+    updateBodyPlacement(m, d.liMi, d.oMi, b, q);
+    if (!v) continue;
+    const Index p = m.parent[b];
+    const Motion vj = jointMotion(m, b, *v);
+    d.v[b] = p >= 0 ? d.liMi[b].actInv(d.v[p]) + vj : vj;
+    if constexpr (A != Accel::None) {
+      Motion acc = p >= 0 ? d.liMi[b].actInv(d.a[p]) + d.v[b].cross(vj) : Motion::Zero();  // root: vj x vj = 0
+      if constexpr (A == Accel::Given) acc += jointMotion(m, b, *a);
+      d.a[b] = acc;
+    }
+  }
+}
+}  // namespace detail
+
 /// Placements: data.liMi, data.oMi.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q) {
-  for (Index b = 0; b < m.nbodies; ++b) {
-    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
-  }
+  detail::forwardPass<detail::Accel::None>(m, d, q, nullptr, nullptr);
 }
 
 /// Placements and body twists data.v.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v) {
-  for (Index b = 0; b < m.nbodies; ++b) {
-    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
-    const Index p = m.parent[b];
-    const Motion vj = detail::jointMotion(m, b, v);
-    if (p >= 0) {
-      d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
-    } else {
-      d.v[b] = vj;
-    }
-  }
+  detail::forwardPass<detail::Accel::None>(m, d, q, &v, nullptr);
 }
 
 /// Placements, twists and spatial accelerations data.a (no gravity; body frame).
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
-  for (Index b = 0; b < m.nbodies; ++b) {
-    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
-    const Index p = m.parent[b];
-    const Motion vj = detail::jointMotion(m, b, v);
-    const Motion aj = detail::jointMotion(m, b, a);
-    if (p >= 0) {
-      d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
-      d.a[b] = d.liMi[b].actInv(d.a[p]) + aj + d.v[b].cross(vj);
-    } else {
-      d.v[b] = vj;
-      d.a[b] = aj;  // free flyer: vj x vj = 0
-    }
-  }
+  detail::forwardPass<detail::Accel::Given>(m, d, q, &v, &a);
 }
 
 /// data.oMf for every frame (after any forwardKinematics).

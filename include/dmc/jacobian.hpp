@@ -75,18 +75,7 @@ inline void computeFrameJacobian(const Model& m, Data& d, ConstVecRef q, Index f
 /// J_rf qdd + Jdot v. For WorldAligned this is the classical acceleration [p-ddot; w-dot] in world axes.
 /// Runs forwardKinematics(q, v, 0) into data (data.a is overwritten).
 inline Motion frameJdotV(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, Index frame, ReferenceFrame rf) {
-  for (Index b = 0; b < m.nbodies; ++b) {
-    detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
-    const Index p = m.parent[b];
-    const Motion vj = detail::jointMotion(m, b, v);
-    if (p >= 0) {
-      d.v[b] = d.liMi[b].actInv(d.v[p]) + vj;
-      d.a[b] = d.liMi[b].actInv(d.a[p]) + d.v[b].cross(vj);
-    } else {
-      d.v[b] = vj;
-      d.a[b] = Motion::Zero();
-    }
-  }
+  detail::forwardPass<detail::Accel::Zero>(m, d, q, &v, nullptr);
   if (rf == ReferenceFrame::WorldAligned) return frameClassicalAcceleration(m, d, frame, rf);
   return frameAcceleration(m, d, frame, rf);
 }

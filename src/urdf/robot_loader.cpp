@@ -48,6 +48,25 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+/// Names of the <tag name="..."> elements in the order the text declares them (a plain scan: names that
+/// urdfdom did not parse, e.g. inside comments, are looked up and dropped by the caller).
+std::vector<std::string> declarationOrder(const std::string& xml, const std::string& tag) {
+  std::vector<std::string> names;
+  const std::string open = "<" + tag;
+  for (std::size_t pos = xml.find(open); pos != std::string::npos; pos = xml.find(open, pos + 1)) {
+    const char next = pos + open.size() < xml.size() ? xml[pos + open.size()] : '\0';
+    if (next != ' ' && next != '\t' && next != '\n' && next != '\r') continue;  // e.g. <links>, <joint_x
+    const std::size_t end = xml.find('>', pos);
+    const std::size_t q1 = xml.find("name=", pos);
+    if (q1 == std::string::npos || q1 > end || q1 + 6 >= xml.size()) continue;
+    const char quote = xml[q1 + 5];
+    const std::size_t q2 = xml.find(quote, q1 + 6);
+    if (q2 == std::string::npos) break;
+    names.push_back(xml.substr(q1 + 6, q2 - q1 - 6));
+  }
+  return names;
+}
+
 SE3 toSE3(const ::urdf::Pose& p) {
   const Quat Q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
   return {Q.normalized().toRotationMatrix(), Vec3(p.position.x, p.position.y, p.position.z)};
@@ -76,20 +95,8 @@ Model buildFromUrdf(const std::string& xml, const std::string& source, const Loa
   ModelBuilder b(source, u->getName());
   std::vector<::urdf::LinkSharedPtr> links;
   u->getLinks(links);
-  // urdfdom keeps links in a map; keep the file's order for a stable, readable model.
-  std::vector<std::string> order;
-  {
-    std::size_t pos = 0;
-    while ((pos = xml.find("<link", pos)) != std::string::npos) {
-      const std::size_t q1 = xml.find("name=", pos);
-      if (q1 == std::string::npos) break;
-      const char quote = xml[q1 + 5];
-      const std::size_t q2 = xml.find(quote, q1 + 6);
-      if (q2 == std::string::npos) break;
-      order.push_back(xml.substr(q1 + 6, q2 - q1 - 6));
-      pos = q2;
-    }
-  }
+  // urdfdom keeps links and joints in maps; use the file's order for a stable, readable body numbering.
+  const std::vector<std::string> order = declarationOrder(xml, "link");
   std::set<std::string> added;
   auto addLink = [&](const ::urdf::LinkConstSharedPtr& l) {
     LinkSpec s;
@@ -111,21 +118,7 @@ Model buildFromUrdf(const std::string& xml, const std::string& source, const Loa
   for (const auto& l : links)
     if (!added.count(l->name)) addLink(l);
 
-  // Joints in file order too (children order = declaration order).
-  std::vector<std::string> jorder;
-  {
-    std::size_t pos = 0;
-    while ((pos = xml.find("<joint", pos)) != std::string::npos) {
-      const std::size_t end = xml.find('>', pos);
-      const std::size_t q1 = xml.find("name=", pos);
-      if (q1 == std::string::npos || q1 > end) { pos += 6; continue; }
-      const char quote = xml[q1 + 5];
-      const std::size_t q2 = xml.find(quote, q1 + 6);
-      if (q2 == std::string::npos) break;
-      jorder.push_back(xml.substr(q1 + 6, q2 - q1 - 6));
-      pos = q2;
-    }
-  }
+  const std::vector<std::string> jorder = declarationOrder(xml, "joint");
   std::set<std::string> jadded;
   auto addJoint = [&](const ::urdf::JointConstSharedPtr& j) {
     JointSpec s;
