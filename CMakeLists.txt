@@ -41,6 +41,8 @@ set_target_properties(dmc_urdf PROPERTIES EXPORT_NAME urdf OUTPUT_NAME dmc_urdf
 target_link_libraries(dmc_urdf PUBLIC dmc PRIVATE ${urdfdom_LIBRARIES} yaml-cpp $<BUILD_INTERFACE:dmc_warnings>)
 target_include_directories(dmc_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
 
+add_subdirectory(firmware)
+
 if(DMC_BUILD_SIM)
   find_package(Simbody REQUIRED)
   add_subdirectory(sim)

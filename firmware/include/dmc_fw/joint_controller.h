@@ -1,0 +1,221 @@
+/* dmc joint controller: one instance per joint, ticked at the current-loop rate (40 kHz).
+ *
+ * The law (paper eq. 7), in CURRENT_TORQUE mode:
+ *     i_ref = tau_ref / (Kt r) + P (q_ref - q) + D (dq_ref - dq)
+ * followed by a current PI loop with R*i_ref and back-EMF feed-forward that produces the voltage / PWM duty.
+ *
+ * Hardware seam: dmc_fw_tick() takes the sampled inputs (current ADC counts, bus-voltage ADC counts, the raw
+ * 16-bit motor-encoder counter) and returns the outputs (duty, enable, status). A board support package,
+ * the host tests and the co-simulation all drive the same code. No heap, no floating point, no globals:
+ * the caller owns one dmc_fw_config and one dmc_fw_state per joint.
+ *
+ * All fixed-point formats: see fixed.h. Units in names: _q24 rad (Q8.24), _q16 SI unit in Q16.16.
+ */
+#ifndef DMC_FW_JOINT_CONTROLLER_H
+#define DMC_FW_JOINT_CONTROLLER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DMC_FW_CONFIG_MAGIC 0x444D4301u /* "DMC" + layout version 1 */
+
+typedef enum {
+  DMC_FW_MODE_OFF = 0,            /* bridge disabled: no current can flow */
+  DMC_FW_MODE_DAMP = 1,           /* safe state: i_ref = -damp_kd * dq */
+  DMC_FW_MODE_POSITION = 2,       /* stiff PD, no torque feed-forward (the baseline a compliance loop drives) */
+  DMC_FW_MODE_CURRENT_TORQUE = 3, /* the paper's current-based torque control with low P/D */
+  DMC_FW_MODE_BRAKE = 4,          /* bridge enabled at zero volts: windings shorted (sensor faults) */
+  DMC_FW_MODE_COUNT = 5
+} dmc_fw_mode;
+
+/* Which limits were active in the last tick (outputs.limits, state frames). */
+enum {
+  DMC_FW_LIMIT_TORQUE = 1u << 0,     /* tau_ref clamped to +-torque_max */
+  DMC_FW_LIMIT_CURRENT = 1u << 1,    /* i_ref clamped to the current limit */
+  DMC_FW_LIMIT_THERMAL = 1u << 2,    /* current limit derated to the continuous rating by I^2 t */
+  DMC_FW_LIMIT_VOLTAGE = 1u << 3,    /* voltage command clamped to duty_max * V_bus */
+  DMC_FW_LIMIT_POSITION = 1u << 4,   /* position reference clamped to [q_min, q_max] */
+  DMC_FW_LIMIT_VELOCITY = 1u << 5,   /* velocity reference clamped to +-dq_max */
+  DMC_FW_LIMIT_GAIN = 1u << 6,       /* P or D clamped to kp_max / kd_max */
+  DMC_FW_LIMIT_INTEGRATOR = 1u << 7, /* current-PI integrator frozen (anti-windup) */
+  DMC_FW_LIMIT_ARITHMETIC = 1u << 8  /* an intermediate value saturated its fixed-point range */
+};
+
+/* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE when the fault makes the
+ * current or velocity measurement untrustworthy (encoder jump, ADC saturation, configuration). */
+enum {
+  DMC_FW_FAULT_OVERCURRENT = 1u << 0,    /* |i| > current_trip for overcurrent_ticks */
+  DMC_FW_FAULT_ENCODER_JUMP = 1u << 1,   /* encoder moved more than encoder_max_step in one tick */
+  DMC_FW_FAULT_ADC_SATURATION = 1u << 2, /* current ADC at a rail for adc_saturation_ticks */
+  DMC_FW_FAULT_THERMAL = 1u << 3,        /* I^2 t above its trip level */
+  DMC_FW_FAULT_WATCHDOG = 1u << 4,       /* no valid command for watchdog_ticks while active */
+  DMC_FW_FAULT_UNDERVOLTAGE = 1u << 5,
+  DMC_FW_FAULT_OVERVOLTAGE = 1u << 6,
+  DMC_FW_FAULT_CONFIG = 1u << 7,         /* the configuration failed dmc_fw_config_check() (not clearable) */
+  DMC_FW_FAULT_CALIBRATION = 1u << 8     /* start-up ADC offset outside nominal +- tolerance */
+};
+#define DMC_FW_SENSOR_FAULTS \
+  (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_ADC_SATURATION | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
+
+/* Fixed-point parameters. Build them with dmc_fw_config_from_physical() (host, config_host.h). */
+typedef struct {
+  uint32_t magic;                 /* DMC_FW_CONFIG_MAGIC */
+  uint8_t joint_id;               /* frames for another id are rejected */
+  uint8_t reserved[3];
+  int32_t tick_rate_hz;           /* current-loop rate */
+  /* sensing */
+  int32_t rad_per_count_q48;      /* joint angle per motor-encoder count, Q48 */
+  int32_t encoder_max_step;       /* counts per tick; more is an encoder fault */
+  int32_t vel_alpha_q30;          /* velocity low-pass: y += alpha (x - y) */
+  int32_t amp_per_count_q24;      /* current per ADC count, Q24 */
+  int32_t adc_offset_nominal;     /* ADC counts at zero current before calibration */
+  int32_t adc_max;                /* full-scale ADC count (e.g. 4095) */
+  int32_t adc_calibration_ticks;  /* ticks averaged for the offset at start-up (bridge off) */
+  int32_t adc_offset_tolerance;   /* calibrated offset must be within nominal +- this */
+  int32_t volt_per_count_q24;     /* bus voltage per ADC count, Q24 */
+  /* motor and gear */
+  int32_t inv_kt_r_q16;           /* A per joint Nm: 1 / (Kt r) */
+  int32_t kt_r_q16;               /* joint Nm per A: Kt r */
+  int32_t ke_r_q16;               /* back-EMF volts per joint rad/s: Ke r */
+  int32_t resistance_q16;         /* ohm */
+  /* current loop */
+  int32_t pi_kp_q16;              /* V/A */
+  int32_t pi_ki_q16;              /* V/A per tick */
+  int32_t duty_max_q15;
+  /* limits */
+  int32_t current_max_q16;        /* peak current reference */
+  int32_t current_continuous_q16; /* the I^2 t derating level */
+  int32_t current_trip_q16;       /* measured current that trips */
+  int32_t torque_max_q16;
+  int32_t q_min_q24, q_max_q24;
+  int32_t q_margin_q24;           /* commands further outside [q_min, q_max] than this are rejected */
+  int32_t dq_max_q16;
+  int32_t kp_max_q16, kd_max_q16; /* A/rad, A/(rad/s) */
+  int32_t damp_kd_q16;            /* A/(rad/s) in DAMP */
+  int32_t vbus_min_q16, vbus_max_q16;
+  int64_t i2t_limit_q16;          /* A^2 ticks above the continuous level before derating */
+  int64_t i2t_trip_q16;           /* ... before the thermal fault */
+  /* timing */
+  int32_t inv_tick_rate_q32;      /* 2^32 / tick_rate */
+  uint32_t watchdog_ticks;
+  uint32_t extrapolation_ticks;   /* the reference is extrapolated with dq_ref for at most this long */
+  uint32_t blend_ticks;           /* bumpless-transfer length on mode changes */
+  uint16_t overcurrent_ticks;
+  uint16_t adc_saturation_ticks;
+} dmc_fw_config;
+
+/* A decoded, validated command. */
+typedef struct {
+  uint16_t seq;
+  uint8_t mode;
+  uint8_t flags;
+  int32_t q_ref_q24;
+  int32_t dq_ref_q16;
+  int32_t tau_ref_q16;
+  int32_t kp_q16;
+  int32_t kd_q16;
+} dmc_fw_command;
+
+/* Sampled inputs of one tick. */
+typedef struct {
+  uint16_t adc_current; /* phase-current ADC counts */
+  uint16_t adc_vbus;    /* bus-voltage ADC counts */
+  uint16_t encoder;     /* raw 16-bit motor-encoder counter (wraps) */
+} dmc_fw_inputs;
+
+typedef struct {
+  int16_t duty_q15;     /* signed duty, fraction of the bus voltage */
+  uint8_t pwm_enable;   /* 0: bridge off (high impedance) */
+  uint8_t mode;         /* mode in force */
+  int32_t v_cmd_q16;    /* voltage command */
+  int32_t i_ref_q16;    /* current reference */
+  uint16_t limits;      /* DMC_FW_LIMIT_* active this tick */
+  uint16_t faults;      /* DMC_FW_FAULT_* latched */
+} dmc_fw_outputs;
+
+/* Receive statistics: every rejected frame is counted by reason. */
+typedef struct {
+  uint16_t accepted;
+  uint16_t bad_length;
+  uint16_t bad_header;   /* magic, version, type */
+  uint16_t bad_crc;
+  uint16_t wrong_joint;
+  uint16_t stale;        /* sequence number not newer than the last accepted (replay) */
+  uint16_t out_of_range; /* invalid mode, negative gain, position far outside the joint range */
+} dmc_fw_rx_stats;
+
+typedef struct {
+  /* sensing */
+  int32_t enc_count;     /* accumulated motor counts since init */
+  int32_t q0_q24;        /* angle at init */
+  int32_t q_q24;
+  int32_t dq_q16;        /* filtered */
+  int32_t i_q16;         /* measured */
+  int32_t vbus_q16;
+  int32_t adc_offset;
+  int32_t adc_sum;
+  uint16_t enc_last;
+  uint16_t calibration_left;
+  /* command in force */
+  dmc_fw_command cmd;
+  uint16_t cmd_limits;   /* DMC_FW_LIMIT_* applied when the command in force was accepted (clamps) */
+  uint16_t reserved;
+  uint32_t ticks_since_cmd;
+  uint8_t have_cmd;
+  uint8_t mode;          /* mode in force (commanded mode, overridden by faults) */
+  uint16_t faults;
+  uint16_t limits;
+  uint16_t blend_left;
+  int32_t blend_offset_q16;
+  /* current loop */
+  int32_t i_ref_q16;
+  int32_t integ_q16;
+  int32_t v_q16;
+  int64_t i2t_q16;
+  uint16_t overcurrent_count;
+  uint16_t adc_rail_count;
+  uint32_t tick;
+  dmc_fw_rx_stats rx;
+} dmc_fw_state;
+
+/* Cheap validation of a configuration (also run by dmc_fw_init): 0 if usable. */
+int dmc_fw_config_check(const dmc_fw_config* c);
+
+/* Start in OFF with the ADC-offset calibration running. `encoder` is the raw counter now and q_init_q24
+ * the absolute joint angle now (from an absolute encoder or the simulator). */
+void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24);
+
+/* One current-loop period. */
+void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out);
+
+/* Result of dmc_fw_receive(). */
+typedef enum {
+  DMC_FW_RX_OK = 0,
+  DMC_FW_RX_BAD_LENGTH,
+  DMC_FW_RX_BAD_HEADER,
+  DMC_FW_RX_BAD_CRC,
+  DMC_FW_RX_WRONG_JOINT,
+  DMC_FW_RX_STALE,
+  DMC_FW_RX_OUT_OF_RANGE
+} dmc_fw_rx_result;
+
+/* Decode, validate and apply a command frame (protocol.h). A rejected frame changes nothing but the
+ * statistics: the last good command stays in force. */
+dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len);
+
+/* Encode the state frame (protocol.h) into buf; returns its length, or 0 if cap is too small. */
+size_t dmc_fw_write_state(const dmc_fw_state* s, const dmc_fw_config* c, uint8_t* buf, size_t cap);
+
+/* Clear latched faults (the mode then follows the command again). */
+void dmc_fw_clear_faults(dmc_fw_state* s);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DMC_FW_JOINT_CONTROLLER_H */

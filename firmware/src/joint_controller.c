@@ -1,0 +1,335 @@
+/* Joint controller tick, command handling and safety (interface: joint_controller.h, formats: fixed.h).
+ *
+ * Design decisions:
+ * - References arrive at 500 Hz, 80 ticks apart. Between frames the position reference is EXTRAPOLATED
+ *   with the commanded velocity (q_ref + dq_ref * t, for at most extrapolation_ticks), the velocity and
+ *   torque references are held. Interpolating between two frames would need the next frame and so add a
+ *   whole frame (2 ms) of latency; dq_ref is d/dt q_ref by construction in the whole-body layer, so the
+ *   first-order hold tracks a smooth plan without that delay and without steps every 2 ms.
+ * - Current-PI anti-windup by CLAMPING (conditional integration): the integrator stops when the voltage
+ *   is saturated and the error would drive it further into saturation, and is bounded by the voltage
+ *   limit. Unlike back-calculation it needs no extra gain, and in fixed point it cannot overshoot its own
+ *   bound; the R*i and back-EMF feed-forward terms carry most of the voltage anyway.
+ * - Bumpless transfer: on a change between current-controlled modes the jump in the current reference is
+ *   captured and removed linearly over blend_ticks; the PI integrator is kept.
+ * - Division appears only as 32-bit hardware division (Cortex-M3/M4 SDIV) and rounds toward zero.
+ */
+#include "dmc_fw/joint_controller.h"
+
+#include <string.h>
+
+#include "dmc_fw/fixed.h"
+#include "dmc_fw/protocol.h"
+
+static void inc16(uint16_t* x) {
+  if (*x != 0xFFFFu) ++*x;
+}
+
+int dmc_fw_config_check(const dmc_fw_config* c) {
+  if (c == NULL || c->magic != DMC_FW_CONFIG_MAGIC) return -1;
+  if (c->tick_rate_hz <= 0 || c->adc_max <= 0 || c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535)
+    return -1;
+  if (c->rad_per_count_q48 <= 0 || c->encoder_max_step <= 0 || c->amp_per_count_q24 <= 0 || c->volt_per_count_q24 <= 0)
+    return -1;
+  if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return -1;
+  if (c->inv_kt_r_q16 <= 0 || c->kt_r_q16 <= 0 || c->ke_r_q16 < 0 || c->resistance_q16 < 0) return -1;
+  if (c->pi_kp_q16 < 0 || c->pi_ki_q16 < 0 || c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return -1;
+  if (c->current_max_q16 <= 0 || c->current_continuous_q16 <= 0 || c->current_continuous_q16 > c->current_max_q16 ||
+      c->current_trip_q16 < c->current_max_q16)
+    return -1;
+  if (c->torque_max_q16 <= 0 || c->q_min_q24 >= c->q_max_q24 || c->q_margin_q24 < 0 || c->dq_max_q16 <= 0) return -1;
+  if (c->kp_max_q16 < 0 || c->kd_max_q16 < 0 || c->damp_kd_q16 < 0) return -1;
+  /* Bus voltage bounds keep v * 256 inside int32 for the duty division. */
+  if (c->vbus_min_q16 <= 0 || c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return -1;
+  if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16) return -1;
+  /* dq_max < 2^24 (256 rad/s), extrapolation < 2^12 ticks and inv_tick_rate < 2^24 (rate > 256 Hz) keep
+   * the reference extrapolation product dq * t * inv_rate below 2^60. */
+  if (c->dq_max_q16 >= (1 << 24) || c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return -1;
+  if (c->extrapolation_ticks >= 4096u || c->blend_ticks > 32767u) return -1;
+  if (c->overcurrent_ticks == 0 || c->adc_saturation_ticks == 0 || c->watchdog_ticks == 0) return -1;
+  return 0;
+}
+
+void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24) {
+  memset(s, 0, sizeof *s);
+  s->enc_last = encoder;
+  s->q0_q24 = q_init_q24;
+  s->q_q24 = q_init_q24;
+  s->cmd.mode = DMC_FW_MODE_OFF;
+  s->cmd.q_ref_q24 = q_init_q24;
+  s->mode = DMC_FW_MODE_OFF;
+  if (dmc_fw_config_check(c) != 0) {
+    s->faults = DMC_FW_FAULT_CONFIG;
+    return;
+  }
+  s->adc_offset = c->adc_offset_nominal;
+  s->calibration_left = (uint16_t)c->adc_calibration_ticks;
+}
+
+void dmc_fw_clear_faults(dmc_fw_state* s) {
+  s->faults &= DMC_FW_FAULT_CONFIG; /* a bad configuration stays a fault until re-initialized */
+  s->overcurrent_count = 0;
+  s->adc_rail_count = 0;
+}
+
+/* ---- sensing ---------------------------------------------------------------------------------------- */
+
+static void sense(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, bool* arith) {
+  /* Encoder: signed 16-bit difference handles the counter wrap; multi-turn position is accumulated. */
+  const uint16_t d = (uint16_t)(in->encoder - s->enc_last);
+  const int32_t step = d >= 0x8000u ? (int32_t)d - 0x10000 : (int32_t)d;
+  s->enc_last = in->encoder;
+  if (step > c->encoder_max_step || step < -c->encoder_max_step) s->faults |= DMC_FW_FAULT_ENCODER_JUMP;
+  s->enc_count = dmc_fw_sat32((int64_t)s->enc_count + step, arith);
+  const int32_t q_prev = s->q_q24;
+  const int64_t dq24 = dmc_fw_round_shift((int64_t)s->enc_count * c->rad_per_count_q48, 24);
+  s->q_q24 = dmc_fw_sat32((int64_t)s->q0_q24 + dq24, arith);
+  /* Velocity: difference times the tick rate (Q24 rad/s -> Q16), then a first-order low-pass. */
+  const int32_t raw = dmc_fw_sat32(dmc_fw_round_shift(((int64_t)s->q_q24 - q_prev) * c->tick_rate_hz, 8), arith);
+  const int64_t err = (int64_t)raw - s->dq_q16;
+  s->dq_q16 = dmc_fw_sat32(s->dq_q16 + dmc_fw_round_shift(err * c->vel_alpha_q30, 30), arith);
+
+  /* Current: offset calibrated while the bridge is off at start-up. */
+  const int32_t adc = in->adc_current;
+  if (s->calibration_left != 0u) {
+    s->adc_sum += adc;
+    if (--s->calibration_left == 0u) {
+      const int32_t n = c->adc_calibration_ticks;
+      s->adc_offset = (s->adc_sum + n / 2) / n;
+      const int32_t dev = s->adc_offset - c->adc_offset_nominal;
+      if (dev > c->adc_offset_tolerance || dev < -c->adc_offset_tolerance) s->faults |= DMC_FW_FAULT_CALIBRATION;
+    }
+  }
+  if (adc <= 0 || adc >= c->adc_max) {
+    inc16(&s->adc_rail_count);
+    if (s->adc_rail_count >= c->adc_saturation_ticks) s->faults |= DMC_FW_FAULT_ADC_SATURATION;
+  } else {
+    s->adc_rail_count = 0;
+  }
+  s->i_q16 = dmc_fw_sat32(dmc_fw_round_shift((int64_t)(adc - s->adc_offset) * c->amp_per_count_q24, 8), arith);
+  s->vbus_q16 = dmc_fw_sat32(dmc_fw_round_shift((int64_t)in->adc_vbus * c->volt_per_count_q24, 8), arith);
+}
+
+/* Over-current, I^2 t, bus voltage and watchdog. Returns true when the current limit must be derated. */
+static bool protect(dmc_fw_state* s, const dmc_fw_config* c) {
+  if (s->calibration_left == 0u) {
+    if (s->vbus_q16 < c->vbus_min_q16) s->faults |= DMC_FW_FAULT_UNDERVOLTAGE;
+    if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
+  }
+  if (dmc_fw_abs32(s->i_q16) > c->current_trip_q16) {
+    inc16(&s->overcurrent_count);
+    if (s->overcurrent_count >= c->overcurrent_ticks) s->faults |= DMC_FW_FAULT_OVERCURRENT;
+  } else {
+    s->overcurrent_count = 0;
+  }
+  /* I^2 t in A^2 ticks above the continuous rating; bounded at 0 and at twice the trip level. */
+  const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
+  const int64_t ic2 = dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16);
+  s->i2t_q16 += i2 - ic2;
+  if (s->i2t_q16 < 0) s->i2t_q16 = 0;
+  if (s->i2t_q16 > 2 * c->i2t_trip_q16) s->i2t_q16 = 2 * c->i2t_trip_q16;
+  if (s->i2t_q16 > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
+
+  if (s->ticks_since_cmd != UINT32_MAX) ++s->ticks_since_cmd;
+  if (s->have_cmd && s->cmd.mode != DMC_FW_MODE_OFF && s->ticks_since_cmd > c->watchdog_ticks)
+    s->faults |= DMC_FW_FAULT_WATCHDOG;
+  return s->i2t_q16 > c->i2t_limit_q16;
+}
+
+/* ---- control ---------------------------------------------------------------------------------------- */
+
+static uint8_t mode_in_force(const dmc_fw_state* s) {
+  if (s->calibration_left != 0u) return DMC_FW_MODE_OFF;
+  if (s->faults != 0u) {
+    if (s->cmd.mode == DMC_FW_MODE_OFF) return DMC_FW_MODE_OFF;
+    return (s->faults & DMC_FW_SENSOR_FAULTS) ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP;
+  }
+  return s->cmd.mode;
+}
+
+static bool current_controlled(uint8_t mode) {
+  return mode == DMC_FW_MODE_DAMP || mode == DMC_FW_MODE_POSITION || mode == DMC_FW_MODE_CURRENT_TORQUE;
+}
+
+/* The joint law: current reference in Q16 A before the current limit. */
+static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, uint16_t* limits,
+                                 bool* arith) {
+  const dmc_fw_command* k = &s->cmd;
+  if (mode == DMC_FW_MODE_DAMP) return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
+  if (mode != DMC_FW_MODE_POSITION && mode != DMC_FW_MODE_CURRENT_TORQUE) return 0;
+  /* First-order hold of the position reference (see the design note at the top). */
+  const uint32_t t = s->ticks_since_cmd < c->extrapolation_ticks ? s->ticks_since_cmd : c->extrapolation_ticks;
+  const int64_t ext = dmc_fw_round_shift((int64_t)k->dq_ref_q16 * (int64_t)t * c->inv_tick_rate_q32, 24);
+  int32_t q_ref = dmc_fw_sat32((int64_t)k->q_ref_q24 + ext, arith);
+  bool hit = false;
+  q_ref = dmc_fw_clamp(q_ref, c->q_min_q24, c->q_max_q24, &hit);
+  if (hit) *limits |= DMC_FW_LIMIT_POSITION;
+  const int64_t e_q = (int64_t)q_ref - s->q_q24;
+  const int64_t e_dq = (int64_t)k->dq_ref_q16 - s->dq_q16;
+  int64_t i = dmc_fw_round_shift(k->kp_q16 * e_q, 24) + dmc_fw_round_shift(k->kd_q16 * e_dq, 16);
+  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i += dmc_fw_round_shift((int64_t)k->tau_ref_q16 * c->inv_kt_r_q16, 16);
+  return dmc_fw_sat32(i, arith);
+}
+
+void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
+  bool arith = false;
+  uint16_t limits = 0;
+  ++s->tick;
+  if (s->faults & DMC_FW_FAULT_CONFIG) { /* nothing can be trusted: short the windings */
+    s->mode = DMC_FW_MODE_BRAKE;
+    s->i_ref_q16 = s->v_q16 = s->integ_q16 = 0;
+    out->duty_q15 = 0;
+    out->pwm_enable = 1;
+    out->mode = s->mode;
+    out->v_cmd_q16 = 0;
+    out->i_ref_q16 = 0;
+    out->limits = s->limits = 0;
+    out->faults = s->faults;
+    return;
+  }
+  sense(s, c, in, &arith);
+  const bool derate = protect(s, c);
+  const uint8_t mode = mode_in_force(s);
+
+  int32_t i_ref = current_reference(s, c, mode, &limits, &arith);
+  if (mode == DMC_FW_MODE_POSITION || mode == DMC_FW_MODE_CURRENT_TORQUE) limits |= s->cmd_limits;
+  if (mode != s->mode) {
+    if (current_controlled(mode) && current_controlled(s->mode) && c->blend_ticks > 0u) {
+      s->blend_offset_q16 = dmc_fw_sat32((int64_t)s->i_ref_q16 - i_ref, &arith);
+      s->blend_left = (uint16_t)c->blend_ticks;
+    } else {
+      s->blend_left = 0;
+      s->blend_offset_q16 = 0;
+    }
+    if (!current_controlled(mode)) s->integ_q16 = 0;
+    s->mode = mode;
+  }
+  if (s->blend_left != 0u) {
+    /* offset * left / blend_ticks, decaying to 0 at the end of the blend, in 32-bit arithmetic:
+     * blend_ticks <= 32767 keeps rem * left below 2^30. */
+    const int32_t step = s->blend_offset_q16 / (int32_t)c->blend_ticks;
+    const int32_t rem = s->blend_offset_q16 - step * (int32_t)c->blend_ticks;
+    const int32_t off = step * (int32_t)s->blend_left + (rem * (int32_t)s->blend_left) / (int32_t)c->blend_ticks;
+    i_ref = dmc_fw_add(i_ref, off, &arith);
+    --s->blend_left;
+  }
+  int32_t i_lim = c->current_max_q16;
+  if (derate) {
+    i_lim = c->current_continuous_q16;
+    limits |= DMC_FW_LIMIT_THERMAL;
+  }
+  bool hit = false;
+  i_ref = dmc_fw_clamp(i_ref, -i_lim, i_lim, &hit);
+  if (hit) limits |= DMC_FW_LIMIT_CURRENT;
+  s->i_ref_q16 = current_controlled(mode) ? i_ref : 0;
+
+  int32_t v = 0;
+  int32_t duty = 0;
+  if (current_controlled(mode)) {
+    const int32_t vbus = s->vbus_q16 > 0 ? s->vbus_q16 : 0;
+    const int32_t v_max = dmc_fw_sat32(dmc_fw_round_shift((int64_t)vbus * c->duty_max_q15, 15), &arith);
+    const int64_t e = (int64_t)s->i_ref_q16 - s->i_q16;
+    const int64_t ff = dmc_fw_round_shift((int64_t)c->resistance_q16 * s->i_ref_q16, 16) +
+                       dmc_fw_round_shift((int64_t)c->ke_r_q16 * s->dq_q16, 16);
+    const int64_t v_raw = ff + dmc_fw_round_shift(c->pi_kp_q16 * e, 16) + s->integ_q16;
+    hit = false;
+    v = dmc_fw_clamp(dmc_fw_sat32(v_raw, &arith), -v_max, v_max, &hit);
+    if (hit) limits |= DMC_FW_LIMIT_VOLTAGE;
+    const int64_t di = dmc_fw_round_shift(c->pi_ki_q16 * e, 16);
+    if (hit && ((v_raw > 0) == (di > 0))) {
+      limits |= DMC_FW_LIMIT_INTEGRATOR; /* saturated and the error pushes further: hold */
+    } else {
+      bool ihit = false;
+      s->integ_q16 = dmc_fw_clamp(dmc_fw_sat32((int64_t)s->integ_q16 + di, &arith), -v_max, v_max, &ihit);
+      if (ihit) limits |= DMC_FW_LIMIT_INTEGRATOR;
+    }
+    /* duty = v / vbus in Q15: (v * 2^8) / (vbus >> 7); |v| <= 120 V keeps v * 256 inside int32. */
+    const int32_t den = vbus >> 7;
+    if (den > 0) duty = (v * 256) / den;
+    hit = false;
+    duty = dmc_fw_clamp(duty, -c->duty_max_q15, c->duty_max_q15, &hit);
+  } else {
+    s->integ_q16 = 0;
+  }
+  s->v_q16 = v;
+  if (arith) limits |= DMC_FW_LIMIT_ARITHMETIC;
+  s->limits = limits;
+
+  out->duty_q15 = (int16_t)duty;
+  out->pwm_enable = (uint8_t)(mode != DMC_FW_MODE_OFF);
+  out->mode = mode;
+  out->v_cmd_q16 = v;
+  out->i_ref_q16 = s->i_ref_q16;
+  out->limits = limits;
+  out->faults = s->faults;
+}
+
+/* ---- commands and state ----------------------------------------------------------------------------- */
+
+dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len) {
+  dmc_fw_command k;
+  uint8_t joint = 0;
+  dmc_fw_rx_result r = dmc_fw_decode_command(frame, len, &k, &joint);
+  if (r == DMC_FW_RX_OK && joint != c->joint_id) r = DMC_FW_RX_WRONG_JOINT;
+  if (r == DMC_FW_RX_OK && s->have_cmd) {
+    const uint16_t d = (uint16_t)(k.seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
+    if (d == 0u || d >= 0x8000u) r = DMC_FW_RX_STALE;
+  }
+  if (r == DMC_FW_RX_OK) {
+    const bool bad_mode = k.mode >= DMC_FW_MODE_COUNT;
+    const bool bad_gain = k.kp_q16 < 0 || k.kd_q16 < 0;
+    const bool far = (int64_t)k.q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
+                     (int64_t)k.q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
+    if (bad_mode || bad_gain || far) r = DMC_FW_RX_OUT_OF_RANGE;
+  }
+  switch (r) {
+    case DMC_FW_RX_OK: break;
+    case DMC_FW_RX_BAD_LENGTH: inc16(&s->rx.bad_length); return r;
+    case DMC_FW_RX_BAD_HEADER: inc16(&s->rx.bad_header); return r;
+    case DMC_FW_RX_BAD_CRC: inc16(&s->rx.bad_crc); return r;
+    case DMC_FW_RX_WRONG_JOINT: inc16(&s->rx.wrong_joint); return r;
+    case DMC_FW_RX_STALE: inc16(&s->rx.stale); return r;
+    case DMC_FW_RX_OUT_OF_RANGE: inc16(&s->rx.out_of_range); return r;
+  }
+  /* Accepted: clamp references into what the joint can do, remembering which limits acted. */
+  uint16_t lim = 0;
+  bool hit = false;
+  k.q_ref_q24 = dmc_fw_clamp(k.q_ref_q24, c->q_min_q24, c->q_max_q24, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_POSITION;
+  hit = false;
+  k.dq_ref_q16 = dmc_fw_clamp(k.dq_ref_q16, -c->dq_max_q16, c->dq_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_VELOCITY;
+  hit = false;
+  k.tau_ref_q16 = dmc_fw_clamp(k.tau_ref_q16, -c->torque_max_q16, c->torque_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_TORQUE;
+  hit = false;
+  k.kp_q16 = dmc_fw_clamp(k.kp_q16, 0, c->kp_max_q16, &hit);
+  k.kd_q16 = dmc_fw_clamp(k.kd_q16, 0, c->kd_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_GAIN;
+  s->cmd = k;
+  s->cmd_limits = lim;
+  s->ticks_since_cmd = 0;
+  s->have_cmd = 1;
+  inc16(&s->rx.accepted);
+  if (k.flags & DMC_FW_FLAG_CLEAR_FAULTS) dmc_fw_clear_faults(s);
+  return r;
+}
+
+size_t dmc_fw_write_state(const dmc_fw_state* s, const dmc_fw_config* c, uint8_t* buf, size_t cap) {
+  dmc_fw_state_frame f;
+  bool arith = false;
+  const uint32_t rejected = (uint32_t)s->rx.bad_length + s->rx.bad_header + s->rx.bad_crc + s->rx.wrong_joint +
+                            s->rx.stale + s->rx.out_of_range;
+  f.joint_id = c->joint_id;
+  f.seq = s->cmd.seq;
+  f.mode = s->mode;
+  f.limits = s->limits;
+  f.faults = s->faults;
+  f.rejected = (uint16_t)(rejected > 0xFFFFu ? 0xFFFFu : rejected);
+  f.tick = s->tick;
+  f.q_q24 = s->q_q24;
+  f.dq_q16 = s->dq_q16;
+  f.i_q16 = s->i_q16;
+  f.tau_q16 = dmc_fw_mul(c->kt_r_q16, s->i_q16, 16, &arith);
+  return dmc_fw_encode_state(&f, buf, cap);
+}

@@ -1,0 +1,317 @@
+// The controller tick against a double-precision model of the same law (computed from the physical
+// configuration, not from the fixed-point parameters), its modes, its safety and its invariants.
+#include "fw_test_support.hpp"
+
+using namespace fwtest;
+
+namespace {
+
+struct Bench {
+  dmc_fw_physical_config phys = hipPitch();
+  dmc_fw_config cfg = makeConfig(phys);
+  dmc_fw_state st;
+  dmc_fw_outputs out{};
+  uint16_t enc = 1000, seq = 1;
+  uint16_t adc = 2048, vbusAdc = static_cast<uint16_t>(std::lround(80.0 / (100.0 / 4096.0)));
+  Bench() { dmc_fw_init(&st, &cfg, enc, 0); }
+  void tick() {
+    const dmc_fw_inputs in{adc, vbusAdc, enc};
+    dmc_fw_tick(&st, &cfg, &in, &out);
+  }
+  void ticks(int n) { for (int k = 0; k < n; ++k) tick(); }
+  void calibrate() { ticks(cfg.adc_calibration_ticks); }
+  dmc_fw_rx_result send(uint8_t mode, double q, double dq, double tau, double kp, double kd, uint8_t flags = 0) {
+    const auto f = commandFrame(seq++, mode, q, dq, tau, kp, kd, 0, flags);
+    return dmc_fw_receive(&st, &cfg, f.data(), f.size());
+  }
+  double ampPerCount() const { return phys.adc_amp_per_count; }
+};
+
+}  // namespace
+
+TEST(Controller, EncoderAngleIsMultiTurnAndMatchesTheGearedAngle) {
+  Bench b;
+  const double radPerCount = 2 * M_PI / (b.phys.encoder_counts_per_rev * b.phys.gear_ratio);
+  int64_t total = 0;
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> step(-b.cfg.encoder_max_step, b.cfg.encoder_max_step);
+  for (int k = 0; k < 200000; ++k) {  // wanders over many 16-bit wraps
+    const int s = k < 100000 ? std::abs(step(rng)) : step(rng);
+    total += s;
+    b.enc = static_cast<uint16_t>(static_cast<uint16_t>(b.enc + s));
+    b.tick();
+    ASSERT_NEAR(q24(b.st.q_q24), static_cast<double>(total) * radPerCount, 2e-7) << k;
+  }
+  EXPECT_GT(std::abs(total), 4 * 65536);
+  EXPECT_EQ(b.st.faults & DMC_FW_FAULT_ENCODER_JUMP, 0);
+}
+
+TEST(Controller, VelocityFilterMatchesTheDoublePrecisionLowPass) {
+  Bench b;
+  const double dt = 1.0 / b.phys.tick_rate_hz;
+  const double alpha = 1.0 - std::exp(-2 * M_PI * b.phys.velocity_cutoff_hz * dt);
+  double vf = 0.0, qPrev = 0.0;
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int> step(-20, 40);
+  for (int k = 0; k < 20000; ++k) {
+    b.enc = static_cast<uint16_t>(b.enc + step(rng));
+    b.tick();
+    const double q = q24(b.st.q_q24);
+    vf += alpha * ((q - qPrev) / dt - vf);  // same input angle, exact arithmetic
+    qPrev = q;
+    ASSERT_NEAR(q16(b.st.dq_q16), vf, 2e-3) << k;  // a few Q16 LSB accumulated in the filter state
+  }
+}
+
+TEST(Controller, CurrentMeasurementUsesTheCalibratedOffset) {
+  Bench b;
+  b.adc = 2051;  // the real zero-current reading differs from the nominal 2048
+  b.calibrate();
+  EXPECT_EQ(b.st.adc_offset, 2051);
+  EXPECT_EQ(b.st.faults, 0);
+  for (int counts : {-1500, -7, 0, 1, 640, 2000}) {
+    b.adc = static_cast<uint16_t>(2051 + counts);
+    b.tick();
+    EXPECT_NEAR(q16(b.st.i_q16), counts * b.ampPerCount(), 1.0 / 65536) << counts;
+  }
+}
+
+TEST(Controller, CalibrationOutsideToleranceIsASensorFault) {
+  Bench b;
+  b.adc = 2048 + 300;  // tolerance is 100 counts
+  b.calibrate();
+  EXPECT_TRUE(b.st.faults & DMC_FW_FAULT_CALIBRATION);
+  b.send(DMC_FW_MODE_POSITION, 0, 0, 0, 100, 1);
+  b.tick();
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+}
+
+TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
+  // From the controller's own state before each tick, a double-precision model computes i_ref and v from
+  // the physical parameters; the fixed-point tick must agree within its quantization.
+  Bench b;
+  b.calibrate();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dt = 1.0 / b.phys.tick_rate_hz, ktr = b.phys.torque_constant * b.phys.gear_ratio;
+  const double alpha = 1.0 - std::exp(-2 * M_PI * b.phys.velocity_cutoff_hz * dt);
+  const double radPerCount = 2 * M_PI / (b.phys.encoder_counts_per_rev * b.phys.gear_ratio);
+  const double w = 2 * M_PI * b.phys.current_bandwidth_hz;
+  int compared = 0;
+  for (int frame = 0; frame < 300; ++frame) {
+    const uint8_t mode = (frame / 50) % 2 ? DMC_FW_MODE_CURRENT_TORQUE : DMC_FW_MODE_POSITION;
+    const double qr = -0.8 + 0.5 * u(rng), dqr = 2.0 * u(rng), tau = 150 * u(rng), kp = 60 + 50 * u(rng), kd = 3 + 2 * u(rng);
+    ASSERT_EQ(b.send(mode, qr, dqr, tau, kp, kd), DMC_FW_RX_OK);
+    for (int k = 0; k < 80; ++k) {
+      const dmc_fw_state pre = b.st;
+      b.enc = static_cast<uint16_t>(b.enc + static_cast<int>(std::lround(30 * u(rng))));
+      b.adc = static_cast<uint16_t>(2048 + std::lround(400 * u(rng)));
+      b.tick();
+      if (pre.blend_left != 0 || pre.mode != b.st.mode) continue;  // blending: checked separately
+      // --- the model ---
+      const int step = static_cast<int16_t>(static_cast<uint16_t>(b.enc - pre.enc_last));
+      const double q = q24(pre.q0_q24) + (pre.enc_count + step) * radPerCount;
+      const double dq = q16(pre.dq_q16) + alpha * ((q - q24(pre.q_q24)) / dt - q16(pre.dq_q16));
+      const double i = (b.adc - pre.adc_offset) * b.ampPerCount();
+      const double t = std::min<double>(pre.ticks_since_cmd + 1, 80);
+      const double qref = std::clamp(q24(pre.cmd.q_ref_q24) + q16(pre.cmd.dq_ref_q16) * t * dt, b.phys.q_min, b.phys.q_max);
+      double iref = q16(pre.cmd.kp_q16) * (qref - q) + q16(pre.cmd.kd_q16) * (q16(pre.cmd.dq_ref_q16) - dq);
+      if (mode == DMC_FW_MODE_CURRENT_TORQUE) iref += q16(pre.cmd.tau_ref_q16) / ktr;
+      iref = std::clamp(iref, -b.phys.current_max, b.phys.current_max);
+      const double vmax = 80.0 * b.phys.duty_max;
+      const double vraw = b.phys.resistance * iref + ktr * dq + b.phys.inductance * w * (iref - i) + q16(pre.integ_q16);
+      const double v = std::clamp(vraw, -vmax, vmax);
+      ASSERT_NEAR(q24(b.st.q_q24), q, 1e-7);
+      ASSERT_NEAR(q16(b.out.i_ref_q16), iref, 2e-3) << frame << ":" << k;
+      ASSERT_NEAR(q16(b.out.v_cmd_q16), v, 2e-2) << frame << ":" << k;  // Ke r dq amplifies the dq LSBs
+      ASSERT_NEAR(b.out.duty_q15 / 32768.0, v / 80.0, 1e-3);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 20000);
+}
+
+TEST(Controller, PositionReferenceIsExtrapolatedWithTheVelocityReferenceForOneFrame) {
+  Bench b;
+  b.calibrate();
+  const double kp = 100.0, dqr = 1.5, dt = 1.0 / b.phys.tick_rate_hz;
+  ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.2, dqr, 0, kp, 0), DMC_FW_RX_OK);
+  for (int k = 1; k <= 200; ++k) {  // encoder still: q = 0
+    b.tick();
+    const double t = std::min(k, 80) * dt;
+    ASSERT_NEAR(q16(b.out.i_ref_q16), kp * (0.2 + dqr * t), 1e-3) << k;
+  }
+}
+
+TEST(Controller, ModesOffDampBrake) {
+  Bench b;
+  b.calibrate();
+  b.tick();
+  EXPECT_EQ(b.out.pwm_enable, 0);  // OFF until commanded
+  EXPECT_EQ(b.out.duty_q15, 0);
+  ASSERT_EQ(b.send(DMC_FW_MODE_DAMP, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+  for (int k = 0; k < 400; ++k) {  // moving at a steady speed
+    b.enc = static_cast<uint16_t>(b.enc + 10);
+    b.tick();
+  }
+  const double dq = q16(b.st.dq_q16);
+  EXPECT_GT(dq, 0.5);
+  EXPECT_NEAR(q16(b.out.i_ref_q16), -b.phys.damp_kd * dq, 1e-3);  // damping opposes the motion
+  EXPECT_EQ(b.out.pwm_enable, 1);
+  ASSERT_EQ(b.send(DMC_FW_MODE_BRAKE, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+  b.tick();
+  EXPECT_EQ(b.out.pwm_enable, 1);
+  EXPECT_EQ(b.out.duty_q15, 0);
+  ASSERT_EQ(b.send(DMC_FW_MODE_OFF, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+  b.tick();
+  EXPECT_EQ(b.out.pwm_enable, 0);
+}
+
+TEST(Controller, ModeChangesAreBumpless) {
+  Bench b;
+  b.calibrate();
+  // POSITION holding 0.1 rad away: a large stiff current; then CURRENT_TORQUE with zero torque and low
+  // gains. Without blending the reference would jump by ~20 A in one tick.
+  ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.1, 0, 0, 200, 0), DMC_FW_RX_OK);
+  b.ticks(79);
+  const double before = q16(b.out.i_ref_q16);
+  ASSERT_GT(before, 15.0);
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0.1, 0, 0, 5, 0), DMC_FW_RX_OK);
+  double prev = before, maxJump = 0;
+  for (int k = 0; k < 200; ++k) {
+    b.tick();
+    maxJump = std::max(maxJump, std::abs(q16(b.out.i_ref_q16) - prev));
+    prev = q16(b.out.i_ref_q16);
+  }
+  EXPECT_LT(maxJump, 1.1 * (before - 0.5) / b.cfg.blend_ticks + 1e-3);  // a linear ramp over blend_ticks
+  EXPECT_NEAR(prev, 5 * 0.1, 1e-3);                                     // then the new law exactly
+}
+
+TEST(Controller, WatchdogFallsBackToDampAndTheFaultLatches) {
+  Bench b;
+  b.calibrate();
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 20, 5, 0.5), DMC_FW_RX_OK);
+  b.ticks(static_cast<int>(b.cfg.watchdog_ticks));
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_CURRENT_TORQUE);
+  b.tick();
+  EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_WATCHDOG);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 20, 5, 0.5), DMC_FW_RX_OK);  // a new command alone
+  b.tick();
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);  // ... does not clear a latched fault
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 20, 5, 0.5, DMC_FW_FLAG_CLEAR_FAULTS), DMC_FW_RX_OK);
+  b.tick();
+  EXPECT_EQ(b.out.faults, 0);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_CURRENT_TORQUE);
+}
+
+TEST(Controller, OvercurrentTripsAfterItsPersistenceAndLatches) {
+  Bench b;
+  b.calibrate();
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+  const int trip = static_cast<int>(std::ceil(b.phys.current_trip / b.ampPerCount())) + 5;
+  b.adc = static_cast<uint16_t>(2048 + std::min(trip, 2046));
+  b.ticks(b.cfg.overcurrent_ticks - 1);
+  EXPECT_EQ(b.out.faults & DMC_FW_FAULT_OVERCURRENT, 0);
+  b.tick();
+  EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_OVERCURRENT);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+  b.adc = 2048;
+  b.ticks(100);
+  EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_OVERCURRENT);  // latched
+  dmc_fw_clear_faults(&b.st);
+  b.tick();
+  EXPECT_EQ(b.out.faults, 0);
+}
+
+TEST(Controller, EncoderJumpAndAdcRailAreSensorFaultsThatBrake) {
+  {
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0, 0, 0, 100, 1), DMC_FW_RX_OK);
+    b.enc = static_cast<uint16_t>(b.enc + b.cfg.encoder_max_step + 1);
+    b.tick();
+    EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_ENCODER_JUMP);
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+    EXPECT_EQ(b.out.duty_q15, 0);
+  }
+  {
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0, 0, 0, 100, 1), DMC_FW_RX_OK);
+    b.adc = 4095;
+    b.ticks(b.cfg.adc_saturation_ticks);
+    EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_ADC_SATURATION);
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+  }
+}
+
+TEST(Controller, BusVoltageOutOfRangeFaults) {
+  Bench b;
+  b.calibrate();
+  b.vbusAdc = static_cast<uint16_t>(30.0 / (100.0 / 4096.0));
+  b.tick();
+  EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_UNDERVOLTAGE);
+  Bench c;
+  c.calibrate();
+  c.vbusAdc = static_cast<uint16_t>(99.0 / (100.0 / 4096.0));
+  c.tick();
+  EXPECT_TRUE(c.out.faults & DMC_FW_FAULT_OVERVOLTAGE);
+}
+
+TEST(Controller, I2tDeratesTheCurrentLimitThenTrips) {
+  Bench b;
+  b.calibrate();
+  // A stall at 60 A: (60^2 - 20^2) A^2 = 3200 A^2 above the rating; limit 2000 A^2 s, trip 4000 A^2 s.
+  b.adc = static_cast<uint16_t>(2048 + std::lround(60.0 / b.ampPerCount()));
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 400, 0, 0), DMC_FW_RX_OK);
+  int derateTick = -1, tripTick = -1;
+  for (int k = 0; k < 80000 && tripTick < 0; ++k) {
+    if (k % 80 == 79) b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 400, 0, 0);
+    b.tick();
+    if (derateTick < 0 && (b.out.limits & DMC_FW_LIMIT_THERMAL)) {
+      derateTick = k;
+      EXPECT_NEAR(q16(b.out.i_ref_q16), b.phys.current_continuous, 1e-3);  // derated to the rating
+    }
+    if (b.out.faults & DMC_FW_FAULT_THERMAL) tripTick = k;
+  }
+  const double excess = 60.0 * 60.0 - 20.0 * 20.0;  // measured current is what heats
+  EXPECT_NEAR(derateTick / 40000.0, b.phys.i2t_limit / excess, 2e-3);
+  EXPECT_NEAR(tripTick / 40000.0, b.phys.i2t_trip / excess, 2e-3);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+}
+
+TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
+  Bench b;
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> adc(0, 4095), vb(1300, 4095), step(-60, 60), byte(0, 255), pct(0, 99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int32_t dutyMax = b.cfg.duty_max_q15;
+  for (int k = 0; k < 300000; ++k) {
+    b.adc = static_cast<uint16_t>(pct(rng) < 90 ? 2048 + step(rng) * 10 : adc(rng));
+    b.vbusAdc = static_cast<uint16_t>(vb(rng));
+    b.enc = static_cast<uint16_t>(b.enc + (pct(rng) == 0 ? step(rng) * 50 : step(rng)));
+    if (k % 80 == 0) {
+      auto f = commandFrame(b.seq++, static_cast<uint8_t>(pct(rng) % 6), 3 * u(rng), 30 * u(rng), 900 * u(rng),
+                            3000 * std::abs(u(rng)), 200 * std::abs(u(rng)), 0,
+                            static_cast<uint8_t>(pct(rng) < 5 ? DMC_FW_FLAG_CLEAR_FAULTS : 0));
+      if (pct(rng) < 10) f[static_cast<size_t>(byte(rng)) % f.size()] ^= static_cast<uint8_t>(byte(rng) | 1);
+      dmc_fw_receive(&b.st, &b.cfg, f.data(), f.size());
+    }
+    if (k % 5000 == 4999) dmc_fw_clear_faults(&b.st);
+    b.tick();
+    ASSERT_LE(std::abs(static_cast<int32_t>(b.out.duty_q15)), dutyMax) << k;
+    ASSERT_LE(dmc_fw_abs32(b.out.i_ref_q16), b.cfg.current_max_q16) << k;
+    ASSERT_LE(dmc_fw_abs32(b.out.v_cmd_q16), dmc_fw_abs32(b.st.vbus_q16)) << k;
+    ASSERT_LT(b.out.mode, DMC_FW_MODE_COUNT);
+    if (!b.out.pwm_enable) {
+      ASSERT_EQ(b.out.duty_q15, 0);
+    }
+    ASSERT_EQ(b.out.limits & DMC_FW_LIMIT_ARITHMETIC, 0) << k;  // no intermediate ever saturated
+  }
+}
+
+TEST(Controller, StateFitsItsBudget) {
+  EXPECT_LE(sizeof(dmc_fw_state), 256u);
+  EXPECT_LE(sizeof(dmc_fw_config), 256u);
+}
