@@ -5,6 +5,8 @@ packages=(
   cmake ninja-build g++ make pkg-config git
   libeigen3-dev libsimbody-dev liburdfdom-dev libyaml-cpp-dev libnlopt-cxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm   # firmware target build and bit-exact runs
+  clang libclang-rt-14-dev                                     # libFuzzer for the frame decoder
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -26,16 +26,18 @@ typedef struct {
   double adc_amp_range; /* +- A over the 12-bit ADC */
   double q_min, q_max, dq_max;
   double q_init;
+  double i2t_limit, i2t_trip; /* A^2 s; 0: the defaults */
   uint16_t encoder_init;
 } joint_spec;
 
 /* JAXON-class leg and arm joints: Kt 0.0205 Nm/A, R 0.2 ohm, L 50 uH, 80 V bus for all of them.
  * current_max = torque_max / (Kt r): the torque limit and the current limit coincide. */
 static const joint_spec joints[N_JOINTS] = {
-    {"hip pitch", 2, 240.0, 492.0, 30.0, 125.0, -2.4, 1.0, 14.0, -0.35, 0x1234u},
-    {"knee pitch", 3, 240.0, 492.0, 30.0, 125.0, 0.0, 2.6, 14.0, 0.70, 0xFFC0u},
-    {"ankle roll", 5, 241.5, 248.0, 15.0, 62.5, -0.6, 0.6, 14.0, 0.02, 0x8000u},
-    {"shoulder pitch", 16, 460.8, 472.0, 15.0, 62.5, -3.1, 1.5, 7.5, 0.25, 0x0000u},
+    {"hip pitch", 2, 240.0, 492.0, 30.0, 125.0, -2.4, 1.0, 14.0, -0.35, 0.0, 0.0, 0x1234u},
+    {"knee pitch", 3, 240.0, 492.0, 30.0, 125.0, 0.0, 2.6, 14.0, 0.70, 0.0, 0.0, 0xFFC0u},
+    {"ankle roll", 5, 241.5, 248.0, 15.0, 62.5, -0.6, 0.6, 14.0, 0.02, 0.0, 0.0, 0x8000u},
+    /* a deliberately small I^2 t budget, so that derating and the thermal fault happen within the run */
+    {"shoulder pitch", 16, 460.8, 472.0, 15.0, 62.5, -3.1, 1.5, 7.5, 0.25, 1.0, 2.0, 0x0000u},
 };
 
 static int build(const joint_spec* j, dmc_fw_config* c, int32_t* q0) {
@@ -57,6 +59,10 @@ static int build(const joint_spec* j, dmc_fw_config* c, int32_t* q0) {
   p.q_min = j->q_min;
   p.q_max = j->q_max;
   p.dq_max = j->dq_max;
+  if (j->i2t_limit > 0.0) {
+    p.i2t_limit = j->i2t_limit;
+    p.i2t_trip = j->i2t_trip;
+  }
   char err[256];
   if (dmc_fw_config_from_physical(&p, c, err, sizeof err) != 0) {
     fprintf(stderr, "gen_vector_config: joint '%s': %s\n", j->name, err);

@@ -99,6 +99,7 @@ typedef struct {
   dmc_fw_config cfg;
   dmc_fw_state st;
   uint16_t encoder;
+  int32_t adc_zero;      /* true zero-current ADC reading (nominal + a per-joint error) */
   int32_t enc_velocity;  /* counts per tick, changed with each frame */
   int32_t plant_counts;  /* ADC counts of current produced by the "plant" */
   uint32_t rail_left;    /* ADC-rail burst ticks remaining */
@@ -133,7 +134,7 @@ static void fail(const char* what, unsigned j) {
 static uint16_t adc_clip(int32_t v) { return (uint16_t)(v < 0 ? 0 : v > 4095 ? 4095 : v); }
 
 static void make_inputs(joint* J, const dmc_fw_outputs* prev, dmc_fw_inputs* in) {
-  const int32_t offset = J->cfg.adc_offset_nominal;
+  const int32_t offset = J->adc_zero;
   /* Plant: current follows duty with a first-order lag (C division truncates toward zero: portable). */
   const int32_t target = prev->pwm_enable ? (int32_t)prev->duty_q15 / 40 : 0;
   J->plant_counts += (target - J->plant_counts) / 4;
@@ -313,6 +314,8 @@ int main(void) {
     joint* J = &joints[j];
     J->cfg = dmc_vector_config[j];
     J->encoder = dmc_vector_encoder_init[j];
+    /* ADC zero errors: three inside the calibration tolerance, one outside (calibration fault) */
+    J->adc_zero = J->cfg.adc_offset_nominal + (j == 3u ? J->cfg.adc_offset_tolerance + 30 : 30 * (int32_t)j - 45);
     J->seq = (uint16_t)(0xFFC0u + 7u * j); /* the sequence number wraps during the run */
     J->silent_from = 2000u + 1500u * j;
     J->silent_to = J->silent_from + J->cfg.watchdog_ticks + 2u * FRAME_PERIOD;
