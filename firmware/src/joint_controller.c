@@ -164,8 +164,9 @@ static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_
   bool hit = false;
   q_ref = dmc_fw_clamp(q_ref, c->q_min_q24, c->q_max_q24, &hit);
   if (hit) *limits |= DMC_FW_LIMIT_POSITION;
-  const int64_t e_q = (int64_t)q_ref - s->q_q24;
-  const int64_t e_dq = (int64_t)k->dq_ref_q16 - s->dq_q16;
+  /* Errors saturated to int32 so that gain * error stays below 2^62 for any gain. */
+  const int64_t e_q = dmc_fw_sat32((int64_t)q_ref - s->q_q24, arith);
+  const int64_t e_dq = dmc_fw_sat32((int64_t)k->dq_ref_q16 - s->dq_q16, arith);
   int64_t i = dmc_fw_round_shift(k->kp_q16 * e_q, 24) + dmc_fw_round_shift(k->kd_q16 * e_dq, 16);
   if (mode == DMC_FW_MODE_CURRENT_TORQUE) i += dmc_fw_round_shift((int64_t)k->tau_ref_q16 * c->inv_kt_r_q16, 16);
   return dmc_fw_sat32(i, arith);
@@ -226,9 +227,11 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
   int32_t v = 0;
   int32_t duty = 0;
   if (current_controlled(mode)) {
-    const int32_t vbus = s->vbus_q16 > 0 ? s->vbus_q16 : 0;
+    /* The bus voltage used for control is bounded by vbus_max (<= 120 V): an over-reading ADC raises the
+     * overvoltage fault, and this bound keeps v * 256 inside int32 in the duty division below. */
+    const int32_t vbus = s->vbus_q16 < 0 ? 0 : (s->vbus_q16 > c->vbus_max_q16 ? c->vbus_max_q16 : s->vbus_q16);
     const int32_t v_max = dmc_fw_sat32(dmc_fw_round_shift((int64_t)vbus * c->duty_max_q15, 15), &arith);
-    const int64_t e = (int64_t)s->i_ref_q16 - s->i_q16;
+    const int64_t e = dmc_fw_sat32((int64_t)s->i_ref_q16 - s->i_q16, &arith);
     const int64_t ff = dmc_fw_round_shift((int64_t)c->resistance_q16 * s->i_ref_q16, 16) +
                        dmc_fw_round_shift((int64_t)c->ke_r_q16 * s->dq_q16, 16);
     const int64_t v_raw = ff + dmc_fw_round_shift(c->pi_kp_q16 * e, 16) + s->integ_q16;

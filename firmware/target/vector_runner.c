@@ -171,21 +171,22 @@ static void make_inputs(joint* J, const dmc_fw_outputs* prev, dmc_fw_inputs* in)
 
   int32_t step = J->enc_velocity + rnd_range(-2, 2);
   if (one_in(15000u)) step = rnd_range(1000, 6000) * (one_in(2u) ? 1 : -1);
-  J->encoder = (uint16_t)(J->encoder + (uint16_t)(step < 0 ? 0x10000 + step : step)); /* wraps mod 2^16 */
+  J->encoder = (uint16_t)(((uint32_t)J->encoder + (uint32_t)(step + 0x10000)) & 0xFFFFu); /* wraps mod 2^16 */
   in->encoder = J->encoder;
 }
 
 /* A random command: usually in range, sometimes out of it (rejected, or accepted and clamped). */
 static void make_command(joint* J, uint32_t tick, dmc_fw_command* k) {
   const dmc_fw_config* c = &J->cfg;
-  if (J->seq == 0u || one_in(6u)) {
+  if (!J->have_last || one_in(6u)) { /* the commanded mode changes now and then */
     static const uint8_t modes[10] = {DMC_FW_MODE_OFF, DMC_FW_MODE_DAMP, DMC_FW_MODE_DAMP,
                                       DMC_FW_MODE_POSITION, DMC_FW_MODE_POSITION, DMC_FW_MODE_POSITION,
                                       DMC_FW_MODE_CURRENT_TORQUE, DMC_FW_MODE_CURRENT_TORQUE,
                                       DMC_FW_MODE_CURRENT_TORQUE, DMC_FW_MODE_BRAKE};
     J->mode = modes[rnd() % 10u];
   }
-  k->seq = ++J->seq;
+  J->seq = (uint16_t)((J->seq + 1u) & 0xFFFFu); /* wraps 0xFFFF -> 0 */
+  k->seq = J->seq;
   k->mode = J->mode;
   k->flags = one_in(7u) ? DMC_FW_FLAG_CLEAR_FAULTS : 0u;
   if (tick >= J->silent_to && tick < J->silent_to + FRAME_PERIOD) k->flags = DMC_FW_FLAG_CLEAR_FAULTS;

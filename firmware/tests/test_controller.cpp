@@ -284,12 +284,14 @@ TEST(Controller, I2tDeratesTheCurrentLimitThenTrips) {
 TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
   Bench b;
   std::mt19937_64 rng(11);
-  std::uniform_int_distribution<int> adc(0, 4095), vb(1300, 4095), step(-60, 60), byte(0, 255), pct(0, 99);
+  // Bus-voltage counts up to 65535 (1600 V): far beyond the rails, as a broken sensor could read.
+  std::uniform_int_distribution<int> adc(0, 4095), vb(1300, 4095), vbWild(0, 65535), step(-60, 60), byte(0, 255),
+      pct(0, 99);
   std::uniform_real_distribution<double> u(-1, 1);
   const int32_t dutyMax = b.cfg.duty_max_q15;
   for (int k = 0; k < 300000; ++k) {
     b.adc = static_cast<uint16_t>(pct(rng) < 90 ? 2048 + step(rng) * 10 : adc(rng));
-    b.vbusAdc = static_cast<uint16_t>(vb(rng));
+    b.vbusAdc = static_cast<uint16_t>(pct(rng) < 97 ? vb(rng) : vbWild(rng));
     b.enc = static_cast<uint16_t>(b.enc + (pct(rng) == 0 ? step(rng) * 50 : step(rng)));
     if (k % 80 == 0) {
       auto f = commandFrame(b.seq++, static_cast<uint8_t>(pct(rng) % 6), 3 * u(rng), 30 * u(rng), 900 * u(rng),
@@ -302,7 +304,7 @@ TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
     b.tick();
     ASSERT_LE(std::abs(static_cast<int32_t>(b.out.duty_q15)), dutyMax) << k;
     ASSERT_LE(dmc_fw_abs32(b.out.i_ref_q16), b.cfg.current_max_q16) << k;
-    ASSERT_LE(dmc_fw_abs32(b.out.v_cmd_q16), dmc_fw_abs32(b.st.vbus_q16)) << k;
+    ASSERT_LE(dmc_fw_abs32(b.out.v_cmd_q16), std::min(dmc_fw_abs32(b.st.vbus_q16), b.cfg.vbus_max_q16)) << k;
     ASSERT_LT(b.out.mode, DMC_FW_MODE_COUNT);
     if (!b.out.pwm_enable) {
       ASSERT_EQ(b.out.duty_q15, 0);
