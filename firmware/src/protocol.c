@@ -19,12 +19,12 @@ static int32_t as_i32(uint32_t v) {
 static uint32_t as_u32(int32_t v) { return (uint32_t)v; } /* well defined: modulo 2^32 */
 
 uint16_t dmc_fw_crc16(const uint8_t* data, size_t len) {
-  uint16_t crc = 0xFFFFu;
+  uint32_t crc = 0xFFFFu; /* unsigned 32-bit arithmetic: no promotion to int */
   for (size_t i = 0; i < len; ++i) {
-    crc ^= (uint16_t)((uint16_t)data[i] << 8);
-    for (int b = 0; b < 8; ++b) crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
+    crc ^= (uint32_t)data[i] << 8;
+    for (int b = 0; b < 8; ++b) crc = ((crc & 0x8000u) ? ((crc << 1) ^ 0x1021u) : (crc << 1)) & 0xFFFFu;
   }
-  return crc;
+  return (uint16_t)crc;
 }
 
 static dmc_fw_rx_result check_header(const uint8_t* f, size_t len, size_t size, uint8_t type) {

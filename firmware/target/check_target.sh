@@ -52,12 +52,14 @@ if ! cmake -S "$here" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/arm-none-e
   cat "$workdir/configure.log" >&2
   die "configuring the target project failed (log: $workdir/configure.log)"
 fi
-if ! cmake --build "$build" >"$workdir/build.log" 2>&1; then
-  cat "$workdir/build.log" >&2
-  die "building the target project failed (log: $workdir/build.log)"
-fi
-elf=$build/vector_runner.elf
-[[ -f "$elf" ]] || die "no $elf after the build"
+build_target() { # build_target TARGET LOG
+  if ! cmake --build "$build" --target "$1" >"$2" 2>&1; then
+    cat "$2" >&2
+    die "building $1 for $dmc_cpu failed (log: $2)"
+  fi
+}
+# The controller objects first: they are checked before anything is linked against them.
+build_target dmc_fw_controller "$workdir/build_controller.log"
 mapfile -t objs <"$build/controller_objects.txt"
 [[ ${#objs[@]} -eq 2 ]] || die "expected the 2 controller objects in $build/controller_objects.txt"
 for o in "${objs[@]}"; do [[ -f "$o" ]] || die "controller object $o missing"; done
@@ -107,6 +109,11 @@ while IFS= read -r su; do
 done < <(find "$build/CMakeFiles/dmc_fw_controller.dir" -name '*.su' | sort)
 ((flash <= flash_budget)) || die "controller flash $flash bytes exceeds the $flash_budget-byte budget"
 ((ram == 0)) || die "the controller has $ram bytes of static data (.data/.bss): it must have no globals"
+
+build_target vector_runner.elf "$workdir/build_runner.log"
+grep -A3 'dmc_fw controller objects' "$workdir/build_runner.log" || true
+elf=$build/vector_runner.elf
+[[ -f "$elf" ]] || die "no $elf after the build"
 
 # --- 3. qemu run vs host run ------------------------------------------------------------------------------
 run_qemu() { # run_qemu OUTPUT LOG [extra qemu args...]

@@ -178,7 +178,7 @@ static void make_inputs(joint* J, const dmc_fw_outputs* prev, dmc_fw_inputs* in)
 /* A random command: usually in range, sometimes out of it (rejected, or accepted and clamped). */
 static void make_command(joint* J, uint32_t tick, dmc_fw_command* k) {
   const dmc_fw_config* c = &J->cfg;
-  if (!J->have_last || one_in(6u)) { /* the commanded mode changes now and then */
+  if (!J->have_last || one_in(4u)) { /* the commanded mode changes now and then */
     static const uint8_t modes[10] = {DMC_FW_MODE_OFF, DMC_FW_MODE_DAMP, DMC_FW_MODE_DAMP,
                                       DMC_FW_MODE_POSITION, DMC_FW_MODE_POSITION, DMC_FW_MODE_POSITION,
                                       DMC_FW_MODE_CURRENT_TORQUE, DMC_FW_MODE_CURRENT_TORQUE,
