@@ -17,6 +17,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 include(GNUInstallDirs)
+if(DMC_BUILD_TESTS)
+  enable_testing()  # before any add_subdirectory that registers tests
+endif()
 include(cmake/dmcFlags.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -50,7 +53,6 @@ if(DMC_BUILD_SIM)
 endif()
 
 if(DMC_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(DMC_BUILD_BENCH)

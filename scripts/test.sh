@@ -11,3 +11,5 @@ for preset in release sanitize; do
   echo "== $preset: tests"
   ctest --preset "$preset" -j "$jobs"
 done
+echo "== firmware cost on Cortex-M4 (qemu instruction count)"
+cmake --build --preset release --target fw_insn_count | grep -E 'bit-exact|steady|insn_per_joint_tick'

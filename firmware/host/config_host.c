@@ -1,5 +1,6 @@
 /* Physical (SI) configuration -> fixed-point dmc_fw_config. Host only (uses double and stdio). */
 #include "dmc_fw/config_host.h"
+#include "dmc_fw/fixed.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -108,13 +109,15 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
 
   const double rad_per_count = 2.0 * M_PI / (p->encoder_counts_per_rev * p->gear_ratio);
   c->rad_per_count_q48 = conv(&x, "encoder_counts_per_rev (rad per count)", rad_per_count, 48, 1e-12, 1e-5);
+  c->vel_per_count_q32 = conv(&x, "encoder_counts_per_rev (velocity per count per tick)", rad_per_count * rate, 32,
+                              1e-12, 0.49);
   const double max_step = p->encoder_max_speed / rad_per_count * dt;
   if (!(max_step >= 1.0 && max_step < 16384.0)) fail(&x, "encoder_max_speed", "gives an encoder step outside 1 .. 16383 counts per tick", p->encoder_max_speed);
   c->encoder_max_step = (int32_t)ceil(max_step);
   const double alpha = 1.0 - exp(-2.0 * M_PI * p->velocity_cutoff_hz * dt);
   if (!(p->velocity_cutoff_hz > 0.0)) fail(&x, "velocity_cutoff_hz", "must be > 0", p->velocity_cutoff_hz);
   c->vel_alpha_q30 = conv(&x, "velocity_cutoff_hz (alpha)", alpha, 30, 1e-9, 1.0);
-  c->amp_per_count_q24 = conv(&x, "adc_amp_per_count", p->adc_amp_per_count, 24, 1e-7, 100.0);
+  c->amp_per_count_q24 = conv(&x, "adc_amp_per_count", p->adc_amp_per_count, 24, 1e-7, 0.2499);
   if (!(p->adc_max_counts >= 1.0 && p->adc_max_counts <= 65535.0)) fail(&x, "adc_max_counts", "must be 1 .. 65535", p->adc_max_counts);
   if (!(p->adc_offset_counts > 0.0 && p->adc_offset_counts < p->adc_max_counts)) fail(&x, "adc_offset_counts", "must be inside the ADC range", p->adc_offset_counts);
   c->adc_max = (int32_t)p->adc_max_counts;
@@ -123,7 +126,7 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
   if (c->adc_offset_tolerance < 0) fail(&x, "adc_offset_tolerance_counts", "must be >= 0", p->adc_offset_tolerance_counts);
   c->adc_calibration_ticks = (int32_t)ticks(&x, "adc_calibration_s", p->adc_calibration_s, rate, 65535.0);
   if (c->adc_calibration_ticks < 1) fail(&x, "adc_calibration_s", "must cover at least one tick", p->adc_calibration_s);
-  c->volt_per_count_q24 = conv(&x, "vbus_volt_per_count", p->vbus_volt_per_count, 24, 1e-6, 100.0);
+  c->volt_per_count_q24 = conv(&x, "vbus_volt_per_count", p->vbus_volt_per_count, 24, 1e-6, 0.2499);
 
   c->inv_kt_r_q16 = conv(&x, "torque_constant * gear_ratio (1/(Kt r))", 1.0 / kt_r, 16, 1e-4, 30000.0);
   c->kt_r_q16 = conv(&x, "torque_constant * gear_ratio", kt_r, 16, 1e-4, 30000.0);
@@ -138,14 +141,14 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
   c->duty_max_q15 = (int32_t)floor(p->duty_max * 32768.0 + 0.5);
   if (!(p->duty_max > 0.0 && p->duty_max < 1.0)) fail(&x, "duty_max", "must be in (0, 1)", p->duty_max);
 
-  c->current_max_q16 = conv(&x, "current_max", p->current_max, 16, 1e-3, 10000.0);
+  c->current_max_q16 = conv(&x, "current_max", p->current_max, 16, 1e-3, 8000.0);
   c->current_continuous_q16 = conv(&x, "current_continuous", p->current_continuous, 16, 1e-3, p->current_max);
   c->current_trip_q16 = conv(&x, "current_trip", p->current_trip, 16, p->current_max, 10000.0);
   c->torque_max_q16 = conv(&x, "torque_max", p->torque_max, 16, 1e-3, 30000.0);
-  c->q_min_q24 = conv(&x, "q_min", p->q_min, 24, -127.0, 127.0);
-  c->q_max_q24 = conv(&x, "q_max", p->q_max, 24, -127.0, 127.0);
+  c->q_min_q24 = conv(&x, "q_min", p->q_min, 24, -64.0, 64.0);
+  c->q_max_q24 = conv(&x, "q_max", p->q_max, 24, -64.0, 64.0);
   if (!(p->q_min < p->q_max)) fail(&x, "q_min", "must be < q_max", p->q_min);
-  c->q_margin_q24 = conv(&x, "q_margin", p->q_margin, 24, 0.0, 10.0);
+  c->q_margin_q24 = conv(&x, "q_margin", p->q_margin, 24, 0.0, 16.0);
   c->dq_max_q16 = conv(&x, "dq_max", p->dq_max, 16, 1e-3, 255.0);
   c->kp_max_q16 = conv(&x, "kp_max", p->kp_max, 16, 0.0, 30000.0);
   c->kd_max_q16 = conv(&x, "kd_max", p->kd_max, 16, 0.0, 30000.0);
@@ -156,6 +159,7 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
     fail(&x, "i2t_limit / i2t_trip", "need 0 < i2t_limit <= i2t_trip < 1e7 A^2 s", p->i2t_limit);
   c->i2t_limit_q16 = (int64_t)floor(ldexp(p->i2t_limit * rate, 16) + 0.5);
   c->i2t_trip_q16 = (int64_t)floor(ldexp(p->i2t_trip * rate, 16) + 0.5);
+  c->i2_continuous_q16 = dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16);
 
   c->inv_tick_rate_q32 = (int32_t)floor(ldexp(1.0 / rate, 32) + 0.5);
   c->watchdog_ticks = ticks(&x, "watchdog_s", p->watchdog_s, rate, 4.0e9);

@@ -29,22 +29,29 @@ int dmc_fw_config_check(const dmc_fw_config* c) {
   if (c == NULL || c->magic != DMC_FW_CONFIG_MAGIC) return -1;
   if (c->tick_rate_hz <= 0 || c->adc_max <= 0 || c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535)
     return -1;
-  if (c->rad_per_count_q48 <= 0 || c->encoder_max_step <= 0 || c->amp_per_count_q24 <= 0 || c->volt_per_count_q24 <= 0)
+  /* Sensor scales bound every measured signal by construction (so the tick needs no saturation there):
+   * |i| < 65535 * 0.25 A, V_bus < 65535 * 0.25 V, |raw velocity| < 16384 * 2^31 / 2^32 rad/s < 2^29 Q16. */
+  if (c->rad_per_count_q48 <= 0 || c->vel_per_count_q32 <= 0 || c->encoder_max_step <= 0 ||
+      c->encoder_max_step >= 16384 || c->amp_per_count_q24 <= 0 || c->amp_per_count_q24 >= (1 << 22) ||
+      c->volt_per_count_q24 <= 0 || c->volt_per_count_q24 >= (1 << 22))
     return -1;
   if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return -1;
   if (c->inv_kt_r_q16 <= 0 || c->kt_r_q16 <= 0 || c->ke_r_q16 < 0 || c->resistance_q16 < 0) return -1;
   if (c->pi_kp_q16 < 0 || c->pi_ki_q16 < 0 || c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return -1;
-  if (c->current_max_q16 <= 0 || c->current_continuous_q16 <= 0 || c->current_continuous_q16 > c->current_max_q16 ||
-      c->current_trip_q16 < c->current_max_q16)
+  if (c->current_max_q16 <= 0 || c->current_max_q16 > (int32_t)(8000 * 65536) || c->current_continuous_q16 <= 0 ||
+      c->current_continuous_q16 > c->current_max_q16 || c->current_trip_q16 < c->current_max_q16 ||
+      c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
     return -1;
   if (c->torque_max_q16 <= 0 || c->q_min_q24 >= c->q_max_q24 || c->q_margin_q24 < 0 || c->dq_max_q16 <= 0) return -1;
+  if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24) || c->q_margin_q24 > (16 << 24)) return -1;
   if (c->kp_max_q16 < 0 || c->kd_max_q16 < 0 || c->damp_kd_q16 < 0) return -1;
   /* Bus voltage bounds keep v * 256 inside int32 for the duty division. */
   if (c->vbus_min_q16 <= 0 || c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return -1;
-  if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16) return -1;
-  /* dq_max < 2^24 (256 rad/s), extrapolation < 2^12 ticks and inv_tick_rate < 2^24 (rate > 256 Hz) keep
-   * the reference extrapolation product dq * t * inv_rate below 2^60. */
+  if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return -1;
+  /* The per-tick reference step dq_max * dt must fit Q40 in int32 (78 rad/s at 40 kHz), and
+   * extrapolation_ticks < 2^12 keeps step * t inside int64. */
   if (c->dq_max_q16 >= (1 << 24) || c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return -1;
+  if ((int64_t)c->dq_max_q16 * c->inv_tick_rate_q32 >= ((int64_t)1 << 39)) return -1;
   if (c->extrapolation_ticks >= 4096u || c->blend_ticks > 32767u) return -1;
   if (c->overcurrent_ticks == 0 || c->adc_saturation_ticks == 0 || c->watchdog_ticks == 0) return -1;
   return 0;
@@ -67,7 +74,7 @@ void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int3
 }
 
 void dmc_fw_clear_faults(dmc_fw_state* s) {
-  s->faults &= DMC_FW_FAULT_CONFIG; /* a bad configuration stays a fault until re-initialized */
+  s->faults &= DMC_FW_PERMANENT_FAULTS; /* a wrong angle or offset stays a fault until re-initialized */
   s->overcurrent_count = 0;
   s->adc_rail_count = 0;
 }
@@ -77,63 +84,83 @@ void dmc_fw_clear_faults(dmc_fw_state* s) {
 static void sense(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, bool* arith) {
   /* Encoder: signed 16-bit difference handles the counter wrap; multi-turn position is accumulated. */
   const uint16_t d = (uint16_t)(in->encoder - s->enc_last);
-  const int32_t step = d >= 0x8000u ? (int32_t)d - 0x10000 : (int32_t)d;
   s->enc_last = in->encoder;
-  if (step > c->encoder_max_step || step < -c->encoder_max_step) s->faults |= DMC_FW_FAULT_ENCODER_JUMP;
-  s->enc_count = dmc_fw_sat32((int64_t)s->enc_count + step, arith);
-  const int32_t q_prev = s->q_q24;
-  const int64_t dq24 = dmc_fw_round_shift((int64_t)s->enc_count * c->rad_per_count_q48, 24);
-  s->q_q24 = dmc_fw_sat32((int64_t)s->q0_q24 + dq24, arith);
-  /* Velocity: difference times the tick rate (Q24 rad/s -> Q16), then a first-order low-pass. */
-  const int32_t raw = dmc_fw_sat32(dmc_fw_round_shift(((int64_t)s->q_q24 - q_prev) * c->tick_rate_hz, 8), arith);
-  const int64_t err = (int64_t)raw - s->dq_q16;
-  s->dq_q16 = dmc_fw_sat32(s->dq_q16 + dmc_fw_round_shift(err * c->vel_alpha_q30, 30), arith);
+  int32_t step = d >= 0x8000u ? (int32_t)d - 0x10000 : (int32_t)d;
+  if (step > c->encoder_max_step || step < -c->encoder_max_step) {
+    s->faults |= DMC_FW_FAULT_ENCODER_JUMP;
+    step = step > 0 ? c->encoder_max_step : -c->encoder_max_step; /* keeps the velocity bounded */
+  }
+  /* |step| <= encoder_max_step < 2^14: a 32-bit range test replaces a 64-bit saturation. */
+  if (s->enc_count > INT32_MAX - 16384 || s->enc_count < INT32_MIN + 16384) *arith = true;
+  else s->enc_count += step;
+  const int64_t moved = dmc_fw_round_shift((int64_t)s->enc_count * c->rad_per_count_q48, 24);
+  s->q_q24 = dmc_fw_sat32((int64_t)s->q0_q24 + moved, arith);
+  /* Velocity: the encoder step times the velocity of one count per tick, then a first-order low-pass.
+   * |raw| < 2^29 (config check) and the filter output stays within its inputs' range: no saturation. */
+  const int32_t raw = (int32_t)dmc_fw_round_shift((int64_t)step * c->vel_per_count_q32, 16);
+  const int32_t err = raw - s->dq_q16;
+  s->dq_q16 += (int32_t)dmc_fw_round_shift((int64_t)err * c->vel_alpha_q30, 30);
 
   /* Current: offset calibrated while the bridge is off at start-up. */
   const int32_t adc = in->adc_current;
   if (s->calibration_left != 0u) {
-    s->adc_sum += adc;
+    s->adc_sum += (uint32_t)adc; /* <= 65535 ticks * 65535 counts: fits uint32 */
     if (--s->calibration_left == 0u) {
-      const int32_t n = c->adc_calibration_ticks;
-      s->adc_offset = (s->adc_sum + n / 2) / n;
+      const uint32_t n = (uint32_t)c->adc_calibration_ticks;
+      s->adc_offset = (int32_t)((s->adc_sum + n / 2u) / n);
       const int32_t dev = s->adc_offset - c->adc_offset_nominal;
       if (dev > c->adc_offset_tolerance || dev < -c->adc_offset_tolerance) s->faults |= DMC_FW_FAULT_CALIBRATION;
     }
   }
-  if (adc <= 0 || adc >= c->adc_max) {
+  if ((uint32_t)(adc - 1) >= (uint32_t)(c->adc_max - 1)) { /* adc <= 0 or adc >= adc_max, one compare */
     inc16(&s->adc_rail_count);
     if (s->adc_rail_count >= c->adc_saturation_ticks) s->faults |= DMC_FW_FAULT_ADC_SATURATION;
   } else {
     s->adc_rail_count = 0;
   }
-  s->i_q16 = dmc_fw_sat32(dmc_fw_round_shift((int64_t)(adc - s->adc_offset) * c->amp_per_count_q24, 8), arith);
-  s->vbus_q16 = dmc_fw_sat32(dmc_fw_round_shift((int64_t)in->adc_vbus * c->volt_per_count_q24, 8), arith);
+  /* Bounded by the config check: |adc - offset| < 2^16 counts times < 2^22 (Q24) -> < 2^30 in Q16. */
+  s->i_q16 = (int32_t)dmc_fw_round_shift((int64_t)(adc - s->adc_offset) * c->amp_per_count_q24, 8);
+  /* The bus voltage moves slowly: sampled in the 2.5 kHz supervision slot (and on every tick while the
+   * offset is calibrated, so it is valid before the bridge is first enabled), with the voltage limit
+   * derived from it. The voltage used for control is bounded by vbus_max (<= 120 V): an over-reading ADC
+   * raises the overvoltage fault, and the bound keeps v * 256 inside int32 in the duty division. */
+  if ((s->tick & 15u) == 0u || s->calibration_left != 0u) {
+    s->vbus_q16 = (int32_t)dmc_fw_round_shift((int64_t)in->adc_vbus * c->volt_per_count_q24, 8);
+    s->vbus_ctl_q16 = s->vbus_q16 > c->vbus_max_q16 ? c->vbus_max_q16 : s->vbus_q16;
+    s->v_max_q16 = (int32_t)dmc_fw_round_shift((int64_t)s->vbus_ctl_q16 * c->duty_max_q15, 15);
+  }
 }
 
 /* Over-current, I^2 t, bus voltage and watchdog. Returns true when the current limit must be derated. */
 static bool protect(dmc_fw_state* s, const dmc_fw_config* c) {
-  if (s->calibration_left == 0u) {
-    if (s->vbus_q16 < c->vbus_min_q16) s->faults |= DMC_FW_FAULT_UNDERVOLTAGE;
-    if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
-  }
-  if (dmc_fw_abs32(s->i_q16) > c->current_trip_q16) {
+  if (s->i_q16 > c->current_trip_q16 || s->i_q16 < -c->current_trip_q16) {
     inc16(&s->overcurrent_count);
     if (s->overcurrent_count >= c->overcurrent_ticks) s->faults |= DMC_FW_FAULT_OVERCURRENT;
   } else {
     s->overcurrent_count = 0;
   }
-  /* I^2 t in A^2 ticks above the continuous rating; bounded at 0 and at twice the trip level. */
-  const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
-  const int64_t ic2 = dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16);
-  s->i2t_q16 += i2 - ic2;
-  if (s->i2t_q16 < 0) s->i2t_q16 = 0;
-  if (s->i2t_q16 > 2 * c->i2t_trip_q16) s->i2t_q16 = 2 * c->i2t_trip_q16;
-  if (s->i2t_q16 > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
-
-  if (s->ticks_since_cmd != UINT32_MAX) ++s->ticks_since_cmd;
-  if (s->have_cmd && s->cmd.mode != DMC_FW_MODE_OFF && s->ticks_since_cmd > c->watchdog_ticks)
+  /* Slow supervision every 16th tick (2.5 kHz at 40 kHz, i.e. at most 0.4 ms late): bus voltage (the
+   * bridge's own comparators act within a PWM period) and I^2 t in A^2 ticks above the continuous rating,
+   * bounded at 0 and at twice the trip level; heating has time constants of seconds, so the increment is
+   * scaled by 16: the same A^2 s budget at a sixteenth of the cost. */
+  if ((s->tick & 15u) == 0u) {
+    if (s->calibration_left == 0u) {
+      if (s->vbus_q16 < c->vbus_min_q16) s->faults |= DMC_FW_FAULT_UNDERVOLTAGE;
+      if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
+    }
+    const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
+    int64_t acc = s->i2t_q16 + (i2 - c->i2_continuous_q16) * 16;
+    if (acc < 0) acc = 0;
+    if (acc > 2 * c->i2t_trip_q16) acc = 2 * c->i2t_trip_q16;
+    s->i2t_q16 = acc;
+    if (acc > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
+    s->derate = acc > c->i2t_limit_q16;
+  }
+  /* Watchdog: the counter stops one past the limit; only an active command arms it. */
+  if (s->ticks_since_cmd <= c->watchdog_ticks) ++s->ticks_since_cmd;
+  if (s->ticks_since_cmd > c->watchdog_ticks && s->have_cmd && s->cmd.mode != DMC_FW_MODE_OFF)
     s->faults |= DMC_FW_FAULT_WATCHDOG;
-  return s->i2t_q16 > c->i2t_limit_q16;
+  return s->derate != 0u;
 }
 
 /* ---- control ---------------------------------------------------------------------------------------- */
@@ -159,17 +186,26 @@ static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_
   if (mode != DMC_FW_MODE_POSITION && mode != DMC_FW_MODE_CURRENT_TORQUE) return 0;
   /* First-order hold of the position reference (see the design note at the top). */
   const uint32_t t = s->ticks_since_cmd < c->extrapolation_ticks ? s->ticks_since_cmd : c->extrapolation_ticks;
-  const int64_t ext = dmc_fw_round_shift((int64_t)k->dq_ref_q16 * (int64_t)t * c->inv_tick_rate_q32, 24);
-  int32_t q_ref = dmc_fw_sat32((int64_t)k->q_ref_q24 + ext, arith);
-  bool hit = false;
-  q_ref = dmc_fw_clamp(q_ref, c->q_min_q24, c->q_max_q24, &hit);
-  if (hit) *limits |= DMC_FW_LIMIT_POSITION;
-  /* Errors saturated to int32 so that gain * error stays below 2^62 for any gain. */
-  const int64_t e_q = dmc_fw_sat32((int64_t)q_ref - s->q_q24, arith);
-  const int64_t e_dq = dmc_fw_sat32((int64_t)k->dq_ref_q16 - s->dq_q16, arith);
-  int64_t i = dmc_fw_round_shift(k->kp_q16 * e_q, 24) + dmc_fw_round_shift(k->kd_q16 * e_dq, 16);
-  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i += dmc_fw_round_shift((int64_t)k->tau_ref_q16 * c->inv_kt_r_q16, 16);
-  return dmc_fw_sat32(i, arith);
+  /* |q_ref| <= 64 rad (config check) and |ext| < 2^27 (8 rad): the sum fits int32. */
+  const int32_t ext = (int32_t)dmc_fw_round_shift((int64_t)s->q_step_q40 * (int32_t)t, 16);
+  const int32_t q_ext = k->q_ref_q24 + ext;
+  int32_t q_ref;
+  if (q_ext > c->q_max_q24) {
+    q_ref = c->q_max_q24;
+    *limits |= DMC_FW_LIMIT_POSITION;
+  } else if (q_ext < c->q_min_q24) {
+    q_ref = c->q_min_q24;
+    *limits |= DMC_FW_LIMIT_POSITION;
+  } else {
+    q_ref = q_ext;
+  }
+  /* Errors saturated to int32: every gain product is one 32x32 -> 64 multiply, below 2^62. */
+  const int32_t e_q = dmc_fw_sat32((int64_t)q_ref - s->q_q24, arith);
+  const int32_t e_dq = k->dq_ref_q16 - s->dq_q16; /* |dq_ref| < 2^24, |dq| < 2^29 */
+  /* Q32 products summed, rounded once to Q16 (P * e_q is Q40: brought to Q32 first). */
+  int64_t i32 = dmc_fw_round_shift((int64_t)k->kp_q16 * e_q, 8) + (int64_t)k->kd_q16 * e_dq;
+  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i32 += (int64_t)k->tau_ref_q16 * c->inv_kt_r_q16;
+  return dmc_fw_sat32(dmc_fw_round_shift(i32, 16), arith);
 }
 
 void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
@@ -227,24 +263,23 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
   int32_t v = 0;
   int32_t duty = 0;
   if (current_controlled(mode)) {
-    /* The bus voltage used for control is bounded by vbus_max (<= 120 V): an over-reading ADC raises the
-     * overvoltage fault, and this bound keeps v * 256 inside int32 in the duty division below. */
-    const int32_t vbus = s->vbus_q16 < 0 ? 0 : (s->vbus_q16 > c->vbus_max_q16 ? c->vbus_max_q16 : s->vbus_q16);
-    const int32_t v_max = dmc_fw_sat32(dmc_fw_round_shift((int64_t)vbus * c->duty_max_q15, 15), &arith);
-    const int64_t e = dmc_fw_sat32((int64_t)s->i_ref_q16 - s->i_q16, &arith);
-    const int64_t ff = dmc_fw_round_shift((int64_t)c->resistance_q16 * s->i_ref_q16, 16) +
-                       dmc_fw_round_shift((int64_t)c->ke_r_q16 * s->dq_q16, 16);
-    const int64_t v_raw = ff + dmc_fw_round_shift(c->pi_kp_q16 * e, 16) + s->integ_q16;
-    hit = false;
-    v = dmc_fw_clamp(dmc_fw_sat32(v_raw, &arith), -v_max, v_max, &hit);
+    const int32_t vbus = s->vbus_ctl_q16;
+    const int32_t v_max = s->v_max_q16;
+    const int32_t e = s->i_ref_q16 - s->i_q16; /* |i_ref| <= 8000 A, |i| < 16384 A: inside int32 */
+    /* R i_ref + Ke r dq + Kp e: Q32 products summed, rounded once. */
+    const int64_t v32 = (int64_t)c->resistance_q16 * s->i_ref_q16 + (int64_t)c->ke_r_q16 * s->dq_q16 +
+                        (int64_t)c->pi_kp_q16 * e;
+    const int64_t v_raw = dmc_fw_round_shift(v32, 16) + s->integ_q16;
+    hit = v_raw > v_max || v_raw < -v_max;
+    v = v_raw > v_max ? v_max : (v_raw < -v_max ? -v_max : (int32_t)v_raw);
     if (hit) limits |= DMC_FW_LIMIT_VOLTAGE;
-    const int64_t di = dmc_fw_round_shift(c->pi_ki_q16 * e, 16);
+    const int64_t di = dmc_fw_round_shift((int64_t)c->pi_ki_q16 * e, 16);
     if (hit && ((v_raw > 0) == (di > 0))) {
       limits |= DMC_FW_LIMIT_INTEGRATOR; /* saturated and the error pushes further: hold */
     } else {
-      bool ihit = false;
-      s->integ_q16 = dmc_fw_clamp(dmc_fw_sat32((int64_t)s->integ_q16 + di, &arith), -v_max, v_max, &ihit);
-      if (ihit) limits |= DMC_FW_LIMIT_INTEGRATOR;
+      const int64_t integ = (int64_t)s->integ_q16 + di;
+      if (integ > v_max || integ < -v_max) limits |= DMC_FW_LIMIT_INTEGRATOR;
+      s->integ_q16 = integ > v_max ? v_max : (integ < -v_max ? -v_max : (int32_t)integ);
     }
     /* duty = v / vbus in Q15: (v * 2^8) / (vbus >> 7); |v| <= 120 V keeps v * 256 inside int32. */
     const int32_t den = vbus >> 7;
@@ -311,6 +346,8 @@ dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const u
   if (hit) lim |= DMC_FW_LIMIT_GAIN;
   s->cmd = k;
   s->cmd_limits = lim;
+  /* dq_ref * dt in Q40 (config check bounds it inside int32). */
+  s->q_step_q40 = (int32_t)dmc_fw_round_shift((int64_t)k.dq_ref_q16 * c->inv_tick_rate_q32, 8);
   s->ticks_since_cmd = 0;
   s->have_cmd = 1;
   inc16(&s->rx.accepted);

@@ -18,11 +18,17 @@ static int32_t as_i32(uint32_t v) {
 }
 static uint32_t as_u32(int32_t v) { return (uint32_t)v; } /* well defined: modulo 2^32 */
 
+/* CRC-16/CCITT-FALSE, four bits at a time from a 16-entry table (32 bytes of flash, ~5x fewer
+ * instructions per byte than the bitwise loop). Entry k is the CRC register after shifting the nibble k
+ * through the polynomial 0x1021. */
+static const uint16_t crc_nibble[16] = {0x0000u, 0x1021u, 0x2042u, 0x3063u, 0x4084u, 0x50A5u, 0x60C6u, 0x70E7u,
+                                        0x8108u, 0x9129u, 0xA14Au, 0xB16Bu, 0xC18Cu, 0xD1ADu, 0xE1CEu, 0xF1EFu};
+
 uint16_t dmc_fw_crc16(const uint8_t* data, size_t len) {
   uint32_t crc = 0xFFFFu; /* unsigned 32-bit arithmetic: no promotion to int */
   for (size_t i = 0; i < len; ++i) {
-    crc ^= (uint32_t)data[i] << 8;
-    for (int b = 0; b < 8; ++b) crc = ((crc & 0x8000u) ? ((crc << 1) ^ 0x1021u) : (crc << 1)) & 0xFFFFu;
+    crc = ((crc << 4) & 0xFFFFu) ^ crc_nibble[((crc >> 12) ^ ((uint32_t)data[i] >> 4)) & 0xFu];
+    crc = ((crc << 4) & 0xFFFFu) ^ crc_nibble[((crc >> 12) ^ (uint32_t)data[i]) & 0xFu];
   }
   return (uint16_t)crc;
 }

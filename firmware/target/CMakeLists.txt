@@ -52,9 +52,20 @@ target_compile_options(vector_runner.elf PRIVATE ${dmc_fw_cflags})
 # startup.c defines memcpy/memset: keep GCC from turning their loops back into calls to themselves.
 set_source_files_properties(startup.c PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-distribute-patterns;-fno-builtin")
 target_link_options(vector_runner.elf PRIVATE ${dmc_cpu_flags} -nostdlib -nostartfiles
-                    -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/vector_runner.map
-                    -Wl,--no-warn-rwx-segments)
+                    -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/vector_runner.map)
 set_target_properties(vector_runner.elf PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+
+# Steady-state programs for the instruction counter: one joint held in one mode (steady_runner.c).
+foreach(mode CURRENT_TORQUE POSITION DAMP OFF)
+  string(TOLOWER ${mode} m)
+  add_executable(steady_${m}.elf steady_runner.c startup.c semihost.c $<TARGET_OBJECTS:dmc_fw_controller>)
+  target_include_directories(steady_${m}.elf PRIVATE ${fw_dir}/include ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(steady_${m}.elf PRIVATE DMC_FW_TARGET=1 DMC_STEADY_MODE=DMC_FW_MODE_${mode})
+  target_compile_options(steady_${m}.elf PRIVATE ${dmc_fw_cflags})
+  target_link_options(steady_${m}.elf PRIVATE ${dmc_cpu_flags} -nostdlib -nostartfiles
+                      -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+  set_target_properties(steady_${m}.elf PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+endforeach()
 
 # Where the objects are, for check_target.sh (nm -u, size) and for people.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/controller_objects.txt

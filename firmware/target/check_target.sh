@@ -12,6 +12,8 @@
 #    64-bit division helpers, no libc), have no .data/.bss, and take <= 8192 bytes of flash (text+rodata);
 # 3. runs vector_runner.elf under qemu and the host runner; the outputs must be identical byte for byte;
 # 4. m4: reruns with the plugin counting instructions in [__dmc_fw_tick_text_start, __dmc_fw_tick_text_end)
+#    (scenario average), then runs steady_<mode>.elf for every mode counting the whole controller text;
+#    insn_per_joint_tick is the worst steady mode
 #    and prints insn_per_joint_tick (in-range instructions / (ticks * joints)).
 set -euo pipefail
 
@@ -33,7 +35,8 @@ repo=$(cd "$here/../.." && pwd)
 flash_budget=8192
 qemu_timeout=${DMC_QEMU_TIMEOUT:-300}
 
-for tool in cmake arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size qemu-system-arm cmp; do
+cmake=${DMC_CMAKE:-cmake} # ctest passes its own cmake
+for tool in "$cmake" arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size qemu-system-arm cmp; do
   command -v "$tool" >/dev/null || die "'$tool' not found in PATH"
 done
 [[ -x "$host_runner" ]] || die "host runner '$host_runner' is not an executable"
@@ -47,13 +50,17 @@ echo "== $cpu: $dmc_cpu on qemu $machine, work directory $workdir"
 # --- 1. build ---------------------------------------------------------------------------------------------
 # The host build's flags (e.g. sanitizers from the environment) must not leak into the bare-metal build.
 unset CFLAGS CPPFLAGS LDFLAGS CC
-if ! cmake -S "$here" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/arm-none-eabi.cmake" -DDMC_CPU="$dmc_cpu" \
-     >"$workdir/configure.log" 2>&1; then
+generator=()
+if [[ ! -f "$build/CMakeCache.txt" && -z "${CMAKE_GENERATOR:-}" ]] && command -v ninja >/dev/null; then
+  generator=(-G Ninja)
+fi
+if ! "$cmake" -S "$here" -B "$build" "${generator[@]}" -DCMAKE_TOOLCHAIN_FILE="$repo/cmake/arm-none-eabi.cmake" \
+     -DDMC_CPU="$dmc_cpu" >"$workdir/configure.log" 2>&1; then
   cat "$workdir/configure.log" >&2
   die "configuring the target project failed (log: $workdir/configure.log)"
 fi
 build_target() { # build_target TARGET LOG
-  if ! cmake --build "$build" --target "$1" >"$2" 2>&1; then
+  if ! "$cmake" --build "$build" --target "$1" >"$2" 2>&1; then
     cat "$2" >&2
     die "building $1 for $dmc_cpu failed (log: $2)"
   fi
@@ -111,6 +118,9 @@ done < <(find "$build/CMakeFiles/dmc_fw_controller.dir" -name '*.su' | sort)
 ((ram == 0)) || die "the controller has $ram bytes of static data (.data/.bss): it must have no globals"
 
 build_target vector_runner.elf "$workdir/build_runner.log"
+if [[ "$cpu" == m4 ]]; then
+  for m in current_torque position damp off; do build_target "steady_$m.elf" "$workdir/build_steady_$m.log"; done
+fi
 grep -A3 'dmc_fw controller objects' "$workdir/build_runner.log" || true
 elf=$build/vector_runner.elf
 [[ -f "$elf" ]] || die "no $elf after the build"
@@ -154,8 +164,7 @@ compare() { # compare REFERENCE OTHER LABEL
   echo "$msg" >&2
   if [[ -n "$line" ]]; then
     echo "first differing line $line:" >&2
-    echo "  host:   $(sed -n "${line}p" "$ref")" >&2
-    echo "  $label: $(sed -n "${line}p" "$other")" >&2
+    printf '  %-10s %s\n' "host:" "$(sed -n "${line}p" "$ref")" "$label:" "$(sed -n "${line}p" "$other")" >&2
   fi
   die "$label output differs from the host output ($ref vs $other)"
 }
@@ -188,6 +197,30 @@ if [[ "$cpu" == m4 ]]; then
   echo "tick text range: [0x$start, 0x$end) ($((0x$end - 0x$start)) bytes)"
   echo "insns_in_range: $in_range"
   echo "insns_total: $total"
-  awk -v n="$in_range" -v t="$ticks" -v j="$joints" 'BEGIN {printf "insn_per_joint_tick: %.1f\n", n / (t * j)}'
+  awk -v n="$in_range" -v t="$ticks" -v j="$joints" \
+    'BEGIN {printf "insn_per_joint_tick_scenario: %.1f (mixed modes and faults, tick code only)\n", n / (t * j)}'
+  # The figure that matters for a board's budget: the worst steady mode, with the whole controller counted
+  # (tick, command validation, frame decoding and CRC; the runner even encodes its frames on the target).
+  worst=0
+  for m in current_torque position damp off; do
+    elf=$build/steady_$m.elf
+    [[ -f "$elf" ]] || die "no $elf after the build"
+    s_start=$(addr __dmc_fw_text_start) s_end=$(addr __dmc_fw_text_end)
+    [[ -n "$s_start" && -n "$s_end" ]] || die "cannot read the __dmc_fw_text_* addresses of $elf"
+    plugin_log=$workdir/plugin_$m.log
+    rm -f "$plugin_log"
+    rc=0
+    run_qemu "$workdir/steady_$m.txt" "$workdir/qemu_steady_$m.log" -plugin "$plugin,start=0x$s_start,end=0x$s_end" \
+      -d plugin -D "$plugin_log" || rc=$?
+    ((rc == 0)) || { cat "$workdir/qemu_steady_$m.log" >&2; die "steady run '$m' failed with status $rc"; }
+    grep -q '^steady ok$' "$workdir/steady_$m.txt" || die "steady run '$m' left its mode or faulted"
+    n=$(awk '$1 == "insns_in_range:" {print $2}' "$plugin_log")
+    t=$(sed -n 's/^ticks: \([0-9]*\) joints: 1$/\1/p' "$workdir/steady_$m.txt")
+    [[ -n "$n" && -n "$t" ]] || die "no count for steady run '$m'"
+    per=$(awk -v n="$n" -v t="$t" 'BEGIN {printf "%.1f", n / t}')
+    echo "steady $m: $per insn per tick (controller incl. 500 Hz frame handling)"
+    worst=$(awk -v a="$worst" -v b="$per" 'BEGIN {print (b > a) ? b : a}')
+  done
+  echo "insn_per_joint_tick: $worst"
 fi
 echo "check_target: $cpu OK"

@@ -115,6 +115,7 @@ static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
             (unsigned)c->reserved[2]);
     p32(f, "tick_rate_hz", c->tick_rate_hz);
     p32(f, "rad_per_count_q48", c->rad_per_count_q48);
+    p32(f, "vel_per_count_q32", c->vel_per_count_q32);
     p32(f, "encoder_max_step", c->encoder_max_step);
     p32(f, "vel_alpha_q30", c->vel_alpha_q30);
     p32(f, "amp_per_count_q24", c->amp_per_count_q24);
@@ -144,6 +145,7 @@ static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
     p32(f, "vbus_min_q16", c->vbus_min_q16);
     p32(f, "vbus_max_q16", c->vbus_max_q16);
     p64(f, "i2t_limit_q16", c->i2t_limit_q16);
+    p64(f, "i2_continuous_q16", c->i2_continuous_q16);
     p64(f, "i2t_trip_q16", c->i2t_trip_q16);
     p32(f, "inv_tick_rate_q32", c->inv_tick_rate_q32);
     pu32(f, "watchdog_ticks", c->watchdog_ticks);

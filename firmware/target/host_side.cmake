@@ -40,10 +40,12 @@ if(DMC_ARM_GCC AND DMC_QEMU_ARM)
     add_test(NAME target.cortex_${cpu}
              COMMAND bash ${dmc_fw_target_dir}/check_target.sh ${cpu} $<TARGET_FILE:dmc_fw_vector_runner>
                      $<TARGET_FILE:dmc_qemu_insn_plugin> ${CMAKE_CURRENT_BINARY_DIR}/target_${cpu})
-    set_tests_properties(target.cortex_${cpu} PROPERTIES LABELS "target" TIMEOUT 900)
+    set_tests_properties(target.cortex_${cpu} PROPERTIES LABELS "target" TIMEOUT 900
+                         ENVIRONMENT "DMC_CMAKE=${CMAKE_COMMAND}")
   endforeach()
   add_custom_target(fw_insn_count
-    COMMAND bash ${dmc_fw_target_dir}/check_target.sh m4 $<TARGET_FILE:dmc_fw_vector_runner>
+    COMMAND ${CMAKE_COMMAND} -E env DMC_CMAKE=${CMAKE_COMMAND}
+            bash ${dmc_fw_target_dir}/check_target.sh m4 $<TARGET_FILE:dmc_fw_vector_runner>
             $<TARGET_FILE:dmc_qemu_insn_plugin> ${CMAKE_CURRENT_BINARY_DIR}/target_insn_count
     DEPENDS dmc_fw_vector_runner dmc_qemu_insn_plugin
     COMMENT "Cortex-M4 instruction count of the joint-controller tick (qemu mps2-an386)"

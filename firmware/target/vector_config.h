@@ -12,7 +12,7 @@
 
 /* The generator wrote every field of this layout; a changed struct needs a regenerated header. */
 _Static_assert(DMC_FW_CONFIG_MAGIC == 0x444D4301u, "vector_config.h: config layout version changed");
-_Static_assert(sizeof(dmc_fw_config) == 168, "vector_config.h: dmc_fw_config changed");
+_Static_assert(sizeof(dmc_fw_config) == 184, "vector_config.h: dmc_fw_config changed");
 
 static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
   { /* hip pitch: gear 240.0, 492 Nm */
@@ -21,6 +21,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
     .rad_per_count_q48 = 1799071694,
+    .vel_per_count_q32 = 1098066219,
     .encoder_max_step = 157,
     .vel_alpha_q30 = 81104820,
     .amp_per_count_q24 = 1024000,
@@ -50,6 +51,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .vbus_min_q16 = 2621440,
     .vbus_max_q16 = 6225920,
     .i2t_limit_q16 = INT64_C(786432000000),
+    .i2_continuous_q16 = INT64_C(58982400),
     .i2t_trip_q16 = INT64_C(1572864000000),
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
@@ -64,6 +66,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
     .rad_per_count_q48 = 1799071694,
+    .vel_per_count_q32 = 1098066219,
     .encoder_max_step = 157,
     .vel_alpha_q30 = 81104820,
     .amp_per_count_q24 = 1024000,
@@ -93,6 +96,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .vbus_min_q16 = 2621440,
     .vbus_max_q16 = 6225920,
     .i2t_limit_q16 = INT64_C(786432000000),
+    .i2_continuous_q16 = INT64_C(58982400),
     .i2t_trip_q16 = INT64_C(1572864000000),
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
@@ -107,6 +111,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
     .rad_per_count_q48 = 1787897336,
+    .vel_per_count_q32 = 1091245932,
     .encoder_max_step = 158,
     .vel_alpha_q30 = 81104820,
     .amp_per_count_q24 = 512000,
@@ -136,6 +141,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .vbus_min_q16 = 2621440,
     .vbus_max_q16 = 6225920,
     .i2t_limit_q16 = INT64_C(786432000000),
+    .i2_continuous_q16 = INT64_C(14745600),
     .i2t_trip_q16 = INT64_C(1572864000000),
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
@@ -150,6 +156,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
     .rad_per_count_q48 = 937016507,
+    .vel_per_count_q32 = 571909489,
     .encoder_max_step = 301,
     .vel_alpha_q30 = 81104820,
     .amp_per_count_q24 = 512000,
@@ -179,6 +186,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .vbus_min_q16 = 2621440,
     .vbus_max_q16 = 6225920,
     .i2t_limit_q16 = INT64_C(2621440000),
+    .i2_continuous_q16 = INT64_C(14745600),
     .i2t_trip_q16 = INT64_C(5242880000),
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,

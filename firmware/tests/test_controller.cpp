@@ -246,17 +246,17 @@ TEST(Controller, EncoderJumpAndAdcRailAreSensorFaultsThatBrake) {
   }
 }
 
-TEST(Controller, BusVoltageOutOfRangeFaults) {
-  Bench b;
-  b.calibrate();
-  b.vbusAdc = static_cast<uint16_t>(30.0 / (100.0 / 4096.0));
-  b.tick();
-  EXPECT_TRUE(b.out.faults & DMC_FW_FAULT_UNDERVOLTAGE);
-  Bench c;
-  c.calibrate();
-  c.vbusAdc = static_cast<uint16_t>(99.0 / (100.0 / 4096.0));
-  c.tick();
-  EXPECT_TRUE(c.out.faults & DMC_FW_FAULT_OVERVOLTAGE);
+TEST(Controller, BusVoltageOutOfRangeFaultsWithinTheSupervisionPeriod) {
+  // The bus voltage is supervised every 16th tick (0.4 ms at 40 kHz).
+  for (double volts : {30.0, 99.0}) {
+    Bench b;
+    b.calibrate();
+    b.ticks(20);
+    ASSERT_EQ(b.out.faults, 0);
+    b.vbusAdc = static_cast<uint16_t>(volts / (100.0 / 4096.0));
+    b.ticks(16);
+    EXPECT_TRUE(b.out.faults & (volts < 40 ? DMC_FW_FAULT_UNDERVOLTAGE : DMC_FW_FAULT_OVERVOLTAGE)) << volts;
+  }
 }
 
 TEST(Controller, I2tDeratesTheCurrentLimitThenTrips) {

@@ -11,8 +11,10 @@
  *   duty          int16  Q1.15   (-1 .. 1-2^-15, fraction of the bus voltage)
  *
  * Rounding rule: every right shift that drops bits rounds to nearest, ties toward +infinity
- * (add 2^(n-1), then floor). Floor is computed without shifting a negative number, so the result is
- * identical on every C11 compiler (right shifts of negative values are implementation-defined in C).
+ * (add 2^(n-1), then floor). Right shifts of negative values are implementation-defined in C; GCC and
+ * Clang (host and arm-none-eabi) define them as arithmetic shifts, i.e. floor division by 2^n. That is
+ * asserted at compile time below, so a compiler that did otherwise fails to build instead of silently
+ * computing different words than the host.
  * Overflow rule: nothing wraps. Every narrowing saturates and reports that it did.
  */
 #ifndef DMC_FW_FIXED_H
@@ -28,11 +30,16 @@
 #define DMC_FW_ONE_Q16 ((int32_t)1 << 16)
 #define DMC_FW_ONE_Q30 ((int32_t)1 << 30)
 
-/* floor(x / 2^n) for 0 <= n < 63, defined for every x (no shift of a negative value). */
-static inline int64_t dmc_fw_floor_shift(int64_t x, unsigned n) {
-  if (x >= 0) return x >> n;
-  return -(int64_t)((uint64_t)(-(x + 1)) >> n) - 1;
-}
+#ifdef __cplusplus
+#define DMC_FW_STATIC_ASSERT static_assert
+#else
+#define DMC_FW_STATIC_ASSERT _Static_assert
+#endif
+DMC_FW_STATIC_ASSERT((-1 >> 1) == -1 && ((int64_t)-3 >> 1) == -2 && ((int32_t)-5 >> 2) == -2,
+               "dmc_fw requires arithmetic right shifts of negative values (floor division by 2^n)");
+
+/* floor(x / 2^n) for 0 <= n < 63. */
+static inline int64_t dmc_fw_floor_shift(int64_t x, unsigned n) { return x >> n; }
 
 /* round(x / 2^n), ties toward +infinity; n >= 1. x must be below INT64_MAX - 2^(n-1). */
 static inline int64_t dmc_fw_round_shift(int64_t x, unsigned n) {
@@ -41,8 +48,11 @@ static inline int64_t dmc_fw_round_shift(int64_t x, unsigned n) {
 
 /* Saturate a 64-bit value into int32; *sat |= true when it had to. */
 static inline int32_t dmc_fw_sat32(int64_t x, bool* sat) {
-  if (x > INT32_MAX) { *sat = true; return INT32_MAX; }
-  if (x < INT32_MIN) { *sat = true; return INT32_MIN; }
+  /* x fits iff x + 2^31 lies in [0, 2^32): one 64-bit add and a test of the high word. */
+  if (((uint64_t)x + 0x80000000u) >> 32) {
+    *sat = true;
+    return x > 0 ? INT32_MAX : INT32_MIN;
+  }
   return (int32_t)x;
 }
 

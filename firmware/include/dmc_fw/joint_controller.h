@@ -47,7 +47,9 @@ enum {
 };
 
 /* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE when the fault makes the
- * current or velocity measurement untrustworthy (encoder jump, ADC saturation, configuration). */
+ * current or velocity measurement untrustworthy (encoder jump, ADC saturation, configuration, calibration).
+ * Faults that leave the position or the current offset wrong (encoder jump, calibration, configuration)
+ * are cleared only by dmc_fw_init (re-homing): clearing cannot make a wrong angle right. */
 enum {
   DMC_FW_FAULT_OVERCURRENT = 1u << 0,    /* |i| > current_trip for overcurrent_ticks */
   DMC_FW_FAULT_ENCODER_JUMP = 1u << 1,   /* encoder moved more than encoder_max_step in one tick */
@@ -61,6 +63,7 @@ enum {
 };
 #define DMC_FW_SENSOR_FAULTS \
   (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_ADC_SATURATION | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
+#define DMC_FW_PERMANENT_FAULTS (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
 
 /* Fixed-point parameters. Build them with dmc_fw_config_from_physical() (host, config_host.h). */
 typedef struct {
@@ -70,14 +73,15 @@ typedef struct {
   int32_t tick_rate_hz;           /* current-loop rate */
   /* sensing */
   int32_t rad_per_count_q48;      /* joint angle per motor-encoder count, Q48 */
+  int32_t vel_per_count_q32;      /* joint rad/s of one count per tick (rad_per_count * tick_rate), Q32 */
   int32_t encoder_max_step;       /* counts per tick; more is an encoder fault */
   int32_t vel_alpha_q30;          /* velocity low-pass: y += alpha (x - y) */
-  int32_t amp_per_count_q24;      /* current per ADC count, Q24 */
+  int32_t amp_per_count_q24;      /* current per ADC count, Q24 (< 0.25 A/count: |i| < 16384 A) */
   int32_t adc_offset_nominal;     /* ADC counts at zero current before calibration */
   int32_t adc_max;                /* full-scale ADC count (e.g. 4095) */
   int32_t adc_calibration_ticks;  /* ticks averaged for the offset at start-up (bridge off) */
   int32_t adc_offset_tolerance;   /* calibrated offset must be within nominal +- this */
-  int32_t volt_per_count_q24;     /* bus voltage per ADC count, Q24 */
+  int32_t volt_per_count_q24;     /* bus voltage per ADC count, Q24 (< 0.25 V/count) */
   /* motor and gear */
   int32_t inv_kt_r_q16;           /* A per joint Nm: 1 / (Kt r) */
   int32_t kt_r_q16;               /* joint Nm per A: Kt r */
@@ -100,6 +104,7 @@ typedef struct {
   int32_t vbus_min_q16, vbus_max_q16;
   int64_t i2t_limit_q16;          /* A^2 ticks above the continuous level before derating */
   int64_t i2t_trip_q16;           /* ... before the thermal fault */
+  int64_t i2_continuous_q16;      /* current_continuous^2, A^2 */
   /* timing */
   int32_t inv_tick_rate_q32;      /* 2^32 / tick_rate */
   uint32_t watchdog_ticks;
@@ -156,15 +161,18 @@ typedef struct {
   int32_t q_q24;
   int32_t dq_q16;        /* filtered */
   int32_t i_q16;         /* measured */
-  int32_t vbus_q16;
+  int32_t vbus_q16;      /* measured (2.5 kHz) */
+  int32_t vbus_ctl_q16;  /* measured, bounded by vbus_max: what the duty is computed with */
+  int32_t v_max_q16;     /* duty_max * vbus_ctl */
   int32_t adc_offset;
-  int32_t adc_sum;
+  uint32_t adc_sum;
   uint16_t enc_last;
   uint16_t calibration_left;
   /* command in force */
   dmc_fw_command cmd;
   uint16_t cmd_limits;   /* DMC_FW_LIMIT_* applied when the command in force was accepted (clamps) */
   uint16_t reserved;
+  int32_t q_step_q40;    /* dq_ref * dt of the command in force, Q40 rad per tick (extrapolation) */
   uint32_t ticks_since_cmd;
   uint8_t have_cmd;
   uint8_t mode;          /* mode in force (commanded mode, overridden by faults) */
@@ -177,6 +185,8 @@ typedef struct {
   int32_t integ_q16;
   int32_t v_q16;
   int64_t i2t_q16;
+  uint8_t derate;        /* I^2 t above its limit: current limit derated */
+  uint8_t reserved2;
   uint16_t overcurrent_count;
   uint16_t adc_rail_count;
   uint32_t tick;
@@ -211,7 +221,7 @@ dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const u
 /* Encode the state frame (protocol.h) into buf; returns its length, or 0 if cap is too small. */
 size_t dmc_fw_write_state(const dmc_fw_state* s, const dmc_fw_config* c, uint8_t* buf, size_t cap);
 
-/* Clear latched faults (the mode then follows the command again). */
+/* Clear latched faults except DMC_FW_PERMANENT_FAULTS (the mode then follows the command again). */
 void dmc_fw_clear_faults(dmc_fw_state* s);
 
 #ifdef __cplusplus
