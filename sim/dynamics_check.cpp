@@ -1,5 +1,6 @@
 #include "dynamics_check.hpp"
 
+#include "state_map.hpp"
 #include "urdf_simbody.hpp"
 
 #include <dmc/dmc.hpp>
@@ -28,10 +29,7 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
   if (nu != model.nv)
     throw std::runtime_error(urdfPath + ": Simbody tree has " + std::to_string(nu) + " mobilities, dmc model " +
                              std::to_string(model.nv));
-  std::vector<SimTK::MobilizedBodyIndex> mob(model.nbodies);
-  for (Index b = 0; b < model.nbodies; ++b)
-    mob[b] = b == 0 ? tree->root : tree->jointBody.at(model.jointNames[b]);
-
+  const StateMap map(model, *tree);
   Data d(model);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -53,29 +51,15 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
       w.reference = static_cast<ReferenceFrame>(k % 3);
     }
 
-    // dmc -> Simbody state. T maps dmc velocities to Simbody's u (root: [w; v] in ground).
-    MatX T = MatX::Zero(nu, model.nv);
-    VecX udot = VecX::Zero(nu);
-    for (Index b = 0; b < model.nbodies; ++b) {
-      const SimTK::MobilizedBody& mb = tree->matter.getMobilizedBody(mob[b]);
-      const int iu = mb.getFirstUIndex(s), iv = model.idxV[b], iq = model.idxQ[b];
-      if (model.jointType[b] == JointType::FreeFlyer) {
-        const Quat Q(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
-        const Mat3 R = Q.normalized().toRotationMatrix();
-        mb.setQToFitTransform(s, SimTK::Transform(SimTK::Rotation(SimTK::Quaternion(Q.w(), Q.x(), Q.y(), Q.z())),
-                                                  toSim(q.segment<3>(iq))));
-        const Vec3 vl = v.segment<3>(iv), wl = v.segment<3>(iv + 3);
-        mb.setUToFitVelocity(s, SimTK::SpatialVec(toSim(R * wl), toSim(R * vl)));
-        T.block<3, 3>(iu, iv + 3) = R;
-        T.block<3, 3>(iu + 3, iv) = R;
-        udot.segment<3>(iu) = R * a.segment<3>(iv + 3);
-        udot.segment<3>(iu + 3) = R * (a.segment<3>(iv) + wl.cross(vl));
-      } else if (model.jointNv[b] == 1) {
-        mb.setOneQ(s, 0, q[iq]);
-        mb.setOneU(s, 0, v[iv]);
-        T(iu, iv) = 1.0;
-        udot[iu] = a[iv];
-      }
+    // dmc -> Simbody state; T maps dmc velocities to Simbody's u. The root's u-dot also carries the
+    // rate of change of the local-to-ground velocity map: d/dt(R v_local) = R (a_local + w x v_local).
+    map.toSimbody(q, v, s);
+    const MatX T = map.velocityMap(q, s);
+    VecX udot = T * a;
+    if (model.hasFreeFlyer()) {
+      const int iu = map.uIndex(0, s);
+      const Vec3 vl = v.segment<3>(0), wl = v.segment<3>(3);
+      udot.segment<3>(iu + 3) += T.block<3, 3>(iu + 3, 0) * wl.cross(vl);
     }
     tree->system.realize(s, SimTK::Stage::Velocity);
 

@@ -33,7 +33,8 @@ SimTK::Rotation alignAxis(const urdf::Vector3& a, SimTK::CoordinateAxis which) {
 
 }  // namespace
 
-std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot, const SimTK::Vec3& g) {
+std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot, const SimTK::Vec3& g,
+                                              bool realize) {
   std::ifstream in(urdfPath);
   if (!in) throw std::runtime_error(urdfPath + ": cannot be opened");
   std::stringstream ss;
@@ -93,7 +94,7 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool 
     }
   };
   visit(*root);
-  t->system.realizeTopology();
+  if (realize) t->system.realizeTopology();
   return t;
 }
 

@@ -26,9 +26,11 @@ struct SimbodyTree {
   bool freeRoot = true;
 };
 
-/// Builds (and realizes the topology of) a Simbody tree from a URDF file or a dmc side file naming one.
+/// Builds a Simbody tree from a URDF file. With `realize` (the default) its topology is realized; pass
+/// false to add more (contact geometry, environment, forces) and call system.realizeTopology() yourself.
 /// Throws std::runtime_error naming the file on a URDF that urdfdom cannot parse.
 std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot = true,
-                                              const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665));
+                                              const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665),
+                                              bool realize = true);
 
 }  // namespace dmc::sim

@@ -1,0 +1,89 @@
+// Physics checks of the Simbody plant: free fall, energy conservation, and static sitting on the table.
+#include "test_support.hpp"
+
+#include "plant.hpp"
+#include "posture.hpp"
+
+using namespace dmc;
+
+namespace {
+const Model& jaxon() {
+  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  return m;
+}
+sim::SceneParams emptyScene() {
+  sim::SceneParams s;
+  s.ground = false;
+  s.table.enabled = false;
+  return s;
+}
+}  // namespace
+
+TEST(Plant, FreeFallIsExactlyBallistic) {
+  const Model& m = jaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  VecX q = neutral(m), v = VecX::Zero(m.nv);
+  q[2] = 10.0;
+  v[0] = 0.3;  // sideways drift (root frame = world at identity orientation)
+  p.setState(q, v);
+  for (int k = 0; k < 1000; ++k) p.advance();  // 0.5 s
+  VecX q1, v1;
+  p.getState(q1, v1);
+  const double t = 0.5, g = 9.80665;
+  EXPECT_NEAR(p.time(), t, 1e-12);
+  EXPECT_NEAR(q1[2], 10.0 - 0.5 * g * t * t, 1e-9);
+  EXPECT_NEAR(q1[0], 0.3 * t, 1e-9);
+  EXPECT_NEAR(v1[2], -g * t, 1e-9);
+  EXPECT_LT((q1.tail(m.numActuated())).norm(), 1e-9);  // no internal motion under uniform gravity
+}
+
+TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
+  const Model& m = jaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 2.5e-4);
+  std::mt19937_64 rng(3);
+  VecX q = neutral(m), v = test::randomVector(m.nv, rng, 0.5);
+  q[2] = 5.0;
+  p.setState(q, v);
+  const double e0 = p.energy();
+  double worst = 0.0;
+  for (int k = 0; k < 4000; ++k) {  // 1 s of tumbling with every joint swinging
+    p.advance();
+    worst = std::max(worst, std::abs(p.energy() - e0));
+  }
+  VecX q1, v1;
+  p.getState(q1, v1);
+  Data d(m);
+  const double kinetic = kineticEnergy(m, d, q1, v1);
+  EXPECT_GT(kinetic, 1.0);                                // it really moves
+  EXPECT_LT(worst, 1e-6 * (std::abs(e0) + kinetic));      // RK3 at 0.25 ms
+  RecordProperty("energy_drift_J", std::to_string(worst));
+}
+
+TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
+  const Model& m = jaxon();
+  const sim::SceneParams scene;  // ground and table
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  const VecX q = sim::sittingConfiguration(m, scene.table);
+  p.setState(q, VecX::Zero(m.nv));
+  p.lockJoints(true);
+  Vec3 f = Vec3::Zero();
+  int n = 0;
+  for (int k = 0; k < 6000; ++k) {  // 3 s: drop 1 mm, settle, then average the last second
+    p.advance();
+    if (k >= 4000) { f += p.totalContactForce(); ++n; }
+  }
+  f /= n;
+  const double weight = m.totalMass() * 9.80665;
+  EXPECT_NEAR(f.z(), weight, 0.01 * weight);
+  EXPECT_LT(std::hypot(f.x(), f.y()), 0.01 * weight);
+  // The weight rests on the thighs (named, unsensed contacts) and the pelvis spheres, not on the feet.
+  const auto& c = p.contacts();
+  const double thighs = c[m.contactId("rleg_thigh_back")].force.z() + c[m.contactId("lleg_thigh_back")].force.z();
+  EXPECT_GT(thighs, 0.2 * weight);
+  EXPECT_EQ(c[m.contactId("rleg_sole")].activePoints, 0);
+  VecX q1, v1;
+  p.getState(q1, v1);
+  EXPECT_LT(v1.norm(), 1e-2);  // at rest
+  RecordProperty("sitting_normal_force_N", std::to_string(f.z()));
+  RecordProperty("weight_N", std::to_string(weight));
+}
