@@ -14,10 +14,15 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
 
 }  // namespace
 
-Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep)
+Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
+             bool reflectedRotorInertia)
     : model_(model), h_(mechanicalStep) {
   if (!(mechanicalStep > 0.0)) throw std::invalid_argument("Plant: the mechanical step must be > 0");
-  tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
+  std::map<std::string, double> armature;
+  if (reflectedRotorInertia)
+    for (Index b = 1; b < model.nbodies; ++b)
+      if (model.motors[b].present) armature[model.jointNames[b]] = model.motors[b].reflectedInertia();
+  tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false, armature);
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
   contact_->setTransitionVelocity(scene.transitionVelocity);

@@ -55,7 +55,10 @@ struct ContactTruth {
 class Plant {
  public:
   /// `urdfPath` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
-  Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep);
+  /// With `reflectedRotorInertia`, each joint with motor data gets gear_ratio^2 * rotor_inertia as armature
+  /// (see buildSimbodyTree for how, and what it approximates).
+  Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
+        bool reflectedRotorInertia = true);
 
   /// Set the whole state (dmc conventions); restarts the integrator at time t.
   void setState(const VecX& q, const VecX& v, double t = 0.0);

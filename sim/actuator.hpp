@@ -1,0 +1,76 @@
+// Joint actuator model of the co-simulation: brushed-equivalent DC motor with winding inductance, ideal
+// gear, Coulomb + viscous gear friction, and the sensors the firmware reads (motor encoder, current ADC,
+// bus-voltage ADC). Double precision; integrated per firmware tick (25 us at 40 kHz).
+#pragma once
+
+#include <dmc/model.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace dmc::sim {
+
+struct ActuatorParams {
+  MotorData motor;                 ///< Kt, R, L, rotor inertia, gear ratio, bus voltage (side file)
+  double coulombFriction = 0.0;    ///< Nm at the joint
+  double viscousFriction = 0.0;    ///< Nm s/rad at the joint
+  double frictionSmoothing = 0.02; ///< rad/s: Coulomb friction is tau_c * tanh(dq / this)
+  double encoderCountsPerRev = 4096.0;
+  double adcAmpPerCount = 240.0 / 4096.0, adcOffsetCounts = 2048.0, adcMaxCounts = 4095.0;
+  double adcNoiseCounts = 0.5;     ///< standard deviation of the current-ADC noise
+  double vbusVoltPerCount = 100.0 / 4096.0;
+};
+
+class Actuator {
+ public:
+  Actuator() = default;
+  explicit Actuator(const ActuatorParams& p, std::uint64_t seed) : p_(p), rng_(seed) {}
+
+  /// One tick of the electrical dynamics under the bridge output, at joint velocity dq (held over the
+  /// tick). Exact solution of L di/dt = v - R i - Ke r dq for constant v and dq.
+  void tick(bool enabled, double duty, double dq, double dt) {
+    const double ke = p_.motor.torque_constant * p_.motor.gear_ratio;  // V per joint rad/s
+    const double R = p_.motor.resistance, L = p_.motor.inductance;
+    if (enabled) {
+      const double v = duty * p_.motor.bus_voltage;
+      const double iss = (v - ke * dq) / R;
+      i_ = iss + (i_ - iss) * std::exp(-R * dt / L);
+    } else {
+      // Bridge off: the current freewheels through the diodes against the bus and stops at zero.
+      const double v = i_ > 0 ? -p_.motor.bus_voltage : p_.motor.bus_voltage;
+      const double iss = (v - ke * dq) / R;
+      const double next = iss + (i_ - iss) * std::exp(-R * dt / L);
+      i_ = (next > 0) == (i_ > 0) ? next : 0.0;
+    }
+  }
+
+  double current() const { return i_; }
+  /// Torque delivered to the joint: Kt r i minus gear friction.
+  double jointTorque(double dq) const {
+    const double tm = p_.motor.torque_constant * p_.motor.gear_ratio * i_;
+    return tm - p_.coulombFriction * std::tanh(dq / p_.frictionSmoothing) - p_.viscousFriction * dq;
+  }
+
+  /// Sensor samples at joint angle q (the encoder is on the motor shaft).
+  std::uint16_t encoder(double q) const {
+    const double counts = std::floor(q * p_.motor.gear_ratio / (2.0 * M_PI) * p_.encoderCountsPerRev);
+    return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
+  }
+  std::uint16_t currentAdc() {
+    const double adc = std::round(p_.adcOffsetCounts + i_ / p_.adcAmpPerCount + p_.adcNoiseCounts * noise_(rng_));
+    return static_cast<std::uint16_t>(std::min(p_.adcMaxCounts, std::max(0.0, adc)));
+  }
+  std::uint16_t vbusAdc() const {
+    return static_cast<std::uint16_t>(std::lround(p_.motor.bus_voltage / p_.vbusVoltPerCount));
+  }
+  const ActuatorParams& params() const { return p_; }
+
+ private:
+  ActuatorParams p_;
+  double i_ = 0.0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+}  // namespace dmc::sim

@@ -1,0 +1,153 @@
+#include "cosim.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace dmc::sim {
+namespace {
+
+int32_t toQ(double v, int frac) {
+  int32_t out = 0;
+  if (dmc_fw_to_q(v, frac, &out) != 0) throw std::runtime_error("value " + std::to_string(v) + " does not fit Q" + std::to_string(frac));
+  return out;
+}
+
+/// The firmware configuration of one joint, from the robot description (SI, then converted).
+dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, const CosimParams& p) {
+  const MotorData& mo = m.motors[b];
+  if (!mo.present) throw std::runtime_error("joint '" + m.jointNames[b] + "' has no motor data (side file)");
+  dmc_fw_physical_config f;
+  dmc_fw_physical_defaults(&f);
+  f.joint_id = jointId;
+  f.tick_rate_hz = p.tickRate;
+  f.frame_rate_hz = p.tickRate / p.ticksPerFrame;
+  f.torque_constant = mo.torque_constant;
+  f.gear_ratio = mo.gear_ratio;
+  f.resistance = mo.resistance;
+  f.inductance = mo.inductance;
+  const double effort = m.effortLimit[m.idxV[b]];
+  f.torque_max = std::isfinite(effort) ? effort : 100.0;
+  f.current_max = mo.currentForTorque(f.torque_max);
+  f.current_trip = 1.1 * f.current_max;
+  f.current_continuous = 0.3 * f.current_max;
+  f.i2t_limit = 0.5 * (f.current_max * f.current_max - f.current_continuous * f.current_continuous);
+  f.i2t_trip = 2.0 * f.i2t_limit;
+  f.adc_amp_per_count = 2.4 * f.current_trip / 4096.0;  // +-1.2 trip over 12 bits
+  f.vbus_volt_per_count = 100.0 / 4096.0;
+  f.vbus_min = 0.5 * mo.bus_voltage;
+  f.vbus_max = std::min(119.0, 1.2 * mo.bus_voltage);
+  const int iq = m.idxQ[b];
+  f.q_min = std::isfinite(m.lowerPositionLimit[iq]) ? m.lowerPositionLimit[iq] : -60.0;
+  f.q_max = std::isfinite(m.upperPositionLimit[iq]) ? m.upperPositionLimit[iq] : 60.0;
+  const double vel = m.velocityLimit[m.idxV[b]];
+  f.dq_max = std::isfinite(vel) ? vel : 20.0;
+  f.encoder_max_speed = 2.5 * f.dq_max;
+  f.kp_max = 4000.0;
+  f.kd_max = 200.0;
+  return f;
+}
+
+}  // namespace
+
+Cosim::Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params)
+    : model_(model), p_(params),
+      plant_(model, urdfPath, scene, params.ticksPerMechanicalStep / params.tickRate) {
+  if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
+    throw std::invalid_argument("Cosim: tick counts must be positive");
+  for (Index b = 1; b < model.nbodies; ++b)
+    if (model.jointNv[b] == 1) joints_.push_back(b);
+  const int n = static_cast<int>(joints_.size());
+  cfg_.resize(n);
+  fw_.resize(n);
+  act_.resize(n);
+  stateFrames_.resize(n);
+  commands_.resize(n);
+  seq_.assign(n, 0);
+  for (int j = 0; j < n; ++j) {
+    const dmc_fw_physical_config f = firmwarePhysical(model, joints_[j], j, p_);
+    char err[256] = {0};
+    if (dmc_fw_config_from_physical(&f, &cfg_[j], err, sizeof err) != 0)
+      throw std::runtime_error("joint '" + model.jointNames[joints_[j]] + "': firmware configuration: " + err);
+    ActuatorParams a;
+    a.motor = model.motors[joints_[j]];
+    a.coulombFriction = p_.coulombFriction;
+    a.viscousFriction = p_.viscousFriction;
+    a.adcAmpPerCount = f.adc_amp_per_count;
+    a.adcOffsetCounts = f.adc_offset_counts;
+    a.vbusVoltPerCount = f.vbus_volt_per_count;
+    a.encoderCountsPerRev = f.encoder_counts_per_rev;
+    a.adcNoiseCounts = p_.adcNoiseCounts;
+    act_[j] = Actuator(a, p_.seed * 1000003u + static_cast<std::uint64_t>(j));
+  }
+  tauApplied_ = VecX::Zero(n);
+}
+
+void Cosim::reset(const VecX& q, const VecX& v) {
+  plant_.setState(q, v);
+  tick_ = 0;
+  inFlight_.clear();
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    act_[j] = Actuator(act_[j].params(), p_.seed * 1000003u + j);
+    const double qj = q[model_.idxQ[joints_[j]]];
+    dmc_fw_init(&fw_[j], &cfg_[j], act_[j].encoder(qj), toQ(qj, 24));
+    seq_[j] = 0;
+  }
+  tauApplied_.setZero();
+  plant_.setJointTorques(tauApplied_);
+}
+
+void Cosim::frame(WholeBodyLayer& wb) {
+  uint8_t buf[DMC_FW_STATE_FRAME_SIZE];
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    // Over the wire and back: the whole-body layer sees only what the state frame carries.
+    const size_t n = dmc_fw_write_state(&fw_[j], &cfg_[j], buf, sizeof buf);
+    if (n == 0 || dmc_fw_decode_state(buf, n, &stateFrames_[j]) != DMC_FW_RX_OK)
+      throw std::logic_error("Cosim: a state frame failed to round-trip");
+  }
+  wb.update(plant_.time(), stateFrames_, commands_);
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    commands_[j].seq = ++seq_[j];
+    InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), std::vector<uint8_t>(DMC_FW_COMMAND_FRAME_SIZE)};
+    dmc_fw_encode_command(&commands_[j], cfg_[j].joint_id, f.bytes.data(), f.bytes.size());
+    inFlight_.push_back(std::move(f));
+  }
+}
+
+void Cosim::step(WholeBodyLayer& wb) {
+  plant_.getState(q_, v_);
+  const int n = static_cast<int>(joints_.size());
+  const double dt = 1.0 / p_.tickRate;
+  VecX tauSum = VecX::Zero(n);
+  for (int k = 0; k < p_.ticksPerMechanicalStep; ++k) {
+    if (tick_ % p_.ticksPerFrame == 0) frame(wb);
+    while (!inFlight_.empty() && inFlight_.front().deliverTick <= tick_) {
+      const InFlight& f = inFlight_.front();
+      dmc_fw_receive(&fw_[f.joint], &cfg_[f.joint], f.bytes.data(), f.bytes.size());
+      inFlight_.pop_front();
+    }
+    for (int j = 0; j < n; ++j) {
+      const Index b = joints_[j];
+      const double dq = v_[model_.idxV[b]];
+      const double qj = q_[model_.idxQ[b]] + dq * (k * dt);  // within the step: extrapolated motion
+      const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(qj)};
+      dmc_fw_outputs out;
+      dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
+      act_[j].tick(out.pwm_enable != 0, out.duty_q15 / 32768.0, dq, dt);
+      tauSum[j] += act_[j].jointTorque(dq);
+    }
+    ++tick_;
+  }
+  tauApplied_ = tauSum / p_.ticksPerMechanicalStep;
+  plant_.setJointTorques(tauApplied_);
+  plant_.advance();
+}
+
+long Cosim::framesRejected() const {
+  long r = 0;
+  for (const auto& s : fw_)
+    r += s.rx.bad_length + s.rx.bad_header + s.rx.bad_crc + s.rx.wrong_joint + s.rx.stale + s.rx.out_of_range;
+  return r;
+}
+
+}  // namespace dmc::sim

@@ -1,0 +1,79 @@
+// The co-simulation loop: the Simbody plant at a coarse fixed mechanical step, and per joint an actuator
+// model and the real firmware (firmware/, host build) ticking at 40 kHz in between; the whole-body layer is
+// called at the frame rate, and commands and states cross as the firmware's binary frames.
+//
+// Multi-rate coupling: within one mechanical step the joint angles seen by the encoders are extrapolated
+// linearly from the step's start state, the electrical dynamics and the firmware run tick by tick, and the
+// average joint torque of the step is applied to the plant over that same step.
+#pragma once
+
+#include "actuator.hpp"
+#include "plant.hpp"
+
+extern "C" {
+#include "dmc_fw/config_host.h"
+#include "dmc_fw/protocol.h"
+}
+
+#include <deque>
+#include <vector>
+
+namespace dmc::sim {
+
+struct CosimParams {
+  double tickRate = 40000.0;         ///< firmware / electrical rate, Hz
+  int ticksPerMechanicalStep = 20;   ///< 0.5 ms mechanics at 40 kHz
+  int ticksPerFrame = 80;            ///< 500 Hz whole-body layer
+  int commandLatencyTicks = 1;       ///< command frames reach the joints this many ticks after they are sent
+  std::uint64_t seed = 1;
+  double coulombFriction = 2.0;      ///< Nm at each joint (gear)
+  double viscousFriction = 1.0;      ///< Nm s/rad at each joint
+  double adcNoiseCounts = 0.5;
+};
+
+/// The whole-body layer's side of the loop, called once per frame.
+class WholeBodyLayer {
+ public:
+  virtual ~WholeBodyLayer() = default;
+  /// `joints`: the decoded state frames, one per actuated joint in actuated order; fill `commands`
+  /// (same order; seq is set by the co-simulation).
+  virtual void update(double t, const std::vector<dmc_fw_state_frame>& joints, std::vector<dmc_fw_command>& commands) = 0;
+};
+
+class Cosim {
+ public:
+  Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params);
+
+  /// Place the robot and (re)start every firmware instance (OFF, calibrating) at the given state.
+  void reset(const VecX& q, const VecX& v);
+  /// Advance one mechanical step.
+  void step(WholeBodyLayer& wb);
+  double time() const { return plant_.time(); }
+
+  Plant& plant() { return plant_; }
+  const std::vector<dmc_fw_state>& firmware() const { return fw_; }
+  const std::vector<Actuator>& actuators() const { return act_; }
+  /// Joint torques applied to the plant over the last mechanical step (actuated order).
+  const VecX& appliedTorques() const { return tauApplied_; }
+  long framesRejected() const;
+
+ private:
+  struct InFlight { long deliverTick; int joint; std::vector<uint8_t> bytes; };
+  void frame(WholeBodyLayer& wb);
+
+  const Model& model_;
+  CosimParams p_;
+  Plant plant_;
+  std::vector<Index> joints_;  ///< actuated joint -> body
+  std::vector<dmc_fw_config> cfg_;
+  std::vector<dmc_fw_state> fw_;
+  std::vector<Actuator> act_;
+  std::vector<dmc_fw_state_frame> stateFrames_;
+  std::vector<dmc_fw_command> commands_;
+  std::deque<InFlight> inFlight_;
+  std::vector<uint16_t> seq_;
+  long tick_ = 0;
+  VecX q_, v_, tauApplied_;
+};
+
+}  // namespace dmc::sim
