@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the main job: inspect and validate the default robot (and the shared JAXON
-# when it is present) - its model summary and its dynamics checked against Simbody.
+# Sets up, builds and runs the main job: validate the default robot (and the shared JAXON when present)
+# against Simbody, then run the default co-simulation (sitting on a table for 10 s, firmware in the loop)
+# into results/sitting/ (log.csv, scenario.yaml, summary.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -14,3 +15,6 @@ for r in "${robots[@]}"; do
   "$tool" info "$r"
   "$tool" check-dynamics "$r" --samples 1000
 done
+echo "== default co-simulation"
+build/release/sim/dmc-cosim scenarios/sitting.yaml --out results/sitting
+cat results/sitting/summary.json

@@ -32,6 +32,38 @@ VecX sittingConfiguration(const Model& m, const TableParams& table, double clear
   q[0] += front + kneeOverhang - kneeX;
   q[1] += table.topCenter.y() - q[1];
   q[2] += table.topCenter.z() + clearance - lowest;
+
+  // Hands on the table top beside the thighs: the upper arm pitched back by s, the elbow bent by -2 s so
+  // the forearm comes forward again, the wrist pitched by s to keep the palm level; s by bisection so the
+  // palm spheres rest `clearance` above the top. Skipped for a model without these joints.
+  const bool arms = m.hasFrame("rarm_palm") && m.hasFrame("larm_palm");
+  if (arms) {
+    auto palmBottom = [&](double a) {
+      for (const char* side : {"R", "L"}) {
+        const std::string arm = std::string(side) + "ARM_JOINT";
+        set(arm + "1", a);
+        set(arm + "4", -2 * a);
+        set(arm + "7", a);
+      }
+      forwardKinematics(m, d, q);
+      double z = std::numeric_limits<double>::infinity();
+      for (const auto& sp : m.contactSpheres)
+        if (m.bodyNames[sp.body].find("ARM_LINK7") != std::string::npos)
+          z = std::min(z, d.oMi[sp.body].act(sp.center).z() - sp.radius);
+      return z;
+    };
+    const double target = table.topCenter.z() + clearance;
+    double lo = 0.0, hi = 1.2;
+    if (palmBottom(lo) < target && palmBottom(hi) > target) {
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (palmBottom(mid) < target ? lo : hi) = mid;
+      }
+      palmBottom(hi);
+    } else {
+      palmBottom(0.0);  // the hands already clear the table (or cannot reach it): arms straight
+    }
+  }
   return q;
 }
 

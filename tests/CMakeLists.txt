@@ -16,8 +16,8 @@ target_compile_options(dmc_noalloc_tests PRIVATE -UNDEBUG -Wno-mismatched-new-de
 gtest_discover_tests(dmc_noalloc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
 
 if(DMC_BUILD_SIM)
-  add_executable(dmc_simbody_tests test_dynamics_simbody.cpp test_plant.cpp test_cosim.cpp)
-  target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim GTest::gtest_main dmc_warnings)
+  add_executable(dmc_simbody_tests test_dynamics_simbody.cpp test_plant.cpp test_cosim.cpp test_scenario.cpp)
+  target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim dmc_cosim_lib GTest::gtest_main dmc_warnings)
   target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
 
@@ -43,6 +43,17 @@ if(DMC_BUILD_SIM)
                    ${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml --samples 0)
   set_tests_properties(inspector.info.dmc_jaxon inspector.check_dynamics.dmc_jaxon inspector.usage inspector.bad_option
                        PROPERTIES LABELS "core;cli")
+
+  # dmc-cosim: a short run of the default scenario, and its command-line errors.
+  add_test(NAME cosim.default_short
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "did not fall, 0 frames rejected, firmware faults 0x0"
+                   $<TARGET_FILE:dmc-cosim> --duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/cosim_default_short)
+  add_test(NAME cosim.help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "usage" $<TARGET_FILE:dmc-cosim> --help)
+  add_test(NAME cosim.bad_option
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "unknown option" $<TARGET_FILE:dmc-cosim> --fast)
+  add_test(NAME cosim.missing_scenario
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 1 "error: .*nowhere.yaml" $<TARGET_FILE:dmc-cosim> nowhere.yaml)
+  set_tests_properties(cosim.default_short cosim.help cosim.bad_option cosim.missing_scenario PROPERTIES LABELS "cosim;cli")
 endif()
 
 # Install the package into a scratch prefix and build a small consumer against find_package(dmc).

@@ -6,6 +6,8 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "../config/yaml_reader.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -16,6 +18,7 @@ namespace dmc::urdf {
 namespace {
 
 namespace fs = std::filesystem;
+using config::Yaml;
 
 // urdfdom reports parse errors through console_bridge; collect them so the exception can carry them.
 class CollectingHandler : public console_bridge::OutputHandler {
@@ -163,77 +166,6 @@ Model buildFromUrdf(const std::string& xml, const std::string& source, const Loa
 
 // ---- side file -------------------------------------------------------------------------------------
 
-class Yaml {
- public:
-  Yaml(YAML::Node n, std::string file, std::string path) : n_(std::move(n)), file_(std::move(file)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw ModelError(file_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": " + what);
-  }
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  bool has(const std::string& k) const { return n_.IsMap() && n_[k]; }
-  Yaml child(const std::string& k) const {
-    if (!n_.IsMap()) fail("must be a mapping");
-    YAML::Node c = n_[k];
-    if (!c) Yaml(n_, file_, key(k)).fail("required key is missing");
-    return {c, file_, key(k)};
-  }
-  void allowOnly(std::initializer_list<const char*> keys) const {
-    if (!n_.IsMap()) fail("must be a mapping");
-    for (const auto& kv : n_) {
-      const std::string k = kv.first.as<std::string>();
-      bool ok = false;
-      for (const char* a : keys) ok = ok || k == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
-        Yaml(kv.second, file_, key(k)).fail("unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-  std::string str() const {
-    if (!n_.IsScalar()) fail("must be a string");
-    return n_.as<std::string>();
-  }
-  double num() const {
-    if (!n_.IsScalar()) fail("must be a number");
-    double v;
-    try {
-      v = n_.as<double>();
-    } catch (const YAML::Exception&) {
-      fail("'" + n_.as<std::string>() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail("must be finite");
-    return v;
-  }
-  double positive() const {
-    const double v = num();
-    if (!(v > 0.0)) fail("must be > 0 (is " + std::to_string(v) + ")");
-    return v;
-  }
-  Vec3 vec3() const {
-    if (!n_.IsSequence() || n_.size() != 3) fail("must be a list of 3 numbers");
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) v[i] = Yaml(n_[i], file_, path_ + "[" + std::to_string(i) + "]").num();
-    return v;
-  }
-  const YAML::Node& node() const { return n_; }
-  template <class F>
-  void forEachMapItem(F&& f) const {
-    if (!n_.IsMap()) fail("must be a mapping");
-    for (const auto& kv : n_) f(kv.first.as<std::string>(), Yaml(kv.second, file_, key(kv.first.as<std::string>())));
-  }
-  template <class F>
-  void forEachListItem(F&& f) const {
-    if (!n_.IsSequence()) fail("must be a list");
-    for (std::size_t i = 0; i < n_.size(); ++i) f(Yaml(n_[i], file_, path_ + "[" + std::to_string(i) + "]"));
-  }
-
- private:
-  YAML::Node n_;
-  std::string file_, path_;
-};
-
 SE3 placementOf(const Yaml& y) {
   const Vec3 xyz = y.has("xyz") ? y.child("xyz").vec3() : Vec3::Zero();
   const Vec3 rpy = y.has("rpy") ? y.child("rpy").vec3() : Vec3::Zero();
@@ -252,16 +184,7 @@ void addFrame(Model& m, const Yaml& y, const std::string& name, FrameType type, 
   m.frames.push_back({name, lf.body, lf.placement * inLink, type});
 }
 
-YAML::Node parseYaml(const std::string& path) {
-  const std::string text = readFile(path);
-  try {
-    YAML::Node n = YAML::Load(text);
-    if (!n || n.IsNull()) throw ModelError(path + ": the file is empty");
-    return n;
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-}
+YAML::Node parseYaml(const std::string& path) { return config::parseYamlFile(path, readFile(path)); }
 
 std::string urdfPathOf(const Yaml& top, const std::string& sidePath) {
   const fs::path rel = top.child("urdf").str();

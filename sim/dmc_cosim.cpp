@@ -1,0 +1,58 @@
+// dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S]: run a co-simulation scenario.
+#include "run.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace {
+int usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S]\n"
+               "Runs a co-simulation scenario (YAML; default: %s) and writes a run folder with log.csv,\n"
+               "scenario.yaml (resolved) and summary.json (default folder: results/<scenario name>).\n",
+               DMC_DEFAULT_SCENARIO);
+  return out == stdout ? 0 : 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario = DMC_DEFAULT_SCENARIO, out;
+  long long seed = -1;
+  double duration = -1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::fprintf(stderr, "dmc-cosim: %s needs a value\n", a.c_str()); std::exit(2); }
+      return argv[++i];
+    };
+    try {
+      if (a == "--help" || a == "-h") return usage(stdout);
+      else if (a == "--out") out = value();
+      else if (a == "--seed") { seed = std::stoll(value()); if (seed < 0) throw std::invalid_argument("seed"); }
+      else if (a == "--duration") { duration = std::stod(value()); if (!(duration > 0)) throw std::invalid_argument("duration"); }
+      else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "dmc-cosim: unknown option '%s'\n", a.c_str()); return usage(stderr); }
+      else scenario = a;
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "dmc-cosim: bad value for %s\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    dmc::sim::Scenario s = dmc::sim::loadScenario(scenario);
+    if (seed >= 0) { s.seed = static_cast<std::uint64_t>(seed); s.cosim.seed = s.seed; }
+    if (duration > 0) s.duration = duration;
+    if (out.empty()) out = "results/" + std::filesystem::path(scenario).stem().string();
+    const auto r = dmc::sim::runScenario(s, out, isatty(2) != 0);
+    std::printf("%s: %.2f s simulated, %.2fx real time, %s, %ld frames rejected, firmware faults 0x%x -> %s\n",
+                scenario.c_str(), r.duration, r.realTimeFactor, r.fell ? "FELL" : "did not fall", r.framesRejected,
+                r.faults, out.c_str());
+    for (const auto& [name, fz] : r.meanFz) std::printf("  %-18s mean true fz %8.1f N\n", name.c_str(), fz);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dmc-cosim: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,24 @@
+// Running a scenario into a run folder: log.csv (500 Hz, units in the header), scenario.yaml (the resolved
+// scenario) and summary.json (key figures).
+#pragma once
+
+#include "scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace dmc::sim {
+
+struct RunSummary {
+  double realTimeFactor = 0.0;
+  double duration = 0.0;
+  bool fell = false;
+  std::vector<std::pair<std::string, double>> meanFz;  ///< per named contact: mean true normal force, N
+  long framesRejected = 0;
+  unsigned faults = 0;  ///< OR of every joint's latched faults at the end
+};
+
+/// Runs the scenario; writes the run folder (created if needed). `progress`: a progress bar on stderr.
+RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress);
+
+}  // namespace dmc::sim

@@ -1,0 +1,146 @@
+#include "scenario.hpp"
+
+#include "../src/config/yaml_reader.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+namespace dmc::sim {
+namespace {
+
+using config::Yaml;
+
+void readMaterial(const Yaml& y, ContactMaterialParams& m) {
+  y.allowOnly({"stiffness", "dissipation", "static_friction", "dynamic_friction", "viscous_friction"});
+  if (y.has("stiffness")) m.stiffness = y.child("stiffness").positive();
+  if (y.has("dissipation")) m.dissipation = y.child("dissipation").num();
+  if (y.has("static_friction")) m.staticFriction = y.child("static_friction").num();
+  if (y.has("dynamic_friction")) m.dynamicFriction = y.child("dynamic_friction").num();
+  if (y.has("viscous_friction")) m.viscousFriction = y.child("viscous_friction").num();
+  if (m.dissipation < 0 || m.staticFriction < 0 || m.dynamicFriction < 0 || m.viscousFriction < 0)
+    y.fail("dissipation and friction coefficients must be >= 0");
+  if (m.dynamicFriction > m.staticFriction) y.fail("dynamic_friction must not exceed static_friction");
+}
+
+int positiveInt(const Yaml& y) {
+  const double v = y.positive();
+  if (v != std::floor(v) || v > 1e9) y.fail("must be a positive whole number");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
+  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "controller"});
+  if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
+  Scenario s;
+  s.path = path;
+  const std::filesystem::path robot = top.child("robot").str();
+  s.robot = (std::filesystem::path(path).parent_path() / robot).lexically_normal().string();
+  if (!std::filesystem::is_regular_file(s.robot)) top.child("robot").fail(s.robot + ": file does not exist");
+  if (top.has("duration")) s.duration = top.child("duration").positive();
+  if (top.has("seed")) {
+    const double v = top.child("seed").num();
+    if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15) top.child("seed").fail("must be a whole number >= 0");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
+  if (top.has("initial_posture")) {
+    s.initialPosture = top.child("initial_posture").str();
+    if (s.initialPosture != "sitting") top.child("initial_posture").fail("unknown posture (known: sitting)");
+  }
+  if (top.has("scene")) {
+    const Yaml sc = top.child("scene");
+    sc.allowOnly({"ground", "ground_height", "table", "robot_material", "environment_material", "transition_velocity"});
+    if (sc.has("ground")) {
+      const std::string g = sc.child("ground").str();
+      if (g != "true" && g != "false") sc.child("ground").fail("must be true or false");
+      s.scene.ground = g == "true";
+    }
+    if (sc.has("ground_height")) s.scene.groundHeight = sc.child("ground_height").num();
+    if (sc.has("transition_velocity")) s.scene.transitionVelocity = sc.child("transition_velocity").positive();
+    if (sc.has("table")) {
+      const Yaml t = sc.child("table");
+      t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "layer_thickness"});
+      if (t.has("enabled")) s.scene.table.enabled = t.child("enabled").str() == "true";
+      if (t.has("top_center")) s.scene.table.topCenter = t.child("top_center").vec3();
+      if (t.has("size")) {
+        s.scene.table.size = t.child("size").vec3();
+        if (!(s.scene.table.size.minCoeff() > 0)) t.child("size").fail("every side must be > 0");
+      }
+      if (t.has("mesh_edge_length")) s.scene.table.meshEdgeLength = t.child("mesh_edge_length").positive();
+      if (t.has("layer_thickness")) s.scene.table.layerThickness = t.child("layer_thickness").positive();
+    }
+    if (sc.has("robot_material")) readMaterial(sc.child("robot_material"), s.scene.robotMaterial);
+    if (sc.has("environment_material")) readMaterial(sc.child("environment_material"), s.scene.environmentMaterial);
+  }
+  if (top.has("timing")) {
+    const Yaml t = top.child("timing");
+    t.allowOnly({"tick_rate", "ticks_per_mechanical_step", "ticks_per_frame", "command_latency_ticks"});
+    if (t.has("tick_rate")) s.cosim.tickRate = t.child("tick_rate").positive();
+    if (t.has("ticks_per_mechanical_step")) s.cosim.ticksPerMechanicalStep = positiveInt(t.child("ticks_per_mechanical_step"));
+    if (t.has("ticks_per_frame")) s.cosim.ticksPerFrame = positiveInt(t.child("ticks_per_frame"));
+    if (t.has("command_latency_ticks")) {
+      const double v = t.child("command_latency_ticks").num();
+      if (v < 0 || v != std::floor(v)) t.child("command_latency_ticks").fail("must be a whole number >= 0");
+      s.cosim.commandLatencyTicks = static_cast<int>(v);
+    }
+  }
+  if (top.has("actuators")) {
+    const Yaml a = top.child("actuators");
+    a.allowOnly({"coulomb_friction", "viscous_friction", "adc_noise_counts"});
+    if (a.has("coulomb_friction")) s.cosim.coulombFriction = a.child("coulomb_friction").num();
+    if (a.has("viscous_friction")) s.cosim.viscousFriction = a.child("viscous_friction").num();
+    if (a.has("adc_noise_counts")) s.cosim.adcNoiseCounts = a.child("adc_noise_counts").num();
+    if (s.cosim.coulombFriction < 0 || s.cosim.viscousFriction < 0 || s.cosim.adcNoiseCounts < 0)
+      a.fail("friction and noise must be >= 0");
+  }
+  if (top.has("controller")) {
+    const Yaml c = top.child("controller");
+    c.allowOnly({"mode", "kp", "kd"});
+    if (c.has("mode")) {
+      const std::string m = c.child("mode").str();
+      if (m == "position") s.controller.mode = DMC_FW_MODE_POSITION;
+      else if (m == "damp") s.controller.mode = DMC_FW_MODE_DAMP;
+      else if (m == "off") s.controller.mode = DMC_FW_MODE_OFF;
+      else c.child("mode").fail("unknown mode '" + m + "' (known: position, damp, off; the whole-body modes come with issue 5)");
+    }
+    if (c.has("kp")) s.controller.kp = c.child("kp").num();
+    if (c.has("kd")) s.controller.kd = c.child("kd").num();
+    if (s.controller.kp < 0 || s.controller.kd < 0) c.fail("gains must be >= 0");
+  }
+  s.cosim.seed = s.seed;
+  return s;
+}
+
+std::string resolvedScenarioYaml(const Scenario& s) {
+  std::ostringstream o;
+  o.precision(17);
+  auto v3 = [&](const Vec3& v) { o << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
+  auto mat = [&](const ContactMaterialParams& m) {
+    o << "{stiffness: " << m.stiffness << ", dissipation: " << m.dissipation << ", static_friction: " << m.staticFriction
+      << ", dynamic_friction: " << m.dynamicFriction << ", viscous_friction: " << m.viscousFriction << "}";
+  };
+  o << "# resolved from " << s.path << "\nformat: 1\nrobot: " << std::filesystem::absolute(s.robot).string()
+    << "\nduration: " << s.duration << "\nseed: " << s.seed << "\ninitial_posture: " << s.initialPosture << "\nscene:\n"
+    << "  ground: " << (s.scene.ground ? "true" : "false") << "\n  ground_height: " << s.scene.groundHeight
+    << "\n  transition_velocity: " << s.scene.transitionVelocity << "\n  table: {enabled: "
+    << (s.scene.table.enabled ? "true" : "false") << ", top_center: ";
+  v3(s.scene.table.topCenter);
+  o << ", size: ";
+  v3(s.scene.table.size);
+  o << ", mesh_edge_length: " << s.scene.table.meshEdgeLength << ", layer_thickness: " << s.scene.table.layerThickness
+    << "}\n  robot_material: ";
+  mat(s.scene.robotMaterial);
+  o << "\n  environment_material: ";
+  mat(s.scene.environmentMaterial);
+  o << "\ntiming: {tick_rate: " << s.cosim.tickRate << ", ticks_per_mechanical_step: " << s.cosim.ticksPerMechanicalStep
+    << ", ticks_per_frame: " << s.cosim.ticksPerFrame << ", command_latency_ticks: " << s.cosim.commandLatencyTicks
+    << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction
+    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << "}\ncontroller: {mode: "
+    << (s.controller.mode == DMC_FW_MODE_POSITION ? "position" : s.controller.mode == DMC_FW_MODE_DAMP ? "damp" : "off")
+    << ", kp: " << s.controller.kp << ", kd: " << s.controller.kd << "}\n";
+  return o.str();
+}
+
+}  // namespace dmc::sim

@@ -1,0 +1,87 @@
+// Scenario files and runs: errors name the file and key; the same seed gives a bit-identical log.
+#include "test_support.hpp"
+
+#include "run.hpp"
+
+#include <fstream>
+
+using namespace dmc;
+
+namespace {
+std::string readAll(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+std::string scenarioText() { return readAll(test::sourcePath("scenarios/sitting.yaml")); }
+std::string writeScenario(const std::string& name, const std::string& text) {
+  // Next to the real one, so that its relative robot path resolves.
+  const std::string dir = test::sourcePath("build/test_scenarios");
+  std::filesystem::create_directories(dir);
+  const std::string p = dir + "/" + name;
+  std::string t = text;
+  const std::string from = "robot: ../robots/", to = "robot: ../../robots/";
+  if (t.find(from) != std::string::npos) t.replace(t.find(from), from.size(), to);
+  std::ofstream(p) << t;
+  return p;
+}
+void expectScenarioError(const std::string& name, const std::string& text, const std::vector<std::string>& parts) {
+  const std::string p = writeScenario(name, text);
+  try {
+    sim::loadScenario(p);
+    ADD_FAILURE() << name << " loaded";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
+}
+std::string replaced(std::string s, const std::string& a, const std::string& b) {
+  const auto p = s.find(a);
+  EXPECT_NE(p, std::string::npos) << a;
+  return p == std::string::npos ? s : s.replace(p, a.size(), b);
+}
+}  // namespace
+
+TEST(Scenario, TheDefaultLoads) {
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
+  EXPECT_DOUBLE_EQ(s.duration, 10.0);
+  EXPECT_EQ(s.cosim.ticksPerMechanicalStep, 20);
+  EXPECT_EQ(s.controller.mode, DMC_FW_MODE_POSITION);
+  EXPECT_TRUE(std::filesystem::exists(s.robot));
+  // The resolved scenario is itself a valid scenario that resolves to the same text.
+  auto body = [](const std::string& text) { return text.substr(text.find('\n')); };  // after "# resolved from"
+  const std::string once = sim::resolvedScenarioYaml(s);
+  const std::string p = writeScenario("resolved.yaml", once);
+  EXPECT_EQ(body(sim::resolvedScenarioYaml(sim::loadScenario(p))), body(once));
+}
+
+TEST(Scenario, MistakesNameTheFileAndTheKey) {
+  const std::string s = scenarioText();
+  expectScenarioError("unknown_top.yaml", s + "colour: blue\n", {"colour", "unknown key"});
+  expectScenarioError("unknown_timing.yaml", replaced(s, "tick_rate: 40000", "tick_rate: 40000, jitter: 3"), {"timing.jitter"});
+  expectScenarioError("bad_duration.yaml", replaced(s, "duration: 10.0", "duration: -1"), {"duration", "> 0"});
+  expectScenarioError("bad_ticks.yaml", replaced(s, "ticks_per_frame: 80", "ticks_per_frame: 2.5"), {"timing.ticks_per_frame"});
+  expectScenarioError("bad_mode.yaml", replaced(s, "mode: position", "mode: flying"), {"controller.mode", "flying"});
+  expectScenarioError("bad_robot.yaml", replaced(s, "dmc_jaxon/robot.yaml", "nobody/robot.yaml"), {"robot", "does not exist"});
+  expectScenarioError("bad_friction.yaml", replaced(s, "static_friction: 0.8, dynamic_friction: 0.6", "static_friction: 0.5, dynamic_friction: 0.6"),
+                      {"scene.robot_material", "dynamic_friction"});
+  expectScenarioError("bad_size.yaml", replaced(s, "size: [0.8, 1.2, 0.1]", "size: [0.8, 1.2]"), {"scene.table.size"});
+  expectScenarioError("syntax.yaml", s + "scene: [\n", {"YAML"});
+}
+
+TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
+  s.duration = 0.2;
+  const std::string base = test::sourcePath("build/test_runs");
+  sim::runScenario(s, base + "/a", false);
+  sim::runScenario(s, base + "/b", false);
+  s.seed = s.cosim.seed = 2;
+  sim::runScenario(s, base + "/c", false);
+  const std::string a = readAll(base + "/a/log.csv"), b = readAll(base + "/b/log.csv"), c = readAll(base + "/c/log.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  const std::string summary = readAll(base + "/a/summary.json");
+  for (const char* key : {"\"real_time_factor\"", "\"duration_s\"", "\"fell\": false", "\"rleg_thigh_back\": {\"mean_fz_N\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+}
