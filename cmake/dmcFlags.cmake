@@ -7,4 +7,6 @@ target_compile_options(dmc_warnings INTERFACE
 # Debian's Simbody 3.7 was built without NDEBUG; its headers change object layout with NDEBUG, and a
 # consumer built with -DNDEBUG crashes in realizeTopology(). Everything that includes Simbody links this.
 add_library(dmc_simbody_abi INTERFACE)
-target_compile_options(dmc_simbody_abi INTERFACE -UNDEBUG)
+# GCC 12 also reports -Warray-bounds false positives inside SimTK's strided Vec/Row templates once they are
+# inlined (seen with the sanitizer flags); ASan checks real out-of-bounds accesses at run time instead.
+target_compile_options(dmc_simbody_abi INTERFACE -UNDEBUG $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
