@@ -13,4 +13,6 @@ scene:
   environment_material: {stiffness: 5.0e7, dissipation: 1.0, static_friction: 0.8, dynamic_friction: 0.6, viscous_friction: 0.0}
 timing: {tick_rate: 40000, ticks_per_mechanical_step: 20, ticks_per_frame: 80, command_latency_ticks: 1}
 actuators: {coulomb_friction: 2.0, viscous_friction: 1.0, adc_noise_counts: 0.5}
-controller: {mode: position, kp: 2000.0, kd: 40.0}   # A/rad, A/(rad/s)
+# Every joint holds its initial angle in POSITION mode; P and D per joint for this bandwidth and damping
+# ratio on the joint's own inertia (link + reflected rotor), capped at kp_max [A/rad] / kd_max [A/(rad/s)].
+controller: {mode: position, bandwidth_hz: 8.0, damping_ratio: 0.8, kp_max: 4000.0, kd_max: 200.0}

@@ -46,10 +46,14 @@ class Actuator {
   }
 
   double current() const { return i_; }
-  /// Torque delivered to the joint: Kt r i minus gear friction.
-  double jointTorque(double dq) const {
+  /// Torque delivered to the joint: Kt r i minus gear friction. `stopLimit` (>= 0, Nm) bounds the friction
+  /// by what would just stop the joint within one mechanical step (J |dq| / h): friction applied explicitly
+  /// over a step must never reverse the motion, or a light joint chatters numerically.
+  double jointTorque(double dq, double stopLimit = INFINITY) const {
     const double tm = p_.motor.torque_constant * p_.motor.gear_ratio * i_;
-    return tm - p_.coulombFriction * std::tanh(dq / p_.frictionSmoothing) - p_.viscousFriction * dq;
+    double friction = p_.coulombFriction * std::tanh(dq / p_.frictionSmoothing) + p_.viscousFriction * dq;
+    if (std::abs(friction) > stopLimit) friction = std::copysign(stopLimit, friction);
+    return tm - friction;
   }
 
   /// Sensor samples at joint angle q (the encoder is on the motor shaft).

@@ -1,5 +1,7 @@
 #include "cosim.hpp"
 
+#include <dmc/crba.hpp>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -45,6 +47,11 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
   f.encoder_max_speed = 2.5 * f.dq_max;
   f.kp_max = 4000.0;
   f.kd_max = 200.0;
+  // Encoder: the smallest power of two from 4096 counts per motor turn that resolves 5 urad at the joint
+  // (the firmware's Q48 angle-per-count field holds at most 7.6 urad): 4096 for JAXON's 240:1 and more,
+  // finer for the low-ratio finger and sensor joints.
+  f.encoder_counts_per_rev = 4096.0;
+  while (2.0 * M_PI / (f.encoder_counts_per_rev * mo.gear_ratio) > 5e-6) f.encoder_counts_per_rev *= 2.0;
   return f;
 }
 
@@ -85,6 +92,14 @@ Cosim::Cosim(const Model& model, const std::string& urdfPath, const SceneParams&
 
 void Cosim::reset(const VecX& q, const VecX& v) {
   plant_.setState(q, v);
+  {
+    Data d(model_);
+    crba(model_, d, q);
+    jointInertia_.resize(static_cast<Eigen::Index>(joints_.size()));
+    for (std::size_t j = 0; j < joints_.size(); ++j)
+      jointInertia_[static_cast<Eigen::Index>(j)] =
+          d.M(model_.idxV[joints_[j]], model_.idxV[joints_[j]]) + model_.motors[joints_[j]].reflectedInertia();
+  }
   tick_ = 0;
   inFlight_.clear();
   for (std::size_t j = 0; j < joints_.size(); ++j) {
@@ -134,7 +149,7 @@ void Cosim::step(WholeBodyLayer& wb) {
       dmc_fw_outputs out;
       dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
       act_[j].tick(out.pwm_enable != 0, out.duty_q15 / 32768.0, dq, dt);
-      tauSum[j] += act_[j].jointTorque(dq);
+      tauSum[j] += act_[j].jointTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
     }
     ++tick_;
   }

@@ -74,6 +74,7 @@ class Cosim {
   std::vector<uint16_t> seq_;
   long tick_ = 0;
   VecX q_, v_, tauApplied_;
+  VecX jointInertia_;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
 };
 
 }  // namespace dmc::sim

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
                 scenario.c_str(), r.duration, r.realTimeFactor, r.fell ? "FELL" : "did not fall", r.framesRejected,
                 r.faults, out.c_str());
     for (const auto& [name, fz] : r.meanFz) std::printf("  %-18s mean true fz %8.1f N\n", name.c_str(), fz);
+    for (const auto& [joint, f] : r.faultedJoints) std::printf("  fault 0x%x latched on %s\n", f, joint.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dmc-cosim: error: %s\n", e.what());

@@ -2,6 +2,7 @@
 
 #include "posture.hpp"
 
+#include <dmc/crba.hpp>
 #include <dmc/urdf.hpp>
 
 #include <chrono>
@@ -14,23 +15,37 @@
 namespace dmc::sim {
 namespace {
 
-/// Every joint holds the initial posture in one firmware mode (the default scenario's controller).
+/// Every joint holds the initial posture in one firmware mode (the default scenario's controller), with
+/// P = w^2 J / (Kt r) and D = 2 zeta w J / (Kt r) for its own inertia J, capped.
 class PostureHold : public WholeBodyLayer {
  public:
-  PostureHold(std::vector<double> q0, const ControllerSettings& c) : q0_(std::move(q0)), c_(c) {}
+  PostureHold(const Model& m, const VecX& q0, const ControllerSettings& c) : c_(c) {
+    Data d(m);
+    crba(m, d, q0);
+    const double w = 2.0 * M_PI * c.bandwidthHz;
+    for (Index b = 1; b < m.nbodies; ++b) {
+      if (m.jointNv[b] != 1) continue;
+      const MotorData& mo = m.motors[b];
+      const double J = d.M(m.idxV[b], m.idxV[b]) + mo.reflectedInertia();
+      const double ktr = mo.torque_constant * mo.gear_ratio;
+      q0_.push_back(q0[m.idxQ[b]]);
+      kp_.push_back(std::min(c.kpMax, w * w * J / ktr));
+      kd_.push_back(std::min(c.kdMax, 2.0 * c.dampingRatio * w * J / ktr));
+    }
+  }
   void update(double, const std::vector<dmc_fw_state_frame>&, std::vector<dmc_fw_command>& cmd) override {
     for (std::size_t j = 0; j < cmd.size(); ++j) {
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = static_cast<uint8_t>(c_.mode);
       dmc_fw_to_q(q0_[j], 24, &cmd[j].q_ref_q24);
-      dmc_fw_to_q(c_.kp, 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(c_.kd, 16, &cmd[j].kd_q16);
+      dmc_fw_to_q(kp_[j], 16, &cmd[j].kp_q16);
+      dmc_fw_to_q(kd_[j], 16, &cmd[j].kd_q16);
     }
   }
 
  private:
-  std::vector<double> q0_;
   ControllerSettings c_;
+  std::vector<double> q0_, kp_, kd_;
 };
 
 struct FileCloser {
@@ -45,9 +60,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   Cosim cs(model, urdfPath, s.scene, s.cosim);
   const VecX q0 = sittingConfiguration(model, s.scene.table);
   cs.reset(q0, VecX::Zero(model.nv));
-  std::vector<double> qj;
-  for (Index b = 1; b < model.nbodies; ++b) qj.push_back(q0[model.idxQ[b]]);
-  PostureHold wb(qj, s.controller);
+  PostureHold wb(model, q0, s.controller);
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
@@ -100,14 +113,21 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   r.realTimeFactor = wall > 0 ? s.duration / wall : 0.0;
   for (std::size_t c = 0; c < fzSum.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fzSum[c] / std::max(1L, samples));
   r.framesRejected = cs.framesRejected();
-  for (const auto& f : cs.firmware()) r.faults |= f.faults;
+  for (std::size_t j = 0; j < cs.firmware().size(); ++j) {
+    const unsigned f = cs.firmware()[j].faults;
+    r.faults |= f;
+    if (f) r.faultedJoints.emplace_back(model.jointNames[static_cast<Index>(j) + 1], f);
+  }
 
   std::ofstream js(outDir + "/summary.json");
   js.precision(9);
   js << "{\n  \"real_time_factor\": " << r.realTimeFactor << ",\n  \"duration_s\": " << r.duration
      << ",\n  \"fell\": " << (r.fell ? "true" : "false") << ",\n  \"seed\": " << s.seed
      << ",\n  \"frames_rejected\": " << r.framesRejected << ",\n  \"firmware_faults\": " << r.faults
-     << ",\n  \"contacts\": {";
+     << ",\n  \"faulted_joints\": {";
+  for (std::size_t j = 0; j < r.faultedJoints.size(); ++j)
+    js << (j ? ", " : "") << "\"" << r.faultedJoints[j].first << "\": " << r.faultedJoints[j].second;
+  js << "},\n  \"contacts\": {";
   for (std::size_t c = 0; c < r.meanFz.size(); ++c)
     js << (c ? "," : "") << "\n    \"" << r.meanFz[c].first << "\": {\"mean_fz_N\": " << r.meanFz[c].second << "}";
   js << "\n  }\n}\n";

@@ -16,6 +16,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> meanFz;  ///< per named contact: mean true normal force, N
   long framesRejected = 0;
   unsigned faults = 0;  ///< OR of every joint's latched faults at the end
+  std::vector<std::pair<std::string, unsigned>> faultedJoints;  ///< joints with latched faults, and which
 };
 
 /// Runs the scenario; writes the run folder (created if needed). `progress`: a progress bar on stderr.

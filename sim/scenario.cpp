@@ -97,7 +97,7 @@ Scenario loadScenario(const std::string& path) {
   }
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
-    c.allowOnly({"mode", "kp", "kd"});
+    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max"});
     if (c.has("mode")) {
       const std::string m = c.child("mode").str();
       if (m == "position") s.controller.mode = DMC_FW_MODE_POSITION;
@@ -105,9 +105,12 @@ Scenario loadScenario(const std::string& path) {
       else if (m == "off") s.controller.mode = DMC_FW_MODE_OFF;
       else c.child("mode").fail("unknown mode '" + m + "' (known: position, damp, off; the whole-body modes come with issue 5)");
     }
-    if (c.has("kp")) s.controller.kp = c.child("kp").num();
-    if (c.has("kd")) s.controller.kd = c.child("kd").num();
-    if (s.controller.kp < 0 || s.controller.kd < 0) c.fail("gains must be >= 0");
+    if (c.has("bandwidth_hz")) s.controller.bandwidthHz = c.child("bandwidth_hz").positive();
+    if (c.has("damping_ratio")) s.controller.dampingRatio = c.child("damping_ratio").num();
+    if (c.has("kp_max")) s.controller.kpMax = c.child("kp_max").num();
+    if (c.has("kd_max")) s.controller.kdMax = c.child("kd_max").num();
+    if (s.controller.dampingRatio < 0 || s.controller.kpMax < 0 || s.controller.kdMax < 0)
+      c.fail("damping_ratio and gain limits must be >= 0");
   }
   s.cosim.seed = s.seed;
   return s;
@@ -139,7 +142,8 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction
     << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << "}\ncontroller: {mode: "
     << (s.controller.mode == DMC_FW_MODE_POSITION ? "position" : s.controller.mode == DMC_FW_MODE_DAMP ? "damp" : "off")
-    << ", kp: " << s.controller.kp << ", kd: " << s.controller.kd << "}\n";
+    << ", bandwidth_hz: " << s.controller.bandwidthHz << ", damping_ratio: " << s.controller.dampingRatio
+    << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << "}\n";
   return o.str();
 }
 

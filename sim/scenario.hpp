@@ -9,10 +9,15 @@
 
 namespace dmc::sim {
 
+/// The posture controller of the default scenarios: every joint holds its initial angle in one firmware
+/// mode, with P/D chosen per joint for a closed-loop bandwidth and damping ratio on that joint's own
+/// inertia (mass-matrix diagonal at the initial posture plus the reflected rotor inertia), capped.
 struct ControllerSettings {
-  int mode = DMC_FW_MODE_POSITION;  ///< firmware mode held by every joint
-  double kp = 2000.0;               ///< A/rad
-  double kd = 40.0;                 ///< A/(rad/s)
+  int mode = DMC_FW_MODE_POSITION;
+  double bandwidthHz = 8.0;
+  double dampingRatio = 0.8;
+  double kpMax = 4000.0;  ///< A/rad
+  double kdMax = 200.0;   ///< A/(rad/s)
 };
 
 struct Scenario {

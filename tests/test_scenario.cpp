@@ -85,3 +85,29 @@ TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
   for (const char* key : {"\"real_time_factor\"", "\"duration_s\"", "\"fell\": false", "\"rleg_thigh_back\": {\"mean_fz_N\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
 }
+
+namespace {
+void expectSitsTenSeconds(const std::string& robot, const std::string& out) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
+  s.robot = robot;
+  const sim::RunSummary r = sim::runScenario(s, out, false);
+  EXPECT_DOUBLE_EQ(r.duration, 10.0);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.faults, 0u);
+  EXPECT_EQ(r.framesRejected, 0);
+  double thighs = 0.0;
+  for (const auto& [name, fz] : r.meanFz)
+    if (name.find("thigh_back") != std::string::npos) thighs += fz;
+  EXPECT_GT(thighs, 100.0);  // sitting on the backs of the thighs
+  ::testing::Test::RecordProperty("real_time_factor", std::to_string(r.realTimeFactor));
+}
+}  // namespace
+
+TEST(Scenario, DmcJaxonSitsForTenSeconds) {
+  expectSitsTenSeconds(test::dmcJaxonSide(), test::sourcePath("build/test_runs/sit_dmc_jaxon"));
+}
+
+TEST(Scenario, SharedJaxonSitsForTenSeconds) {
+  DMC_REQUIRE_JAXON();
+  expectSitsTenSeconds(test::jaxonSide(), test::sourcePath("build/test_runs/sit_jaxon"));
+}
