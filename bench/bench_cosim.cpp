@@ -1,6 +1,7 @@
 // Real-time factor of the co-simulation: one 0.5 ms mechanical step of the default sitting scenario
 // (Simbody plant with contacts, 33 actuators, 33 firmware instances at 40 kHz, frames at 500 Hz).
 #include "posture.hpp"
+#include "posture_hold.hpp"
 #include "run.hpp"
 
 #include <dmc/crba.hpp>
@@ -10,27 +11,13 @@
 
 namespace {
 
-struct Hold : dmc::sim::WholeBodyLayer {
-  std::vector<double> q0;
-  void update(double, const std::vector<dmc_fw_state_frame>&, std::vector<dmc_fw_command>& cmd) override {
-    for (std::size_t j = 0; j < cmd.size(); ++j) {
-      cmd[j] = dmc_fw_command{};
-      cmd[j].mode = DMC_FW_MODE_POSITION;
-      dmc_fw_to_q(q0[j], 24, &cmd[j].q_ref_q24);
-      dmc_fw_to_q(1500.0, 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(30.0, 16, &cmd[j].kd_q16);
-    }
-  }
-};
-
 void BM_CosimMechanicalStep(benchmark::State& st, const std::string& scenario) {
   const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario);
   const dmc::Model m = dmc::urdf::loadRobot(s.robot);
   dmc::sim::Cosim cs(m, dmc::urdf::resolveUrdfPath(s.robot), s.scene, s.cosim);
   const dmc::VecX q0 = dmc::sim::sittingConfiguration(m, s.scene.table);
   cs.reset(q0, dmc::VecX::Zero(m.nv));
-  Hold wb;
-  for (dmc::Index b = 1; b < m.nbodies; ++b) wb.q0.push_back(q0[m.idxQ[b]]);
+  dmc::sim::PostureHold wb(m, q0, s.controller);
   for (int k = 0; k < 1000; ++k) cs.step(wb);  // settle on the table first (0.5 s)
   for (auto _ : st) cs.step(wb);
   const double h = s.cosim.ticksPerMechanicalStep / s.cosim.tickRate;

@@ -3,6 +3,7 @@
 
 #include "cosim.hpp"
 #include "posture.hpp"
+#include "posture_hold.hpp"
 
 #include <chrono>
 
@@ -42,32 +43,13 @@ TEST(Actuator, StallTorqueAndNoLoadSpeedMatchTheMotorData) {
   EXPECT_EQ(c.current(), 0.0);
 }
 
-namespace {
-/// Holds the initial posture with stiff POSITION commands.
-struct PostureHold : sim::WholeBodyLayer {
-  std::vector<double> q0;
-  void update(double, const std::vector<dmc_fw_state_frame>&, std::vector<dmc_fw_command>& cmd) override {
-    for (std::size_t j = 0; j < cmd.size(); ++j) {
-      cmd[j].mode = DMC_FW_MODE_POSITION;
-      cmd[j].flags = 0;
-      dmc_fw_to_q(q0[j], 24, &cmd[j].q_ref_q24);
-      cmd[j].dq_ref_q16 = 0;
-      cmd[j].tau_ref_q16 = 0;
-      dmc_fw_to_q(2000.0, 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(40.0, 16, &cmd[j].kd_q16);
-    }
-  }
-};
-}  // namespace
-
 TEST(Cosim, SittingPostureHoldsWithTheFirmwareInTheLoop) {
   const Model& m = jaxon();
   const sim::SceneParams scene;
   sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, sim::CosimParams{});
   const VecX q0 = sim::sittingConfiguration(m, scene.table);
   cs.reset(q0, VecX::Zero(m.nv));
-  PostureHold wb;
-  for (Index b = 1; b < m.nbodies; ++b) wb.q0.push_back(q0[m.idxQ[b]]);
+  sim::PostureHold wb(m, q0, sim::ControllerSettings{});
   const auto start = std::chrono::steady_clock::now();
   const double duration = 2.0;
   while (cs.time() < duration - 1e-9) cs.step(wb);
