@@ -123,9 +123,9 @@ void Cosim::frame(WholeBodyLayer& wb) {
   wb.update(plant_.time(), stateFrames_, commands_);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     commands_[j].seq = ++seq_[j];
-    InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), std::vector<uint8_t>(DMC_FW_COMMAND_FRAME_SIZE)};
+    InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), {}};
     dmc_fw_encode_command(&commands_[j], cfg_[j].joint_id, f.bytes.data(), f.bytes.size());
-    inFlight_.push_back(std::move(f));
+    inFlight_.push_back(f);
   }
 }
 

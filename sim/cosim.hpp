@@ -15,6 +15,7 @@ extern "C" {
 #include "dmc_fw/protocol.h"
 }
 
+#include <array>
 #include <deque>
 #include <vector>
 
@@ -52,13 +53,15 @@ class Cosim {
 
   Plant& plant() { return plant_; }
   const std::vector<dmc_fw_state>& firmware() const { return fw_; }
+  /// The body of each actuated joint (the order of firmware(), actuators() and the frames).
+  const std::vector<Index>& jointBodies() const { return joints_; }
   const std::vector<Actuator>& actuators() const { return act_; }
   /// Joint torques applied to the plant over the last mechanical step (actuated order).
   const VecX& appliedTorques() const { return tauApplied_; }
   long framesRejected() const;
 
  private:
-  struct InFlight { long deliverTick; int joint; std::vector<uint8_t> bytes; };
+  struct InFlight { long deliverTick; int joint; std::array<uint8_t, DMC_FW_COMMAND_FRAME_SIZE> bytes; };
   void frame(WholeBodyLayer& wb);
 
   const Model& model_;

@@ -11,8 +11,6 @@
 namespace dmc::sim {
 namespace {
 
-SimTK::Vec3 toSim(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 fromSim(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 
 double relErr(const MatX& a, const MatX& ref) {
   const double n = ref.norm();

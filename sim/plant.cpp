@@ -5,8 +5,6 @@
 namespace dmc::sim {
 namespace {
 
-SimTK::Vec3 toSim(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 fromSim(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 
 SimTK::ContactMaterial material(const ContactMaterialParams& p) {
   return SimTK::ContactMaterial(p.stiffness, p.dissipation, p.staticFriction, p.dynamicFriction, p.viscousFriction);

@@ -83,7 +83,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   for (std::size_t j = 0; j < cs.firmware().size(); ++j) {
     const unsigned f = cs.firmware()[j].faults;
     r.faults |= f;
-    if (f) r.faultedJoints.emplace_back(model.jointNames[static_cast<Index>(j) + 1], f);
+    if (f) r.faultedJoints.emplace_back(model.jointNames[cs.jointBodies()[j]], f);
   }
 
   std::ofstream js(outDir + "/summary.json");

@@ -12,6 +12,9 @@
 
 namespace dmc::sim {
 
+inline SimTK::Vec3 toSim(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 fromSim(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
 class StateMap {
  public:
   StateMap(const Model& model, const SimbodyTree& tree);

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -87,10 +88,13 @@ class Yaml {
 };
 
 
-/// The text of a file, or a ModelError naming it.
+/// The text of a file, or a ModelError naming it (missing, a directory, unreadable).
 inline std::string readTextFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ModelError(path + ": file does not exist");
+  if (std::filesystem::is_directory(path, ec)) throw ModelError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path + ": cannot be opened (does it exist?)");
+  if (!in) throw ModelError(path + ": cannot be opened");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

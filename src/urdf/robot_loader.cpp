@@ -9,10 +9,8 @@
 #include "../config/yaml_reader.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <set>
-#include <sstream>
 
 namespace dmc::urdf {
 namespace {
@@ -38,17 +36,6 @@ class CollectingHandler : public console_bridge::OutputHandler {
 std::mutex& consoleMutex() {
   static std::mutex m;
   return m;
-}
-
-std::string readFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw ModelError(path + ": file does not exist");
-  if (fs::is_directory(path, ec)) throw ModelError(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path + ": cannot be opened");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 /// Names of the <tag name="..."> elements in the order the text declares them (a plain scan: names that
@@ -184,7 +171,7 @@ void addFrame(Model& m, const Yaml& y, const std::string& name, FrameType type, 
   m.frames.push_back({name, lf.body, lf.placement * inLink, type});
 }
 
-YAML::Node parseYaml(const std::string& path) { return config::parseYamlFile(path, readFile(path)); }
+YAML::Node parseYaml(const std::string& path) { return config::parseYamlFile(path, config::readTextFile(path)); }
 
 std::string urdfPathOf(const Yaml& top, const std::string& sidePath) {
   const fs::path rel = top.child("urdf").str();
@@ -204,7 +191,7 @@ Model loadSideFile(const std::string& path, const LoadOptions& options) {
   const std::string urdfPath = urdfPathOf(top, path);
   if (!fs::is_regular_file(urdfPath)) top.child("urdf").fail(urdfPath + ": file does not exist");
   const std::string rootLink = top.has("root_link") ? top.child("root_link").str() : "";
-  Model m = buildFromUrdf(readFile(urdfPath), urdfPath, options, rootLink);
+  Model m = buildFromUrdf(config::readTextFile(urdfPath), urdfPath, options, rootLink);
 
   std::map<std::string, MotorData> motorTypes;
   if (top.has("motors"))
@@ -291,7 +278,7 @@ Model loadSideFile(const std::string& path, const LoadOptions& options) {
 }  // namespace
 
 Model loadUrdf(const std::string& path, const LoadOptions& options) {
-  return buildFromUrdf(readFile(path), path, options);
+  return buildFromUrdf(config::readTextFile(path), path, options);
 }
 
 Model loadUrdfString(const std::string& xml, const std::string& source, const LoadOptions& options) {
