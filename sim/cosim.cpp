@@ -59,7 +59,8 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
 
 Cosim::Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params)
     : model_(model), p_(params),
-      plant_(model, urdfPath, scene, params.ticksPerMechanicalStep / params.tickRate) {
+      plant_(model, urdfPath, scene, params.ticksPerMechanicalStep / params.tickRate),
+      sensors_(model, params.sensors, params.seed) {
   if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
     throw std::invalid_argument("Cosim: tick counts must be positive");
   for (Index b = 1; b < model.nbodies; ++b)
@@ -102,6 +103,7 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   }
   tick_ = 0;
   inFlight_.clear();
+  sensors_.reset(model_, p_.seed);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     act_[j] = Actuator(act_[j].params(), p_.seed * 1000003u + j);
     const double qj = q[model_.idxQ[joints_[j]]];
@@ -120,7 +122,8 @@ void Cosim::frame(WholeBodyLayer& wb) {
     if (n == 0 || dmc_fw_decode_state(buf, n, &stateFrames_[j]) != DMC_FW_RX_OK)
       throw std::logic_error("Cosim: a state frame failed to round-trip");
   }
-  wb.update(plant_.time(), stateFrames_, commands_);
+  sensors_.sample(plant_, readings_);
+  wb.update(plant_.time(), stateFrames_, readings_, commands_);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     commands_[j].seq = ++seq_[j];
     InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), {}};

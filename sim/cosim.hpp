@@ -9,6 +9,7 @@
 
 #include "actuator.hpp"
 #include "plant.hpp"
+#include "sensors.hpp"
 
 extern "C" {
 #include "dmc_fw/config_host.h"
@@ -30,15 +31,17 @@ struct CosimParams {
   double coulombFriction = 2.0;      ///< Nm at each joint (gear)
   double viscousFriction = 1.0;      ///< Nm s/rad at each joint
   double adcNoiseCounts = 0.5;
+  SensorNoise sensors;               ///< F/T and IMU noise
 };
 
 /// The whole-body layer's side of the loop, called once per frame.
 class WholeBodyLayer {
  public:
   virtual ~WholeBodyLayer() = default;
-  /// `joints`: the decoded state frames, one per actuated joint in actuated order; fill `commands`
-  /// (same order; seq is set by the co-simulation).
-  virtual void update(double t, const std::vector<dmc_fw_state_frame>& joints, std::vector<dmc_fw_command>& commands) = 0;
+  /// `joints`: the decoded state frames, one per actuated joint in actuated order; `sensors`: the F/T
+  /// sensors and IMUs sampled now; fill `commands` (same order as `joints`; seq is set by the co-simulation).
+  virtual void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& sensors,
+                      std::vector<dmc_fw_command>& commands) = 0;
 };
 
 class Cosim {
@@ -58,6 +61,9 @@ class Cosim {
   const std::vector<Actuator>& actuators() const { return act_; }
   /// Joint torques applied to the plant over the last mechanical step (actuated order).
   const VecX& appliedTorques() const { return tauApplied_; }
+  /// What the whole-body layer was given at the last frame.
+  const SensorReadings& sensorReadings() const { return readings_; }
+  const std::vector<dmc_fw_state_frame>& stateFrames() const { return stateFrames_; }
   long framesRejected() const;
 
  private:
@@ -73,6 +79,8 @@ class Cosim {
   std::vector<Actuator> act_;
   std::vector<dmc_fw_state_frame> stateFrames_;
   std::vector<dmc_fw_command> commands_;
+  SensorModel sensors_;
+  SensorReadings readings_;
   std::deque<InFlight> inFlight_;
   std::vector<uint16_t> seq_;
   long tick_ = 0;

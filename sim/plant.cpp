@@ -1,5 +1,9 @@
 #include "plant.hpp"
 
+#include <dmc/configuration.hpp>
+#include <dmc/crba.hpp>
+
+#include <cmath>
 #include <stdexcept>
 
 namespace dmc::sim {
@@ -14,13 +18,9 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
 
 Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
              bool reflectedRotorInertia)
-    : model_(model), h_(mechanicalStep) {
+    : model_(model), h_(mechanicalStep), data_(model) {
   if (!(mechanicalStep > 0.0)) throw std::invalid_argument("Plant: the mechanical step must be > 0");
-  std::map<std::string, double> armature;
-  if (reflectedRotorInertia)
-    for (Index b = 1; b < model.nbodies; ++b)
-      if (model.motors[b].present) armature[model.jointNames[b]] = model.motors[b].reflectedInertia();
-  tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false, armature);
+  tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
   contact_->setTransitionVelocity(scene.transitionVelocity);
@@ -28,30 +28,56 @@ Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams&
   attachContactGeometry(scene);
   tree_->system.realizeTopology();
   map_ = std::make_unique<StateMap>(model_, *tree_);
-  // Third-order Runge-Kutta at a fixed step: three force evaluations per step, no error control (the
-  // co-simulation's electrical and firmware loops need a deterministic, fixed mechanical grid).
-  integ_ = std::make_unique<SimTK::RungeKutta3Integrator>(tree_->system);
-  integ_->setFixedStepSize(h_);
-  SimTK::State s = tree_->system.getDefaultState();
-  integ_->initialize(s);
+  state_ = tree_->system.getDefaultState();
+  tree_->system.realizeModel(state_);
   for (std::size_t k = 0; k < surfaceIndex_.size(); ++k)
     surfaceIndex_[k] = tracker_->getContactSurfaceIndex(SimTK::MobilizedBodyIndex(surfaceMobod_[k]), surfaceOrdinal_[k]);
-  mobilityForces_ = SimTK::Vector(s.getNU(), 0.0);
+  mobilityForces_ = SimTK::Vector(state_.getNU(), 0.0);
+  armatureU_ = SimTK::Vector(state_.getNU(), 0.0);
+  for (Index b = 1; b < model_.nbodies; ++b)
+    if (reflectedRotorInertia && model_.jointNv[b] == 1 && model_.motors[b].present &&
+        model_.motors[b].reflectedInertia() > 0.0) {
+      actuatedU_.push_back(map_->uIndex(b, state_));
+      actuatedV_.push_back(model_.idxV[b]);
+      armatureU_[actuatedU_.back()] = model_.motors[b].reflectedInertia();
+    }
+  llt_ = Eigen::LLT<MatX, Eigen::Upper>(model_.nv);
+  rhs_ = VecX::Zero(model_.nv);
+  qd_ = VecX::Zero(model_.nq);
+  vd_ = VecX::Zero(model_.nv);
   truth_.assign(model_.contacts.size() + 1, ContactTruth{});
+  sensorWrench_.assign(model_.forceSensors.size(), Vec6::Zero());
+  imu_.assign(model_.imus.size(), ImuTruth{});
+  setState(neutral(model_), VecX::Zero(model_.nv));
 }
 
 void Plant::attachContactGeometry(const SceneParams& scene) {
   const SimTK::ContactCliqueId robot = SimTK::ContactSurface::createNewContactClique();  // no self-contact
   const SimTK::ContactMaterial robotMat = material(scene.robotMaterial);
+  // Massless sensor plates on welds (a weld adds no degree of freedom, so a massless body is allowed).
+  for (const ForceSensor& fs : model_.forceSensors) {
+    const Frame& fr = model_.frames[fs.frame];
+    SimTK::MobilizedBody& parent = tree_->matter.updMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
+    SimTK::Body::Rigid plate(SimTK::MassProperties(0.0, SimTK::Vec3(0), SimTK::Inertia(0)));
+    SimTK::MobilizedBody::Weld weld(parent, toSim(fr.placement), plate, SimTK::Transform());
+    plates_.push_back(weld.getMobilizedBodyIndex());
+  }
   for (const ContactSphere& sp : model_.contactSpheres) {
-    const SimTK::MobilizedBodyIndex mi = tree_->linkBody.at(model_.bodyNames[sp.body]);
-    SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(mi);
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
-    surf.joinClique(robot);
-    const int ordinal = mb.updBody().addContactSurface(SimTK::Transform(toSim(sp.center)), surf);
     int group = static_cast<int>(model_.contacts.size());  // "other" unless the body carries a named contact
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
       if (model_.frames[model_.contacts[c].frame].body == sp.body) group = static_cast<int>(c);
+    SimTK::MobilizedBodyIndex mi = tree_->linkBody.at(model_.bodyNames[sp.body]);
+    SE3 X;  // sphere placement in the body it is attached to
+    X.p = sp.center;
+    if (group < static_cast<int>(model_.contacts.size()) && model_.contacts[group].sensed()) {
+      const Index s = model_.contacts[group].sensor;
+      mi = plates_[s];
+      X = model_.frames[model_.forceSensors[s].frame].placement.inverse() * X;
+    }
+    SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(mi);
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
+    surf.joinClique(robot);
+    const int ordinal = mb.updBody().addContactSurface(toSim(X), surf);
     sphereGroup_.push_back(group);
     surfaceMobod_.push_back(static_cast<int>(mi));
     surfaceOrdinal_.push_back(ordinal);
@@ -77,55 +103,119 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
   }
 }
 
-const SimTK::State& Plant::state() const { return integ_->getState(); }
-double Plant::time() const { return integ_->getTime(); }
+const SimTK::State& Plant::state() const { return state_; }
+double Plant::time() const { return state_.getTime(); }
 
 void Plant::setState(const VecX& q, const VecX& v, double t) {
-  SimTK::State s = integ_->getState();
-  map_->toSimbody(q, v, s);
-  s.setTime(t);
-  torques_->setAllMobilityForces(s, mobilityForces_);
-  integ_->initialize(s);
-  truthTime_ = -1.0;
+  map_->toSimbody(q, v, state_);
+  state_.setTime(t);
+  torques_->setAllMobilityForces(state_, mobilityForces_);
+  tree_->system.realize(state_, SimTK::Stage::Position);
+  state_.autoUpdateDiscreteVariables();  // the contact tracker starts from this configuration
+  truthTime_ = accelTime_ = -1.0;
 }
 
 void Plant::getState(VecX& q, VecX& v) const {
   q.resize(model_.nq);
   v.resize(model_.nv);
-  map_->fromSimbody(integ_->getState(), q, v);
+  tree_->system.realize(state_, SimTK::Stage::Velocity);  // a no-op unless the state changed
+  map_->fromSimbody(state_, q, v);
 }
 
 void Plant::setJointTorques(const VecX& tau) {
   if (tau.size() != model_.numActuated()) throw std::invalid_argument("Plant::setJointTorques: wrong size");
-  const SimTK::State& s = integ_->getState();
   for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.jointNv[b] == 1) mobilityForces_[map_->uIndex(b, s)] = tau[model_.idxV[b] - model_.actuatedOffset()];
-  torques_->setAllMobilityForces(integ_->updAdvancedState(), mobilityForces_);
-  integ_->reinitialize(SimTK::Stage::Dynamics, false);  // a discontinuous change of a discrete force
+    if (model_.jointNv[b] == 1) mobilityForces_[map_->uIndex(b, state_)] = tau[model_.idxV[b] - model_.actuatedOffset()];
+  torques_->setAllMobilityForces(state_, mobilityForces_);
+  accelTime_ = -1.0;  // the accelerations (and the reactions) change with the torques
 }
 
 void Plant::lockJoints(bool locked) {
-  SimTK::State s = integ_->getState();
   for (Index b = 1; b < model_.nbodies; ++b) {
     if (model_.jointNv[b] != 1) continue;
-    if (locked) map_->mobod(b).lock(s, SimTK::Motion::Position);
-    else map_->mobod(b).unlock(s);
+    if (locked) map_->mobod(b).lock(state_, SimTK::Motion::Position);
+    else map_->mobod(b).unlock(state_);
   }
-  integ_->initialize(s);
+  locked_ = locked;
+  tree_->system.realize(state_, SimTK::Stage::Position);
+  accelTime_ = truthTime_ = -1.0;
+}
+
+void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot) {
+  tree_->system.realize(s, SimTK::Stage::Acceleration);
+  qdot = s.getQDot();
+  udot = s.getUDot();
+  if (actuatedU_.empty() || locked_) return;
+  // (M + D) udot = M udot_s  <=>  udot = udot_s + x,  (M + D) x = -D udot_s. D acts on joint rates only,
+  // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates and maps back through
+  // the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root frame).
+  map_->fromSimbody(s, qd_, vd_);
+  crba(model_, data_, qd_);
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
+  llt_.compute(data_.M);
+  rhs_.setZero();
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j)
+    rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
+  llt_.solveInPlace(rhs_);
+  for (Index b = 0; b < model_.nbodies; ++b) {
+    const int iu = map_->uIndex(b, s), iv = model_.idxV[b];
+    if (model_.jointType[b] == JointType::FreeFlyer) {
+      const Mat3 R = Quat(qd_[6], qd_[3], qd_[4], qd_[5]).toRotationMatrix();
+      const Vec3 w = R * rhs_.segment<3>(iv + 3), lin = R * rhs_.segment<3>(iv);
+      for (int i = 0; i < 3; ++i) { udot[iu + i] += w[i]; udot[iu + 3 + i] += lin[i]; }
+    } else if (model_.jointNv[b] == 1) {
+      udot[iu] += rhs_[iv];
+    }
+  }
+}
+
+void Plant::normalizeRootQuaternion(SimTK::State& s) const {
+  if (!model_.hasFreeFlyer()) return;
+  // Simbody's Free mobilizer with quaternions: q = [quaternion (w, x, y, z), position].
+  const int iq = map_->mobod(0).getFirstQIndex(s);
+  SimTK::Vector& q = s.updQ();
+  const double n = std::sqrt(q[iq] * q[iq] + q[iq + 1] * q[iq + 1] + q[iq + 2] * q[iq + 2] + q[iq + 3] * q[iq + 3]);
+  for (int i = 0; i < 4; ++i) q[iq + i] /= n;
 }
 
 void Plant::advance() {
-  const double target = integ_->getTime() + h_;
-  // After (re)initialization Simbody first reports the start of a continuous interval without moving.
-  for (int tries = 0; integ_->getTime() < target - 1e-12; ++tries) {
-    if (tries > 4) throw std::runtime_error("Plant::advance: the integrator does not advance");
-    const auto status = integ_->stepTo(target);
-    if (status == SimTK::Integrator::EndOfSimulation) throw std::runtime_error("Plant::advance: the integration failed");
-  }
+  // Kutta's third-order method: k1 at t, k2 at t + h/2, k3 at t + h from y - h k1 + 2 h k2.
+  SimTK::State& s = state_;
+  const double t0 = s.getTime(), h = h_;
+  q0_ = s.getQ();
+  u0_ = s.getU();
+  derivatives(s, k1q_, k1u_);
+  const int nq = q0_.size(), nu = u0_.size();
+  auto set = [&](double t, auto&& q, auto&& u) {
+    s.setTime(t);
+    SimTK::Vector& sq = s.updQ();
+    for (int i = 0; i < nq; ++i) sq[i] = q(i);
+    SimTK::Vector& su = s.updU();
+    for (int i = 0; i < nu; ++i) su[i] = u(i);
+    normalizeRootQuaternion(s);
+  };
+  set(t0 + 0.5 * h, [&](int i) { return q0_[i] + 0.5 * h * k1q_[i]; }, [&](int i) { return u0_[i] + 0.5 * h * k1u_[i]; });
+  derivatives(s, k2q_, k2u_);
+  set(t0 + h, [&](int i) { return q0_[i] + h * (2 * k2q_[i] - k1q_[i]); },
+      [&](int i) { return u0_[i] + h * (2 * k2u_[i] - k1u_[i]); });
+  derivatives(s, k3q_, k3u_);
+  set(t0 + h, [&](int i) { return q0_[i] + h / 6 * (k1q_[i] + 4 * k2q_[i] + k3q_[i]); },
+      [&](int i) { return u0_[i] + h / 6 * (k1u_[i] + 4 * k2u_[i] + k3u_[i]); });
+  for (int i = 0; i < nq; ++i)
+    if (!std::isfinite(s.getQ()[i])) throw std::runtime_error("Plant::advance: the state is not finite");
+  for (int i = 0; i < nu; ++i)
+    if (!std::isfinite(s.getU()[i])) throw std::runtime_error("Plant::advance: the state is not finite");
+  tree_->system.realize(s, SimTK::Stage::Position);
+  s.autoUpdateDiscreteVariables();  // accept the step: the contact tracker's "previous contacts"
+}
+
+const SimTK::Vector& Plant::udot() {
+  derivatives(state_, k1q_, udot_);
+  return udot_;
 }
 
 void Plant::updateContacts() {
-  const SimTK::State& s = integ_->getState();
+  const SimTK::State& s = state_;
   if (truthTime_ == s.getTime()) return;
   tree_->system.realize(s, SimTK::Stage::Dynamics);
   for (auto& t : truth_) t = ContactTruth{};
@@ -165,6 +255,42 @@ const std::vector<ContactTruth>& Plant::contacts() {
   return truth_;
 }
 
+void Plant::realizeAccelerations() {
+  const SimTK::State& s = state_;
+  if (accelTime_ == s.getTime()) return;
+  tree_->system.realize(s, SimTK::Stage::Acceleration);
+  for (std::size_t k = 0; k < plates_.size(); ++k) {
+    const SimTK::MobilizedBody& plate = tree_->matter.getMobilizedBody(plates_[k]);
+    // Reaction of the link on the (massless) plate, at the plate origin, ground axes: [moment, force].
+    const SimTK::SpatialVec r = plate.findMobilizerReactionOnBodyAtMInGround(s);
+    const Mat3 R = fromSim(plate.getBodyRotation(s));
+    sensorWrench_[k] << -(R.transpose() * fromSim(r[1])), -(R.transpose() * fromSim(r[0]));
+  }
+  for (std::size_t k = 0; k < model_.imus.size(); ++k) {
+    const Frame& fr = model_.frames[model_.imus[k].frame];
+    const SimTK::MobilizedBody& mb = tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
+    const SimTK::Vec3 station = toSim(Vec3(fr.placement.p));
+    ImuTruth& t = imu_[k];
+    t.rotation = fromSim(mb.getBodyRotation(s)) * fr.placement.R;
+    t.position = fromSim(mb.findStationLocationInGround(s, station));
+    t.velocity = fromSim(mb.findStationVelocityInGround(s, station));
+    const Vec3 a = fromSim(mb.findStationAccelerationInGround(s, station));
+    t.specificForce = t.rotation.transpose() * (a - model_.gravity);
+    t.angularVelocity = t.rotation.transpose() * fromSim(mb.getBodyAngularVelocity(s));
+  }
+  accelTime_ = s.getTime();
+}
+
+const std::vector<Vec6>& Plant::forceSensorWrenches() {
+  realizeAccelerations();
+  return sensorWrench_;
+}
+
+const std::vector<ImuTruth>& Plant::imus() {
+  realizeAccelerations();
+  return imu_;
+}
+
 Vec3 Plant::totalContactForce() {
   updateContacts();
   Vec3 f = Vec3::Zero();
@@ -173,9 +299,11 @@ Vec3 Plant::totalContactForce() {
 }
 
 double Plant::energy() const {
-  const SimTK::State& s = integ_->getState();
+  const SimTK::State& s = state_;
   tree_->system.realize(s, SimTK::Stage::Dynamics);
-  return tree_->system.calcKineticEnergy(s) + tree_->system.calcPotentialEnergy(s);
+  double rotors = 0.0;
+  for (int iu : actuatedU_) rotors += 0.5 * armatureU_[iu] * s.getU()[iu] * s.getU()[iu];
+  return tree_->system.calcKineticEnergy(s) + tree_->system.calcPotentialEnergy(s) + rotors;
 }
 
 }  // namespace dmc::sim

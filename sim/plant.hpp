@@ -3,6 +3,15 @@
 // Stribeck friction) between the side file's contact spheres and the environment, and joint torques
 // applied as mobility forces held over each fixed mechanical step.
 //
+// Reflected rotor inertia (armature): Simbody has no armature element, and a rotor-shaped disk on the
+// child body is wrong by several times on the joints it hangs from (it turns with the parent at the link's
+// rate, the real rotor at r times the joint's). The plant therefore integrates the equations of motion
+// itself (fixed-step third-order Runge-Kutta on Simbody's state) with the accelerations of
+//   (M + D) udot = f,   D = diag(r^2 J_rotor) on the actuated joints,
+// obtained from Simbody's own udot_s = M^-1 f as udot = udot_s - (M + D)^-1 D udot_s. Everything else --
+// kinematics, contact, forces, udot_s -- is Simbody's. The neglected rotor terms are the gyroscopic and
+// parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01 to 10).
+//
 // Frames: world z up, ground at z = scene.groundHeight. All wrenches are forces applied BY the environment
 // ON the robot, in world axes.
 #pragma once
@@ -10,7 +19,10 @@
 #include "state_map.hpp"
 #include "urdf_simbody.hpp"
 
+#include <dmc/data.hpp>
 #include <dmc/model.hpp>
+
+#include <Eigen/Cholesky>
 
 #include <memory>
 #include <string>
@@ -41,8 +53,18 @@ struct SceneParams {
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;
-  ContactMaterialParams robotMaterial, environmentMaterial;
+  /// The robot's covers are rubber-like (1e7 Pa); the environment is the harder default.
+  ContactMaterialParams robotMaterial{1e7}, environmentMaterial;
   double transitionVelocity = 0.01;  ///< m/s, Stribeck stiction-to-sliding transition
+};
+
+/// What an IMU would read if it were perfect (IMU frame axes).
+struct ImuTruth {
+  Vec3 specificForce = Vec3::Zero();    ///< a - g of the IMU point, m/s^2 (what an accelerometer senses)
+  Vec3 angularVelocity = Vec3::Zero();  ///< rad/s
+  Mat3 rotation = Mat3::Identity();     ///< IMU frame in the world
+  Vec3 position = Vec3::Zero();         ///< IMU origin in the world, m
+  Vec3 velocity = Vec3::Zero();         ///< of the IMU origin, world axes, m/s
 };
 
 /// The true wrench of one group of contact spheres (a named contact, or spheres with no named contact).
@@ -54,9 +76,13 @@ struct ContactTruth {
 
 class Plant {
  public:
+  /// Force sensors: each gets a massless plate welded to its link at the sensor frame, and the spheres of
+  /// the contacts the sensor measures sit on that plate; the weld's reaction is then exactly the wrench the
+  /// sensor transmits. The mass beyond a real sensor (the hand, the sole plate) is merged into the link
+  /// here, i.e. the readings are those of a sensor whose distal-mass offset has been calibrated out.
   /// `urdfPath` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
   /// With `reflectedRotorInertia`, each joint with motor data gets gear_ratio^2 * rotor_inertia as armature
-  /// (see buildSimbodyTree for how, and what it approximates).
+  /// (see the top of this file).
   Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
         bool reflectedRotorInertia = true);
 
@@ -69,17 +95,29 @@ class Plant {
   /// Joint torques (size model.numActuated(), actuated-joint order), held until changed.
   void setJointTorques(const VecX& tau);
 
-  /// Lock every actuated joint at its current angle (tests: a rigid posture on a free-floating root).
+  /// Lock every actuated joint at its current angle (tests: a rigid posture on a free-floating root). The
+  /// armature does not act on locked joints (they do not accelerate).
   void lockJoints(bool locked);
+
+  /// The generalized accelerations at the current state in Simbody's u order, armature included.
+  const SimTK::Vector& udot();
+  /// The armature per Simbody u index (zero on the root and unactuated joints).
+  const SimTK::Vector& armature() const { return armatureU_; }
 
   /// Advance one mechanical step.
   void advance();
 
   /// Contact truth: one entry per model.contacts (named contacts), then one for every other sphere.
   const std::vector<ContactTruth>& contacts();
+  /// True wrench through each force sensor (model.forceSensors order): what the world beyond the sensor
+  /// applies to the robot, sensor axes, moment about the sensor origin, [f; n]. It is the reaction of the
+  /// weld that holds the sensor's plate (see the constructor), solved by Simbody, not summed from contacts.
+  const std::vector<Vec6>& forceSensorWrenches();
+  /// Perfect IMU readings (model.imus order).
+  const std::vector<ImuTruth>& imus();
   /// Sum of all contact forces on the robot (world).
   Vec3 totalContactForce();
-  /// Mechanical energy of the system: kinetic + gravitational + elastic contact energy.
+  /// Mechanical energy of the system: kinetic (links and rotors) + gravitational.
   double energy() const;
 
   const Model& model() const { return model_; }
@@ -89,6 +127,7 @@ class Plant {
  private:
   void attachContactGeometry(const SceneParams& scene);
   void updateContacts();
+  void realizeAccelerations();
 
   const Model& model_;
   std::unique_ptr<SimbodyTree> tree_;
@@ -96,13 +135,27 @@ class Plant {
   std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;
   std::unique_ptr<SimTK::Force::DiscreteForces> torques_;
   std::unique_ptr<StateMap> map_;
-  std::unique_ptr<SimTK::Integrator> integ_;
+  void derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot);
+  void normalizeRootQuaternion(SimTK::State& s) const;
+
+  SimTK::State state_;
   double h_;
+  bool locked_ = false;
+  SimTK::Vector armatureU_;  ///< per u
+  std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
+  Data data_;  ///< dmc mass matrix for the armature solve (verified against Simbody's to 1e-15)
+  Eigen::LLT<MatX, Eigen::Upper> llt_;
+  VecX qd_, vd_, rhs_;
+  SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   std::vector<int> sphereGroup_;                    ///< per robot contact sphere: contact group
   std::vector<int> surfaceMobod_, surfaceOrdinal_;  ///< where each sphere was attached
   std::vector<SimTK::ContactSurfaceIndex> surfaceIndex_;
   std::vector<ContactTruth> truth_;
   double truthTime_ = -1.0;
+  std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor
+  std::vector<Vec6> sensorWrench_;
+  std::vector<ImuTruth> imu_;
+  double accelTime_ = -1.0;
   SimTK::Vector mobilityForces_;
 };
 

@@ -28,7 +28,8 @@ class PostureHold : public WholeBodyLayer {
       kd_.push_back(std::min(c.kdMax, 2.0 * c.dampingRatio * w * J / ktr));
     }
   }
-  void update(double, const std::vector<dmc_fw_state_frame>&, std::vector<dmc_fw_command>& cmd) override {
+  void update(double, const std::vector<dmc_fw_state_frame>&, const SensorReadings&,
+              std::vector<dmc_fw_command>& cmd) override {
     for (std::size_t j = 0; j < cmd.size(); ++j) {
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = static_cast<uint8_t>(c_.mode);

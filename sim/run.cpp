@@ -3,9 +3,12 @@
 #include "posture.hpp"
 #include "posture_hold.hpp"
 
+#include <dmc/forward_kinematics.hpp>
 #include <dmc/urdf.hpp>
+#include <dmc/zmp.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,8 +18,129 @@
 namespace dmc::sim {
 namespace {
 
+/// The true ZMP (eq. 1 on every true contact wrench) at the height of the touching unsensed contacts (the
+/// paper's rule: the thighs), else of the touching sensed ones, else the ground. NaN while airborne.
+Vec3 trueZmp(const Model& m, Data& d, const VecX& q, const std::vector<ContactTruth>& truth) {
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  ZmpAccumulator acc;
+  double hUnsensed = 0, hSensed = 0;
+  int nUnsensed = 0, nSensed = 0;
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    if (c < m.contacts.size()) {
+      const Vec3 o = d.oMf[m.contacts[c].frame].p;
+      acc.add(o, truth[c].force, truth[c].moment);
+      if (truth[c].activePoints > 0) {
+        if (m.contacts[c].sensed()) { hSensed += o.z(); ++nSensed; }
+        else { hUnsensed += o.z(); ++nUnsensed; }
+      }
+    } else {
+      acc.add(Vec3::Zero(), truth[c].force, truth[c].moment);  // unnamed spheres: moment about the origin
+    }
+  }
+  const double h = nUnsensed ? hUnsensed / nUnsensed : nSensed ? hSensed / nSensed : 0.0;
+  Vec3 z = Vec3::Constant(NAN);
+  acc.zmp(h, 1.0, z);
+  return z;
+}
+
 struct FileCloser {
   void operator()(std::FILE* f) const { if (f) std::fclose(f); }
+};
+
+/// Logs one row per frame, at the frame instant, from inside the loop: the truth and what the whole-body
+/// layer was given are sampled at the same time. Columns are name_unit; "true" is the simulator's ground
+/// truth, "meas" what the whole-body layer saw.
+class FrameLogger : public WholeBodyLayer {
+ public:
+  FrameLogger(const Model& m, Cosim& cs, WholeBodyLayer& inner, const std::string& path)
+      : m_(m), cs_(cs), inner_(inner), d_(m), file_(std::fopen(path.c_str(), "w")) {
+    if (!file_) throw std::runtime_error(path + ": cannot be written");
+    std::vector<std::string> cols{"t_s"};
+    auto add = [&](const std::string& prefix, std::initializer_list<const char*> names, const std::string& unit) {
+      for (const char* n : names) cols.push_back(prefix + n + unit);
+    };
+    add("root_", {"x", "y", "z"}, "_m");
+    add("root_", {"qx", "qy", "qz", "qw"}, "");
+    add("root_", {"vx", "vy", "vz"}, "_local_mps");
+    add("root_", {"wx", "wy", "wz"}, "_local_radps");
+    add("zmp_", {"x", "y", "z"}, "_true_m");
+    for (const auto& c : m.contacts) add(c.name + "_", {"fx", "fy", "fz"}, "_true_N");
+    add("other_", {"fx", "fy", "fz"}, "_true_N");
+    for (const auto& fs : m.forceSensors)
+      for (const std::string kind : {"meas", "true"}) {
+        add(fs.name + "_", {"fx", "fy", "fz"}, "_" + kind + "_N");
+        add(fs.name + "_", {"nx", "ny", "nz"}, "_" + kind + "_Nm");
+      }
+    for (const auto& imu : m.imus)
+      for (const std::string kind : {"meas", "true"}) {
+        add(imu.name + "_", {"ax", "ay", "az"}, "_" + kind + "_mps2");
+        add(imu.name + "_", {"gx", "gy", "gz"}, "_" + kind + "_radps");
+      }
+    for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_q", {"_true", "_meas"}, "_rad");
+    for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_tau", {"_true", "_meas"}, "_Nm");
+    for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(file_.get(), "%s%s", i ? "," : "", cols[i].c_str());
+    std::fprintf(file_.get(), "\n");
+    row_.reserve(cols.size());
+    fzSum_.assign(m.contacts.size(), 0.0);
+  }
+
+  void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& seen,
+              std::vector<dmc_fw_command>& commands) override {
+    inner_.update(t, joints, seen, commands);
+    Plant& p = cs_.plant();
+    p.getState(q_, v_);
+    const auto& truth = p.contacts();
+    row_.clear();
+    row_.push_back(t);
+    for (int i = 0; i < 7; ++i) row_.push_back(q_[i]);
+    for (int i = 0; i < 6; ++i) row_.push_back(v_[i]);
+    const Vec3 z = trueZmp(m_, d_, q_, truth);
+    row_.insert(row_.end(), {z.x(), z.y(), z.z()});
+    for (std::size_t c = 0; c < truth.size(); ++c) {
+      for (int i = 0; i < 3; ++i) row_.push_back(truth[c].force[i]);
+      if (c < fzSum_.size()) fzSum_[c] += truth[c].force.z();
+    }
+    const auto& ft = p.forceSensorWrenches();
+    for (std::size_t i = 0; i < ft.size(); ++i) {
+      for (int a = 0; a < 6; ++a) row_.push_back(seen.forceSensors[i][a]);
+      for (int a = 0; a < 6; ++a) row_.push_back(ft[i][a]);
+    }
+    const auto& imu = p.imus();
+    for (std::size_t i = 0; i < imu.size(); ++i) {
+      for (int a = 0; a < 3; ++a) row_.push_back(seen.imus[i].accel[a]);
+      for (int a = 0; a < 3; ++a) row_.push_back(seen.imus[i].gyro[a]);
+      for (int a = 0; a < 3; ++a) row_.push_back(imu[i].specificForce[a]);
+      for (int a = 0; a < 3; ++a) row_.push_back(imu[i].angularVelocity[a]);
+    }
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      row_.push_back(q_[m_.idxQ[cs_.jointBodies()[j]]]);
+      row_.push_back(joints[j].q_q24 / 16777216.0);  // Q24 rad
+    }
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      row_.push_back(cs_.appliedTorques()[static_cast<Eigen::Index>(j)]);  // mean over the last step
+      row_.push_back(joints[j].tau_q16 / 65536.0);  // Q16 Nm: Kt r i from the measured current
+    }
+    for (std::size_t i = 0; i < row_.size(); ++i) std::fprintf(file_.get(), i ? ",%.9g" : "%.6f", row_[i]);
+    std::fprintf(file_.get(), "\n");
+    ++samples_;
+  }
+
+  std::vector<double> meanFz() const {
+    std::vector<double> r(fzSum_);
+    for (double& x : r) x /= std::max(1L, samples_);
+    return r;
+  }
+
+ private:
+  const Model& m_;
+  Cosim& cs_;
+  WholeBodyLayer& inner_;
+  Data d_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::vector<double> row_, fzSum_;
+  VecX q_, v_;
+  long samples_ = 0;
 };
 
 }  // namespace
@@ -27,43 +151,21 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   Cosim cs(model, urdfPath, s.scene, s.cosim);
   const VecX q0 = sittingConfiguration(model, s.scene.table);
   cs.reset(q0, VecX::Zero(model.nv));
-  PostureHold wb(model, q0, s.controller);
+  PostureHold hold(model, q0, s.controller);
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
-  std::unique_ptr<std::FILE, FileCloser> log(std::fopen((outDir + "/log.csv").c_str(), "w"));
-  if (!log) throw std::runtime_error(outDir + "/log.csv: cannot be written");
-  std::fprintf(log.get(), "t_s,root_x_m,root_y_m,root_z_m,root_qx,root_qy,root_qz,root_qw");
-  for (const auto& c : model.contacts) std::fprintf(log.get(), ",%s_fz_true_N", c.name.c_str());
-  std::fprintf(log.get(), ",other_fz_true_N");
-  for (Index b = 1; b < model.nbodies; ++b) std::fprintf(log.get(), ",%s_q_rad", model.jointNames[b].c_str());
-  for (Index b = 1; b < model.nbodies; ++b) std::fprintf(log.get(), ",%s_tau_Nm", model.jointNames[b].c_str());
-  std::fprintf(log.get(), "\n");
+  FrameLogger logger(model, cs, hold, outDir + "/log.csv");
 
   RunSummary r;
   r.duration = s.duration;
-  std::vector<double> fzSum(model.contacts.size(), 0.0);
-  long samples = 0;
-  const int stepsPerFrame = std::max(1, s.cosim.ticksPerFrame / s.cosim.ticksPerMechanicalStep);
   const long steps = static_cast<long>(std::llround(s.duration * s.cosim.tickRate / s.cosim.ticksPerMechanicalStep));
   VecX q, v;
   int shown = -1;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
-    cs.step(wb);
-    if ((k + 1) % stepsPerFrame != 0 && k + 1 != steps) continue;
+    cs.step(logger);
     cs.plant().getState(q, v);
-    const auto& truth = cs.plant().contacts();
-    std::fprintf(log.get(), "%.6f", cs.time());
-    for (int i = 0; i < 7; ++i) std::fprintf(log.get(), ",%.9g", q[i]);
-    for (std::size_t c = 0; c < truth.size(); ++c) {
-      std::fprintf(log.get(), ",%.6g", truth[c].force.z());
-      if (c < fzSum.size()) fzSum[c] += truth[c].force.z();
-    }
-    for (Index b = 1; b < model.nbodies; ++b) std::fprintf(log.get(), ",%.9g", q[model.idxQ[b]]);
-    for (int j = 0; j < cs.appliedTorques().size(); ++j) std::fprintf(log.get(), ",%.6g", cs.appliedTorques()[j]);
-    std::fprintf(log.get(), "\n");
-    ++samples;
     // Fell: the pelvis dropped 15 cm or tilted more than 45 degrees.
     const Quat Q(q[6], q[3], q[4], q[5]);
     if (q[2] < q0[2] - 0.15 || (Q.normalized().toRotationMatrix().col(2).z() < std::cos(M_PI / 4))) r.fell = true;
@@ -78,7 +180,8 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   if (progress) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.realTimeFactor = wall > 0 ? s.duration / wall : 0.0;
-  for (std::size_t c = 0; c < fzSum.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fzSum[c] / std::max(1L, samples));
+  const std::vector<double> fz = logger.meanFz();
+  for (std::size_t c = 0; c < fz.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fz[c]);
   r.framesRejected = cs.framesRejected();
   for (std::size_t j = 0; j < cs.firmware().size(); ++j) {
     const unsigned f = cs.firmware()[j].faults;

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace dmc::sim {
 namespace {
@@ -32,7 +34,8 @@ int positiveInt(const Yaml& y) {
 
 Scenario loadScenario(const std::string& path) {
   const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
-  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "controller"});
+  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "sensors",
+                "controller"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Scenario s;
   s.path = path;
@@ -95,6 +98,23 @@ Scenario loadScenario(const std::string& path) {
     if (s.cosim.coulombFriction < 0 || s.cosim.viscousFriction < 0 || s.cosim.adcNoiseCounts < 0)
       a.fail("friction and noise must be >= 0");
   }
+  if (top.has("sensors")) {
+    const Yaml y = top.child("sensors");
+    SensorNoise& n = s.cosim.sensors;
+    const std::pair<const char*, double*> keys[] = {
+        {"force_noise_N", &n.forceN},           {"moment_noise_Nm", &n.momentNm},
+        {"force_bias_N", &n.forceBiasN},        {"moment_bias_Nm", &n.momentBiasNm},
+        {"accel_noise_mps2", &n.accelMps2},     {"accel_bias_mps2", &n.accelBiasMps2},
+        {"gyro_noise_radps", &n.gyroRadps},     {"gyro_bias_radps", &n.gyroBiasRadps}};
+    std::vector<std::string> names;
+    for (const auto& k : keys) names.emplace_back(k.first);
+    y.allowOnlyRange(names);
+    for (const auto& k : keys)
+      if (y.has(k.first)) {
+        *k.second = y.child(k.first).num();
+        if (!(*k.second >= 0)) y.child(k.first).fail("must be >= 0 (a standard deviation)");
+      }
+  }
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
     c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max"});
@@ -140,7 +160,11 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   o << "\ntiming: {tick_rate: " << s.cosim.tickRate << ", ticks_per_mechanical_step: " << s.cosim.ticksPerMechanicalStep
     << ", ticks_per_frame: " << s.cosim.ticksPerFrame << ", command_latency_ticks: " << s.cosim.commandLatencyTicks
     << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction
-    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << "}\ncontroller: {mode: "
+    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << "}\nsensors: {force_noise_N: " << s.cosim.sensors.forceN
+    << ", moment_noise_Nm: " << s.cosim.sensors.momentNm << ", force_bias_N: " << s.cosim.sensors.forceBiasN
+    << ", moment_bias_Nm: " << s.cosim.sensors.momentBiasNm << ", accel_noise_mps2: " << s.cosim.sensors.accelMps2
+    << ", accel_bias_mps2: " << s.cosim.sensors.accelBiasMps2 << ", gyro_noise_radps: " << s.cosim.sensors.gyroRadps
+    << ", gyro_bias_radps: " << s.cosim.sensors.gyroBiasRadps << "}\ncontroller: {mode: "
     << (s.controller.mode == DMC_FW_MODE_POSITION ? "position" : s.controller.mode == DMC_FW_MODE_DAMP ? "damp" : "off")
     << ", bandwidth_hz: " << s.controller.bandwidthHz << ", damping_ratio: " << s.controller.dampingRatio
     << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << "}\n";

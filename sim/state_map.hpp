@@ -14,6 +14,18 @@ namespace dmc::sim {
 
 inline SimTK::Vec3 toSim(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 fromSim(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+inline Mat3 fromSim(const SimTK::Rotation& R) {
+  Mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = R[i][j];
+  return m;
+}
+inline SimTK::Transform toSim(const SE3& X) {
+  SimTK::Mat33 R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R[i][j] = X.R(i, j);
+  return SimTK::Transform(SimTK::Rotation(R, true), toSim(Vec3(X.p)));
+}
 
 class StateMap {
  public:

@@ -34,7 +34,7 @@ SimTK::Rotation alignAxis(const urdf::Vector3& a, SimTK::CoordinateAxis which) {
 }  // namespace
 
 std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot, const SimTK::Vec3& g,
-                                              bool realize, const std::map<std::string, double>& armature) {
+                                              bool realize) {
   std::ifstream in(urdfPath);
   if (!in) throw std::runtime_error(urdfPath + ": cannot be opened");
   std::stringstream ss;
@@ -74,19 +74,7 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool 
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS: {
           const SimTK::Rotation Ra = alignAxis(j->axis, SimTK::ZAxis);
-          SimTK::Body::Rigid body = bodyOf(*child);
-          const auto arm = armature.find(j->name);
-          if (arm != armature.end() && arm->second > 0.0) {
-            // Reflected rotor inertia about the joint axis through the joint (= child frame) origin, as a
-            // thin disk (J about the axis, J/2 about the two others): the least a rigid body can carry
-            // with J about one axis (principal moments obey the triangle inequality).
-            SimTK::MassProperties mp = body.getDefaultRigidBodyMassProperties();
-            const SimTK::UnitVec3 a(SimTK::Vec3(j->axis.x, j->axis.y, j->axis.z));
-            const SimTK::Mat33 eye(1, 0, 0, 0, 1, 0, 0, 0, 1);
-            const SimTK::Mat33 sum = mp.getInertia().toMat33() + 0.5 * arm->second * (eye + SimTK::Mat33(a * ~a));
-            body.setDefaultRigidBodyMassProperties(
-                SimTK::MassProperties(mp.getMass(), mp.getMassCenter(), SimTK::Inertia(sum)));
-          }
+          const SimTK::Body::Rigid body = bodyOf(*child);
           SimTK::MobilizedBody::Pin m(parent, X_PJ * SimTK::Transform(Ra), body, SimTK::Transform(Ra));
           idx = m.getMobilizedBodyIndex();
           t->jointBody[j->name] = idx;

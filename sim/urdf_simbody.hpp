@@ -29,15 +29,8 @@ struct SimbodyTree {
 /// Builds a Simbody tree from a URDF file. With `realize` (the default) its topology is realized; pass
 /// false to add more (contact geometry, environment, forces) and call system.realizeTopology() yourself.
 /// Throws std::runtime_error naming the file on a URDF that urdfdom cannot parse.
-///
-/// `armature` (joint name -> kg m^2) adds a reflected rotor inertia J to a revolute joint. Simbody has no
-/// armature element, so it is added to the child body as a thin disk about the joint axis (J about the
-/// axis, J/2 about the others: a rigid body cannot carry J about one axis alone). That is exact on the
-/// mass-matrix diagonal of the joint, but the disk also turns with the parent, which the real rotor does
-/// with J/r^2 only: the error sits in the coupling with the parent's rotation.
 std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot = true,
                                               const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665),
-                                              bool realize = true,
-                                              const std::map<std::string, double>& armature = {});
+                                              bool realize = true);
 
 }  // namespace dmc::sim

@@ -6,6 +6,8 @@
 #include "posture_hold.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <memory>
 
 using namespace dmc;
 
@@ -69,4 +71,111 @@ TEST(Cosim, SittingPostureHoldsWithTheFirmwareInTheLoop) {
   EXPECT_NEAR(cs.plant().totalContactForce().z(), weight, 0.03 * weight);
   RecordProperty("real_time_factor", std::to_string(duration / wall));
   RecordProperty("worst_joint_error_rad", std::to_string(worstJoint));
+}
+
+namespace {
+/// Records the plant's truth at every frame (500 Hz), at identical instants whatever the mechanical step.
+struct Recorder : sim::WholeBodyLayer {
+  Recorder(sim::Cosim& c, sim::WholeBodyLayer& w) : cs(c), inner(w) {}
+  void update(double t, const std::vector<dmc_fw_state_frame>& j, const sim::SensorReadings& s,
+              std::vector<dmc_fw_command>& cmd) override {
+    inner.update(t, j, s, cmd);
+    VecX q, v;
+    cs.plant().getState(q, v);
+    qs.push_back(q);
+    const auto& c = cs.plant().contacts();
+    VecX f(static_cast<Eigen::Index>(c.size()));
+    for (std::size_t i = 0; i < c.size(); ++i) f[static_cast<Eigen::Index>(i)] = c[i].force.z();
+    fz.push_back(f);
+  }
+  sim::Cosim& cs;
+  sim::WholeBodyLayer& inner;
+  std::vector<VecX> qs, fz;
+};
+
+std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration) {
+  const Model& m = jaxon();
+  const sim::SceneParams scene;
+  sim::CosimParams p;
+  p.ticksPerMechanicalStep = ticksPerStep;
+  static std::vector<std::unique_ptr<sim::Cosim>> keep;  // the recorder refers to its co-simulation
+  static std::vector<std::unique_ptr<sim::PostureHold>> holds;
+  keep.push_back(std::make_unique<sim::Cosim>(m, test::dmcJaxonUrdf(), scene, p));
+  sim::Cosim& cs = *keep.back();
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  // A dynamic case: dropped 2 cm onto the table with the arms 0.1 rad off their targets, so that impacts,
+  // stick-slip and the position loops all act.
+  VecX qs = q0;
+  qs[2] += 0.02;
+  for (const char* j : {"RARM_JOINT1", "LARM_JOINT1", "RARM_JOINT3", "LARM_JOINT3"}) qs[m.idxQ[m.jointId(j)]] += 0.1;
+  cs.reset(qs, VecX::Zero(m.nv));
+  holds.push_back(std::make_unique<sim::PostureHold>(m, q0, sim::ControllerSettings{}));
+  auto rec = std::make_unique<Recorder>(cs, *holds.back());
+  while (cs.time() < duration - 1e-9) cs.step(*rec);
+  return rec;
+}
+
+/// RMS of a - b over the run, for one component.
+template <class Get>
+double rmsDiff(const std::vector<VecX>& a, const std::vector<VecX>& b, Get get) {
+  double s = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) s += std::pow(get(a[k]) - get(b[k]), 2);
+  return std::sqrt(s / a.size());
+}
+}  // namespace
+
+TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
+  const Model& m = jaxon();
+  const double duration = 0.4;
+  const auto ref = runDrop(1, duration);   // mechanics, electrics and firmware all at 40 kHz
+  const auto fast = runDrop(20, duration);  // the default: mechanics at 2 kHz
+  ASSERT_EQ(ref->qs.size(), fast->qs.size());
+  ASSERT_GT(ref->qs.size(), 150u);
+  // Trajectories: RMS difference within 5 % of the reference's range of motion, per coordinate.
+  double worstTraj = 0.0;
+  std::string worstName;
+  for (Index b = 0; b < m.nbodies; ++b) {
+    if (b > 0 && m.jointNv[b] != 1) continue;
+    const int first = b == 0 ? 0 : m.idxQ[b], count = b == 0 ? 3 : 1;  // root position, then each joint
+    for (int i = first; i < first + count; ++i) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& q : ref->qs) { lo = std::min(lo, q[i]); hi = std::max(hi, q[i]); }
+      if (hi - lo < 1e-3) continue;  // a coordinate that does not move has no range to compare against
+      const double e = rmsDiff(fast->qs, ref->qs, [i](const VecX& q) { return q[i]; }) / (hi - lo);
+      if (e > worstTraj) { worstTraj = e; worstName = b == 0 ? "root" : m.jointNames[b]; }
+    }
+  }
+  EXPECT_LT(worstTraj, 0.05) << worstName;
+  // Contact forces, per named contact carrying load: the impulse over each 10 ms window (what the contact
+  // transmits; the exact instant of a bounce within a window is not resolved at 0.5 ms), RMS difference
+  // within 5 % of the reference's RMS. The instantaneous 500 Hz samples are reported too.
+  double worstForce = 0.0, worstInstant = 0.0;
+  const std::size_t window = 5;
+  for (std::size_t c = 0; c < m.contacts.size(); ++c) {
+    const auto get = [c](const VecX& f) { return f[static_cast<Eigen::Index>(c)]; };
+    std::vector<VecX> wr, wf;
+    for (std::size_t k = 0; k + window <= ref->fz.size(); k += window) {
+      VecX a = VecX::Zero(1), b = VecX::Zero(1);
+      for (std::size_t i = k; i < k + window; ++i) { a[0] += get(ref->fz[i]) / window; b[0] += get(fast->fz[i]) / window; }
+      wr.push_back(a);
+      wf.push_back(b);
+    }
+    double s = 0, si = 0;
+    for (const auto& f : wr) s += f[0] * f[0];
+    for (const auto& f : ref->fz) si += get(f) * get(f);
+    const double rms = std::sqrt(s / wr.size()), rmsi = std::sqrt(si / ref->fz.size());
+    if (rmsi < 10.0) continue;  // the soles: no load
+    const double e = rmsDiff(wf, wr, [](const VecX& f) { return f[0]; }) / rms;
+    const double ei = rmsDiff(fast->fz, ref->fz, get) / rmsi;
+    std::printf("  %s: rms %.1f N, 10 ms impulses differ by %.2f %%, 2 ms samples by %.2f %%\n",
+                m.contacts[c].name.c_str(), rmsi, 100 * e, 100 * ei);
+    worstForce = std::max(worstForce, e);
+    worstInstant = std::max(worstInstant, ei);
+  }
+  EXPECT_LT(worstForce, 0.05);
+  RecordProperty("worst_trajectory_error_of_range", std::to_string(worstTraj));
+  RecordProperty("worst_contact_impulse_error_of_rms", std::to_string(worstForce));
+  RecordProperty("worst_contact_sample_error_of_rms", std::to_string(worstInstant));
+  std::printf("multi-rate vs 40 kHz: trajectories %.2f %% of range (%s), contact impulses %.2f %% of RMS, "
+              "2 ms samples %.2f %%\n", 100 * worstTraj, worstName.c_str(), 100 * worstForce, 100 * worstInstant);
 }

@@ -4,6 +4,8 @@
 #include "plant.hpp"
 #include "posture.hpp"
 
+#include <cstdio>
+
 using namespace dmc;
 
 namespace {
@@ -86,4 +88,30 @@ TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
   EXPECT_LT(v1.norm(), 1e-2);  // at rest
   RecordProperty("sitting_normal_force_N", std::to_string(f.z()));
   RecordProperty("weight_N", std::to_string(weight));
+}
+
+// Simbody has no armature: the plant solves (M + D) udot = f itself (see plant.hpp). Check it against
+// Simbody's own mass matrix and accelerations at random states with random torques.
+TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
+  const Model& m = jaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4, /*reflectedRotorInertia=*/true);
+  std::mt19937_64 rng(11);
+  double worst = 0.0, effect = 0.0;
+  for (int sample = 0; sample < 20; ++sample) {
+    p.setState(randomConfiguration(m, rng), test::randomVector(m.nv, rng, 1.0));
+    p.setJointTorques(test::randomVector(m.numActuated(), rng, 20.0));
+    const SimTK::Vector udot = p.udot();
+    const SimTK::State& s = p.state();
+    const SimTK::Vector udotSimbody = s.getUDot();  // M^-1 f, no rotors
+    SimTK::Matrix M;
+    p.tree().matter.calcM(s, M);
+    const SimTK::Vector f = M * udotSimbody;
+    SimTK::Vector lhs = M * udot;
+    for (int i = 0; i < lhs.size(); ++i) lhs[i] += p.armature()[i] * udot[i];
+    worst = std::max(worst, (lhs - f).norm() / f.norm());
+    effect = std::max(effect, (udot - udotSimbody).norm() / udotSimbody.norm());
+  }
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_GT(effect, 0.1);  // the rotors matter: JAXON's reflected inertias dwarf most links
+  RecordProperty("armature_residual_rel", std::to_string(worst));
 }

@@ -67,6 +67,9 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
                       {"scene.robot_material", "dynamic_friction"});
   expectScenarioError("bad_size.yaml", replaced(s, "size: [0.8, 1.2, 0.1]", "size: [0.8, 1.2]"), {"scene.table.size"});
   expectScenarioError("syntax.yaml", s + "scene: [\n", {"YAML"});
+  expectScenarioError("bad_noise.yaml", replaced(s, "force_noise_N: 1.0", "force_noise_N: -1.0"), {"sensors.force_noise_N", ">= 0"});
+  expectScenarioError("unknown_sensor.yaml", replaced(s, "gyro_bias_radps: 0.002", "gyro_bias_radps: 0.002, magnetometer: 1"),
+                      {"sensors.magnetometer", "unknown key"});
 }
 
 TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {

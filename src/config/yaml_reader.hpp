@@ -31,15 +31,17 @@ class Yaml {
     if (!c) Yaml(n_, file_, key(k)).fail("required key is missing");
     return {c, file_, key(k)};
   }
-  void allowOnly(std::initializer_list<const char*> keys) const {
+  void allowOnly(std::initializer_list<const char*> keys) const { allowOnlyRange(keys); }
+  template <class Range>
+  void allowOnlyRange(const Range& keys) const {
     if (!n_.IsMap()) fail("must be a mapping");
     for (const auto& kv : n_) {
       const std::string k = kv.first.as<std::string>();
       bool ok = false;
-      for (const char* a : keys) ok = ok || k == a;
+      for (const auto& a : keys) ok = ok || k == a;
       if (!ok) {
         std::string list;
-        for (const char* a : keys) list += std::string(list.empty() ? "" : ", ") + a;
+        for (const auto& a : keys) list += std::string(list.empty() ? "" : ", ") + a;
         Yaml(kv.second, file_, key(k)).fail("unknown key (expected one of: " + list + ")");
       }
     }

@@ -1,0 +1,86 @@
+// The whole-body layer's sensors in the co-simulation: 6-axis force/torque sensors and IMUs, sampled at the
+// frame rate from the plant's truth with white Gaussian noise and a constant bias drawn once per run. Every
+// draw comes from one seeded generator, in a fixed order, so a seed gives bit-identical readings.
+#pragma once
+
+#include "plant.hpp"
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace dmc::sim {
+
+/// Standard deviations (white noise per sample; bias drawn once per run).
+struct SensorNoise {
+  double forceN = 1.0;          ///< F/T force noise, N (a JAXON-class 6-axis sensor at 500 Hz)
+  double momentNm = 0.05;       ///< F/T moment noise, Nm
+  double forceBiasN = 0.0;      ///< F/T force offset (0: calibrated at start, as on the robot)
+  double momentBiasNm = 0.0;
+  double accelMps2 = 0.02;      ///< accelerometer noise, m/s^2
+  double accelBiasMps2 = 0.05;  ///< accelerometer bias, m/s^2
+  double gyroRadps = 0.002;     ///< gyro noise, rad/s
+  double gyroBiasRadps = 0.002; ///< gyro bias, rad/s
+};
+
+struct ImuReading {
+  Vec3 accel = Vec3::Zero();  ///< specific force in the IMU frame, m/s^2
+  Vec3 gyro = Vec3::Zero();   ///< angular velocity in the IMU frame, rad/s
+};
+
+/// One frame's sensor data, as the whole-body layer receives it.
+struct SensorReadings {
+  double t = 0.0;
+  std::vector<Vec6> forceSensors;  ///< model.forceSensors order; sensor frame, [f; n] (see Plant)
+  std::vector<ImuReading> imus;    ///< model.imus order
+};
+
+class SensorModel {
+ public:
+  SensorModel(const Model& m, const SensorNoise& noise, std::uint64_t seed) : n_(noise) {
+    reset(m, seed);
+  }
+
+  void reset(const Model& m, std::uint64_t seed) {
+    rng_.seed(seed ^ 0x5e5e5e5e5e5e5e5eULL);
+    gauss_.reset();
+    ftBias_.assign(m.forceSensors.size(), Vec6::Zero());
+    accelBias_.assign(m.imus.size(), Vec3::Zero());
+    gyroBias_.assign(m.imus.size(), Vec3::Zero());
+    for (auto& b : ftBias_)
+      for (int i = 0; i < 6; ++i) b[i] = (i < 3 ? n_.forceBiasN : n_.momentBiasNm) * gauss_(rng_);
+    for (auto& b : accelBias_) b = n_.accelBiasMps2 * draw3();
+    for (auto& b : gyroBias_) b = n_.gyroBiasRadps * draw3();
+  }
+
+  void sample(Plant& p, SensorReadings& out) {
+    out.t = p.time();
+    const auto& w = p.forceSensorWrenches();
+    out.forceSensors.resize(w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      out.forceSensors[k] = w[k] + ftBias_[k];
+      for (int i = 0; i < 6; ++i) out.forceSensors[k][i] += (i < 3 ? n_.forceN : n_.momentNm) * gauss_(rng_);
+    }
+    const auto& imu = p.imus();
+    out.imus.resize(imu.size());
+    for (std::size_t k = 0; k < imu.size(); ++k) {
+      out.imus[k].accel = imu[k].specificForce + accelBias_[k] + n_.accelMps2 * draw3();
+      out.imus[k].gyro = imu[k].angularVelocity + gyroBias_[k] + n_.gyroRadps * draw3();
+    }
+  }
+
+  const SensorNoise& noise() const { return n_; }
+
+ private:
+  Vec3 draw3() {
+    const double x = gauss_(rng_), y = gauss_(rng_), z = gauss_(rng_);  // sequenced: fixed draw order
+    return {x, y, z};
+  }
+  SensorNoise n_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::vector<Vec6> ftBias_;
+  std::vector<Vec3> accelBias_, gyroBias_;
+};
+
+}  // namespace dmc::sim

@@ -1,0 +1,159 @@
+// The co-simulation's sensors: F/T readings from Simbody's weld reactions against the summed contact
+// forces, the IMU against kinematics, and the noise model's statistics and determinism.
+#include "test_support.hpp"
+
+#include "plant.hpp"
+#include "posture.hpp"
+#include "sensors.hpp"
+
+using namespace dmc;
+
+namespace {
+const Model& jaxon() {
+  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  return m;
+}
+
+sim::SceneParams emptyScene() {
+  sim::SceneParams s;
+  s.ground = false;
+  s.table.enabled = false;
+  return s;
+}
+
+/// The true contact wrench of `contact` expressed as the sensor `sensor` should read it.
+Vec6 contactInSensorFrame(const Model& m, sim::Plant& p, Index contact, Index sensor) {
+  VecX q, v;
+  p.getState(q, v);
+  Data d(m);
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  const sim::ContactTruth& t = p.contacts()[contact];
+  const SE3& S = d.oMf[m.forceSensors[sensor].frame];
+  const Vec3 pc = d.oMf[m.contacts[contact].frame].p;
+  Vec6 w;
+  w << S.R.transpose() * t.force, S.R.transpose() * (t.moment + (pc - S.p).cross(t.force));
+  return w;
+}
+}  // namespace
+
+TEST(ForceSensor, ReadsTheTrueContactWrenchAtASensedContact) {
+  const Model& m = jaxon();
+  const sim::SceneParams scene;
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  p.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+  p.lockJoints(true);
+  double worst = 0.0, peak = 0.0;
+  for (int k = 0; k < 2000; ++k) {  // 1 s: the landing transient (hands hit the table) and the rest
+    p.advance();
+    if (k % 10 != 0) continue;
+    for (const char* name : {"rarm_palm", "larm_palm"}) {
+      const Index c = m.contactId(name);
+      const Index s = m.contacts[c].sensor;
+      const Vec6 expected = contactInSensorFrame(m, p, c, s);
+      const Vec6 read = p.forceSensorWrenches()[s];
+      worst = std::max(worst, (read - expected).norm());
+      peak = std::max(peak, expected.head<3>().norm());
+    }
+  }
+  EXPECT_GT(peak, 20.0);  // the hands really carry load
+  EXPECT_LT(worst, 1e-6 * peak);
+  // The ankle sensors read nothing: the feet hang free.
+  EXPECT_LT(p.forceSensorWrenches()[m.contacts[m.contactId("rleg_sole")].sensor].norm(), 1e-9);
+  RecordProperty("worst_wrench_error", std::to_string(worst));
+}
+
+TEST(Imu, ReadsZeroInFreeFallAndGravityAtRest) {
+  const Model& m = jaxon();
+  sim::Plant fall(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  VecX q = neutral(m), v = VecX::Zero(m.nv);
+  q[2] = 5.0;
+  v[0] = 0.2;
+  fall.setState(q, v);
+  for (int k = 0; k < 100; ++k) fall.advance();
+  EXPECT_LT(fall.imus()[0].specificForce.norm(), 1e-9);
+  EXPECT_LT(fall.imus()[0].angularVelocity.norm(), 1e-9);
+
+  // Spinning without gravity torque: the gyro reads the root's local angular velocity (the IMU is on the
+  // root with identity orientation).
+  std::mt19937_64 rng(5);
+  v = VecX::Zero(m.nv);
+  v.segment<3>(3) = test::randomVector(3, rng, 1.0);
+  fall.setState(q, v);
+  fall.lockJoints(true);
+  for (int k = 0; k < 50; ++k) fall.advance();
+  VecX q1, v1;
+  fall.getState(q1, v1);
+  EXPECT_LT((fall.imus()[0].angularVelocity - v1.segment<3>(3)).norm(), 1e-9);
+
+  const sim::SceneParams scene;
+  sim::Plant sit(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  sit.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+  sit.lockJoints(true);
+  for (int k = 0; k < 4000; ++k) sit.advance();
+  // Still rocking a little on the compliant contacts: compare with a central difference of the IMU
+  // point's velocity (independent of Simbody's acceleration kinematics), and with gravity alone.
+  const Vec3 v0 = sit.imus()[0].velocity;
+  sit.advance();
+  const sim::ImuTruth t = sit.imus()[0];
+  sit.advance();
+  const Vec3 v2 = sit.imus()[0].velocity;
+  const Vec3 a = (v2 - v0) / (2 * 5e-4);
+  const Vec3 fd = t.rotation.transpose() * (a - m.gravity);
+  EXPECT_LT((t.specificForce - fd).norm(), 1e-3 * 9.80665);
+  EXPECT_LT((t.specificForce - t.rotation.transpose() * Vec3(0, 0, 9.80665)).norm(), 0.02 * 9.80665);
+  EXPECT_LT(t.angularVelocity.norm(), 0.05);
+}
+
+TEST(SensorModel, NoiseAndBiasHaveTheConfiguredStatisticsAndFollowTheSeed) {
+  const Model& m = jaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  VecX q = neutral(m);
+  q[2] = 5.0;
+  p.setState(q, VecX::Zero(m.nv));  // at t = 0 in free fall: every true reading is zero
+  sim::SensorNoise n;
+  n.forceN = 2.0;
+  n.momentNm = 0.1;
+  n.forceBiasN = 0.0;
+  n.accelMps2 = 0.05;
+  n.accelBiasMps2 = 0.0;
+  n.gyroRadps = 0.01;
+  n.gyroBiasRadps = 0.0;
+  sim::SensorModel a(m, n, 7), b(m, n, 7), c(m, n, 8);
+  sim::SensorReadings ra, rb, rc;
+  const int N = 4000;
+  double sf = 0, sf2 = 0, sn2 = 0, sa2 = 0, sg2 = 0;
+  bool identical = true, differs = false;
+  for (int k = 0; k < N; ++k) {
+    a.sample(p, ra);
+    b.sample(p, rb);
+    c.sample(p, rc);
+    identical = identical && ra.forceSensors == rb.forceSensors && ra.imus[0].accel == rb.imus[0].accel &&
+                ra.imus[0].gyro == rb.imus[0].gyro;
+    differs = differs || ra.forceSensors[0] != rc.forceSensors[0];
+    sf += ra.forceSensors[1][2];
+    sf2 += ra.forceSensors[1][2] * ra.forceSensors[1][2];
+    sn2 += ra.forceSensors[2][4] * ra.forceSensors[2][4];
+    sa2 += ra.imus[0].accel.squaredNorm() / 3;
+    sg2 += ra.imus[0].gyro.squaredNorm() / 3;
+  }
+  EXPECT_TRUE(identical);
+  EXPECT_TRUE(differs);
+  EXPECT_NEAR(sf / N, 0.0, 4 * 2.0 / std::sqrt(N));  // unbiased
+  EXPECT_NEAR(std::sqrt(sf2 / N), 2.0, 0.05 * 2.0);
+  EXPECT_NEAR(std::sqrt(sn2 / N), 0.1, 0.05 * 0.1);
+  EXPECT_NEAR(std::sqrt(sa2 / N), 0.05, 0.05 * 0.05);
+  EXPECT_NEAR(std::sqrt(sg2 / N), 0.01, 0.05 * 0.01);
+
+  // A bias is constant within a run and redrawn per seed.
+  n.accelBiasMps2 = 1.0;
+  n.accelMps2 = 0.0;
+  sim::SensorModel d(m, n, 11), e(m, n, 12);
+  sim::SensorReadings r1, r2, r3;
+  d.sample(p, r1);
+  d.sample(p, r2);
+  e.sample(p, r3);
+  EXPECT_EQ(r1.imus[0].accel, r2.imus[0].accel);
+  EXPECT_GT(r1.imus[0].accel.norm(), 0.0);
+  EXPECT_NE(r1.imus[0].accel, r3.imus[0].accel);
+}
