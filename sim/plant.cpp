@@ -18,7 +18,7 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
 
 Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
              bool reflectedRotorInertia)
-    : model_(model), h_(mechanicalStep), data_(model) {
+    : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw std::invalid_argument("Plant: the mechanical step must be > 0");
   tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
@@ -26,6 +26,29 @@ Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams&
   contact_->setTransitionVelocity(scene.transitionVelocity);
   torques_ = std::make_unique<SimTK::Force::DiscreteForces>(tree_->forces, tree_->matter);
   attachContactGeometry(scene);
+  for (const Disturbance& d : scene.disturbances) {
+    const auto it = tree_->linkBody.find(d.link);
+    if (it == tree_->linkBody.end()) throw std::invalid_argument("disturbance: the robot has no link '" + d.link + "'");
+    if (!(d.duration >= 0.0) || !d.force.allFinite() || !d.point.allFinite())
+      throw std::invalid_argument("disturbance on '" + d.link + "': bad force, point or duration");
+    disturbanceBody_.push_back(it->second);
+    disturbanceStation_.push_back(d.point);
+  }
+  for (const PendulumParams& pp : scene.pendulums) {
+    if (!(pp.mass > 0) || !(pp.radius > 0) || !(pp.length > pp.radius) || !(pp.axis.norm() > 0))
+      throw std::invalid_argument("pendulum '" + pp.name + "': mass, radius, length and axis must be positive");
+    // Pin about `axis` through the pivot: the mobilizer's z is the swing axis; the mass hangs at -z_world.
+    const Vec3 a = pp.axis.normalized();
+    const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), a).toRotationMatrix();
+    const Vec3 down = R.transpose() * Vec3(0, 0, -1);  // straight down in the pin frame
+    SimTK::Body::Rigid bob(SimTK::MassProperties(pp.mass, toSim(Vec3(down * pp.length)),
+                                                 SimTK::UnitInertia::sphere(pp.radius) * pp.mass +
+                                                     SimTK::Inertia(toSim(Vec3(down * pp.length)), pp.mass)));
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(pp.radius), material(scene.environmentMaterial));
+    bob.addContactSurface(SimTK::Transform(toSim(Vec3(down * pp.length))), surf);
+    SimTK::MobilizedBody::Pin pin(tree_->matter.updGround(), toSim(SE3(R, pp.pivot)), bob, SimTK::Transform());
+    pendulum_.push_back(pin.getMobilizedBodyIndex());
+  }
   tree_->system.realizeTopology();
   map_ = std::make_unique<StateMap>(model_, *tree_);
   state_ = tree_->system.getDefaultState();
@@ -109,6 +132,13 @@ double Plant::time() const { return state_.getTime(); }
 void Plant::setState(const VecX& q, const VecX& v, double t) {
   map_->toSimbody(q, v, state_);
   state_.setTime(t);
+  for (std::size_t k = 0; k < pendulum_.size(); ++k) {
+    const SimTK::MobilizedBody& pin = tree_->matter.getMobilizedBody(pendulum_[k]);
+    pin.setOneQ(state_, 0, scene_.pendulums[k].releaseAngle);
+    pin.setOneU(state_, 0, 0.0);
+    if (t < scene_.pendulums[k].releaseTime) pin.lock(state_, SimTK::Motion::Position);
+    else pin.unlock(state_);
+  }
   torques_->setAllMobilityForces(state_, mobilityForces_);
   tree_->system.realize(state_, SimTK::Stage::Position);
   state_.autoUpdateDiscreteVariables();  // the contact tracker starts from this configuration
@@ -178,10 +208,42 @@ void Plant::normalizeRootQuaternion(SimTK::State& s) const {
   for (int i = 0; i < 4; ++i) q[iq + i] /= n;
 }
 
+void Plant::applyDisturbances(double t) {
+  for (std::size_t k = 0; k < pendulum_.size(); ++k) {
+    const SimTK::MobilizedBody& pin = tree_->matter.getMobilizedBody(pendulum_[k]);
+    if (t >= scene_.pendulums[k].releaseTime && pin.isLocked(state_)) pin.unlock(state_);
+  }
+  if (disturbanceBody_.empty()) return;
+  SimTK::Vector_<SimTK::SpatialVec> f(tree_->matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  tree_->system.realize(state_, SimTK::Stage::Position);
+  disturbanceNow_.setZero();
+  for (std::size_t k = 0; k < disturbanceBody_.size(); ++k) {
+    const Disturbance& d = scene_.disturbances[k];
+    if (!(t >= d.start && t < d.start + d.duration)) continue;
+    tree_->matter.getMobilizedBody(disturbanceBody_[k]).applyForceToBodyPoint(state_, toSim(disturbanceStation_[k]),
+                                                                              toSim(d.force), f);
+    disturbanceNow_ += d.force;
+  }
+  torques_->setAllBodyForces(state_, f);
+}
+
+Vec3 Plant::pendulumPosition(std::size_t k) const {
+  const SimTK::MobilizedBody& b = tree_->matter.getMobilizedBody(pendulum_.at(k));
+  tree_->system.realize(state_, SimTK::Stage::Velocity);
+  return fromSim(b.findStationLocationInGround(state_, b.getBodyMassCenterStation(state_)));
+}
+
+Vec3 Plant::pendulumVelocity(std::size_t k) const {
+  const SimTK::MobilizedBody& b = tree_->matter.getMobilizedBody(pendulum_.at(k));
+  tree_->system.realize(state_, SimTK::Stage::Velocity);
+  return fromSim(b.findStationVelocityInGround(state_, b.getBodyMassCenterStation(state_)));
+}
+
 void Plant::advance() {
   // Kutta's third-order method: k1 at t, k2 at t + h/2, k3 at t + h from y - h k1 + 2 h k2.
   SimTK::State& s = state_;
   const double t0 = s.getTime(), h = h_;
+  applyDisturbances(t0 + 0.5 * h);
   q0_ = s.getQ();
   u0_ = s.getU();
   derivatives(s, k1q_, k1u_);

@@ -49,6 +49,30 @@ struct TableParams {
   double layerThickness = 0.02;          ///< m: sphere-mesh contact is an elastic foundation of this depth
 };
 
+/// An external push: a constant world-frame force on a point of a link, over [start, start + duration).
+/// Applied per mechanical step by the step's midpoint, so start and duration are exact on multiples of the
+/// mechanical step (0.5 ms by default).
+struct Disturbance {
+  std::string link;                 ///< URDF link (a dmc body or a link merged into one)
+  Vec3 point = Vec3::Zero();        ///< in the link frame, m
+  Vec3 force = Vec3::Zero();        ///< world axes, N
+  double start = 0.0, duration = 0.0;
+};
+
+/// A point mass on a massless rod from a fixed pivot (a taut string), with a contact sphere: the impact
+/// experiment's 15 kg mass. Held at `releaseAngle` about `axis` from hanging straight down until
+/// `releaseTime`, then free.
+struct PendulumParams {
+  std::string name = "pendulum";
+  double mass = 15.0;           ///< kg
+  double radius = 0.08;         ///< m, contact sphere (and the inertia of a solid sphere)
+  Vec3 pivot = Vec3::Zero();    ///< world, m
+  double length = 1.0;          ///< pivot to the centre of the mass, m
+  Vec3 axis = Vec3::UnitY();    ///< swing axis, world
+  double releaseAngle = 0.0;    ///< rad, about `axis` from straight down
+  double releaseTime = 0.0;     ///< s
+};
+
 struct SceneParams {
   bool ground = true;
   double groundHeight = 0.0;
@@ -56,6 +80,8 @@ struct SceneParams {
   /// The robot's covers are rubber-like (1e7 Pa); the environment is the harder default.
   ContactMaterialParams robotMaterial{1e7}, environmentMaterial;
   double transitionVelocity = 0.01;  ///< m/s, Stribeck stiction-to-sliding transition
+  std::vector<Disturbance> disturbances;
+  std::vector<PendulumParams> pendulums;
 };
 
 /// What an IMU would read if it were perfect (IMU frame axes).
@@ -115,6 +141,11 @@ class Plant {
   const std::vector<Vec6>& forceSensorWrenches();
   /// Perfect IMU readings (model.imus order).
   const std::vector<ImuTruth>& imus();
+  /// Sum of the disturbance forces acting over the current step (world), N.
+  Vec3 disturbanceForce() const { return disturbanceNow_; }
+  /// Pendulum k: world position and velocity of its mass.
+  Vec3 pendulumPosition(std::size_t k) const;
+  Vec3 pendulumVelocity(std::size_t k) const;
   /// Sum of all contact forces on the robot (world).
   Vec3 totalContactForce();
   /// Mechanical energy of the system: kinetic (links and rotors) + gravitational.
@@ -128,6 +159,7 @@ class Plant {
   void attachContactGeometry(const SceneParams& scene);
   void updateContacts();
   void realizeAccelerations();
+  void applyDisturbances(double t);
 
   const Model& model_;
   std::unique_ptr<SimbodyTree> tree_;
@@ -156,6 +188,11 @@ class Plant {
   std::vector<Vec6> sensorWrench_;
   std::vector<ImuTruth> imu_;
   double accelTime_ = -1.0;
+  SceneParams scene_;
+  std::vector<SimTK::MobilizedBodyIndex> disturbanceBody_;
+  std::vector<Vec3> disturbanceStation_;  ///< in the Simbody body of the link
+  std::vector<SimTK::MobilizedBodyIndex> pendulum_;
+  Vec3 disturbanceNow_ = Vec3::Zero();
   SimTK::Vector mobilityForces_;
 };
 

@@ -53,8 +53,8 @@ struct FileCloser {
 /// truth, "meas" what the whole-body layer saw.
 class FrameLogger : public WholeBodyLayer {
  public:
-  FrameLogger(const Model& m, Cosim& cs, WholeBodyLayer& inner, const std::string& path)
-      : m_(m), cs_(cs), inner_(inner), d_(m), file_(std::fopen(path.c_str(), "w")) {
+  FrameLogger(const Model& m, const SceneParams& scene, Cosim& cs, WholeBodyLayer& inner, const std::string& path)
+      : m_(m), cs_(cs), inner_(inner), d_(m), file_(std::fopen(path.c_str(), "w")), nPendulums_(scene.pendulums.size()) {
     if (!file_) throw std::runtime_error(path + ": cannot be written");
     std::vector<std::string> cols{"t_s"};
     auto add = [&](const std::string& prefix, std::initializer_list<const char*> names, const std::string& unit) {
@@ -77,6 +77,11 @@ class FrameLogger : public WholeBodyLayer {
         add(imu.name + "_", {"ax", "ay", "az"}, "_" + kind + "_mps2");
         add(imu.name + "_", {"gx", "gy", "gz"}, "_" + kind + "_radps");
       }
+    add("disturbance_", {"fx", "fy", "fz"}, "_N");
+    for (const auto& pp : scene.pendulums) {
+      add(pp.name + "_", {"x", "y", "z"}, "_m");
+      add(pp.name + "_", {"vx", "vy", "vz"}, "_mps");
+    }
     for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_q", {"_true", "_meas"}, "_rad");
     for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_tau", {"_true", "_meas"}, "_Nm");
     for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(file_.get(), "%s%s", i ? "," : "", cols[i].c_str());
@@ -113,6 +118,12 @@ class FrameLogger : public WholeBodyLayer {
       for (int a = 0; a < 3; ++a) row_.push_back(imu[i].specificForce[a]);
       for (int a = 0; a < 3; ++a) row_.push_back(imu[i].angularVelocity[a]);
     }
+    const Vec3 push = p.disturbanceForce();
+    row_.insert(row_.end(), {push.x(), push.y(), push.z()});
+    for (std::size_t k = 0; k < nPendulums_; ++k) {
+      const Vec3 x = p.pendulumPosition(k), v = p.pendulumVelocity(k);
+      row_.insert(row_.end(), {x.x(), x.y(), x.z(), v.x(), v.y(), v.z()});
+    }
     for (std::size_t j = 0; j < joints.size(); ++j) {
       row_.push_back(q_[m_.idxQ[cs_.jointBodies()[j]]]);
       row_.push_back(joints[j].q_q24 / 16777216.0);  // Q24 rad
@@ -141,6 +152,7 @@ class FrameLogger : public WholeBodyLayer {
   std::vector<double> row_, fzSum_;
   VecX q_, v_;
   long samples_ = 0;
+  std::size_t nPendulums_;
 };
 
 }  // namespace
@@ -155,7 +167,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
-  FrameLogger logger(model, cs, hold, outDir + "/log.csv");
+  FrameLogger logger(model, s.scene, cs, hold, outDir + "/log.csv");
 
   RunSummary r;
   r.duration = s.duration;

@@ -35,7 +35,7 @@ int positiveInt(const Yaml& y) {
 Scenario loadScenario(const std::string& path) {
   const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "sensors",
-                "controller"});
+                "controller", "disturbances", "bodies"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Scenario s;
   s.path = path;
@@ -98,6 +98,40 @@ Scenario loadScenario(const std::string& path) {
     if (s.cosim.coulombFriction < 0 || s.cosim.viscousFriction < 0 || s.cosim.adcNoiseCounts < 0)
       a.fail("friction and noise must be >= 0");
   }
+  if (top.has("disturbances")) {
+    top.child("disturbances").forEachListItem([&](const Yaml& y) {
+      y.allowOnly({"link", "point", "force", "start", "duration"});
+      Disturbance d;
+      d.link = y.child("link").str();
+      if (y.has("point")) d.point = y.child("point").vec3();
+      d.force = y.child("force").vec3();
+      d.start = y.child("start").num();
+      d.duration = y.child("duration").positive();
+      if (d.start < 0) y.child("start").fail("must be >= 0");
+      s.scene.disturbances.push_back(d);
+    });
+  }
+  if (top.has("bodies")) {
+    top.child("bodies").forEachListItem([&](const Yaml& y) {
+      y.allowOnly({"name", "type", "mass", "radius", "pivot", "length", "axis", "release_angle", "release_time"});
+      const std::string type = y.child("type").str();
+      if (type != "pendulum") y.child("type").fail("unknown body type '" + type + "' (known: pendulum)");
+      PendulumParams p;
+      p.name = y.child("name").str();
+      p.mass = y.child("mass").positive();
+      p.radius = y.child("radius").positive();
+      p.pivot = y.child("pivot").vec3();
+      p.length = y.child("length").positive();
+      if (p.length <= p.radius) y.child("length").fail("must exceed the radius");
+      if (y.has("axis")) {
+        p.axis = y.child("axis").vec3();
+        if (!(p.axis.norm() > 1e-9)) y.child("axis").fail("must not be zero");
+      }
+      if (y.has("release_angle")) p.releaseAngle = y.child("release_angle").num();
+      if (y.has("release_time")) p.releaseTime = y.child("release_time").num();
+      s.scene.pendulums.push_back(p);
+    });
+  }
   if (top.has("sensors")) {
     const Yaml y = top.child("sensors");
     SensorNoise& n = s.cosim.sensors;
@@ -157,6 +191,22 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   mat(s.scene.robotMaterial);
   o << "\n  environment_material: ";
   mat(s.scene.environmentMaterial);
+  o << "\ndisturbances:" << (s.scene.disturbances.empty() ? " []" : "");
+  for (const auto& d : s.scene.disturbances) {
+    o << "\n  - {link: " << d.link << ", point: ";
+    v3(d.point);
+    o << ", force: ";
+    v3(d.force);
+    o << ", start: " << d.start << ", duration: " << d.duration << "}";
+  }
+  o << "\nbodies:" << (s.scene.pendulums.empty() ? " []" : "");
+  for (const auto& p : s.scene.pendulums) {
+    o << "\n  - {name: " << p.name << ", type: pendulum, mass: " << p.mass << ", radius: " << p.radius << ", pivot: ";
+    v3(p.pivot);
+    o << ", length: " << p.length << ", axis: ";
+    v3(p.axis);
+    o << ", release_angle: " << p.releaseAngle << ", release_time: " << p.releaseTime << "}";
+  }
   o << "\ntiming: {tick_rate: " << s.cosim.tickRate << ", ticks_per_mechanical_step: " << s.cosim.ticksPerMechanicalStep
     << ", ticks_per_frame: " << s.cosim.ticksPerFrame << ", command_latency_ticks: " << s.cosim.commandLatencyTicks
     << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction

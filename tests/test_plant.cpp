@@ -115,3 +115,72 @@ TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
   EXPECT_GT(effect, 0.1);  // the rotors matter: JAXON's reflected inertias dwarf most links
   RecordProperty("armature_residual_rel", std::to_string(worst));
 }
+
+TEST(Plant, APushChangesTheMomentumByItsImpulse) {
+  const Model& m = jaxon();
+  sim::SceneParams scene = emptyScene();
+  sim::Disturbance d;
+  d.link = "CHEST_LINK2";
+  d.point = Vec3(0.1, 0.05, 0.2);
+  d.force = Vec3(-150.0, 40.0, 20.0);
+  d.start = 0.02;
+  d.duration = 0.1;
+  scene.disturbances.push_back(d);
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  VecX q = neutral(m);
+  q[2] = 10.0;
+  p.setState(q, VecX::Zero(m.nv));
+  p.lockJoints(true);
+  Vec3 pushSeen = Vec3::Zero();
+  for (int k = 0; k < 400; ++k) {  // 0.2 s: before, during and after the push
+    p.advance();
+    if (k == 100) pushSeen = p.disturbanceForce();
+  }
+  VecX q1, v1;
+  p.getState(q1, v1);
+  Data dd(m);
+  centerOfMass(m, dd, q1, v1);
+  const Vec3 vcom = dd.vcom;
+  const double M = m.totalMass(), t = p.time();
+  const Vec3 expected = (d.force * d.duration + M * m.gravity * t) / M;
+  EXPECT_LT((vcom - expected).norm(), 1e-9);
+  EXPECT_EQ(pushSeen, d.force);
+  EXPECT_EQ(p.disturbanceForce(), Vec3::Zero());
+  EXPECT_GT(v1.segment<3>(3).norm(), 0.05);  // off the centre of mass: it also spins the body
+}
+
+TEST(Plant, APendulumSwingsWithItsAnalyticPeriodAfterItsRelease) {
+  const Model& m = jaxon();
+  sim::SceneParams scene = emptyScene();
+  sim::PendulumParams pp;
+  pp.pivot = Vec3(3.0, 0.0, 5.0);  // far from the robot
+  pp.length = 1.2;
+  pp.radius = 0.08;
+  pp.mass = 15.0;
+  pp.releaseAngle = 0.05;  // small: the linear period holds to 0.02 %
+  pp.releaseTime = 0.1;
+  scene.pendulums.push_back(pp);
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 2e-3);
+  VecX q = neutral(m);
+  q[2] = 10.0;
+  p.setState(q, VecX::Zero(m.nv));
+  const Vec3 x0 = p.pendulumPosition(0);
+  EXPECT_NEAR(x0.x(), pp.pivot.x() - pp.length * std::sin(pp.releaseAngle), 1e-12);  // about +y: swings to -x
+  EXPECT_NEAR(x0.z(), pp.pivot.z() - pp.length * std::cos(pp.releaseAngle), 1e-12);
+  for (int k = 0; k < 25; ++k) p.advance();
+  EXPECT_LT((p.pendulumPosition(0) - x0).norm(), 1e-12);  // held until its release
+  const double g = 9.80665, I = 0.4 * pp.mass * pp.radius * pp.radius + pp.mass * pp.length * pp.length;
+  const double period = 2 * M_PI * std::sqrt(I / (pp.mass * g * pp.length));
+  std::vector<double> crossings;
+  double prev = p.pendulumPosition(0).x() - pp.pivot.x(), tprev = p.time();
+  while (p.time() < pp.releaseTime + 3.2 * period) {
+    p.advance();
+    const double x = p.pendulumPosition(0).x() - pp.pivot.x();
+    if ((prev < 0) != (x < 0)) crossings.push_back(tprev + (p.time() - tprev) * prev / (prev - x));
+    prev = x;
+    tprev = p.time();
+  }
+  ASSERT_GE(crossings.size(), 6u);
+  const double measured = (crossings[5] - crossings[1]) / 2.0;
+  EXPECT_NEAR(measured, period, 5e-4 * period);
+}

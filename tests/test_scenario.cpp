@@ -67,6 +67,12 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
                       {"scene.robot_material", "dynamic_friction"});
   expectScenarioError("bad_size.yaml", replaced(s, "size: [0.8, 1.2, 0.1]", "size: [0.8, 1.2]"), {"scene.table.size"});
   expectScenarioError("syntax.yaml", s + "scene: [\n", {"YAML"});
+  expectScenarioError("bad_body.yaml", s + "bodies:\n  - {name: b, type: rocket, mass: 1, radius: 0.1, pivot: [0, 0, 2], length: 1}\n",
+                      {"bodies[0].type", "rocket"});
+  expectScenarioError("short_rod.yaml", s + "bodies:\n  - {name: b, type: pendulum, mass: 1, radius: 0.1, pivot: [0, 0, 2], length: 0.05}\n",
+                      {"bodies[0].length", "radius"});
+  expectScenarioError("no_force.yaml", s + "disturbances:\n  - {link: BODY, start: 1.0, duration: 0.1}\n",
+                      {"disturbances[0].force", "missing"});
   expectScenarioError("bad_noise.yaml", replaced(s, "force_noise_N: 1.0", "force_noise_N: -1.0"), {"sensors.force_noise_N", ">= 0"});
   expectScenarioError("unknown_sensor.yaml", replaced(s, "gyro_bias_radps: 0.002", "gyro_bias_radps: 0.002, magnetometer: 1"),
                       {"sensors.magnetometer", "unknown key"});
