@@ -65,8 +65,13 @@ class FrameLogger : public WholeBodyLayer {
     add("root_", {"vx", "vy", "vz"}, "_local_mps");
     add("root_", {"wx", "wy", "wz"}, "_local_radps");
     add("zmp_", {"x", "y", "z"}, "_true_m");
-    for (const auto& c : m.contacts) add(c.name + "_", {"fx", "fy", "fz"}, "_true_N");
+    // Contact wrenches in world axes, moments about the contact frame's origin ("other": about the world's).
+    for (const auto& c : m.contacts) {
+      add(c.name + "_", {"fx", "fy", "fz"}, "_true_N");
+      add(c.name + "_", {"nx", "ny", "nz"}, "_true_Nm");
+    }
     add("other_", {"fx", "fy", "fz"}, "_true_N");
+    add("other_", {"nx", "ny", "nz"}, "_true_Nm");
     for (const auto& fs : m.forceSensors)
       for (const std::string kind : {"meas", "true"}) {
         add(fs.name + "_", {"fx", "fy", "fz"}, "_" + kind + "_N");
@@ -104,6 +109,7 @@ class FrameLogger : public WholeBodyLayer {
     row_.insert(row_.end(), {z.x(), z.y(), z.z()});
     for (std::size_t c = 0; c < truth.size(); ++c) {
       for (int i = 0; i < 3; ++i) row_.push_back(truth[c].force[i]);
+      for (int i = 0; i < 3; ++i) row_.push_back(truth[c].moment[i]);
       if (c < fzSum_.size()) fzSum_[c] += truth[c].force.z();
     }
     const auto& ft = p.forceSensorWrenches();
