@@ -334,7 +334,7 @@ def build_side_file():
             for sy in (1, -1):
                 c = (FOOT_CX + sx * hx, sy * hy, -SOLE_BELOW_ANKLE_ROLL + r_foot)
                 w("  - {link: %sLEG_LINK5, radius: %s, xyz: %s}" % (P, f(r_foot), yvec(c)))
-    r_palm = 0.02
+    r_palm = 0.04  # large against the table mesh faces (1 cm): the elastic-foundation patch spans several
     for P in ("R", "L"):
         w("  # %s palm: 2 spheres touching the bottom of the hand" % ("right" if P == "R" else "left"))
         for sx in (1, -1):
@@ -346,12 +346,13 @@ def build_side_file():
           % ("right" if P == "R" else "left", f(-THIGH_R)))
         for z in (-0.09, -0.19, -0.29):
             w("  - {link: %sLEG_LINK2, radius: %s, xyz: %s}" % (P, f(r_th), yvec((-THIGH_R + r_th, 0.0, z))))
-    # buttocks on BODY: behind and below the hip pitch axis (z = -0.115); the sphere bottom lies at the level
-    # of the thigh back surface when the thighs are horizontal (z = -0.115 - 0.08 = -0.195).
+    # buttocks on BODY: behind and below the hip pitch axis (z = -0.115); the sphere bottom lies 1.5 cm above
+    # the thigh back surface when the thighs are horizontal (z = -0.115 - 0.08 = -0.195): the robot sits on
+    # the backs of its thighs, as in the paper, and the buttocks catch it only if it rolls backwards.
     r_b = 0.06
     for P, s in (("R", -1), ("L", +1)):
         w("  # %s buttock" % ("right" if P == "R" else "left"))
-        w("  - {link: BODY, radius: %s, xyz: %s}" % (f(r_b), yvec((-0.07, 0.1 * s, -0.195 + r_b))))
+        w("  - {link: BODY, radius: %s, xyz: %s}" % (f(r_b), yvec((-0.07, 0.1 * s, -0.18 + r_b))))
     return "\n".join(out) + "\n"
 
 

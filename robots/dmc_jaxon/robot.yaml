@@ -73,11 +73,11 @@ contact_geometry:
   - {link: LLEG_LINK5, radius: 0.02, xyz: [-0.075, 0.045, -0.08]}
   - {link: LLEG_LINK5, radius: 0.02, xyz: [-0.075, -0.045, -0.08]}
   # right palm: 2 spheres touching the bottom of the hand
-  - {link: RARM_LINK7, radius: 0.02, xyz: [0.02, 0, -0.13]}
-  - {link: RARM_LINK7, radius: 0.02, xyz: [-0.02, 0, -0.13]}
+  - {link: RARM_LINK7, radius: 0.04, xyz: [0.02, 0, -0.11]}
+  - {link: RARM_LINK7, radius: 0.04, xyz: [-0.02, 0, -0.11]}
   # left palm: 2 spheres touching the bottom of the hand
-  - {link: LARM_LINK7, radius: 0.02, xyz: [0.02, 0, -0.13]}
-  - {link: LARM_LINK7, radius: 0.02, xyz: [-0.02, 0, -0.13]}
+  - {link: LARM_LINK7, radius: 0.04, xyz: [0.02, 0, -0.11]}
+  - {link: LARM_LINK7, radius: 0.04, xyz: [-0.02, 0, -0.11]}
   # right thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = -0.08)
   - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.09]}
   - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
@@ -87,6 +87,6 @@ contact_geometry:
   - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
   - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.29]}
   # right buttock
-  - {link: BODY, radius: 0.06, xyz: [-0.07, -0.1, -0.135]}
+  - {link: BODY, radius: 0.06, xyz: [-0.07, -0.1, -0.12]}
   # left buttock
-  - {link: BODY, radius: 0.06, xyz: [-0.07, 0.1, -0.135]}
+  - {link: BODY, radius: 0.06, xyz: [-0.07, 0.1, -0.12]}
