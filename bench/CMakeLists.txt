@@ -8,3 +8,6 @@ if(DMC_BUILD_SIM)
   target_link_libraries(dmc_bench_cosim PRIVATE dmc_cosim_lib benchmark::benchmark dmc_warnings)
   target_compile_definitions(dmc_bench_cosim PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+add_executable(dmc_bench_qp bench_qp.cpp)
+target_link_libraries(dmc_bench_qp PRIVATE dmc benchmark::benchmark dmc_warnings)

@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "posture.hpp"
+#include "online_layer.hpp"
 #include "posture_hold.hpp"
 
 #include <dmc/forward_kinematics.hpp>
@@ -53,8 +54,11 @@ struct FileCloser {
 /// truth, "meas" what the whole-body layer saw.
 class FrameLogger : public WholeBodyLayer {
  public:
-  FrameLogger(const Model& m, const SceneParams& scene, Cosim& cs, WholeBodyLayer& inner, const std::string& path)
-      : m_(m), cs_(cs), inner_(inner), d_(m), file_(std::fopen(path.c_str(), "w")), nPendulums_(scene.pendulums.size()) {
+  FrameLogger(const Model& m, const SceneParams& scene, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online,
+              const std::string& path)
+      : m_(m), cs_(cs), inner_(inner), online_(online), d_(m), file_(std::fopen(path.c_str(), "w")),
+        nPendulums_(scene.pendulums.size()) {
+    metricsStart_ = 0.0;
     if (!file_) throw std::runtime_error(path + ": cannot be written");
     std::vector<std::string> cols{"t_s"};
     auto add = [&](const std::string& prefix, std::initializer_list<const char*> names, const std::string& unit) {
@@ -89,6 +93,20 @@ class FrameLogger : public WholeBodyLayer {
     }
     for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_q", {"_true", "_meas"}, "_rad");
     for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_tau", {"_true", "_meas"}, "_Nm");
+    if (online_) {
+      // The online system's intermediates: ZMPs (planned, measured from sensed + estimated wrenches,
+      // modified by the stabilizer), per contact the normal force it measured/estimated and distributed,
+      // the QP statuses (0 = optimal) and the stage timings.
+      for (const char* z : {"zmp_ref", "zmp_meas", "zmp_mod"}) add(z, {"_x", "_y", "_z"}, "_m");
+      add("zmp_meas", {"_valid"}, "");
+      add("com", {"_x", "_y", "_z"}, "_m");
+      add("com_ref", {"_x", "_y", "_z"}, "_m");
+      for (const auto& c : m.contacts) {
+        add(c.name + "_fz", {"_plan", "_est", "_com"}, "_N");
+      }
+      add("status", {"_distribution", "_estimation"}, "");
+      add("time", {"_estimate", "_estimation", "_stabilizer", "_distribution", "_torque", "_total"}, "_us");
+    }
     for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(file_.get(), "%s%s", i ? "," : "", cols[i].c_str());
     std::fprintf(file_.get(), "\n");
     row_.reserve(cols.size());
@@ -138,10 +156,37 @@ class FrameLogger : public WholeBodyLayer {
       row_.push_back(cs_.appliedTorques()[static_cast<Eigen::Index>(j)]);  // mean over the last step
       row_.push_back(joints[j].tau_q16 / 65536.0);  // Q16 Nm: Kt r i from the measured current
     }
+    if (online_) {
+      const OnlineSystemLog& L = online_->system().log();
+      for (const Vec3* z : {&L.zmpRef, &L.zmpMeas, &L.zmpModified}) row_.insert(row_.end(), {z->x(), z->y(), z->z()});
+      row_.push_back(L.zmpValid ? 1.0 : 0.0);
+      row_.insert(row_.end(), {L.com.x(), L.com.y(), L.com.z(), L.comRef.x(), L.comRef.y(), L.comRef.z()});
+      for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+        row_.push_back(online_->plan().contacts[k].wrench[2]);
+        row_.push_back(L.measured[k][2]);
+        row_.push_back(L.distributed[k][2]);
+        // Error statistics against the truth: estimated normal force of the unsensed planned contacts.
+        if (t >= metricsStart_ && !m_.contacts[k].sensed() && online_->plan().contacts[k].inContact) {
+          const double e = L.measured[k][2] - trueNormalForce(k);
+          estSq_ += e * e;
+          ++estN_;
+        }
+      }
+      row_.push_back(static_cast<double>(L.distribution));
+      row_.push_back(static_cast<double>(L.estimation));
+      for (double t : {L.tEstimate, L.tEstimation, L.tStabilizer, L.tDistribution, L.tTorque, L.tTotal}) row_.push_back(1e6 * t);
+      if (L.zmpValid && t >= metricsStart_) {
+        zmpSq_ += (L.zmpMeas - L.zmpModified).head<2>().squaredNorm();
+        ++zmpN_;
+      }
+    }
     for (std::size_t i = 0; i < row_.size(); ++i) std::fprintf(file_.get(), i ? ",%.9g" : "%.6f", row_[i]);
     std::fprintf(file_.get(), "\n");
     ++samples_;
   }
+
+  double estimationRms() const { return estN_ ? std::sqrt(estSq_ / estN_) : NAN; }
+  double zmpTrackingRms() const { return zmpN_ ? std::sqrt(zmpSq_ / zmpN_) : NAN; }
 
   std::vector<double> meanFz() const {
     std::vector<double> r(fzSum_);
@@ -150,9 +195,24 @@ class FrameLogger : public WholeBodyLayer {
   }
 
  private:
+  /// The true normal force at contact k along its own normal (contact frame z).
+  double trueNormalForce(std::size_t k) {
+    const auto& truth = cs_.plant().contacts();
+    const Mat3& R = d_.oMf[m_.contacts[k].frame].R;  // trueZmp() ran FK on the true state this frame
+    return (R.transpose() * truth[k].force).z();
+  }
+
   const Model& m_;
   Cosim& cs_;
   WholeBodyLayer& inner_;
+  const OnlineLayer* online_;
+  double estSq_ = 0, zmpSq_ = 0;
+
+ public:
+  double metricsStart_ = 0.0;  ///< statistics from this time on, s
+
+ private:
+  long estN_ = 0, zmpN_ = 0;
   Data d_;
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::vector<double> row_, fzSum_;
@@ -169,11 +229,20 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   Cosim cs(model, urdfPath, s.scene, s.cosim);
   const VecX q0 = sittingConfiguration(model, s.scene.table);
   cs.reset(q0, VecX::Zero(model.nv));
-  PostureHold hold(model, q0, s.controller);
+  std::unique_ptr<WholeBodyLayer> layer;
+  const OnlineLayer* online = nullptr;
+  if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {
+    auto o = std::make_unique<OnlineLayer>(model, q0, s.controller, s.controller.contacts, s.controller.stabilizer);
+    online = o.get();
+    layer = std::move(o);
+  } else {
+    layer = std::make_unique<PostureHold>(model, q0, s.controller);
+  }
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
-  FrameLogger logger(model, s.scene, cs, hold, outDir + "/log.csv");
+  FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv");
+  logger.metricsStart_ = s.metricsStart;
 
   RunSummary r;
   r.duration = s.duration;
@@ -198,6 +267,8 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   if (progress) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.realTimeFactor = wall > 0 ? s.duration / wall : 0.0;
+  r.estimationThighFzRms = logger.estimationRms();
+  r.zmpTrackingRms = logger.zmpTrackingRms();
   const std::vector<double> fz = logger.meanFz();
   for (std::size_t c = 0; c < fz.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fz[c]);
   r.framesRejected = cs.framesRejected();
@@ -218,7 +289,13 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   js << "},\n  \"contacts\": {";
   for (std::size_t c = 0; c < r.meanFz.size(); ++c)
     js << (c ? "," : "") << "\n    \"" << r.meanFz[c].first << "\": {\"mean_fz_N\": " << r.meanFz[c].second << "}";
-  js << "\n  }\n}\n";
+  js << "\n  }";
+  if (online) {
+    auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string("null"); };
+    js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << num(r.estimationThighFzRms) << "},\n  \"zmp\": {\"tracking_rms_m\": "
+       << num(r.zmpTrackingRms) << "}";
+  }
+  js << "\n}\n";
   return r;
 }
 

@@ -4,6 +4,7 @@
 
 #include "scenario.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct RunSummary {
   long framesRejected = 0;
   unsigned faults = 0;  ///< OR of every joint's latched faults at the end
   std::vector<std::pair<std::string, unsigned>> faultedJoints;  ///< joints with latched faults, and which
+  double estimationThighFzRms = NAN;  ///< RMS of estimated - true normal force over the estimated planned contacts
+  double zmpTrackingRms = NAN;        ///< RMS of measured - modified ZMP (horizontal), m
 };
 
 /// Runs the scenario; writes the run folder (created if needed). `progress`: a progress bar on stderr.

@@ -35,7 +35,7 @@ int positiveInt(const Yaml& y) {
 Scenario loadScenario(const std::string& path) {
   const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "sensors",
-                "controller", "disturbances", "bodies"});
+                "controller", "disturbances", "bodies", "metrics"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Scenario s;
   s.path = path;
@@ -98,6 +98,14 @@ Scenario loadScenario(const std::string& path) {
     if (s.cosim.coulombFriction < 0 || s.cosim.viscousFriction < 0 || s.cosim.adcNoiseCounts < 0)
       a.fail("friction and noise must be >= 0");
   }
+  if (top.has("metrics")) {
+    const Yaml y = top.child("metrics");
+    y.allowOnly({"start_s"});
+    if (y.has("start_s")) {
+      s.metricsStart = y.child("start_s").num();
+      if (!(s.metricsStart >= 0)) y.child("start_s").fail("must be >= 0");
+    }
+  }
   if (top.has("disturbances")) {
     top.child("disturbances").forEachListItem([&](const Yaml& y) {
       y.allowOnly({"link", "point", "force", "start", "duration"});
@@ -151,13 +159,23 @@ Scenario loadScenario(const std::string& path) {
   }
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
-    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max"});
+    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer"});
     if (c.has("mode")) {
       const std::string m = c.child("mode").str();
       if (m == "position") s.controller.mode = DMC_FW_MODE_POSITION;
       else if (m == "damp") s.controller.mode = DMC_FW_MODE_DAMP;
       else if (m == "off") s.controller.mode = DMC_FW_MODE_OFF;
-      else c.child("mode").fail("unknown mode '" + m + "' (known: position, damp, off; the whole-body modes come with issue 5)");
+      else if (m == "torque") s.controller.mode = DMC_FW_MODE_CURRENT_TORQUE;
+      else c.child("mode").fail("unknown mode '" + m + "' (known: position, damp, off, torque)");
+    }
+    if (c.has("contacts")) {
+      s.controller.contacts.clear();
+      c.child("contacts").forEachListItem([&](const Yaml& y) { s.controller.contacts.push_back(y.str()); });
+    }
+    if (c.has("stabilizer")) {
+      const std::string v = c.child("stabilizer").str();
+      if (v != "true" && v != "false") c.child("stabilizer").fail("must be true or false");
+      s.controller.stabilizer = v == "true";
     }
     if (c.has("bandwidth_hz")) s.controller.bandwidthHz = c.child("bandwidth_hz").positive();
     if (c.has("damping_ratio")) s.controller.dampingRatio = c.child("damping_ratio").num();
@@ -191,6 +209,7 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   mat(s.scene.robotMaterial);
   o << "\n  environment_material: ";
   mat(s.scene.environmentMaterial);
+  o << "\nmetrics: {start_s: " << s.metricsStart << "}";
   o << "\ndisturbances:" << (s.scene.disturbances.empty() ? " []" : "");
   for (const auto& d : s.scene.disturbances) {
     o << "\n  - {link: " << d.link << ", point: ";
@@ -215,9 +234,14 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     << ", moment_bias_Nm: " << s.cosim.sensors.momentBiasNm << ", accel_noise_mps2: " << s.cosim.sensors.accelMps2
     << ", accel_bias_mps2: " << s.cosim.sensors.accelBiasMps2 << ", gyro_noise_radps: " << s.cosim.sensors.gyroRadps
     << ", gyro_bias_radps: " << s.cosim.sensors.gyroBiasRadps << "}\ncontroller: {mode: "
-    << (s.controller.mode == DMC_FW_MODE_POSITION ? "position" : s.controller.mode == DMC_FW_MODE_DAMP ? "damp" : "off")
+    << (s.controller.mode == DMC_FW_MODE_POSITION       ? "position"
+        : s.controller.mode == DMC_FW_MODE_DAMP         ? "damp"
+        : s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE ? "torque"
+                                                          : "off")
     << ", bandwidth_hz: " << s.controller.bandwidthHz << ", damping_ratio: " << s.controller.dampingRatio
-    << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << "}\n";
+    << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << ", contacts: [";
+  for (std::size_t i = 0; i < s.controller.contacts.size(); ++i) o << (i ? ", " : "") << s.controller.contacts[i];
+  o << "], stabilizer: " << (s.controller.stabilizer ? "true" : "false") << "}\n";
   return o.str();
 }
 

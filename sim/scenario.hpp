@@ -6,14 +6,19 @@
 #include "cosim.hpp"
 
 #include <string>
+#include <vector>
 
 namespace dmc::sim {
 
 /// The posture controller of the default scenarios: every joint holds its initial angle in one firmware
 /// mode, with P/D chosen per joint for a closed-loop bandwidth and damping ratio on that joint's own
 /// inertia (mass-matrix diagonal at the initial posture plus the reflected rotor inertia), capped.
+/// In mode CURRENT_TORQUE ("torque") the whole-body layer is dmc::OnlineSystem on a static plan of the
+/// initial posture with `contacts` in contact, and these gains are its (low) P/D.
 struct ControllerSettings {
   int mode = DMC_FW_MODE_POSITION;
+  std::vector<std::string> contacts{"rarm_palm", "larm_palm", "rleg_thigh_back", "lleg_thigh_back"};
+  bool stabilizer = true;
   double bandwidthHz = 8.0;
   double dampingRatio = 0.8;
   double kpMax = 4000.0;  ///< A/rad
@@ -29,6 +34,8 @@ struct Scenario {
   SceneParams scene;
   CosimParams cosim;
   ControllerSettings controller;
+  /// summary.json's estimation and ZMP statistics start here (after the landing transient), s.
+  double metricsStart = 1.0;
 };
 
 Scenario loadScenario(const std::string& path);

@@ -95,7 +95,15 @@ struct Recorder : sim::WholeBodyLayer {
 
 std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration) {
   const Model& m = jaxon();
-  const sim::SceneParams scene;
+  sim::SceneParams scene;
+  // A push on the chest while it lands: impacts, load shifts between hands and thighs, position loops.
+  sim::Disturbance push;
+  push.link = "CHEST_LINK2";
+  push.point = Vec3(0.15, 0, 0.25);
+  push.force = Vec3(-150, 40, 0);
+  push.start = 0.1;
+  push.duration = 0.2;
+  scene.disturbances.push_back(push);
   sim::CosimParams p;
   p.ticksPerMechanicalStep = ticksPerStep;
   static std::vector<std::unique_ptr<sim::Cosim>> keep;  // the recorder refers to its co-simulation
@@ -103,11 +111,9 @@ std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration) {
   keep.push_back(std::make_unique<sim::Cosim>(m, test::dmcJaxonUrdf(), scene, p));
   sim::Cosim& cs = *keep.back();
   const VecX q0 = sim::sittingConfiguration(m, scene.table);
-  // A dynamic case: dropped 2 cm onto the table with the arms 0.1 rad off their targets, so that impacts,
-  // stick-slip and the position loops all act.
+  // Dropped 1 cm onto the table.
   VecX qs = q0;
-  qs[2] += 0.02;
-  for (const char* j : {"RARM_JOINT1", "LARM_JOINT1", "RARM_JOINT3", "LARM_JOINT3"}) qs[m.idxQ[m.jointId(j)]] += 0.1;
+  qs[2] += 0.01;
   cs.reset(qs, VecX::Zero(m.nv));
   holds.push_back(std::make_unique<sim::PostureHold>(m, q0, sim::ControllerSettings{}));
   auto rec = std::make_unique<Recorder>(cs, *holds.back());
@@ -131,7 +137,9 @@ TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
   const auto fast = runDrop(20, duration);  // the default: mechanics at 2 kHz
   ASSERT_EQ(ref->qs.size(), fast->qs.size());
   ASSERT_GT(ref->qs.size(), 150u);
-  // Trajectories: RMS difference within 5 % of the reference's range of motion, per coordinate.
+  // Trajectories: RMS difference within 5 % of the reference's range of motion, per coordinate, the range
+  // taken as at least 0.01 rad (5 mm for the root): below that a position-controlled joint only creeps by
+  // encoder counts and stick-slip, and a percentage of nothing is no measure.
   double worstTraj = 0.0;
   std::string worstName;
   for (Index b = 0; b < m.nbodies; ++b) {
@@ -140,8 +148,8 @@ TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
     for (int i = first; i < first + count; ++i) {
       double lo = INFINITY, hi = -INFINITY;
       for (const auto& q : ref->qs) { lo = std::min(lo, q[i]); hi = std::max(hi, q[i]); }
-      if (hi - lo < 1e-3) continue;  // a coordinate that does not move has no range to compare against
-      const double e = rmsDiff(fast->qs, ref->qs, [i](const VecX& q) { return q[i]; }) / (hi - lo);
+      const double range = std::max(hi - lo, b == 0 ? 0.005 : 0.01);
+      const double e = rmsDiff(fast->qs, ref->qs, [i](const VecX& q) { return q[i]; }) / range;
       if (e > worstTraj) { worstTraj = e; worstName = b == 0 ? "root" : m.jointNames[b]; }
     }
   }

@@ -2,8 +2,11 @@
 // runtime check (EIGEN_RUNTIME_NO_MALLOC, compiled in for this test) aborts on any Eigen allocation.
 #include "test_support.hpp"
 
+#include <dmc/qp.hpp>
+
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 namespace {
@@ -91,4 +94,68 @@ TEST(NoAllocation, DmcJaxon) { runAll(urdf::loadRobot(test::dmcJaxonSide())); }
 TEST(NoAllocation, SharedJaxon) {
   DMC_REQUIRE_JAXON();
   runAll(urdf::loadRobot(test::jaxonSide()));
+}
+
+// QpSolver::solve / setHessian after construction: cold, warm-started, reused factor, sub-capacity sizes,
+// block (sub-matrix) arguments, and every failure path (infeasible, invalid, not positive definite, limit).
+TEST(NoAllocation, QpSolve) {
+  std::mt19937_64 rng(3);
+  const int n = 12, neq = 3, nin = 34;
+  MatX B = MatX::Zero(n, n);
+  for (int j = 0; j < n; ++j) B.col(j) = test::randomVector(n, rng);
+  const MatX H = B.transpose() * B + MatX::Identity(n, n);
+  const VecX g = test::randomVector(n, rng, 10.0), x0 = test::randomVector(n, rng);
+  MatX Aeq(neq, n), Cin(nin, n);
+  for (int j = 0; j < n; ++j) Aeq.col(j) = test::randomVector(neq, rng);
+  for (int j = 0; j < n; ++j) Cin.col(j) = test::randomVector(nin, rng);
+  Cin.row(nin - 1) = Cin.row(0);  // a duplicated row (dependent-constraint path)
+  const VecX beq = Aeq * x0;
+  VecX din = Cin * x0;
+  for (int i = 0; i < nin; i += 2) din[i] += 0.5;
+  MatX CinBad = Cin;  // row 0 negated against its duplicate: c x <= d and c x >= d + 1
+  CinBad.row(0) = -Cin.row(nin - 1);
+  VecX dinBad = din;
+  dinBad[0] = -din[nin - 1] - 1.0;
+  VecX gNan = g;
+  gNan[3] = std::numeric_limits<double>::quiet_NaN();
+  const MatX Hindef = -H;
+  QpSolver s(16, 4, 40);
+  QpSolver limited(16, 4, 40, [] {
+    QpSettings st;
+    st.maxIterations = 2;
+    return st;
+  }());
+  VecX x = VecX::Zero(n), xs = VecX::Zero(n - 2), xBad = VecX::Zero(n + 1);
+  QpStatus st[12];
+  const long before = g_allocations.load();
+  { std::vector<int> probe(10); (void)probe; }
+  ASSERT_GT(g_allocations.load(), before);
+
+  NoMalloc guard;
+  st[0] = s.solve(H, g, Aeq, beq, Cin, din, x);
+  s.setWarmStart(true);
+  st[1] = s.solve(H, g, Aeq, beq, Cin, din, x);
+  st[2] = s.setHessian(H);
+  st[3] = s.solve(g, Aeq, beq, Cin, din, x);
+  st[4] = s.solve(H.topLeftCorner(n - 2, n - 2), g.head(n - 2), Aeq.topLeftCorner(2, n - 2), beq.head(2),
+                  Cin.topLeftCorner(20, n - 2), din.head(20), xs);
+  st[5] = s.solve(H, g, Aeq, beq, CinBad, dinBad, x);
+  st[6] = s.solve(H, gNan, Aeq, beq, Cin, din, x);
+  st[7] = s.solve(H, g, Aeq, beq, Cin, din, xBad);
+  st[8] = s.solve(Hindef, g, Aeq, beq, Cin, din, x);
+  st[9] = limited.solve(H, g, Aeq, beq, Cin, din, x);
+  st[10] = s.solve(H, g, Aeq, beq, Cin, din, x);
+  (void)s.equalityMultipliers();
+  (void)s.inequalityMultipliers();
+  (void)s.activeSet();
+  st[11] = s.status();
+  const long allocations = guard.count();
+  EXPECT_EQ(allocations, 0) << "heap allocations inside QpSolver calls";
+
+  const QpStatus expected[12] = {QpStatus::Optimal,        QpStatus::Optimal,      QpStatus::Optimal,
+                                 QpStatus::Optimal,        QpStatus::Optimal,      QpStatus::Infeasible,
+                                 QpStatus::InvalidInput,   QpStatus::InvalidInput, QpStatus::NotPositiveDefinite,
+                                 QpStatus::IterationLimit, QpStatus::Optimal,      QpStatus::Optimal};
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(st[i], expected[i]) << "call " << i << ": " << toString(st[i]);
+  EXPECT_GT(s.activeSet().size(), 0);
 }

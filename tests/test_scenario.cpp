@@ -120,3 +120,38 @@ TEST(Scenario, SharedJaxonSitsForTenSeconds) {
   DMC_REQUIRE_JAXON();
   expectSitsTenSeconds(test::jaxonSide(), test::sourcePath("build/test_runs/sit_jaxon"));
 }
+
+namespace {
+sim::RunSummary runTorqueScenario(const std::string& file, const std::string& out) {
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/" + file));
+  EXPECT_EQ(s.controller.mode, DMC_FW_MODE_CURRENT_TORQUE);
+  const sim::RunSummary r = sim::runScenario(s, test::sourcePath("build/test_runs/" + out), false);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.faults, 0u);
+  EXPECT_EQ(r.framesRejected, 0);
+  return r;
+}
+double bodyWeight() {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  return m.totalMass() * 9.80665;
+}
+}  // namespace
+
+// Issue 5 acceptance in co-simulation: CURRENT_TORQUE joints + OnlineSystem hold the sitting posture for
+// 10 s; the estimated thigh normal forces are within 5 % of the body weight (RMS) of the truth while static
+// and within 10 % from the first push on.
+TEST(Scenario, TorqueControlledSittingHoldsAndEstimatesTheThighs) {
+  const sim::RunSummary r = runTorqueScenario("sitting_torque.yaml", "sit_torque");
+  EXPECT_DOUBLE_EQ(r.duration, 10.0);
+  EXPECT_LT(r.estimationThighFzRms, 0.05 * bodyWeight());
+  EXPECT_LT(r.zmpTrackingRms, 0.02);
+  RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
+  RecordProperty("zmp_tracking_rms_m", std::to_string(r.zmpTrackingRms));
+}
+
+TEST(Scenario, TorqueControlledSittingSurvivesPushesAndKeepsEstimating) {
+  const sim::RunSummary r = runTorqueScenario("sitting_push.yaml", "sit_push");
+  EXPECT_LT(r.estimationThighFzRms, 0.10 * bodyWeight());
+  RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
+  RecordProperty("zmp_tracking_rms_m", std::to_string(r.zmpTrackingRms));
+}

@@ -1,0 +1,228 @@
+// Contact-wrench estimation at parts without force sensors (Fukazawa et al., section IV, eqs. 9-12):
+//
+//   M(q) qdd + g(q) + offset = tau + J_est(q)^T w_est + J_sen(q)^T w_sen + eps,
+//   minimize ||eps||^2_Weq + ||w_est||^2_Ww   subject to   C_w w_est <= d_w,
+//
+// where tau is the measured joint torque (Kt r i from the joint currents; zero on the free-flyer rows),
+// w_sen the F/T readings, qdd the root acceleration (IMU) and the filtered second derivative of the joint
+// angles, and C_w the friction pyramid, the CoP inside the contact rectangle, torsion and f_z >= 0 (and
+// f_z <= f_max). Coriolis and centrifugal terms are neglected as in the paper; `coriolis = true` adds them
+// (M qdd + C(q, v) v + g through RNEA with the velocity). `offset` absorbs model errors and is calibrated
+// while the estimated contacts are known to be free (calibrateOffset).
+//
+// Wrenches are in each contact's (or sensor's) local frame, [f; n], moment about the frame origin. Only the
+// contacts flagged active (those in the plan) are estimated; the others are zero. The free-flyer rows carry
+// no actuator, so they are the most informative (no gear friction): they get their own weight.
+//
+// Observability: two contacts on the two thighs bring 12 unknowns against 12 informative rows (root and
+// both hips), and one combination (mostly a squeeze between the contacts, with some normal force in it) has
+// a singular value ~1e-3 of the others. The regularization settles it; by default it pulls towards zero
+// (the paper's ||w_est||_Ww), and setPrior() pulls towards a better guess instead (the plan's reference
+// wrench), so a well-planned load split is kept where the dynamics cannot tell.
+#pragma once
+
+#include "data.hpp"
+#include "jacobian.hpp"
+#include "model.hpp"
+#include "qp.hpp"
+#include "rnea.hpp"
+
+#include <vector>
+
+namespace dmc {
+
+struct EstimatedContact {
+  Index frame = kInvalidIndex;
+  double sizeX = 0.1, sizeY = 0.1;  ///< rectangle, m
+  double friction = 0.8;
+  double fzMax = 5000.0;            ///< N
+};
+
+struct ContactWrenchEstimatorConfig {
+  double rootForceWeight = 1.0;     ///< W_eq on the free-flyer force rows (per N^2)
+  double rootMomentWeight = 1.0;    ///< on the free-flyer moment rows (per (N m)^2)
+  double jointWeight = 0.05;        ///< on the joint rows: they include gear friction the model lacks
+  double forceRegularization = 1e-6;   ///< W_w on forces (per N^2)
+  double momentRegularization = 1e-4;  ///< W_w on moments (per (N m)^2)
+  bool coriolis = false;
+};
+
+class ContactWrenchEstimator {
+ public:
+  /// `sensorFrames`: the frames of the F/T sensors whose readings are given to estimate().
+  ContactWrenchEstimator(const Model& m, std::vector<EstimatedContact> contacts, std::vector<Index> sensorFrames,
+                         const ContactWrenchEstimatorConfig& c = {})
+      : m_(m), d_(m), c_(c), contacts_(std::move(contacts)), sensors_(std::move(sensorFrames)),
+        qp_(6 * static_cast<int>(contacts_.size()), 0, 12 * static_cast<int>(contacts_.size())) {
+    const int nc = static_cast<int>(contacts_.size());
+    for (const auto& e : contacts_)
+      if (e.frame >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad contact frame");
+    for (Index f : sensors_)
+      if (f >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad sensor frame");
+    offset_ = VecX::Zero(m.nv);
+    b_ = VecX::Zero(m.nv);
+    weq_ = VecX::Constant(m.nv, c_.jointWeight);
+    if (m.hasFreeFlyer()) {
+      weq_.head<3>().setConstant(c_.rootForceWeight);
+      weq_.segment<3>(3).setConstant(c_.rootMomentWeight);
+    }
+    J_ = Mat6X::Zero(6, m.nv);
+    G_ = MatX::Zero(m.nv, 6 * nc);
+    WG_ = MatX::Zero(m.nv, 6 * nc);
+    H_ = MatX::Zero(6 * nc, 6 * nc);
+    g_ = VecX::Zero(6 * nc);
+    x_ = VecX::Zero(6 * nc);
+    C_ = MatX::Zero(12 * nc, 6 * nc);
+    dvec_ = VecX::Zero(12 * nc);
+    eps_ = VecX::Zero(m.nv);
+    calib_ = VecX::Zero(m.nv);
+    zeroV_ = VecX::Zero(m.nv);
+    fext_.resize(sensors_.size());
+    prior_.assign(contacts_.size(), Vec6::Zero());
+    qp_.setWarmStart(true);
+  }
+
+  const ContactWrenchEstimatorConfig& config() const { return c_; }
+  int numContacts() const { return static_cast<int>(contacts_.size()); }
+
+  /// One estimate. `tau` (size nv): measured generalized forces, zero on the root; `sensorWrenches` one per
+  /// sensor frame (local). `active[k]`: contact k is in the plan. `out[k]` receives each contact's wrench
+  /// (zero when inactive). Returns the QP status; on failure `out` keeps its previous values.
+  QpStatus estimate(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* sensorWrenches,
+                    const bool* active, Vec6* out) {
+    computeResidualBase(q, v, qdd, tau, sensorWrenches);
+    // Variables: the six components of each active contact.
+    int n = 0;
+    bool jacobians = false;
+    for (int k = 0; k < numContacts(); ++k) {
+      if (!active[k]) continue;
+      if (!jacobians) computeJointJacobians(m_, d_, q);
+      jacobians = true;
+      getFrameJacobian(m_, d_, contacts_[k].frame, ReferenceFrame::Local, J_);
+      G_.block(0, n, m_.nv, 6) = J_.transpose();
+      n += 6;
+    }
+    if (n == 0) {
+      eps_ = -b_;
+      for (int k = 0; k < numContacts(); ++k) out[k].setZero();
+      return QpStatus::Optimal;
+    }
+    // eps = J^T w - b_ (sign: b_ = M qdd + g + offset - tau - J_sen^T w_sen). Cost eps^T Weq eps + w^T Ww w.
+    auto G = G_.leftCols(n);
+    auto WG = WG_.leftCols(n);
+    WG.noalias() = weq_.asDiagonal() * G;
+    auto H = H_.topLeftCorner(n, n);
+    H.noalias() = 2.0 * G.transpose() * WG;
+    for (int i = 0; i < n; ++i) H(i, i) += 2.0 * (i % 6 < 3 ? c_.forceRegularization : c_.momentRegularization);
+    auto g = g_.head(n);
+    g.noalias() = -2.0 * WG.transpose() * b_;
+    {
+      int c0 = 0;
+      for (int k = 0; k < numContacts(); ++k) {
+        if (!active[k]) continue;
+        for (int i = 0; i < 6; ++i)
+          g[c0 + i] -= 2.0 * (i < 3 ? c_.forceRegularization : c_.momentRegularization) * prior_[k][i];
+        c0 += 6;
+      }
+    }
+    int rows = 0, col = 0;
+    C_.topRows(12 * (n / 6)).setZero();
+    for (int k = 0; k < numContacts(); ++k) {
+      if (!active[k]) continue;
+      addLimits(contacts_[k], col, rows);
+      col += 6;
+    }
+    auto x = x_.head(n);
+    const QpStatus st = qp_.solve(H, g, H_.topLeftCorner(0, n), g_.head(0), C_.topLeftCorner(rows, n), dvec_.head(rows), x);
+    if (st != QpStatus::Optimal) return st;
+    col = 0;
+    for (int k = 0; k < numContacts(); ++k) {
+      if (!active[k]) { out[k].setZero(); continue; }
+      out[k] = x.segment<6>(col);
+      col += 6;
+    }
+    eps_.noalias() = G * x;
+    eps_ -= b_;
+    return st;
+  }
+
+  /// Offset calibration: call while every estimated contact is free (in the air, or before contact), once
+  /// per cycle with the same measurements as estimate(); finishOffsetCalibration() sets offset to the mean
+  /// residual. Returns the number of samples taken.
+  int addOffsetSample(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* sensorWrenches) {
+    const VecX saved = offset_;  // (allocation-free variant not needed: calibration is not in the loop)
+    offset_.setZero();
+    computeResidualBase(q, v, qdd, tau, sensorWrenches);
+    offset_ = saved;
+    calib_ += b_;
+    return ++calibSamples_;
+  }
+  void finishOffsetCalibration() {
+    if (calibSamples_ > 0) offset_ = -calib_ / calibSamples_;
+    calib_.setZero();
+    calibSamples_ = 0;
+  }
+  void setOffset(const VecX& o) { offset_ = o; }
+  /// The wrench the regularization pulls contact k towards (local frame; zero by default).
+  void setPrior(int k, const Vec6& w) { prior_.at(static_cast<std::size_t>(k)) = w; }
+  const VecX& offset() const { return offset_; }
+  /// eps of the last estimate (generalized forces, N / N m).
+  const VecX& residual() const { return eps_; }
+  int iterations() const { return qp_.iterations(); }
+
+ private:
+  /// b_ = M qdd + g (+ C v) + offset - tau - J_sen^T w_sen, through RNEA with the sensor wrenches applied.
+  void computeResidualBase(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* ws) {
+    for (std::size_t i = 0; i < sensors_.size(); ++i) {
+      fext_[i].frame = sensors_[i];
+      fext_[i].wrench = Force(ws[i].head<3>(), ws[i].tail<3>());
+      fext_[i].reference = ReferenceFrame::Local;
+    }
+    // RNEA with external wrenches gives M qdd + g (+ C v) - J^T w.
+    if (c_.coriolis) rnea(m_, d_, q, v, qdd, fext_.data(), fext_.size());
+    else rnea(m_, d_, q, zeroV_, qdd, fext_.data(), fext_.size());
+    b_ = d_.tau;
+    b_ += offset_;
+    b_ -= tau;
+  }
+
+  void addLimits(const EstimatedContact& e, int col, int& rows) {
+    const double mu = e.friction, hx = 0.5 * e.sizeX, hy = 0.5 * e.sizeY, mt = mu * std::min(hx, hy);
+    auto row = [&](double fx, double fy, double fz, double nx, double ny, double nz, double d) {
+      C_(rows, col + 0) = fx;
+      C_(rows, col + 1) = fy;
+      C_(rows, col + 2) = fz;
+      C_(rows, col + 3) = nx;
+      C_(rows, col + 4) = ny;
+      C_(rows, col + 5) = nz;
+      dvec_[rows++] = d;
+    };
+    row(0, 0, -1, 0, 0, 0, 0.0);     // f_z >= 0: the environment only pushes
+    row(0, 0, 1, 0, 0, 0, e.fzMax);
+    row(1, 0, -mu, 0, 0, 0, 0.0);    // friction pyramid
+    row(-1, 0, -mu, 0, 0, 0, 0.0);
+    row(0, 1, -mu, 0, 0, 0, 0.0);
+    row(0, -1, -mu, 0, 0, 0, 0.0);
+    row(0, 0, -hy, 1, 0, 0, 0.0);    // CoP inside the rectangle (link width)
+    row(0, 0, -hy, -1, 0, 0, 0.0);
+    row(0, 0, -hx, 0, 1, 0, 0.0);
+    row(0, 0, -hx, 0, -1, 0, 0.0);
+    row(0, 0, -mt, 0, 0, 1, 0.0);    // torsion
+    row(0, 0, -mt, 0, 0, -1, 0.0);
+  }
+
+  const Model& m_;
+  Data d_;
+  ContactWrenchEstimatorConfig c_;
+  std::vector<EstimatedContact> contacts_;
+  std::vector<Index> sensors_;
+  std::vector<FrameWrench> fext_;
+  std::vector<Vec6> prior_;
+  QpSolver qp_;
+  VecX offset_, b_, weq_, g_, x_, dvec_, eps_, calib_, zeroV_;
+  Mat6X J_;
+  MatX G_, WG_, H_, C_;
+  int calibSamples_ = 0;
+};
+
+}  // namespace dmc

@@ -1,0 +1,343 @@
+// The online system of Fukazawa et al. (Fig. 2) at the whole-body rate (500 Hz): from a plan sample and the
+// measured state, joint commands for current-based torque control.
+//
+//   1. state estimation: joint angles/velocities/torques from the joint frames, root attitude from the IMU
+//      (tilt; yaw from the plan), root position anchored so that the planned contacts sit where planned,
+//      joint and root accelerations by filtered differentiation (root linear: from the IMU);
+//   2. contact-wrench estimation at the planned unsensed contacts (ContactWrenchEstimator, eqs. 9-12);
+//   3. measured ZMP from sensed + estimated wrenches (eq. 1) at the paper's height rule;
+//   4. LIPM stabilizer: modified ZMP from CoM, CoM-velocity and ZMP errors;
+//   5. distribution of the planned wrenches over every planned contact to realize it (eqs. 2-5);
+//   6. torques tau = ID(q_ref, v_ref, a_ref) - J(q_ref)^T w_com (eq. 6), sent with q_ref, v_ref and the
+//      small P/D gains of eq. 7 (which runs in the joint firmware).
+//
+// Orderings: contacts follow model.contacts, sensors model.forceSensors, joints the actuated joints in
+// model order (body 1..n with one dof). No heap allocation in step().
+#pragma once
+
+#include "attitude_estimator.hpp"
+#include "center_of_mass.hpp"
+#include "contact_wrench_estimator.hpp"
+#include "forward_kinematics.hpp"
+#include "lipm_stabilizer.hpp"
+#include "rnea.hpp"
+#include "support_polygon.hpp"
+#include "wrench_distribution.hpp"
+#include "zmp.hpp"
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+namespace dmc {
+
+/// One contact of the plan at one instant.
+struct PlanContact {
+  bool inContact = false;
+  Vec6 wrench = Vec6::Zero();  ///< planned wrench, contact frame [f; n]
+  double fzMax = 5000.0;       ///< a breaking contact's falling limit, N
+};
+
+struct PlanSample {
+  VecX q, v, a;                       ///< reference configuration (nq), velocity and acceleration (nv)
+  std::vector<PlanContact> contacts;  ///< model.contacts order
+};
+
+struct Measurement {
+  VecX q, dq, tau;                  ///< actuated joints: angle (rad), rate (rad/s), torque Kt r i (N m)
+  std::vector<Vec6> forceSensors;   ///< model.forceSensors order, sensor frame
+  Vec3 accel = Vec3(0, 0, 9.80665); ///< the first IMU's specific force (IMU frame)
+  Vec3 gyro = Vec3::Zero();         ///< rad/s (IMU frame)
+};
+
+/// A joint command in SI and the firmware's gain units (A/rad, A/(rad/s)).
+struct JointCommand {
+  double qRef = 0, dqRef = 0, tauRef = 0, kp = 0, kd = 0;
+};
+
+struct OnlineSystemConfig {
+  double dt = 0.002;
+  LipmStabilizerConfig stabilizer;
+  DistributionConfig distribution;
+  ContactWrenchEstimatorConfig estimator;
+  bool stabilize = true;        ///< false: the planned ZMP goes to the distributor unmodified
+  bool usePlanAsPrior = true;   ///< estimator regularization towards the planned wrench (see estimator)
+  double friction = 0.5;        ///< distribution's pyramid (estimation uses EstimatedContact's)
+  double fzMin = 5.0;           ///< N, a contact in the plan keeps at least this much
+  double accelCutoffHz = 15.0;  ///< low-pass of the differentiated joint and root rates
+  double attitudeGain = 1.0;    ///< 1/s
+  double minZmpForce = 20.0;    ///< N: below it there is no measured ZMP
+  std::vector<double> kp, kd;   ///< per actuated joint (A/rad, A/(rad/s)); empty: zero
+};
+
+/// Everything an engineer wants to plot, updated by every step().
+struct OnlineSystemLog {
+  Vec3 zmpRef = Vec3::Zero(), zmpMeas = Vec3::Zero(), zmpModified = Vec3::Zero();
+  bool zmpValid = false;
+  Vec3 com = Vec3::Zero(), comRef = Vec3::Zero(), comVel = Vec3::Zero();
+  std::vector<Vec6> measured;     ///< per contact: sensed (from its sensor) or estimated, contact frame
+  std::vector<Vec6> distributed;  ///< per contact: w_com (zero when not in the plan)
+  DistributionStatus distribution = DistributionStatus::Optimal;
+  QpStatus estimation = QpStatus::Optimal;
+  int distributionIterations = 0, estimationIterations = 0;
+  double tEstimate = 0, tEstimation = 0, tStabilizer = 0, tDistribution = 0, tTorque = 0, tTotal = 0;  ///< s
+  VecX qEstimate;                 ///< the estimated configuration (nq)
+};
+
+class OnlineSystem {
+ public:
+  OnlineSystem(const Model& m, const OnlineSystemConfig& c)
+      : m_(m), c_(c), d_(m), dref_(m), stab_(c.stabilizer), att_(c.attitudeGain),
+        dist_(static_cast<int>(m.contacts.size()), c.distribution),
+        est_(m, estimatedContacts(m), sensorFrames(m), c.estimator) {
+    const int na = m.numActuated();
+    if (!c_.kp.empty() && static_cast<int>(c_.kp.size()) != na) throw ModelError("OnlineSystemConfig.kp: one per actuated joint");
+    if (!c_.kd.empty() && static_cast<int>(c_.kd.size()) != na) throw ModelError("OnlineSystemConfig.kd: one per actuated joint");
+    if (m.imus.empty()) throw ModelError("OnlineSystem: the robot has no IMU");
+    for (Index b = 1; b < m.nbodies; ++b)
+      if (m.jointNv[b] == 1) joints_.push_back(b);
+    const std::size_t nc = m.contacts.size();
+    for (std::size_t k = 0; k < nc; ++k)
+      if (!m.contacts[k].sensed()) unsensed_.push_back(static_cast<int>(k));
+    cmd_.resize(joints_.size());
+    log_.measured.assign(nc, Vec6::Zero());
+    log_.distributed.assign(nc, Vec6::Zero());
+    dc_.resize(nc);
+    dcOut_.resize(nc);
+    dcIndex_.resize(nc);
+    estOut_.assign(unsensed_.size(), Vec6::Zero());
+    estActive_ = std::make_unique<bool[]>(unsensed_.size() + 1);
+    fext_.resize(nc);
+    q_ = VecX::Zero(m.nq);
+    v_ = VecX::Zero(m.nv);
+    qdd_ = VecX::Zero(m.nv);
+    tau_ = VecX::Zero(m.nv);
+    dqPrev_ = VecX::Zero(na);
+    log_.qEstimate = VecX::Zero(m.nq);
+  }
+
+  /// Starts from a known configuration (the plan's first sample).
+  void reset(const VecX& q0) {
+    q_ = q0;
+    att_.reset(Quat(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
+    qdd_.setZero();
+    started_ = false;
+    stab_.reset();
+    comPrevValid_ = false;
+  }
+
+  const OnlineSystemLog& log() const { return log_; }
+  ContactWrenchEstimator& estimator() { return est_; }
+  const OnlineSystemConfig& config() const { return c_; }
+
+  /// One whole-body period. Returns the joint commands (actuated order).
+  const std::vector<JointCommand>& step(const PlanSample& plan, const Measurement& meas) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    estimateState(plan, meas);
+    const auto t1 = clock::now();
+    // Reference kinematics: contact placements, CoM.
+    forwardKinematics(m_, dref_, plan.q);
+    updateFramePlacements(m_, dref_);
+    // 2. Estimation at the unsensed contacts in the plan.
+    for (std::size_t i = 0; i < unsensed_.size(); ++i) {
+      estActive_[i] = plan.contacts[unsensed_[i]].inContact;
+      if (c_.usePlanAsPrior) est_.setPrior(static_cast<int>(i), plan.contacts[unsensed_[i]].wrench);
+    }
+    log_.estimation = est_.estimate(q_, v_, qdd_, tau_, meas.forceSensors.data(), estActive_.get(), estOut_.data());
+    log_.estimationIterations = est_.iterations();
+    const auto t2 = clock::now();
+    // 3. Measured ZMP on the plane of the planned unsensed contacts (the paper's rule), from the estimated
+    // configuration's contact positions.
+    forwardKinematics(m_, d_, q_);
+    updateFramePlacements(m_, d_);
+    ZmpAccumulator meas3, ref3;
+    double hSum = 0, hSensed = 0;
+    int hN = 0, hS = 0;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      const ContactSurface& cs = m_.contacts[k];
+      const SE3& X = d_.oMf[cs.frame];
+      Vec6 w = Vec6::Zero();
+      if (cs.sensed()) {
+        // The sensor's reading moved to the contact frame (same body).
+        const SE3& S = d_.oMf[m_.forceSensors[cs.sensor].frame];
+        const Vec6& r = meas.forceSensors[cs.sensor];
+        const Vec3 fw = S.R * r.head<3>(), nw = S.R * r.tail<3>() + (S.p - X.p).cross(fw);
+        w << X.R.transpose() * fw, X.R.transpose() * nw;
+      } else {
+        for (std::size_t i = 0; i < unsensed_.size(); ++i)
+          if (unsensed_[i] == static_cast<int>(k)) w = estOut_[i];
+      }
+      log_.measured[k] = w;
+      meas3.add(X.p, X.R * w.head<3>(), X.R * w.tail<3>());
+      const SE3& Xr = dref_.oMf[cs.frame];
+      if (plan.contacts[k].inContact) {
+        ref3.add(Xr.p, Xr.R * plan.contacts[k].wrench.head<3>(), Xr.R * plan.contacts[k].wrench.tail<3>());
+        if (cs.sensed()) { hSensed += Xr.p.z(); ++hS; }
+        else { hSum += Xr.p.z(); ++hN; }
+      }
+    }
+    const double h = hN ? hSum / hN : hS ? hSensed / hS : 0.0;
+    Vec3 zref(0, 0, h);
+    ref3.zmp(h, c_.minZmpForce, zref);
+    log_.zmpRef = zref;
+    log_.zmpValid = meas3.zmp(h, c_.minZmpForce, log_.zmpMeas);
+    // 4. Stabilizer.
+    const Vec3 com = centerOfMass(m_, d_, q_);
+    if (!comPrevValid_) comPrev_ = com;
+    const Vec3 comVel = (com - comPrev_) / c_.dt;
+    comPrev_ = com;
+    comPrevValid_ = true;
+    centerOfMass(m_, dref_, plan.q, plan.v);
+    const Vec3 comRef = dref_.com, comVelRef = dref_.vcom;
+    support_.clear();
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
+      if (plan.contacts[k].inContact)
+        support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
+    Vec3 target = zref;
+    if (c_.stabilize) {
+      const auto& so = stab_.update(comRef, comVelRef, zref, com, comVel, log_.zmpValid ? &log_.zmpMeas : nullptr, support_);
+      target = so.modifiedZmp;
+      log_.comVel = so.filteredComVelocity;
+    } else {
+      log_.comVel = comVel;
+    }
+    log_.zmpModified = target;
+    log_.com = com;
+    log_.comRef = comRef;
+    const auto t3 = clock::now();
+    // 5. Distribution over the planned contacts.
+    int n = 0;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      if (!plan.contacts[k].inContact) continue;
+      DistributionContact& dc = dc_[n];
+      dc.placement = dref_.oMf[m_.contacts[k].frame];
+      dc.reference = plan.contacts[k].wrench;
+      dc.sizeX = m_.contacts[k].size_x;
+      dc.sizeY = m_.contacts[k].size_y;
+      dc.friction = c_.friction;
+      dc.fzMax = plan.contacts[k].fzMax;
+      dc.fzMin = std::min(c_.fzMin, dc.fzMax);
+      dcIndex_[n++] = static_cast<int>(k);
+    }
+    log_.distribution = dist_.solve(dc_.data(), n, target, dcOut_.data());
+    log_.distributionIterations = dist_.iterations();
+    for (auto& w : log_.distributed) w.setZero();
+    for (int i = 0; i < n; ++i) log_.distributed[dcIndex_[i]] = dcOut_[i];
+    const auto t4 = clock::now();
+    // 6. Torques by inverse dynamics with the distributed wrenches (eq. 6).
+    for (int i = 0; i < n; ++i) {
+      fext_[i].frame = m_.contacts[dcIndex_[i]].frame;
+      fext_[i].wrench = Force(dcOut_[i].head<3>(), dcOut_[i].tail<3>());
+      fext_[i].reference = ReferenceFrame::Local;
+    }
+    const VecX& tau = rnea(m_, dref_, plan.q, plan.v, plan.a, fext_.data(), static_cast<std::size_t>(n));
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const Index b = joints_[j];
+      JointCommand& c = cmd_[j];
+      c.qRef = plan.q[m_.idxQ[b]];
+      c.dqRef = plan.v[m_.idxV[b]];
+      c.tauRef = tau[m_.idxV[b]];
+      c.kp = c_.kp.empty() ? 0.0 : c_.kp[j];
+      c.kd = c_.kd.empty() ? 0.0 : c_.kd[j];
+    }
+    const auto t5 = clock::now();
+    auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+    log_.tEstimate = sec(t0, t1);
+    log_.tEstimation = sec(t1, t2);
+    log_.tStabilizer = sec(t2, t3);
+    log_.tDistribution = sec(t3, t4);
+    log_.tTorque = sec(t4, t5);
+    log_.tTotal = sec(t0, t5);
+    log_.qEstimate = q_;
+    return cmd_;
+  }
+
+ private:
+  static std::vector<EstimatedContact> estimatedContacts(const Model& m) {
+    std::vector<EstimatedContact> e;
+    for (const auto& c : m.contacts)
+      if (!c.sensed()) e.push_back({c.frame, c.size_x, c.size_y, 0.8, 5000.0});
+    return e;
+  }
+  static std::vector<Index> sensorFrames(const Model& m) {
+    std::vector<Index> f;
+    for (const auto& s : m.forceSensors) f.push_back(s.frame);
+    return f;
+  }
+
+  void estimateState(const PlanSample& plan, const Measurement& meas) {
+    const double dt = c_.dt;
+    const double alpha = 1.0 - std::exp(-2.0 * M_PI * c_.accelCutoffHz * dt);
+    // Joints.
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const Index b = joints_[j];
+      const Eigen::Index jj = static_cast<Eigen::Index>(j);
+      q_[m_.idxQ[b]] = meas.q[jj];
+      v_[m_.idxV[b]] = meas.dq[jj];
+      tau_[m_.idxV[b]] = meas.tau[jj];
+      const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / dt : 0.0;
+      qdd_[m_.idxV[b]] += alpha * (acc - qdd_[m_.idxV[b]]);
+      dqPrev_[jj] = meas.dq[jj];
+    }
+    if (!m_.hasFreeFlyer()) { started_ = true; return; }
+    // Root attitude: IMU tilt, plan yaw.
+    const Frame& imu = m_.frames[m_.imus[0].frame];
+    const Mat3 Rimu = imu.placement.R;  // IMU in its body; the IMU sits on the root here
+    att_.update(meas.gyro, meas.accel, Rimu, dt);
+    const Mat3 Rref = Quat(plan.q[6], plan.q[3], plan.q[4], plan.q[5]).normalized().toRotationMatrix();
+    const Mat3 R = AttitudeEstimator::withYawOf(att_.rotation(), Rref);
+    const Quat Q(R);
+    q_.segment<4>(3) = Q.coeffs();
+    // Root position: the planned contacts where the plan puts them (mean offset over those in contact).
+    q_.head<3>() = plan.q.head<3>();
+    forwardKinematics(m_, d_, q_);
+    updateFramePlacements(m_, d_);
+    forwardKinematics(m_, dref_, plan.q);
+    updateFramePlacements(m_, dref_);
+    Vec3 shift = Vec3::Zero();
+    int n = 0;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
+      if (plan.contacts[k].inContact) {
+        shift += dref_.oMf[m_.contacts[k].frame].p - d_.oMf[m_.contacts[k].frame].p;
+        ++n;
+      }
+    if (n) q_.head<3>() += shift / n;
+    // Root rates: angular from the gyro (root frame), its derivative filtered; linear acceleration from the
+    // IMU's specific force (the root's own velocity is not needed: eq. 9 has no velocity term).
+    const Vec3 w = Rimu * meas.gyro;
+    const Vec3 wdot = started_ ? Vec3((w - wPrev_) / dt) : Vec3::Zero();
+    wPrev_ = w;
+    v_.segment<3>(3) = w;
+    v_.head<3>().setZero();
+    qdd_.segment<3>(3) += alpha * (wdot - qdd_.segment<3>(3));
+    // Acceleration of the root origin: the IMU point's minus the rigid-body terms to the origin (root axes).
+    const Vec3 r = imu.placement.p;
+    const Vec3 aImu = Rimu * meas.accel + R.transpose() * m_.gravity;
+    const Vec3 aRoot = aImu - qdd_.segment<3>(3).cross(r) - w.cross(w.cross(r));
+    qdd_.head<3>() += alpha * (aRoot - qdd_.head<3>());
+    started_ = true;
+  }
+
+  const Model& m_;
+  OnlineSystemConfig c_;
+  Data d_, dref_;
+  LipmStabilizer stab_;
+  AttitudeEstimator att_;
+  WrenchDistributor dist_;
+  ContactWrenchEstimator est_;
+  SupportPolygon<64> support_;
+  std::vector<Index> joints_;
+  std::vector<int> unsensed_, dcIndex_;
+  std::vector<JointCommand> cmd_;
+  std::vector<DistributionContact> dc_;
+  std::vector<Vec6> dcOut_, estOut_;
+  std::unique_ptr<bool[]> estActive_;
+  std::vector<FrameWrench> fext_;
+  OnlineSystemLog log_;
+  VecX q_, v_, qdd_, tau_, dqPrev_;
+  Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
+  bool started_ = false, comPrevValid_ = false;
+};
+
+}  // namespace dmc

@@ -1,0 +1,217 @@
+// Contact-wrench distribution (Fukazawa et al., eqs. 2-5, after Nozawa): over every contact in the plan,
+// sensed and unsensed alike,
+//
+//   minimize   sum_k (w_k - w_ref,k)^T W_k (w_k - w_ref,k)
+//   subject to S_f sum_k f_k = S_f sum_k f_ref,k                        (total force, selected rows)
+//              S_m sum_k (p_k - p*_zmp) x f_k + n_k = 0                  (moment about the modified ZMP)
+//              friction pyramid, CoP inside the contact rectangle, f_min <= f_z <= f_max   (per contact)
+//
+// Wrenches are in each contact's own frame (z: the contact normal, into the robot; n about the frame
+// origin); the equalities are in world axes. Only the components selected in `components` are decision
+// variables; the others stay at their reference values (the paper distributes f_z, n_x, n_y, the default).
+// A contact that is about to break gets a falling f_max from the plan (and f_min = 0), so the QP sheds its
+// load smoothly instead of dropping it in one cycle.
+//
+// If the constraints cannot all hold (the modified ZMP outside what the contacts can realize, a contact
+// forced above its f_max), the moment rows move into the objective with a large weight and the QP is solved
+// again; if that fails too, the output is the reference wrenches clipped to each contact's limits. The
+// status says which happened. No heap allocation after construction.
+#pragma once
+
+#include "qp.hpp"
+#include "spatial.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace dmc {
+
+struct DistributionContact {
+  SE3 placement;                  ///< contact frame in the world
+  Vec6 reference = Vec6::Zero();  ///< planned wrench, contact frame [f; n]
+  double sizeX = 0.1, sizeY = 0.1;///< rectangle's full sides, m
+  double friction = 0.5;          ///< Coulomb coefficient of the pyramid
+  double fzMin = 0.0, fzMax = 5000.0;  ///< N
+  Vec6 weight = (Vec6() << 1, 1, 1, 100, 100, 100).finished();  ///< W_k diagonal (per N^2, per (N m)^2)
+};
+
+enum class DistributionStatus {
+  Optimal,        ///< every constraint holds
+  MomentRelaxed,  ///< the ZMP rows could not hold with the limits: best moment in the least-squares sense
+  Fallback,       ///< no QP solution: reference wrenches clipped to the limits
+  InvalidInput,
+};
+
+inline const char* toString(DistributionStatus s) {
+  switch (s) {
+    case DistributionStatus::Optimal: return "optimal";
+    case DistributionStatus::MomentRelaxed: return "moment-relaxed";
+    case DistributionStatus::Fallback: return "fallback";
+    case DistributionStatus::InvalidInput: return "invalid-input";
+  }
+  return "?";
+}
+
+struct DistributionConfig {
+  std::array<bool, 6> components{false, false, true, true, true, false};  ///< decision components per contact
+  std::array<bool, 3> forceRows{false, false, true};   ///< S_f: world x, y, z
+  std::array<bool, 3> momentRows{true, true, false};   ///< S_m: world x, y, z about p*_zmp
+  double relaxedMomentWeight = 1e6;                    ///< per (N m)^2, when the moment rows are relaxed
+  bool warmStart = true;
+};
+
+class WrenchDistributor {
+ public:
+  WrenchDistributor(int maxContacts, const DistributionConfig& c = {})
+      : c_(c), maxContacts_(maxContacts), nv_(0), qp_(6 * maxContacts, 6, 12 * maxContacts) {
+    for (bool b : c_.components) perContact_ += b ? 1 : 0;
+    const int n = perContact_ * maxContacts;
+    H_ = MatX::Zero(n, n);
+    g_ = VecX::Zero(n);
+    x_ = VecX::Zero(n);
+    Aeq_ = MatX::Zero(6, n);
+    beq_ = VecX::Zero(6);
+    Cin_ = MatX::Zero(12 * maxContacts, n);
+    din_ = VecX::Zero(12 * maxContacts);
+    qp_.setWarmStart(c_.warmStart);
+  }
+
+  const DistributionConfig& config() const { return c_; }
+  const QpSolver& qp() const { return qp_; }
+  int iterations() const { return qp_.iterations(); }
+
+  /// Distributes. `out[k]` receives contact k's wrench in its frame (all six components). Never allocates.
+  DistributionStatus solve(const DistributionContact* contacts, int count, const Vec3& zmpTarget, Vec6* out) {
+    if (count < 0 || count > maxContacts_ || !zmpTarget.allFinite()) return status_ = DistributionStatus::InvalidInput;
+    for (int k = 0; k < count; ++k)
+      if (!contacts[k].reference.allFinite() || !contacts[k].placement.p.allFinite() || !(contacts[k].fzMax >= 0) ||
+          !(contacts[k].friction >= 0) || !contacts[k].weight.allFinite() || !(contacts[k].weight.minCoeff() > 0))
+        return status_ = DistributionStatus::InvalidInput;
+    if (count == 0) return status_ = DistributionStatus::Optimal;
+    nv_ = perContact_ * count;
+    build(contacts, count, zmpTarget);
+    auto H = H_.topLeftCorner(nv_, nv_);
+    auto g = g_.head(nv_);
+    auto x = x_.head(nv_);
+    auto A = Aeq_.topLeftCorner(neq_, nv_);
+    auto b = beq_.head(neq_);
+    auto C = Cin_.topLeftCorner(nin_, nv_);
+    auto d = din_.head(nin_);
+    QpStatus st = qp_.solve(H, g, A, b, C, d, x);
+    status_ = DistributionStatus::Optimal;
+    if (st != QpStatus::Optimal) {
+      // Relax: the moment rows (and the force rows) become penalties; only the per-contact limits remain.
+      for (int r = 0; r < neq_; ++r) {
+        const double w = c_.relaxedMomentWeight;
+        H.noalias() += 2.0 * w * A.row(r).transpose() * A.row(r);
+        g.noalias() -= 2.0 * w * b[r] * A.row(r).transpose();
+      }
+      st = qp_.solve(H, g, Aeq_.topLeftCorner(0, nv_), beq_.head(0), C, d, x);
+      status_ = st == QpStatus::Optimal ? DistributionStatus::MomentRelaxed : DistributionStatus::Fallback;
+    }
+    for (int k = 0; k < count; ++k) {
+      Vec6 w = contacts[k].reference;
+      if (status_ != DistributionStatus::Fallback) {
+        int j = 0;
+        for (int i = 0; i < 6; ++i)
+          if (c_.components[i]) w[i] = x[perContact_ * k + j++];
+      } else {
+        w[2] = std::clamp(w[2], std::max(0.0, contacts[k].fzMin), contacts[k].fzMax);
+      }
+      out[k] = w;
+    }
+    return status_;
+  }
+
+  DistributionStatus status() const { return status_; }
+
+ private:
+  /// Column of component i of contact k, or -1 when it is not a variable.
+  int col(int k, int i) const {
+    if (!c_.components[i]) return -1;
+    int j = 0;
+    for (int a = 0; a < i; ++a) j += c_.components[a] ? 1 : 0;
+    return perContact_ * k + j;
+  }
+
+  void build(const DistributionContact* cs, int count, const Vec3& p) {
+    H_.topLeftCorner(nv_, nv_).setZero();
+    Aeq_.topRows(6).setZero();
+    beq_.setZero();
+    Cin_.topRows(12 * count).setZero();
+    din_.setZero();
+    // Objective: (x - x_ref)^T W (x - x_ref) -> H = 2W, g = -2 W x_ref.
+    for (int k = 0; k < count; ++k)
+      for (int i = 0; i < 6; ++i) {
+        const int j = col(k, i);
+        if (j < 0) continue;
+        H_(j, j) = 2.0 * cs[k].weight[i];
+        g_[j] = -2.0 * cs[k].weight[i] * cs[k].reference[i];
+      }
+    // Equalities, world axes. Total force row r: sum_k (R_k f_k)_r = sum_k (R_k f_ref,k)_r. Moment row r:
+    // sum_k ((p_k - p) x R_k f_k + R_k n_k)_r = 0. Fixed (non-variable) components go to the right side.
+    neq_ = 0;
+    for (int pass = 0; pass < 2; ++pass)
+      for (int r = 0; r < 3; ++r) {
+        if (!(pass == 0 ? c_.forceRows[r] : c_.momentRows[r])) continue;
+        double rhs = 0.0;
+        for (int k = 0; k < count; ++k) {
+          const Mat3& R = cs[k].placement.R;
+          const Mat3 Sx = skew(cs[k].placement.p - p);
+          // Row r of the map from the local wrench [f; n] to the world force (pass 0) or moment (pass 1).
+          Eigen::Matrix<double, 1, 6> row;
+          if (pass == 0) row << R.row(r), Eigen::RowVector3d::Zero();
+          else row << (Sx * R).row(r), R.row(r);
+          for (int i = 0; i < 6; ++i) {
+            const int j = col(k, i);
+            if (j >= 0) Aeq_(neq_, j) = row[i];
+            else rhs -= row[i] * cs[k].reference[i];
+          }
+          if (pass == 0) rhs += row.dot(cs[k].reference);  // S_f sum f_ref
+        }
+        beq_[neq_++] = rhs;
+      }
+    // Per-contact limits in the contact frame: a row a^T w <= d on the full local wrench, with the fixed
+    // components moved to the right side.
+    nin_ = 0;
+    for (int k = 0; k < count; ++k) {
+      const DistributionContact& c = cs[k];
+      const double mu = c.friction, hx = 0.5 * c.sizeX, hy = 0.5 * c.sizeY;
+      auto addRow = [&](const Vec6& a, double dd) {
+        bool any = false;
+        double rhs = dd;
+        for (int i = 0; i < 6; ++i) {
+          const int j = col(k, i);
+          if (j >= 0) { Cin_(nin_, j) = a[i]; any = any || a[i] != 0.0; }
+          else rhs -= a[i] * c.reference[i];
+        }
+        if (!any) return;  // nothing to decide: a fixed component's limit is the plan's business
+        din_[nin_++] = rhs;
+      };
+      Vec6 a;
+      a << 0, 0, -1, 0, 0, 0; addRow(a, -std::max(0.0, c.fzMin));      // f_z >= f_min
+      a << 0, 0, 1, 0, 0, 0;  addRow(a, c.fzMax);                        // f_z <= f_max
+      a << 1, 0, -mu, 0, 0, 0;  addRow(a, 0.0);                          // |f_x| <= mu f_z
+      a << -1, 0, -mu, 0, 0, 0; addRow(a, 0.0);
+      a << 0, 1, -mu, 0, 0, 0;  addRow(a, 0.0);                          // |f_y| <= mu f_z
+      a << 0, -1, -mu, 0, 0, 0; addRow(a, 0.0);
+      a << 0, 0, -hy, 1, 0, 0;  addRow(a, 0.0);                          // CoP y = n_x / f_z in [-hy, hy]
+      a << 0, 0, -hy, -1, 0, 0; addRow(a, 0.0);
+      a << 0, 0, -hx, 0, 1, 0;  addRow(a, 0.0);                          // CoP x = -n_y / f_z in [-hx, hx]
+      a << 0, 0, -hx, 0, -1, 0; addRow(a, 0.0);
+      const double mt = mu * std::min(hx, hy);                           // torsion, conservative
+      a << 0, 0, -mt, 0, 0, 1;  addRow(a, 0.0);
+      a << 0, 0, -mt, 0, 0, -1; addRow(a, 0.0);
+    }
+  }
+
+  DistributionConfig c_;
+  int maxContacts_, nv_, perContact_ = 0, neq_ = 0, nin_ = 0;
+  QpSolver qp_;
+  MatX H_, Aeq_, Cin_;
+  VecX g_, x_, beq_, din_;
+  DistributionStatus status_ = DistributionStatus::Optimal;
+};
+
+}  // namespace dmc

@@ -1,0 +1,264 @@
+// The contact-wrench estimator (eqs. 9-12) recovers wrenches injected into exact dynamics, static and
+// moving, stays within its constraints on noisy data, and its offset absorbs a model error.
+#include "test_support.hpp"
+
+#include <dmc/compliance_control.hpp>
+#include <dmc/contact_wrench_estimator.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+#include <cstdio>
+
+using namespace dmc;
+
+namespace {
+const Model& jaxon() {
+  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  return m;
+}
+
+struct EstimatorSetup {
+  std::vector<EstimatedContact> est;
+  std::vector<Index> sensors;
+};
+
+EstimatorSetup thighsAndHands(const Model& m) {
+  EstimatorSetup s;
+  for (const char* c : {"rleg_thigh_back", "lleg_thigh_back"}) {
+    const ContactSurface& cs = m.contacts[m.contactId(c)];
+    s.est.push_back({cs.frame, cs.size_x, cs.size_y, 0.8, 5000.0});
+  }
+  for (const char* f : {"rhsensor", "lhsensor"})
+    for (const auto& fs : m.forceSensors)
+      if (fs.name == f) s.sensors.push_back(fs.frame);
+  return s;
+}
+
+/// Wrenches inside the estimator's constraints (fz > 0, CoP inside, friction).
+Vec6 plausibleWrench(std::mt19937_64& rng, double fz, double tangential = 0.2) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  Vec6 w;
+  const double s = tangential / 0.2;  // moments (CoP offsets) scale with the tangential share
+  w << tangential * fz * U(rng), tangential * fz * U(rng), fz, s * 0.02 * fz * U(rng), s * 0.05 * fz * U(rng),
+      s * 0.005 * fz * U(rng);
+  return w;
+}
+
+/// Forward dynamics of the exact model: M qdd = tau + J^T w - (C v + g), with the wrenches on frames.
+VecX forwardDynamics(const Model& m, const VecX& q, const VecX& v, const VecX& tau, const std::vector<FrameWrench>& w) {
+  Data d(m);
+  const VecX bias = rnea(m, d, q, v, VecX::Zero(m.nv), w);  // C v + g - J^T w
+  const MatX M = MatX(crba(m, d, q).selfadjointView<Eigen::Upper>());
+  return M.llt().solve(tau - bias);
+}
+}  // namespace
+
+TEST(ContactWrenchEstimator, RecoversInjectedWrenchesStaticAndMoving) {
+  const Model& m = jaxon();
+  const EstimatorSetup s = thighsAndHands(m);
+  std::mt19937_64 rng(4);
+  for (int movingCase = 0; movingCase < 2; ++movingCase) {
+    ContactWrenchEstimatorConfig c;
+    c.coriolis = movingCase == 1;
+    c.forceRegularization = c.momentRegularization = 1e-13;  // exact data: only the weak mode needs it
+    ContactWrenchEstimator est(m, s.est, s.sensors, c);
+    double worst = 0.0, worstFull = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const VecX q = randomConfiguration(m, rng);
+      const VecX v = movingCase ? test::randomVector(m.nv, rng, 0.5) : VecX::Zero(m.nv);
+      VecX tau = VecX::Zero(m.nv);
+      tau.tail(m.numActuated()) = test::randomVector(m.numActuated(), rng, 20.0);
+      std::vector<Vec6> truth{plausibleWrench(rng, 400), plausibleWrench(rng, 300)};
+      std::vector<Vec6> sensed{test::randomVector(6, rng, 30.0), test::randomVector(6, rng, 30.0)};
+      std::vector<FrameWrench> all;
+      for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
+      for (int k = 0; k < 2; ++k) all.push_back({s.sensors[k], Force(sensed[k].head<3>(), sensed[k].tail<3>()), ReferenceFrame::Local});
+      const VecX qdd = forwardDynamics(m, q, v, tau, all);
+      const bool active[2] = {true, true};
+      Vec6 out[2];
+      ASSERT_EQ(est.estimate(q, v, qdd, tau, sensed.data(), active, out), QpStatus::Optimal);
+      for (int k = 0; k < 2; ++k) {
+        worst = std::max(worst, std::abs(out[k][2] - truth[k][2]) / truth[k][2]);
+        worstFull = std::max(worstFull, (out[k] - truth[k]).norm() / truth[k].norm());
+      }
+    }
+    // Exact data: recovered up to what the regularization takes from the weak mode (see the header).
+    EXPECT_LT(worst, 5e-4) << (movingCase ? "moving" : "static");
+    EXPECT_LT(worstFull, 5e-4) << (movingCase ? "moving" : "static");
+    std::printf("%s: worst normal-force error %.2g, worst full-wrench error %.2g (relative)\n",
+                movingCase ? "moving" : "static", worst, worstFull);
+    RecordProperty(movingCase ? "moving_worst_fz_rel" : "static_worst_fz_rel", std::to_string(worst));
+  }
+}
+
+TEST(ContactWrenchEstimator, WithoutCoriolisTheMovingErrorIsMeasuredAndBounded) {
+  const Model& m = jaxon();
+  const EstimatorSetup s = thighsAndHands(m);
+  ContactWrenchEstimatorConfig c;  // the paper's choice: no Coriolis
+  c.forceRegularization = c.momentRegularization = 1e-11;
+  ContactWrenchEstimator est(m, s.est, s.sensors, c);
+  std::mt19937_64 rng(8);
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const VecX q = randomConfiguration(m, rng);
+    const VecX v = test::randomVector(m.nv, rng, 0.3);  // brisk whole-body motion: 0.3 rad/s per joint
+    VecX tau = VecX::Zero(m.nv);
+    tau.tail(m.numActuated()) = test::randomVector(m.numActuated(), rng, 20.0);
+    std::vector<Vec6> truth{plausibleWrench(rng, 400), plausibleWrench(rng, 300)};
+    std::vector<Vec6> sensed{Vec6::Zero(), Vec6::Zero()};
+    std::vector<FrameWrench> all;
+    for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
+    const VecX qdd = forwardDynamics(m, q, v, tau, all);
+    const bool active[2] = {true, true};
+    Vec6 out[2];
+    ASSERT_EQ(est.estimate(q, v, qdd, tau, sensed.data(), active, out), QpStatus::Optimal);
+    for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(out[k][2] - truth[k][2]));
+  }
+  EXPECT_GT(worst, 1e-6);  // it does change something
+  EXPECT_LT(worst, 0.1 * 1200);  // a measurement: under 10 % of the weight at 0.3 rad/s on every coordinate
+  RecordProperty("no_coriolis_worst_fz_error_N", std::to_string(worst));
+}
+
+TEST(ContactWrenchEstimator, APriorKeepsThePlannedSplitWhereTheDynamicsCannotTell) {
+  const Model& m = jaxon();
+  const EstimatorSetup s = thighsAndHands(m);
+  ContactWrenchEstimator plain(m, s.est, s.sensors), withPrior(m, s.est, s.sensors);  // default regularization
+  std::mt19937_64 rng(6);
+  double errPlain = 0, errPrior = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const VecX q = randomConfiguration(m, rng);
+    VecX tau = VecX::Zero(m.nv);
+    tau.tail(m.numActuated()) = test::randomVector(m.numActuated(), rng, 20.0);
+    // Sitting-like loads: mostly normal, small tangential forces and CoP offsets the plan does not know.
+    std::vector<Vec6> truth{plausibleWrench(rng, 400, 0.02), plausibleWrench(rng, 300, 0.02)};
+    std::vector<FrameWrench> all;
+    for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
+    const VecX qdd = forwardDynamics(m, q, VecX::Zero(m.nv), tau, all);
+    for (int k = 0; k < 2; ++k) {  // a plan that is right about the normal forces only
+      Vec6 plan = Vec6::Zero();
+      plan[2] = truth[k][2];
+      withPrior.setPrior(k, plan);
+    }
+    const std::vector<Vec6> sensed{Vec6::Zero(), Vec6::Zero()};
+    const bool active[2] = {true, true};
+    Vec6 a[2], b[2];
+    ASSERT_EQ(plain.estimate(q, VecX::Zero(m.nv), qdd, tau, sensed.data(), active, a), QpStatus::Optimal);
+    ASSERT_EQ(withPrior.estimate(q, VecX::Zero(m.nv), qdd, tau, sensed.data(), active, b), QpStatus::Optimal);
+    for (int k = 0; k < 2; ++k) {
+      errPlain = std::max(errPlain, std::abs(a[k][2] - truth[k][2]));
+      errPrior = std::max(errPrior, std::abs(b[k][2] - truth[k][2]));
+    }
+  }
+  EXPECT_LT(errPrior, 0.5 * errPlain);
+  RecordProperty("fz_error_zero_prior_N", std::to_string(errPlain));
+  RecordProperty("fz_error_plan_prior_N", std::to_string(errPrior));
+  std::printf("default regularization: worst fz error %.1f N towards zero, %.1f N towards the plan\n", errPlain, errPrior);
+}
+
+TEST(ContactWrenchEstimator, StaysInsideItsConstraintsOnNoisyData) {
+  const Model& m = jaxon();
+  const EstimatorSetup s = thighsAndHands(m);
+  ContactWrenchEstimator est(m, s.est, s.sensors);
+  std::mt19937_64 rng(9);
+  for (int trial = 0; trial < 50; ++trial) {
+    const VecX q = randomConfiguration(m, rng);
+    VecX tau = VecX::Zero(m.nv);
+    tau.tail(m.numActuated()) = test::randomVector(m.numActuated(), rng, 20.0);
+    std::vector<Vec6> truth{plausibleWrench(rng, 400), plausibleWrench(rng, 300)};
+    std::vector<FrameWrench> all;
+    for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
+    VecX qdd = forwardDynamics(m, q, VecX::Zero(m.nv), tau, all);
+    qdd += test::randomVector(m.nv, rng, 0.5);                  // noisy accelerations
+    tau.tail(m.numActuated()) += test::randomVector(m.numActuated(), rng, 5.0);  // friction-like torque errors
+    std::vector<Vec6> sensed{test::randomVector(6, rng, 2.0), test::randomVector(6, rng, 2.0)};
+    const bool active[2] = {true, trial % 3 != 0};  // sometimes only one contact is in the plan
+    Vec6 out[2];
+    ASSERT_EQ(est.estimate(q, VecX::Zero(m.nv), qdd, tau, sensed.data(), active, out), QpStatus::Optimal);
+    for (int k = 0; k < 2; ++k) {
+      if (!active[k]) { EXPECT_EQ(out[k], Vec6::Zero()); continue; }
+      const Vec6& w = out[k];
+      const double tol = 1e-6 * (1 + w.norm());
+      EXPECT_GE(w[2], -tol);
+      EXPECT_LE(std::abs(w[0]), 0.8 * w[2] + tol);
+      EXPECT_LE(std::abs(w[1]), 0.8 * w[2] + tol);
+      EXPECT_LE(std::abs(w[3]), 0.5 * s.est[k].sizeY * w[2] + tol);
+      EXPECT_LE(std::abs(w[4]), 0.5 * s.est[k].sizeX * w[2] + tol);
+    }
+  }
+}
+
+TEST(ContactWrenchEstimator, TheOffsetAbsorbsAModelErrorCalibratedWhileFree) {
+  const Model& m = jaxon();
+  const EstimatorSetup s = thighsAndHands(m);
+  // The "real robot": 3 kg more in the chest than the model knows.
+  Model real = m;
+  const Index chest = m.bodyId("CHEST_LINK2");
+  real.inertia[chest] = Inertia(real.inertia[chest].mass + 3.0, real.inertia[chest].com, real.inertia[chest].Ic);
+  std::mt19937_64 rng(12);
+  const VecX q = randomConfiguration(m, rng), zero = VecX::Zero(m.nv);
+  Data d(real);
+  computeJointJacobians(real, d, q);
+  MatX Js = MatX::Zero(m.nv, 12);  // J_sen^T of both hand sensors
+  Mat6X J(6, m.nv);
+  for (int k = 0; k < 2; ++k) {
+    getFrameJacobian(real, d, s.sensors[k], ReferenceFrame::Local, J);
+    Js.middleCols(6 * k, 6) = J.transpose();
+  }
+  // A static real robot held by its hands (sensed) with the given thigh loads: the hands take what the root
+  // rows need (minimum norm), the joints the rest.
+  auto holdStatic = [&](const std::vector<FrameWrench>& thighs, std::vector<Vec6>& sensed, VecX& tau) {
+    const VecX gr = rnea(real, d, q, zero, zero, thighs);  // g - J_est^T w_est
+    const VecX ws = Js.topRows(6).completeOrthogonalDecomposition().solve(gr.head<6>());
+    sensed = {ws.head<6>(), ws.tail<6>()};
+    tau = gr - Js * ws;
+    ASSERT_LT(tau.head<6>().norm(), 1e-9);
+  };
+  std::vector<Vec6> sensed;
+  VecX tau;
+  holdStatic({}, sensed, tau);
+  ContactWrenchEstimatorConfig c;
+  c.forceRegularization = c.momentRegularization = 1e-13;
+  ContactWrenchEstimator est(m, s.est, s.sensors, c);
+  for (int k = 0; k < 10; ++k) est.addOffsetSample(q, zero, zero, tau, sensed.data());  // thighs free
+  est.finishOffsetCalibration();
+  // Then the thighs touch down at the same posture.
+  std::vector<Vec6> truth{plausibleWrench(rng, 400), plausibleWrench(rng, 300)};
+  std::vector<FrameWrench> all;
+  for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
+  holdStatic(all, sensed, tau);
+  const bool active[2] = {true, true};
+  Vec6 out[2];
+  ASSERT_EQ(est.estimate(q, zero, zero, tau, sensed.data(), active, out), QpStatus::Optimal);
+  double withOffset = 0.0;
+  for (int k = 0; k < 2; ++k) withOffset = std::max(withOffset, std::abs(out[k][2] - truth[k][2]));
+  est.setOffset(VecX::Zero(m.nv));
+  ASSERT_EQ(est.estimate(q, zero, zero, tau, sensed.data(), active, out), QpStatus::Optimal);
+  double without = 0.0;
+  for (int k = 0; k < 2; ++k) without = std::max(without, std::abs(out[k][2] - truth[k][2]));
+  EXPECT_LT(withOffset, 0.1);
+  EXPECT_GT(without, 10 * withOffset);
+  RecordProperty("fz_error_with_offset_N", std::to_string(withOffset));
+  RecordProperty("fz_error_without_offset_N", std::to_string(without));
+}
+
+TEST(EndEffectorOffset, MovesTheHandByTheDisplacementToFirstOrder) {
+  const Model& m = jaxon();
+  std::mt19937_64 rng(2);
+  const Index hand = m.contacts[m.contactId("larm_palm")].frame;
+  EndEffectorOffset ik(m, hand);
+  Data d(m);
+  for (int trial = 0; trial < 10; ++trial) {
+    VecX q = randomConfiguration(m, rng);
+    forwardKinematics(m, d, q);
+    const Vec3 p0 = updateFramePlacement(m, d, hand).p;
+    const Vec3 dx(0.004, -0.003, 0.005);
+    const VecX before = q;
+    ik.apply(q, dx);
+    forwardKinematics(m, d, q);
+    const Vec3 p1 = updateFramePlacement(m, d, hand).p;
+    EXPECT_LT((p1 - p0 - dx).norm(), 0.1 * dx.norm()) << trial;  // first order (and damped near singularity)
+    EXPECT_EQ(q.head(7), before.head(7));                          // the root stays
+    EXPECT_EQ(q[m.idxQ[m.jointId("RARM_JOINT3")]], before[m.idxQ[m.jointId("RARM_JOINT3")]]);  // other arm too
+  }
+}
