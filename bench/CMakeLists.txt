@@ -11,3 +11,7 @@ endif()
 
 add_executable(dmc_bench_qp bench_qp.cpp)
 target_link_libraries(dmc_bench_qp PRIVATE dmc benchmark::benchmark dmc_warnings)
+
+add_executable(dmc_bench_online bench_online.cpp)
+target_link_libraries(dmc_bench_online PRIVATE dmc dmc_urdf benchmark::benchmark dmc_warnings)
+target_compile_definitions(dmc_bench_online PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,53 +9,12 @@
 #include "scenario.hpp"
 
 #include <dmc/online_system.hpp>
+#include <dmc/static_plan.hpp>
 
 #include <string>
 #include <vector>
 
 namespace dmc::sim {
-
-/// A static plan at q0 with the named contacts in contact, their wrenches balancing gravity (f_z, n_x, n_y
-/// distributed around an equal share, ZMP under the CoM on the plane of the unsensed contacts).
-inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<std::string>& contacts) {
-  PlanSample p;
-  p.q = q0;
-  p.v = VecX::Zero(m.nv);
-  p.a = VecX::Zero(m.nv);
-  p.contacts.assign(m.contacts.size(), PlanContact{});
-  Data d(m);
-  forwardKinematics(m, d, q0);
-  updateFramePlacements(m, d);
-  const Vec3 com = centerOfMass(m, d, q0);
-  const double weight = -m.totalMass() * m.gravity.z();
-  std::vector<DistributionContact> dc;
-  std::vector<Index> ids;
-  double h = 0;
-  int nh = 0;
-  for (const auto& name : contacts) {
-    const Index k = m.contactId(name);
-    DistributionContact c;
-    c.placement = d.oMf[m.contacts[k].frame];
-    c.sizeX = m.contacts[k].size_x;
-    c.sizeY = m.contacts[k].size_y;
-    c.reference[2] = weight / static_cast<double>(contacts.size());
-    c.fzMin = 0.05 * c.reference[2];
-    dc.push_back(c);
-    ids.push_back(k);
-    if (!m.contacts[k].sensed()) { h += c.placement.p.z(); ++nh; }
-  }
-  WrenchDistributor dist(static_cast<int>(dc.size()));
-  std::vector<Vec6> out(dc.size());
-  const Vec3 target(com.x(), com.y(), nh ? h / nh : 0.0);
-  const DistributionStatus st = dist.solve(dc.data(), static_cast<int>(dc.size()), target, out.data());
-  if (st != DistributionStatus::Optimal)
-    throw std::runtime_error(std::string("static plan: the contacts cannot hold the posture (") + toString(st) + ")");
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    p.contacts[ids[i]].inContact = true;
-    p.contacts[ids[i]].wrench = out[i];
-  }
-  return p;
-}
 
 class OnlineLayer : public WholeBodyLayer {
  public:

@@ -5,6 +5,8 @@
 #include <dmc/compliance_control.hpp>
 #include <dmc/contact_wrench_estimator.hpp>
 
+#include "sitting_fixture.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
@@ -261,4 +263,30 @@ TEST(EndEffectorOffset, MovesTheHandByTheDisplacementToFirstOrder) {
     EXPECT_EQ(q.head(7), before.head(7));                          // the root stays
     EXPECT_EQ(q[m.idxQ[m.jointId("RARM_JOINT3")]], before[m.idxQ[m.jointId("RARM_JOINT3")]]);  // other arm too
   }
+}
+
+TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
+  const Model& m = jaxon();
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const Measurement meas = test::perfectMeasurement(m, plan);
+  OnlineSystemConfig c;
+  OnlineSystem sys(m, c);
+  sys.reset(plan.q);
+  const std::vector<JointCommand>* cmd = nullptr;
+  for (int k = 0; k < 20; ++k) cmd = &sys.step(plan, meas);
+  const OnlineSystemLog& L = sys.log();
+  ASSERT_EQ(L.estimation, QpStatus::Optimal);
+  ASSERT_EQ(L.distribution, DistributionStatus::Optimal);
+  const double weight = m.totalMass() * 9.80665;
+  for (const auto& name : test::sittingContacts()) {
+    const Index k = m.contactId(name);
+    EXPECT_NEAR(L.measured[k][2], plan.contacts[k].wrench[2], 1e-3 * weight) << name;  // sensed and estimated
+    EXPECT_NEAR(L.distributed[k][2], plan.contacts[k].wrench[2], 1e-6 * weight) << name;
+  }
+  ASSERT_TRUE(L.zmpValid);
+  EXPECT_LT((L.zmpMeas - L.zmpRef).norm(), 1e-4);
+  EXPECT_LT((L.zmpModified - L.zmpRef).norm(), 1e-4);  // nothing to correct
+  EXPECT_LT((L.qEstimate - plan.q).norm(), 1e-9);
+  // The torques of eq. 6 are those that hold the robot: what the perfect robot measures.
+  for (std::size_t j = 0; j < cmd->size(); ++j) EXPECT_NEAR((*cmd)[j].tauRef, meas.tau[static_cast<Eigen::Index>(j)], 1e-6);
 }

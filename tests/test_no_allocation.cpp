@@ -4,6 +4,8 @@
 
 #include <dmc/qp.hpp>
 
+#include "sitting_fixture.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <limits>
@@ -158,4 +160,26 @@ TEST(NoAllocation, QpSolve) {
                                  QpStatus::IterationLimit, QpStatus::Optimal,      QpStatus::Optimal};
   for (int i = 0; i < 12; ++i) EXPECT_EQ(st[i], expected[i]) << "call " << i << ": " << toString(st[i]);
   EXPECT_GT(s.activeSet().size(), 0);
+}
+
+TEST(NoAllocation, OnlineSystemStep) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  Measurement meas = test::perfectMeasurement(m, plan);
+  OnlineSystemConfig c;
+  c.kp.assign(m.numActuated(), 10.0);
+  c.kd.assign(m.numActuated(), 1.0);
+  OnlineSystem sys(m, c);
+  sys.reset(plan.q);
+  sys.step(plan, meas);  // first call: nothing left to size
+  std::mt19937_64 rng(3);
+  NoMalloc guard;
+  for (int k = 0; k < 200; ++k) {
+    meas.q[k % meas.q.size()] += 1e-4;  // something changes each cycle
+    meas.tau[(k * 7) % meas.tau.size()] += 0.5;
+    sys.step(plan, meas);
+  }
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step";
+  EXPECT_EQ(sys.log().distribution, DistributionStatus::Optimal);
+  EXPECT_EQ(sys.log().estimation, QpStatus::Optimal);
 }
