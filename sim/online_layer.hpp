@@ -8,6 +8,7 @@
 #include "posture_hold.hpp"
 #include "scenario.hpp"
 
+#include <dmc/compliance_control.hpp>
 #include <dmc/online_system.hpp>
 #include <dmc/static_plan.hpp>
 
@@ -69,6 +70,74 @@ class OnlineLayer : public WholeBodyLayer {
   PlanSample plan_;
   OnlineSystem sys_;
   Measurement meas_;
+};
+
+}  // namespace dmc::sim
+
+namespace dmc::sim {
+
+/// The compliance-control baseline (paper section II-A): every joint stiff in POSITION mode, and each
+/// sensed contact of the plan displaced at the whole-body rate by a damping law on its force error (the
+/// plan's wrench against the F/T reading), turned into joint references by damped least squares.
+class ComplianceLayer : public WholeBodyLayer {
+ public:
+  ComplianceLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const std::vector<std::string>& contacts,
+                  const DampingControlConfig& dcc = {})
+      : m_(m), q0_(q0), qref_(q0), plan_(staticPlan(m, q0, contacts)), d_(m) {
+    postureGains(m, q0, c, kp_, kd_);
+    forwardKinematics(m, d_, q0);
+    updateFramePlacements(m, d_);
+    for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+      if (!plan_.contacts[k].inContact || !m.contacts[k].sensed()) continue;
+      const SE3& X = d_.oMf[m.contacts[k].frame];
+      ee_.push_back({static_cast<int>(k), DampingControl(dcc), EndEffectorOffset(m, m.contacts[k].frame),
+                     X.R * plan_.contacts[k].wrench.head<3>()});
+    }
+  }
+
+  void update(double, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s,
+              std::vector<dmc_fw_command>& cmd) override {
+    // Sensor forces in world axes, at the commanded posture (the arms are stiff: close to the actual one).
+    qref_ = q0_;
+    forwardKinematics(m_, d_, q0_);
+    updateFramePlacements(m_, d_);
+    for (auto& e : ee_) {
+      const ContactSurface& c = m_.contacts[e.contact];
+      const SE3& S = d_.oMf[m_.forceSensors[c.sensor].frame];
+      const Vec3 f = S.R * s.forceSensors[c.sensor].head<3>();
+      e.offset.apply(qref_, e.damping.update(f, e.forceRef));
+    }
+    (void)joints;
+    std::size_t j = 0;
+    for (Index b = 1; b < m_.nbodies; ++b) {
+      if (m_.jointNv[b] != 1) continue;
+      cmd[j] = dmc_fw_command{};
+      cmd[j].mode = DMC_FW_MODE_POSITION;
+      dmc_fw_to_q(qref_[m_.idxQ[b]], 24, &cmd[j].q_ref_q24);
+      dmc_fw_to_q(kp_[j], 16, &cmd[j].kp_q16);
+      dmc_fw_to_q(kd_[j], 16, &cmd[j].kd_q16);
+      ++j;
+    }
+  }
+
+  const PlanSample& plan() const { return plan_; }
+  /// The displacement of each controlled end effector (world, m), in contact order.
+  Vec3 displacement(std::size_t i) const { return ee_.at(i).damping.displacement(); }
+  std::size_t numEndEffectors() const { return ee_.size(); }
+
+ private:
+  struct EndEffector {
+    int contact;
+    DampingControl damping;
+    EndEffectorOffset offset;
+    Vec3 forceRef;  ///< world
+  };
+  const Model& m_;
+  VecX q0_, qref_;
+  PlanSample plan_;
+  Data d_;
+  std::vector<double> kp_, kd_;
+  std::vector<EndEffector> ee_;
 };
 
 }  // namespace dmc::sim

@@ -229,12 +229,21 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   Cosim cs(model, urdfPath, s.scene, s.cosim);
   const VecX q0 = sittingConfiguration(model, s.scene.table);
   cs.reset(q0, VecX::Zero(model.nv));
+  for (std::size_t i = 0; i < s.controller.contacts.size(); ++i) {
+    bool known = false;
+    for (const auto& c : model.contacts) known = known || c.name == s.controller.contacts[i];
+    if (!known)
+      throw ModelError(s.path + ": controller.contacts[" + std::to_string(i) + "]: the robot has no contact '" +
+                       s.controller.contacts[i] + "'");
+  }
   std::unique_ptr<WholeBodyLayer> layer;
   const OnlineLayer* online = nullptr;
   if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {
     auto o = std::make_unique<OnlineLayer>(model, q0, s.controller, s.controller.contacts, s.controller.stabilizer);
     online = o.get();
     layer = std::move(o);
+  } else if (s.controller.compliance) {
+    layer = std::make_unique<ComplianceLayer>(model, q0, s.controller, s.controller.contacts);
   } else {
     layer = std::make_unique<PostureHold>(model, q0, s.controller);
   }

@@ -166,7 +166,8 @@ Scenario loadScenario(const std::string& path) {
       else if (m == "damp") s.controller.mode = DMC_FW_MODE_DAMP;
       else if (m == "off") s.controller.mode = DMC_FW_MODE_OFF;
       else if (m == "torque") s.controller.mode = DMC_FW_MODE_CURRENT_TORQUE;
-      else c.child("mode").fail("unknown mode '" + m + "' (known: position, damp, off, torque)");
+      else if (m == "compliance") { s.controller.mode = DMC_FW_MODE_POSITION; s.controller.compliance = true; }
+      else c.child("mode").fail("unknown mode '" + m + "' (known: position, compliance, torque, damp, off)");
     }
     if (c.has("contacts")) {
       s.controller.contacts.clear();
@@ -234,7 +235,8 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     << ", moment_bias_Nm: " << s.cosim.sensors.momentBiasNm << ", accel_noise_mps2: " << s.cosim.sensors.accelMps2
     << ", accel_bias_mps2: " << s.cosim.sensors.accelBiasMps2 << ", gyro_noise_radps: " << s.cosim.sensors.gyroRadps
     << ", gyro_bias_radps: " << s.cosim.sensors.gyroBiasRadps << "}\ncontroller: {mode: "
-    << (s.controller.mode == DMC_FW_MODE_POSITION       ? "position"
+    << (s.controller.compliance                         ? "compliance"
+        : s.controller.mode == DMC_FW_MODE_POSITION       ? "position"
         : s.controller.mode == DMC_FW_MODE_DAMP         ? "damp"
         : s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE ? "torque"
                                                           : "off")

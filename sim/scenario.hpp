@@ -19,6 +19,8 @@ struct ControllerSettings {
   int mode = DMC_FW_MODE_POSITION;
   std::vector<std::string> contacts{"rarm_palm", "larm_palm", "rleg_thigh_back", "lleg_thigh_back"};
   bool stabilizer = true;
+  /// Mode "compliance": POSITION joints with the damping-control baseline on the sensed contacts.
+  bool compliance = false;
   double bandwidthHz = 8.0;
   double dampingRatio = 0.8;
   double kpMax = 4000.0;  ///< A/rad

@@ -1,7 +1,10 @@
 // Scenario files and runs: errors name the file and key; the same seed gives a bit-identical log.
 #include "test_support.hpp"
 
+#include "posture.hpp"
 #include "run.hpp"
+
+#include <dmc/static_plan.hpp>
 
 #include <fstream>
 
@@ -73,6 +76,7 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
                       {"bodies[0].length", "radius"});
   expectScenarioError("no_force.yaml", s + "disturbances:\n  - {link: BODY, start: 1.0, duration: 0.1}\n",
                       {"disturbances[0].force", "missing"});
+  expectScenarioError("bad_mode_list.yaml", replaced(s, "mode: position", "mode: [position]"), {"controller.mode"});
   expectScenarioError("bad_noise.yaml", replaced(s, "force_noise_N: 1.0", "force_noise_N: -1.0"), {"sensors.force_noise_N", ">= 0"});
   expectScenarioError("unknown_sensor.yaml", replaced(s, "gyro_bias_radps: 0.002", "gyro_bias_radps: 0.002, magnetometer: 1"),
                       {"sensors.magnetometer", "unknown key"});
@@ -154,4 +158,40 @@ TEST(Scenario, TorqueControlledSittingSurvivesPushesAndKeepsEstimating) {
   EXPECT_LT(r.estimationThighFzRms, 0.10 * bodyWeight());
   RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
   RecordProperty("zmp_tracking_rms_m", std::to_string(r.zmpTrackingRms));
+}
+
+// The compliance baseline drives the sensed hands' forces to the plan's, where plain position control
+// leaves whatever the posture's stiffness gives.
+TEST(Scenario, ComplianceControlBringsTheHandForcesToThePlan) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
+  s.duration = 3.0;
+  const Model m = urdf::loadRobot(s.robot);
+  const PlanSample plan = staticPlan(m, sim::sittingConfiguration(m, s.scene.table), s.controller.contacts);
+  auto palmError = [&](const sim::RunSummary& r) {
+    double e = 0;
+    for (const auto& [name, fz] : r.meanFz)
+      if (name.find("palm") != std::string::npos) e = std::max(e, std::abs(fz - plan.contacts[m.contactId(name)].wrench[2]));
+    return e;
+  };
+  const sim::RunSummary stiff = sim::runScenario(s, test::sourcePath("build/test_runs/hands_position"), false);
+  s.controller.compliance = true;
+  const sim::RunSummary comp = sim::runScenario(s, test::sourcePath("build/test_runs/hands_compliance"), false);
+  EXPECT_FALSE(comp.fell);
+  EXPECT_LT(palmError(comp), 0.5 * palmError(stiff));
+  RecordProperty("palm_fz_error_position_N", std::to_string(palmError(stiff)));
+  RecordProperty("palm_fz_error_compliance_N", std::to_string(palmError(comp)));
+}
+
+TEST(Scenario, AnUnknownPlannedContactIsAnErrorNamingTheKey) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
+  s.controller.contacts.push_back("tail");
+  try {
+    sim::runScenario(s, test::sourcePath("build/test_runs/bad_contact"), false);
+    ADD_FAILURE() << "ran";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("sitting_torque.yaml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("controller.contacts[4]"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("tail"), std::string::npos) << msg;
+  }
 }
