@@ -19,4 +19,5 @@ sensors: {force_noise_N: 1.0, moment_noise_Nm: 0.05, force_bias_N: 0.0, moment_b
           accel_noise_mps2: 0.02, accel_bias_mps2: 0.05, gyro_noise_radps: 0.002, gyro_bias_radps: 0.002}
 # Low P/D (eq. 7): a 3 Hz, well-damped loop on each joint's own inertia; the torque feed-forward does the work.
 controller: {mode: torque, bandwidth_hz: 3.0, damping_ratio: 1.0, kp_max: 4000.0, kd_max: 200.0,
-             contacts: [rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back], stabilizer: true}
+             contacts: [rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back], stabilizer: true,
+             friction: 0.5, fz_min: 5.0, zmp_height_contacts: []}  # []: the paper's rule (the thighs)

@@ -63,6 +63,9 @@ class OnlineLayer : public WholeBodyLayer {
   static OnlineSystemConfig config(const Model& m, const VecX& q0, const ControllerSettings& c, bool stabilize) {
     OnlineSystemConfig o;
     o.stabilize = stabilize;
+    o.friction = c.friction;
+    o.fzMin = c.fzMin;
+    for (const auto& n : c.zmpHeightContacts) o.zmpHeightContacts.push_back(static_cast<int>(m.contactId(n)));
     postureGains(m, q0, c, o.kp, o.kd);
     return o;
   }

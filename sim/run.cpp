@@ -229,13 +229,14 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   Cosim cs(model, urdfPath, s.scene, s.cosim);
   const VecX q0 = sittingConfiguration(model, s.scene.table);
   cs.reset(q0, VecX::Zero(model.nv));
-  for (std::size_t i = 0; i < s.controller.contacts.size(); ++i) {
-    bool known = false;
-    for (const auto& c : model.contacts) known = known || c.name == s.controller.contacts[i];
-    if (!known)
-      throw ModelError(s.path + ": controller.contacts[" + std::to_string(i) + "]: the robot has no contact '" +
-                       s.controller.contacts[i] + "'");
-  }
+  for (const auto* list : {&s.controller.contacts, &s.controller.zmpHeightContacts})
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      bool known = false;
+      for (const auto& c : model.contacts) known = known || c.name == (*list)[i];
+      if (!known)
+        throw ModelError(s.path + ": controller." + (list == &s.controller.contacts ? "contacts" : "zmp_height_contacts") +
+                         "[" + std::to_string(i) + "]: the robot has no contact '" + (*list)[i] + "'");
+    }
   std::unique_ptr<WholeBodyLayer> layer;
   const OnlineLayer* online = nullptr;
   if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {

@@ -159,7 +159,15 @@ Scenario loadScenario(const std::string& path) {
   }
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
-    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer"});
+    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
+                 "fz_min", "zmp_height_contacts"});
+    if (c.has("friction")) s.controller.friction = c.child("friction").positive();
+    if (c.has("fz_min")) {
+      s.controller.fzMin = c.child("fz_min").num();
+      if (!(s.controller.fzMin >= 0)) c.child("fz_min").fail("must be >= 0");
+    }
+    if (c.has("zmp_height_contacts"))
+      c.child("zmp_height_contacts").forEachListItem([&](const Yaml& y) { s.controller.zmpHeightContacts.push_back(y.str()); });
     if (c.has("mode")) {
       const std::string m = c.child("mode").str();
       if (m == "position") s.controller.mode = DMC_FW_MODE_POSITION;
@@ -243,7 +251,11 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     << ", bandwidth_hz: " << s.controller.bandwidthHz << ", damping_ratio: " << s.controller.dampingRatio
     << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << ", contacts: [";
   for (std::size_t i = 0; i < s.controller.contacts.size(); ++i) o << (i ? ", " : "") << s.controller.contacts[i];
-  o << "], stabilizer: " << (s.controller.stabilizer ? "true" : "false") << "}\n";
+  o << "], stabilizer: " << (s.controller.stabilizer ? "true" : "false") << ", friction: " << s.controller.friction
+    << ", fz_min: " << s.controller.fzMin << ", zmp_height_contacts: [";
+  for (std::size_t i = 0; i < s.controller.zmpHeightContacts.size(); ++i)
+    o << (i ? ", " : "") << s.controller.zmpHeightContacts[i];
+  o << "]}\n";
   return o.str();
 }
 

@@ -21,6 +21,9 @@ struct ControllerSettings {
   bool stabilizer = true;
   /// Mode "compliance": POSITION joints with the damping-control baseline on the sensed contacts.
   bool compliance = false;
+  double friction = 0.5;                     ///< the distribution's friction pyramid
+  double fzMin = 5.0;                        ///< N: a planned contact keeps at least this
+  std::vector<std::string> zmpHeightContacts;  ///< empty: the paper's rule (the thighs)
   double bandwidthHz = 8.0;
   double dampingRatio = 0.8;
   double kpMax = 4000.0;  ///< A/rad

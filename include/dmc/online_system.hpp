@@ -67,6 +67,10 @@ struct OnlineSystemConfig {
   double accelCutoffHz = 15.0;  ///< low-pass of the differentiated joint and root rates
   double attitudeGain = 1.0;    ///< 1/s
   double minZmpForce = 20.0;    ///< N: below it there is no measured ZMP
+  /// The ZMP plane's height: the mean height of these contacts (model.contacts indices) while the plan has
+  /// them in contact. Empty: the paper's rule, the planned unsensed contacts (both thighs: their midpoint;
+  /// one: that one), else the sensed ones.
+  std::vector<int> zmpHeightContacts;
   std::vector<double> kp, kd;   ///< per actuated joint (A/rad, A/(rad/s)); empty: zero
 };
 
@@ -94,6 +98,10 @@ class OnlineSystem {
     if (!c_.kp.empty() && static_cast<int>(c_.kp.size()) != na) throw ModelError("OnlineSystemConfig.kp: one per actuated joint");
     if (!c_.kd.empty() && static_cast<int>(c_.kd.size()) != na) throw ModelError("OnlineSystemConfig.kd: one per actuated joint");
     if (m.imus.empty()) throw ModelError("OnlineSystem: the robot has no IMU");
+    for (int k : c_.zmpHeightContacts)
+      if (k < 0 || k >= static_cast<int>(m.contacts.size())) throw ModelError("OnlineSystemConfig.zmpHeightContacts: no such contact");
+    if (!(c_.friction >= 0) || !(c_.fzMin >= 0) || !(c_.dt > 0))
+      throw ModelError("OnlineSystemConfig: friction and fzMin must be >= 0, dt > 0");
     for (Index b = 1; b < m.nbodies; ++b)
       if (m.jointNv[b] == 1) joints_.push_back(b);
     const std::size_t nc = m.contacts.size();
@@ -177,7 +185,14 @@ class OnlineSystem {
         else { hSum += Xr.p.z(); ++hN; }
       }
     }
-    const double h = hN ? hSum / hN : hS ? hSensed / hS : 0.0;
+    double h = hN ? hSum / hN : hS ? hSensed / hS : 0.0;
+    if (!c_.zmpHeightContacts.empty()) {
+      double sum = 0;
+      int n = 0;
+      for (int k : c_.zmpHeightContacts)
+        if (plan.contacts[k].inContact) { sum += dref_.oMf[m_.contacts[k].frame].p.z(); ++n; }
+      if (n) h = sum / n;
+    }
     Vec3 zref(0, 0, h);
     ref3.zmp(h, c_.minZmpForce, zref);
     log_.zmpRef = zref;
