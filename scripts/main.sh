@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job: validate the default robot (and the shared JAXON when present)
 # against Simbody, then run the default co-simulation (sitting on a table for 10 s, firmware in the loop)
-# into results/sitting/ (log.csv, scenario.yaml, summary.json).
+# into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
+# scenarios under the online system into results/sitting_torque/ and results/sitting_push/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -18,3 +19,8 @@ done
 echo "== default co-simulation"
 build/release/sim/dmc-cosim scenarios/sitting.yaml --out results/sitting
 cat results/sitting/summary.json
+for s in sitting_torque sitting_push; do
+  echo "== $s: CURRENT_TORQUE joints under the online system"
+  build/release/sim/dmc-cosim "scenarios/$s.yaml" --out "results/$s"
+  cat "results/$s/summary.json"
+done
