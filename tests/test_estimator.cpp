@@ -290,3 +290,31 @@ TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
   // The torques of eq. 6 are those that hold the robot: what the perfect robot measures.
   for (std::size_t j = 0; j < cmd->size(); ++j) EXPECT_NEAR((*cmd)[j].tauRef, meas.tau[static_cast<Eigen::Index>(j)], 1e-6);
 }
+
+TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
+  const Model& m = jaxon();
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const Measurement good = test::perfectMeasurement(m, plan);
+  OnlineSystem sys(m, OnlineSystemConfig{});
+  sys.reset(plan.q);
+  for (int k = 0; k < 10; ++k) sys.step(plan, good);
+  Measurement bad = good;
+  bad.q[3] = NAN;
+  bad.dq[5] = NAN;
+  bad.tau[7] = NAN;
+  bad.forceSensors[2][2] = NAN;
+  bad.gyro[1] = NAN;
+  for (int k = 0; k < 5; ++k) {
+    for (const auto& c : sys.step(plan, bad)) {
+      EXPECT_TRUE(std::isfinite(c.qRef) && std::isfinite(c.dqRef) && std::isfinite(c.tauRef));
+    }
+    EXPECT_TRUE(sys.log().zmpModified.allFinite());
+  }
+  for (int k = 0; k < 10; ++k) sys.step(plan, good);
+  EXPECT_EQ(sys.log().estimation, QpStatus::Optimal);
+  EXPECT_TRUE(sys.log().qEstimate.allFinite());
+  // Wrong sizes are refused.
+  Measurement shortMeas = good;
+  shortMeas.q.resize(3);
+  EXPECT_THROW(sys.step(plan, shortMeas), ModelError);
+}

@@ -40,6 +40,7 @@ struct PlanContact {
 
 struct PlanSample {
   VecX q, v, a;                       ///< reference configuration (nq), velocity and acceleration (nv)
+  VecX tau;                           ///< planned joint torques (actuated order), added to eq. 6's; empty: none
   std::vector<PlanContact> contacts;  ///< model.contacts order
 };
 
@@ -62,7 +63,11 @@ struct OnlineSystemConfig {
   ContactWrenchEstimatorConfig estimator;
   bool stabilize = true;        ///< false: the planned ZMP goes to the distributor unmodified
   bool usePlanAsPrior = true;   ///< estimator regularization towards the planned wrench (see estimator)
-  double friction = 0.5;        ///< distribution's pyramid (estimation uses EstimatedContact's)
+  double friction = 0.5;        ///< the distribution's friction pyramid
+  double estimationFriction = 0.8;  ///< the estimator's (what the environment can at most do)
+  double estimationFzMax = 5000.0;  ///< N
+  /// W_k of the distribution, per component [f; n] (per N^2, per (N m)^2).
+  Vec6 distributionWeight = (Vec6() << 1, 1, 1, 100, 100, 100).finished();
   double fzMin = 5.0;           ///< N, a contact in the plan keeps at least this much
   double accelCutoffHz = 15.0;  ///< low-pass of the differentiated joint and root rates
   double attitudeGain = 1.0;    ///< 1/s
@@ -93,15 +98,16 @@ class OnlineSystem {
   OnlineSystem(const Model& m, const OnlineSystemConfig& c)
       : m_(m), c_(c), d_(m), dref_(m), stab_(c.stabilizer), att_(c.attitudeGain),
         dist_(static_cast<int>(m.contacts.size()), c.distribution),
-        est_(m, estimatedContacts(m), sensorFrames(m), c.estimator) {
+        est_(m, estimatedContacts(m, c), sensorFrames(m), c.estimator) {
     const int na = m.numActuated();
     if (!c_.kp.empty() && static_cast<int>(c_.kp.size()) != na) throw ModelError("OnlineSystemConfig.kp: one per actuated joint");
     if (!c_.kd.empty() && static_cast<int>(c_.kd.size()) != na) throw ModelError("OnlineSystemConfig.kd: one per actuated joint");
     if (m.imus.empty()) throw ModelError("OnlineSystem: the robot has no IMU");
     for (int k : c_.zmpHeightContacts)
       if (k < 0 || k >= static_cast<int>(m.contacts.size())) throw ModelError("OnlineSystemConfig.zmpHeightContacts: no such contact");
-    if (!(c_.friction >= 0) || !(c_.fzMin >= 0) || !(c_.dt > 0))
-      throw ModelError("OnlineSystemConfig: friction and fzMin must be >= 0, dt > 0");
+    if (!(c_.friction >= 0) || !(c_.fzMin >= 0) || !(c_.dt > 0) || !(c_.estimationFriction >= 0) ||
+        !(c_.distributionWeight.minCoeff() > 0))
+      throw ModelError("OnlineSystemConfig: friction and fzMin must be >= 0, weights > 0, dt > 0");
     for (Index b = 1; b < m.nbodies; ++b)
       if (m.jointNv[b] == 1) joints_.push_back(b);
     const std::size_t nc = m.contacts.size();
@@ -139,7 +145,11 @@ class OnlineSystem {
   const OnlineSystemConfig& config() const { return c_; }
 
   /// One whole-body period. Returns the joint commands (actuated order).
+  /// The plan's q, v, a, contacts (and tau if not empty) must have the model's sizes; the measurement's
+  /// vectors the actuated count and model.forceSensors.size() (checked: a wrong size throws ModelError, a
+  /// NaN measurement keeps the filters' last values where it would poison them).
   const std::vector<JointCommand>& step(const PlanSample& plan, const Measurement& meas) {
+    checkSizes(plan, meas);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     estimateState(plan, meas);
@@ -231,6 +241,7 @@ class OnlineSystem {
       dc.sizeX = m_.contacts[k].size_x;
       dc.sizeY = m_.contacts[k].size_y;
       dc.friction = c_.friction;
+      dc.weight = c_.distributionWeight;
       dc.fzMax = plan.contacts[k].fzMax;
       dc.fzMin = std::min(c_.fzMin, dc.fzMax);
       dcIndex_[n++] = static_cast<int>(k);
@@ -252,7 +263,7 @@ class OnlineSystem {
       JointCommand& c = cmd_[j];
       c.qRef = plan.q[m_.idxQ[b]];
       c.dqRef = plan.v[m_.idxV[b]];
-      c.tauRef = tau[m_.idxV[b]];
+      c.tauRef = tau[m_.idxV[b]] + (plan.tau.size() ? plan.tau[static_cast<Eigen::Index>(j)] : 0.0);
       c.kp = c_.kp.empty() ? 0.0 : c_.kp[j];
       c.kd = c_.kd.empty() ? 0.0 : c_.kd[j];
     }
@@ -269,16 +280,25 @@ class OnlineSystem {
   }
 
  private:
-  static std::vector<EstimatedContact> estimatedContacts(const Model& m) {
+  static std::vector<EstimatedContact> estimatedContacts(const Model& m, const OnlineSystemConfig& cfg) {
     std::vector<EstimatedContact> e;
     for (const auto& c : m.contacts)
-      if (!c.sensed()) e.push_back({c.frame, c.size_x, c.size_y, 0.8, 5000.0});
+      if (!c.sensed()) e.push_back({c.frame, c.size_x, c.size_y, cfg.estimationFriction, cfg.estimationFzMax});
     return e;
   }
   static std::vector<Index> sensorFrames(const Model& m) {
     std::vector<Index> f;
     for (const auto& s : m.forceSensors) f.push_back(s.frame);
     return f;
+  }
+
+  void checkSizes(const PlanSample& p, const Measurement& me) const {
+    const int na = m_.numActuated();
+    if (p.q.size() != m_.nq || p.v.size() != m_.nv || p.a.size() != m_.nv || p.contacts.size() != m_.contacts.size() ||
+        (p.tau.size() != 0 && p.tau.size() != na))
+      throw ModelError("OnlineSystem::step: the plan sample's sizes do not match the model");
+    if (me.q.size() != na || me.dq.size() != na || me.tau.size() != na || me.forceSensors.size() != m_.forceSensors.size())
+      throw ModelError("OnlineSystem::step: the measurement's sizes do not match the model");
   }
 
   void estimateState(const PlanSample& plan, const Measurement& meas) {
@@ -288,9 +308,12 @@ class OnlineSystem {
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const Index b = joints_[j];
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
-      q_[m_.idxQ[b]] = meas.q[jj];
+      // A non-finite sample (a corrupt frame decoded as NaN, a dead sensor) keeps the last good value, so
+      // it never reaches the filters' state.
+      if (std::isfinite(meas.q[jj])) q_[m_.idxQ[b]] = meas.q[jj];
+      if (std::isfinite(meas.tau[jj])) tau_[m_.idxV[b]] = meas.tau[jj];
+      if (!std::isfinite(meas.dq[jj])) continue;
       v_[m_.idxV[b]] = meas.dq[jj];
-      tau_[m_.idxV[b]] = meas.tau[jj];
       const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / dt : 0.0;
       qdd_[m_.idxV[b]] += alpha * (acc - qdd_[m_.idxV[b]]);
       dqPrev_[jj] = meas.dq[jj];
@@ -320,6 +343,7 @@ class OnlineSystem {
     if (n) q_.head<3>() += shift / n;
     // Root rates: angular from the gyro (root frame), its derivative filtered; linear acceleration from the
     // IMU's specific force (the root's own velocity is not needed: eq. 9 has no velocity term).
+    if (!meas.gyro.allFinite() || !meas.accel.allFinite()) { started_ = true; return; }
     const Vec3 w = Rimu * meas.gyro;
     const Vec3 wdot = started_ ? Vec3((w - wPrev_) / dt) : Vec3::Zero();
     wPrev_ = w;
