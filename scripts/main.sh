@@ -2,7 +2,8 @@
 # Sets up, builds and runs the main job: validate the default robot (and the shared JAXON when present)
 # against Simbody, then run the default co-simulation (sitting on a table for 10 s, firmware in the loop)
 # into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
-# scenarios under the online system into results/sitting_torque/ and results/sitting_push/.
+# scenarios under the online system into results/sitting_torque/ and results/sitting_push/; experiment A's
+# figure (results/sitting_push/push.png), push sweep (results/push_sweep/) and results/summary.{md,json}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -24,3 +25,8 @@ for s in sitting_torque sitting_push; do
   build/release/sim/dmc-cosim "scenarios/$s.yaml" --out "results/$s"
   cat "results/$s/summary.json"
 done
+echo "== experiment A (paper Fig. 5): figure, settling times, largest survived push"
+/usr/bin/python3 tools/experiments/push.py results/sitting_push
+/usr/bin/python3 tools/experiments/push_sweep.py build/release/sim/dmc-cosim scenarios/sitting_push.yaml results/push_sweep
+echo "== results/summary.md"
+/usr/bin/python3 tools/experiments/summarize.py results

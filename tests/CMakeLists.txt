@@ -65,3 +65,12 @@ add_test(NAME package.consumer
                  "-DCONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(package.consumer PROPERTIES LABELS "package" TIMEOUT 600)
+
+if(DMC_BUILD_SIM)
+  # The experiments' figures and summary keys on a short run (Debian's python3-matplotlib).
+  add_test(NAME figures.data_path
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "figures data path OK" bash
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli/figures.sh $<TARGET_FILE:dmc-cosim> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/figures_check)
+  set_tests_properties(figures.data_path PROPERTIES LABELS "figures;cli" TIMEOUT 900)
+endif()

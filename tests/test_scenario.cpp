@@ -156,6 +156,7 @@ TEST(Scenario, TorqueControlledSittingHoldsAndEstimatesTheThighs) {
 TEST(Scenario, TorqueControlledSittingSurvivesPushesAndKeepsEstimating) {
   const sim::RunSummary r = runTorqueScenario("sitting_push.yaml", "sit_push");
   EXPECT_LT(r.estimationThighFzRms, 0.10 * bodyWeight());
+  EXPECT_LT(r.zmpTrackingRms, 0.02);  // the measured ZMP follows the modified one through the pushes
   RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
   RecordProperty("zmp_tracking_rms_m", std::to_string(r.zmpTrackingRms));
 }

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# figures.sh COSIM SOURCE_DIR WORK: the experiments' data path on a short run. Experiment A's scenario for
+# 3.5 s (one push), its figure and figures of merit, the sweep on two short trials, the results summary;
+# checks that every file exists and that the fixed keys are there.
+set -euo pipefail
+cosim=$1; src=$2; work=$3
+py=/usr/bin/python3
+rm -rf "$work"; mkdir -p "$work"
+"$cosim" "$src/scenarios/sitting_push.yaml" --duration 3.5 --out "$work/sitting_push" >/dev/null
+"$py" "$src/tools/experiments/push.py" "$work/sitting_push"
+test -s "$work/sitting_push/push.png"
+"$py" "$src/tools/experiments/push_sweep.py" "$cosim" "$src/scenarios/sitting_push.yaml" "$work/push_sweep" \
+  --lo 2 --hi 400 --steps 0 --length 2.5
+"$py" "$src/tools/experiments/summarize.py" "$work" >/dev/null
+"$py" - "$work" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+keys = ["push.settling_time_s", "push.max_impulse_Ns", "impact.peak_compliance_N", "impact.peak_torque_N",
+        "impact.reduction_pct", "impact.reduction_with_friction_comp_pct", "sideways.planned_m",
+        "sideways.achieved_m", "estimation.thigh_fz_rms_N"]
+missing = [k for k in keys if k not in s]
+assert not missing, missing
+p = json.load(open(sys.argv[1] + "/sitting_push/push.json"))["pushes"][0]
+assert p["impulse_Ns"] == 12.0, p
+assert p["settling_time_s"] is not None and 0 <= p["settling_time_s"] < 0.75, p
+assert s["push.max_impulse_Ns"]["dmc"] == 2.0, s["push.max_impulse_Ns"]  # 2 N s survived, 400 N s not
+assert s["estimation.thigh_fz_rms_N"]["dmc"] > 0
+print("figures data path OK")
+PY

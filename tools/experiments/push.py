@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""Experiment A (paper Fig. 4-5): posture stabilization while sitting, pushed from front to back.
+
+Reads a dmc-cosim run folder (log.csv, scenario.yaml), draws the paper's Fig. 5 panels as PNG and writes
+the figures of merit to push.json in the same folder:
+  * ZMP x over time: planned (target), modified by the stabilizer, measured (sensed + estimated wrenches),
+    and the simulator's true ZMP;
+  * vertical force at the back of the left thigh: planned, modified (distributed), estimated, true;
+  * vertical force at the left hand: planned, modified (distributed), measured (F/T sensor), true;
+  * settling time of the measured ZMP after each push: from the end of the push until it (smoothed over
+    50 ms) stays within max(5 mm, 10 % of the excursion) of its final value (the mean over the last 0.5 s
+    before the next push or the end).
+
+Usage: push.py RUN_DIR [--thigh lleg_thigh_back] [--hand larm_palm]
+Uses Debian's python3-matplotlib (run with /usr/bin/python3).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+
+def read_log(path):
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        header = next(r)
+        cols = {h: [] for h in header}
+        for row in r:
+            for h, v in zip(header, row):
+                cols[h].append(float(v))
+    return cols
+
+
+def read_pushes(run_dir):
+    """The disturbances of the resolved scenario (start, duration, force)."""
+    pushes = []
+    with open(os.path.join(run_dir, "scenario.yaml")) as f:
+        for line in f:
+            line = line.strip()
+            if line.startswith("- {link:"):
+                fields = {}
+                body = line[3:-1]
+                # "link: X, point: [..], force: [..], start: s, duration: d"
+                for key in ("start", "duration"):
+                    i = body.index(key + ":")
+                    fields[key] = float(body[i + len(key) + 1:].split(",")[0].strip().rstrip("}"))
+                i = body.index("force: [")
+                fields["force"] = [float(x) for x in body[i + 8:body.index("]", i)].split(",")]
+                pushes.append(fields)
+    return pushes
+
+
+def smooth(x, n):
+    """Centred moving mean over n samples (the measured ZMP carries the F/T and estimation noise)."""
+    out, h = [], n // 2
+    for i in range(len(x)):
+        w = [v for v in x[max(0, i - h):i + h + 1] if not math.isnan(v)]
+        out.append(sum(w) / len(w) if w else float("nan"))
+    return out
+
+
+def settling_time(t, x, t_from, t_to):
+    """Time after t_from until x stays within the band around its final value (mean of the last 0.5 s)."""
+    x = smooth(x, 25)  # 50 ms at 500 Hz
+    t_to -= 0.05  # the smoothing window must not reach into the next push
+    idx = [i for i, ti in enumerate(t) if t_from <= ti < t_to and not math.isnan(x[i])]
+    if len(idx) < 10:
+        return None
+    tail = [x[i] for i in idx if t[i] >= t_to - 0.5]
+    if not tail:
+        return None
+    final = sum(tail) / len(tail)
+    excursion = max(abs(x[i] - final) for i in idx)
+    band = max(0.005, 0.1 * excursion)
+    last_out = None
+    for i in idx:
+        if abs(x[i] - final) > band:
+            last_out = t[i]
+    if last_out is None:
+        return 0.0
+    if last_out >= t_to - 0.5:
+        return None  # not settled before the next push / the end
+    return last_out - t_from
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("--thigh", default="lleg_thigh_back")
+    ap.add_argument("--hand", default="larm_palm")
+    a = ap.parse_args(argv)
+    log = read_log(os.path.join(a.run_dir, "log.csv"))
+    need = ["zmp_ref_x_m", "zmp_mod_x_m", "zmp_meas_x_m", "zmp_x_true_m",
+            a.thigh + "_fz_plan_N", a.thigh + "_fz_com_N", a.thigh + "_fz_est_N", a.thigh + "_fz_true_N",
+            a.hand + "_fz_plan_N", a.hand + "_fz_com_N", a.hand + "_fz_est_N", a.hand + "_fz_true_N"]
+    missing = [c for c in need if c not in log]
+    if missing:
+        sys.exit("push.py: %s/log.csv lacks %s (not a torque-mode run?)" % (a.run_dir, ", ".join(missing)))
+    t = log["t_s"]
+    pushes = [p for p in read_pushes(a.run_dir) if p["start"] < t[-1]]  # a shortened run may end before some
+    ends = [p["start"] + p["duration"] for p in pushes]
+    nexts = [p["start"] for p in pushes[1:]] + [t[-1]]
+    settle = [settling_time(t, log["zmp_meas_x_m"], e, n) for e, n in zip(ends, nexts)]
+    impulses = [math.hypot(*p["force"]) * p["duration"] for p in pushes]
+    result = {"pushes": [{"start_s": p["start"], "impulse_Ns": i, "settling_time_s": s}
+                         for p, i, s in zip(pushes, impulses, settle)]}
+    with open(os.path.join(a.run_dir, "push.json"), "w") as f:
+        json.dump(result, f, indent=2)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    ax[0].plot(t, log["zmp_ref_x_m"], label="target ZMP")
+    ax[0].plot(t, log["zmp_mod_x_m"], label="modified ZMP (stabilizer)")
+    ax[0].plot(t, log["zmp_meas_x_m"], label="measured ZMP (sensed + estimated)")
+    ax[0].plot(t, log["zmp_x_true_m"], ":", label="true ZMP (simulator)")
+    ax[0].set_ylabel("ZMP x [m]")
+    ax[1].plot(t, log[a.thigh + "_fz_plan_N"], label="target")
+    ax[1].plot(t, log[a.thigh + "_fz_com_N"], label="modified target (distributed)")
+    ax[1].plot(t, log[a.thigh + "_fz_est_N"], label="estimated")
+    ax[1].plot(t, log[a.thigh + "_fz_true_N"], ":", label="true (simulator)")
+    ax[1].set_ylabel("back of left thigh f_z [N]")
+    ax[2].plot(t, log[a.hand + "_fz_plan_N"], label="target")
+    ax[2].plot(t, log[a.hand + "_fz_com_N"], label="modified target (distributed)")
+    ax[2].plot(t, log[a.hand + "_fz_est_N"], label="measured (F/T sensor)")
+    ax[2].plot(t, log[a.hand + "_fz_true_N"], ":", label="true (simulator)")
+    ax[2].set_ylabel("left hand f_z [N]")
+    ax[2].set_xlabel("time [s]")
+    for p, s in zip(pushes, settle):
+        for x in ax:
+            x.axvspan(p["start"], p["start"] + p["duration"], color="0.85", zorder=0)
+        label = "push %.0f N s" % (math.hypot(*p["force"]) * p["duration"])
+        if s is not None:
+            label += ", settles in %.2f s" % s
+        ax[0].annotate(label, (p["start"], 1.0), xycoords=("data", "axes fraction"), va="top", fontsize=9)
+    for x in ax:
+        x.grid(True, alpha=0.3)
+        x.legend(loc="lower right", fontsize=8)
+    fig.suptitle("Posture stabilization while sitting, pushed from front to back (paper Fig. 5)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.run_dir, "push.png"), dpi=110)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Collects the experiments' figures of merit into RESULTS/summary.json and RESULTS/summary.md, each next to
+the paper's value. Keys are fixed so that results compare over time; an experiment not run yet gives null.
+
+Usage: summarize.py RESULTS_DIR
+Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json when present.
+"""
+import json
+import os
+import sys
+
+# (key, paper value, unit, what)
+ROWS = [
+    ("push.settling_time_s", 4.0, "s", "A: settling time of the measured ZMP after the first push (paper: about 4 s)"),
+    ("push.max_impulse_Ns", None, "N s", "A: largest push impulse survived (0.2 s push on the chest; not in the paper)"),
+    ("estimation.thigh_fz_rms_N", None, "N", "A: estimated vs true normal force at the thighs, RMS from the first push on"),
+    ("zmp.tracking_rms_m", None, "m", "A: measured vs modified ZMP, RMS from the first push on"),
+    ("impact.peak_compliance_N", 350.0, "N", "B: peak hand force, stiff joints + compliance control"),
+    ("impact.peak_torque_N", 300.0, "N", "B: peak hand force, current-based torque control"),
+    ("impact.reduction_pct", 14.0, "%", "B: reduction of the peak by torque control"),
+    ("impact.reduction_with_friction_comp_pct", None, "%", "B: the same with gear-friction compensation"),
+    ("sideways.planned_m", 0.10, "m", "C: planned sideways distance (paper: 10 cm in simulation)"),
+    ("sideways.achieved_m", 0.025, "m", "C: achieved distance (paper: 2.5 cm on the real robot)"),
+]
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except FileNotFoundError:
+        return None
+
+
+def main(argv):
+    if len(argv) != 1:
+        sys.exit("usage: summarize.py RESULTS_DIR")
+    res = argv[0]
+    values = {k: None for k, *_ in ROWS}
+    push = load(os.path.join(res, "sitting_push", "push.json"))
+    if push and push["pushes"]:
+        values["push.settling_time_s"] = push["pushes"][0]["settling_time_s"]
+    run = load(os.path.join(res, "sitting_push", "summary.json"))
+    if run:
+        values["estimation.thigh_fz_rms_N"] = run.get("estimation", {}).get("thigh_fz_rms_N")
+        values["zmp.tracking_rms_m"] = run.get("zmp", {}).get("tracking_rms_m")
+    sweep = load(os.path.join(res, "push_sweep", "sweep.json"))
+    if sweep:
+        values["push.max_impulse_Ns"] = sweep["max_impulse_Ns"]
+    out = {k: {"dmc": values[k], "paper": p, "unit": u} for k, p, u, _ in ROWS}
+    with open(os.path.join(res, "summary.json"), "w") as f:
+        json.dump(out, f, indent=2)
+    fmt = lambda v: "—" if v is None else ("%.3g" % v)
+    lines = ["# dmc results against the paper", "", "| key | what | paper | dmc | unit |", "|---|---|---|---|---|"]
+    for k, p, u, what in ROWS:
+        lines.append("| `%s` | %s | %s | %s | %s |" % (k, what, fmt(p), fmt(values[k]) if values[k] is not None
+                                                     else "not run yet", u))
+    with open(os.path.join(res, "summary.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
