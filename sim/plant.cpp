@@ -64,7 +64,6 @@ Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams&
       actuatedV_.push_back(model_.idxV[b]);
       armatureU_[actuatedU_.back()] = model_.motors[b].reflectedInertia();
     }
-  llt_ = Eigen::LLT<MatX, Eigen::Upper>(model_.nv);
   rhs_ = VecX::Zero(model_.nv);
   qd_ = VecX::Zero(model_.nq);
   vd_ = VecX::Zero(model_.nv);

@@ -176,7 +176,7 @@ class Plant {
   SimTK::Vector armatureU_;  ///< per u
   std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
   Data data_;  ///< dmc mass matrix for the armature solve (verified against Simbody's to 1e-15)
-  Eigen::LLT<MatX, Eigen::Upper> llt_;
+  Eigen::LLT<MatX, Eigen::Upper> llt_;  ///< sized by its first compute() (Eigen's sized constructor leaves its status unset)
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   std::vector<int> sphereGroup_;                    ///< per robot contact sphere: contact group
