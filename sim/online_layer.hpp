@@ -21,7 +21,7 @@ class OnlineLayer : public WholeBodyLayer {
  public:
   OnlineLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const std::vector<std::string>& contacts,
               bool stabilize = true)
-      : m_(m), plan_(staticPlan(m, q0, contacts)), sys_(m, config(m, q0, c, stabilize)) {
+      : plan_(staticPlan(m, q0, contacts)), sys_(m, config(m, q0, c, stabilize)) {
     sys_.reset(q0);
     const int na = m.numActuated();
     meas_.q = VecX::Zero(na);
@@ -69,7 +69,6 @@ class OnlineLayer : public WholeBodyLayer {
     postureGains(m, q0, c, o.kp, o.kd);
     return o;
   }
-  const Model& m_;
   PlanSample plan_;
   OnlineSystem sys_;
   Measurement meas_;
@@ -98,19 +97,17 @@ class ComplianceLayer : public WholeBodyLayer {
     }
   }
 
-  void update(double, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s,
+  void update(double, const std::vector<dmc_fw_state_frame>&, const SensorReadings& s,
               std::vector<dmc_fw_command>& cmd) override {
-    // Sensor forces in world axes, at the commanded posture (the arms are stiff: close to the actual one).
+    // Sensor forces in world axes, at the commanded posture q0 (the arms are stiff: close to the actual
+    // one); d_ holds q0's placements from the constructor.
     qref_ = q0_;
-    forwardKinematics(m_, d_, q0_);
-    updateFramePlacements(m_, d_);
     for (auto& e : ee_) {
       const ContactSurface& c = m_.contacts[e.contact];
       const SE3& S = d_.oMf[m_.forceSensors[c.sensor].frame];
       const Vec3 f = S.R * s.forceSensors[c.sensor].head<3>();
       e.offset.apply(qref_, e.damping.update(f, e.forceRef));
     }
-    (void)joints;
     std::size_t j = 0;
     for (Index b = 1; b < m_.nbodies; ++b) {
       if (m_.jointNv[b] != 1) continue;

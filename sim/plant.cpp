@@ -213,7 +213,9 @@ void Plant::applyDisturbances(double t) {
     if (t >= scene_.pendulums[k].releaseTime && pin.isLocked(state_)) pin.unlock(state_);
   }
   if (disturbanceBody_.empty()) return;
-  SimTK::Vector_<SimTK::SpatialVec> f(tree_->matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  SimTK::Vector_<SimTK::SpatialVec>& f = bodyForces_;
+  f.resize(tree_->matter.getNumBodies());  // no-op after the first step
+  f.setToZero();
   tree_->system.realize(state_, SimTK::Stage::Position);
   disturbanceNow_.setZero();
   for (std::size_t k = 0; k < disturbanceBody_.size(); ++k) {

@@ -193,6 +193,7 @@ class Plant {
   std::vector<Vec3> disturbanceStation_;  ///< in the Simbody body of the link
   std::vector<SimTK::MobilizedBodyIndex> pendulum_;
   Vec3 disturbanceNow_ = Vec3::Zero();
+  SimTK::Vector_<SimTK::SpatialVec> bodyForces_;  ///< the disturbances' body forces, reused every step
   SimTK::Vector mobilityForces_;
 };
 

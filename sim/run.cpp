@@ -54,11 +54,11 @@ struct FileCloser {
 /// truth, "meas" what the whole-body layer saw.
 class FrameLogger : public WholeBodyLayer {
  public:
+  /// Error statistics (estimation, ZMP tracking) are taken from `metricsStart` (s) on.
   FrameLogger(const Model& m, const SceneParams& scene, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online,
-              const std::string& path)
-      : m_(m), cs_(cs), inner_(inner), online_(online), d_(m), file_(std::fopen(path.c_str(), "w")),
-        nPendulums_(scene.pendulums.size()) {
-    metricsStart_ = 0.0;
+              const std::string& path, double metricsStart)
+      : m_(m), cs_(cs), inner_(inner), online_(online), metricsStart_(metricsStart), d_(m),
+        file_(std::fopen(path.c_str(), "w")), nPendulums_(scene.pendulums.size()) {
     if (!file_) throw std::runtime_error(path + ": cannot be written");
     std::vector<std::string> cols{"t_s"};
     auto add = [&](const std::string& prefix, std::initializer_list<const char*> names, const std::string& unit) {
@@ -206,12 +206,8 @@ class FrameLogger : public WholeBodyLayer {
   Cosim& cs_;
   WholeBodyLayer& inner_;
   const OnlineLayer* online_;
+  double metricsStart_;
   double estSq_ = 0, zmpSq_ = 0;
-
- public:
-  double metricsStart_ = 0.0;  ///< statistics from this time on, s
-
- private:
   long estN_ = 0, zmpN_ = 0;
   Data d_;
   std::unique_ptr<std::FILE, FileCloser> file_;
@@ -251,8 +247,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
-  FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv");
-  logger.metricsStart_ = s.metricsStart;
+  FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv", s.metricsStart);
 
   RunSummary r;
   r.duration = s.duration;

@@ -11,15 +11,9 @@
 
 using namespace dmc;
 
-namespace {
-const Model& jaxon() {
-  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
-  return m;
-}
-}  // namespace
 
 TEST(Actuator, StallTorqueAndNoLoadSpeedMatchTheMotorData) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   sim::ActuatorParams p;
   p.motor = m.motors[m.jointId("RLEG_JOINT3")];
   const double V = p.motor.bus_voltage, ktr = p.motor.torque_constant * p.motor.gear_ratio;
@@ -46,7 +40,7 @@ TEST(Actuator, StallTorqueAndNoLoadSpeedMatchTheMotorData) {
 }
 
 TEST(Cosim, SittingPostureHoldsWithTheFirmwareInTheLoop) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const sim::SceneParams scene;
   sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, sim::CosimParams{});
   const VecX q0 = sim::sittingConfiguration(m, scene.table);
@@ -94,7 +88,7 @@ struct Recorder : sim::WholeBodyLayer {
 };
 
 std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   sim::SceneParams scene;
   // A push on the chest while it lands: impacts, load shifts between hands and thighs, position loops.
   sim::Disturbance push;
@@ -131,7 +125,7 @@ double rmsDiff(const std::vector<VecX>& a, const std::vector<VecX>& b, Get get) 
 }  // namespace
 
 TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const double duration = 0.4;
   const auto ref = runDrop(1, duration);   // mechanics, electrics and firmware all at 40 kHz
   const auto fast = runDrop(20, duration);  // the default: mechanics at 2 kHz

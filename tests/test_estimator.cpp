@@ -15,10 +15,6 @@
 using namespace dmc;
 
 namespace {
-const Model& jaxon() {
-  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
-  return m;
-}
 
 struct EstimatorSetup {
   std::vector<EstimatedContact> est;
@@ -57,7 +53,7 @@ VecX forwardDynamics(const Model& m, const VecX& q, const VecX& v, const VecX& t
 }  // namespace
 
 TEST(ContactWrenchEstimator, RecoversInjectedWrenchesStaticAndMoving) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
   std::mt19937_64 rng(4);
   for (int movingCase = 0; movingCase < 2; ++movingCase) {
@@ -95,7 +91,7 @@ TEST(ContactWrenchEstimator, RecoversInjectedWrenchesStaticAndMoving) {
 }
 
 TEST(ContactWrenchEstimator, WithoutCoriolisTheMovingErrorIsMeasuredAndBounded) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
   ContactWrenchEstimatorConfig c;  // the paper's choice: no Coriolis
   c.forceRegularization = c.momentRegularization = 1e-11;
@@ -123,7 +119,7 @@ TEST(ContactWrenchEstimator, WithoutCoriolisTheMovingErrorIsMeasuredAndBounded) 
 }
 
 TEST(ContactWrenchEstimator, APriorKeepsThePlannedSplitWhereTheDynamicsCannotTell) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
   ContactWrenchEstimator plain(m, s.est, s.sensors), withPrior(m, s.est, s.sensors);  // default regularization
   std::mt19937_64 rng(6);
@@ -159,7 +155,7 @@ TEST(ContactWrenchEstimator, APriorKeepsThePlannedSplitWhereTheDynamicsCannotTel
 }
 
 TEST(ContactWrenchEstimator, StaysInsideItsConstraintsOnNoisyData) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
   ContactWrenchEstimator est(m, s.est, s.sensors);
   std::mt19937_64 rng(9);
@@ -191,7 +187,7 @@ TEST(ContactWrenchEstimator, StaysInsideItsConstraintsOnNoisyData) {
 }
 
 TEST(ContactWrenchEstimator, TheOffsetAbsorbsAModelErrorCalibratedWhileFree) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
   // The "real robot": 3 kg more in the chest than the model knows.
   Model real = m;
@@ -245,7 +241,7 @@ TEST(ContactWrenchEstimator, TheOffsetAbsorbsAModelErrorCalibratedWhileFree) {
 }
 
 TEST(EndEffectorOffset, MovesTheHandByTheDisplacementToFirstOrder) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   std::mt19937_64 rng(2);
   const Index hand = m.contacts[m.contactId("larm_palm")].frame;
   EndEffectorOffset ik(m, hand);
@@ -266,7 +262,7 @@ TEST(EndEffectorOffset, MovesTheHandByTheDisplacementToFirstOrder) {
 }
 
 TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
   const Measurement meas = test::perfectMeasurement(m, plan);
   OnlineSystemConfig c;
@@ -292,7 +288,7 @@ TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
 }
 
 TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
   const Measurement good = test::perfectMeasurement(m, plan);
   OnlineSystem sys(m, OnlineSystemConfig{});

@@ -1,5 +1,5 @@
 // Physics checks of the Simbody plant: free fall, energy conservation, and static sitting on the table.
-#include "test_support.hpp"
+#include "sim_test_support.hpp"
 
 #include "plant.hpp"
 #include "posture.hpp"
@@ -8,22 +8,9 @@
 
 using namespace dmc;
 
-namespace {
-const Model& jaxon() {
-  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
-  return m;
-}
-sim::SceneParams emptyScene() {
-  sim::SceneParams s;
-  s.ground = false;
-  s.table.enabled = false;
-  return s;
-}
-}  // namespace
-
 TEST(Plant, FreeFallIsExactlyBallistic) {
-  const Model& m = jaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  const Model& m = test::dmcJaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 5e-4);
   VecX q = neutral(m), v = VecX::Zero(m.nv);
   q[2] = 10.0;
   v[0] = 0.3;  // sideways drift (root frame = world at identity orientation)
@@ -40,8 +27,8 @@ TEST(Plant, FreeFallIsExactlyBallistic) {
 }
 
 TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
-  const Model& m = jaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 2.5e-4);
+  const Model& m = test::dmcJaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 2.5e-4);
   std::mt19937_64 rng(3);
   VecX q = neutral(m), v = test::randomVector(m.nv, rng, 0.5);
   q[2] = 5.0;
@@ -62,7 +49,7 @@ TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
 }
 
 TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const sim::SceneParams scene;  // ground and table
   sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
   const VecX q = sim::sittingConfiguration(m, scene.table);
@@ -93,8 +80,8 @@ TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
 // Simbody has no armature: the plant solves (M + D) udot = f itself (see plant.hpp). Check it against
 // Simbody's own mass matrix and accelerations at random states with random torques.
 TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
-  const Model& m = jaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4, /*reflectedRotorInertia=*/true);
+  const Model& m = test::dmcJaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 5e-4, /*reflectedRotorInertia=*/true);
   std::mt19937_64 rng(11);
   double worst = 0.0, effect = 0.0;
   for (int sample = 0; sample < 20; ++sample) {
@@ -117,8 +104,8 @@ TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
 }
 
 TEST(Plant, APushChangesTheMomentumByItsImpulse) {
-  const Model& m = jaxon();
-  sim::SceneParams scene = emptyScene();
+  const Model& m = test::dmcJaxon();
+  sim::SceneParams scene = test::emptyScene();
   sim::Disturbance d;
   d.link = "CHEST_LINK2";
   d.point = Vec3(0.1, 0.05, 0.2);
@@ -150,8 +137,8 @@ TEST(Plant, APushChangesTheMomentumByItsImpulse) {
 }
 
 TEST(Plant, APendulumSwingsWithItsAnalyticPeriodAfterItsRelease) {
-  const Model& m = jaxon();
-  sim::SceneParams scene = emptyScene();
+  const Model& m = test::dmcJaxon();
+  sim::SceneParams scene = test::emptyScene();
   sim::PendulumParams pp;
   pp.pivot = Vec3(3.0, 0.0, 5.0);  // far from the robot
   pp.length = 1.2;

@@ -1,6 +1,6 @@
 // The co-simulation's sensors: F/T readings from Simbody's weld reactions against the summed contact
 // forces, the IMU against kinematics, and the noise model's statistics and determinism.
-#include "test_support.hpp"
+#include "sim_test_support.hpp"
 
 #include "plant.hpp"
 #include "posture.hpp"
@@ -9,17 +9,6 @@
 using namespace dmc;
 
 namespace {
-const Model& jaxon() {
-  static const Model m = urdf::loadRobot(test::dmcJaxonSide());
-  return m;
-}
-
-sim::SceneParams emptyScene() {
-  sim::SceneParams s;
-  s.ground = false;
-  s.table.enabled = false;
-  return s;
-}
 
 /// The true contact wrench of `contact` expressed as the sensor `sensor` should read it.
 Vec6 contactInSensorFrame(const Model& m, sim::Plant& p, Index contact, Index sensor) {
@@ -38,7 +27,7 @@ Vec6 contactInSensorFrame(const Model& m, sim::Plant& p, Index contact, Index se
 }  // namespace
 
 TEST(ForceSensor, ReadsTheTrueContactWrenchAtASensedContact) {
-  const Model& m = jaxon();
+  const Model& m = test::dmcJaxon();
   const sim::SceneParams scene;
   sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
   p.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
@@ -64,8 +53,8 @@ TEST(ForceSensor, ReadsTheTrueContactWrenchAtASensedContact) {
 }
 
 TEST(Imu, ReadsZeroInFreeFallAndGravityAtRest) {
-  const Model& m = jaxon();
-  sim::Plant fall(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  const Model& m = test::dmcJaxon();
+  sim::Plant fall(m, test::dmcJaxonUrdf(), test::emptyScene(), 5e-4);
   VecX q = neutral(m), v = VecX::Zero(m.nv);
   q[2] = 5.0;
   v[0] = 0.2;
@@ -106,8 +95,8 @@ TEST(Imu, ReadsZeroInFreeFallAndGravityAtRest) {
 }
 
 TEST(SensorModel, NoiseAndBiasHaveTheConfiguredStatisticsAndFollowTheSeed) {
-  const Model& m = jaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), emptyScene(), 5e-4);
+  const Model& m = test::dmcJaxon();
+  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 5e-4);
   VecX q = neutral(m);
   q[2] = 5.0;
   p.setState(q, VecX::Zero(m.nv));  // at t = 0 in free fall: every true reading is zero

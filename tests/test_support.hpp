@@ -17,6 +17,11 @@ inline std::string dmcJaxonUrdf() { return sourcePath("robots/dmc_jaxon/dmc_jaxo
 /// The third-party JAXON, beside the repository when the workplace provides it.
 inline std::string jaxonUrdf() { return sourcePath("../shared/models/jaxon/jaxon_jvrc.urdf"); }
 inline std::string jaxonSide() { return sourcePath("robots/jaxon_jvrc/robot.yaml"); }
+/// The project's robot, loaded once per test binary.
+inline const Model& dmcJaxon() {
+  static const Model m = urdf::loadRobot(dmcJaxonSide());
+  return m;
+}
 inline bool haveJaxon() { return std::filesystem::exists(jaxonUrdf()); }
 
 #define DMC_REQUIRE_JAXON()                                                                  \

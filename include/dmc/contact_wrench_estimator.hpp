@@ -150,11 +150,9 @@ class ContactWrenchEstimator {
   /// per cycle with the same measurements as estimate(); finishOffsetCalibration() sets offset to the mean
   /// residual. Returns the number of samples taken.
   int addOffsetSample(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* sensorWrenches) {
-    const VecX saved = offset_;  // (allocation-free variant not needed: calibration is not in the loop)
-    offset_.setZero();
     computeResidualBase(q, v, qdd, tau, sensorWrenches);
-    offset_ = saved;
     calib_ += b_;
+    calib_ -= offset_;  // the residual without the current offset
     return ++calibSamples_;
   }
   void finishOffsetCalibration() {

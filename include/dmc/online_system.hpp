@@ -152,11 +152,11 @@ class OnlineSystem {
     checkSizes(plan, meas);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    estimateState(plan, meas);
-    const auto t1 = clock::now();
-    // Reference kinematics: contact placements, CoM.
+    // Reference kinematics (contact placements), used by every stage below.
     forwardKinematics(m_, dref_, plan.q);
     updateFramePlacements(m_, dref_);
+    estimateState(plan, meas);
+    const auto t1 = clock::now();
     // 2. Estimation at the unsensed contacts in the plan.
     for (std::size_t i = 0; i < unsensed_.size(); ++i) {
       estActive_[i] = plan.contacts[unsensed_[i]].inContact;
@@ -301,6 +301,7 @@ class OnlineSystem {
       throw ModelError("OnlineSystem::step: the measurement's sizes do not match the model");
   }
 
+  /// Needs dref_'s frame placements at plan.q.
   void estimateState(const PlanSample& plan, const Measurement& meas) {
     const double dt = c_.dt;
     const double alpha = 1.0 - std::exp(-2.0 * M_PI * c_.accelCutoffHz * dt);
@@ -331,8 +332,6 @@ class OnlineSystem {
     q_.head<3>() = plan.q.head<3>();
     forwardKinematics(m_, d_, q_);
     updateFramePlacements(m_, d_);
-    forwardKinematics(m_, dref_, plan.q);
-    updateFramePlacements(m_, dref_);
     Vec3 shift = Vec3::Zero();
     int n = 0;
     for (std::size_t k = 0; k < m_.contacts.size(); ++k)
