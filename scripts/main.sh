@@ -3,7 +3,8 @@
 # against Simbody, then run the default co-simulation (sitting on a table for 10 s, firmware in the loop)
 # into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
 # scenarios under the online system into results/sitting_torque/ and results/sitting_push/; experiment A's
-# figure (results/sitting_push/push.png), push sweep (results/push_sweep/) and results/summary.{md,json}.
+# figure (results/sitting_push/push.png), push sweep (results/push_sweep/), experiment B's impact runs and
+# figure (results/impact/) and results/summary.{md,json}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -28,5 +29,7 @@ done
 echo "== experiment A (paper Fig. 5): figure, settling times, largest survived push"
 /usr/bin/python3 tools/experiments/push.py results/sitting_push
 /usr/bin/python3 tools/experiments/push_sweep.py build/release/sim/dmc-cosim scenarios/sitting_push.yaml results/push_sweep
+echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque control, five release heights"
+/usr/bin/python3 tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml results/impact
 echo "== results/summary.md"
 /usr/bin/python3 tools/experiments/summarize.py results

@@ -47,6 +47,10 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
   f.encoder_max_speed = 2.5 * f.dq_max;
   f.kp_max = 4000.0;
   f.kd_max = 200.0;
+  f.friction_comp_coulomb = p.frictionCompFraction * p.coulombFriction;
+  f.friction_comp_viscous = p.frictionCompFraction * p.viscousFriction;
+  f.friction_comp_band = p.frictionCompBand;
+  f.friction_comp_max = std::min(f.torque_max, p.frictionCompFraction * (p.coulombFriction + 2.0 * p.viscousFriction));
   // Encoder: the smallest power of two from 4096 counts per motor turn that resolves 5 urad at the joint
   // (the firmware's Q48 angle-per-count field holds at most 7.6 urad): 4096 for JAXON's 240:1 and more,
   // finer for the low-ratio finger and sensor joints.

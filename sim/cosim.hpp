@@ -30,6 +30,11 @@ struct CosimParams {
   std::uint64_t seed = 1;
   double coulombFriction = 2.0;      ///< Nm at each joint (gear)
   double viscousFriction = 1.0;      ///< Nm s/rad at each joint
+  /// The firmware's friction compensation is configured with this fraction of the gear friction (what an
+  /// identification would leave as a safe margin), a linear zone of `frictionCompBand` rad/s on the
+  /// Coulomb term, and a bound of the compensation at 2 rad/s. Active only when a command asks for it.
+  double frictionCompFraction = 0.8;
+  double frictionCompBand = 0.05;
   double adcNoiseCounts = 0.5;
   SensorNoise sensors;               ///< F/T and IMU noise
 };

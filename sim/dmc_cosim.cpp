@@ -1,18 +1,21 @@
-// dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S]: run a co-simulation scenario.
+// dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S] [--set KEY=VALUE ...]: run a co-simulation scenario.
 #include "run.hpp"
 
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace {
 int usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S]\n"
+               "usage: dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S] [--set KEY=VALUE ...]\n"
                "Runs a co-simulation scenario (YAML; default: %s) and writes a run folder with log.csv,\n"
-               "scenario.yaml (resolved) and summary.json (default folder: results/<scenario name>).\n",
+               "scenario.yaml (resolved) and summary.json (default folder: results/<scenario name>).\n"
+               "--set edits the scenario before it is read, e.g. --set bodies.0.release_angle=0.3 or\n"
+               "--set controller.friction_compensation=true (list items by index; repeatable).\n",
                DMC_DEFAULT_SCENARIO);
   return out == stdout ? 0 : 2;
 }
@@ -22,6 +25,7 @@ int main(int argc, char** argv) {
   std::string scenario = DMC_DEFAULT_SCENARIO, out;
   long long seed = -1;
   double duration = -1;
+  std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -31,6 +35,7 @@ int main(int argc, char** argv) {
     try {
       if (a == "--help" || a == "-h") return usage(stdout);
       else if (a == "--out") out = value();
+      else if (a == "--set") sets.push_back(value());
       else if (a == "--seed") { seed = std::stoll(value()); if (seed < 0) throw std::invalid_argument("seed"); }
       else if (a == "--duration") { duration = std::stod(value()); if (!(duration > 0)) throw std::invalid_argument("duration"); }
       else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "dmc-cosim: unknown option '%s'\n", a.c_str()); return usage(stderr); }
@@ -41,7 +46,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    dmc::sim::Scenario s = dmc::sim::loadScenario(scenario);
+    dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, sets);
     if (seed >= 0) { s.seed = static_cast<std::uint64_t>(seed); s.cosim.seed = s.seed; }
     if (duration > 0) s.duration = duration;
     if (out.empty()) out = "results/" + std::filesystem::path(scenario).stem().string();

@@ -21,7 +21,8 @@ class OnlineLayer : public WholeBodyLayer {
  public:
   OnlineLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const std::vector<std::string>& contacts,
               bool stabilize = true)
-      : plan_(staticPlan(m, q0, contacts)), sys_(m, config(m, q0, c, stabilize)) {
+      : plan_(staticPlan(m, q0, contacts)), sys_(m, config(m, q0, c, stabilize)),
+        frictionCompensation_(c.frictionCompensation) {
     sys_.reset(q0);
     const int na = m.numActuated();
     meas_.q = VecX::Zero(na);
@@ -47,6 +48,7 @@ class OnlineLayer : public WholeBodyLayer {
     for (std::size_t j = 0; j < cmd.size(); ++j) {
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = DMC_FW_MODE_CURRENT_TORQUE;
+      if (frictionCompensation_) cmd[j].flags = DMC_FW_FLAG_FRICTION_COMP;
       // Out-of-range values saturate in the conversion; the firmware bounds them again.
       dmc_fw_to_q(out[j].qRef, 24, &cmd[j].q_ref_q24);
       dmc_fw_to_q(out[j].dqRef, 16, &cmd[j].dq_ref_q16);
@@ -72,6 +74,7 @@ class OnlineLayer : public WholeBodyLayer {
   PlanSample plan_;
   OnlineSystem sys_;
   Measurement meas_;
+  bool frictionCompensation_;
 };
 
 }  // namespace dmc::sim
@@ -90,10 +93,13 @@ class ComplianceLayer : public WholeBodyLayer {
     forwardKinematics(m, d_, q0);
     updateFramePlacements(m, d_);
     for (std::size_t k = 0; k < m.contacts.size(); ++k) {
-      if (!plan_.contacts[k].inContact || !m.contacts[k].sensed()) continue;
+      bool free = false;
+      for (const auto& n : c.freeContacts) free = free || n == m.contacts[k].name;
+      if (!m.contacts[k].sensed() || !(plan_.contacts[k].inContact || free)) continue;
+      // A free contact (one that may be hit) is held at zero force: it yields to whatever pushes it.
       const SE3& X = d_.oMf[m.contacts[k].frame];
       ee_.push_back({static_cast<int>(k), DampingControl(dcc), EndEffectorOffset(m, m.contacts[k].frame),
-                     X.R * plan_.contacts[k].wrench.head<3>()});
+                     plan_.contacts[k].inContact ? Vec3(X.R * plan_.contacts[k].wrench.head<3>()) : Vec3::Zero()});
     }
   }
 

@@ -44,7 +44,8 @@ Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams&
     SimTK::Body::Rigid bob(SimTK::MassProperties(pp.mass, toSim(Vec3(down * pp.length)),
                                                  SimTK::UnitInertia::sphere(pp.radius) * pp.mass +
                                                      SimTK::Inertia(toSim(Vec3(down * pp.length)), pp.mass)));
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(pp.radius), material(scene.environmentMaterial));
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(pp.radius),
+                               material(pp.material ? *pp.material : scene.environmentMaterial));
     bob.addContactSurface(SimTK::Transform(toSim(Vec3(down * pp.length))), surf);
     SimTK::MobilizedBody::Pin pin(tree_->matter.updGround(), toSim(SE3(R, pp.pivot)), bob, SimTK::Transform());
     pendulum_.push_back(pin.getMobilizedBodyIndex());
@@ -75,7 +76,19 @@ Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams&
 
 void Plant::attachContactGeometry(const SceneParams& scene) {
   const SimTK::ContactCliqueId robot = SimTK::ContactSurface::createNewContactClique();  // no self-contact
+  // Ground and table: a clique of their own only so that sensor planes (which join it) ignore them.
+  const SimTK::ContactCliqueId environment = SimTK::ContactSurface::createNewContactClique();
   const SimTK::ContactMaterial robotMat = material(scene.robotMaterial);
+  std::vector<bool> planeOnSensor(model_.forceSensors.size(), false);
+  for (const SensorPlane& sp : scene.sensorPlanes) {
+    Index s = -1;
+    for (std::size_t k = 0; k < model_.forceSensors.size(); ++k)
+      if (model_.forceSensors[k].name == sp.sensor) s = static_cast<Index>(k);
+    if (s < 0) throw std::invalid_argument("sensor plane: the robot has no force sensor '" + sp.sensor + "'");
+    if (!(sp.radius > 0) || !(sp.outward.norm() > 1e-9))
+      throw std::invalid_argument("sensor plane on '" + sp.sensor + "': radius and outward must be non-zero");
+    planeOnSensor[static_cast<std::size_t>(s)] = true;
+  }
   // Massless sensor plates on welds (a weld adds no degree of freedom, so a massless body is allowed).
   for (const ForceSensor& fs : model_.forceSensors) {
     const Frame& fr = model_.frames[fs.frame];
@@ -93,6 +106,7 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     X.p = sp.center;
     if (group < static_cast<int>(model_.contacts.size()) && model_.contacts[group].sensed()) {
       const Index s = model_.contacts[group].sensor;
+      if (planeOnSensor[static_cast<std::size_t>(s)]) continue;  // the hand is removed: its plane only
       mi = plates_[s];
       X = model_.frames[model_.forceSensors[s].frame].placement.inverse() * X;
     }
@@ -104,14 +118,34 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     surfaceMobod_.push_back(static_cast<int>(mi));
     surfaceOrdinal_.push_back(ordinal);
   }
+  for (const SensorPlane& sp : scene.sensorPlanes) {
+    std::size_t s = 0;
+    while (model_.forceSensors[s].name != sp.sensor) ++s;
+    SimTK::MobilizedBody& plate = tree_->matter.updMobilizedBody(plates_[s]);
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
+    surf.joinClique(robot);
+    surf.joinClique(environment);
+    // Centre on the inward normal, so the surface passes through the sensor origin.
+    const int ordinal =
+        plate.updBody().addContactSurface(SimTK::Transform(toSim(Vec3(-sp.radius * sp.outward.normalized()))), surf);
+    // Its truth is that of the sensor's contact (or "other" when no contact names the sensor).
+    int group = static_cast<int>(model_.contacts.size());
+    for (std::size_t c = 0; c < model_.contacts.size(); ++c)
+      if (model_.contacts[c].sensor == static_cast<Index>(s)) group = static_cast<int>(c);
+    sphereGroup_.push_back(group);
+    surfaceMobod_.push_back(static_cast<int>(plates_[s]));
+    surfaceOrdinal_.push_back(ordinal);
+  }
   surfaceIndex_.resize(sphereGroup_.size());
   const SimTK::ContactMaterial envMat = material(scene.environmentMaterial);
   SimTK::Body& ground = tree_->matter.updGround().updBody();
   if (scene.ground) {
     // Simbody's half-space is x >= 0 with outward normal -x; rotate it so the solid is z <= groundHeight.
+    SimTK::ContactSurface half(SimTK::ContactGeometry::HalfSpace(), envMat);
+    half.joinClique(environment);
     ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),
                                               SimTK::Vec3(0, 0, scene.groundHeight)),
-                             SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), envMat));
+                             half);
   }
   if (scene.table.enabled) {
     // Simbody 3.7 has no sphere-brick tracker: the table is a triangle mesh of a brick.
@@ -119,9 +153,9 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     const int resolution = static_cast<int>(half.maxCoeff() / scene.table.meshEdgeLength + 0.5);
     const SimTK::PolygonalMesh mesh = SimTK::PolygonalMesh::createBrickMesh(toSim(half), resolution);
     const Vec3 centre = scene.table.topCenter - Vec3(0, 0, half.z());
-    ground.addContactSurface(SimTK::Transform(toSim(centre)),
-                             SimTK::ContactSurface(SimTK::ContactGeometry::TriangleMesh(mesh), envMat,
-                                                   scene.table.layerThickness));
+    SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(mesh), envMat, scene.table.layerThickness);
+    top.joinClique(environment);
+    ground.addContactSurface(SimTK::Transform(toSim(centre)), top);
   }
 }
 

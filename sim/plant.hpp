@@ -25,6 +25,7 @@
 #include <Eigen/Cholesky>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,19 @@ struct PendulumParams {
   Vec3 axis = Vec3::UnitY();    ///< swing axis, world
   double releaseAngle = 0.0;    ///< rad, about `axis` from straight down
   double releaseTime = 0.0;     ///< s
+  /// Surface of the mass (a padded weight is much softer than the table); unset: the environment's.
+  std::optional<ContactMaterialParams> material;
+};
+
+/// A force sensor's bare plane as the contact surface (the impact experiment removes the hand, as in the
+/// paper): the contact spheres on that sensor's plate are dropped and replaced by one sphere of `radius`
+/// tangent to the sensor plane at the sensor origin -- flat to 1.25 mm over +-5 cm for the default 1 m.
+/// It touches only bodies that are neither the robot nor the ground/table (the pendulums), so an arm
+/// swinging past the table cannot catch it.
+struct SensorPlane {
+  std::string sensor;                      ///< force-sensor name
+  double radius = 1.0;                     ///< m
+  Vec3 outward = Vec3(0.0, 0.0, -1.0);     ///< plane normal out of the robot, sensor axes
 };
 
 struct SceneParams {
@@ -82,6 +96,7 @@ struct SceneParams {
   double transitionVelocity = 0.01;  ///< m/s, Stribeck stiction-to-sliding transition
   std::vector<Disturbance> disturbances;
   std::vector<PendulumParams> pendulums;
+  std::vector<SensorPlane> sensorPlanes;
 };
 
 /// What an IMU would read if it were perfect (IMU frame axes).

@@ -219,20 +219,83 @@ class FrameLogger : public WholeBodyLayer {
 
 }  // namespace
 
+VecX initialConfiguration(const Model& m, const Scenario& s) {
+  VecX q = sittingConfiguration(m, s.scene.table);
+  for (const auto& [joint, angle] : s.initialJoints) {
+    const std::string where = s.path + ": initial_joints." + joint + ": ";
+    Index b = -1;
+    for (Index k = 1; k < m.nbodies; ++k)
+      if (m.jointNames[k] == joint) b = k;
+    if (b < 0 || m.jointNv[b] != 1) throw ModelError(where + "the robot has no one-degree-of-freedom joint of that name");
+    const Index iq = m.idxQ[b];
+    if (!std::isfinite(angle) || angle < m.lowerPositionLimit[iq] || angle > m.upperPositionLimit[iq])
+      throw ModelError(where + std::to_string(angle) + " rad is outside the joint's range [" +
+                       std::to_string(m.lowerPositionLimit[iq]) + ", " + std::to_string(m.upperPositionLimit[iq]) + "]");
+    q[iq] = angle;
+  }
+  return q;
+}
+
+Scenario resolvePendulumAims(const Model& m, const Scenario& s, const VecX& q0) {
+  Scenario r = s;
+  Data d(m);
+  forwardKinematics(m, d, q0);
+  updateFramePlacements(m, d);
+  for (std::size_t k = 0; k < r.scene.pendulums.size() && k < r.pendulumAim.size(); ++k) {
+    if (r.pendulumAim[k].empty()) continue;
+    const std::string where = s.path + ": bodies[" + std::to_string(k) + "].aim: ";
+    Index sensor = -1;
+    for (std::size_t i = 0; i < m.forceSensors.size(); ++i)
+      if (m.forceSensors[i].name == r.pendulumAim[k]) sensor = static_cast<Index>(i);
+    if (sensor < 0) throw ModelError(where + "the robot has no force sensor '" + r.pendulumAim[k] + "'");
+    Vec3 outward(0, 0, -1);  // the sensor plane's outward normal, sensor axes
+    for (const SensorPlane& sp : r.scene.sensorPlanes)
+      if (sp.sensor == r.pendulumAim[k]) outward = sp.outward.normalized();
+    const SE3& X = d.oMf[m.forceSensors[sensor].frame];
+    const Vec3 n = X.R * outward;
+    // The mass meets the plane moving horizontally: the plane must face (nearly) sideways.
+    const Vec3 nh(n.x(), n.y(), 0.0);
+    if (nh.norm() < std::cos(M_PI / 18))
+      throw ModelError(where + "the sensor plane faces " + std::to_string(std::asin(std::min(1.0, std::abs(n.z()))) * 180 / M_PI) +
+                       " degrees off the horizontal at the initial posture (at most 10 for a pendulum strike)");
+    PendulumParams& p = r.scene.pendulums[k];
+    const Vec3 nu = nh.normalized();
+    p.pivot = X.p + p.radius * nu + Vec3(0, 0, p.length);
+    p.axis = nu.cross(Vec3::UnitZ());  // a positive release angle puts the mass on the outward side
+    r.pendulumAim[k].clear();
+  }
+  return r;
+}
+
 RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress) {
   const Model model = urdf::loadRobot(s.robot);
   const std::string urdfPath = urdf::resolveUrdfPath(s.robot);
-  Cosim cs(model, urdfPath, s.scene, s.cosim);
-  const VecX q0 = sittingConfiguration(model, s.scene.table);
-  cs.reset(q0, VecX::Zero(model.nv));
-  for (const auto* list : {&s.controller.contacts, &s.controller.zmpHeightContacts})
+  const std::pair<const std::vector<std::string>*, const char*> lists[] = {
+      {&s.controller.contacts, "contacts"}, {&s.controller.zmpHeightContacts, "zmp_height_contacts"},
+      {&s.controller.freeContacts, "free_contacts"}};
+  for (const auto& [list, key] : lists)
     for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string where = s.path + ": controller." + key + "[" + std::to_string(i) + "]: ";
+      if (!model.hasFrame((*list)[i])) throw ModelError(where + "the robot has no contact '" + (*list)[i] + "'");
       bool known = false;
-      for (const auto& c : model.contacts) known = known || c.name == (*list)[i];
-      if (!known)
-        throw ModelError(s.path + ": controller." + (list == &s.controller.contacts ? "contacts" : "zmp_height_contacts") +
-                         "[" + std::to_string(i) + "]: the robot has no contact '" + (*list)[i] + "'");
+      for (const auto& c : model.contacts)
+        if (c.name == (*list)[i]) {
+          known = true;
+          if (list == &s.controller.freeContacts && !c.sensed()) throw ModelError(where + "'" + c.name + "' has no force sensor");
+        }
+      if (!known) throw ModelError(where + "the robot has no contact '" + (*list)[i] + "'");
     }
+  for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
+    bool known = false;
+    for (const auto& fs : model.forceSensors) known = known || fs.name == s.scene.sensorPlanes[i].sensor;
+    if (!known)
+      throw ModelError(s.path + ": scene.sensor_planes[" + std::to_string(i) + "].sensor: the robot has no force sensor '" +
+                       s.scene.sensorPlanes[i].sensor + "'");
+  }
+  const VecX q0 = initialConfiguration(model, s);
+  const Scenario resolved = resolvePendulumAims(model, s, q0);
+  Cosim cs(model, urdfPath, resolved.scene, resolved.cosim);
+  cs.reset(q0, VecX::Zero(model.nv));
   std::unique_ptr<WholeBodyLayer> layer;
   const OnlineLayer* online = nullptr;
   if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {
@@ -246,7 +309,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   }
 
   std::filesystem::create_directories(outDir);
-  std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(s);
+  std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(resolved);
   FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv", s.metricsStart);
 
   RunSummary r;
@@ -255,8 +318,19 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   VecX q, v;
   int shown = -1;
   const auto start = std::chrono::steady_clock::now();
+  // Impact runs: the peak of each sensor's true wrench at every mechanical step (the 500 Hz log would cut
+  // the top off a peak a few milliseconds wide).
+  const bool peaks = !s.scene.pendulums.empty();
+  std::vector<double> peakFz(model.forceSensors.size(), 0.0), peakF(model.forceSensors.size(), 0.0);
   for (long k = 0; k < steps; ++k) {
     cs.step(logger);
+    if (peaks) {
+      const std::vector<Vec6>& w = cs.plant().forceSensorWrenches();
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        peakFz[i] = std::max(peakFz[i], w[i][2]);
+        peakF[i] = std::max(peakF[i], w[i].head<3>().norm());
+      }
+    }
     cs.plant().getState(q, v);
     // Fell: the pelvis dropped 15 cm or tilted more than 45 degrees.
     const Quat Q(q[6], q[3], q[4], q[5]);
@@ -295,6 +369,13 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   for (std::size_t c = 0; c < r.meanFz.size(); ++c)
     js << (c ? "," : "") << "\n    \"" << r.meanFz[c].first << "\": {\"mean_fz_N\": " << r.meanFz[c].second << "}";
   js << "\n  }";
+  if (peaks) {
+    js << ",\n  \"force_sensors\": {";
+    for (std::size_t i = 0; i < peakFz.size(); ++i)
+      js << (i ? "," : "") << "\n    \"" << model.forceSensors[i].name << "\": {\"peak_fz_N\": " << peakFz[i]
+         << ", \"peak_force_N\": " << peakF[i] << "}";
+    js << "\n  }";
+  }
   if (online) {
     auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string("null"); };
     js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << num(r.estimationThighFzRms) << "},\n  \"zmp\": {\"tracking_rms_m\": "

@@ -22,6 +22,12 @@ struct RunSummary {
   double zmpTrackingRms = NAN;        ///< RMS of measured - modified ZMP (horizontal), m
 };
 
+/// The scenario's initial posture with its initial_joints applied (names and ranges checked: ModelError
+/// naming the file and the key).
+VecX initialConfiguration(const Model& m, const Scenario& s);
+/// A copy of `s` whose aimed pendulums have their pivot and axis computed for the posture q0.
+Scenario resolvePendulumAims(const Model& m, const Scenario& s, const VecX& q0);
+
 /// Runs the scenario; writes the run folder (created if needed). `progress`: a progress bar on stderr.
 RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress);
 

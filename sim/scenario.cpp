@@ -2,6 +2,7 @@
 
 #include "../src/config/yaml_reader.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <utility>
@@ -30,12 +31,55 @@ int positiveInt(const Yaml& y) {
   return static_cast<int>(v);
 }
 
+bool boolean(const Yaml& y) {
+  const std::string v = y.str();
+  if (v != "true" && v != "false") y.fail("must be true or false");
+  return v == "true";
+}
+
+// Recursion, not a walking YAML::Node variable: assigning to a yaml-cpp node handle rewrites the node.
+void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t i, const YAML::Node& value,
+             const std::string& edit) {
+  const std::string& k = keys[i];
+  if (node.IsSequence()) {
+    char* end = nullptr;
+    const long idx = std::strtol(k.c_str(), &end, 10);
+    if (k.empty() || *end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= node.size())
+      throw ModelError("--set " + edit + ": '" + k + "' is not an item of that list (it has " +
+                       std::to_string(node.size()) + ")");
+    if (i + 1 == keys.size()) node[static_cast<std::size_t>(idx)] = value;
+    else setPath(node[static_cast<std::size_t>(idx)], keys, i + 1, value, edit);
+    return;
+  }
+  if (!node.IsMap() && !node.IsNull()) throw ModelError("--set " + edit + ": '" + k + "' is below a plain value");
+  if (i + 1 == keys.size()) node[k] = value;
+  else setPath(node[k], keys, i + 1, value, edit);
+}
+
 }  // namespace
 
-Scenario loadScenario(const std::string& path) {
-  const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
-  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "scene", "timing", "actuators", "sensors",
-                "controller", "disturbances", "bodies", "metrics"});
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = config::parseYamlFile(path, config::readTextFile(path));
+  for (const std::string& edit : overrides) {
+    const std::size_t eq = edit.find('=');
+    if (eq == std::string::npos || eq == 0) throw ModelError("--set " + edit + ": expected KEY.PATH=VALUE");
+    std::vector<std::string> keys;
+    std::stringstream ks(edit.substr(0, eq));
+    for (std::string k; std::getline(ks, k, '.');) {
+      if (k.empty()) throw ModelError("--set " + edit + ": empty key in the path");
+      keys.push_back(k);
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(edit.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ModelError("--set " + edit + ": the value is not YAML: " + e.msg);
+    }
+    setPath(root, keys, 0, value, edit);
+  }
+  const Yaml top(root, overrides.empty() ? path : path + " (with --set edits)");
+  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
+                "actuators", "sensors", "controller", "disturbances", "bodies", "metrics"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Scenario s;
   s.path = path;
@@ -52,9 +96,26 @@ Scenario loadScenario(const std::string& path) {
     s.initialPosture = top.child("initial_posture").str();
     if (s.initialPosture != "sitting") top.child("initial_posture").fail("unknown posture (known: sitting)");
   }
+  if (top.has("initial_joints"))  // names are checked against the robot when the run starts
+    top.child("initial_joints").forEachMapItem(
+        [&](const std::string& k, const Yaml& y) { s.initialJoints.emplace_back(k, y.num()); });
   if (top.has("scene")) {
     const Yaml sc = top.child("scene");
-    sc.allowOnly({"ground", "ground_height", "table", "robot_material", "environment_material", "transition_velocity"});
+    sc.allowOnly({"ground", "ground_height", "table", "robot_material", "environment_material", "transition_velocity",
+                  "sensor_planes"});
+    if (sc.has("sensor_planes"))
+      sc.child("sensor_planes").forEachListItem([&](const Yaml& y) {
+        y.allowOnly({"sensor", "radius", "outward"});
+        SensorPlane p;
+        p.sensor = y.child("sensor").str();
+        if (y.has("radius")) p.radius = y.child("radius").positive();
+        if (y.has("outward")) {
+          p.outward = y.child("outward").vec3();
+          if (!(p.outward.norm() > 1e-9)) y.child("outward").fail("must not be zero");
+          p.outward.normalize();
+        }
+        s.scene.sensorPlanes.push_back(p);
+      });
     if (sc.has("ground")) {
       const std::string g = sc.child("ground").str();
       if (g != "true" && g != "false") sc.child("ground").fail("must be true or false");
@@ -91,7 +152,14 @@ Scenario loadScenario(const std::string& path) {
   }
   if (top.has("actuators")) {
     const Yaml a = top.child("actuators");
-    a.allowOnly({"coulomb_friction", "viscous_friction", "adc_noise_counts"});
+    a.allowOnly({"coulomb_friction", "viscous_friction", "adc_noise_counts", "friction_comp_fraction",
+                 "friction_comp_band_radps"});
+    if (a.has("friction_comp_fraction")) {
+      s.cosim.frictionCompFraction = a.child("friction_comp_fraction").num();
+      if (!(s.cosim.frictionCompFraction >= 0 && s.cosim.frictionCompFraction <= 1.0))
+        a.child("friction_comp_fraction").fail("must be in [0, 1] (more than the friction drives the joint)");
+    }
+    if (a.has("friction_comp_band_radps")) s.cosim.frictionCompBand = a.child("friction_comp_band_radps").positive();
     if (a.has("coulomb_friction")) s.cosim.coulombFriction = a.child("coulomb_friction").num();
     if (a.has("viscous_friction")) s.cosim.viscousFriction = a.child("viscous_friction").num();
     if (a.has("adc_noise_counts")) s.cosim.adcNoiseCounts = a.child("adc_noise_counts").num();
@@ -121,14 +189,22 @@ Scenario loadScenario(const std::string& path) {
   }
   if (top.has("bodies")) {
     top.child("bodies").forEachListItem([&](const Yaml& y) {
-      y.allowOnly({"name", "type", "mass", "radius", "pivot", "length", "axis", "release_angle", "release_time"});
+      y.allowOnly({"name", "type", "mass", "radius", "pivot", "aim", "length", "axis", "release_angle", "release_time",
+                   "material"});
       const std::string type = y.child("type").str();
       if (type != "pendulum") y.child("type").fail("unknown body type '" + type + "' (known: pendulum)");
       PendulumParams p;
       p.name = y.child("name").str();
       p.mass = y.child("mass").positive();
       p.radius = y.child("radius").positive();
-      p.pivot = y.child("pivot").vec3();
+      if (y.has("aim") == y.has("pivot")) y.fail("give either pivot (world, m) or aim (a force sensor), not both");
+      if (y.has("aim") && y.has("axis")) y.child("axis").fail("an aimed pendulum's axis follows from the sensor plane");
+      s.pendulumAim.push_back(y.has("aim") ? y.child("aim").str() : std::string());
+      if (y.has("pivot")) p.pivot = y.child("pivot").vec3();
+      if (y.has("material")) {
+        p.material = s.scene.environmentMaterial;
+        readMaterial(y.child("material"), *p.material);
+      }
       p.length = y.child("length").positive();
       if (p.length <= p.radius) y.child("length").fail("must exceed the radius");
       if (y.has("axis")) {
@@ -160,7 +236,10 @@ Scenario loadScenario(const std::string& path) {
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
     c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
-                 "fz_min", "zmp_height_contacts"});
+                 "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation"});
+    if (c.has("free_contacts"))
+      c.child("free_contacts").forEachListItem([&](const Yaml& y) { s.controller.freeContacts.push_back(y.str()); });
+    if (c.has("friction_compensation")) s.controller.frictionCompensation = boolean(c.child("friction_compensation"));
     if (c.has("friction")) s.controller.friction = c.child("friction").positive();
     if (c.has("fz_min")) {
       s.controller.fzMin = c.child("fz_min").num();
@@ -206,7 +285,11 @@ std::string resolvedScenarioYaml(const Scenario& s) {
       << ", dynamic_friction: " << m.dynamicFriction << ", viscous_friction: " << m.viscousFriction << "}";
   };
   o << "# resolved from " << s.path << "\nformat: 1\nrobot: " << std::filesystem::absolute(s.robot).string()
-    << "\nduration: " << s.duration << "\nseed: " << s.seed << "\ninitial_posture: " << s.initialPosture << "\nscene:\n"
+    << "\nduration: " << s.duration << "\nseed: " << s.seed << "\ninitial_posture: " << s.initialPosture
+    << "\ninitial_joints: {";
+  for (std::size_t i = 0; i < s.initialJoints.size(); ++i)
+    o << (i ? ", " : "") << s.initialJoints[i].first << ": " << s.initialJoints[i].second;
+  o << "}\nscene:\n"
     << "  ground: " << (s.scene.ground ? "true" : "false") << "\n  ground_height: " << s.scene.groundHeight
     << "\n  transition_velocity: " << s.scene.transitionVelocity << "\n  table: {enabled: "
     << (s.scene.table.enabled ? "true" : "false") << ", top_center: ";
@@ -218,6 +301,14 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   mat(s.scene.robotMaterial);
   o << "\n  environment_material: ";
   mat(s.scene.environmentMaterial);
+  o << "\n  sensor_planes: [";
+  for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
+    o << (i ? ", " : "") << "{sensor: " << s.scene.sensorPlanes[i].sensor << ", radius: " << s.scene.sensorPlanes[i].radius
+      << ", outward: ";
+    v3(s.scene.sensorPlanes[i].outward);
+    o << "}";
+  }
+  o << "]";
   o << "\nmetrics: {start_s: " << s.metricsStart << "}";
   o << "\ndisturbances:" << (s.scene.disturbances.empty() ? " []" : "");
   for (const auto& d : s.scene.disturbances) {
@@ -228,17 +319,29 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     o << ", start: " << d.start << ", duration: " << d.duration << "}";
   }
   o << "\nbodies:" << (s.scene.pendulums.empty() ? " []" : "");
-  for (const auto& p : s.scene.pendulums) {
-    o << "\n  - {name: " << p.name << ", type: pendulum, mass: " << p.mass << ", radius: " << p.radius << ", pivot: ";
-    v3(p.pivot);
-    o << ", length: " << p.length << ", axis: ";
-    v3(p.axis);
+  for (std::size_t k = 0; k < s.scene.pendulums.size(); ++k) {
+    const PendulumParams& p = s.scene.pendulums[k];
+    o << "\n  - {name: " << p.name << ", type: pendulum, mass: " << p.mass << ", radius: " << p.radius;
+    if (k < s.pendulumAim.size() && !s.pendulumAim[k].empty()) {
+      o << ", aim: " << s.pendulumAim[k];
+    } else {
+      o << ", pivot: ";
+      v3(p.pivot);
+      o << ", axis: ";
+      v3(p.axis);
+    }
+    o << ", length: " << p.length;
+    if (p.material) {
+      o << ", material: ";
+      mat(*p.material);
+    }
     o << ", release_angle: " << p.releaseAngle << ", release_time: " << p.releaseTime << "}";
   }
   o << "\ntiming: {tick_rate: " << s.cosim.tickRate << ", ticks_per_mechanical_step: " << s.cosim.ticksPerMechanicalStep
     << ", ticks_per_frame: " << s.cosim.ticksPerFrame << ", command_latency_ticks: " << s.cosim.commandLatencyTicks
     << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction
-    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << "}\nsensors: {force_noise_N: " << s.cosim.sensors.forceN
+    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << ", friction_comp_fraction: " << s.cosim.frictionCompFraction
+    << ", friction_comp_band_radps: " << s.cosim.frictionCompBand << "}\nsensors: {force_noise_N: " << s.cosim.sensors.forceN
     << ", moment_noise_Nm: " << s.cosim.sensors.momentNm << ", force_bias_N: " << s.cosim.sensors.forceBiasN
     << ", moment_bias_Nm: " << s.cosim.sensors.momentBiasNm << ", accel_noise_mps2: " << s.cosim.sensors.accelMps2
     << ", accel_bias_mps2: " << s.cosim.sensors.accelBiasMps2 << ", gyro_noise_radps: " << s.cosim.sensors.gyroRadps
@@ -255,7 +358,9 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     << ", fz_min: " << s.controller.fzMin << ", zmp_height_contacts: [";
   for (std::size_t i = 0; i < s.controller.zmpHeightContacts.size(); ++i)
     o << (i ? ", " : "") << s.controller.zmpHeightContacts[i];
-  o << "]}\n";
+  o << "], free_contacts: [";
+  for (std::size_t i = 0; i < s.controller.freeContacts.size(); ++i) o << (i ? ", " : "") << s.controller.freeContacts[i];
+  o << "], friction_compensation: " << (s.controller.frictionCompensation ? "true" : "false") << "}\n";
   return o.str();
 }
 

@@ -28,6 +28,11 @@ struct ControllerSettings {
   double dampingRatio = 0.8;
   double kpMax = 4000.0;  ///< A/rad
   double kdMax = 200.0;   ///< A/(rad/s)
+  /// Sensed contacts outside the support that may be hit (the impact experiment's hand). Mode
+  /// "compliance" puts them under its damping control with a zero force target.
+  std::vector<std::string> freeContacts;
+  /// CURRENT_TORQUE: the firmware adds its gear-friction feed-forward (dmc_fw friction compensation).
+  bool frictionCompensation = false;
 };
 
 struct Scenario {
@@ -41,9 +46,17 @@ struct Scenario {
   ControllerSettings controller;
   /// summary.json's estimation and ZMP statistics start here (after the landing transient), s.
   double metricsStart = 1.0;
+  /// Joint angles set on top of the named posture (rad), in file order.
+  std::vector<std::pair<std::string, double>> initialJoints;
+  /// Per pendulum: the force sensor it is aimed at ("" when its pivot is given). Aiming places the pivot
+  /// and swing axis so that the mass, at the lowest point of its swing, touches the sensor plane at the
+  /// sensor origin moving along the plane's inward normal, for the initial posture.
+  std::vector<std::string> pendulumAim;
 };
 
-Scenario loadScenario(const std::string& path);
+/// `overrides` are "key.path=value" edits applied to the file's YAML before it is read, e.g.
+/// "bodies.0.release_angle=0.3" (list items by index); a path through a missing list item is an error.
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 /// The scenario with every value explicit (what a run used), as YAML.
 std::string resolvedScenarioYaml(const Scenario& s);
 

@@ -6,7 +6,11 @@
 
 #include <dmc/static_plan.hpp>
 
+#include <dmc/forward_kinematics.hpp>
+
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 using namespace dmc;
 
@@ -195,4 +199,137 @@ TEST(Scenario, AnUnknownPlannedContactIsAnErrorNamingTheKey) {
     EXPECT_NE(msg.find("controller.contacts[4]"), std::string::npos) << msg;
     EXPECT_NE(msg.find("tail"), std::string::npos) << msg;
   }
+}
+
+// --- Experiment B's pieces: --set edits, initial joints, sensor planes, aimed pendulums --------------------
+
+TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
+  const std::string impact = test::sourcePath("scenarios/impact.yaml");
+  const sim::Scenario s = sim::loadScenario(
+      impact, {"bodies.0.release_angle=0.25", "controller.friction_compensation=true", "controller.mode=compliance",
+               "actuators.coulomb_friction=3"});
+  ASSERT_EQ(s.scene.pendulums.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.scene.pendulums[0].releaseAngle, 0.25);
+  EXPECT_TRUE(s.controller.frictionCompensation);
+  EXPECT_TRUE(s.controller.compliance);
+  EXPECT_DOUBLE_EQ(s.cosim.coulombFriction, 3.0);
+  const sim::Scenario plain = sim::loadScenario(impact);
+  EXPECT_DOUBLE_EQ(plain.scene.pendulums[0].releaseAngle, 0.4);  // the file itself is untouched
+  EXPECT_FALSE(plain.controller.frictionCompensation);
+  auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) {
+    try {
+      sim::loadScenario(impact, {edit});
+      ADD_FAILURE() << edit << " loaded";
+    } catch (const ModelError& e) {
+      for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  expectError("bodies.3.mass=1", {"--set bodies.3.mass=1", "not an item", "has 1"});
+  expectError("controller.mode.x=1", {"below a plain value"});
+  expectError("duration", {"KEY.PATH=VALUE"});
+  expectError("duration=-2", {"impact.yaml", "duration", "> 0"});       // then read like the file
+  expectError("controller.colour=red", {"controller.colour", "unknown key"});
+  expectError("bodies.0.material.stiffness=[1", {"not YAML"});
+}
+
+TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
+  const std::string text = readAll(test::sourcePath("scenarios/impact.yaml"));
+  auto runError = [&](const std::string& name, const std::string& edited, const std::vector<std::string>& parts) {
+    const std::string p = writeScenario(name, edited);
+    try {
+      sim::Scenario s = sim::loadScenario(p);
+      s.duration = 0.01;
+      sim::runScenario(s, test::sourcePath("build/test_runs/" + name), false);
+      ADD_FAILURE() << name << " ran";
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  runError("no_joint.yaml", replaced(text, "LARM_JOINT7: 0.0", "LARM_JOINT9: 0.0"), {"initial_joints.LARM_JOINT9"});
+  runError("joint_range.yaml", replaced(text, "LARM_JOINT4: -0.9708", "LARM_JOINT4: 1.5"), {"initial_joints.LARM_JOINT4", "range"});
+  runError("no_sensor_plane.yaml", replaced(text, "sensor_planes: [{sensor: lhsensor", "sensor_planes: [{sensor: lhand"),
+           {"scene.sensor_planes[0].sensor", "lhand"});
+  runError("no_aim.yaml", replaced(text, "aim: lhsensor", "aim: lfsensorx"), {"bodies[0].aim", "lfsensorx"});
+  // The arm left on the table: the sensor plane faces down, no pendulum can strike it at its lowest point.
+  runError("plane_down.yaml", replaced(text, "LARM_JOINT1: -0.6, LARM_JOINT4: -0.9708, ", ""), {"bodies[0].aim", "horizontal"});
+  runError("not_sensed.yaml", replaced(text, "free_contacts: [larm_palm]", "free_contacts: [lleg_thigh_back]"),
+           {"controller.free_contacts[0]", "no force sensor"});
+  expectScenarioError("aim_and_pivot.yaml", replaced(text, "aim: lhsensor", "aim: lhsensor, pivot: [0, 0, 2]"), {"bodies[0]", "either"});
+}
+
+TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), {"controller.mode=compliance"});
+  const Model m = urdf::loadRobot(s.robot);
+  const VecX q0 = sim::initialConfiguration(m, s);
+  const sim::Scenario r = sim::resolvePendulumAims(m, s, q0);
+  Data d(m);
+  forwardKinematics(m, d, q0);
+  updateFramePlacements(m, d);
+  const SE3& S = d.oMf[m.forceSensors[m.forceSensorId("lhsensor")].frame];
+  const sim::PendulumParams& p = r.scene.pendulums[0];
+  const Vec3 n = S.R * Vec3(0, 0, -1);  // the plane's outward normal (level in this posture)
+  const Vec3 lowest = p.pivot - Vec3(0, 0, p.length);
+  EXPECT_NEAR((lowest - (S.p + p.radius * n)).norm(), 0.0, 1e-3 * p.radius);  // touching at the sensor origin
+  EXPECT_NEAR(p.axis.dot(n), 0.0, 1e-12);
+  EXPECT_NEAR(p.axis.z(), 0.0, 1e-12);
+  // A positive release angle holds the weight on the outward side: it swings into the plane.
+  const Vec3 held = Eigen::AngleAxisd(p.releaseAngle, p.axis.normalized()) * Vec3(0, 0, -p.length);
+  EXPECT_GT(held.dot(n), 0.3 * p.length);
+
+  s.duration = 2.3;
+  const std::string out = test::sourcePath("build/test_runs/impact_compliance");
+  const sim::RunSummary run = sim::runScenario(s, out, false);
+  EXPECT_FALSE(run.fell);
+  // The log: before the release, the plane (a 1 m sphere reaching through the table and the robot) carries
+  // nothing -- it touches only the weight; at the strike, the F/T sensor reads the plane's true contact.
+  std::ifstream in(out + "/log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
+  auto col = [&](const std::string& c) { return static_cast<std::size_t>(std::find(head.begin(), head.end(), c) - head.begin()); };
+  const std::size_t t = col("t_s"), fz = col("lhsensor_fz_true_N"), fx = col("lhsensor_fx_true_N"), fy = col("lhsensor_fy_true_N"),
+                    cx = col("larm_palm_fx_true_N"), cy = col("larm_palm_fy_true_N"), cz = col("larm_palm_fz_true_N");
+  ASSERT_LT(cz, head.size());
+  double restMax = 0, strikeMax = 0, mismatch = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::stod(line));
+    const double sensor = Vec3(v[fx], v[fy], v[fz]).norm(), truth = Vec3(v[cx], v[cy], v[cz]).norm();
+    if (v[t] < 1.5) restMax = std::max(restMax, sensor);
+    strikeMax = std::max(strikeMax, v[fz]);
+    mismatch = std::max(mismatch, std::abs(sensor - truth));
+  }
+  EXPECT_LT(restMax, 1e-6);
+  EXPECT_GT(strikeMax, 200.0);
+  EXPECT_LT(mismatch, 1e-6 * strikeMax + 1e-9);
+  const std::string summary = readAll(out + "/summary.json");
+  EXPECT_NE(summary.find("\"lhsensor\": {\"peak_fz_N\""), std::string::npos);
+}
+
+// Experiment B's claim at one height, from the same initial state: current-based torque control lowers the
+// peak hand force against stiff joints + compliance control, and the firmware's friction compensation
+// lowers it further.
+TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
+  auto peak = [](const std::vector<std::string>& edits, const std::string& name) {
+    std::vector<std::string> e = edits;
+    e.push_back("duration=2.3");
+    const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), e);
+    const std::string out = test::sourcePath("build/test_runs/" + name);
+    EXPECT_FALSE(sim::runScenario(s, out, false).fell) << name;
+    const std::string j = readAll(out + "/summary.json");
+    const auto at = j.find("\"lhsensor\": {\"peak_fz_N\": ");
+    EXPECT_NE(at, std::string::npos);
+    return at == std::string::npos ? 0.0 : std::stod(j.substr(at + 26));
+  };
+  const double compliance = peak({"controller.mode=compliance", "controller.bandwidth_hz=8", "controller.damping_ratio=0.8"},
+                                 "impact_c");
+  const double torque = peak({}, "impact_t");
+  const double fc = peak({"controller.friction_compensation=true"}, "impact_fc");
+  EXPECT_LT(torque, 0.95 * compliance);
+  EXPECT_LT(fc, 0.99 * torque);
+  RecordProperty("peak_compliance_N", std::to_string(compliance));
+  RecordProperty("peak_torque_N", std::to_string(torque));
+  RecordProperty("peak_friction_comp_N", std::to_string(fc));
 }

@@ -45,6 +45,9 @@ int dmc_fw_config_check(const dmc_fw_config* c) {
   if (c->torque_max_q16 <= 0 || c->q_min_q24 >= c->q_max_q24 || c->q_margin_q24 < 0 || c->dq_max_q16 <= 0) return -1;
   if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24) || c->q_margin_q24 > (16 << 24)) return -1;
   if (c->kp_max_q16 < 0 || c->kd_max_q16 < 0 || c->damp_kd_q16 < 0) return -1;
+  if (c->fc_coulomb_q16 < 0 || c->fc_viscous_q16 < 0 || c->fc_inv_band_q16 < 0 || c->fc_max_q16 < 0 ||
+      c->fc_max_q16 > c->current_max_q16)
+    return -1;
   /* Bus voltage bounds keep v * 256 inside int32 for the duty division. */
   if (c->vbus_min_q16 <= 0 || c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return -1;
   if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return -1;
@@ -178,6 +181,21 @@ static bool current_controlled(uint8_t mode) {
   return mode == DMC_FW_MODE_DAMP || mode == DMC_FW_MODE_POSITION || mode == DMC_FW_MODE_CURRENT_TORQUE;
 }
 
+/* Gear-friction feed-forward in Q16 A (see dmc_fw_config). It pushes the way the joint already moves, so
+ * an impact backdrives the gear against the Coulomb + viscous loss it would otherwise meet. */
+static int32_t friction_compensation(const dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits) {
+  /* dq / band in Q16, saturated to +-1 (|dq| < 2^29, |inv_band| < 2^31: the product fits int64). */
+  int64_t x = dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_inv_band_q16, 16);
+  if (x > 65536) x = 65536;
+  if (x < -65536) x = -65536;
+  const int64_t i = dmc_fw_round_shift(x * c->fc_coulomb_q16, 16) + dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_viscous_q16, 16);
+  if (i > c->fc_max_q16 || i < -(int64_t)c->fc_max_q16) {
+    *limits |= DMC_FW_LIMIT_FRICTION_COMP;
+    return i > 0 ? c->fc_max_q16 : -c->fc_max_q16;
+  }
+  return (int32_t)i;
+}
+
 /* The joint law: current reference in Q16 A before the current limit. */
 static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, uint16_t* limits,
                                  bool* arith) {
@@ -204,7 +222,10 @@ static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_
   const int32_t e_dq = k->dq_ref_q16 - s->dq_q16; /* |dq_ref| < 2^24, |dq| < 2^29 */
   /* Q32 products summed, rounded once to Q16 (P * e_q is Q40: brought to Q32 first). */
   int64_t i32 = dmc_fw_round_shift((int64_t)k->kp_q16 * e_q, 8) + (int64_t)k->kd_q16 * e_dq;
-  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i32 += (int64_t)k->tau_ref_q16 * c->inv_kt_r_q16;
+  if (mode == DMC_FW_MODE_CURRENT_TORQUE) {
+    i32 += (int64_t)k->tau_ref_q16 * c->inv_kt_r_q16;
+    if (k->flags & DMC_FW_FLAG_FRICTION_COMP) i32 += (int64_t)friction_compensation(s, c, limits) * 65536;
+  }
   return dmc_fw_sat32(dmc_fw_round_shift(i32, 16), arith);
 }
 
@@ -316,9 +337,10 @@ dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const u
   if (r == DMC_FW_RX_OK) {
     const bool bad_mode = k.mode >= DMC_FW_MODE_COUNT;
     const bool bad_gain = k.kp_q16 < 0 || k.kd_q16 < 0;
+    const bool bad_flags = (k.flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
     const bool far = (int64_t)k.q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
                      (int64_t)k.q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
-    if (bad_mode || bad_gain || far) r = DMC_FW_RX_OUT_OF_RANGE;
+    if (bad_mode || bad_gain || bad_flags || far) r = DMC_FW_RX_OUT_OF_RANGE;
   }
   switch (r) {
     case DMC_FW_RX_OK: break;

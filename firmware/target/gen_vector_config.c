@@ -59,6 +59,10 @@ static int build(const joint_spec* j, dmc_fw_config* c, int32_t* q0) {
   p.q_min = j->q_min;
   p.q_max = j->q_max;
   p.dq_max = j->dq_max;
+  p.friction_comp_coulomb = 1.6; /* 80 % of a 2 Nm / 1 Nm s/rad gear */
+  p.friction_comp_viscous = 0.8;
+  p.friction_comp_band = 0.05;
+  p.friction_comp_max = 3.2;
   if (j->i2t_limit > 0.0) {
     p.i2t_limit = j->i2t_limit;
     p.i2t_trip = j->i2t_trip;
@@ -147,6 +151,10 @@ static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
     p64(f, "i2t_limit_q16", c->i2t_limit_q16);
     p64(f, "i2_continuous_q16", c->i2_continuous_q16);
     p64(f, "i2t_trip_q16", c->i2t_trip_q16);
+    p32(f, "fc_coulomb_q16", c->fc_coulomb_q16);
+    p32(f, "fc_viscous_q16", c->fc_viscous_q16);
+    p32(f, "fc_inv_band_q16", c->fc_inv_band_q16);
+    p32(f, "fc_max_q16", c->fc_max_q16);
     p32(f, "inv_tick_rate_q32", c->inv_tick_rate_q32);
     pu32(f, "watchdog_ticks", c->watchdog_ticks);
     pu32(f, "extrapolation_ticks", c->extrapolation_ticks);

@@ -11,12 +11,12 @@
 #define DMC_VECTOR_JOINTS 4
 
 /* The generator wrote every field of this layout; a changed struct needs a regenerated header. */
-_Static_assert(DMC_FW_CONFIG_MAGIC == 0x444D4301u, "vector_config.h: config layout version changed");
-_Static_assert(sizeof(dmc_fw_config) == 184, "vector_config.h: dmc_fw_config changed");
+_Static_assert(DMC_FW_CONFIG_MAGIC == 0x444D4302u, "vector_config.h: config layout version changed");
+_Static_assert(sizeof(dmc_fw_config) == 200, "vector_config.h: dmc_fw_config changed");
 
 static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
   { /* hip pitch: gear 240.0, 492 Nm */
-    .magic = 0x444D4301u,
+    .magic = 0x444D4302u,
     .joint_id = 2,
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
@@ -53,6 +53,10 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .i2t_limit_q16 = INT64_C(786432000000),
     .i2_continuous_q16 = INT64_C(58982400),
     .i2t_trip_q16 = INT64_C(1572864000000),
+    .fc_coulomb_q16 = 21313,
+    .fc_viscous_q16 = 10656,
+    .fc_inv_band_q16 = 1310720,
+    .fc_max_q16 = 42625,
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
     .extrapolation_ticks = 80u,
@@ -61,7 +65,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .adc_saturation_ticks = 10,
   },
   { /* knee pitch: gear 240.0, 492 Nm */
-    .magic = 0x444D4301u,
+    .magic = 0x444D4302u,
     .joint_id = 3,
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
@@ -98,6 +102,10 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .i2t_limit_q16 = INT64_C(786432000000),
     .i2_continuous_q16 = INT64_C(58982400),
     .i2t_trip_q16 = INT64_C(1572864000000),
+    .fc_coulomb_q16 = 21313,
+    .fc_viscous_q16 = 10656,
+    .fc_inv_band_q16 = 1310720,
+    .fc_max_q16 = 42625,
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
     .extrapolation_ticks = 80u,
@@ -106,7 +114,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .adc_saturation_ticks = 10,
   },
   { /* ankle roll: gear 241.5, 248 Nm */
-    .magic = 0x444D4301u,
+    .magic = 0x444D4302u,
     .joint_id = 5,
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
@@ -143,6 +151,10 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .i2t_limit_q16 = INT64_C(786432000000),
     .i2_continuous_q16 = INT64_C(14745600),
     .i2t_trip_q16 = INT64_C(1572864000000),
+    .fc_coulomb_q16 = 21180,
+    .fc_viscous_q16 = 10590,
+    .fc_inv_band_q16 = 1310720,
+    .fc_max_q16 = 42360,
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
     .extrapolation_ticks = 80u,
@@ -151,7 +163,7 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .adc_saturation_ticks = 10,
   },
   { /* shoulder pitch: gear 460.8, 472 Nm */
-    .magic = 0x444D4301u,
+    .magic = 0x444D4302u,
     .joint_id = 16,
     .reserved = {0, 0, 0},
     .tick_rate_hz = 40000,
@@ -188,6 +200,10 @@ static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {
     .i2t_limit_q16 = INT64_C(2621440000),
     .i2_continuous_q16 = INT64_C(14745600),
     .i2t_trip_q16 = INT64_C(5242880000),
+    .fc_coulomb_q16 = 11100,
+    .fc_viscous_q16 = 5550,
+    .fc_inv_band_q16 = 1310720,
+    .fc_max_q16 = 22201,
     .inv_tick_rate_q32 = 107374,
     .watchdog_ticks = 800u,
     .extrapolation_ticks = 80u,

@@ -37,6 +37,9 @@ TEST(Config, EveryUnrepresentableOrInconsistentValueIsAnErrorNamingTheField) {
       {"encoder_max_speed", [](auto& p) { p.encoder_max_speed = 1e6; }},
       {"adc_amp_per_count", [](auto& p) { p.adc_amp_per_count = 1e6; }},
       {"i2t_limit", [](auto& p) { p.i2t_trip = p.i2t_limit / 2; }},
+      {"friction_comp_coulomb", [](auto& p) { p.friction_comp_coulomb = -1.0; }},
+      {"friction_comp_band", [](auto& p) { p.friction_comp_coulomb = 5.0; p.friction_comp_band = 0.0; }},
+      {"friction_comp_max", [](auto& p) { p.friction_comp_max = 2 * p.torque_max; }},  // beyond the current limit
   };
   for (const auto& k : cases) {
     dmc_fw_physical_config p = hipPitch();

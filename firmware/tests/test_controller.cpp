@@ -131,6 +131,71 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
   EXPECT_GT(compared, 20000);
 }
 
+TEST(Controller, FrictionCompensationMatchesTheDoublePrecisionModelAndReportsItsLimit) {
+  // Gear-friction feed-forward i_fc = (tau_c sat(dq / band) + b dq) / (Kt r), bounded by max / (Kt r),
+  // added in CURRENT_TORQUE when the frame asks for it -- and nowhere else.
+  Bench b;
+  b.phys.friction_comp_coulomb = 10.0;
+  b.phys.friction_comp_viscous = 5.0;
+  b.phys.friction_comp_band = 0.05;
+  b.phys.friction_comp_max = 18.0;
+  b.cfg = makeConfig(b.phys);
+  dmc_fw_init(&b.st, &b.cfg, b.enc, 0);
+  b.calibrate();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double ktr = b.phys.torque_constant * b.phys.gear_ratio;
+  int compared = 0, limited = 0, linear = 0;
+  for (int frame = 0; frame < 200; ++frame) {
+    const bool on = frame % 4 != 3;
+    const uint8_t mode = frame % 8 == 5 ? DMC_FW_MODE_POSITION : DMC_FW_MODE_CURRENT_TORQUE;
+    ASSERT_EQ(b.send(mode, q24(b.st.q_q24), 0.0, 40 * u(rng), 0.0, 0.0, on ? DMC_FW_FLAG_FRICTION_COMP : 0), DMC_FW_RX_OK);
+    // From crawling (inside the Coulomb term's linear zone) to fast (past the bound).
+    const double scale = std::pow(10.0, -2.5 + 3.0 * (0.5 + 0.5 * u(rng)));
+    const int counts = static_cast<int>(std::lround(scale * 8 * u(rng)));
+    const int every = frame % 2 ? 1 : 10;  // 1: up to 6 rad/s; 10: down to a few mrad/s
+    for (int k = 0; k < 80; ++k) {
+      const dmc_fw_state pre = b.st;
+      b.enc = static_cast<uint16_t>(b.enc + (k % every == 0 ? counts : 0));
+      b.tick();
+      if (pre.blend_left != 0 || pre.mode != b.st.mode || b.st.blend_left != 0) continue;
+      const double dq = q16(b.st.dq_q16);
+      double iref = mode == DMC_FW_MODE_CURRENT_TORQUE ? q16(pre.cmd.tau_ref_q16) / ktr : 0.0;
+      bool clamp = false;
+      if (on && mode == DMC_FW_MODE_CURRENT_TORQUE) {
+        double fc = b.phys.friction_comp_coulomb * std::clamp(dq / b.phys.friction_comp_band, -1.0, 1.0) +
+                    b.phys.friction_comp_viscous * dq;
+        clamp = std::abs(fc) > b.phys.friction_comp_max + 1e-3;
+        fc = std::clamp(fc, -b.phys.friction_comp_max, b.phys.friction_comp_max);
+        iref += fc / ktr;
+        if (std::abs(dq) < 0.9 * b.phys.friction_comp_band && dq != 0.0) ++linear;
+      }
+      ASSERT_NEAR(q16(b.out.i_ref_q16), iref, 2e-3) << frame << ":" << k << " dq " << dq;
+      if (clamp) {
+        EXPECT_TRUE(b.out.limits & DMC_FW_LIMIT_FRICTION_COMP) << frame << ":" << k;
+        ++limited;
+      }
+      if (!on || mode != DMC_FW_MODE_CURRENT_TORQUE) {
+        EXPECT_FALSE(b.out.limits & DMC_FW_LIMIT_FRICTION_COMP);
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(limited, 100);  // the bound was exercised ...
+  EXPECT_GT(linear, 100);   // ... and so was the linear zone
+}
+
+TEST(Controller, AFrameWithAnUnknownFlagIsRejectedAndChangesNothing) {
+  Bench b;
+  b.calibrate();
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0.0, 0.0, 5.0, 1.0, 0.1), DMC_FW_RX_OK);
+  const dmc_fw_command before = b.st.cmd;
+  EXPECT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0.0, 0.0, 50.0, 1.0, 0.1, 0x80), DMC_FW_RX_OUT_OF_RANGE);
+  EXPECT_EQ(b.st.rx.out_of_range, 1);
+  EXPECT_EQ(b.st.cmd.tau_ref_q16, before.tau_ref_q16);
+}
+
 TEST(Controller, PositionReferenceIsExtrapolatedWithTheVelocityReferenceForOneFrame) {
   Bench b;
   b.calibrate();

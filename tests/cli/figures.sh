@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # figures.sh COSIM SOURCE_DIR WORK: the experiments' data path on a short run. Experiment A's scenario for
-# 3.5 s (one push), its figure and figures of merit, the sweep on two short trials, the results summary;
-# checks that every file exists and that the fixed keys are there.
+# 3.5 s (one push), its figure and figures of merit, the sweep on two short trials; experiment B at one
+# height; the results summary. Checks that every file exists and that the fixed keys are there.
 set -euo pipefail
 cosim=$1; src=$2; work=$3
 py=/usr/bin/python3
@@ -11,6 +11,9 @@ rm -rf "$work"; mkdir -p "$work"
 test -s "$work/sitting_push/push.png"
 "$py" "$src/tools/experiments/push_sweep.py" "$cosim" "$src/scenarios/sitting_push.yaml" "$work/push_sweep" \
   --lo 2 --hi 400 --steps 0 --length 2.5
+"$py" "$src/tools/experiments/impact.py" "$cosim" "$src/scenarios/impact.yaml" "$work/impact" --angles 0.4 \
+  --duration 2.3 >/dev/null
+test -s "$work/impact/impact.png"
 "$py" "$src/tools/experiments/summarize.py" "$work" >/dev/null
 "$py" - "$work" <<'PY'
 import json, sys
@@ -25,5 +28,10 @@ assert p["impulse_Ns"] == 12.0, p
 assert p["settling_time_s"] is not None and 0 <= p["settling_time_s"] < 0.75, p
 assert s["push.max_impulse_Ns"]["dmc"] == 2.0, s["push.max_impulse_Ns"]  # 2 N s survived, 400 N s not
 assert s["estimation.thigh_fz_rms_N"]["dmc"] > 0
+i = json.load(open(sys.argv[1] + "/impact/impact.json"))
+assert len(i["heights"]) == 1 and i["heights"][0]["release_angle_rad"] == 0.4, i
+assert s["impact.peak_compliance_N"]["dmc"] > s["impact.peak_torque_N"]["dmc"] > 100, s
+assert s["impact.reduction_pct"]["dmc"] == i["mean_reduction_pct"] > 0, s
+assert s["impact.reduction_with_friction_comp_pct"]["dmc"] > s["impact.reduction_pct"]["dmc"], s
 print("figures data path OK")
 PY

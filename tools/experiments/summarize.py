@@ -3,7 +3,8 @@
 the paper's value. Keys are fixed so that results compare over time; an experiment not run yet gives null.
 
 Usage: summarize.py RESULTS_DIR
-Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json when present.
+Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json and
+RESULTS/impact/impact.json when present.
 """
 import json
 import os
@@ -15,10 +16,11 @@ ROWS = [
     ("push.max_impulse_Ns", None, "N s", "A: largest push impulse survived (0.2 s push on the chest; not in the paper)"),
     ("estimation.thigh_fz_rms_N", None, "N", "A: estimated vs true normal force at the thighs, RMS from the first push on"),
     ("zmp.tracking_rms_m", None, "m", "A: measured vs modified ZMP, RMS from the first push on"),
-    ("impact.peak_compliance_N", 350.0, "N", "B: peak hand force, stiff joints + compliance control"),
-    ("impact.peak_torque_N", 300.0, "N", "B: peak hand force, current-based torque control"),
-    ("impact.reduction_pct", 14.0, "%", "B: reduction of the peak by torque control"),
-    ("impact.reduction_with_friction_comp_pct", None, "%", "B: the same with gear-friction compensation"),
+    ("impact.peak_compliance_N", 350.0, "N", "B: peak hand force, stiff joints + compliance control (nominal height)"),
+    ("impact.peak_torque_N", 300.0, "N", "B: peak hand force, current-based torque control (nominal height)"),
+    ("impact.reduction_pct", 14.0, "%", "B: reduction of the peak by torque control, mean over the release heights"),
+    ("impact.reduction_with_friction_comp_pct", None, "%",
+     "B: the same with the firmware's gear-friction compensation (the paper's next step)"),
     ("sideways.planned_m", 0.10, "m", "C: planned sideways distance (paper: 10 cm in simulation)"),
     ("sideways.achieved_m", 0.025, "m", "C: achieved distance (paper: 2.5 cm on the real robot)"),
 ]
@@ -47,6 +49,12 @@ def main(argv):
     sweep = load(os.path.join(res, "push_sweep", "sweep.json"))
     if sweep:
         values["push.max_impulse_Ns"] = sweep["max_impulse_Ns"]
+    impact = load(os.path.join(res, "impact", "impact.json"))
+    if impact:
+        values["impact.peak_compliance_N"] = impact["peak_compliance_N"]
+        values["impact.peak_torque_N"] = impact["peak_torque_N"]
+        values["impact.reduction_pct"] = impact["mean_reduction_pct"]
+        values["impact.reduction_with_friction_comp_pct"] = impact["mean_reduction_with_friction_comp_pct"]
     out = {k: {"dmc": values[k], "paper": p, "unit": u} for k, p, u, _ in ROWS}
     with open(os.path.join(res, "summary.json"), "w") as f:
         json.dump(out, f, indent=2)

@@ -50,6 +50,11 @@ typedef struct {
   double adc_saturation_s;
   double watchdog_s;
   double blend_s;               /* bumpless transfer */
+  /* gear-friction compensation (0 = off; see dmc_fw_config): set below the identified friction */
+  double friction_comp_coulomb; /* Nm at the joint */
+  double friction_comp_viscous; /* Nm s/rad */
+  double friction_comp_band;    /* rad/s, linear zone of the Coulomb term (> 0 when it is on) */
+  double friction_comp_max;     /* Nm, bound on the total feed-forward */
 } dmc_fw_physical_config;
 
 /* Sensible defaults for a JAXON-class joint (40 kHz, 500 Hz frames, 12-bit ADCs); the caller sets the

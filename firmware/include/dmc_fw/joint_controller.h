@@ -2,7 +2,7 @@
  *
  * The law (paper eq. 7), in CURRENT_TORQUE mode:
  *     i_ref = tau_ref / (Kt r) + P (q_ref - q) + D (dq_ref - dq)
- * followed by a current PI loop with R*i_ref and back-EMF feed-forward that produces the voltage / PWM duty.
+ * (+ an optional gear-friction feed-forward, below) followed by a current PI loop with R*i_ref and back-EMF feed-forward that produces the voltage / PWM duty.
  *
  * Hardware seam: dmc_fw_tick() takes the sampled inputs (current ADC counts, bus-voltage ADC counts, the raw
  * 16-bit motor-encoder counter) and returns the outputs (duty, enable, status). A board support package,
@@ -22,7 +22,7 @@
 extern "C" {
 #endif
 
-#define DMC_FW_CONFIG_MAGIC 0x444D4301u /* "DMC" + layout version 1 */
+#define DMC_FW_CONFIG_MAGIC 0x444D4302u /* "DMC" + layout version 2 (friction compensation) */
 
 typedef enum {
   DMC_FW_MODE_OFF = 0,            /* bridge disabled: no current can flow */
@@ -43,7 +43,8 @@ enum {
   DMC_FW_LIMIT_VELOCITY = 1u << 5,   /* velocity reference clamped to +-dq_max */
   DMC_FW_LIMIT_GAIN = 1u << 6,       /* P or D clamped to kp_max / kd_max */
   DMC_FW_LIMIT_INTEGRATOR = 1u << 7, /* current-PI integrator frozen (anti-windup) */
-  DMC_FW_LIMIT_ARITHMETIC = 1u << 8  /* an intermediate value saturated its fixed-point range */
+  DMC_FW_LIMIT_ARITHMETIC = 1u << 8, /* an intermediate value saturated its fixed-point range */
+  DMC_FW_LIMIT_FRICTION_COMP = 1u << 9 /* the friction feed-forward clamped to +-fc_max */
 };
 
 /* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE when the fault makes the
@@ -105,6 +106,14 @@ typedef struct {
   int64_t i2t_limit_q16;          /* A^2 ticks above the continuous level before derating */
   int64_t i2t_trip_q16;           /* ... before the thermal fault */
   int64_t i2_continuous_q16;      /* current_continuous^2, A^2 */
+  /* Gear-friction compensation (backdrivability; commanded per frame by DMC_FW_FLAG_FRICTION_COMP, in
+   * CURRENT_TORQUE only): i_fc = fc_coulomb sat(dq / band) + fc_viscous dq, clamped to +-fc_max. The
+   * linear zone (band) keeps it from chattering on velocity noise at rest; configured below the gear's
+   * identified friction, it never turns the joint's net damping negative. */
+  int32_t fc_coulomb_q16;         /* A: Coulomb friction / (Kt r) */
+  int32_t fc_viscous_q16;         /* A per rad/s: viscous friction / (Kt r) */
+  int32_t fc_inv_band_q16;        /* 1 / band, per rad/s (0: Coulomb term off) */
+  int32_t fc_max_q16;             /* A */
   /* timing */
   int32_t inv_tick_rate_q32;      /* 2^32 / tick_rate */
   uint32_t watchdog_ticks;

@@ -6,7 +6,8 @@
  *   0 magic 0xD3 | 1 version 1 | 2 type 0x01 | 3 joint id | 4-5 seq (uint16) | 6 mode | 7 flags
  *   8-11 q_ref (int32 Q8.24 rad) | 12-15 dq_ref (Q16.16 rad/s) | 16-19 tau_ref (Q16.16 Nm)
  *   20-23 P (Q16.16 A/rad) | 24-27 D (Q16.16 A/(rad/s)) | 28-29 CRC
- *   flags bit 0: clear latched faults.
+ *   flags bit 0: clear latched faults; bit 1: gear-friction compensation (CURRENT_TORQUE only); other
+ *   bits must be 0 (out of range otherwise).
  * State frame (joint -> whole-body layer), 36 bytes:
  *   0 magic 0xD3 | 1 version 1 | 2 type 0x02 | 3 joint id | 4-5 echoed seq of the command in force
  *   6 mode in force | 7 reserved 0 | 8-11 q (Q8.24) | 12-15 dq (Q16.16) | 16-19 i measured (Q16.16 A)
@@ -32,6 +33,8 @@ extern "C" {
 #define DMC_FW_COMMAND_FRAME_SIZE 30u
 #define DMC_FW_STATE_FRAME_SIZE 36u
 #define DMC_FW_FLAG_CLEAR_FAULTS 0x01u
+#define DMC_FW_FLAG_FRICTION_COMP 0x02u
+#define DMC_FW_FLAGS_KNOWN (DMC_FW_FLAG_CLEAR_FAULTS | DMC_FW_FLAG_FRICTION_COMP)
 
 typedef struct {
   uint8_t joint_id;

@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""Experiment B (paper Fig. 6-7): impact absorption at the left hand, compliance control vs current-based
+torque control, over several release heights of the 15 kg weight.
+
+For every release angle, the same scenario runs from the same initial state in three controller settings:
+  compliance  stiff POSITION joints (the default posture hold's 8 Hz, damping ratio 0.8) with the damping
+              (compliance) control of the hands at 500 Hz, the struck hand held at zero force;
+  torque      every joint CURRENT_TORQUE under dmc::OnlineSystem with the scenario's low P/D;
+  torque_fc   the same with the firmware's gear-friction compensation on.
+The peak is dmc-cosim's summary value (the true force normal to the sensor plane, sampled at every 0.5 ms
+mechanical step). Writes OUT/impact.json (peaks, reductions, their means over the heights) and
+OUT/impact.png: the normal force over time at the scenario's own release angle (Fig. 7), and the peaks
+against the drop height.
+
+Usage: impact.py DMC_COSIM SCENARIO OUT_DIR [--angles 0.2,0.3,0.4,0.5,0.6] [--sensor lhsensor] [--duration S]
+Uses Debian's python3-matplotlib (run with /usr/bin/python3).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+MODES = {
+    "compliance": ["--set", "controller.mode=compliance", "--set", "controller.bandwidth_hz=8",
+                   "--set", "controller.damping_ratio=0.8"],
+    "torque": [],
+    "torque_fc": ["--set", "controller.friction_compensation=true"],
+}
+LABELS = {"compliance": "stiff joints + compliance control", "torque": "current-based torque control",
+          "torque_fc": "torque control + friction compensation"}
+
+
+def scenario_value(path, key):
+    """A number from the scenario's weight line, e.g. release_angle or length (the first pendulum)."""
+    text = open(path).read()
+    m = re.search(r"\b%s:\s*([-+0-9.eE]+)" % key, text)
+    return float(m.group(1)) if m else None
+
+
+def read_log(path, cols):
+    out = {c: [] for c in cols}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            for c in cols:
+                out[c].append(float(row[c]))
+    return out
+
+
+def run(cosim, scenario, out_dir, angle, mode, duration):
+    cmd = [cosim, scenario, "--out", out_dir, "--set", "bodies.0.release_angle=%r" % angle] + MODES[mode]
+    if duration:
+        cmd += ["--duration", str(duration)]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        return json.load(f)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cosim")
+    ap.add_argument("scenario")
+    ap.add_argument("out")
+    ap.add_argument("--angles", default="0.2,0.3,0.4,0.5,0.6", help="release angles, rad")
+    ap.add_argument("--sensor", default="lhsensor")
+    ap.add_argument("--duration", type=float, default=None, help="simulated seconds per run (default: the scenario's)")
+    a = ap.parse_args(argv)
+    angles = [float(x) for x in a.angles.split(",") if x]
+    if not angles:
+        sys.exit("impact.py: no release angles")
+    os.makedirs(a.out, exist_ok=True)
+    length = scenario_value(a.scenario, "length") or 1.0
+    nominal = scenario_value(a.scenario, "release_angle")
+    if nominal is not None and all(abs(nominal - x) > 1e-9 for x in angles):
+        angles.append(nominal)
+    angles.sort()
+
+    heights = []
+    for angle in angles:
+        h = length * (1 - math.cos(angle))
+        row = {"release_angle_rad": angle, "drop_height_m": h, "strike_speed_mps": math.sqrt(2 * 9.80665 * h)}
+        for mode in MODES:
+            s = run(a.cosim, a.scenario, os.path.join(a.out, "angle_%.3f" % angle, mode), angle, mode, a.duration)
+            row[mode + "_peak_N"] = s["force_sensors"][a.sensor]["peak_fz_N"]
+            row[mode + "_fell"] = s["fell"]
+        c = row["compliance_peak_N"]
+        row["reduction_pct"] = 100 * (c - row["torque_peak_N"]) / c
+        row["reduction_with_friction_comp_pct"] = 100 * (c - row["torque_fc_peak_N"]) / c
+        heights.append(row)
+        print("release %.2f rad (drop %.1f cm): compliance %.0f N, torque %.0f N (-%.1f %%), + friction comp %.0f N "
+              "(-%.1f %%)" % (angle, 100 * h, c, row["torque_peak_N"], row["reduction_pct"], row["torque_fc_peak_N"],
+                             row["reduction_with_friction_comp_pct"]), flush=True)
+
+    mean = lambda k: sum(r[k] for r in heights) / len(heights)
+    nominal_row = min(heights, key=lambda r: abs(r["release_angle_rad"] - (nominal if nominal is not None else angles[0])))
+    result = {
+        "sensor": a.sensor,
+        "heights": heights,
+        "nominal_release_angle_rad": nominal_row["release_angle_rad"],
+        "peak_compliance_N": nominal_row["compliance_peak_N"],
+        "peak_torque_N": nominal_row["torque_peak_N"],
+        "peak_torque_fc_N": nominal_row["torque_fc_peak_N"],
+        "mean_reduction_pct": mean("reduction_pct"),
+        "mean_reduction_with_friction_comp_pct": mean("reduction_with_friction_comp_pct"),
+        "torque_lower_at_every_height": all(r["torque_peak_N"] < r["compliance_peak_N"] for r in heights),
+        "friction_comp_lower_at_every_height": all(r["torque_fc_peak_N"] < r["torque_peak_N"] for r in heights),
+        "any_fall": any(r[m + "_fell"] for r in heights for m in MODES),
+    }
+    with open(os.path.join(a.out, "impact.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    print("mean reduction %.1f %% (with friction compensation %.1f %%)" %
+          (result["mean_reduction_pct"], result["mean_reduction_with_friction_comp_pct"]))
+    plot(a, nominal_row, heights)
+
+
+def plot(a, nominal_row, heights):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    col = a.sensor + "_fz_true_N"
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13, 4.8))
+    colors = {"compliance": "tab:red", "torque": "tab:blue", "torque_fc": "tab:green"}
+    for mode in MODES:
+        d = os.path.join(a.out, "angle_%.3f" % nominal_row["release_angle_rad"], mode)
+        log = read_log(os.path.join(d, "log.csv"), ["t_s", col, a.sensor + "_fz_meas_N"])
+        t, f = log["t_s"], log[col]
+        onset = next((ti for ti, fi in zip(t, f) if fi > 5.0), None)
+        if onset is None:
+            continue
+        sel = [i for i, ti in enumerate(t) if onset - 0.02 <= ti <= onset + 0.2]
+        ax1.plot([1000 * (t[i] - onset) for i in sel], [f[i] for i in sel], color=colors[mode],
+                 label="%s (peak %.0f N)" % (LABELS[mode], nominal_row[mode + "_peak_N"]))
+        ax1.plot([1000 * (t[i] - onset) for i in sel], [log[a.sensor + "_fz_meas_N"][i] for i in sel],
+                 color=colors[mode], ls=":", lw=0.8)
+    ax1.set_xlabel("time from contact [ms]")
+    ax1.set_ylabel("force normal to the sensor plane [N]")
+    ax1.set_title("15 kg weight on the left hand, released from %.2f rad\n(solid: true, dotted: F/T reading, 500 Hz)"
+                  % nominal_row["release_angle_rad"])
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=8)
+    h = [100 * r["drop_height_m"] for r in heights]
+    for mode in MODES:
+        ax2.plot(h, [r[mode + "_peak_N"] for r in heights], "o-", color=colors[mode], label=LABELS[mode])
+    for r, hh in zip(heights, h):
+        ax2.annotate("-%.0f %%" % r["reduction_pct"], (hh, r["torque_peak_N"]), textcoords="offset points",
+                     xytext=(4, -12), fontsize=8, color=colors["torque"])
+    ax2.set_xlabel("drop height of the weight [cm]")
+    ax2.set_ylabel("peak normal force [N]")
+    ax2.set_title("peak force against release height")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "impact.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
