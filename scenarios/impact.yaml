@@ -5,8 +5,8 @@
 #
 # This file is the current-based torque-control run (every joint CURRENT_TORQUE under dmc::OnlineSystem,
 # low P/D). The compliance-control baseline runs from the same file and the same initial state with
-#   dmc-cosim scenarios/impact.yaml --set controller.mode=compliance --set controller.bandwidth_hz=8
-#             --set controller.damping_ratio=0.8
+#   dmc-cosim scenarios/impact.yaml --set controller.mode=compliance --set controller.bandwidth_hz=20
+#             --set controller.damping_ratio=0.7
 # (stiff POSITION joints, damping control on the hands at 500 Hz, the struck hand held at zero force), and
 # with gear-friction compensation in the firmware with --set controller.friction_compensation=true.
 # tools/experiments/impact.py runs all three over several release heights.

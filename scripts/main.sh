@@ -4,7 +4,8 @@
 # into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
 # scenarios under the online system into results/sitting_torque/ and results/sitting_push/; experiment A's
 # figure (results/sitting_push/push.png), push sweep (results/push_sweep/), experiment B's impact runs and
-# figure (results/impact/) and results/summary.{md,json}.
+# figure (results/impact/), experiment C's sideways shuffle in five conditions (results/sideways/) and
+# results/summary.{md,json}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -31,5 +32,7 @@ echo "== experiment A (paper Fig. 5): figure, settling times, largest survived p
 /usr/bin/python3 tools/experiments/push_sweep.py build/release/sim/dmc-cosim scenarios/sitting_push.yaml results/push_sweep
 echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque control, five release heights"
 /usr/bin/python3 tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml results/impact
+echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
+/usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways
 echo "== results/summary.md"
 /usr/bin/python3 tools/experiments/summarize.py results

@@ -1,10 +1,12 @@
 // The whole-body layer of the torque-controlled scenarios: dmc::OnlineSystem (estimation, ZMP, LIPM
 // stabilizer, distribution, inverse dynamics) driving every joint in CURRENT_TORQUE mode with low P/D.
-// The plan is a static hold of the initial posture, its contact wrenches distributed once so that they
-// balance gravity with the ZMP under the centre of mass.
+// The plan is either a static hold of the initial posture (its contact wrenches distributed once so that
+// they balance gravity with the ZMP under the centre of mass) or a time-varying plan (sim/plan.hpp),
+// sampled at every whole-body period.
 #pragma once
 
 #include "cosim.hpp"
+#include "plan.hpp"
 #include "posture_hold.hpp"
 #include "scenario.hpp"
 
@@ -21,7 +23,25 @@ class OnlineLayer : public WholeBodyLayer {
  public:
   OnlineLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const std::vector<std::string>& contacts,
               bool stabilize = true)
-      : plan_(staticPlan(m, q0, contacts)), sys_(m, config(m, q0, c, stabilize)),
+      : OnlineLayer(m, q0, c, staticPlan(m, q0, contacts), nullptr, stabilize) {}
+  /// Follows `trajectory` (kept by the caller); q0 is its first sample.
+  OnlineLayer(const Model& m, const ControllerSettings& c, const PlanTrajectory& trajectory, bool stabilize = true)
+      : OnlineLayer(m, trajectory.samples.at(0).q, c, trajectory.samples.at(0), &trajectory, stabilize) {}
+
+  void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s,
+              std::vector<dmc_fw_command>& cmd) override {
+    if (traj_) traj_->sampleAt(t, plan_, contactShift_);
+    step(joints, s, cmd);
+  }
+
+  const OnlineSystem& system() const { return sys_; }
+  /// The plan sample in force (the static plan, or the trajectory's at the last update).
+  const PlanSample& plan() const { return plan_; }
+
+ private:
+  OnlineLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const PlanSample& first,
+              const PlanTrajectory* traj, bool stabilize)
+      : plan_(first), sys_(m, config(m, q0, c, stabilize)), traj_(traj), contactShift_(c.contactTimingOffset),
         frictionCompensation_(c.frictionCompensation) {
     sys_.reset(q0);
     const int na = m.numActuated();
@@ -31,8 +51,7 @@ class OnlineLayer : public WholeBodyLayer {
     meas_.forceSensors.assign(m.forceSensors.size(), Vec6::Zero());
   }
 
-  void update(double, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s,
-              std::vector<dmc_fw_command>& cmd) override {
+  void step(const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s, std::vector<dmc_fw_command>& cmd) {
     for (std::size_t j = 0; j < joints.size(); ++j) {
       const Eigen::Index i = static_cast<Eigen::Index>(j);
       meas_.q[i] = joints[j].q_q24 / 16777216.0;
@@ -58,10 +77,6 @@ class OnlineLayer : public WholeBodyLayer {
     }
   }
 
-  const OnlineSystem& system() const { return sys_; }
-  const PlanSample& plan() const { return plan_; }
-
- private:
   static OnlineSystemConfig config(const Model& m, const VecX& q0, const ControllerSettings& c, bool stabilize) {
     OnlineSystemConfig o;
     o.stabilize = stabilize;
@@ -73,6 +88,8 @@ class OnlineLayer : public WholeBodyLayer {
   }
   PlanSample plan_;
   OnlineSystem sys_;
+  const PlanTrajectory* traj_;
+  double contactShift_;
   Measurement meas_;
   bool frictionCompensation_;
 };

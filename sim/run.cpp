@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include "posture.hpp"
+#include "keyframes.hpp"
 #include "online_layer.hpp"
 #include "posture_hold.hpp"
 
@@ -103,7 +104,10 @@ class FrameLogger : public WholeBodyLayer {
       add("com_ref", {"_x", "_y", "_z"}, "_m");
       for (const auto& c : m.contacts) {
         add(c.name + "_fz", {"_plan", "_est", "_com"}, "_N");
+        add(c.name + "_in_contact", {"_plan"}, "");
       }
+      add("root", {"_x_plan", "_y_plan", "_z_plan"}, "_m");
+      for (Index j : cs.jointBodies()) add(m.jointNames[j] + "_q", {"_plan"}, "_rad");
       add("status", {"_distribution", "_estimation"}, "");
       add("time", {"_estimate", "_estimation", "_stabilizer", "_distribution", "_torque", "_total"}, "_us");
     }
@@ -165,6 +169,7 @@ class FrameLogger : public WholeBodyLayer {
         row_.push_back(online_->plan().contacts[k].wrench[2]);
         row_.push_back(L.measured[k][2]);
         row_.push_back(L.distributed[k][2]);
+        row_.push_back(online_->plan().contacts[k].inContact ? 1.0 : 0.0);
         // Error statistics against the truth: estimated normal force of the unsensed planned contacts.
         if (t >= metricsStart_ && !m_.contacts[k].sensed() && online_->plan().contacts[k].inContact) {
           const double e = L.measured[k][2] - trueNormalForce(k);
@@ -172,6 +177,9 @@ class FrameLogger : public WholeBodyLayer {
           ++estN_;
         }
       }
+      const VecX& qp = online_->plan().q;
+      row_.insert(row_.end(), {qp[0], qp[1], qp[2]});
+      for (Index j : cs_.jointBodies()) row_.push_back(qp[m_.idxQ[j]]);
       row_.push_back(static_cast<double>(L.distribution));
       row_.push_back(static_cast<double>(L.estimation));
       for (double t : {L.tEstimate, L.tEstimation, L.tStabilizer, L.tDistribution, L.tTorque, L.tTotal}) row_.push_back(1e6 * t);
@@ -292,13 +300,27 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
       throw ModelError(s.path + ": scene.sensor_planes[" + std::to_string(i) + "].sensor: the robot has no force sensor '" +
                        s.scene.sensorPlanes[i].sensor + "'");
   }
-  const VecX q0 = initialConfiguration(model, s);
+  // A time-varying plan: from keyframes (from the initial posture) or a plan file (which then sets it).
+  PlanTrajectory trajectory;
+  PlanReport planReport;
+  const bool planned = !s.planKeyframes.empty() || !s.planFile.empty();
+  if (planned && s.controller.mode != DMC_FW_MODE_CURRENT_TORQUE)
+    throw ModelError(s.path + ": plan: a plan needs controller.mode torque (the online system)");
+  if (!s.planKeyframes.empty())
+    trajectory = planFromKeyframes(model, loadKeyframeMotion(s.planKeyframes), initialConfiguration(model, s), &planReport);
+  else if (!s.planFile.empty())
+    trajectory = readPlanCsv(model, s.planFile);
+  const VecX q0 = planned ? VecX(trajectory.samples[0].q) : initialConfiguration(model, s);
   const Scenario resolved = resolvePendulumAims(model, s, q0);
   Cosim cs(model, urdfPath, resolved.scene, resolved.cosim);
   cs.reset(q0, VecX::Zero(model.nv));
   std::unique_ptr<WholeBodyLayer> layer;
   const OnlineLayer* online = nullptr;
-  if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {
+  if (planned) {
+    auto o = std::make_unique<OnlineLayer>(model, s.controller, trajectory, s.controller.stabilizer);
+    online = o.get();
+    layer = std::move(o);
+  } else if (s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE) {
     auto o = std::make_unique<OnlineLayer>(model, q0, s.controller, s.controller.contacts, s.controller.stabilizer);
     online = o.get();
     layer = std::move(o);
@@ -310,6 +332,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
 
   std::filesystem::create_directories(outDir);
   std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(resolved);
+  if (planned) writePlanCsv(model, trajectory, outDir + "/plan.csv", "the plan of " + s.path);
   FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv", s.metricsStart);
 
   RunSummary r;
@@ -380,6 +403,17 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
     auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string("null"); };
     js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << num(r.estimationThighFzRms) << "},\n  \"zmp\": {\"tracking_rms_m\": "
        << num(r.zmpTrackingRms) << "}";
+  }
+  if (planned) {
+    // Distances in the world: the root's lateral motion, planned (the plan's last sample minus its first)
+    // and achieved (the true root at the end of the run minus at its start).
+    cs.plant().getState(q, v);
+    r.plannedRootDy = trajectory.samples.back().q[1] - trajectory.samples.front().q[1];
+    r.achievedRootDy = q[1] - q0[1];
+    js << ",\n  \"plan\": {\"duration_s\": " << trajectory.duration() << ", \"planned_root_dy_m\": " << r.plannedRootDy
+       << ", \"achieved_root_dy_m\": " << r.achievedRootDy << ", \"achieved_root_dx_m\": " << q[0] - q0[0]
+       << ", \"torque_ratio_max\": " << planReport.torqueRatioMax << ", \"torque_ratio_joint\": \"" << planReport.torqueRatioJoint
+       << "\", \"distribution_not_optimal_samples\": " << planReport.distributionNotOptimal << "}";
   }
   js << "\n}\n";
   return r;

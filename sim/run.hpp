@@ -20,6 +20,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, unsigned>> faultedJoints;  ///< joints with latched faults, and which
   double estimationThighFzRms = NAN;  ///< RMS of estimated - true normal force over the estimated planned contacts
   double zmpTrackingRms = NAN;        ///< RMS of measured - modified ZMP (horizontal), m
+  double plannedRootDy = NAN, achievedRootDy = NAN;  ///< planned runs: lateral root displacement, m
 };
 
 /// The scenario's initial posture with its initial_joints applied (names and ranges checked: ModelError

@@ -79,7 +79,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   }
   const Yaml top(root, overrides.empty() ? path : path + " (with --set edits)");
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
-                "actuators", "sensors", "controller", "disturbances", "bodies", "metrics"});
+                "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Scenario s;
   s.path = path;
@@ -95,6 +95,16 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.has("initial_posture")) {
     s.initialPosture = top.child("initial_posture").str();
     if (s.initialPosture != "sitting") top.child("initial_posture").fail("unknown posture (known: sitting)");
+  }
+  if (top.has("plan")) {
+    const Yaml p = top.child("plan");
+    p.allowOnly({"keyframes", "file"});
+    if (p.has("keyframes") == p.has("file")) p.fail("give either keyframes (a motion file) or file (a plan file)");
+    const char* key = p.has("keyframes") ? "keyframes" : "file";
+    const std::string f =
+        (std::filesystem::path(path).parent_path() / p.child(key).str()).lexically_normal().string();
+    if (!std::filesystem::is_regular_file(f)) p.child(key).fail(f + ": file does not exist");
+    (p.has("keyframes") ? s.planKeyframes : s.planFile) = std::filesystem::absolute(f).string();
   }
   if (top.has("initial_joints"))  // names are checked against the robot when the run starts
     top.child("initial_joints").forEachMapItem(
@@ -236,10 +246,15 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.has("controller")) {
     const Yaml c = top.child("controller");
     c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
-                 "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation"});
+                 "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation",
+                 "contact_timing_offset_s"});
     if (c.has("free_contacts"))
       c.child("free_contacts").forEachListItem([&](const Yaml& y) { s.controller.freeContacts.push_back(y.str()); });
     if (c.has("friction_compensation")) s.controller.frictionCompensation = boolean(c.child("friction_compensation"));
+    if (c.has("contact_timing_offset_s")) {
+      s.controller.contactTimingOffset = c.child("contact_timing_offset_s").num();
+      if (std::abs(s.controller.contactTimingOffset) > 1.0) c.child("contact_timing_offset_s").fail("must be within +-1 s");
+    }
     if (c.has("friction")) s.controller.friction = c.child("friction").positive();
     if (c.has("fz_min")) {
       s.controller.fzMin = c.child("fz_min").num();
@@ -360,7 +375,10 @@ std::string resolvedScenarioYaml(const Scenario& s) {
     o << (i ? ", " : "") << s.controller.zmpHeightContacts[i];
   o << "], free_contacts: [";
   for (std::size_t i = 0; i < s.controller.freeContacts.size(); ++i) o << (i ? ", " : "") << s.controller.freeContacts[i];
-  o << "], friction_compensation: " << (s.controller.frictionCompensation ? "true" : "false") << "}\n";
+  o << "], friction_compensation: " << (s.controller.frictionCompensation ? "true" : "false")
+    << ", contact_timing_offset_s: " << s.controller.contactTimingOffset << "}\n";
+  if (!s.planKeyframes.empty()) o << "plan: {keyframes: " << s.planKeyframes << "}\n";
+  if (!s.planFile.empty()) o << "plan: {file: " << s.planFile << "}\n";
   return o.str();
 }
 

@@ -33,6 +33,9 @@ struct ControllerSettings {
   std::vector<std::string> freeContacts;
   /// CURRENT_TORQUE: the firmware adds its gear-friction feed-forward (dmc_fw friction compensation).
   bool frictionCompensation = false;
+  /// s: the controller learns of every planned contact change this much later (> 0: the robot's contacts
+  /// come early for it; < 0: late) -- the contact-timing error of experiment C.
+  double contactTimingOffset = 0.0;
 };
 
 struct Scenario {
@@ -52,6 +55,10 @@ struct Scenario {
   /// and swing axis so that the mass, at the lowest point of its swing, touches the sensor plane at the
   /// sensor origin moving along the plane's inward normal, for the initial posture.
   std::vector<std::string> pendulumAim;
+  /// A time-varying plan for the torque-controlled layer: a keyframe motion file (sim/keyframes.hpp) or a
+  /// plan file (sim/plan.hpp), absolute paths; both empty: the static plan of the initial posture. A plan
+  /// file's first sample is the initial posture.
+  std::string planKeyframes, planFile;
 };
 
 /// `overrides` are "key.path=value" edits applied to the file's YAML before it is read, e.g.

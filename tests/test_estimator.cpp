@@ -38,7 +38,8 @@ Vec6 plausibleWrench(std::mt19937_64& rng, double fz, double tangential = 0.2) {
   std::uniform_real_distribution<double> U(-1, 1);
   Vec6 w;
   const double s = tangential / 0.2;  // moments (CoP offsets) scale with the tangential share
-  w << tangential * fz * U(rng), tangential * fz * U(rng), fz, s * 0.02 * fz * U(rng), s * 0.05 * fz * U(rng),
+  // Centre of pressure inside the thigh's contact rectangle (1 cm either side across it, 17 cm along it).
+  w << tangential * fz * U(rng), tangential * fz * U(rng), fz, s * 0.008 * fz * U(rng), s * 0.05 * fz * U(rng),
       s * 0.005 * fz * U(rng);
   return w;
 }

@@ -323,7 +323,7 @@ TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
     EXPECT_NE(at, std::string::npos);
     return at == std::string::npos ? 0.0 : std::stod(j.substr(at + 26));
   };
-  const double compliance = peak({"controller.mode=compliance", "controller.bandwidth_hz=8", "controller.damping_ratio=0.8"},
+  const double compliance = peak({"controller.mode=compliance", "controller.bandwidth_hz=20", "controller.damping_ratio=0.7"},
                                  "impact_c");
   const double torque = peak({}, "impact_t");
   const double fc = peak({"controller.friction_compensation=true"}, "impact_fc");

@@ -1,7 +1,10 @@
 // The whole-body layer's pieces against analytic cases and brute force: multi-contact ZMP (eq. 1), the
 // support region, the LIPM stabilizer, and the contact-wrench distribution (eqs. 2-5).
+#include "test_support.hpp"
+
 #include <dmc/attitude_estimator.hpp>
 #include <dmc/compliance_control.hpp>
+#include <dmc/inverse_kinematics.hpp>
 #include <dmc/lipm_stabilizer.hpp>
 #include <dmc/support_polygon.hpp>
 #include <dmc/wrench_distribution.hpp>
@@ -374,4 +377,64 @@ TEST(AttitudeEstimator, IntegratesTheGyroAndConvergesToTheTiltOfGravity) {
   const Mat3 r = AttitudeEstimator::withYawOf(e, Mat3::Identity());
   EXPECT_NEAR(std::atan2(r(1, 0), r(0, 0)), 0.0, 1e-12);
   EXPECT_NEAR((r.transpose() * Vec3::UnitZ() - e.transpose() * Vec3::UnitZ()).norm(), 0.0, 1e-12);
+}
+
+// --- inverse kinematics ---------------------------------------------------------------------------------
+
+TEST(InverseKinematics, PlacesAHandAtAReachableTargetMovingOnlyItsArm) {
+  const Model& m = test::dmcJaxon();
+  Data d(m);
+  std::mt19937_64 rng(21);
+  const Index palm = m.frameId("rarm_palm");
+  const std::vector<Index> dofs = chainDofs(m, palm, m.bodyId("CHEST_LINK2"));
+  ASSERT_EQ(dofs.size(), 8u);  // RARM_JOINT0 .. 7
+  int converged = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A target that exists: the hand placement of another arm configuration.
+    VecX q = neutral(m);
+    VecX qt = q;
+    for (Index v : dofs) {
+      const Index b = [&] { for (Index k = 1; k < m.nbodies; ++k) if (m.idxV[k] == v) return k; return Index(-1); }();
+      const double lo = std::max(-1.2, m.lowerPositionLimit[m.idxQ[b]]), hi = std::min(1.2, m.upperPositionLimit[m.idxQ[b]]);
+      qt[m.idxQ[b]] = std::uniform_real_distribution<double>(lo, hi)(rng) * 0.6;
+    }
+    forwardKinematics(m, d, qt);
+    updateFramePlacements(m, d);
+    IkTask task;
+    task.frame = palm;
+    task.target = d.oMf[palm];
+    const VecX before = q;
+    const IkResult r = inverseKinematics(m, d, q, {task}, dofs, 200, 1e-8);
+    forwardKinematics(m, d, q);
+    updateFramePlacements(m, d);
+    if (r.converged) {
+      ++converged;
+      EXPECT_LT((d.oMf[palm].p - task.target.p).norm(), 1e-7);
+      EXPECT_LT(log3(d.oMf[palm].R.transpose() * task.target.R).norm(), 1e-6);
+    }
+    // Everything outside the chain is untouched.
+    VecX moved = difference(m, before, q);
+    for (Index v : dofs) moved[v] = 0.0;
+    EXPECT_EQ(moved.cwiseAbs().maxCoeff(), 0.0);
+  }
+  EXPECT_GE(converged, 18);  // damped least squares from the neutral posture: nearly always
+}
+
+TEST(InverseKinematics, AnUnreachableTargetStopsAtTheClosestPointWithoutBlowingUp) {
+  const Model& m = test::dmcJaxon();
+  Data d(m);
+  VecX q = neutral(m);
+  const Index palm = m.frameId("larm_palm");
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  IkTask task;
+  task.frame = palm;
+  task.target = d.oMf[palm];
+  task.target.p += Vec3(0, 2.0, 0);  // two metres to the left: out of reach
+  const IkResult r = inverseKinematics(m, d, q, {task}, chainDofs(m, palm, m.bodyId("CHEST_LINK2")), 300);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(q.allFinite());
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  EXPECT_GT(d.oMf[palm].p.y(), task.target.p.y() - 2.0 + 0.3);  // it reached out towards the target
 }

@@ -8,6 +8,7 @@
 #include <dmc/configuration.hpp>
 #include <dmc/forward_kinematics.hpp>
 #include <dmc/jacobian.hpp>
+#include <dmc/inverse_kinematics.hpp>
 #include <dmc/center_of_mass.hpp>
 #include <dmc/crba.hpp>
 #include <dmc/generalized_gravity.hpp>

@@ -159,6 +159,10 @@ link("BODY", 19.0, (-0.03, 0.002, 0.01), Box((0.24, 0.30, 0.18), (-0.02, 0.0, -0
 # layout (BODY frame): hip yaw at (0, +-0.1, 0), hip roll 0.1 below, hip pitch 0.015 below that
 # (z = -0.115), thigh 0.38, shank 0.38, ankle pitch->roll 0.03, ankle roll -> sole 0.1  =>  sole z = -1.005.
 THIGH_R = 0.08          # thigh cylinder radius (back surface at x = -0.08 in RLEG_LINK2)
+THIGH_SPHERES = (-0.04, -0.13, -0.22, -0.31)  # contact spheres down the back of the thigh, from the hip
+PALM_HALF = 0.03        # the palm's contact square: 6 cm, its corner spheres' bottoms
+THIGH_SEAT_CENTRE = 0.175  # the thigh-back contact rectangle: centre and length down the thigh, exactly
+THIGH_SEAT_LEN = 0.27     # the span of the spheres' contact points (4 cm from the hip to 7 cm before the knee)
 THIGH_LEN = 0.38
 SHANK_LEN = 0.38
 SOLE_BELOW_ANKLE_ROLL = 0.10
@@ -316,14 +320,17 @@ def build_side_file():
       % yvec(sole))
     w("  # bottom of the hand (what presses on a seat / table top with the arm straight down)")
     palm = (0.0, 0.0, -PALM_BELOW_WRIST)
-    w("  rarm_palm: {link: RARM_LINK7, xyz: %s, rpy: [0, 0, 0], size: [0.08, 0.08], sensor: rhsensor}"
-      % yvec(palm))
-    w("  larm_palm: {link: LARM_LINK7, xyz: %s, rpy: [0, 0, 0], size: [0.08, 0.08], sensor: lhsensor}"
-      % yvec(palm))
-    w("  # back of the thigh, mid-thigh; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh")
-    tb = (-THIGH_R, 0.0, -THIGH_LEN / 2.0)
-    w("  rleg_thigh_back: {link: RLEG_LINK2, xyz: %s, rpy: %s, size: [0.2, 0.1]}" % (yvec(tb), "[" + avec((0, HALF_PI, 0), ", ") + "]"))
-    w("  lleg_thigh_back: {link: LLEG_LINK2, xyz: %s, rpy: %s, size: [0.2, 0.1]}" % (yvec(tb), "[" + avec((0, HALF_PI, 0), ", ") + "]"))
+    w("  rarm_palm: {link: RARM_LINK7, xyz: %s, rpy: [0, 0, 0], size: [%s, %s], sensor: rhsensor}"
+      % (yvec(palm), f(2 * PALM_HALF), f(2 * PALM_HALF)))
+    w("  larm_palm: {link: LARM_LINK7, xyz: %s, rpy: [0, 0, 0], size: [%s, %s], sensor: lhsensor}"
+      % (yvec(palm), f(2 * PALM_HALF), f(2 * PALM_HALF)))
+    # The seat: the back of the thigh from the hip to just before the knee (what a sitting humanoid rests on;
+    # a seat that stopped at mid-thigh would put a sitting robot's centre of mass on its rear edge).
+    w("  # back of the thigh, hip to knee; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh")
+    tb = (-THIGH_R, 0.0, -THIGH_SEAT_CENTRE)
+    # Its width is what a cylinder's line of contact spheres can carry: a centre of pressure 1 cm either side.
+    w("  rleg_thigh_back: {link: RLEG_LINK2, xyz: %s, rpy: %s, size: [%s, 0.02]}" % (yvec(tb), "[" + avec((0, HALF_PI, 0), ", ") + "]", f(THIGH_SEAT_LEN)))
+    w("  lleg_thigh_back: {link: LLEG_LINK2, xyz: %s, rpy: %s, size: [%s, 0.02]}" % (yvec(tb), "[" + avec((0, HALF_PI, 0), ", ") + "]", f(THIGH_SEAT_LEN)))
     w("contact_geometry:")
     r_foot = 0.02
     hx = 0.22 / 2.0 - r_foot
@@ -334,17 +341,21 @@ def build_side_file():
             for sy in (1, -1):
                 c = (FOOT_CX + sx * hx, sy * hy, -SOLE_BELOW_ANKLE_ROLL + r_foot)
                 w("  - {link: %sLEG_LINK5, radius: %s, xyz: %s}" % (P, f(r_foot), yvec(c)))
-    r_palm = 0.04  # large against the table mesh faces (1 cm): the elastic-foundation patch spans several
+    # Palm: 4 corner spheres, so the palm can carry a centre of pressure anywhere in its contact square
+    # (the contact rectangle is exactly the square the sphere bottoms span). r = 4 cm: large against
+    # the table mesh faces (1 cm): each elastic-foundation patch spans several.
+    r_palm = 0.04
     for P in ("R", "L"):
-        w("  # %s palm: 2 spheres touching the bottom of the hand" % ("right" if P == "R" else "left"))
+        w("  # %s palm: 4 spheres touching the bottom of the hand at the corners of its contact square" % ("right" if P == "R" else "left"))
         for sx in (1, -1):
-            c = (sx * 0.02, 0.0, -PALM_BELOW_WRIST + r_palm)
-            w("  - {link: %sARM_LINK7, radius: %s, xyz: %s}" % (P, f(r_palm), yvec(c)))
+            for sy in (1, -1):
+                c = (sx * PALM_HALF, sy * PALM_HALF, -PALM_BELOW_WRIST + r_palm)
+                w("  - {link: %sARM_LINK7, radius: %s, xyz: %s}" % (P, f(r_palm), yvec(c)))
     r_th = 0.05
     for P in ("R", "L"):
         w("  # %s thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = %s)"
           % ("right" if P == "R" else "left", f(-THIGH_R)))
-        for z in (-0.09, -0.19, -0.29):
+        for z in THIGH_SPHERES:
             w("  - {link: %sLEG_LINK2, radius: %s, xyz: %s}" % (P, f(r_th), yvec((-THIGH_R + r_th, 0.0, z))))
     # buttocks on BODY: behind and below the hip pitch axis (z = -0.115); the sphere bottom lies 1.5 cm above
     # the thigh back surface when the thighs are horizontal (z = -0.115 - 0.08 = -0.195): the robot sits on

@@ -56,11 +56,11 @@ contacts:
   rleg_sole: {link: RLEG_LINK5, xyz: [0.015, 0, -0.1], rpy: [0, 0, 0], size: [0.22, 0.13], sensor: rfsensor}
   lleg_sole: {link: LLEG_LINK5, xyz: [0.015, 0, -0.1], rpy: [0, 0, 0], size: [0.22, 0.13], sensor: lfsensor}
   # bottom of the hand (what presses on a seat / table top with the arm straight down)
-  rarm_palm: {link: RARM_LINK7, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.08, 0.08], sensor: rhsensor}
-  larm_palm: {link: LARM_LINK7, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.08, 0.08], sensor: lhsensor}
-  # back of the thigh, mid-thigh; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh
-  rleg_thigh_back: {link: RLEG_LINK2, xyz: [-0.08, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.1]}
-  lleg_thigh_back: {link: LLEG_LINK2, xyz: [-0.08, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.1]}
+  rarm_palm: {link: RARM_LINK7, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: rhsensor}
+  larm_palm: {link: LARM_LINK7, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: lhsensor}
+  # back of the thigh, hip to knee; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh
+  rleg_thigh_back: {link: RLEG_LINK2, xyz: [-0.08, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
+  lleg_thigh_back: {link: LLEG_LINK2, xyz: [-0.08, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
 contact_geometry:
   # right sole: 4 corner spheres touching the sole plane
   - {link: RLEG_LINK5, radius: 0.02, xyz: [0.105, 0.045, -0.08]}
@@ -72,20 +72,26 @@ contact_geometry:
   - {link: LLEG_LINK5, radius: 0.02, xyz: [0.105, -0.045, -0.08]}
   - {link: LLEG_LINK5, radius: 0.02, xyz: [-0.075, 0.045, -0.08]}
   - {link: LLEG_LINK5, radius: 0.02, xyz: [-0.075, -0.045, -0.08]}
-  # right palm: 2 spheres touching the bottom of the hand
-  - {link: RARM_LINK7, radius: 0.04, xyz: [0.02, 0, -0.11]}
-  - {link: RARM_LINK7, radius: 0.04, xyz: [-0.02, 0, -0.11]}
-  # left palm: 2 spheres touching the bottom of the hand
-  - {link: LARM_LINK7, radius: 0.04, xyz: [0.02, 0, -0.11]}
-  - {link: LARM_LINK7, radius: 0.04, xyz: [-0.02, 0, -0.11]}
+  # right palm: 4 spheres touching the bottom of the hand at the corners of its contact square
+  - {link: RARM_LINK7, radius: 0.04, xyz: [0.03, 0.03, -0.11]}
+  - {link: RARM_LINK7, radius: 0.04, xyz: [0.03, -0.03, -0.11]}
+  - {link: RARM_LINK7, radius: 0.04, xyz: [-0.03, 0.03, -0.11]}
+  - {link: RARM_LINK7, radius: 0.04, xyz: [-0.03, -0.03, -0.11]}
+  # left palm: 4 spheres touching the bottom of the hand at the corners of its contact square
+  - {link: LARM_LINK7, radius: 0.04, xyz: [0.03, 0.03, -0.11]}
+  - {link: LARM_LINK7, radius: 0.04, xyz: [0.03, -0.03, -0.11]}
+  - {link: LARM_LINK7, radius: 0.04, xyz: [-0.03, 0.03, -0.11]}
+  - {link: LARM_LINK7, radius: 0.04, xyz: [-0.03, -0.03, -0.11]}
   # right thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = -0.08)
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.09]}
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.29]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.04]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.13]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.22]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.31]}
   # left thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = -0.08)
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.09]}
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.29]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.04]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.13]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.22]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.31]}
   # right buttock
   - {link: BODY, radius: 0.06, xyz: [-0.07, -0.1, -0.12]}
   # left buttock

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # figures.sh COSIM SOURCE_DIR WORK: the experiments' data path on a short run. Experiment A's scenario for
 # 3.5 s (one push), its figure and figures of merit, the sweep on two short trials; experiment B at one
-# height; the results summary. Checks that every file exists and that the fixed keys are there.
+# height; experiment C's first 3 s in two cases; the results summary. Checks that every file exists and that the fixed keys are there.
 set -euo pipefail
 cosim=$1; src=$2; work=$3
 py=/usr/bin/python3
@@ -14,6 +14,9 @@ test -s "$work/sitting_push/push.png"
 "$py" "$src/tools/experiments/impact.py" "$cosim" "$src/scenarios/impact.yaml" "$work/impact" --angles 0.4 \
   --duration 2.3 >/dev/null
 test -s "$work/impact/impact.png"
+"$py" "$src/tools/experiments/sideways.py" "$cosim" "$src/scenarios/sitting_sideways.yaml" "$work/sideways" \
+  --duration 3.0 --cases nominal,contacts-50ms-early >/dev/null
+test -s "$work/sideways/sideways.png"
 "$py" "$src/tools/experiments/summarize.py" "$work" >/dev/null
 "$py" - "$work" <<'PY'
 import json, sys
@@ -33,5 +36,10 @@ assert len(i["heights"]) == 1 and i["heights"][0]["release_angle_rad"] == 0.4, i
 assert s["impact.peak_compliance_N"]["dmc"] > s["impact.peak_torque_N"]["dmc"] > 100, s
 assert s["impact.reduction_pct"]["dmc"] == i["mean_reduction_pct"] > 0, s
 assert s["impact.reduction_with_friction_comp_pct"]["dmc"] > s["impact.reduction_pct"]["dmc"], s
+c = json.load(open(sys.argv[1] + "/sideways/sideways.json"))
+assert [r["case"] for r in c["cases"]] == ["nominal", "contacts-50ms-early"], c
+assert abs(s["sideways.planned_m"]["dmc"] - 0.12) < 1e-9, s  # the whole plan's distance
+assert abs(s["sideways.achieved_m"]["dmc"]) < 0.02, s        # 3 s: the setup only, no shift yet
+assert "Table I" in open(sys.argv[1] + "/summary.md").read()
 print("figures data path OK")
 PY

@@ -3,8 +3,9 @@
 torque control, over several release heights of the 15 kg weight.
 
 For every release angle, the same scenario runs from the same initial state in three controller settings:
-  compliance  stiff POSITION joints (the default posture hold's 8 Hz, damping ratio 0.8) with the damping
-              (compliance) control of the hands at 500 Hz, the struck hand held at zero force;
+  compliance  stiff POSITION joints (20 Hz, damping ratio 0.7 on each joint's own inertia: near the
+              firmware's P limit on the arm) with the damping (compliance) control of the hands at 500 Hz,
+              the struck hand held at zero force;
   torque      every joint CURRENT_TORQUE under dmc::OnlineSystem with the scenario's low P/D;
   torque_fc   the same with the firmware's gear-friction compensation on.
 The peak is dmc-cosim's summary value (the true force normal to the sensor plane, sampled at every 0.5 ms
@@ -16,7 +17,6 @@ Usage: impact.py DMC_COSIM SCENARIO OUT_DIR [--angles 0.2,0.3,0.4,0.5,0.6] [--se
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -24,9 +24,11 @@ import re
 import subprocess
 import sys
 
+from runlog import read_log
+
 MODES = {
-    "compliance": ["--set", "controller.mode=compliance", "--set", "controller.bandwidth_hz=8",
-                   "--set", "controller.damping_ratio=0.8"],
+    "compliance": ["--set", "controller.mode=compliance", "--set", "controller.bandwidth_hz=20",
+                   "--set", "controller.damping_ratio=0.7"],
     "torque": [],
     "torque_fc": ["--set", "controller.friction_compensation=true"],
 }
@@ -41,13 +43,6 @@ def scenario_value(path, key):
     return float(m.group(1)) if m else None
 
 
-def read_log(path, cols):
-    out = {c: [] for c in cols}
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            for c in cols:
-                out[c].append(float(row[c]))
-    return out
 
 
 def run(cosim, scenario, out_dir, angle, mode, duration):

@@ -15,22 +15,14 @@ Usage: push.py RUN_DIR [--thigh lleg_thigh_back] [--hand larm_palm]
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
-import csv
 import json
 import math
 import os
 import sys
 
+from runlog import read_log
 
-def read_log(path):
-    with open(path, newline="") as f:
-        r = csv.reader(f)
-        header = next(r)
-        cols = {h: [] for h in header}
-        for row in r:
-            for h, v in zip(header, row):
-                cols[h].append(float(v))
-    return cols
+
 
 
 def read_pushes(run_dir):

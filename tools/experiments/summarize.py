@@ -4,7 +4,7 @@ the paper's value. Keys are fixed so that results compare over time; an experime
 
 Usage: summarize.py RESULTS_DIR
 Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json and
-RESULTS/impact/impact.json when present.
+RESULTS/impact/impact.json and RESULTS/sideways/sideways.json when present.
 """
 import json
 import os
@@ -22,7 +22,7 @@ ROWS = [
     ("impact.reduction_with_friction_comp_pct", None, "%",
      "B: the same with the firmware's gear-friction compensation (the paper's next step)"),
     ("sideways.planned_m", 0.10, "m", "C: planned sideways distance (paper: 10 cm in simulation)"),
-    ("sideways.achieved_m", 0.025, "m", "C: achieved distance (paper: 2.5 cm on the real robot)"),
+    ("sideways.achieved_m", 0.025, "m", "C: achieved distance at the planning friction (paper: 2.5 cm on the real robot)"),
 ]
 
 
@@ -55,6 +55,10 @@ def main(argv):
         values["impact.peak_torque_N"] = impact["peak_torque_N"]
         values["impact.reduction_pct"] = impact["mean_reduction_pct"]
         values["impact.reduction_with_friction_comp_pct"] = impact["mean_reduction_with_friction_comp_pct"]
+    side = load(os.path.join(res, "sideways", "sideways.json"))
+    if side:
+        values["sideways.planned_m"] = side["planned_m"]
+        values["sideways.achieved_m"] = side["achieved_m"]
     out = {k: {"dmc": values[k], "paper": p, "unit": u} for k, p, u, _ in ROWS}
     with open(os.path.join(res, "summary.json"), "w") as f:
         json.dump(out, f, indent=2)
@@ -63,6 +67,21 @@ def main(argv):
     for k, p, u, what in ROWS:
         lines.append("| `%s` | %s | %s | %s | %s |" % (k, what, fmt(p), fmt(values[k]) if values[k] is not None
                                                      else "not run yet", u))
+    if side:
+        lines += ["", "## C: moved distance per case (Table I)", "",
+                  "| case | planned [m] | achieved [m] | achieved [%] | x drift [m] | fell |", "|---|---|---|---|---|---|"]
+        for r in side["cases"]:
+            lines.append("| %s | %.3f | %.3f | %.0f | %+.3f | %s |" % (r["what"], r["planned_m"], r["achieved_m"],
+                                                                   r["achieved_pct"], r["drift_x_m"],
+                                                                   "yes" if r["fell"] else "no"))
+    if impact:
+        lines += ["", "## B: peak hand force per release height", "",
+                  "| drop [cm] | compliance [N] | torque [N] | reduction [%] | torque + friction comp. [N] | reduction [%] |",
+                  "|---|---|---|---|---|---|"]
+        for r in impact["heights"]:
+            lines.append("| %.1f | %.0f | %.0f | %.1f | %.0f | %.1f |" % (100 * r["drop_height_m"], r["compliance_peak_N"],
+                                                                      r["torque_peak_N"], r["reduction_pct"],
+                                                                      r["torque_fc_peak_N"], r["reduction_with_friction_comp_pct"]))
     with open(os.path.join(res, "summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -1,0 +1,63 @@
+// Hand-made motions as keyframes, turned into a dynamically consistent plan for dmc::OnlineSystem.
+//
+// A motion file (YAML, format 1; motions/sideways.yaml is the reference) lists keyframes. Each gives, as
+// displacements from the initial posture in world axes (m): the root position, and the position of any
+// contact frame that is placed by inverse kinematics (the hands: their arm joints from the chest out move,
+// orientation kept); joint-angle offsets (rad) for joints no placed contact drives; planned joint-torque
+// offsets (N m, the plan's own torque trajectory added to the inverse dynamics'); and the contacts in contact
+// from this keyframe to the next. Omitted fields keep the previous keyframe's values. Between keyframes
+// every value follows a minimum-jerk (quintic) profile, so q, v and a are smooth and the motion rests at
+// each keyframe.
+//
+// `setup` keyframes play once; `cycle` keyframes then play `cycles` times, their displacements relative to
+// where the previous cycle ended and their times relative to the cycle's start.
+//
+// The plan: at every sample (dt), the arms' inverse kinematics; v and a by central differences; the wrench
+// the contacts must supply from the inverse dynamics' root rows; spread over the contacts in contact in
+// proportion to a load share that ramps over `ramp_s` before a contact breaks and after it makes; then
+// f_z, n_x, n_y distributed (WrenchDistributor) so that the ZMP is the motion's; planned joint torques
+// tau = ID(q, v, a) - J^T w + offsets are checked against the joint limits (the report).
+#pragma once
+
+#include "plan.hpp"
+
+#include <dmc/model.hpp>
+
+#include <string>
+#include <vector>
+
+namespace dmc::sim {
+
+struct Keyframe {
+  double t = 0.0;  ///< s from the motion's start
+  Vec3 root = Vec3::Zero();
+  std::vector<std::pair<std::string, Vec3>> placed;   ///< contact name, displacement
+  std::vector<std::pair<std::string, double>> joints; ///< joint name, angle offset
+  std::vector<std::pair<std::string, double>> tau;    ///< joint name, torque offset
+  std::vector<std::string> contacts;                  ///< in contact until the next keyframe
+};
+
+struct KeyframeMotion {
+  std::string path;
+  double dt = 0.002;
+  double rampS = 0.25;
+  std::vector<std::string> placedContacts;  ///< contacts placed by inverse kinematics (every keyframe's keys)
+  std::vector<Keyframe> keyframes;          ///< setup and cycles flattened, absolute displacements
+};
+
+/// Reads a motion file. Errors name the file and the key.
+KeyframeMotion loadKeyframeMotion(const std::string& path);
+
+struct PlanReport {
+  double ikMaxError = 0.0;          ///< m (weighted), worst sample
+  double torqueRatioMax = 0.0;      ///< max over samples and joints of |tau| / effort limit
+  std::string torqueRatioJoint;     ///< where
+  int distributionNotOptimal = 0;   ///< samples whose wrenches needed the relaxed / fallback distribution
+  double plannedRootDisplacementY = 0.0;  ///< m, last sample minus first
+};
+
+/// The plan of `motion` from the initial configuration q0 (names checked against the model: ModelError
+/// naming the motion file and the key).
+PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& motion, const VecX& q0, PlanReport* report = nullptr);
+
+}  // namespace dmc::sim
