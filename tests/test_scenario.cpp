@@ -214,7 +214,7 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
   EXPECT_TRUE(s.controller.compliance);
   EXPECT_DOUBLE_EQ(s.cosim.coulombFriction, 3.0);
   const sim::Scenario plain = sim::loadScenario(impact);
-  EXPECT_DOUBLE_EQ(plain.scene.pendulums[0].releaseAngle, 0.4);  // the file itself is untouched
+  EXPECT_DOUBLE_EQ(plain.scene.pendulums[0].releaseAngle, 0.6);  // the file itself is untouched
   EXPECT_FALSE(plain.controller.frictionCompensation);
   auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) {
     try {
@@ -246,13 +246,14 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
       for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
-  runError("no_joint.yaml", replaced(text, "LARM_JOINT7: 0.0", "LARM_JOINT9: 0.0"), {"initial_joints.LARM_JOINT9"});
-  runError("joint_range.yaml", replaced(text, "LARM_JOINT4: -0.9708", "LARM_JOINT4: 1.5"), {"initial_joints.LARM_JOINT4", "range"});
+  runError("no_joint.yaml", replaced(text, "LARM_JOINT7: -1.4", "LARM_JOINT9: -1.4"), {"initial_joints.LARM_JOINT9"});
+  runError("joint_range.yaml", replaced(text, "LARM_JOINT4: 0.0", "LARM_JOINT4: 1.5"), {"initial_joints.LARM_JOINT4", "range"});
   runError("no_sensor_plane.yaml", replaced(text, "sensor_planes: [{sensor: lhsensor", "sensor_planes: [{sensor: lhand"),
            {"scene.sensor_planes[0].sensor", "lhand"});
   runError("no_aim.yaml", replaced(text, "aim: lhsensor", "aim: lfsensorx"), {"bodies[0].aim", "lfsensorx"});
   // The arm left on the table: the sensor plane faces down, no pendulum can strike it at its lowest point.
-  runError("plane_down.yaml", replaced(text, "LARM_JOINT1: -0.6, LARM_JOINT4: -0.9708, ", ""), {"bodies[0].aim", "horizontal"});
+  runError("plane_down.yaml", replaced(text, "LARM_JOINT1: 0.0, LARM_JOINT2: 1.5708, LARM_JOINT4: 0.0, LARM_JOINT7: -1.4,", ""),
+           {"bodies[0].aim", "horizontal"});
   runError("not_sensed.yaml", replaced(text, "free_contacts: [larm_palm]", "free_contacts: [lleg_thigh_back]"),
            {"controller.free_contacts[0]", "no force sensor"});
   expectScenarioError("aim_and_pivot.yaml", replaced(text, "aim: lhsensor", "aim: lhsensor, pivot: [0, 0, 2]"), {"bodies[0]", "either"});
@@ -327,7 +328,7 @@ TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
                                  "impact_c");
   const double torque = peak({}, "impact_t");
   const double fc = peak({"controller.friction_compensation=true"}, "impact_fc");
-  EXPECT_LT(torque, 0.95 * compliance);
+  EXPECT_LT(torque, 0.90 * compliance);  // 15 % at this height (the paper: 14 %)
   EXPECT_LT(fc, 0.99 * torque);
   RecordProperty("peak_compliance_N", std::to_string(compliance));
   RecordProperty("peak_torque_N", std::to_string(torque));

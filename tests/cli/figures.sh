@@ -11,7 +11,7 @@ rm -rf "$work"; mkdir -p "$work"
 test -s "$work/sitting_push/push.png"
 "$py" "$src/tools/experiments/push_sweep.py" "$cosim" "$src/scenarios/sitting_push.yaml" "$work/push_sweep" \
   --lo 2 --hi 400 --steps 0 --length 2.5
-"$py" "$src/tools/experiments/impact.py" "$cosim" "$src/scenarios/impact.yaml" "$work/impact" --angles 0.4 \
+"$py" "$src/tools/experiments/impact.py" "$cosim" "$src/scenarios/impact.yaml" "$work/impact" --angles 0.6 \
   --duration 2.3 >/dev/null
 test -s "$work/impact/impact.png"
 "$py" "$src/tools/experiments/sideways.py" "$cosim" "$src/scenarios/sitting_sideways.yaml" "$work/sideways" \
@@ -32,7 +32,7 @@ assert p["settling_time_s"] is not None and 0 <= p["settling_time_s"] < 0.75, p
 assert s["push.max_impulse_Ns"]["dmc"] == 2.0, s["push.max_impulse_Ns"]  # 2 N s survived, 400 N s not
 assert s["estimation.thigh_fz_rms_N"]["dmc"] > 0
 i = json.load(open(sys.argv[1] + "/impact/impact.json"))
-assert len(i["heights"]) == 1 and i["heights"][0]["release_angle_rad"] == 0.4, i
+assert len(i["heights"]) == 1 and i["heights"][0]["release_angle_rad"] == 0.6, i
 assert s["impact.peak_compliance_N"]["dmc"] > s["impact.peak_torque_N"]["dmc"] > 100, s
 assert s["impact.reduction_pct"]["dmc"] == i["mean_reduction_pct"] > 0, s
 assert s["impact.reduction_with_friction_comp_pct"]["dmc"] > s["impact.reduction_pct"]["dmc"], s

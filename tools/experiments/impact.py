@@ -13,7 +13,7 @@ mechanical step). Writes OUT/impact.json (peaks, reductions, their means over th
 OUT/impact.png: the normal force over time at the scenario's own release angle (Fig. 7), and the peaks
 against the drop height.
 
-Usage: impact.py DMC_COSIM SCENARIO OUT_DIR [--angles 0.2,0.3,0.4,0.5,0.6] [--sensor lhsensor] [--duration S]
+Usage: impact.py DMC_COSIM SCENARIO OUT_DIR [--angles 0.3,0.4,0.5,0.6,0.7] [--sensor lhsensor] [--duration S]
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
@@ -59,7 +59,7 @@ def main(argv):
     ap.add_argument("cosim")
     ap.add_argument("scenario")
     ap.add_argument("out")
-    ap.add_argument("--angles", default="0.2,0.3,0.4,0.5,0.6", help="release angles, rad")
+    ap.add_argument("--angles", default="0.3,0.4,0.5,0.6,0.7", help="release angles, rad")
     ap.add_argument("--sensor", default="lhsensor")
     ap.add_argument("--duration", type=float, default=None, help="simulated seconds per run (default: the scenario's)")
     a = ap.parse_args(argv)
