@@ -47,7 +47,8 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
   f.encoder_max_speed = 2.5 * f.dq_max;
   f.kp_max = 4000.0;
   f.kd_max = 200.0;
-  f.friction_comp_coulomb = p.frictionCompFraction * p.coulombFriction;
+  // Bounded by the joint's torque limit, so that a small joint's configuration never fails on it.
+  f.friction_comp_coulomb = std::min(f.torque_max, p.frictionCompFraction * p.coulombFriction);
   f.friction_comp_viscous = p.frictionCompFraction * p.viscousFriction;
   f.friction_comp_band = p.frictionCompBand;
   f.friction_comp_max = std::min(f.torque_max, p.frictionCompFraction * (p.coulombFriction + 2.0 * p.viscousFriction));

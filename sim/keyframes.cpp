@@ -54,12 +54,13 @@ double minimumJerk(double u) {
 
 KeyframeMotion loadKeyframeMotion(const std::string& path) {
   const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
-  top.allowOnly({"format", "dt", "ramp_s", "setup", "cycle", "cycles", "end_hold_s"});
+  top.allowOnly({"format", "dt", "ramp_s", "friction", "setup", "cycle", "cycles", "end_hold_s"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   KeyframeMotion mo;
   mo.path = path;
   if (top.has("dt")) mo.dt = top.child("dt").positive();
   if (top.has("ramp_s")) mo.rampS = top.child("ramp_s").positive();
+  if (top.has("friction")) mo.friction = top.child("friction").positive();
   std::vector<RawKeyframe> setup, cycle;
   top.child("setup").forEachListItem([&](const Yaml& y) { setup.push_back(readKeyframe(y, "setup[" + std::to_string(setup.size()) + "]")); });
   if (top.has("cycle"))
@@ -71,7 +72,9 @@ KeyframeMotion loadKeyframeMotion(const std::string& path) {
     cycles = static_cast<int>(c);
   }
   if (cycles > 0 && cycle.empty()) top.fail("cycles given but no cycle keyframes");
+  if (!cycle.empty() && !top.has("cycles")) top.child("cycle").fail("cycle keyframes need cycles: N");
   const double endHold = top.has("end_hold_s") ? top.child("end_hold_s").num() : 0.0;
+  if (endHold < 0) top.child("end_hold_s").fail("must be >= 0");
   if (setup.empty() || setup[0].t != 0.0) top.child("setup").fail("the first keyframe must be at t: 0");
   if (!setup[0].hasContacts) top.child("setup").fail("the first keyframe must list its contacts");
 
@@ -155,24 +158,31 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
     placed.push_back({k, d.oMf[m.contacts[k].frame], {}});
   }
   {
-    // Bodies on every placed chain are shared (the torso): exclude them.
-    std::vector<int> count(static_cast<std::size_t>(m.nbodies), 0);
+    // Each placed contact moves the joints of its own limb: from its body up to (not including) the first
+    // branching body (the chest for an arm), and never a body another placed chain also passes through.
+    std::vector<int> count(static_cast<std::size_t>(m.nbodies), 0), children(static_cast<std::size_t>(m.nbodies), 0);
+    for (Index b = 1; b < m.nbodies; ++b) ++children[static_cast<std::size_t>(m.parent[b])];
     for (const auto& p : placed)
       for (Index b = m.frames[m.contacts[p.contact].frame].body; b > 0; b = m.parent[b]) ++count[static_cast<std::size_t>(b)];
     for (auto& p : placed) {
       for (Index b = m.frames[m.contacts[p.contact].frame].body; b > 0; b = m.parent[b]) {
-        if (placed.size() > 1 && count[static_cast<std::size_t>(b)] > 1) break;
+        if (count[static_cast<std::size_t>(b)] > 1) break;
         if (m.jointNv[b] == 1) p.dofs.push_back(m.idxV[b]);
-        if (placed.size() == 1 && m.bodyNames[m.parent[b]].find("CHEST") != std::string::npos) break;
+        if (children[static_cast<std::size_t>(m.parent[b])] > 1) break;  // the limb starts here
       }
       if (p.dofs.empty()) throw ModelError(mo.path + ": contact '" + m.contacts[p.contact].name + "' has no joints of its own to place it");
     }
   }
 
   const double T = mo.keyframes.back().t;
-  const std::size_t n = static_cast<std::size_t>(std::llround(T / mo.dt)) + 1;
+  const double steps = T / mo.dt;
+  if (steps < 1.0 || std::abs(steps - std::round(steps)) > 1e-6)
+    throw ModelError(mo.path + ": dt: the motion's length (" + std::to_string(T) + " s) must be a whole number (>= 1) of dt (" +
+                     std::to_string(mo.dt) + " s)");
+  const std::size_t n = static_cast<std::size_t>(std::llround(steps)) + 1;
   PlanTrajectory plan;
   plan.dt = mo.dt;
+  plan.floatingBase = true;
   plan.samples.resize(n);
   PlanReport rep;
   VecX q = q0;
@@ -312,7 +322,7 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
       e.placement = X;
       e.sizeX = m.contacts[static_cast<std::size_t>(c)].size_x;
       e.sizeY = m.contacts[static_cast<std::size_t>(c)].size_y;
-      e.friction = 0.8;
+      e.friction = mo.friction;
       const double w = share[static_cast<std::size_t>(c)] / wsum;
       e.reference.head<3>() = X.R.transpose() * (w * F);
       e.fzMin = 0.0;

@@ -41,6 +41,7 @@ struct KeyframeMotion {
   std::string path;
   double dt = 0.002;
   double rampS = 0.25;
+  double friction = 0.5;  ///< the planned wrenches' friction pyramid (as the online distributor's)
   std::vector<std::string> placedContacts;  ///< contacts placed by inverse kinematics (every keyframe's keys)
   std::vector<Keyframe> keyframes;          ///< setup and cycles flattened, absolute displacements
 };

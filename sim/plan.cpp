@@ -57,7 +57,7 @@ void writePlanCsv(const Model& m, const PlanTrajectory& plan, const std::string&
   const bool ff = m.hasFreeFlyer();
   for (std::size_t k = 0; k < plan.samples.size(); ++k) {
     const PlanSample& s = plan.samples[k];
-    std::fprintf(f, "%.9g", plan.dt * static_cast<double>(k));
+    std::fprintf(f, "%.17g", plan.dt * static_cast<double>(k));
     auto put = [&](double x) { std::fprintf(f, ",%.17g", x); };
     if (ff) for (int i = 0; i < 7; ++i) put(s.q[i]);
     for (Index b : js) put(s.q[m.idxQ[b]]);
@@ -83,8 +83,10 @@ PlanTrajectory readPlanCsv(const Model& m, const std::string& path) {
   std::string line;
   int lineNo = 0;
   std::vector<std::string> head;
+  auto stripCr = [](std::string& l) { if (!l.empty() && l.back() == '\r') l.pop_back(); };  // CRLF files
   while (std::getline(in, line)) {
     ++lineNo;
+    stripCr(line);
     if (line.empty() || line[0] == '#') continue;
     for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
     break;
@@ -107,10 +109,12 @@ PlanTrajectory readPlanCsv(const Model& m, const std::string& path) {
   PlanTrajectory plan;
   const auto js = joints(m);
   const bool ff = m.hasFreeFlyer();
+  plan.floatingBase = ff;
   std::vector<double> row(head.size());
   std::vector<double> times;
   while (std::getline(in, line)) {
     ++lineNo;
+    stripCr(line);
     if (line.empty() || line[0] == '#') continue;
     std::size_t n = 0;
     for (std::stringstream ss(line); std::getline(ss, line, ',');) {
@@ -154,10 +158,10 @@ PlanTrajectory readPlanCsv(const Model& m, const std::string& path) {
     plan.samples.push_back(std::move(s));
   }
   if (plan.samples.size() < 2) throw ModelError(path + ": a plan needs at least two samples");
-  plan.dt = times[1] - times[0];
+  plan.dt = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
   if (!(plan.dt > 0) || std::abs(times[0]) > 1e-9) throw ModelError(path + ": t_s must start at 0 and increase");
   for (std::size_t k = 1; k < times.size(); ++k)
-    if (std::abs(times[k] - plan.dt * static_cast<double>(k)) > 1e-6 * plan.dt + 1e-9)
+    if (std::abs(times[k] - plan.dt * static_cast<double>(k)) > 1e-6 * plan.dt + 1e-12 * std::abs(times[k]))
       throw ModelError(path + ": sample " + std::to_string(k) + " (t_s " + std::to_string(times[k]) +
                        "): samples must be uniformly spaced by " + std::to_string(plan.dt) + " s");
   return plan;
@@ -165,6 +169,10 @@ PlanTrajectory readPlanCsv(const Model& m, const std::string& path) {
 
 void PlanTrajectory::sampleAt(double t, PlanSample& out, double contactShift) const {
   const std::size_t n = samples.size();
+  if (n < 2) {  // readPlanCsv and planFromKeyframes never make one; a hand-built plan might
+    if (n == 1) out = samples[0];
+    return;
+  }
   const double T = duration();
   const double tc = std::min(std::max(t, 0.0), T);
   std::size_t k = static_cast<std::size_t>(std::floor(tc / dt));
@@ -173,7 +181,7 @@ void PlanTrajectory::sampleAt(double t, PlanSample& out, double contactShift) co
   const PlanSample& a = samples[k];
   const PlanSample& b = samples[k + 1];
   out.q = (1 - u) * a.q + u * b.q;
-  if (out.q.size() >= 7 && samples[0].q.size() == out.q.size()) {
+  if (floatingBase) {
     Eigen::Vector4d qa = a.q.segment<4>(3), qb = b.q.segment<4>(3);
     if (qa.dot(qb) < 0) qb = -qb;  // the shorter way round
     out.q.segment<4>(3) = ((1 - u) * qa + u * qb).normalized();
@@ -189,6 +197,7 @@ void PlanTrajectory::sampleAt(double t, PlanSample& out, double contactShift) co
     out.contacts[c].inContact = samples[kc].contacts[c].inContact;
     out.contacts[c].fzMax = samples[kc].contacts[c].fzMax;
     if (contactShift != 0.0) out.contacts[c].wrench = samples[kc].contacts[c].wrench;  // the shifted belief
+    if (!out.contacts[c].inContact) out.contacts[c].wrench.setZero();
   }
 }
 

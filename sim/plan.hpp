@@ -23,14 +23,16 @@ namespace dmc::sim {
 
 struct PlanTrajectory {
   double dt = 0.002;                 ///< s between samples
+  bool floatingBase = true;          ///< q[3..6] is the root quaternion (interpolated as one)
   std::vector<PlanSample> samples;   ///< samples[k] at t = k dt
   double duration() const { return samples.empty() ? 0.0 : dt * static_cast<double>(samples.size() - 1); }
 
   /// The plan at time t (clamped to [0, duration]): q, v, a, tau and the wrenches interpolated linearly
   /// (root orientation by normalized quaternion interpolation), contact states and fzMax of the sample at
-  /// or before t - contactShift. A positive contactShift makes the controller believe in each contact
-  /// change that much later than the motion brings it (contacts "early" for the robot). `out` must have
-  /// the plan's sizes (it is reused: no allocation).
+  /// or before t - contactShift; a contact out of contact has a zero wrench. A positive contactShift makes
+  /// the controller believe in each contact change that much later than the motion brings it (contacts
+  /// "early" for the robot); its wrenches then come stepwise from that earlier sample, consistent with the
+  /// believed contact states. `out` must have the plan's sizes (it is reused: no allocation).
   void sampleAt(double t, PlanSample& out, double contactShift = 0.0) const;
 };
 

@@ -169,7 +169,14 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       if (!(s.cosim.frictionCompFraction >= 0 && s.cosim.frictionCompFraction <= 1.0))
         a.child("friction_comp_fraction").fail("must be in [0, 1] (more than the friction drives the joint)");
     }
-    if (a.has("friction_comp_band_radps")) s.cosim.frictionCompBand = a.child("friction_comp_band_radps").positive();
+    if (a.has("friction_comp_band_radps")) {
+      s.cosim.frictionCompBand = a.child("friction_comp_band_radps").positive();
+      // Narrower than the gear model's stiction transition, the compensation would out-push the friction
+      // near rest (negative damping).
+      if (s.cosim.frictionCompBand < ActuatorParams{}.frictionSmoothing)
+        a.child("friction_comp_band_radps").fail("must be at least the gear model's stiction transition (" +
+                                                 std::to_string(ActuatorParams{}.frictionSmoothing) + " rad/s)");
+    }
     if (a.has("coulomb_friction")) s.cosim.coulombFriction = a.child("coulomb_friction").num();
     if (a.has("viscous_friction")) s.cosim.viscousFriction = a.child("viscous_friction").num();
     if (a.has("adc_noise_counts")) s.cosim.adcNoiseCounts = a.child("adc_noise_counts").num();
@@ -207,7 +214,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       p.name = y.child("name").str();
       p.mass = y.child("mass").positive();
       p.radius = y.child("radius").positive();
-      if (y.has("aim") == y.has("pivot")) y.fail("give either pivot (world, m) or aim (a force sensor), not both");
+      if (y.has("aim") == y.has("pivot")) y.fail("give exactly one of pivot (world, m) or aim (a force sensor)");
       if (y.has("aim") && y.has("axis")) y.child("axis").fail("an aimed pendulum's axis follows from the sensor plane");
       s.pendulumAim.push_back(y.has("aim") ? y.child("aim").str() : std::string());
       if (y.has("pivot")) p.pivot = y.child("pivot").vec3();

@@ -67,6 +67,12 @@ TEST(Plan, TheFileRoundTripsExactlyAndBadFilesNameLineAndColumn) {
     }
   }
   const std::string text = readAll(p);
+  {  // the same file with CRLF line ends reads the same
+    std::string crlf;
+    for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+    std::ofstream(tmp("crlf.csv")) << crlf;
+    EXPECT_EQ(sim::readPlanCsv(m, tmp("crlf.csv")).samples.back().q, short_.samples.back().q);
+  }
   const std::size_t header = text.find('\n') + 1, row1 = text.find('\n', header) + 1, row2 = text.find('\n', row1) + 1;
   const std::string head = text.substr(header, row1 - header);
   expectPlanError("missing_column.csv", text.substr(0, header) + head.substr(0, head.rfind(',')) + "\n", {"line 2", "is missing"});
@@ -194,6 +200,9 @@ TEST(Keyframes, MistakesNameTheMotionFileAndTheKeyframe) {
   expectError("no_joint.yaml", replaced(good, "{t: 0.9, hands", "{t: 0.9, joints: {NECK_JOINT9: 0.1}, hands"), {"joints", "NECK_JOINT9"});
   expectError("too_far.yaml", replaced(good, "rarm_palm: [0.035, 0.0, 0.03]", "rarm_palm: [0.035, 0.0, 3.0]"), {"leaves its range"});
   expectError("first.yaml", replaced(good, "{t: 0.0, contacts", "{t: 0.1, contacts"), {"setup", "t: 0"});
+  expectError("uneven_dt.yaml", replaced(good, "dt: 0.002", "dt: 0.0023"), {"dt", "whole number"});
+  expectError("hold.yaml", replaced(good, "end_hold_s: 1.0", "end_hold_s: -1.0"), {"end_hold_s", ">= 0"});
+  expectError("no_cycles.yaml", replaced(good, "cycles: 4\n", ""), {"cycle", "cycles: N"});
 }
 
 // The whole chain on a plan: the first cycle's lift, shift and landing in the co-simulation under the

@@ -256,7 +256,7 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
            {"bodies[0].aim", "horizontal"});
   runError("not_sensed.yaml", replaced(text, "free_contacts: [larm_palm]", "free_contacts: [lleg_thigh_back]"),
            {"controller.free_contacts[0]", "no force sensor"});
-  expectScenarioError("aim_and_pivot.yaml", replaced(text, "aim: lhsensor", "aim: lhsensor, pivot: [0, 0, 2]"), {"bodies[0]", "either"});
+  expectScenarioError("aim_and_pivot.yaml", replaced(text, "aim: lhsensor", "aim: lhsensor, pivot: [0, 0, 2]"), {"bodies[0]", "exactly one of"});
 }
 
 TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {

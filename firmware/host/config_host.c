@@ -157,14 +157,16 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
   c->kp_max_q16 = conv(&x, "kp_max", p->kp_max, 16, 0.0, 30000.0);
   c->kd_max_q16 = conv(&x, "kd_max", p->kd_max, 16, 0.0, 30000.0);
   c->damp_kd_q16 = conv(&x, "damp_kd", p->damp_kd, 16, 0.0, 30000.0);
-  c->fc_coulomb_q16 = conv(&x, "friction_comp_coulomb", p->friction_comp_coulomb / kt_r, 16, 0.0, p->current_max);
-  c->fc_viscous_q16 = conv(&x, "friction_comp_viscous", p->friction_comp_viscous / kt_r, 16, 0.0, 30000.0);
+  c->fc_coulomb_q16 = conv(&x, "friction_comp_coulomb / (Kt r)", p->friction_comp_coulomb / kt_r, 16, 0.0, p->current_max);
+  c->fc_viscous_q16 = conv(&x, "friction_comp_viscous / (Kt r)", p->friction_comp_viscous / kt_r, 16, 0.0, 30000.0);
+  if ((p->friction_comp_coulomb > 0.0 || p->friction_comp_viscous > 0.0) && !(p->friction_comp_max > 0.0))
+    fail(&x, "friction_comp_max", "must be > 0 when friction_comp_coulomb or friction_comp_viscous is", p->friction_comp_max);
   if (p->friction_comp_coulomb > 0.0 && !(p->friction_comp_band > 0.0))
     fail(&x, "friction_comp_band", "must be > 0 when friction_comp_coulomb is", p->friction_comp_band);
   c->fc_inv_band_q16 = p->friction_comp_coulomb > 0.0
                            ? conv(&x, "friction_comp_band (1/band)", 1.0 / p->friction_comp_band, 16, 0.0, 30000.0)
                            : 0;
-  c->fc_max_q16 = conv(&x, "friction_comp_max", p->friction_comp_max / kt_r, 16, 0.0, p->current_max);
+  c->fc_max_q16 = conv(&x, "friction_comp_max / (Kt r)", p->friction_comp_max / kt_r, 16, 0.0, p->current_max);
   c->vbus_min_q16 = conv(&x, "vbus_min", p->vbus_min, 16, 1.0, 119.0);
   c->vbus_max_q16 = conv(&x, "vbus_max", p->vbus_max, 16, p->vbus_min, 120.0);
   if (!(p->i2t_limit > 0.0 && p->i2t_trip >= p->i2t_limit && p->i2t_trip < 1e7))

@@ -38,8 +38,9 @@ TEST(Config, EveryUnrepresentableOrInconsistentValueIsAnErrorNamingTheField) {
       {"adc_amp_per_count", [](auto& p) { p.adc_amp_per_count = 1e6; }},
       {"i2t_limit", [](auto& p) { p.i2t_trip = p.i2t_limit / 2; }},
       {"friction_comp_coulomb", [](auto& p) { p.friction_comp_coulomb = -1.0; }},
-      {"friction_comp_band", [](auto& p) { p.friction_comp_coulomb = 5.0; p.friction_comp_band = 0.0; }},
+      {"friction_comp_band", [](auto& p) { p.friction_comp_coulomb = 5.0; p.friction_comp_max = 10.0; p.friction_comp_band = 0.0; }},
       {"friction_comp_max", [](auto& p) { p.friction_comp_max = 2 * p.torque_max; }},  // beyond the current limit
+      {"friction_comp_max", [](auto& p) { p.friction_comp_coulomb = 2.0; p.friction_comp_max = 0.0; }},  // on, but bounded to 0
   };
   for (const auto& k : cases) {
     dmc_fw_physical_config p = hipPitch();

@@ -38,6 +38,7 @@ inline IkResult inverseKinematics(const Model& m, Data& d, VecX& q, const std::v
   VecX e(nt), v = VecX::Zero(m.nv);
   Eigen::Matrix<double, 6, Eigen::Dynamic> Jf(6, m.nv);
   IkResult r;
+  if (nd == 0 || tasks.empty()) return r;  // nothing to move, or nothing to reach
   for (r.iterations = 0; r.iterations <= maxIterations; ++r.iterations) {
     computeJointJacobians(m, d, q);
     updateFramePlacements(m, d);

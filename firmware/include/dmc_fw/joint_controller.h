@@ -108,8 +108,10 @@ typedef struct {
   int64_t i2_continuous_q16;      /* current_continuous^2, A^2 */
   /* Gear-friction compensation (backdrivability; commanded per frame by DMC_FW_FLAG_FRICTION_COMP, in
    * CURRENT_TORQUE only): i_fc = fc_coulomb sat(dq / band) + fc_viscous dq, clamped to +-fc_max. The
-   * linear zone (band) keeps it from chattering on velocity noise at rest; configured below the gear's
-   * identified friction, it never turns the joint's net damping negative. */
+   * linear zone (band) keeps it from chattering on velocity noise at rest. Keep the joint's net damping
+   * positive: fc_viscous below the gear's viscous friction, and fc_coulomb / band below the slope of its
+   * Coulomb friction at rest (a band no narrower than the gear's stiction transition). Switching the flag
+   * steps i_ref by at most fc_max (no blend: it is a small current by construction). */
   int32_t fc_coulomb_q16;         /* A: Coulomb friction / (Kt r) */
   int32_t fc_viscous_q16;         /* A per rad/s: viscous friction / (Kt r) */
   int32_t fc_inv_band_q16;        /* 1 / band, per rad/s (0: Coulomb term off) */
@@ -160,7 +162,7 @@ typedef struct {
   uint16_t bad_crc;
   uint16_t wrong_joint;
   uint16_t stale;        /* sequence number not newer than the last accepted (replay) */
-  uint16_t out_of_range; /* invalid mode, negative gain, position far outside the joint range */
+  uint16_t out_of_range; /* invalid mode, unknown flag bits, negative gain, position far outside the joint range */
 } dmc_fw_rx_stats;
 
 typedef struct {
