@@ -4,8 +4,9 @@
 # into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
 # scenarios under the online system into results/sitting_torque/ and results/sitting_push/; experiment A's
 # figure (results/sitting_push/push.png), push sweep (results/push_sweep/), experiment B's impact runs and
-# figure (results/impact/), experiment C's sideways shuffle in five conditions (results/sideways/) and
-# results/summary.{md,json}.
+# figure (results/impact/), experiment C's sideways shuffle in five conditions (results/sideways/), the
+# planner's search for that shuffle (results/plan/sideways/) and C on its plan (results/sideways_planned/),
+# and results/summary.{md,json}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -34,5 +35,15 @@ echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque co
 /usr/bin/python3 tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml results/impact
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
 /usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways
+echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~25 min on 2 cores)"
+if [ -f results/plan/sideways/journal.txt ]; then  # an earlier (or interrupted) search: continue it
+  build/release/tools/dmc-plan --resume results/plan/sideways
+else
+  build/release/tools/dmc-plan planning/sideways.yaml --out results/plan/sideways
+fi
+/usr/bin/python3 tools/planner/methods.py convergence results/plan/sideways results/plan/sideways/convergence.png
+echo "== experiment C on the planner's plan, five conditions"
+/usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways_planned \
+  --set "plan={file: $PWD/results/plan/sideways/plan.csv}"
 echo "== results/summary.md"
 /usr/bin/python3 tools/experiments/summarize.py results

@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ make pkg-config git
-  libeigen3-dev libsimbody-dev liburdfdom-dev libyaml-cpp-dev libnlopt-cxx-dev
+  libeigen3-dev libsimbody-dev liburdfdom-dev libyaml-cpp-dev libnlopt-dev
+  libopenmpi-dev openmpi-bin                                   # dmc-plan: evaluations over MPI ranks
   libgtest-dev libgmock-dev libbenchmark-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm   # firmware target build and bit-exact runs
   clang libclang-rt-14-dev                                     # libFuzzer for the frame decoder

@@ -52,8 +52,11 @@ double minimumJerk(double u) {
 
 }  // namespace
 
-KeyframeMotion loadKeyframeMotion(const std::string& path) {
-  const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
+KeyframeMotion loadKeyframeMotion(const std::string& file, const std::vector<std::string>& edits) {
+  YAML::Node root = config::parseYamlFile(file, config::readTextFile(file));
+  config::applyEdits(root, edits);
+  const std::string path = edits.empty() ? file : file + " (with edits)";
+  const Yaml top(root, path);
   top.allowOnly({"format", "dt", "ramp_s", "friction", "setup", "cycle", "cycles", "end_hold_s"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   KeyframeMotion mo;
@@ -187,6 +190,7 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
   PlanReport rep;
   VecX q = q0;
   std::vector<double> share(nc);
+  std::vector<double> shares(nc * n);  // per sample and contact: the load share (used twice below)
   const int na = m.numActuated();
 
   // Load share of contact c at time t: 1 inside a contact interval, ramping (minimum jerk) to 0 over rampS
@@ -269,7 +273,7 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
     for (Index b = 1; b < m.nbodies; ++b)
       if (m.jointNv[b] == 1) ps.tau[actuatedOf[static_cast<std::size_t>(b)]] = lerp1(A.tau, B.tau, m.jointNames[b]);
     ps.contacts.assign(nc, PlanContact{});
-    for (std::size_t c = 0; c < nc; ++c) share[c] = loadShare(t, static_cast<Index>(c));
+    for (std::size_t c = 0; c < nc; ++c) share[c] = shares[s * nc + c] = loadShare(t, static_cast<Index>(c));
     for (std::size_t c = 0; c < nc; ++c) {
       ps.contacts[c].inContact = inKf(i, static_cast<Index>(c));
       ps.contacts[c].fzMax = 20.0 + 5000.0 * share[c];
@@ -303,7 +307,7 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
     int nh = 0, ns = 0;
     std::vector<Index> active;
     for (std::size_t c = 0; c < nc; ++c) {
-      share[c] = loadShare(t, static_cast<Index>(c));
+      share[c] = shares[s * nc + c];
       if (!ps.contacts[c].inContact) continue;
       active.push_back(static_cast<Index>(c));
       wsum += share[c];

@@ -46,8 +46,9 @@ struct KeyframeMotion {
   std::vector<Keyframe> keyframes;          ///< setup and cycles flattened, absolute displacements
 };
 
-/// Reads a motion file. Errors name the file and the key.
-KeyframeMotion loadKeyframeMotion(const std::string& path);
+/// Reads a motion file, with "key.path=value" edits applied first (as dmc-cosim --set; the planner's
+/// candidates). Errors name the file and the key.
+KeyframeMotion loadKeyframeMotion(const std::string& path, const std::vector<std::string>& edits = {});
 
 struct PlanReport {
   double ikMaxError = 0.0;          ///< m (weighted), worst sample

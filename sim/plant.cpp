@@ -81,10 +81,8 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
   const SimTK::ContactMaterial robotMat = material(scene.robotMaterial);
   std::vector<bool> planeOnSensor(model_.forceSensors.size(), false);
   for (const SensorPlane& sp : scene.sensorPlanes) {
-    Index s = -1;
-    for (std::size_t k = 0; k < model_.forceSensors.size(); ++k)
-      if (model_.forceSensors[k].name == sp.sensor) s = static_cast<Index>(k);
-    if (s < 0) throw std::invalid_argument("sensor plane: the robot has no force sensor '" + sp.sensor + "'");
+    const Index s = model_.findForceSensor(sp.sensor);
+    if (s == kInvalidIndex) throw std::invalid_argument("sensor plane: the robot has no force sensor '" + sp.sensor + "'");
     if (!(sp.radius > 0) || !(sp.outward.norm() > 1e-9))
       throw std::invalid_argument("sensor plane on '" + sp.sensor + "': radius and outward must be non-zero");
     planeOnSensor[static_cast<std::size_t>(s)] = true;
@@ -119,8 +117,7 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     surfaceOrdinal_.push_back(ordinal);
   }
   for (const SensorPlane& sp : scene.sensorPlanes) {
-    std::size_t s = 0;
-    while (model_.forceSensors[s].name != sp.sensor) ++s;
+    const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked above
     SimTK::MobilizedBody& plate = tree_->matter.updMobilizedBody(plates_[s]);
     SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
     surf.joinClique(robot);

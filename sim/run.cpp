@@ -225,6 +225,78 @@ class FrameLogger : public WholeBodyLayer {
   std::size_t nPendulums_;
 };
 
+/// The motion's quality figures (RunSummary: slip, peak forces, limits, effort), from every frame.
+class MotionMetrics : public WholeBodyLayer {
+ public:
+  MotionMetrics(const Model& m, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online, double slipLoadN)
+      : m_(m), cs_(cs), inner_(inner), online_(online), slipLoadN_(slipLoadN), d_(m),
+        slip_(m.contacts.size(), 0.0), peak_(m.contacts.size(), 0.0), anchor_(m.contacts.size(), Vec3::Zero()),
+        loaded_(m.contacts.size(), false) {}
+
+  void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& seen,
+              std::vector<dmc_fw_command>& commands) override {
+    inner_.update(t, joints, seen, commands);
+    Plant& p = cs_.plant();
+    p.getState(q_, v_);
+    forwardKinematics(m_, d_, q_);
+    updateFramePlacements(m_, d_);
+    const auto& truth = p.contacts();
+    for (std::size_t k = 0; k < m_.contacts.size() && k < truth.size(); ++k) {
+      const double f = truth[k].force.norm();
+      peak_[k] = std::max(peak_[k], f);
+      if (!m_.contacts[k].sensed()) continue;
+      const bool loaded = f > slipLoadN_ && (!online_ || online_->plan().contacts[k].inContact);
+      const Vec3 o = d_.oMf[m_.contacts[k].frame].p;
+      // Net displacement from where the contact was when it became loaded (a path length would add up
+      // the structure's vibration).
+      if (loaded && !loaded_[k]) anchor_[k] = o;
+      if (loaded) slip_[k] = std::max(slip_[k], (o - anchor_[k]).head<2>().norm());
+      loaded_[k] = loaded;
+    }
+    bool limited = false;
+    double e = 0.0;
+    const auto& bodies = cs_.jointBodies();
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      limited = limited || (joints[j].limits & (DMC_FW_LIMIT_TORQUE | DMC_FW_LIMIT_CURRENT));
+      const Index iv = m_.idxV[bodies[j]];
+      const double dq = joints[j].dq_q16 / 65536.0;  // Q16 rad/s
+      if (std::isfinite(m_.velocityLimit[iv]) && m_.velocityLimit[iv] > 0)
+        velocityRatioMax_ = std::max(velocityRatioMax_, std::abs(dq) / m_.velocityLimit[iv]);
+      if (std::isfinite(m_.effortLimit[iv]) && m_.effortLimit[iv] > 0) {
+        const double r = cs_.appliedTorques()[static_cast<Eigen::Index>(j)] / m_.effortLimit[iv];
+        e += r * r;
+      }
+    }
+    if (limited) ++limitedFrames_;
+    if (!joints.empty()) effortSum_ += e / static_cast<double>(joints.size());
+    ++frames_;
+  }
+
+  void fill(RunSummary& r) const {
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      if (m_.contacts[k].sensed() && slip_[k] > r.handSlip) { r.handSlip = slip_[k]; r.handSlipContact = m_.contacts[k].name; }
+      if (peak_[k] > r.peakContactForce) { r.peakContactForce = peak_[k]; r.peakContactForceContact = m_.contacts[k].name; }
+    }
+    r.torqueLimitedFraction = frames_ ? static_cast<double>(limitedFrames_) / frames_ : 0.0;
+    r.velocityRatioMax = velocityRatioMax_;
+    r.effort = frames_ ? effortSum_ / frames_ : 0.0;
+  }
+
+ private:
+  const Model& m_;
+  Cosim& cs_;
+  WholeBodyLayer& inner_;
+  const OnlineLayer* online_;
+  double slipLoadN_;
+  Data d_;
+  std::vector<double> slip_, peak_;
+  std::vector<Vec3> anchor_;
+  std::vector<bool> loaded_;
+  VecX q_, v_;
+  long frames_ = 0, limitedFrames_ = 0;
+  double velocityRatioMax_ = 0.0, effortSum_ = 0.0;
+};
+
 }  // namespace
 
 VecX initialConfiguration(const Model& m, const Scenario& s) {
@@ -252,10 +324,8 @@ Scenario resolvePendulumAims(const Model& m, const Scenario& s, const VecX& q0) 
   for (std::size_t k = 0; k < r.scene.pendulums.size() && k < r.pendulumAim.size(); ++k) {
     if (r.pendulumAim[k].empty()) continue;
     const std::string where = s.path + ": bodies[" + std::to_string(k) + "].aim: ";
-    Index sensor = -1;
-    for (std::size_t i = 0; i < m.forceSensors.size(); ++i)
-      if (m.forceSensors[i].name == r.pendulumAim[k]) sensor = static_cast<Index>(i);
-    if (sensor < 0) throw ModelError(where + "the robot has no force sensor '" + r.pendulumAim[k] + "'");
+    const Index sensor = m.findForceSensor(r.pendulumAim[k]);
+    if (sensor == kInvalidIndex) throw ModelError(where + "the robot has no force sensor '" + r.pendulumAim[k] + "'");
     Vec3 outward(0, 0, -1);  // the sensor plane's outward normal, sensor axes
     for (const SensorPlane& sp : r.scene.sensorPlanes)
       if (sp.sensor == r.pendulumAim[k]) outward = sp.outward.normalized();
@@ -276,6 +346,15 @@ Scenario resolvePendulumAims(const Model& m, const Scenario& s, const VecX& q0) 
 }
 
 RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress) {
+  RunOptions o;
+  o.outDir = outDir;
+  o.progress = progress;
+  return runScenario(s, o);
+}
+
+RunSummary runScenario(const Scenario& s, const RunOptions& options) {
+  const std::string& outDir = options.outDir;
+  const bool progress = options.progress;
   const Model model = urdf::loadRobot(s.robot);
   const std::string urdfPath = urdf::resolveUrdfPath(s.robot);
   const std::pair<const std::vector<std::string>*, const char*> lists[] = {
@@ -294,19 +373,20 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
       if (!known) throw ModelError(where + "the robot has no contact '" + (*list)[i] + "'");
     }
   for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
-    bool known = false;
-    for (const auto& fs : model.forceSensors) known = known || fs.name == s.scene.sensorPlanes[i].sensor;
-    if (!known)
+    if (model.findForceSensor(s.scene.sensorPlanes[i].sensor) == kInvalidIndex)
       throw ModelError(s.path + ": scene.sensor_planes[" + std::to_string(i) + "].sensor: the robot has no force sensor '" +
                        s.scene.sensorPlanes[i].sensor + "'");
   }
   // A time-varying plan: from keyframes (from the initial posture) or a plan file (which then sets it).
   PlanTrajectory trajectory;
   PlanReport planReport;
-  const bool planned = !s.planKeyframes.empty() || !s.planFile.empty();
+  const bool planned = options.plan || !s.planKeyframes.empty() || !s.planFile.empty();
   if (planned && s.controller.mode != DMC_FW_MODE_CURRENT_TORQUE)
     throw ModelError(s.path + ": plan: a plan needs controller.mode torque (the online system)");
-  if (!s.planKeyframes.empty())
+  if (options.plan) {
+    trajectory = *options.plan;
+    planReport = options.planReport;
+  } else if (!s.planKeyframes.empty())
     trajectory = planFromKeyframes(model, loadKeyframeMotion(s.planKeyframes), initialConfiguration(model, s), &planReport);
   else if (!s.planFile.empty())
     trajectory = readPlanCsv(model, s.planFile);
@@ -330,10 +410,16 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
     layer = std::make_unique<PostureHold>(model, q0, s.controller);
   }
 
-  std::filesystem::create_directories(outDir);
-  std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(resolved);
-  if (planned) writePlanCsv(model, trajectory, outDir + "/plan.csv", "the plan of " + s.path);
-  FrameLogger logger(model, s.scene, cs, *layer, online, outDir + "/log.csv", s.metricsStart);
+  MotionMetrics metrics(model, cs, *layer, online, options.slipLoadN);
+  std::unique_ptr<FrameLogger> logger;
+  const bool files = !outDir.empty();
+  if (files) {
+    std::filesystem::create_directories(outDir);
+    std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(resolved);
+    if (planned) writePlanCsv(model, trajectory, outDir + "/plan.csv", "the plan of " + s.path);
+    logger = std::make_unique<FrameLogger>(model, s.scene, cs, metrics, online, outDir + "/log.csv", s.metricsStart);
+  }
+  WholeBodyLayer& top = files ? static_cast<WholeBodyLayer&>(*logger) : metrics;
 
   RunSummary r;
   r.duration = s.duration;
@@ -346,7 +432,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   const bool peaks = !s.scene.pendulums.empty();
   std::vector<double> peakFz(model.forceSensors.size(), 0.0), peakF(model.forceSensors.size(), 0.0);
   for (long k = 0; k < steps; ++k) {
-    cs.step(logger);
+    cs.step(top);
     if (peaks) {
       const std::vector<Vec6>& w = cs.plant().forceSensorWrenches();
       for (std::size_t i = 0; i < w.size(); ++i) {
@@ -358,6 +444,7 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
     // Fell: the pelvis dropped 15 cm or tilted more than 45 degrees.
     const Quat Q(q[6], q[3], q[4], q[5]);
     if (q[2] < q0[2] - 0.15 || (Q.normalized().toRotationMatrix().col(2).z() < std::cos(M_PI / 4))) r.fell = true;
+    if (r.fell && options.stopOnFall) break;
     const int pct = static_cast<int>(100 * (k + 1) / steps);
     if (progress && pct != shown) {
       shown = pct;
@@ -369,16 +456,29 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
   if (progress) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.realTimeFactor = wall > 0 ? s.duration / wall : 0.0;
-  r.estimationThighFzRms = logger.estimationRms();
-  r.zmpTrackingRms = logger.zmpTrackingRms();
-  const std::vector<double> fz = logger.meanFz();
-  for (std::size_t c = 0; c < fz.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fz[c]);
+  metrics.fill(r);
+  if (logger) {
+    r.estimationThighFzRms = logger->estimationRms();
+    r.zmpTrackingRms = logger->zmpTrackingRms();
+    const std::vector<double> fz = logger->meanFz();
+    for (std::size_t c = 0; c < fz.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fz[c]);
+  }
+  cs.plant().getState(q, v);
+  r.achievedRootDx = q[0] - q0[0];
+  if (planned) {
+    // Distances in the world: the root's lateral motion, planned (the plan's last sample minus its first)
+    // and achieved (the true root at the end of the run minus at its start).
+    r.plannedRootDy = trajectory.samples.back().q[1] - trajectory.samples.front().q[1];
+    r.achievedRootDy = q[1] - q0[1];
+    r.plannedTorqueRatioMax = planReport.torqueRatioMax;
+  }
   r.framesRejected = cs.framesRejected();
   for (std::size_t j = 0; j < cs.firmware().size(); ++j) {
     const unsigned f = cs.firmware()[j].faults;
     r.faults |= f;
     if (f) r.faultedJoints.emplace_back(model.jointNames[cs.jointBodies()[j]], f);
   }
+  if (!files) return r;
 
   std::ofstream js(outDir + "/summary.json");
   js.precision(9);
@@ -404,14 +504,13 @@ RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progre
     js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << num(r.estimationThighFzRms) << "},\n  \"zmp\": {\"tracking_rms_m\": "
        << num(r.zmpTrackingRms) << "}";
   }
+  js << ",\n  \"motion\": {\"hand_slip_m\": " << r.handSlip << ", \"hand_slip_contact\": \"" << r.handSlipContact
+     << "\", \"peak_contact_force_N\": " << r.peakContactForce << ", \"peak_contact_force_contact\": \""
+     << r.peakContactForceContact << "\", \"torque_limited_fraction\": " << r.torqueLimitedFraction
+     << ", \"velocity_ratio_max\": " << r.velocityRatioMax << ", \"effort\": " << r.effort << "}";
   if (planned) {
-    // Distances in the world: the root's lateral motion, planned (the plan's last sample minus its first)
-    // and achieved (the true root at the end of the run minus at its start).
-    cs.plant().getState(q, v);
-    r.plannedRootDy = trajectory.samples.back().q[1] - trajectory.samples.front().q[1];
-    r.achievedRootDy = q[1] - q0[1];
     js << ",\n  \"plan\": {\"duration_s\": " << trajectory.duration() << ", \"planned_root_dy_m\": " << r.plannedRootDy
-       << ", \"achieved_root_dy_m\": " << r.achievedRootDy << ", \"achieved_root_dx_m\": " << q[0] - q0[0]
+       << ", \"achieved_root_dy_m\": " << r.achievedRootDy << ", \"achieved_root_dx_m\": " << r.achievedRootDx
        << ", \"torque_ratio_max\": " << planReport.torqueRatioMax << ", \"torque_ratio_joint\": \"" << planReport.torqueRatioJoint
        << "\", \"distribution_not_optimal_samples\": " << planReport.distributionNotOptimal << "}";
   }

@@ -2,6 +2,7 @@
 // scenario) and summary.json (key figures).
 #pragma once
 
+#include "keyframes.hpp"
 #include "scenario.hpp"
 
 #include <cmath>
@@ -21,6 +22,32 @@ struct RunSummary {
   double estimationThighFzRms = NAN;  ///< RMS of estimated - true normal force over the estimated planned contacts
   double zmpTrackingRms = NAN;        ///< RMS of measured - modified ZMP (horizontal), m
   double plannedRootDy = NAN, achievedRootDy = NAN;  ///< planned runs: lateral root displacement, m
+  double achievedRootDx = 0.0;                        ///< m, true root x at the end minus at the start
+
+  // How well a motion went (the planner's fitness terms; every run, from t = 0):
+  /// m: per sensed contact (the hands), the largest horizontal displacement of its frame from where it
+  /// was when it became loaded (true force above RunOptions::slipLoadN and, on a planned run, planned in
+  /// contact), while it stays loaded; the largest over the hands.
+  double handSlip = 0.0;
+  std::string handSlipContact;
+  double peakContactForce = 0.0;  ///< N, the largest true contact force magnitude, any contact
+  std::string peakContactForceContact;
+  /// Fraction of frames in which some joint's firmware reported its torque or current limit active.
+  double torqueLimitedFraction = 0.0;
+  double velocityRatioMax = 0.0;  ///< max over frames and joints of |measured dq| / velocity limit
+  double effort = 0.0;            ///< mean over frames of the mean over joints of (tau / effort limit)^2
+  double plannedTorqueRatioMax = NAN;  ///< planned runs: the plan's max |tau| / effort limit
+};
+
+struct RunOptions {
+  std::string outDir;     ///< the run folder (created if needed); empty: no files (an evaluation)
+  bool progress = false;  ///< a progress bar on stderr
+  /// A plan to run instead of the scenario's plan entry (needs controller.mode torque); its first sample
+  /// is the initial posture.
+  const PlanTrajectory* plan = nullptr;
+  PlanReport planReport;  ///< what is known of `plan` (its torque ratio)
+  double slipLoadN = 20.0;  ///< N: a contact carrying more than this is loaded (slip metric)
+  bool stopOnFall = false;  ///< end the run at the first frame the robot has fallen
 };
 
 /// The scenario's initial posture with its initial_joints applied (names and ranges checked: ModelError
@@ -31,5 +58,7 @@ Scenario resolvePendulumAims(const Model& m, const Scenario& s, const VecX& q0);
 
 /// Runs the scenario; writes the run folder (created if needed). `progress`: a progress bar on stderr.
 RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress);
+/// Runs the scenario as `options` say (an in-memory plan, no files).
+RunSummary runScenario(const Scenario& s, const RunOptions& options);
 
 }  // namespace dmc::sim

@@ -37,46 +37,11 @@ bool boolean(const Yaml& y) {
   return v == "true";
 }
 
-// Recursion, not a walking YAML::Node variable: assigning to a yaml-cpp node handle rewrites the node.
-void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t i, const YAML::Node& value,
-             const std::string& edit) {
-  const std::string& k = keys[i];
-  if (node.IsSequence()) {
-    char* end = nullptr;
-    const long idx = std::strtol(k.c_str(), &end, 10);
-    if (k.empty() || *end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= node.size())
-      throw ModelError("--set " + edit + ": '" + k + "' is not an item of that list (it has " +
-                       std::to_string(node.size()) + ")");
-    if (i + 1 == keys.size()) node[static_cast<std::size_t>(idx)] = value;
-    else setPath(node[static_cast<std::size_t>(idx)], keys, i + 1, value, edit);
-    return;
-  }
-  if (!node.IsMap() && !node.IsNull()) throw ModelError("--set " + edit + ": '" + k + "' is below a plain value");
-  if (i + 1 == keys.size()) node[k] = value;
-  else setPath(node[k], keys, i + 1, value, edit);
-}
-
 }  // namespace
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = config::parseYamlFile(path, config::readTextFile(path));
-  for (const std::string& edit : overrides) {
-    const std::size_t eq = edit.find('=');
-    if (eq == std::string::npos || eq == 0) throw ModelError("--set " + edit + ": expected KEY.PATH=VALUE");
-    std::vector<std::string> keys;
-    std::stringstream ks(edit.substr(0, eq));
-    for (std::string k; std::getline(ks, k, '.');) {
-      if (k.empty()) throw ModelError("--set " + edit + ": empty key in the path");
-      keys.push_back(k);
-    }
-    YAML::Node value;
-    try {
-      value = YAML::Load(edit.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      throw ModelError("--set " + edit + ": the value is not YAML: " + e.msg);
-    }
-    setPath(root, keys, 0, value, edit);
-  }
+  config::applyEdits(root, overrides);
   const Yaml top(root, overrides.empty() ? path : path + " (with --set edits)");
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan"});

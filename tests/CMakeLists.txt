@@ -23,6 +23,16 @@ if(DMC_BUILD_SIM)
   target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
 
+  # The planner: its search engine on analytic problems, and dmc-plan end to end (threads, MPI, resume).
+  add_executable(dmc_planner_tests test_search.cpp test_planner.cpp)
+  target_link_libraries(dmc_planner_tests PRIVATE dmc_planner GTest::gtest_main dmc_warnings)
+  target_compile_definitions(dmc_planner_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(dmc_planner_tests PROPERTIES LABELS "core;planner" DISCOVERY_TIMEOUT 60)
+  add_test(NAME planner.cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 0 "planner OK" bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/planner.sh
+                   $<TARGET_FILE:dmc-plan> $<TARGET_FILE:dmc-cosim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/planner_check)
+  set_tests_properties(planner.cli PROPERTIES LABELS "planner;cli" TIMEOUT 900)
+
   # The inspector on every broken URDF: a non-zero exit (not a crash) and a message naming the file.
   file(GLOB broken_urdfs ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/*.urdf)
   foreach(f ${broken_urdfs})

@@ -30,10 +30,6 @@ std::string tmp(const std::string& name) {
   std::filesystem::create_directories(dir);
   return dir + "/" + name;
 }
-std::string readAll(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 void expectPlanError(const std::string& name, const std::string& text, const std::vector<std::string>& parts) {
   const std::string p = tmp(name);
   std::ofstream(p) << text;
@@ -66,7 +62,7 @@ TEST(Plan, TheFileRoundTripsExactlyAndBadFilesNameLineAndColumn) {
       EXPECT_EQ(back.samples[k].contacts[c].wrench, short_.samples[k].contacts[c].wrench);
     }
   }
-  const std::string text = readAll(p);
+  const std::string text = test::readAll(p);
   {  // the same file with CRLF line ends reads the same
     std::string crlf;
     for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
@@ -175,7 +171,7 @@ TEST(Keyframes, ThePlanIsDynamicallyConsistentAndPutsTheHandsWhereTheMotionSays)
 
 TEST(Keyframes, MistakesNameTheMotionFileAndTheKeyframe) {
   const Model& m = test::dmcJaxon();
-  const std::string good = readAll(test::sourcePath("motions/sideways.yaml"));
+  const std::string good = test::readAll(test::sourcePath("motions/sideways.yaml"));
   auto expectError = [&](const std::string& name, const std::string& text, const std::vector<std::string>& parts) {
     const std::string p = tmp(name);
     std::ofstream(p) << text;
@@ -216,7 +212,7 @@ TEST(Keyframes, TheSidewaysPlanRunsInTheCoSimulationAndTheRootFollowsIt) {
   EXPECT_EQ(r.faults, 0u);
   EXPECT_NEAR(r.achievedRootDy, -0.03, 0.01);  // the first 3 cm
   EXPECT_TRUE(std::filesystem::exists(out + "/plan.csv"));
-  const std::string summary = readAll(out + "/summary.json");
+  const std::string summary = test::readAll(out + "/summary.json");
   EXPECT_NE(summary.find("\"achieved_root_dy_m\""), std::string::npos);
   RecordProperty("achieved_root_dy_m", std::to_string(r.achievedRootDy));
 }

@@ -15,11 +15,7 @@
 using namespace dmc;
 
 namespace {
-std::string readAll(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-std::string scenarioText() { return readAll(test::sourcePath("scenarios/sitting.yaml")); }
+std::string scenarioText() { return test::readAll(test::sourcePath("scenarios/sitting.yaml")); }
 std::string writeScenario(const std::string& name, const std::string& text) {
   // Next to the real one, so that its relative robot path resolves.
   const std::string dir = test::sourcePath("build/test_scenarios");
@@ -94,11 +90,11 @@ TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
   sim::runScenario(s, base + "/b", false);
   s.seed = s.cosim.seed = 2;
   sim::runScenario(s, base + "/c", false);
-  const std::string a = readAll(base + "/a/log.csv"), b = readAll(base + "/b/log.csv"), c = readAll(base + "/c/log.csv");
+  const std::string a = test::readAll(base + "/a/log.csv"), b = test::readAll(base + "/b/log.csv"), c = test::readAll(base + "/c/log.csv");
   ASSERT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-  const std::string summary = readAll(base + "/a/summary.json");
+  const std::string summary = test::readAll(base + "/a/summary.json");
   for (const char* key : {"\"real_time_factor\"", "\"duration_s\"", "\"fell\": false", "\"rleg_thigh_back\": {\"mean_fz_N\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
 }
@@ -233,7 +229,7 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
 }
 
 TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
-  const std::string text = readAll(test::sourcePath("scenarios/impact.yaml"));
+  const std::string text = test::readAll(test::sourcePath("scenarios/impact.yaml"));
   auto runError = [&](const std::string& name, const std::string& edited, const std::vector<std::string>& parts) {
     const std::string p = writeScenario(name, edited);
     try {
@@ -305,7 +301,7 @@ TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
   EXPECT_LT(restMax, 1e-6);
   EXPECT_GT(strikeMax, 200.0);
   EXPECT_LT(mismatch, 1e-6 * strikeMax + 1e-9);
-  const std::string summary = readAll(out + "/summary.json");
+  const std::string summary = test::readAll(out + "/summary.json");
   EXPECT_NE(summary.find("\"lhsensor\": {\"peak_fz_N\""), std::string::npos);
 }
 
@@ -319,7 +315,7 @@ TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
     const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), e);
     const std::string out = test::sourcePath("build/test_runs/" + name);
     EXPECT_FALSE(sim::runScenario(s, out, false).fell) << name;
-    const std::string j = readAll(out + "/summary.json");
+    const std::string j = test::readAll(out + "/summary.json");
     const auto at = j.find("\"lhsensor\": {\"peak_fz_N\": ");
     EXPECT_NE(at, std::string::npos);
     return at == std::string::npos ? 0.0 : std::stod(j.substr(at + 26));

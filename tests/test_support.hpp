@@ -6,12 +6,19 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
 namespace dmc::test {
 
 inline std::string sourcePath(const std::string& rel) { return std::string(DMC_SOURCE_DIR) + "/" + rel; }
+/// A whole file's bytes ("" when it cannot be read).
+inline std::string readAll(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 inline std::string dmcJaxonSide() { return sourcePath("robots/dmc_jaxon/robot.yaml"); }
 inline std::string dmcJaxonUrdf() { return sourcePath("robots/dmc_jaxon/dmc_jaxon.urdf"); }
 /// The third-party JAXON, beside the repository when the workplace provides it.

@@ -168,6 +168,12 @@ struct Model {
       if (contacts[i].name == n) return i;
     throw std::out_of_range("model '" + name + "' has no contact '" + n + "'");
   }
+  /// The force sensor named n, or kInvalidIndex.
+  Index findForceSensor(const std::string& n) const {
+    for (Index i = 0; i < static_cast<Index>(forceSensors.size()); ++i)
+      if (forceSensors[i].name == n) return i;
+    return kInvalidIndex;
+  }
   Index forceSensorId(const std::string& n) const {
     for (Index i = 0; i < static_cast<Index>(forceSensors.size()); ++i)
       if (forceSensors[i].name == n) return i;

@@ -8,11 +8,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace dmc::config {
 
@@ -110,6 +112,50 @@ inline YAML::Node parseYamlFile(const std::string& path, const std::string& text
     return n;
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+namespace detail {
+// Recursion, not a walking YAML::Node variable: assigning to a yaml-cpp node handle rewrites the node.
+inline void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t i, const YAML::Node& value,
+                    const std::string& edit) {
+  const std::string& k = keys[i];
+  if (node.IsSequence()) {
+    char* end = nullptr;
+    const long idx = std::strtol(k.c_str(), &end, 10);
+    if (k.empty() || *end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= node.size())
+      throw ModelError("--set " + edit + ": '" + k + "' is not an item of that list (it has " +
+                       std::to_string(node.size()) + ")");
+    if (i + 1 == keys.size()) node[static_cast<std::size_t>(idx)] = value;
+    else setPath(node[static_cast<std::size_t>(idx)], keys, i + 1, value, edit);
+    return;
+  }
+  if (node.IsDefined() && !node.IsMap() && !node.IsNull()) throw ModelError("--set " + edit + ": '" + k + "' is below a plain value");
+  if (i + 1 == keys.size()) node[k] = value;
+  else setPath(node[k], keys, i + 1, value, edit);
+}
+}  // namespace detail
+
+/// Applies "key.path=value" edits to a parsed file (list items by index, the value is YAML), in order. A
+/// path through a missing list item, below a plain value or with an empty key is a ModelError naming the
+/// edit.
+inline void applyEdits(YAML::Node root, const std::vector<std::string>& edits) {
+  for (const std::string& edit : edits) {
+    const std::size_t eq = edit.find('=');
+    if (eq == std::string::npos || eq == 0) throw ModelError("--set " + edit + ": expected KEY.PATH=VALUE");
+    std::vector<std::string> keys;
+    std::stringstream ks(edit.substr(0, eq));
+    for (std::string k; std::getline(ks, k, '.');) {
+      if (k.empty()) throw ModelError("--set " + edit + ": empty key in the path");
+      keys.push_back(k);
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(edit.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ModelError("--set " + edit + ": the value is not YAML: " + e.msg);
+    }
+    detail::setPath(root, keys, 0, value, edit);
   }
 }
 

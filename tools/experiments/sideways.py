@@ -8,7 +8,9 @@ planned vs achieved per case, falls) and, from the nominal run, OUT/sideways.png
 modified, measured, true), the vertical forces at a thigh and a hand (planned, distributed, estimated or
 measured, true) and the joint-angle errors (actual - planned) over time.
 
-Usage: sideways.py DMC_COSIM SCENARIO OUT_DIR [--duration S] [--cases nominal,friction-40,...]
+Usage: sideways.py DMC_COSIM SCENARIO OUT_DIR [--duration S] [--cases nominal,friction-40,...] [--set KEY=VALUE ...]
+(--set "plan={file: /abs/results/plan/sideways/plan.csv}" runs the planner's plan instead of the scenario's; a relative
+plan path is relative to the scenario file.)
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
@@ -44,6 +46,8 @@ def materials(path):
 def run_case(a, name, friction_scale, offset, mats):
     d = os.path.join(a.out, name)
     cmd = [a.cosim, a.scenario, "--out", d, "--set", "controller.contact_timing_offset_s=%r" % offset]
+    for edit in a.set:
+        cmd += ["--set", edit]
     for which, (st, dy) in mats.items():  # both surfaces: Simbody combines them (harmonic-like: scales alike)
         cmd += ["--set", "scene.%s.static_friction=%r" % (which, st * friction_scale),
                 "--set", "scene.%s.dynamic_friction=%r" % (which, dy * friction_scale)]
@@ -105,6 +109,8 @@ def main(argv):
     ap.add_argument("scenario")
     ap.add_argument("out")
     ap.add_argument("--duration", type=float, default=None)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario edit for every case (dmc-cosim --set), e.g. \"plan={file: PLAN.csv}\"")
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--thigh", default="lleg_thigh_back")
     ap.add_argument("--hand", default="larm_palm")

@@ -4,7 +4,8 @@ the paper's value. Keys are fixed so that results compare over time; an experime
 
 Usage: summarize.py RESULTS_DIR
 Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json and
-RESULTS/impact/impact.json and RESULTS/sideways/sideways.json when present.
+RESULTS/impact/impact.json, RESULTS/sideways/sideways.json, RESULTS/plan/sideways/best.json and
+RESULTS/sideways_planned/sideways.json (C on the planner's plan) when present.
 """
 import json
 import os
@@ -23,6 +24,10 @@ ROWS = [
      "B: the same with the firmware's gear-friction compensation (the paper's next step)"),
     ("sideways.planned_m", 0.10, "m", "C: planned sideways distance (paper: 10 cm in simulation)"),
     ("sideways.achieved_m", 0.025, "m", "C: achieved distance at the planning friction (paper: 2.5 cm on the real robot)"),
+    ("planner.search_wall_s", None, "s", "planner: wall time of the search (issue 7: within 30 min on 2 cores)"),
+    ("planner.planned_m", 0.10, "m", "C on the planner's plan: planned sideways distance (issue 7: >= 10 cm)"),
+    ("planner.achieved_m", None, "m", "C on the planner's plan, dmc-cosim at the planning friction"),
+    ("planner.achieved_pct", None, "%", "C on the planner's plan: achieved / planned (issue 7: >= 90 %)"),
 ]
 
 
@@ -32,6 +37,13 @@ def load(path):
             return json.load(f)
     except FileNotFoundError:
         return None
+
+
+def take(values, data, pairs):
+    """values[key] = data[field] for each (key, field), when the file was there."""
+    if data:
+        for key, field in pairs:
+            values[key] = data[field]
 
 
 def main(argv):
@@ -50,15 +62,16 @@ def main(argv):
     if sweep:
         values["push.max_impulse_Ns"] = sweep["max_impulse_Ns"]
     impact = load(os.path.join(res, "impact", "impact.json"))
-    if impact:
-        values["impact.peak_compliance_N"] = impact["peak_compliance_N"]
-        values["impact.peak_torque_N"] = impact["peak_torque_N"]
-        values["impact.reduction_pct"] = impact["mean_reduction_pct"]
-        values["impact.reduction_with_friction_comp_pct"] = impact["mean_reduction_with_friction_comp_pct"]
+    take(values, impact, [("impact.peak_compliance_N", "peak_compliance_N"), ("impact.peak_torque_N", "peak_torque_N"),
+                          ("impact.reduction_pct", "mean_reduction_pct"),
+                          ("impact.reduction_with_friction_comp_pct", "mean_reduction_with_friction_comp_pct")])
     side = load(os.path.join(res, "sideways", "sideways.json"))
-    if side:
-        values["sideways.planned_m"] = side["planned_m"]
-        values["sideways.achieved_m"] = side["achieved_m"]
+    take(values, side, [("sideways.planned_m", "planned_m"), ("sideways.achieved_m", "achieved_m")])
+    take(values, load(os.path.join(res, "plan", "sideways", "best.json")), [("planner.search_wall_s", "search_wall_s")])
+    planned = load(os.path.join(res, "sideways_planned", "sideways.json"))
+    take(values, planned, [("planner.planned_m", "planned_m"), ("planner.achieved_m", "achieved_m")])
+    if planned:
+        values["planner.achieved_pct"] = 100.0 * planned["achieved_m"] / planned["planned_m"]
     out = {k: {"dmc": values[k], "paper": p, "unit": u} for k, p, u, _ in ROWS}
     with open(os.path.join(res, "summary.json"), "w") as f:
         json.dump(out, f, indent=2)
@@ -67,10 +80,13 @@ def main(argv):
     for k, p, u, what in ROWS:
         lines.append("| `%s` | %s | %s | %s | %s |" % (k, what, fmt(p), fmt(values[k]) if values[k] is not None
                                                      else "not run yet", u))
-    if side:
-        lines += ["", "## C: moved distance per case (Table I)", "",
+    for title, table in (("C: moved distance per case (Table I), hand-made motion", side),
+                         ("C: moved distance per case, the planner's plan", planned)):
+        if not table:
+            continue
+        lines += ["", "## " + title, "",
                   "| case | planned [m] | achieved [m] | achieved [%] | x drift [m] | fell |", "|---|---|---|---|---|---|"]
-        for r in side["cases"]:
+        for r in table["cases"]:
             lines.append("| %s | %.3f | %.3f | %.0f | %+.3f | %s |" % (r["what"], r["planned_m"], r["achieved_m"],
                                                                    r["achieved_pct"], r["drift_x_m"],
                                                                    "yes" if r["fell"] else "no"))

@@ -1,0 +1,135 @@
+// The planning file and the candidate -> motion mapping (tools/planner/planning.hpp): start values from
+// the template, symmetric keys, rounding, the evaluation's shorter motion, and errors naming file and key.
+#include "planning.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+using dmc::plan::Planning;
+
+const std::string kPlanning = dmc::test::sourcePath("planning/sideways.yaml");
+
+std::size_t var(const Planning& p, const std::string& name) {
+  for (std::size_t i = 0; i < p.variables.size(); ++i)
+    if (p.variables[i].name == name) return i;
+  ADD_FAILURE() << "no variable " << name;
+  return 0;
+}
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+TEST(Planning, StartsFromTheTemplate) {
+  const Planning p = dmc::plan::loadPlanning(kPlanning);
+  ASSERT_EQ(p.variables.size(), 7u);
+  // motions/sideways.yaml: 3 cm shift, 2 cm lift, the shift ending 1.6 s into the cycle, 3 cm hand lift.
+  EXPECT_EQ(p.search.x0[var(p, "shift")], -0.03);
+  EXPECT_EQ(p.search.x0[var(p, "lift")], 0.02);
+  EXPECT_EQ(p.search.x0[var(p, "shift_end_s")], 1.6);
+  EXPECT_EQ(p.search.x0[var(p, "hand_lift")], 0.03);
+  EXPECT_EQ(p.search.x0[var(p, "shoulder_push_Nm")], 0.0);
+  EXPECT_EQ(p.motionCycles, 4);
+  EXPECT_EQ(p.evalCycles, 2);
+  EXPECT_DOUBLE_EQ(p.goalY, -0.12);
+}
+
+TEST(Planning, CandidatesEditTheTemplate) {
+  const Planning p = dmc::plan::loadPlanning(kPlanning);
+  std::vector<double> x = p.search.x0;
+  x[var(p, "shift")] = -0.04;
+  x[var(p, "shift_end_s")] = 1.6013;  // step 0.002: 1.602
+  x[var(p, "shoulder_push_Nm")] = 12.5;
+  const auto shortEdits = dmc::plan::candidateEdits(p, x, false), fullEdits = dmc::plan::candidateEdits(p, x, true);
+  EXPECT_TRUE(has(shortEdits, "cycles=2"));
+  EXPECT_FALSE(has(fullEdits, "cycles=2"));
+  EXPECT_TRUE(has(shortEdits, "cycle.5.hands.rarm_palm.1=-0.02")) << "the hand's half step follows the shift";
+  EXPECT_TRUE(has(shortEdits, "cycle.2.tau.LARM_JOINT2=12.5"));
+
+  const auto mo = dmc::sim::loadKeyframeMotion(p.motion, fullEdits);
+  // 7 setup keyframes, 4 cycles of 10 (the shift's end is keyframe 2 of each), the end hold's.
+  ASSERT_EQ(mo.keyframes.size(), 7u + 40u + 1u);
+  const double cycleStart = mo.keyframes[6].t;
+  const auto& shiftEnd = mo.keyframes[7 + 2];
+  EXPECT_NEAR(shiftEnd.t - cycleStart, 1.602, 1e-12);
+  EXPECT_NEAR(shiftEnd.root.y(), -0.04, 1e-15);
+  EXPECT_NEAR(mo.keyframes[7 + 10 + 3].root.y(), -0.08, 1e-15) << "the second cycle shifts from where the first ended";
+  auto tauOf = [](const dmc::sim::Keyframe& k, const std::string& joint) -> double {
+    for (const auto& [j, v] : k.tau)
+      if (j == joint) return v;
+    return NAN;
+  };
+  EXPECT_EQ(tauOf(shiftEnd, "RARM_JOINT2"), 12.5);
+  EXPECT_EQ(tauOf(mo.keyframes[7 + 3], "RARM_JOINT2"), 0.0) << "the fixed edit ends the push at the landing";
+  const auto shortMo = dmc::sim::loadKeyframeMotion(p.motion, shortEdits);
+  EXPECT_EQ(shortMo.keyframes.size(), 7u + 20u + 1u);
+}
+
+TEST(Planning, TheMotionYamlIsTheFullCandidate) {
+  const Planning p = dmc::plan::loadPlanning(kPlanning);
+  std::vector<double> x = p.search.x0;
+  x[var(p, "lift")] = 0.025;
+  const std::string file = (std::filesystem::temp_directory_path() / "dmc_planner_motion.yaml").string();
+  std::ofstream(file) << dmc::plan::candidateMotionYaml(p, x);
+  const auto a = dmc::sim::loadKeyframeMotion(file), b = dmc::sim::loadKeyframeMotion(p.motion, dmc::plan::candidateEdits(p, x, true));
+  ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+    EXPECT_EQ(a.keyframes[k].t, b.keyframes[k].t);
+    EXPECT_EQ(a.keyframes[k].root, b.keyframes[k].root);
+    EXPECT_EQ(a.keyframes[k].contacts, b.keyframes[k].contacts);
+  }
+}
+
+void expectPlanningError(const std::string& from, const std::string& to, const std::string& what) {
+  std::string text = dmc::test::readAll(kPlanning);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  // Beside the original, so its relative paths still resolve.
+  const std::string file = dmc::test::sourcePath("planning/.test_planning_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".yaml");
+  std::ofstream(file) << text;
+  try {
+    dmc::plan::loadPlanning(file);
+    ADD_FAILURE() << "accepted: " << to;
+  } catch (const std::exception& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(Planning, ErrorsNameTheFileAndKey) {
+  expectPlanningError("    lower: -0.045", "    lower: -0.025", "variables[0]: the start value -0.029999999999999999 is outside");
+  expectPlanningError("{algorithm: isres,", "{algorithm: annealing,", "search.stages[0].algorithm: unknown");
+  expectPlanningError("    - {algorithm: isres, evaluations: 176, population: 16}   # 11 generations\n", "",
+                      "search.stages[0].algorithm: the first stage must be a global method");
+  expectPlanningError("cycle.3.root.1: 1,", "cycle.3.rooot.1: 1,", "rooot");
+  expectPlanningError("{cycle.2.root.1: 1,", "{cycle.2.rooot.1: 1,", "no number at cycle.2.rooot.1 in the template");
+  expectPlanningError("cycle.5.hands.rarm_palm.1: 0.5", "cycle.50.hands.rarm_palm.1: 0.5", "'50' is not an item of that list");
+  expectPlanningError("goal: {root_displacement_m: [0.0, -0.12]}", "goal: {root_displacement_m: [0.0]}", "goal.root_displacement_m: must be [x, y]");
+  expectPlanningError("  cycles: 2 ", "  cycles: 5 ", "evaluation.cycles: must be a whole number 1 .. the motion's cycles (4)");
+  expectPlanningError("weights: {goal: 10,", "weights: {goal: -1,", "weights.goal: must be >= 0");
+  expectPlanningError("  - name: forward", "  - name: shift", "'shift' is already a variable");
+}
+
+TEST(Planning, AnInfeasibleCandidateIsInvalidNotAnError) {
+  Planning p = dmc::plan::loadPlanning(kPlanning);
+  // Let the shift end after the landing: the keyframe times no longer increase.
+  const std::size_t i = var(p, "shift_end_s");
+  p.variables[i].upper = 3.0;
+  std::vector<double> x = p.search.x0;
+  x[i] = 2.5;
+  std::string failure;
+  const std::vector<double> v = dmc::plan::evaluateCandidate(p, x, false, "", &failure);
+  ASSERT_EQ(v.size(), static_cast<std::size_t>(dmc::plan::kTerms));
+  EXPECT_EQ(v[dmc::plan::kInvalid], 1.0);
+  EXPECT_EQ(v[dmc::plan::kFitness], p.weights.invalid);
+  EXPECT_NE(failure.find("keyframe times must increase"), std::string::npos) << failure;
+}
+
+}  // namespace

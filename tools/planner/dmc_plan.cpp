@@ -1,0 +1,361 @@
+// dmc-plan PLANNING_FILE [--out DIR] [--workers N] [--resume DIR] [--rank-check N]: motion generation by
+// evolutionary search in the torque-controlled co-simulation (tools/planner/planning.hpp, search.hpp).
+//
+// Evaluations run on `--workers` threads (default: every core). Under mpirun every rank runs the same
+// binary: rank 0 searches, every rank (rank 0 too) evaluates its share of each batch on its threads. The
+// journal makes the result independent of how the batch is shared out.
+#include "planning.hpp"
+
+// The C API only (Open MPI would otherwise pull in its deprecated C++ bindings).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using dmc::plan::Planning;
+
+namespace {
+
+int usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: dmc-plan PLANNING_FILE [--out DIR] [--workers N] [--rank-check N] [--no-verify]\n"
+               "       dmc-plan --resume DIR [--workers N]\n"
+               "Searches the planning file's variables (NLopt: isres, esch, crs2, then optionally a local\n"
+               "method) with every candidate run in the co-simulation, then runs the best with all of the\n"
+               "motion's cycles. DIR (default results/plan/<planning file name>) gets journal.txt (every\n"
+               "evaluation; --resume continues from it), convergence.csv, best.json, motion.yaml (the best\n"
+               "motion as keyframes), plan.csv (its plan: dmc-cosim runs it with --set 'plan={file: DIR/plan.csv}')\n"
+               "and verify/ (the full run). --workers: threads per process (default: all cores; under mpirun 1).\n"
+               "--rank-check N: instead of searching, run N candidates (the start and N-1 random ones) both\n"
+               "as the search evaluates them and in full, and report how alike they rank (rank_check.csv).\n");
+  return out == stdout ? 0 : 2;
+}
+
+bool underMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+std::string text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs fn(i) for i in `items` on `workers` threads.
+template <class F>
+void parallelFor(const std::vector<std::size_t>& items, unsigned workers, F&& fn) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < items.size();) fn(items[k]);
+  };
+  std::vector<std::thread> ts;
+  const std::size_t extra = std::min<std::size_t>(workers, items.size());
+  for (std::size_t t = 1; t < extra; ++t) ts.emplace_back(work);
+  work();
+  for (auto& t : ts) t.join();
+}
+
+/// Evaluates batches on the threads of every rank (one rank without MPI).
+class Evaluator {
+ public:
+  Evaluator(const Planning& p, unsigned workers, int rank, int size, bool mpi)
+      : p_(p), workers_(workers), rank_(rank), size_(size), mpi_(mpi) {}
+
+  /// Rank 0: evaluate `xs` (`full`: all cycles).
+  std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& xs, bool full = false) const {
+    int head[2] = {static_cast<int>(xs.size()), full ? 1 : 0};
+    std::vector<double> flat;
+    for (const auto& x : xs) flat.insert(flat.end(), x.begin(), x.end());
+    if (mpi_) {
+      MPI_Bcast(head, 2, MPI_INT, 0, MPI_COMM_WORLD);
+      MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    }
+    const std::vector<double> all = share(head[0], head[1] != 0, flat);
+    std::vector<std::vector<double>> r(xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) r[i].assign(all.begin() + i * dmc::plan::kTerms, all.begin() + (i + 1) * dmc::plan::kTerms);
+    return r;
+  }
+
+  /// Ranks > 0: evaluate what rank 0 sends until it sends an empty batch.
+  void serve() const {
+    for (;;) {
+      int head[2];
+      MPI_Bcast(head, 2, MPI_INT, 0, MPI_COMM_WORLD);
+      if (head[0] == 0) return;
+      std::vector<double> flat(static_cast<std::size_t>(head[0]) * p_.variables.size());
+      MPI_Bcast(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+      share(head[0], head[1] != 0, flat);
+    }
+  }
+
+  void stop() const {
+    if (!mpi_) return;
+    int head[2] = {0, 0};
+    MPI_Bcast(head, 2, MPI_INT, 0, MPI_COMM_WORLD);
+  }
+
+ private:
+  // Point i is this rank's when i % size == rank; the others' values are zero here, and the sum over
+  // ranks (exact: x + 0 == x) gathers them on rank 0.
+  std::vector<double> share(int count, bool full, const std::vector<double>& flat) const {
+    const std::size_t n = p_.variables.size(), m = dmc::plan::kTerms;
+    std::vector<double> mine(static_cast<std::size_t>(count) * m, 0.0), sum(mine.size(), 0.0);
+    std::vector<std::size_t> items;
+    for (int i = rank_; i < count; i += size_) items.push_back(static_cast<std::size_t>(i));
+    parallelFor(items, workers_, [&](std::size_t i) {
+      const std::vector<double> x(flat.begin() + i * n, flat.begin() + (i + 1) * n);
+      const std::vector<double> v = dmc::plan::evaluateCandidate(p_, x, full);
+      std::copy(v.begin(), v.end(), mine.begin() + i * m);
+    });
+    if (!mpi_) return mine;
+    MPI_Reduce(mine.data(), sum.data(), static_cast<int>(mine.size()), MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+    return sum;
+  }
+
+  const Planning& p_;
+  unsigned workers_;
+  int rank_, size_;
+  bool mpi_;
+};
+
+void writeJsonTerms(std::ostream& js, const std::vector<double>& v) {
+  js << "{";
+  for (int t = 0; t < dmc::plan::kTerms; ++t) js << (t ? ", " : "") << "\"" << dmc::plan::kTermNames[t] << "\": " << v[t];
+  js << "}";
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<std::size_t> idx(v.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) { return v[i] < v[j]; });
+    std::vector<double> r(v.size());
+    for (std::size_t k = 0; k < idx.size();) {  // ties share their mean rank
+      std::size_t e = k;
+      while (e + 1 < idx.size() && v[idx[e + 1]] == v[idx[k]]) ++e;
+      for (std::size_t q = k; q <= e; ++q) r[idx[q]] = 0.5 * static_cast<double>(k + e);
+      k = e + 1;
+    }
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size()), mean = (n - 1) / 2;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (ra[i] - mean) * (rb[i] - mean);
+    saa += (ra[i] - mean) * (ra[i] - mean);
+    sbb += (rb[i] - mean) * (rb[i] - mean);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : NAN;
+}
+
+int run(int argc, char** argv, int rank, int size, bool mpi) {
+  std::string planningPath, out, resume;
+  long workersArg = -1, rankCheck = 0;
+  bool verify = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    auto count = [&](long lo) {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < lo || n > 100000) throw std::invalid_argument("bad value for " + a + ": '" + v + "'");
+      return n;
+    };
+    if (a == "--help" || a == "-h") return rank == 0 ? usage(stdout) : 0;
+    else if (a == "--out") out = value();
+    else if (a == "--resume") resume = value();
+    else if (a == "--workers") workersArg = count(1);
+    else if (a == "--rank-check") rankCheck = count(2);
+    else if (a == "--no-verify") verify = false;
+    else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
+    else if (planningPath.empty()) planningPath = a;
+    else throw std::invalid_argument("more than one planning file");
+  }
+  if (!resume.empty()) {
+    if (!planningPath.empty() || !out.empty()) throw std::invalid_argument("--resume DIR takes the planning file and folder from DIR");
+    out = resume;
+    const std::string src = out + "/planning_source.txt";
+    if (!fs::exists(src)) throw std::runtime_error(out + ": not a dmc-plan folder (no planning_source.txt)");
+    planningPath = text(src);
+    while (!planningPath.empty() && (planningPath.back() == '\n' || planningPath.back() == '\r')) planningPath.pop_back();
+    if (text(planningPath) != text(out + "/planning.yaml"))
+      throw std::runtime_error(planningPath + ": changed since the search in " + out + " started (its copy: " + out +
+                               "/planning.yaml); remove " + out + " to search again");
+  }
+  if (planningPath.empty()) throw std::invalid_argument("no planning file");
+  const Planning p = dmc::plan::loadPlanning(planningPath);
+  const unsigned workers = workersArg > 0 ? static_cast<unsigned>(workersArg)
+                                          : mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
+  const Evaluator evaluate(p, workers, rank, size, mpi);
+  if (rank != 0) {
+    evaluate.serve();
+    return 0;
+  }
+  if (out.empty()) out = "results/plan/" + fs::path(planningPath).stem().string();
+  fs::create_directories(out);
+  const std::size_t n = p.variables.size();
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+
+  if (rankCheck > 0) {
+    // The start and rankCheck-1 uniform random candidates (seeded), short and full.
+    std::mt19937_64 rng(p.search.seed);
+    std::vector<std::vector<double>> xs{p.search.x0};
+    while (static_cast<long>(xs.size()) < rankCheck) {
+      std::vector<double> x(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = std::uniform_real_distribution<double>(p.search.lower[i], p.search.upper[i])(rng);
+      xs.push_back(x);
+    }
+    const auto shortV = evaluate(xs, false), fullV = evaluate(xs, true);
+    evaluate.stop();
+    std::ofstream csv(out + "/rank_check.csv");
+    csv.precision(9);
+    csv << "candidate,fitness_short,fitness_full,dy_short_m,dy_full_m,fall_short,fall_full\n";
+    std::vector<double> a, b;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      csv << i << "," << shortV[i][0] << "," << fullV[i][0] << "," << shortV[i][dmc::plan::kDy] << "," << fullV[i][dmc::plan::kDy]
+          << "," << shortV[i][dmc::plan::kFall] << "," << fullV[i][dmc::plan::kFall] << "\n";
+      a.push_back(shortV[i][0]);
+      b.push_back(fullV[i][0]);
+    }
+    const double rho = spearman(a, b);
+    std::ofstream(out + "/rank_check.json") << "{\"candidates\": " << xs.size() << ", \"spearman\": " << rho
+                                            << ", \"wall_s\": " << wall() << "}\n";
+    std::printf("rank check: %zu candidates, Spearman rank correlation short vs full %.3f (%s/rank_check.csv)\n", xs.size(), rho, out.c_str());
+    return 0;
+  }
+
+  const std::string journalPath = out + "/journal.txt";
+  if (resume.empty()) {
+    if (fs::exists(journalPath))
+      throw std::runtime_error(out + ": holds a search already (continue it with --resume " + out + ", or choose another --out)");
+    fs::copy_file(planningPath, out + "/planning.yaml", fs::copy_options::overwrite_existing);
+    std::ofstream(out + "/planning_source.txt") << fs::absolute(planningPath).lexically_normal().string() << "\n";
+  }
+  dmc::plan::Journal journal(journalPath, n, dmc::plan::kTerms);
+  const std::size_t resumed = journal.size();
+  std::size_t budget = 0;
+  for (const auto& s : p.search.stages) budget += static_cast<std::size_t>(s.evaluations);
+  const std::size_t batch = p.batch ? p.batch : static_cast<std::size_t>(workers) * static_cast<std::size_t>(size);
+  std::fprintf(stderr, "dmc-plan: %zu variables, %zu evaluations, %u worker thread(s) x %d process(es), batch %zu%s\n", n, budget,
+               workers, size, batch, resumed ? (", resuming after " + std::to_string(resumed)).c_str() : "");
+  const bool tty = isatty(2) != 0;
+  std::size_t lastShown = 0;
+  auto progress = [&](const dmc::plan::Journal& j) {
+    double best = HUGE_VAL;
+    for (const auto& r : j.records()) best = std::min(best, r.values[0]);
+    if (!tty && j.size() < lastShown + 20 && (j.size() < budget || j.size() == lastShown)) return;
+    lastShown = j.size();
+    std::fprintf(stderr, tty ? "\r  evaluations %5zu / %zu   best fitness %10.4f   %6.0f s" : "  evaluations %5zu / %zu   best fitness %10.4f   %6.0f s\n",
+                 j.size(), budget, best, wall());
+  };
+  const dmc::plan::SearchResult res = dmc::plan::runSearch(
+      p.search, journal, [&](const std::vector<std::vector<double>>& xs) { return evaluate(xs); }, batch, progress);
+  if (tty) std::fprintf(stderr, "\n");
+  const double searchWall = wall();
+
+  // The best candidate's record (the search's own evaluation of it).
+  std::vector<double> bestValues;
+  for (const auto& r : journal.records())
+    if (r.x == res.x) bestValues = r.values;
+  if (bestValues.empty()) bestValues = evaluate({res.x})[0];
+  {
+    std::ofstream csv(out + "/convergence.csv");
+    csv.precision(9);
+    csv << "evaluation,stage,fitness,best_fitness\n";
+    double best = HUGE_VAL;
+    std::size_t stage = 0;
+    for (std::size_t i = 0; i < journal.size(); ++i) {
+      while (stage + 1 < res.stageEnd.size() && i >= res.stageEnd[stage]) ++stage;
+      best = std::min(best, journal.records()[i].values[0]);
+      csv << i + 1 << "," << p.search.stages[stage].algorithm << "," << journal.records()[i].values[0] << "," << best << "\n";
+    }
+  }
+  std::ofstream(out + "/motion.yaml") << dmc::plan::candidateMotionYaml(p, res.x);
+
+  std::vector<double> full;
+  std::string failure;
+  if (verify) {
+    evaluate.stop();  // the verification runs here alone and writes its run folder
+    full = dmc::plan::evaluateCandidate(p, res.x, true, out + "/verify", &failure);
+    if (fs::exists(out + "/verify/plan.csv")) fs::copy_file(out + "/verify/plan.csv", out + "/plan.csv", fs::copy_options::overwrite_existing);
+  } else {
+    evaluate.stop();
+  }
+  std::ofstream js(out + "/best.json");
+  js.precision(9);
+  js << "{\n  \"planning\": \"" << planningPath << "\",\n  \"seed\": " << p.search.seed << ",\n  \"stages\": [";
+  for (std::size_t s = 0; s < p.search.stages.size(); ++s)
+    js << (s ? ", " : "") << "{\"algorithm\": \"" << p.search.stages[s].algorithm << "\", \"evaluations\": " << p.search.stages[s].evaluations
+       << ", \"nlopt_result\": " << (s < res.nloptResult.size() ? res.nloptResult[s] : 0) << "}";
+  js << "],\n  \"evaluations\": " << res.evaluations << ",\n  \"resumed_after\": " << resumed << ",\n  \"discarded_speculative\": "
+     << res.discarded << ",\n  \"batches\": " << res.rounds << ",\n  \"search_wall_s\": " << searchWall << ",\n  \"workers\": " << workers
+     << ",\n  \"processes\": " << size << ",\n  \"variables\": {";
+  for (std::size_t i = 0; i < n; ++i) js << (i ? ", " : "") << "\"" << p.variables[i].name << "\": " << res.x[i];
+  js << "},\n  \"search_evaluation\": ";
+  writeJsonTerms(js, bestValues);
+  if (verify) {
+    js << ",\n  \"verification\": ";
+    writeJsonTerms(js, full);
+    if (!failure.empty()) js << ",\n  \"verification_failure\": \"" << failure << "\"";
+  }
+  js << "\n}\n";
+  std::printf("dmc-plan: best fitness %.4f after %zu evaluations (%.0f s; %zu speculative discarded)\n", res.f, res.evaluations, searchWall,
+              res.discarded);
+  for (std::size_t i = 0; i < n; ++i) std::printf("  %-14s %.6g\n", p.variables[i].name.c_str(), res.x[i]);
+  if (verify)
+    std::printf("  full motion: root dy %.4f m (planned %.4f), dx %.4f m, %s -> %s\n", full[dmc::plan::kDy], full[dmc::plan::kPlannedDy],
+                full[dmc::plan::kDx], full[dmc::plan::kInvalid] ? ("INVALID: " + failure).c_str() : full[dmc::plan::kFall] ? "FELL" : "did not fall",
+                out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool mpi = underMpi();
+  int rank = 0, size = 1;
+  if (mpi) {
+    MPI_Init(&argc, &argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  int rc = 0;
+  try {
+    rc = run(argc, argv, rank, size, mpi);
+  } catch (const std::invalid_argument& e) {
+    if (rank == 0) std::fprintf(stderr, "dmc-plan: %s\n", e.what());
+    if (rank == 0) usage(stderr);
+    rc = 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dmc-plan: error: %s\n", e.what());
+    rc = 1;
+  }
+  if (mpi) {
+    if (rc != 0 && size > 1) MPI_Abort(MPI_COMM_WORLD, rc);  // the other ranks wait in a broadcast
+    MPI_Finalize();
+  }
+  return rc;
+}

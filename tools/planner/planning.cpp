@@ -1,0 +1,269 @@
+#include "planning.hpp"
+
+#include "../../src/config/yaml_reader.hpp"
+
+#include <dmc/urdf.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace dmc::plan {
+
+const char* const kTermNames[kTerms] = {"fitness", "goal",   "tracking", "fall",    "slip",     "torque",    "velocity",
+                                        "force",   "effort", "invalid",  "dx_m",    "dy_m",     "planned_dy_m"};
+
+namespace {
+
+using config::Yaml;
+
+std::string absolute(const std::string& base, const std::string& rel) {
+  const std::filesystem::path p(rel);
+  return (p.is_absolute() ? p : std::filesystem::absolute(std::filesystem::path(base).parent_path() / p)).lexically_normal().string();
+}
+
+std::string exact(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);  // round-trips
+  return b;
+}
+
+std::vector<std::string> stringList(const Yaml& y) {
+  std::vector<std::string> r;
+  y.forEachListItem([&](const Yaml& i) { r.push_back(i.str()); });
+  return r;
+}
+
+/// The number at a key path of a YAML tree (list items by index), if there is one. Recursion, not a
+/// walking node variable: assigning to a yaml-cpp node handle rewrites the node.
+bool numberAt(const YAML::Node& n, const std::vector<std::string>& keys, std::size_t i, double& out) {
+  if (i == keys.size()) {
+    if (!n.IsScalar()) return false;
+    try {
+      out = n.as<double>();
+      return true;
+    } catch (const YAML::Exception&) {
+      return false;
+    }
+  }
+  const std::string& k = keys[i];
+  if (n.IsSequence()) {
+    char* end = nullptr;
+    const long idx = std::strtol(k.c_str(), &end, 10);
+    if (k.empty() || *end || idx < 0 || static_cast<std::size_t>(idx) >= n.size()) return false;
+    return numberAt(n[static_cast<std::size_t>(idx)], keys, i + 1, out);
+  }
+  if (!n.IsMap() || !n[k]) return false;
+  return numberAt(n[k], keys, i + 1, out);
+}
+
+bool numberAt(const YAML::Node& n, const std::string& path, double& out) {
+  std::vector<std::string> keys;
+  std::stringstream ks(path);
+  for (std::string k; std::getline(ks, k, '.');) keys.push_back(k);
+  return numberAt(n, keys, 0, out);
+}
+
+double rounded(const Variable& v, double x) {
+  if (v.step > 0) x = std::clamp(std::round(x / v.step) * v.step, v.lower, v.upper);
+  return x;
+}
+
+}  // namespace
+
+Planning loadPlanning(const std::string& path) {
+  const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
+  top.allowOnly({"format", "scenario", "motion", "goal", "evaluation", "limits", "weights", "variables", "search"});
+  if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
+  Planning p;
+  p.path = path;
+  p.scenario = absolute(path, top.child("scenario").str());
+  p.motion = absolute(path, top.child("motion").str());
+  {
+    const Yaml g = top.child("goal");
+    g.allowOnly({"root_displacement_m"});
+    const Yaml d = g.child("root_displacement_m");
+    std::vector<double> v;
+    d.forEachListItem([&](const Yaml& i) { v.push_back(i.num()); });
+    if (v.size() != 2) d.fail("must be [x, y] (m, world)");
+    p.goalX = v[0];
+    p.goalY = v[1];
+    if (std::hypot(p.goalX, p.goalY) < 1e-3) d.fail("the goal must move the root (at least 1 mm)");
+  }
+  // The template: its cycles (the verification runs them all).
+  const YAML::Node motion = config::parseYamlFile(p.motion, config::readTextFile(p.motion));
+  if (!motion["cycles"] || !motion["cycle"]) top.child("motion").fail("the motion template must have cycle keyframes and cycles: N");
+  p.motionCycles = motion["cycles"].as<int>();
+  if (top.has("evaluation")) {
+    const Yaml e = top.child("evaluation");
+    e.allowOnly({"cycles", "end_hold_s", "scenario_edits", "motion_edits"});
+    if (e.has("cycles")) {
+      const double c = e.child("cycles").positive();
+      if (c != std::floor(c) || c > p.motionCycles) e.child("cycles").fail("must be a whole number 1 .. the motion's cycles (" + std::to_string(p.motionCycles) + ")");
+      p.evalCycles = static_cast<int>(c);
+    }
+    if (e.has("end_hold_s")) {
+      p.evalEndHold = e.child("end_hold_s").num();
+      if (p.evalEndHold < 0) e.child("end_hold_s").fail("must be >= 0");
+    }
+    if (e.has("scenario_edits")) p.scenarioEdits = stringList(e.child("scenario_edits"));
+    if (e.has("motion_edits")) p.motionEdits = stringList(e.child("motion_edits"));
+  }
+  if (top.has("limits")) {
+    const Yaml l = top.child("limits");
+    l.allowOnly({"contact_force_N", "slip_scale_m", "slip_load_N"});
+    if (l.has("contact_force_N")) p.contactForceLimit = l.child("contact_force_N").positive();
+    if (l.has("slip_scale_m")) p.slipScale = l.child("slip_scale_m").positive();
+    if (l.has("slip_load_N")) p.slipLoadN = l.child("slip_load_N").positive();
+  }
+  if (top.has("weights")) {
+    const Yaml w = top.child("weights");
+    w.allowOnly({"goal", "tracking", "fall", "slip", "torque", "velocity", "force", "effort", "invalid"});
+    auto rd = [&](const char* k, double& v) {
+      if (!w.has(k)) return;
+      v = w.child(k).num();
+      if (v < 0) w.child(k).fail("must be >= 0");
+    };
+    Weights& W = p.weights;
+    rd("goal", W.goal); rd("tracking", W.tracking); rd("fall", W.fall); rd("slip", W.slip); rd("torque", W.torque);
+    rd("velocity", W.velocity); rd("force", W.force); rd("effort", W.effort); rd("invalid", W.invalid);
+  }
+  top.child("variables").forEachListItem([&](const Yaml& y) {
+    y.allowOnly({"name", "lower", "upper", "initial", "step", "keys"});
+    Variable v;
+    v.name = y.child("name").str();
+    for (const Variable& o : p.variables)
+      if (o.name == v.name) y.child("name").fail("'" + v.name + "' is already a variable");
+    v.lower = y.child("lower").num();
+    v.upper = y.child("upper").num();
+    if (!(v.lower < v.upper)) y.fail("needs lower < upper");
+    if (y.has("step")) v.step = y.child("step").positive();
+    y.child("keys").forEachMapItem([&](const std::string& k, const Yaml& f) { v.keys.emplace_back(k, f.num()); });
+    if (v.keys.empty()) y.child("keys").fail("a variable must set at least one key of the motion");
+    std::string from;
+    if (y.has("initial")) {
+      v.initial = y.child("initial").num();
+    } else {  // the template's own value: the search starts from the hand-made motion
+      double t = 0.0;
+      if (numberAt(motion, v.keys[0].first, t) && v.keys[0].second != 0) v.initial = t / v.keys[0].second;
+      else from = " (no number at " + v.keys[0].first + " in the template)";
+    }
+    if (!(v.initial >= v.lower && v.initial <= v.upper))
+      y.fail("the start value " + exact(v.initial) + from + " is outside [lower, upper] (give initial:)");
+    p.variables.push_back(v);
+  });
+  if (p.variables.empty()) top.child("variables").fail("needs at least one variable");
+  {
+    const Yaml s = top.child("search");
+    s.allowOnly({"seed", "batch", "stages"});
+    if (s.has("seed")) {
+      const double v = s.child("seed").num();
+      if (v < 0 || v != std::floor(v) || v > 4e9) s.child("seed").fail("must be a whole number 0 .. 4e9");
+      p.search.seed = static_cast<std::uint64_t>(v);
+    }
+    if (s.has("batch")) {
+      const double v = s.child("batch").num();
+      if (v < 0 || v != std::floor(v) || v > 1e4) s.child("batch").fail("must be a whole number 0 .. 10000 (0: the worker count)");
+      p.batch = static_cast<std::size_t>(v);
+    }
+    bool first = true;
+    s.child("stages").forEachListItem([&](const Yaml& y) {
+      y.allowOnly({"algorithm", "evaluations", "population"});
+      Stage st;
+      st.algorithm = y.child("algorithm").str();
+      if (!knownAlgorithm(st.algorithm)) y.child("algorithm").fail("unknown (isres, esch, crs2; local: bobyqa, sbplx, neldermead, cobyla)");
+      if (first && !globalAlgorithm(st.algorithm)) y.child("algorithm").fail("the first stage must be a global method");
+      const double e = y.child("evaluations").positive();
+      if (e != std::floor(e) || e > 1e7) y.child("evaluations").fail("must be a whole number");
+      st.evaluations = static_cast<int>(e);
+      if (y.has("population")) {
+        const double pop = y.child("population").positive();
+        if (pop != std::floor(pop) || pop < 2 || pop > 1e5) y.child("population").fail("must be a whole number >= 2");
+        st.population = static_cast<int>(pop);
+      }
+      p.search.stages.push_back(st);
+      first = false;
+    });
+    if (p.search.stages.empty()) s.child("stages").fail("needs at least one stage");
+  }
+  for (const Variable& v : p.variables) {
+    p.search.lower.push_back(v.lower);
+    p.search.upper.push_back(v.upper);
+    p.search.x0.push_back(v.initial);
+  }
+  // Every key must exist where the motion reader expects it: read the starting candidate now, so a typo
+  // fails here, naming the key, and not as an invalid candidate in every evaluation.
+  sim::loadScenario(p.scenario, p.scenarioEdits);
+  for (bool full : {false, true}) sim::loadKeyframeMotion(p.motion, candidateEdits(p, p.search.x0, full));
+  return p;
+}
+
+std::vector<std::string> candidateEdits(const Planning& p, const std::vector<double>& x, bool full) {
+  if (x.size() != p.variables.size()) throw std::logic_error("candidate of the wrong size");
+  std::vector<std::string> e = p.motionEdits;
+  if (!full) {
+    e.push_back("cycles=" + std::to_string(p.evalCycles));
+    e.push_back("end_hold_s=" + exact(p.evalEndHold));
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Variable& v = p.variables[i];
+    const double value = rounded(v, x[i]);
+    for (const auto& [key, factor] : v.keys) e.push_back(key + "=" + exact(factor * value));
+  }
+  return e;
+}
+
+std::vector<double> evaluateCandidate(const Planning& p, const std::vector<double>& x, bool full, const std::string& outDir,
+                                      std::string* failure) {
+  std::vector<double> v(kTerms, 0.0);
+  try {
+    sim::Scenario s = sim::loadScenario(p.scenario, p.scenarioEdits);
+    const Model model = urdf::loadRobot(s.robot);
+    const sim::KeyframeMotion mo = sim::loadKeyframeMotion(p.motion, candidateEdits(p, x, full));
+    sim::RunOptions o;
+    const sim::PlanTrajectory traj = sim::planFromKeyframes(model, mo, sim::initialConfiguration(model, s), &o.planReport);
+    s.duration = traj.duration();
+    o.outDir = outDir;
+    o.plan = &traj;
+    o.slipLoadN = p.slipLoadN;
+    o.stopOnFall = outDir.empty();  // a fall ends an evaluation; a verification run is kept whole
+    const sim::RunSummary r = sim::runScenario(s, o);
+    const double scale = full ? 1.0 : static_cast<double>(p.evalCycles) / p.motionCycles;
+    const double gx = p.goalX * scale, gy = p.goalY * scale;
+    v[kGoal] = std::hypot(r.achievedRootDx - gx, r.achievedRootDy - gy) / std::hypot(gx, gy);
+    v[kTracking] = std::abs(r.achievedRootDy - r.plannedRootDy) / std::max(std::abs(r.plannedRootDy), 0.01);
+    v[kFall] = (r.fell || r.faults) ? 1.0 : 0.0;
+    v[kSlip] = r.handSlip / p.slipScale;
+    v[kTorque] = std::max(0.0, o.planReport.torqueRatioMax - 1.0) + r.torqueLimitedFraction;
+    v[kVelocity] = std::max(0.0, r.velocityRatioMax - 1.0);
+    v[kForce] = std::max(0.0, r.peakContactForce / p.contactForceLimit - 1.0);
+    v[kEffort] = r.effort;
+    v[kDx] = r.achievedRootDx;
+    v[kDy] = r.achievedRootDy;
+    v[kPlannedDy] = r.plannedRootDy;
+    for (int t = kGoal; t < kTerms; ++t)
+      if (!std::isfinite(v[t])) throw std::runtime_error(std::string("the ") + kTermNames[t] + " term is not finite");
+  } catch (const std::exception& e) {
+    v.assign(kTerms, 0.0);
+    v[kInvalid] = 1.0;
+    if (failure) *failure = e.what();
+  }
+  const Weights& w = p.weights;
+  v[kFitness] = w.goal * v[kGoal] + w.tracking * v[kTracking] + w.fall * v[kFall] + w.slip * v[kSlip] + w.torque * v[kTorque] +
+                w.velocity * v[kVelocity] + w.force * v[kForce] + w.effort * v[kEffort] + w.invalid * v[kInvalid];
+  return v;
+}
+
+std::string candidateMotionYaml(const Planning& p, const std::vector<double>& x) {
+  YAML::Node root = config::parseYamlFile(p.motion, config::readTextFile(p.motion));
+  config::applyEdits(root, candidateEdits(p, x, true));
+  YAML::Emitter out;
+  out << root;
+  return "# Written by dmc-plan from " + p.path + ": the template " + p.motion +
+         " with the best candidate's values (sim/keyframes.hpp).\n" + out.c_str() + "\n";
+}
+
+}  // namespace dmc::plan

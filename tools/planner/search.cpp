@@ -1,0 +1,250 @@
+#include "search.hpp"
+
+#include <nlopt.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace dmc::plan {
+namespace {
+
+struct Algorithm {
+  const char* name;
+  nlopt_algorithm id;
+  bool global;
+};
+constexpr Algorithm kAlgorithms[] = {
+    {"isres", NLOPT_GN_ISRES, true},       {"esch", NLOPT_GN_ESCH, true},
+    {"crs2", NLOPT_GN_CRS2_LM, true},      {"bobyqa", NLOPT_LN_BOBYQA, false},
+    {"sbplx", NLOPT_LN_SBPLX, false},      {"neldermead", NLOPT_LN_NELDERMEAD, false},
+    {"cobyla", NLOPT_LN_COBYLA, false},
+};
+
+const Algorithm* findAlgorithm(const std::string& name) {
+  for (const auto& a : kAlgorithms)
+    if (name == a.name) return &a;
+  return nullptr;
+}
+
+std::string header(std::size_t n, std::size_t m) {
+  return "dmc-plan journal 1 n=" + std::to_string(n) + " m=" + std::to_string(m);
+}
+
+void writeRecord(std::FILE* f, const Record& r) {
+  for (std::size_t i = 0; i < r.x.size(); ++i) std::fprintf(f, i ? " %a" : "%a", r.x[i]);
+  std::fprintf(f, " ;");
+  for (double v : r.values) std::fprintf(f, " %a", v);
+  std::fprintf(f, "\n");
+}
+
+void syncClose(std::FILE* f, const std::string& path) {
+  const bool ok = std::fflush(f) == 0 && fsync(fileno(f)) == 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": cannot be written");
+}
+
+/// The replay's state, shared with NLopt's objective callback.
+struct Replay {
+  Journal* journal = nullptr;
+  std::size_t cursor = 0;  ///< next journal record to answer from
+  std::vector<std::vector<double>> pending;
+  std::size_t batch = 1;
+  std::size_t discarded = 0;
+  nlopt_opt opt = nullptr;
+};
+
+// A request the journal cannot answer is collected; its placeholder value (a poor fitness) only steers
+// requests that are then checked against the real values and dropped if they differ.
+constexpr double kPlaceholder = 1e30;
+
+double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
+  Replay& r = *static_cast<Replay*>(data);
+  if (r.pending.empty() && r.cursor < r.journal->size()) {
+    const Record& rec = r.journal->records()[r.cursor];
+    if (std::memcmp(rec.x.data(), x, n * sizeof(double)) == 0) {
+      ++r.cursor;
+      return rec.values[0];
+    }
+    // A speculative point the exact search does not ask for: it and everything after it go.
+    r.discarded += r.journal->size() - r.cursor;
+    r.journal->truncate(r.cursor);
+  }
+  r.pending.emplace_back(x, x + n);
+  if (r.pending.size() >= r.batch) nlopt_force_stop(r.opt);
+  return kPlaceholder;
+}
+
+}  // namespace
+
+bool knownAlgorithm(const std::string& name) { return findAlgorithm(name) != nullptr; }
+bool globalAlgorithm(const std::string& name) {
+  const Algorithm* a = findAlgorithm(name);
+  return a && a->global;
+}
+
+Journal::Journal(const std::string& path, std::size_t n, std::size_t m) : path_(path), n_(n), m_(m) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    rewrite();
+    return;
+  }
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0, lineNo = 0;
+  bool cut = false;
+  while (pos < all.size()) {
+    const std::size_t eol = all.find('\n', pos);
+    ++lineNo;
+    if (eol == std::string::npos) {  // killed mid-line: the record was never complete
+      cut = true;
+      break;
+    }
+    const std::string line = all.substr(pos, eol - pos);
+    pos = eol + 1;
+    const std::string where = path + ":" + std::to_string(lineNo) + ": ";
+    if (lineNo == 1) {
+      if (line != header(n, m))
+        throw std::runtime_error(where + "not a journal of this planning problem (expected '" + header(n, m) + "', found '" + line + "')");
+      continue;
+    }
+    Record r;
+    std::istringstream ls(line);
+    bool values = false;
+    for (std::string tok; ls >> tok;) {
+      if (tok == ";") {
+        if (values) throw std::runtime_error(where + "two ';' in a record");
+        values = true;
+        continue;
+      }
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (*end != '\0' || errno == ERANGE) throw std::runtime_error(where + "'" + tok + "' is not a number");
+      (values ? r.values : r.x).push_back(v);
+    }
+    if (!values || r.x.size() != n || r.values.size() != m)
+      throw std::runtime_error(where + "a record needs " + std::to_string(n) + " coordinates, ';' and " + std::to_string(m) + " values");
+    records_.push_back(std::move(r));
+  }
+  if (lineNo == 0 || (lineNo == 1 && cut)) throw std::runtime_error(path + ": empty or cut before its header");
+  if (cut) rewrite();
+}
+
+void Journal::append(const std::vector<Record>& rs) {
+  for (const Record& r : rs)
+    if (r.x.size() != n_ || r.values.size() != m_) throw std::logic_error("journal record of the wrong size");
+  records_.insert(records_.end(), rs.begin(), rs.end());
+  if (path_.empty()) return;
+  std::FILE* f = std::fopen(path_.c_str(), "a");
+  if (!f) throw std::runtime_error(path_ + ": cannot be written");
+  for (const Record& r : rs) writeRecord(f, r);
+  syncClose(f, path_);
+}
+
+void Journal::truncate(std::size_t k) {
+  if (k >= records_.size()) return;
+  records_.resize(k);
+  rewrite();
+}
+
+void Journal::rewrite() const {
+  if (path_.empty()) return;
+  // Written aside and renamed: a kill during the rewrite leaves the old journal or the new one.
+  const std::string tmp = path_ + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw std::runtime_error(tmp + ": cannot be written");
+  std::fprintf(f, "%s\n", header(n_, m_).c_str());
+  for (const Record& r : records_) writeRecord(f, r);
+  syncClose(f, tmp);
+  if (std::rename(tmp.c_str(), path_.c_str()) != 0) throw std::runtime_error(path_ + ": cannot be replaced");
+}
+
+SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEvaluator& evaluate, std::size_t batch,
+                       const std::function<void(const Journal&)>& progress) {
+  const std::size_t n = p.x0.size();
+  if (n == 0 || p.lower.size() != n || p.upper.size() != n) throw std::runtime_error("search: bounds and start point differ in size");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.lower[i] < p.upper[i]) || !(p.x0[i] >= p.lower[i] && p.x0[i] <= p.upper[i]))
+      throw std::runtime_error("search: variable " + std::to_string(i) + ": needs lower < upper and the start inside");
+  if (p.stages.empty()) throw std::runtime_error("search: no stages");
+  for (const Stage& s : p.stages) {
+    if (!findAlgorithm(s.algorithm)) throw std::runtime_error("search: unknown algorithm '" + s.algorithm + "'");
+    if (s.evaluations < 1) throw std::runtime_error("search: a stage needs at least one evaluation");
+  }
+  if (batch < 1) batch = 1;
+
+  SearchResult res;
+  for (;;) {
+    nlopt_srand(static_cast<unsigned long>(p.seed));  // the same random stream in every replay
+    Replay r;
+    r.journal = &journal;
+    r.batch = batch;
+    std::vector<double> x = p.x0;
+    double f = HUGE_VAL;
+    bool complete = true;
+    res.stageEnd.clear();
+    res.nloptResult.clear();
+    for (const Stage& s : p.stages) {
+      const Algorithm* a = findAlgorithm(s.algorithm);
+      nlopt_opt opt = nlopt_create(a->id, static_cast<unsigned>(n));
+      if (!opt) throw std::runtime_error("search: NLopt cannot create " + s.algorithm);
+      r.opt = opt;
+      nlopt_set_lower_bounds(opt, p.lower.data());
+      nlopt_set_upper_bounds(opt, p.upper.data());
+      nlopt_set_maxeval(opt, s.evaluations);
+      if (s.population > 0) nlopt_set_population(opt, static_cast<unsigned>(s.population));
+      nlopt_set_min_objective(opt, objective, &r);
+      const nlopt_result code = nlopt_optimize(opt, x.data(), &f);
+      nlopt_destroy(opt);
+      if (!r.pending.empty()) {  // stopped to evaluate; the stage's x and f are not real
+        complete = false;
+        break;
+      }
+      if (code < 0) throw std::runtime_error("search: " + s.algorithm + " failed (NLopt code " + std::to_string(code) + ")");
+      res.stageEnd.push_back(r.cursor);
+      res.nloptResult.push_back(code);
+    }
+    res.discarded += r.discarded;
+    if (complete) {
+      // Records beyond what the search asked for (a journal of a longer search): not part of this one.
+      res.discarded += journal.size() - r.cursor;
+      journal.truncate(r.cursor);
+      res.x = x;
+      res.f = f;
+      res.evaluations = journal.size();
+      return res;
+    }
+    // A point evaluated before (a local stage starts at the best one) is answered from the journal or
+    // its first occurrence in the batch: evaluations are deterministic.
+    std::vector<Record> add(r.pending.size());
+    std::vector<std::vector<double>> fresh;
+    std::vector<long> from(add.size(), -1);  // index into fresh
+    for (std::size_t i = 0; i < add.size(); ++i) {
+      add[i].x = r.pending[i];
+      for (const Record& old : journal.records())
+        if (old.x == add[i].x) add[i].values = old.values;
+      for (std::size_t k = 0; k < i && add[i].values.empty() && from[i] < 0; ++k)
+        if (add[k].x == add[i].x) { add[i].values = add[k].values; from[i] = from[k]; }
+      if (add[i].values.empty() && from[i] < 0) {
+        from[i] = static_cast<long>(fresh.size());
+        fresh.push_back(add[i].x);
+      }
+    }
+    const std::vector<std::vector<double>> values = fresh.empty() ? std::vector<std::vector<double>>{} : evaluate(fresh);
+    if (values.size() != fresh.size()) throw std::logic_error("search: the evaluator returned the wrong number of results");
+    for (std::size_t i = 0; i < add.size(); ++i) {
+      if (from[i] >= 0) add[i].values = values[static_cast<std::size_t>(from[i])];
+      if (add[i].values.empty() || std::isnan(add[i].values[0])) throw std::logic_error("search: the evaluator returned no fitness");
+    }
+    journal.append(add);
+    ++res.rounds;
+    if (progress) progress(journal);
+  }
+}
+
+}  // namespace dmc::plan
