@@ -444,7 +444,10 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
     // Fell: the pelvis dropped 15 cm or tilted more than 45 degrees.
     const Quat Q(q[6], q[3], q[4], q[5]);
     if (q[2] < q0[2] - 0.15 || (Q.normalized().toRotationMatrix().col(2).z() < std::cos(M_PI / 4))) r.fell = true;
-    if (r.fell && options.stopOnFall) break;
+    if (r.fell && options.stopOnFall) {
+      r.duration = cs.time();  // what was simulated
+      break;
+    }
     const int pct = static_cast<int>(100 * (k + 1) / steps);
     if (progress && pct != shown) {
       shown = pct;
@@ -455,7 +458,7 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
   }
   if (progress) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.realTimeFactor = wall > 0 ? s.duration / wall : 0.0;
+  r.realTimeFactor = wall > 0 ? r.duration / wall : 0.0;
   metrics.fill(r);
   if (logger) {
     r.estimationThighFzRms = logger->estimationRms();

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <unistd.h>
 
 namespace {
 
@@ -90,8 +92,10 @@ void expectPlanningError(const std::string& from, const std::string& to, const s
   const std::size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  // Beside the original, so its relative paths still resolve.
-  const std::string file = dmc::test::sourcePath("planning/.test_planning_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".yaml");
+  // In a scratch folder, with the scenario and motion made absolute.
+  for (const char* dir : {"../scenarios/", "../motions/"})
+    for (std::size_t k; (k = text.find(dir)) != std::string::npos;) text.replace(k, std::strlen(dir), dmc::test::sourcePath(dir + 3));
+  const std::string file = (std::filesystem::temp_directory_path() / ("dmc_test_planning_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(file) << text;
   try {
     dmc::plan::loadPlanning(file);
@@ -106,6 +110,8 @@ void expectPlanningError(const std::string& from, const std::string& to, const s
 TEST(Planning, ErrorsNameTheFileAndKey) {
   expectPlanningError("    lower: -0.045", "    lower: -0.025", "variables[0]: the start value -0.029999999999999999 is outside");
   expectPlanningError("{algorithm: isres,", "{algorithm: annealing,", "search.stages[0].algorithm: unknown");
+  expectPlanningError("{algorithm: isres, evaluations: 176, population: 16}", "{algorithm: crs2, evaluations: 176, population: 6}",
+                      "search.stages[0].population: CRS2 needs a population of at least the variables + 1 (8)");
   expectPlanningError("    - {algorithm: isres, evaluations: 176, population: 16}   # 11 generations\n", "",
                       "search.stages[0].algorithm: the first stage must be a global method");
   expectPlanningError("cycle.3.root.1: 1,", "cycle.3.rooot.1: 1,", "rooot");

@@ -177,6 +177,39 @@ TEST(Search, ResumesFromAJournalCutAnywhere) {
   }
 }
 
+TEST(Search, ResumesFromAKilledRunsJournal) {
+  // Snapshots of the journal after every batch of a speculating search (ESCH, then Nelder-Mead whose
+  // speculation mostly fails): what a kill leaves, speculative tail included. Each resumes, with another
+  // batch size and with its last line torn, to the uninterrupted journal and result.
+  SearchProblem p = problem("esch", 60, 8);
+  p.stages.push_back(Stage{"neldermead", 25, 0});
+  const std::string full = scratch("killed_full.txt");
+  std::vector<std::string> snapshots;
+  std::vector<double> bestFull;
+  {
+    Journal j(full, 3, 2);
+    bestFull = dmc::plan::runSearch(p, j, [](const auto& xs) { return threadedEvaluate(xs); }, 3,
+                                    [&](const Journal&) { snapshots.push_back(dmc::test::readAll(full)); }).x;
+  }
+  const std::string text = dmc::test::readAll(full);
+  ASSERT_GT(snapshots.size(), 20u);
+  std::size_t speculativeTails = 0;
+  for (std::size_t k = 0; k < snapshots.size(); k += 3) {
+    speculativeTails += text.compare(0, snapshots[k].size(), snapshots[k]) != 0;
+    for (bool torn : {false, true}) {
+      const std::string part = scratch("killed_part.txt");
+      std::string cut = snapshots[k];
+      if (torn) cut.resize(cut.size() - 7);
+      std::ofstream(part, std::ios::binary) << cut;
+      Journal j(part, 3, 2);
+      const auto r = dmc::plan::runSearch(p, j, [](const auto& xs) { return threadedEvaluate(xs); }, 2);
+      EXPECT_EQ(r.x, bestFull) << "snapshot " << k << (torn ? " torn" : "");
+      EXPECT_EQ(dmc::test::readAll(part), text) << "snapshot " << k << (torn ? " torn" : "");
+    }
+  }
+  EXPECT_GT(speculativeTails, 0u) << "no snapshot held a discarded speculation: the test proves less than it says";
+}
+
 TEST(Search, AFinishedJournalIsNotEvaluatedAgain) {
   const SearchProblem p = problem("crs2", 50);
   const std::string path = scratch("done.txt");

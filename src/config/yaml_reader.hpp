@@ -143,8 +143,10 @@ inline void applyEdits(YAML::Node root, const std::vector<std::string>& edits) {
   for (const std::string& edit : edits) {
     const std::size_t eq = edit.find('=');
     if (eq == std::string::npos || eq == 0) throw ModelError("--set " + edit + ": expected KEY.PATH=VALUE");
+    const std::string path = edit.substr(0, eq);
+    if (path.back() == '.') throw ModelError("--set " + edit + ": empty key in the path");
     std::vector<std::string> keys;
-    std::stringstream ks(edit.substr(0, eq));
+    std::stringstream ks(path);
     for (std::string k; std::getline(ks, k, '.');) {
       if (k.empty()) throw ModelError("--set " + edit + ": empty key in the path");
       keys.push_back(k);

@@ -28,8 +28,9 @@ ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" mpirun "${mpiargs[@]}" "$plan" "
 grep -q '"processes": 2' "$work/mpi/best.json" || fail "the MPI search did not run on two processes"
 same "$work/w1" "$work/mpi"
 
-# Kill a one-thread search once its journal holds 5 evaluations, resume it on two threads.
-"$plan" "$P" --out "$work/killed" --workers 1 > "$work/killed.log" 2>&1 &
+# Kill a two-thread search (batches of 2: speculative points in its journal) once it holds 5
+# evaluations, resume it on one thread.
+"$plan" "$P" --out "$work/killed" --workers 2 > "$work/killed.log" 2>&1 &
 pid=$!
 for _ in $(seq 600); do
   [ -f "$work/killed/journal.txt" ] && [ "$(wc -l < "$work/killed/journal.txt")" -ge 6 ] && break
@@ -39,8 +40,9 @@ kill -9 "$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
 [ -f "$work/killed/best.json" ] && fail "the search finished before it was killed (the test proves nothing)"
 n=$(($(wc -l < "$work/killed/journal.txt") - 1))
-"$plan" --resume "$work/killed" --workers 2 > "$work/resumed.log" 2>&1 || { cat "$work/resumed.log"; fail "the resumed search failed"; }
-grep -q "resuming after $n" "$work/resumed.log" || { cat "$work/resumed.log"; fail "the resume did not start from the $n journaled evaluations"; }
+[ "$n" -lt 16 ] || fail "the search had finished its evaluations when it was killed"
+"$plan" --resume "$work/killed" --workers 1 > "$work/resumed.log" 2>&1 || { cat "$work/resumed.log"; fail "the resumed search failed"; }
+grep -qE "resuming after $n\$" "$work/resumed.log" || { cat "$work/resumed.log"; fail "the resume did not start from the $n journaled evaluations"; }
 same "$work/w1" "$work/killed"
 
 # dmc-cosim executes the plan file: the same run as the planner's verification.
@@ -54,6 +56,15 @@ for k in ("achieved_root_dy_m", "achieved_root_dx_m", "planned_root_dy_m"):
     if a["plan"][k] != b["plan"][k]:
         sys.exit(f"{k}: planner {a['plan'][k]} vs dmc-cosim {b['plan'][k]}")
 EOF
+
+# --no-verify: the search's files without the full run; --rank-check: short and full fitness of N candidates.
+"$plan" "$P" --out "$work/nv" --workers 2 --no-verify > "$work/nv.log" 2>&1 || { cat "$work/nv.log"; fail "--no-verify failed"; }
+cmp -s "$work/w1/journal.txt" "$work/nv/journal.txt" || fail "--no-verify searched differently"
+[ ! -e "$work/nv/plan.csv" ] && ! grep -q verification "$work/nv/best.json" || fail "--no-verify still verified"
+"$plan" "$P" --out "$work/rank" --workers 2 --rank-check 3 > "$work/rank.log" 2>&1 || { cat "$work/rank.log"; fail "--rank-check failed"; }
+[ "$(wc -l < "$work/rank/rank_check.csv")" = 4 ] || fail "--rank-check 3 did not run 3 candidates"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['candidates'] == 3, d" "$work/rank/rank_check.json" \
+  || fail "rank_check.json is not valid"
 
 # Errors.
 out=$("$plan" "$P" --out "$work/w1" 2>&1) && fail "an occupied folder was searched again"

@@ -14,11 +14,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -58,18 +61,57 @@ std::string text(const std::string& path) {
   return ss.str();
 }
 
-/// Runs fn(i) for i in `items` on `workers` threads.
+/// Runs fn(i) for i in `items` on `workers` threads; the first exception is rethrown here.
 template <class F>
 void parallelFor(const std::vector<std::size_t>& items, unsigned workers, F&& fn) {
   std::atomic<std::size_t> next{0};
+  std::mutex m;
+  std::exception_ptr error;
   auto work = [&] {
-    for (std::size_t k; (k = next++) < items.size();) fn(items[k]);
+    try {
+      for (std::size_t k; (k = next++) < items.size();) fn(items[k]);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(m);
+      if (!error) error = std::current_exception();
+      next = items.size();
+    }
   };
   std::vector<std::thread> ts;
   const std::size_t extra = std::min<std::size_t>(workers, items.size());
   for (std::size_t t = 1; t < extra; ++t) ts.emplace_back(work);
   work();
   for (auto& t : ts) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+std::string json(const std::string& v) {
+  std::string o = "\"";
+  for (const char c : v) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else o += c;
+  }
+  return o + "\"";
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream ss;
+  ss.precision(9);
+  ss << v;
+  return ss.str();
+}
+
+/// FNV-1a of a file's bytes: resuming checks that the search's inputs are the ones it started with.
+std::string fingerprint(const std::string& path) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : text(path)) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
 }
 
 /// Evaluates batches on the threads of every rank (one rank without MPI).
@@ -80,6 +122,7 @@ class Evaluator {
 
   /// Rank 0: evaluate `xs` (`full`: all cycles).
   std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& xs, bool full = false) const {
+    if (xs.empty()) return {};  // an empty batch is the workers' stop signal
     int head[2] = {static_cast<int>(xs.size()), full ? 1 : 0};
     std::vector<double> flat;
     for (const auto& x : xs) flat.insert(flat.end(), x.begin(), x.end());
@@ -200,12 +243,17 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
     if (!fs::exists(src)) throw std::runtime_error(out + ": not a dmc-plan folder (no planning_source.txt)");
     planningPath = text(src);
     while (!planningPath.empty() && (planningPath.back() == '\n' || planningPath.back() == '\r')) planningPath.pop_back();
+    if (!fs::exists(planningPath)) throw std::runtime_error(planningPath + ": the planning file of the search in " + out + " no longer exists");
     if (text(planningPath) != text(out + "/planning.yaml"))
       throw std::runtime_error(planningPath + ": changed since the search in " + out + " started (its copy: " + out +
                                "/planning.yaml); remove " + out + " to search again");
   }
   if (planningPath.empty()) throw std::invalid_argument("no planning file");
   const Planning p = dmc::plan::loadPlanning(planningPath);
+  // The files a search's evaluations depend on besides the planning file: a resumed search must see the
+  // same ones (its journal answers for them).
+  std::ostringstream inputs;
+  for (const std::string& f : {p.scenario, p.motion}) inputs << fingerprint(f) << " " << f << "\n";
   const unsigned workers = workersArg > 0 ? static_cast<unsigned>(workersArg)
                                           : mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
   const Evaluator evaluate(p, workers, rank, size, mpi);
@@ -241,7 +289,7 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
       b.push_back(fullV[i][0]);
     }
     const double rho = spearman(a, b);
-    std::ofstream(out + "/rank_check.json") << "{\"candidates\": " << xs.size() << ", \"spearman\": " << rho
+    std::ofstream(out + "/rank_check.json") << "{\"candidates\": " << xs.size() << ", \"spearman\": " << jsonNumber(rho)
                                             << ", \"wall_s\": " << wall() << "}\n";
     std::printf("rank check: %zu candidates, Spearman rank correlation short vs full %.3f (%s/rank_check.csv)\n", xs.size(), rho, out.c_str());
     return 0;
@@ -253,6 +301,10 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
       throw std::runtime_error(out + ": holds a search already (continue it with --resume " + out + ", or choose another --out)");
     fs::copy_file(planningPath, out + "/planning.yaml", fs::copy_options::overwrite_existing);
     std::ofstream(out + "/planning_source.txt") << fs::absolute(planningPath).lexically_normal().string() << "\n";
+    std::ofstream(out + "/inputs.txt") << inputs.str();
+  } else if (text(out + "/inputs.txt") != inputs.str()) {
+    throw std::runtime_error(out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
+                             text(out + "/inputs.txt") + "now:\n" + inputs.str() + "); remove " + out + " to search again");
   }
   dmc::plan::Journal journal(journalPath, n, dmc::plan::kTerms);
   const std::size_t resumed = journal.size();
@@ -306,7 +358,7 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
   }
   std::ofstream js(out + "/best.json");
   js.precision(9);
-  js << "{\n  \"planning\": \"" << planningPath << "\",\n  \"seed\": " << p.search.seed << ",\n  \"stages\": [";
+  js << "{\n  \"planning\": " << json(planningPath) << ",\n  \"seed\": " << p.search.seed << ",\n  \"stages\": [";
   for (std::size_t s = 0; s < p.search.stages.size(); ++s)
     js << (s ? ", " : "") << "{\"algorithm\": \"" << p.search.stages[s].algorithm << "\", \"evaluations\": " << p.search.stages[s].evaluations
        << ", \"nlopt_result\": " << (s < res.nloptResult.size() ? res.nloptResult[s] : 0) << "}";
@@ -319,7 +371,7 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
   if (verify) {
     js << ",\n  \"verification\": ";
     writeJsonTerms(js, full);
-    if (!failure.empty()) js << ",\n  \"verification_failure\": \"" << failure << "\"";
+    if (!failure.empty()) js << ",\n  \"verification_failure\": " << json(failure);
   }
   js << "\n}\n";
   std::printf("dmc-plan: best fitness %.4f after %zu evaluations (%.0f s; %zu speculative discarded)\n", res.f, res.evaluations, searchWall,

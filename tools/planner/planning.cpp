@@ -183,6 +183,9 @@ Planning loadPlanning(const std::string& path) {
         const double pop = y.child("population").positive();
         if (pop != std::floor(pop) || pop < 2 || pop > 1e5) y.child("population").fail("must be a whole number >= 2");
         st.population = static_cast<int>(pop);
+        if (st.algorithm == "crs2" && pop < static_cast<double>(p.variables.size() + 1))
+          y.child("population").fail("CRS2 needs a population of at least the variables + 1 (" +
+                                     std::to_string(p.variables.size() + 1) + ")");
       }
       p.search.stages.push_back(st);
       first = false;

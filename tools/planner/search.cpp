@@ -7,9 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <unistd.h>
 
 namespace dmc::plan {
@@ -49,36 +53,49 @@ void syncClose(std::FILE* f, const std::string& path) {
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": cannot be written");
 }
 
+bool sameBits(const std::vector<double>& a, const double* b, std::size_t n) {
+  return a.size() == n && std::memcmp(a.data(), b, n * sizeof(double)) == 0;
+}
+
 /// The replay's state, shared with NLopt's objective callback.
 struct Replay {
-  Journal* journal = nullptr;
+  const Journal* journal = nullptr;
   std::size_t cursor = 0;  ///< next journal record to answer from
+  /// Set when a journal record differs from the request: the journal is cut there after this round.
+  std::size_t cutAt = static_cast<std::size_t>(-1);
   std::vector<std::vector<double>> pending;
   std::size_t batch = 1;
-  std::size_t discarded = 0;
   nlopt_opt opt = nullptr;
+  std::exception_ptr error;  ///< nothing may be thrown through NLopt's C frames
 };
 
 // A request the journal cannot answer is collected; its placeholder value (a poor fitness) only steers
 // requests that are then checked against the real values and dropped if they differ.
 constexpr double kPlaceholder = 1e30;
 
-double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
+double objective(unsigned n, const double* x, double* /*grad*/, void* data) noexcept {
   Replay& r = *static_cast<Replay*>(data);
-  if (r.pending.empty() && r.cursor < r.journal->size()) {
-    const Record& rec = r.journal->records()[r.cursor];
-    if (std::memcmp(rec.x.data(), x, n * sizeof(double)) == 0) {
-      ++r.cursor;
-      return rec.values[0];
+  try {
+    if (r.pending.empty() && r.cutAt == static_cast<std::size_t>(-1) && r.cursor < r.journal->size()) {
+      const Record& rec = r.journal->records()[r.cursor];
+      if (sameBits(rec.x, x, n)) {
+        ++r.cursor;
+        return rec.values[0];
+      }
+      r.cutAt = r.cursor;  // a speculative point the exact search does not ask for: it and what follows go
     }
-    // A speculative point the exact search does not ask for: it and everything after it go.
-    r.discarded += r.journal->size() - r.cursor;
-    r.journal->truncate(r.cursor);
+    r.pending.emplace_back(x, x + n);
+    if (r.pending.size() >= r.batch) nlopt_force_stop(r.opt);
+  } catch (...) {
+    r.error = std::current_exception();
+    nlopt_force_stop(r.opt);
   }
-  r.pending.emplace_back(x, x + n);
-  if (r.pending.size() >= r.batch) nlopt_force_stop(r.opt);
   return kPlaceholder;
 }
+
+struct OptDeleter {
+  void operator()(nlopt_opt o) const { nlopt_destroy(o); }
+};
 
 }  // namespace
 
@@ -89,11 +106,13 @@ bool globalAlgorithm(const std::string& name) {
 }
 
 Journal::Journal(const std::string& path, std::size_t n, std::size_t m) : path_(path), n_(n), m_(m) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
     rewrite();
     return;
   }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": exists but cannot be read");
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t pos = 0, lineNo = 0;
   bool cut = false;
@@ -189,27 +208,43 @@ SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEval
     bool complete = true;
     res.stageEnd.clear();
     res.nloptResult.clear();
+    std::size_t stageStart = 0;
     for (const Stage& s : p.stages) {
       const Algorithm* a = findAlgorithm(s.algorithm);
-      nlopt_opt opt = nlopt_create(a->id, static_cast<unsigned>(n));
+      std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter> opt(nlopt_create(a->id, static_cast<unsigned>(n)));
       if (!opt) throw std::runtime_error("search: NLopt cannot create " + s.algorithm);
-      r.opt = opt;
-      nlopt_set_lower_bounds(opt, p.lower.data());
-      nlopt_set_upper_bounds(opt, p.upper.data());
-      nlopt_set_maxeval(opt, s.evaluations);
-      if (s.population > 0) nlopt_set_population(opt, static_cast<unsigned>(s.population));
-      nlopt_set_min_objective(opt, objective, &r);
-      const nlopt_result code = nlopt_optimize(opt, x.data(), &f);
-      nlopt_destroy(opt);
+      r.opt = opt.get();
+      nlopt_set_lower_bounds(r.opt, p.lower.data());
+      nlopt_set_upper_bounds(r.opt, p.upper.data());
+      nlopt_set_maxeval(r.opt, s.evaluations);
+      if (s.population > 0) nlopt_set_population(r.opt, static_cast<unsigned>(s.population));
+      nlopt_set_min_objective(r.opt, objective, &r);
+      const nlopt_result code = nlopt_optimize(r.opt, x.data(), &f);
+      if (r.error) std::rethrow_exception(r.error);
       if (!r.pending.empty()) {  // stopped to evaluate; the stage's x and f are not real
         complete = false;
         break;
       }
-      if (code < 0) throw std::runtime_error("search: " + s.algorithm + " failed (NLopt code " + std::to_string(code) + ")");
+      // NLopt's failures after evaluations (a local method's round-off limit, a degenerate simplex) end
+      // the stage, not the search: its result is the stage's best evaluated point.
+      if (code < 0) {
+        if (r.cursor == stageStart)
+          throw std::runtime_error("search: " + s.algorithm + " failed before evaluating (NLopt code " + std::to_string(code) + ")");
+        f = HUGE_VAL;
+        for (std::size_t k = stageStart; k < r.cursor; ++k)
+          if (journal.records()[k].values[0] < f) {
+            f = journal.records()[k].values[0];
+            x = journal.records()[k].x;
+          }
+      }
       res.stageEnd.push_back(r.cursor);
       res.nloptResult.push_back(code);
+      stageStart = r.cursor;
     }
-    res.discarded += r.discarded;
+    if (r.cutAt != static_cast<std::size_t>(-1)) {
+      res.discarded += journal.size() - r.cutAt;
+      journal.truncate(r.cutAt);
+    }
     if (complete) {
       // Records beyond what the search asked for (a journal of a longer search): not part of this one.
       res.discarded += journal.size() - r.cursor;
@@ -227,9 +262,9 @@ SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEval
     for (std::size_t i = 0; i < add.size(); ++i) {
       add[i].x = r.pending[i];
       for (const Record& old : journal.records())
-        if (old.x == add[i].x) add[i].values = old.values;
+        if (sameBits(old.x, add[i].x.data(), n)) add[i].values = old.values;
       for (std::size_t k = 0; k < i && add[i].values.empty() && from[i] < 0; ++k)
-        if (add[k].x == add[i].x) { add[i].values = add[k].values; from[i] = from[k]; }
+        if (sameBits(add[k].x, add[i].x.data(), n)) { add[i].values = add[k].values; from[i] = from[k]; }
       if (add[i].values.empty() && from[i] < 0) {
         from[i] = static_cast<long>(fresh.size());
         fresh.push_back(add[i].x);
