@@ -121,6 +121,7 @@ TEST(Planning, ErrorsNameTheFileAndKey) {
   expectPlanningError("  cycles: 2 ", "  cycles: 5 ", "evaluation.cycles: must be a whole number 1 .. the motion's cycles (4)");
   expectPlanningError("weights: {goal: 10,", "weights: {goal: -1,", "weights.goal: must be >= 0");
   expectPlanningError("  - name: forward", "  - name: shift", "'shift' is already a variable");
+  expectPlanningError("cycle.3.root.1: 1,", "cycle.3..root.1: 1,", "keys.cycle.3..root.1: 'cycle.3..root.1' has an empty key in its path");
 }
 
 TEST(Planning, AnInfeasibleCandidateIsInvalidNotAnError) {

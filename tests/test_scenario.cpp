@@ -223,6 +223,8 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
   expectError("bodies.3.mass=1", {"--set bodies.3.mass=1", "not an item", "has 1"});
   expectError("controller.mode.x=1", {"below a plain value"});
   expectError("duration", {"KEY.PATH=VALUE"});
+  for (const char* edit : {"controller..mode=torque", ".duration=1", "duration.=1"})
+    expectError(edit, {std::string("--set ") + edit, "empty key"});
   expectError("duration=-2", {"impact.yaml", "duration", "> 0"});       // then read like the file
   expectError("controller.colour=red", {"controller.colour", "unknown key"});
   expectError("bodies.0.material.stiffness=[1", {"not YAML"});

@@ -115,6 +115,20 @@ inline YAML::Node parseYamlFile(const std::string& path, const std::string& text
   }
 }
 
+/// "a.b.0.c" as its keys (list items by index). An empty path or an empty key (a leading, trailing or
+/// doubled dot) is a ModelError that begins with `context`.
+inline std::vector<std::string> splitKeyPath(const std::string& path, const std::string& context) {
+  std::vector<std::string> keys;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t dot = path.find('.', from);
+    keys.push_back(path.substr(from, dot == std::string::npos ? std::string::npos : dot - from));
+    if (keys.back().empty()) throw ModelError(context + ": empty key in the path '" + path + "'");
+    if (dot == std::string::npos) return keys;
+    from = dot + 1;
+  }
+}
+
 namespace detail {
 // Recursion, not a walking YAML::Node variable: assigning to a yaml-cpp node handle rewrites the node.
 inline void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t i, const YAML::Node& value,
@@ -143,14 +157,7 @@ inline void applyEdits(YAML::Node root, const std::vector<std::string>& edits) {
   for (const std::string& edit : edits) {
     const std::size_t eq = edit.find('=');
     if (eq == std::string::npos || eq == 0) throw ModelError("--set " + edit + ": expected KEY.PATH=VALUE");
-    const std::string path = edit.substr(0, eq);
-    if (path.back() == '.') throw ModelError("--set " + edit + ": empty key in the path");
-    std::vector<std::string> keys;
-    std::stringstream ks(path);
-    for (std::string k; std::getline(ks, k, '.');) {
-      if (k.empty()) throw ModelError("--set " + edit + ": empty key in the path");
-      keys.push_back(k);
-    }
+    const std::vector<std::string> keys = splitKeyPath(edit.substr(0, eq), "--set " + edit);
     YAML::Node value;
     try {
       value = YAML::Load(edit.substr(eq + 1));

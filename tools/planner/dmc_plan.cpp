@@ -6,6 +6,8 @@
 // journal makes the result independent of how the batch is shared out.
 #include "planning.hpp"
 
+#include "../../src/config/yaml_reader.hpp"
+
 // The C API only (Open MPI would otherwise pull in its deprecated C++ bindings).
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
@@ -54,12 +56,8 @@ bool underMpi() {
   return false;
 }
 
-std::string text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// A missing or unreadable file is an error naming it, never read as empty.
+std::string text(const std::string& path) { return dmc::config::readTextFile(path); }
 
 /// Runs fn(i) for i in `items` on `workers` threads; the first exception is rethrown here.
 template <class F>

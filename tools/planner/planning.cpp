@@ -61,10 +61,7 @@ bool numberAt(const YAML::Node& n, const std::vector<std::string>& keys, std::si
 }
 
 bool numberAt(const YAML::Node& n, const std::string& path, double& out) {
-  std::vector<std::string> keys;
-  std::stringstream ks(path);
-  for (std::string k; std::getline(ks, k, '.');) keys.push_back(k);
-  return numberAt(n, keys, 0, out);
+  return numberAt(n, config::splitKeyPath(path, path), 0, out);
 }
 
 double rounded(const Variable& v, double x) {
@@ -141,7 +138,14 @@ Planning loadPlanning(const std::string& path) {
     v.upper = y.child("upper").num();
     if (!(v.lower < v.upper)) y.fail("needs lower < upper");
     if (y.has("step")) v.step = y.child("step").positive();
-    y.child("keys").forEachMapItem([&](const std::string& k, const Yaml& f) { v.keys.emplace_back(k, f.num()); });
+    y.child("keys").forEachMapItem([&](const std::string& k, const Yaml& f) {
+      try {
+        config::splitKeyPath(k, "keys");
+      } catch (const ModelError&) {
+        f.fail("'" + k + "' has an empty key in its path");
+      }
+      v.keys.emplace_back(k, f.num());
+    });
     if (v.keys.empty()) y.child("keys").fail("a variable must set at least one key of the motion");
     std::string from;
     if (y.has("initial")) {
