@@ -63,5 +63,6 @@ variables:
 search:
   seed: 1
   stages:
-    - {algorithm: isres, evaluations: 176, population: 16}   # 11 generations
+    # ESCH: the better of ESCH and ISRES at this budget over three seeds (README, Motion generation).
+    - {algorithm: esch, evaluations: 176, population: 16}   # 16 parents, 24 offspring a generation
     - {algorithm: sbplx, evaluations: 48}

@@ -35,7 +35,7 @@ echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque co
 /usr/bin/python3 tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml results/impact
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
 /usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways
-echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~25 min on 2 cores)"
+echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~27 min on 2 cores)"
 if [ -f results/plan/sideways/journal.txt ]; then  # an earlier (or interrupted) search: continue it
   build/release/tools/dmc-plan --resume results/plan/sideways
 else

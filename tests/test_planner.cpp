@@ -109,10 +109,10 @@ void expectPlanningError(const std::string& from, const std::string& to, const s
 
 TEST(Planning, ErrorsNameTheFileAndKey) {
   expectPlanningError("    lower: -0.045", "    lower: -0.025", "variables[0]: the start value -0.029999999999999999 is outside");
-  expectPlanningError("{algorithm: isres,", "{algorithm: annealing,", "search.stages[0].algorithm: unknown");
-  expectPlanningError("{algorithm: isres, evaluations: 176, population: 16}", "{algorithm: crs2, evaluations: 176, population: 6}",
+  expectPlanningError("{algorithm: esch,", "{algorithm: annealing,", "search.stages[0].algorithm: unknown");
+  expectPlanningError("{algorithm: esch, evaluations: 176, population: 16}", "{algorithm: crs2, evaluations: 176, population: 6}",
                       "search.stages[0].population: CRS2 needs a population of at least the variables + 1 (8)");
-  expectPlanningError("    - {algorithm: isres, evaluations: 176, population: 16}   # 11 generations\n", "",
+  expectPlanningError("    - {algorithm: esch, evaluations: 176, population: 16}   # 16 parents, 24 offspring a generation\n", "",
                       "search.stages[0].algorithm: the first stage must be a global method");
   expectPlanningError("cycle.3.root.1: 1,", "cycle.3.rooot.1: 1,", "rooot");
   expectPlanningError("{cycle.2.root.1: 1,", "{cycle.2.rooot.1: 1,", "no number at cycle.2.rooot.1 in the template");
