@@ -84,12 +84,22 @@ void dmc_fw_clear_faults(dmc_fw_state* s) {
 
 /* ---- sensing ---------------------------------------------------------------------------------------- */
 
+/* Bus voltage and the voltage limit derived from it. The voltage used for control is bounded by vbus_max
+ * (<= 120 V): an over-reading ADC raises the overvoltage fault, and the bound keeps v * 256 inside int32
+ * in the duty division. */
+static void sample_vbus(dmc_fw_state* s, const dmc_fw_config* c, uint16_t adc_vbus) {
+  s->vbus_q16 = (int32_t)dmc_fw_round_shift((int64_t)adc_vbus * c->volt_per_count_q24, 8);
+  s->vbus_ctl_q16 = s->vbus_q16 > c->vbus_max_q16 ? c->vbus_max_q16 : s->vbus_q16;
+  s->v_max_q16 = (int32_t)dmc_fw_round_shift((int64_t)s->vbus_ctl_q16 * c->duty_max_q15, 15);
+  s->duty_den = (uint16_t)(s->vbus_ctl_q16 > 0 ? s->vbus_ctl_q16 >> 7 : 0);
+}
+
 static void sense(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, bool* arith) {
   /* Encoder: signed 16-bit difference handles the counter wrap; multi-turn position is accumulated. */
   const uint16_t d = (uint16_t)(in->encoder - s->enc_last);
   s->enc_last = in->encoder;
   int32_t step = d >= 0x8000u ? (int32_t)d - 0x10000 : (int32_t)d;
-  if (step > c->encoder_max_step || step < -c->encoder_max_step) {
+  if ((uint32_t)(step + c->encoder_max_step) > 2u * (uint32_t)c->encoder_max_step) { /* |step| > max */
     s->faults |= DMC_FW_FAULT_ENCODER_JUMP;
     step = step > 0 ? c->encoder_max_step : -c->encoder_max_step; /* keeps the velocity bounded */
   }
@@ -123,47 +133,58 @@ static void sense(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* 
   }
   /* Bounded by the config check: |adc - offset| < 2^16 counts times < 2^22 (Q24) -> < 2^30 in Q16. */
   s->i_q16 = (int32_t)dmc_fw_round_shift((int64_t)(adc - s->adc_offset) * c->amp_per_count_q24, 8);
-  /* The bus voltage moves slowly: sampled in the 2.5 kHz supervision slot (and on every tick while the
-   * offset is calibrated, so it is valid before the bridge is first enabled), with the voltage limit
-   * derived from it. The voltage used for control is bounded by vbus_max (<= 120 V): an over-reading ADC
-   * raises the overvoltage fault, and the bound keeps v * 256 inside int32 in the duty division. */
-  if ((s->tick & 15u) == 0u || s->calibration_left != 0u) {
-    s->vbus_q16 = (int32_t)dmc_fw_round_shift((int64_t)in->adc_vbus * c->volt_per_count_q24, 8);
-    s->vbus_ctl_q16 = s->vbus_q16 > c->vbus_max_q16 ? c->vbus_max_q16 : s->vbus_q16;
-    s->v_max_q16 = (int32_t)dmc_fw_round_shift((int64_t)s->vbus_ctl_q16 * c->duty_max_q15, 15);
-  }
+  /* The bus voltage moves slowly: sampled in the 2.5 kHz supervision slot, and on every tick while the
+   * offset is calibrated, so that it is valid before the bridge is first enabled. */
+  if (s->calibration_left != 0u) sample_vbus(s, c, in->adc_vbus);
 }
 
-/* Over-current, I^2 t, bus voltage and watchdog. Returns true when the current limit must be derated. */
-static bool protect(dmc_fw_state* s, const dmc_fw_config* c) {
-  if (s->i_q16 > c->current_trip_q16 || s->i_q16 < -c->current_trip_q16) {
+/* Gear-friction feed-forward in Q16 A (see dmc_fw_config), for the supervision slot. It pushes the way the
+ * joint already moves, so an impact backdrives the gear against the Coulomb + viscous loss it would
+ * otherwise meet. */
+static void update_friction_compensation(dmc_fw_state* s, const dmc_fw_config* c) {
+  /* dq / band in Q16, saturated to +-1 (|dq| < 2^29, |inv_band| < 2^31: the product fits int64). */
+  int64_t x = dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_inv_band_q16, 16);
+  if (x > 65536) x = 65536;
+  if (x < -65536) x = -65536;
+  const int64_t i = dmc_fw_round_shift(x * c->fc_coulomb_q16, 16) + dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_viscous_q16, 16);
+  s->fc_clamped = (uint8_t)(i > c->fc_max_q16 || i < -(int64_t)c->fc_max_q16);
+  s->fc_i_q16 = s->fc_clamped ? (i > 0 ? c->fc_max_q16 : -c->fc_max_q16) : (int32_t)i;
+}
+
+/* The slow supervision slot, every 16th tick (2.5 kHz at 40 kHz, i.e. at most 0.4 ms late): bus voltage
+ * (the bridge's own comparators act within a PWM period), I^2 t in A^2 ticks above the continuous
+ * rating, bounded at 0 and at twice the trip level (heating has time constants of seconds, so the
+ * increment is scaled by 16: the same A^2 s budget at a sixteenth of the cost), and the friction
+ * feed-forward (see dmc_fw_config). */
+static void supervise(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in) {
+  sample_vbus(s, c, in->adc_vbus);
+  if (s->calibration_left == 0u) {
+    if (s->vbus_q16 < c->vbus_min_q16) s->faults |= DMC_FW_FAULT_UNDERVOLTAGE;
+    if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
+  }
+  const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
+  int64_t acc = s->i2t_q16 + (i2 - c->i2_continuous_q16) * 16;
+  if (acc < 0) acc = 0;
+  if (acc > 2 * c->i2t_trip_q16) acc = 2 * c->i2t_trip_q16;
+  s->i2t_q16 = acc;
+  if (acc > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
+  s->derate = acc > c->i2t_limit_q16;
+  update_friction_compensation(s, c);
+}
+
+/* Every tick: over-current and the watchdog. */
+static void protect(dmc_fw_state* s, const dmc_fw_config* c) {
+  const uint32_t trip = (uint32_t)c->current_trip_q16; /* > 0 (config check) */
+  if ((uint32_t)s->i_q16 + trip > 2u * trip) {          /* |i| > trip in one compare */
     inc16(&s->overcurrent_count);
     if (s->overcurrent_count >= c->overcurrent_ticks) s->faults |= DMC_FW_FAULT_OVERCURRENT;
   } else {
     s->overcurrent_count = 0;
   }
-  /* Slow supervision every 16th tick (2.5 kHz at 40 kHz, i.e. at most 0.4 ms late): bus voltage (the
-   * bridge's own comparators act within a PWM period) and I^2 t in A^2 ticks above the continuous rating,
-   * bounded at 0 and at twice the trip level; heating has time constants of seconds, so the increment is
-   * scaled by 16: the same A^2 s budget at a sixteenth of the cost. */
-  if ((s->tick & 15u) == 0u) {
-    if (s->calibration_left == 0u) {
-      if (s->vbus_q16 < c->vbus_min_q16) s->faults |= DMC_FW_FAULT_UNDERVOLTAGE;
-      if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
-    }
-    const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
-    int64_t acc = s->i2t_q16 + (i2 - c->i2_continuous_q16) * 16;
-    if (acc < 0) acc = 0;
-    if (acc > 2 * c->i2t_trip_q16) acc = 2 * c->i2t_trip_q16;
-    s->i2t_q16 = acc;
-    if (acc > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
-    s->derate = acc > c->i2t_limit_q16;
-  }
   /* Watchdog: the counter stops one past the limit; only an active command arms it. */
   if (s->ticks_since_cmd <= c->watchdog_ticks) ++s->ticks_since_cmd;
   if (s->ticks_since_cmd > c->watchdog_ticks && s->have_cmd && s->cmd.mode != DMC_FW_MODE_OFF)
     s->faults |= DMC_FW_FAULT_WATCHDOG;
-  return s->derate != 0u;
 }
 
 /* ---- control ---------------------------------------------------------------------------------------- */
@@ -177,31 +198,22 @@ static uint8_t mode_in_force(const dmc_fw_state* s) {
   return s->cmd.mode;
 }
 
+/* DAMP, POSITION and CURRENT_TORQUE control the winding current (the PI loop runs); OFF and BRAKE do not. */
 static bool current_controlled(uint8_t mode) {
-  return mode == DMC_FW_MODE_DAMP || mode == DMC_FW_MODE_POSITION || mode == DMC_FW_MODE_CURRENT_TORQUE;
+  const uint32_t modes = (1u << DMC_FW_MODE_DAMP) | (1u << DMC_FW_MODE_POSITION) | (1u << DMC_FW_MODE_CURRENT_TORQUE);
+  return ((modes >> mode) & 1u) != 0u; /* mode < DMC_FW_MODE_COUNT: validated on receipt */
 }
 
-/* Gear-friction feed-forward in Q16 A (see dmc_fw_config). It pushes the way the joint already moves, so
- * an impact backdrives the gear against the Coulomb + viscous loss it would otherwise meet. */
-static int32_t friction_compensation(const dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits) {
-  /* dq / band in Q16, saturated to +-1 (|dq| < 2^29, |inv_band| < 2^31: the product fits int64). */
-  int64_t x = dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_inv_band_q16, 16);
-  if (x > 65536) x = 65536;
-  if (x < -65536) x = -65536;
-  const int64_t i = dmc_fw_round_shift(x * c->fc_coulomb_q16, 16) + dmc_fw_round_shift((int64_t)s->dq_q16 * c->fc_viscous_q16, 16);
-  if (i > c->fc_max_q16 || i < -(int64_t)c->fc_max_q16) {
-    *limits |= DMC_FW_LIMIT_FRICTION_COMP;
-    return i > 0 ? c->fc_max_q16 : -c->fc_max_q16;
-  }
-  return (int32_t)i;
+/* DAMP: i_ref = -D_damp dq, Q16 A. */
+static int32_t damping_law(const dmc_fw_state* s, const dmc_fw_config* c, bool* arith) {
+  return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
 }
 
-/* The joint law: current reference in Q16 A before the current limit. */
-static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, uint16_t* limits,
-                                 bool* arith) {
+/* POSITION and CURRENT_TORQUE (torque = true): the joint law, current reference in Q16 A before the
+ * current limit. Called with a constant `torque`, so each mode gets its own inlined copy. */
+static int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, uint16_t* limits, bool* arith) {
   const dmc_fw_command* k = &s->cmd;
-  if (mode == DMC_FW_MODE_DAMP) return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
-  if (mode != DMC_FW_MODE_POSITION && mode != DMC_FW_MODE_CURRENT_TORQUE) return 0;
+  *limits |= s->cmd_limits; /* the clamps applied to the command in force */
   /* First-order hold of the position reference (see the design note at the top). */
   const uint32_t t = s->ticks_since_cmd < c->extrapolation_ticks ? s->ticks_since_cmd : c->extrapolation_ticks;
   /* |q_ref| <= 64 rad (config check) and |ext| < 2^27 (8 rad): the sum fits int32. */
@@ -222,92 +234,136 @@ static int32_t current_reference(dmc_fw_state* s, const dmc_fw_config* c, uint8_
   const int32_t e_dq = k->dq_ref_q16 - s->dq_q16; /* |dq_ref| < 2^24, |dq| < 2^29 */
   /* Q32 products summed, rounded once to Q16 (P * e_q is Q40: brought to Q32 first). */
   int64_t i32 = dmc_fw_round_shift((int64_t)k->kp_q16 * e_q, 8) + (int64_t)k->kd_q16 * e_dq;
-  if (mode == DMC_FW_MODE_CURRENT_TORQUE) {
+  if (torque) {
     i32 += (int64_t)k->tau_ref_q16 * c->inv_kt_r_q16;
-    if (k->flags & DMC_FW_FLAG_FRICTION_COMP) i32 += (int64_t)friction_compensation(s, c, limits) * 65536;
+    if (k->flags & DMC_FW_FLAG_FRICTION_COMP) {
+      i32 += (int64_t)s->fc_i_q16 * 65536;
+      if (s->fc_clamped) *limits |= DMC_FW_LIMIT_FRICTION_COMP;
+    }
   }
   return dmc_fw_sat32(dmc_fw_round_shift(i32, 16), arith);
 }
 
-void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
-  bool arith = false;
-  uint16_t limits = 0;
-  ++s->tick;
-  if (s->faults & DMC_FW_FAULT_CONFIG) { /* nothing can be trusted: short the windings */
-    s->mode = DMC_FW_MODE_BRAKE;
-    s->i_ref_q16 = s->v_q16 = s->integ_q16 = 0;
-    out->duty_q15 = 0;
-    out->pwm_enable = 1;
-    out->mode = s->mode;
-    out->v_cmd_q16 = 0;
-    out->i_ref_q16 = 0;
-    out->limits = s->limits = 0;
-    out->faults = s->faults;
-    return;
+/* A change of the mode in force: between current-controlled modes the step in i_ref is captured for the
+ * bumpless blend; leaving current control clears the integrator. */
+static void change_mode(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref, bool* arith) {
+  if (current_controlled(mode) && current_controlled(s->mode) && c->blend_ticks > 0u) {
+    s->blend_offset_q16 = dmc_fw_sat32((int64_t)s->i_ref_q16 - i_ref, arith);
+    s->blend_left = (uint16_t)c->blend_ticks;
+  } else {
+    s->blend_left = 0;
+    s->blend_offset_q16 = 0;
   }
-  sense(s, c, in, &arith);
-  const bool derate = protect(s, c);
-  const uint8_t mode = mode_in_force(s);
+  if (!current_controlled(mode)) s->integ_q16 = 0;
+  s->mode = mode;
+}
 
-  int32_t i_ref = current_reference(s, c, mode, &limits, &arith);
-  if (mode == DMC_FW_MODE_POSITION || mode == DMC_FW_MODE_CURRENT_TORQUE) limits |= s->cmd_limits;
-  if (mode != s->mode) {
-    if (current_controlled(mode) && current_controlled(s->mode) && c->blend_ticks > 0u) {
-      s->blend_offset_q16 = dmc_fw_sat32((int64_t)s->i_ref_q16 - i_ref, &arith);
-      s->blend_left = (uint16_t)c->blend_ticks;
-    } else {
-      s->blend_left = 0;
-      s->blend_offset_q16 = 0;
-    }
-    if (!current_controlled(mode)) s->integ_q16 = 0;
-    s->mode = mode;
-  }
-  if (s->blend_left != 0u) {
-    /* offset * left / blend_ticks, decaying to 0 at the end of the blend, in 32-bit arithmetic:
-     * blend_ticks <= 32767 keeps rem * left below 2^30. */
-    const int32_t step = s->blend_offset_q16 / (int32_t)c->blend_ticks;
-    const int32_t rem = s->blend_offset_q16 - step * (int32_t)c->blend_ticks;
-    const int32_t off = step * (int32_t)s->blend_left + (rem * (int32_t)s->blend_left) / (int32_t)c->blend_ticks;
-    i_ref = dmc_fw_add(i_ref, off, &arith);
-    --s->blend_left;
-  }
+/* One tick of the bumpless blend: offset * left / blend_ticks, decaying to 0 at the end, in 32-bit
+ * arithmetic (blend_ticks <= 32767 keeps rem * left below 2^30). */
+static int32_t blend_step(dmc_fw_state* s, const dmc_fw_config* c, int32_t i_ref, bool* arith) {
+  const int32_t step = s->blend_offset_q16 / (int32_t)c->blend_ticks;
+  const int32_t rem = s->blend_offset_q16 - step * (int32_t)c->blend_ticks;
+  const int32_t off = step * (int32_t)s->blend_left + (rem * (int32_t)s->blend_left) / (int32_t)c->blend_ticks;
+  --s->blend_left;
+  return dmc_fw_add(i_ref, off, arith);
+}
+
+/* The current limit: the peak rating, derated to the continuous one by I^2 t. */
+static int32_t limit_current(const dmc_fw_config* c, int32_t i_ref, bool derate, uint16_t* limits) {
   int32_t i_lim = c->current_max_q16;
   if (derate) {
     i_lim = c->current_continuous_q16;
-    limits |= DMC_FW_LIMIT_THERMAL;
+    *limits |= DMC_FW_LIMIT_THERMAL;
   }
   bool hit = false;
   i_ref = dmc_fw_clamp(i_ref, -i_lim, i_lim, &hit);
-  if (hit) limits |= DMC_FW_LIMIT_CURRENT;
-  s->i_ref_q16 = current_controlled(mode) ? i_ref : 0;
+  if (hit) *limits |= DMC_FW_LIMIT_CURRENT;
+  return i_ref;
+}
 
+/* Current PI towards s->i_ref_q16 with R i_ref and back-EMF feed-forward; the voltage in Q16 V, bounded by
+ * v_max, with anti-windup by clamping (see the design note at the top). */
+static int32_t current_pi(dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits) {
+  const int32_t v_max = s->v_max_q16;
+  const int32_t e = s->i_ref_q16 - s->i_q16; /* |i_ref| <= 8000 A, |i| < 16384 A: inside int32 */
+  /* R i_ref + Ke r dq + Kp e: Q32 products summed, rounded once. */
+  const int64_t v32 = (int64_t)c->resistance_q16 * s->i_ref_q16 + (int64_t)c->ke_r_q16 * s->dq_q16 +
+                      (int64_t)c->pi_kp_q16 * e;
+  const int64_t v_raw = dmc_fw_round_shift(v32, 16) + s->integ_q16;
+  const int64_t di = dmc_fw_round_shift((int64_t)c->pi_ki_q16 * e, 16);
+  /* Saturated, and the error pushes further into the saturation: the integrator holds. */
+  int32_t v;
+  bool hold = false;
+  if (v_raw > v_max) {
+    v = v_max;
+    hold = di > 0;
+    *limits |= DMC_FW_LIMIT_VOLTAGE;
+  } else if (v_raw < -v_max) {
+    v = -v_max;
+    hold = di <= 0;
+    *limits |= DMC_FW_LIMIT_VOLTAGE;
+  } else {
+    v = (int32_t)v_raw;
+  }
+  if (hold) {
+    *limits |= DMC_FW_LIMIT_INTEGRATOR;
+  } else {
+    const int64_t integ = (int64_t)s->integ_q16 + di;
+    if (integ > v_max || integ < -v_max) *limits |= DMC_FW_LIMIT_INTEGRATOR;
+    s->integ_q16 = integ > v_max ? v_max : (integ < -v_max ? -v_max : (int32_t)integ);
+  }
+  return v;
+}
+
+/* duty = v / vbus in Q15: (v * 2^8) / (vbus >> 7); |v| <= 120 V keeps v * 256 inside int32. */
+static int32_t duty_of(const dmc_fw_state* s, const dmc_fw_config* c, int32_t v) {
+  const int32_t den = s->duty_den;
+  const int32_t duty = den > 0 ? (v * 256) / den : 0;
+  bool hit = false;
+  return dmc_fw_clamp(duty, -c->duty_max_q15, c->duty_max_q15, &hit);
+}
+
+/* A configuration fault: nothing can be trusted, so the windings are shorted. */
+static void hold_config_fault(dmc_fw_state* s, dmc_fw_outputs* out) {
+  s->mode = DMC_FW_MODE_BRAKE;
+  s->i_ref_q16 = s->v_q16 = s->integ_q16 = 0;
+  out->duty_q15 = 0;
+  out->pwm_enable = 1;
+  out->mode = s->mode;
+  out->v_cmd_q16 = 0;
+  out->i_ref_q16 = 0;
+  out->limits = s->limits = 0;
+  out->faults = s->faults;
+}
+
+void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
+  ++s->tick;
+  if (s->faults & DMC_FW_FAULT_CONFIG) {
+    hold_config_fault(s, out);
+    return;
+  }
+  bool arith = false;
+  uint16_t limits = 0;
+  sense(s, c, in, &arith);
+  if ((s->tick & 15u) == 0u) supervise(s, c, in);
+  protect(s, c);
+  const bool derate = s->derate != 0u;
+  const uint8_t mode = mode_in_force(s);
+  int32_t i_ref = 0; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
+  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i_ref = joint_law(s, c, true, &limits, &arith);
+  else if (mode == DMC_FW_MODE_POSITION) i_ref = joint_law(s, c, false, &limits, &arith);
+  else if (mode == DMC_FW_MODE_DAMP) i_ref = damping_law(s, c, &arith);
+  if (mode != s->mode) change_mode(s, c, mode, i_ref, &arith);
+  if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, &arith);
+  i_ref = limit_current(c, i_ref, derate, &limits);
   int32_t v = 0;
   int32_t duty = 0;
   if (current_controlled(mode)) {
-    const int32_t vbus = s->vbus_ctl_q16;
-    const int32_t v_max = s->v_max_q16;
-    const int32_t e = s->i_ref_q16 - s->i_q16; /* |i_ref| <= 8000 A, |i| < 16384 A: inside int32 */
-    /* R i_ref + Ke r dq + Kp e: Q32 products summed, rounded once. */
-    const int64_t v32 = (int64_t)c->resistance_q16 * s->i_ref_q16 + (int64_t)c->ke_r_q16 * s->dq_q16 +
-                        (int64_t)c->pi_kp_q16 * e;
-    const int64_t v_raw = dmc_fw_round_shift(v32, 16) + s->integ_q16;
-    hit = v_raw > v_max || v_raw < -v_max;
-    v = v_raw > v_max ? v_max : (v_raw < -v_max ? -v_max : (int32_t)v_raw);
-    if (hit) limits |= DMC_FW_LIMIT_VOLTAGE;
-    const int64_t di = dmc_fw_round_shift((int64_t)c->pi_ki_q16 * e, 16);
-    if (hit && ((v_raw > 0) == (di > 0))) {
-      limits |= DMC_FW_LIMIT_INTEGRATOR; /* saturated and the error pushes further: hold */
-    } else {
-      const int64_t integ = (int64_t)s->integ_q16 + di;
-      if (integ > v_max || integ < -v_max) limits |= DMC_FW_LIMIT_INTEGRATOR;
-      s->integ_q16 = integ > v_max ? v_max : (integ < -v_max ? -v_max : (int32_t)integ);
-    }
-    /* duty = v / vbus in Q15: (v * 2^8) / (vbus >> 7); |v| <= 120 V keeps v * 256 inside int32. */
-    const int32_t den = vbus >> 7;
-    if (den > 0) duty = (v * 256) / den;
-    hit = false;
-    duty = dmc_fw_clamp(duty, -c->duty_max_q15, c->duty_max_q15, &hit);
+    s->i_ref_q16 = i_ref;
+    v = current_pi(s, c, &limits);
+    duty = duty_of(s, c, v);
   } else {
+    s->i_ref_q16 = 0;
     s->integ_q16 = 0;
   }
   s->v_q16 = v;

@@ -36,7 +36,7 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 
 set(fw_dir ${CMAKE_CURRENT_SOURCE_DIR}/..)
-set(dmc_fw_cflags ${dmc_cpu_flags} -std=c11 -O2 -Wall -Wextra -Wpedantic -Werror -ffreestanding -fno-common)
+set(dmc_fw_cflags ${dmc_cpu_flags} -std=c11 -O2 -g -Wall -Wextra -Wpedantic -Werror -ffreestanding -fno-common)
 
 # The controller: exactly the flags a board build would use. An OBJECT library, so that the objects
 # keep their names (the linker script places them by name) and can be checked one by one.
@@ -55,12 +55,19 @@ target_link_options(vector_runner.elf PRIVATE ${dmc_cpu_flags} -nostdlib -nostar
                     -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/vector_runner.map)
 set_target_properties(vector_runner.elf PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
 
-# Steady-state programs for the instruction counter: one joint held in one mode (steady_runner.c).
-foreach(mode CURRENT_TORQUE POSITION DAMP OFF)
-  string(TOLOWER ${mode} m)
+# Steady-state programs for the instruction counter: one joint held in one mode (steady_runner.c), with
+# the command flags of that mode (current_torque_fc: gear-friction compensation on, flag bit 1).
+set(dmc_steady_runs current_torque_fc:CURRENT_TORQUE:DMC_FW_FLAG_FRICTION_COMP current_torque:CURRENT_TORQUE:0
+                    position:POSITION:0 damp:DAMP:0 off:OFF:0)
+foreach(run ${dmc_steady_runs})
+  string(REPLACE ":" ";" run ${run})
+  list(GET run 0 m)
+  list(GET run 1 mode)
+  list(GET run 2 flags)
   add_executable(steady_${m}.elf steady_runner.c startup.c semihost.c $<TARGET_OBJECTS:dmc_fw_controller>)
   target_include_directories(steady_${m}.elf PRIVATE ${fw_dir}/include ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(steady_${m}.elf PRIVATE DMC_FW_TARGET=1 DMC_STEADY_MODE=DMC_FW_MODE_${mode})
+  target_compile_definitions(steady_${m}.elf PRIVATE DMC_FW_TARGET=1 DMC_STEADY_MODE=DMC_FW_MODE_${mode}
+                             DMC_STEADY_FLAGS=${flags})
   target_compile_options(steady_${m}.elf PRIVATE ${dmc_fw_cflags})
   target_link_options(steady_${m}.elf PRIVATE ${dmc_cpu_flags} -nostdlib -nostartfiles
                       -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)

@@ -13,8 +13,9 @@
 # 3. runs vector_runner.elf under qemu and the host runner; the outputs must be identical byte for byte;
 # 4. m4: reruns with the plugin counting instructions in [__dmc_fw_tick_text_start, __dmc_fw_tick_text_end)
 #    (scenario average), then runs steady_<mode>.elf for every mode counting the whole controller text;
-#    insn_per_joint_tick is the worst steady mode
-#    and prints insn_per_joint_tick (in-range instructions / (ticks * joints)).
+#    insn_per_joint_tick is the worst steady mode (friction compensation on counts as a mode), profiled per
+#    stage (insn_profile.py), asserted against the budget (DMC_FW_INSN_BUDGET, default 300), with the target's
+#    struct sizes against 256 B; everything measured goes to WORKDIR/fw_cost.json.
 set -euo pipefail
 
 die() {
@@ -33,10 +34,14 @@ esac
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 flash_budget=8192
+insn_budget=${DMC_FW_INSN_BUDGET:-300} # per joint tick, worst steady mode (4,200 cycles at 168 MHz / 14 joints)
+ram_budget=256                          # bytes per joint, state and configuration each
+steady_modes="current_torque_fc current_torque position damp off"
 qemu_timeout=${DMC_QEMU_TIMEOUT:-300}
 
 cmake=${DMC_CMAKE:-cmake} # ctest passes its own cmake
-for tool in "$cmake" arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size qemu-system-arm cmp; do
+for tool in "$cmake" arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size arm-none-eabi-addr2line qemu-system-arm cmp \
+  python3; do
   command -v "$tool" >/dev/null || die "'$tool' not found in PATH"
 done
 [[ -x "$host_runner" ]] || die "host runner '$host_runner' is not an executable"
@@ -119,7 +124,7 @@ done < <(find "$build/CMakeFiles/dmc_fw_controller.dir" -name '*.su' | sort)
 
 build_target vector_runner.elf "$workdir/build_runner.log"
 if [[ "$cpu" == m4 ]]; then
-  for m in current_torque position damp off; do build_target "steady_$m.elf" "$workdir/build_steady_$m.log"; done
+  for m in $steady_modes; do build_target "steady_$m.elf" "$workdir/build_steady_$m.log"; done
 fi
 grep -A3 'dmc_fw controller objects' "$workdir/build_runner.log" || true
 elf=$build/vector_runner.elf
@@ -201,17 +206,18 @@ if [[ "$cpu" == m4 ]]; then
     'BEGIN {printf "insn_per_joint_tick_scenario: %.1f (mixed modes and faults, tick code only)\n", n / (t * j)}'
   # The figure that matters for a board's budget: the worst steady mode, with the whole controller counted
   # (tick, command validation, frame decoding and CRC; the runner even encodes its frames on the target).
-  worst=0
-  for m in current_torque position damp off; do
+  # Friction compensation on (current_torque_fc) is a steady mode like the others.
+  worst=0 worst_mode="" modes_json=""
+  for m in $steady_modes; do
     elf=$build/steady_$m.elf
     [[ -f "$elf" ]] || die "no $elf after the build"
     s_start=$(addr __dmc_fw_text_start) s_end=$(addr __dmc_fw_text_end)
     [[ -n "$s_start" && -n "$s_end" ]] || die "cannot read the __dmc_fw_text_* addresses of $elf"
     plugin_log=$workdir/plugin_$m.log
-    rm -f "$plugin_log"
+    rm -f "$plugin_log" "$workdir/pcs_$m.txt"
     rc=0
-    run_qemu "$workdir/steady_$m.txt" "$workdir/qemu_steady_$m.log" -plugin "$plugin,start=0x$s_start,end=0x$s_end" \
-      -d plugin -D "$plugin_log" || rc=$?
+    run_qemu "$workdir/steady_$m.txt" "$workdir/qemu_steady_$m.log" \
+      -plugin "$plugin,start=0x$s_start,end=0x$s_end,pcs=$workdir/pcs_$m.txt" -d plugin -D "$plugin_log" || rc=$?
     ((rc == 0)) || { cat "$workdir/qemu_steady_$m.log" >&2; die "steady run '$m' failed with status $rc"; }
     grep -q '^steady ok$' "$workdir/steady_$m.txt" || die "steady run '$m' left its mode or faulted"
     n=$(awk '$1 == "insns_in_range:" {print $2}' "$plugin_log")
@@ -219,8 +225,34 @@ if [[ "$cpu" == m4 ]]; then
     [[ -n "$n" && -n "$t" ]] || die "no count for steady run '$m'"
     per=$(awk -v n="$n" -v t="$t" 'BEGIN {printf "%.1f", n / t}')
     echo "steady $m: $per insn per tick (controller incl. 500 Hz frame handling)"
-    worst=$(awk -v a="$worst" -v b="$per" 'BEGIN {print (b > a) ? b : a}')
+    modes_json+="${modes_json:+, }\"$m\": $per"
+    if awk -v a="$worst" -v b="$per" 'BEGIN {exit !(b > a)}'; then worst=$per worst_mode=$m worst_ticks=$t; fi
   done
-  echo "insn_per_joint_tick: $worst"
+  echo "insn_per_joint_tick: $worst ($worst_mode)"
+  # Where the worst mode's instructions go, per stage (inlined static functions, through addr2line).
+  elf=$build/steady_$worst_mode.elf
+  python3 "$here/insn_profile.py" arm-none-eabi-addr2line "$elf" "$workdir/pcs_$worst_mode.txt" "$worst_ticks" \
+    --json "$workdir/profile.json" || die "the instruction profile of '$worst_mode' failed"
+  read -r state_bytes config_bytes < <(sed -n 's/^sizes: state \([0-9]*\) config \([0-9]*\)$/\1 \2/p' \
+    "$workdir/steady_$worst_mode.txt")
+  [[ -n "$state_bytes" && -n "$config_bytes" ]] || die "steady run '$worst_mode' printed no struct sizes"
+  tick_stack=$(find "$build/CMakeFiles/dmc_fw_controller.dir" -name 'joint_controller.c.su' -exec \
+    awk -F'\t' '$1 ~ /:dmc_fw_tick$/ {print $2}' {} +)
+  [[ -n "$tick_stack" ]] || die "no stack usage of dmc_fw_tick in the .su files"
+  echo "sizes (target): dmc_fw_state $state_bytes B, dmc_fw_config $config_bytes B, dmc_fw_tick stack $tick_stack B"
+  cat >"$workdir/fw_cost.json" <<JSON
+{"insn_per_joint_tick": {$modes_json}, "insn_worst_steady": $worst, "insn_worst_steady_mode": "$worst_mode",
+ "insn_budget": $insn_budget, "insn_scenario_avg": $(awk -v n="$in_range" -v t="$ticks" -v j="$joints" 'BEGIN {printf "%.1f", n / (t * j)}'),
+ "flash_bytes": $flash, "flash_budget": $flash_budget, "static_ram_bytes": $ram,
+ "state_bytes": $state_bytes, "config_bytes": $config_bytes, "ram_budget_per_joint": $ram_budget,
+ "tick_stack_bytes": $tick_stack, "bit_exact": true, "bit_exact_lines": $(wc -l <"$host_out"),
+ "profile": $(cat "$workdir/profile.json")}
+JSON
+  echo "firmware cost written to $workdir/fw_cost.json"
+  # The budgets, checked here so that a drift fails the build's tests, not only a later summary.
+  awk -v w="$worst" -v b="$insn_budget" 'BEGIN {exit !(w <= b)}' ||
+    die "worst steady mode '$worst_mode' takes $worst instructions per joint tick, over the budget of $insn_budget"
+  ((state_bytes <= ram_budget)) || die "dmc_fw_state is $state_bytes bytes, over the $ram_budget-byte budget per joint"
+  ((config_bytes <= ram_budget)) || die "dmc_fw_config is $config_bytes bytes, over the $ram_budget-byte budget"
 fi
 echo "check_target: $cpu OK"

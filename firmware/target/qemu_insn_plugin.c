@@ -5,6 +5,9 @@
  * The range is [start, end). At exit it prints (qemu_plugin_outs, i.e. the qemu log enabled by -d plugin)
  *   insns_in_range: N
  *   insns_total: M
+ * With pcs=FILE it also writes one line "0xPC COUNT" per executed instruction address inside the range
+ * (the profile: check_target.sh maps the addresses to source functions with addr2line). A block that is
+ * translated twice gets two counters for the same address; the lines are summed by the reader.
  * Every instruction gets an inline 64-bit add at translation time, so the counts are exact for every
  * executed instruction (including a translation block left early by an exception). The counters are
  * plain globals: correct for the single-vCPU Cortex-M machines this is used with.
@@ -47,6 +50,40 @@ static uint64_t range_end;
 static uint64_t insns_in_range;
 static uint64_t insns_total;
 
+/* Per-address counters for the profile (pcs=FILE): one heap node per translated in-range instruction. */
+typedef struct pc_counter {
+  uint64_t pc;
+  uint64_t count;
+  struct pc_counter* next;
+} pc_counter;
+static const char* pcs_path;
+static pc_counter* pcs_head;
+static bool pcs_out_of_memory;
+
+static void count_pc(struct qemu_plugin_insn* insn, uint64_t pc) {
+  pc_counter* n = calloc(1, sizeof *n);
+  if (n == NULL) {
+    pcs_out_of_memory = true;
+    return;
+  }
+  n->pc = pc;
+  n->next = pcs_head;
+  pcs_head = n;
+  qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &n->count, 1);
+}
+
+static void write_pcs(void) {
+  FILE* f = fopen(pcs_path, "w");
+  if (f == NULL || pcs_out_of_memory) {
+    qemu_plugin_outs("pcs: FAILED (cannot write the profile file, or out of memory)\n");
+    if (f) fclose(f);
+    return;
+  }
+  for (const pc_counter* n = pcs_head; n; n = n->next)
+    if (n->count) fprintf(f, "0x%" PRIx64 " %" PRIu64 "\n", n->pc, n->count);
+  fclose(f);
+}
+
 static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   (void)id;
   const size_t n = qemu_plugin_tb_n_insns(tb);
@@ -54,8 +91,10 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
     struct qemu_plugin_insn* insn = qemu_plugin_tb_get_insn(tb, i);
     const uint64_t pc = qemu_plugin_insn_vaddr(insn);
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &insns_total, 1);
-    if (pc >= range_start && pc < range_end)
+    if (pc >= range_start && pc < range_end) {
       qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &insns_in_range, 1);
+      if (pcs_path) count_pc(insn, pc);
+    }
   }
 }
 
@@ -65,6 +104,7 @@ static void plugin_exit(qemu_plugin_id_t id, void* userdata) {
   char line[128];
   snprintf(line, sizeof line, "insns_in_range: %" PRIu64 "\ninsns_total: %" PRIu64 "\n", insns_in_range, insns_total);
   qemu_plugin_outs(line);
+  if (pcs_path) write_pcs();
 }
 
 static bool parse_u64(const char* s, uint64_t* out) {
@@ -88,8 +128,14 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
     } else if (strncmp(a, "end=", 4) == 0) {
       have_end = parse_u64(a + 4, &range_end);
       if (!have_end) fprintf(stderr, "dmc_qemu_insn_plugin: bad end address '%s'\n", a + 4);
+    } else if (strncmp(a, "pcs=", 4) == 0 && a[4] != '\0') {
+      const size_t n = strlen(a + 4) + 1; /* argv is not promised to outlive the install call */
+      char* copy = malloc(n);
+      if (copy == NULL) return -1;
+      memcpy(copy, a + 4, n);
+      pcs_path = copy;
     } else {
-      fprintf(stderr, "dmc_qemu_insn_plugin: unknown argument '%s' (expected start=0x...,end=0x...)\n", a);
+      fprintf(stderr, "dmc_qemu_insn_plugin: unknown argument '%s' (expected start=0x...,end=0x...[,pcs=FILE])\n", a);
       return -1;
     }
   }

@@ -6,7 +6,9 @@
  * that follows the duty, over-current and ADC-rail bursts; bus-voltage ADC near 80 V with rare dips and
  * rarer spikes; the encoder advancing by small random steps around a per-frame velocity, with rare large
  * jumps. Every 80 ticks each joint (at its own phase) gets a command frame from dmc_fw_encode_command:
- * random valid modes, references and gains in range, sometimes out of range, sometimes corrupted (bit
+ * random valid modes, references and gains in range, half of them with gear-friction compensation (both
+ * signs of the velocity, its linear band and its bound are each reached: a self-check), sometimes out of
+ * range, sometimes corrupted (bit
  * flips, truncation, replay, wrong joint id, bad header with a valid CRC), sometimes missing (a silent
  * stretch per joint trips the watchdog), and sometimes with the clear-faults flag.
  *
@@ -117,6 +119,7 @@ typedef struct {
   uint32_t mode_ticks[DMC_FW_MODE_COUNT + 1];
   uint32_t rx_count[DMC_FW_RX_OUT_OF_RANGE + 2];
   uint16_t faults_seen, limits_seen;
+  uint32_t fc_ticks[3]; /* CURRENT_TORQUE with friction compensation: dq < -band, inside the band, dq > band */
 } joint;
 
 static joint joints[DMC_VECTOR_JOINTS];
@@ -190,6 +193,7 @@ static void make_command(joint* J, uint32_t tick, dmc_fw_command* k) {
   k->mode = J->mode;
   k->flags = one_in(7u) ? DMC_FW_FLAG_CLEAR_FAULTS : 0u;
   if (tick >= J->silent_to && tick < J->silent_to + FRAME_PERIOD) k->flags = DMC_FW_FLAG_CLEAR_FAULTS;
+  if (one_in(2u)) k->flags |= DMC_FW_FLAG_FRICTION_COMP; /* half the frames: the compensated law */
   /* references around the current angle, inside the joint range */
   const int32_t q = J->st.q_q24;
   const int32_t span = (int32_t)1 << 22; /* +-0.25 rad */
@@ -212,7 +216,8 @@ static void make_command(joint* J, uint32_t tick, dmc_fw_command* k) {
     case 7: k->tau_ref_q16 = INT32_MAX; k->dq_ref_q16 = INT32_MIN; break;
     default: break;
   }
-  /* the velocity the encoder follows until the next frame: small, sometimes reversed */
+  /* the velocity the encoder follows until the next frame: small (|12| counts per tick is about 3 rad/s,
+   * past the friction feed-forward's bound), sometimes reversed */
   J->enc_velocity = rnd_range(-12, 12);
 }
 
@@ -294,6 +299,13 @@ static void print_state(joint* J, unsigned j) {
   out_ch('\n');
 }
 
+/* Which part of the friction law acted this tick (coverage: both signs and the linear band). */
+static void count_friction_region(joint* J, const dmc_fw_outputs* o) {
+  if (o->mode != DMC_FW_MODE_CURRENT_TORQUE || !(J->st.cmd.flags & DMC_FW_FLAG_FRICTION_COMP)) return;
+  const int64_t x = (int64_t)J->st.dq_q16 * J->cfg.fc_inv_band_q16; /* dq / band in Q32 */
+  ++J->fc_ticks[x < -((int64_t)1 << 32) ? 0 : x > ((int64_t)1 << 32) ? 2 : 1];
+}
+
 static void print_outputs(uint32_t tick, unsigned j, const dmc_fw_outputs* o) {
   out_hex(tick, 4);
   out_ch(' ');
@@ -356,11 +368,14 @@ int main(void) {
       print_outputs(tick, j, &prev[j]);
       ++J->mode_ticks[prev[j].mode < DMC_FW_MODE_COUNT ? prev[j].mode : DMC_FW_MODE_COUNT];
       J->faults_seen |= prev[j].faults;
+      count_friction_region(J, &prev[j]);
       J->limits_seen |= prev[j].limits;
       if (tick % FRAME_PERIOD == FRAME_PERIOD - 1u) print_state(J, j);
     }
   }
 
+  uint32_t fc_all[3] = {0u, 0u, 0u};
+  bool fc_limit_seen = false;
   for (unsigned j = 0; j < DMC_VECTOR_JOINTS; ++j) {
     const joint* J = &joints[j];
     out_str("coverage j=");
@@ -377,8 +392,20 @@ int main(void) {
     }
     out_kv("faults_seen", J->faults_seen, 4);
     out_kv("limits_seen", J->limits_seen, 4);
+    out_str(" friction_comp");
+    for (unsigned r = 0; r < 3u; ++r) {
+      out_ch(' ');
+      out_dec(J->fc_ticks[r]);
+    }
     out_ch('\n');
+    fc_all[0] += J->fc_ticks[0];
+    fc_all[1] += J->fc_ticks[1];
+    fc_all[2] += J->fc_ticks[2];
+    fc_limit_seen |= (J->limits_seen & DMC_FW_LIMIT_FRICTION_COMP) != 0u;
   }
+  /* The friction path must really be exercised: both signs, the linear band and the bound. */
+  if (fc_all[0] == 0u || fc_all[1] == 0u || fc_all[2] == 0u) fail("friction compensation region coverage", 0u);
+  if (!fc_limit_seen) fail("friction compensation bound never reached", 0u);
   out_str("ticks: ");
   out_dec(DMC_VECTOR_TICKS);
   out_str(" joints: ");

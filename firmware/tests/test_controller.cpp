@@ -133,7 +133,8 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
 
 TEST(Controller, FrictionCompensationMatchesTheDoublePrecisionModelAndReportsItsLimit) {
   // Gear-friction feed-forward i_fc = (tau_c sat(dq / band) + b dq) / (Kt r), bounded by max / (Kt r),
-  // added in CURRENT_TORQUE when the frame asks for it -- and nowhere else.
+  // added in CURRENT_TORQUE when the frame asks for it -- and nowhere else. The firmware evaluates it in
+  // its 2.5 kHz supervision slot (every 16th tick) and holds it in between; the model does the same.
   Bench b;
   b.phys.friction_comp_coulomb = 10.0;
   b.phys.friction_comp_viscous = 5.0;
@@ -146,6 +147,7 @@ TEST(Controller, FrictionCompensationMatchesTheDoublePrecisionModelAndReportsIts
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double ktr = b.phys.torque_constant * b.phys.gear_ratio;
   int compared = 0, limited = 0, linear = 0;
+  double dqSlot = 0.0;  // the calibration ticks hold the joint still: the feed-forward starts at zero
   for (int frame = 0; frame < 200; ++frame) {
     const bool on = frame % 4 != 3;
     const uint8_t mode = frame % 8 == 5 ? DMC_FW_MODE_POSITION : DMC_FW_MODE_CURRENT_TORQUE;
@@ -158,8 +160,9 @@ TEST(Controller, FrictionCompensationMatchesTheDoublePrecisionModelAndReportsIts
       const dmc_fw_state pre = b.st;
       b.enc = static_cast<uint16_t>(b.enc + (k % every == 0 ? counts : 0));
       b.tick();
+      if ((b.st.tick & 15u) == 0u) dqSlot = q16(b.st.dq_q16);
       if (pre.blend_left != 0 || pre.mode != b.st.mode || b.st.blend_left != 0) continue;
-      const double dq = q16(b.st.dq_q16);
+      const double dq = dqSlot;
       double iref = mode == DMC_FW_MODE_CURRENT_TORQUE ? q16(pre.cmd.tau_ref_q16) / ktr : 0.0;
       bool clamp = false;
       if (on && mode == DMC_FW_MODE_CURRENT_TORQUE) {

@@ -1,4 +1,6 @@
 // Frames: CRC, round trips, and every kind of bad frame rejected, counted and without effect.
+#include <random>
+
 #include "fw_test_support.hpp"
 
 using namespace fwtest;
@@ -6,6 +8,30 @@ using namespace fwtest;
 TEST(Protocol, CrcIsCcittFalse) {
   const uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   EXPECT_EQ(dmc_fw_crc16(check, sizeof check), 0x29B1);  // the standard check value
+}
+
+TEST(Protocol, TableCrcEqualsTheBitwiseDefinitionOnEveryByteAndRandomFrames) {
+  // The bitwise definition: poly 0x1021, init 0xFFFF, no reflection, no final xor.
+  auto bitwise = [](const uint8_t* d, std::size_t n) {
+    uint16_t crc = 0xFFFF;
+    for (std::size_t i = 0; i < n; ++i) {
+      crc = static_cast<uint16_t>(crc ^ (d[i] << 8));
+      for (int b = 0; b < 8; ++b)
+        crc = static_cast<uint16_t>(crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1);
+    }
+    return crc;
+  };
+  for (int v = 0; v < 256; ++v) {  // every table entry is reached from the initial register
+    const uint8_t one[2] = {static_cast<uint8_t>(v), static_cast<uint8_t>(255 - v)};
+    ASSERT_EQ(dmc_fw_crc16(one, 2), bitwise(one, 2)) << v;
+  }
+  std::mt19937 rng(5);
+  for (int k = 0; k < 2000; ++k) {
+    uint8_t d[40];
+    const std::size_t n = rng() % sizeof d;
+    for (auto& x : d) x = static_cast<uint8_t>(rng());
+    ASSERT_EQ(dmc_fw_crc16(d, n), bitwise(d, n)) << k;
+  }
 }
 
 TEST(Protocol, CommandAndStateRoundTrip) {

@@ -111,7 +111,10 @@ typedef struct {
    * linear zone (band) keeps it from chattering on velocity noise at rest. Keep the joint's net damping
    * positive: fc_viscous below the gear's viscous friction, and fc_coulomb / band below the slope of its
    * Coulomb friction at rest (a band no narrower than the gear's stiction transition). Switching the flag
-   * steps i_ref by at most fc_max (no blend: it is a small current by construction). */
+   * steps i_ref by at most fc_max (no blend: it is a small current by construction). The feed-forward is
+   * computed in the 2.5 kHz supervision slot from the filtered velocity of that tick and held in between:
+   * friction changes with the velocity on mechanical time scales, and at the tick rate the law alone cost
+   * a sixth of the tick's instruction budget. */
   int32_t fc_coulomb_q16;         /* A: Coulomb friction / (Kt r) */
   int32_t fc_viscous_q16;         /* A per rad/s: viscous friction / (Kt r) */
   int32_t fc_inv_band_q16;        /* 1 / band, per rad/s (0: Coulomb term off) */
@@ -182,7 +185,7 @@ typedef struct {
   /* command in force */
   dmc_fw_command cmd;
   uint16_t cmd_limits;   /* DMC_FW_LIMIT_* applied when the command in force was accepted (clamps) */
-  uint16_t reserved;
+  uint16_t duty_den;     /* vbus_ctl >> 7 (< 2^16 for vbus <= 120 V): the duty's divisor, at 2.5 kHz */
   int32_t q_step_q40;    /* dq_ref * dt of the command in force, Q40 rad per tick (extrapolation) */
   uint32_t ticks_since_cmd;
   uint8_t have_cmd;
@@ -196,8 +199,9 @@ typedef struct {
   int32_t integ_q16;
   int32_t v_q16;
   int64_t i2t_q16;
+  int32_t fc_i_q16;      /* gear-friction feed-forward (2.5 kHz), used while the command asks for it */
   uint8_t derate;        /* I^2 t above its limit: current limit derated */
-  uint8_t reserved2;
+  uint8_t fc_clamped;    /* fc_i_q16 was clamped to +-fc_max */
   uint16_t overcurrent_count;
   uint16_t adc_rail_count;
   uint32_t tick;
