@@ -154,11 +154,17 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
   updateFramePlacements(m, d);
   // Placed contacts: their initial placements and the arm joints that move them (from the chest out: the
   // joints below the first body the placed chains share).
-  struct Placed { Index contact; SE3 initial; std::vector<Index> dofs; };
+  struct Placed {
+    Index contact;
+    SE3 initial;
+    std::vector<Index> dofs;
+    std::vector<IkTask> task;  // one task, reused per sample: inverseKinematics allocates nothing then
+    IkWorkspace ik;
+  };
   std::vector<Placed> placed;
   for (const auto& n : mo.placedContacts) {
     const Index k = contactIndex(n, "hands");
-    placed.push_back({k, d.oMf[m.contacts[k].frame], {}});
+    placed.push_back({k, d.oMf[m.contacts[k].frame], {}, {}, {}});
   }
   {
     // Each placed contact moves the joints of its own limb: from its body up to (not including) the first
@@ -174,6 +180,9 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
         if (children[static_cast<std::size_t>(m.parent[b])] > 1) break;  // the limb starts here
       }
       if (p.dofs.empty()) throw ModelError(mo.path + ": contact '" + m.contacts[p.contact].name + "' has no joints of its own to place it");
+      p.task.assign(1, IkTask{});
+      p.task[0].frame = m.contacts[p.contact].frame;
+      p.ik.fit(m, p.task.size(), p.dofs.size());
     }
   }
 
@@ -251,12 +260,11 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
       for (const auto& p : placed) armJoint = armJoint || std::find(p.dofs.begin(), p.dofs.end(), m.idxV[b]) != p.dofs.end();
       if (!armJoint) q[m.idxQ[b]] = q0[m.idxQ[b]] + lerp1(A.joints, B.joints, m.jointNames[b]);
     }
-    for (const auto& p : placed) {
-      IkTask task;
-      task.frame = m.contacts[p.contact].frame;
+    for (auto& p : placed) {
+      IkTask& task = p.task[0];
       task.target = p.initial;
       task.target.p += lerp3(A.placed, B.placed, m.contacts[p.contact].name);
-      const IkResult r = inverseKinematics(m, d, q, {task}, p.dofs, 60, 1e-7, 1e-3, 0.1);
+      const IkResult r = inverseKinematics(m, d, p.ik, q, p.task, p.dofs, 60, 1e-7, 1e-3, 0.1);
       rep.ikMaxError = std::max(rep.ikMaxError, r.error);
     }
     // Joint limits: the motion must stay inside them.

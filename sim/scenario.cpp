@@ -31,12 +31,6 @@ int positiveInt(const Yaml& y) {
   return static_cast<int>(v);
 }
 
-bool boolean(const Yaml& y) {
-  const std::string v = y.str();
-  if (v != "true" && v != "false") y.fail("must be true or false");
-  return v == "true";
-}
-
 }  // namespace
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
@@ -91,17 +85,13 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         }
         s.scene.sensorPlanes.push_back(p);
       });
-    if (sc.has("ground")) {
-      const std::string g = sc.child("ground").str();
-      if (g != "true" && g != "false") sc.child("ground").fail("must be true or false");
-      s.scene.ground = g == "true";
-    }
+    if (sc.has("ground")) s.scene.ground = sc.child("ground").boolean();
     if (sc.has("ground_height")) s.scene.groundHeight = sc.child("ground_height").num();
     if (sc.has("transition_velocity")) s.scene.transitionVelocity = sc.child("transition_velocity").positive();
     if (sc.has("table")) {
       const Yaml t = sc.child("table");
       t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "layer_thickness"});
-      if (t.has("enabled")) s.scene.table.enabled = t.child("enabled").str() == "true";
+      if (t.has("enabled")) s.scene.table.enabled = t.child("enabled").boolean();
       if (t.has("top_center")) s.scene.table.topCenter = t.child("top_center").vec3();
       if (t.has("size")) {
         s.scene.table.size = t.child("size").vec3();
@@ -222,7 +212,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
                  "contact_timing_offset_s"});
     if (c.has("free_contacts"))
       c.child("free_contacts").forEachListItem([&](const Yaml& y) { s.controller.freeContacts.push_back(y.str()); });
-    if (c.has("friction_compensation")) s.controller.frictionCompensation = boolean(c.child("friction_compensation"));
+    if (c.has("friction_compensation")) s.controller.frictionCompensation = c.child("friction_compensation").boolean();
     if (c.has("contact_timing_offset_s")) {
       s.controller.contactTimingOffset = c.child("contact_timing_offset_s").num();
       if (std::abs(s.controller.contactTimingOffset) > 1.0) c.child("contact_timing_offset_s").fail("must be within +-1 s");
@@ -247,11 +237,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       s.controller.contacts.clear();
       c.child("contacts").forEachListItem([&](const Yaml& y) { s.controller.contacts.push_back(y.str()); });
     }
-    if (c.has("stabilizer")) {
-      const std::string v = c.child("stabilizer").str();
-      if (v != "true" && v != "false") c.child("stabilizer").fail("must be true or false");
-      s.controller.stabilizer = v == "true";
-    }
+    if (c.has("stabilizer")) s.controller.stabilizer = c.child("stabilizer").boolean();
     if (c.has("bandwidth_hz")) s.controller.bandwidthHz = c.child("bandwidth_hz").positive();
     if (c.has("damping_ratio")) s.controller.dampingRatio = c.child("damping_ratio").num();
     if (c.has("kp_max")) s.controller.kpMax = c.child("kp_max").num();

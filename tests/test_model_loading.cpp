@@ -94,8 +94,7 @@ TEST(SharedJaxon, LoadsWithItsSideFile) {
 
 namespace {
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string dir = testing::TempDir() + "dmc_side_files";
-  std::filesystem::create_directories(dir);
+  static const std::string dir = test::scratchDir("side_files");
   std::filesystem::copy_file(test::sourcePath("tests/data/tiny_arm.urdf"), dir + "/tiny_arm.urdf",
                              std::filesystem::copy_options::overwrite_existing);
   const std::string p = dir + "/" + name;

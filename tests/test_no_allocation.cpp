@@ -162,6 +162,82 @@ TEST(NoAllocation, QpSolve) {
   EXPECT_GT(s.activeSet().size(), 0);
 }
 
+// Damped least squares in both of its spaces (fewer coordinates than task rows, and more), converging and
+// step-limited, with workspaces sized at construction and by an earlier call.
+TEST(NoAllocation, InverseKinematics) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  const Index rpalm = m.frameId("rarm_palm"), lpalm = m.frameId("larm_palm");
+  const Index chest = m.bodyId("CHEST_LINK2");
+  const std::vector<Index> rarm = chainDofs(m, rpalm, chest), larm = chainDofs(m, lpalm, chest);
+  std::vector<Index> arms = rarm, wrist(rarm.begin(), rarm.begin() + 4);
+  arms.insert(arms.end(), larm.begin(), larm.end());
+  const VecX q0 = neutral(m);
+  forwardKinematics(m, d, q0);
+  updateFramePlacements(m, d);
+  std::vector<IkTask> one(1), two(2);
+  one[0].frame = rpalm;
+  one[0].target = d.oMf[rpalm];
+  one[0].target.p += Vec3(0.05, -0.03, 0.04);  // reachable
+  two[0] = one[0];
+  two[1].frame = lpalm;
+  two[1].target = d.oMf[lpalm];
+  two[1].target.p += Vec3(0, 2.0, 0);           // out of reach: every step limited
+  IkWorkspace wsOne(m, one.size(), rarm.size()), wsTwo(m, two.size(), arms.size()), wsWrist(m, 1, wrist.size()), lazy;
+  VecX q = q0;
+  (void)inverseKinematics(m, d, lazy, q, one, rarm);  // sizes `lazy`
+  IkResult r[4];
+  const long before = g_allocations.load();
+  { std::vector<int> probe(10); (void)probe; }
+  ASSERT_GT(g_allocations.load(), before);
+
+  NoMalloc guard;
+  q = q0;
+  r[0] = inverseKinematics(m, d, wsOne, q, one, rarm, 200, 1e-8);   // 8 coordinates, 6 rows
+  q = q0;
+  r[1] = inverseKinematics(m, d, wsTwo, q, two, arms, 50);          // 16 coordinates, 12 rows
+  q = q0;
+  r[2] = inverseKinematics(m, d, wsWrist, q, one, wrist, 50);       // 4 coordinates, 6 rows
+  q = q0;
+  r[3] = inverseKinematics(m, d, lazy, q, one, rarm, 200, 1e-8);
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside inverseKinematics";
+
+  EXPECT_TRUE(r[0].converged);
+  EXPECT_FALSE(r[1].converged);
+  EXPECT_EQ(r[1].iterations, 50);
+  EXPECT_FALSE(r[2].converged);  // four joints cannot reach a full placement
+  EXPECT_GT(r[2].iterations, 0);
+  EXPECT_TRUE(r[3].converged);
+  EXPECT_EQ(r[3].iterations, r[0].iterations);
+}
+
+namespace {
+OnlineSystemConfig gains(const Model& m) {
+  OnlineSystemConfig c;
+  c.kp.assign(m.numActuated(), 10.0);
+  c.kd.assign(m.numActuated(), 1.0);
+  return c;
+}
+
+/// The sitting robot of OnlineSystemStep, stepped once on its perfect measurement (nothing left to size).
+struct SittingSystem {
+  SittingSystem() {
+    sys.reset(plan.q);
+    sys.step(plan, meas);
+  }
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  Measurement meas = test::perfectMeasurement(m, plan);
+  OnlineSystem sys{m, gains(m)};
+};
+
+bool finite(const std::vector<JointCommand>& cmd) {
+  for (const JointCommand& c : cmd)
+    if (!std::isfinite(c.qRef) || !std::isfinite(c.dqRef) || !std::isfinite(c.tauRef)) return false;
+  return true;
+}
+}  // namespace
+
 TEST(NoAllocation, OnlineSystemStep) {
   const Model m = urdf::loadRobot(test::dmcJaxonSide());
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
@@ -182,4 +258,70 @@ TEST(NoAllocation, OnlineSystemStep) {
   EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step";
   EXPECT_EQ(sys.log().distribution, DistributionStatus::Optimal);
   EXPECT_EQ(sys.log().estimation, QpStatus::Optimal);
+}
+
+// A NaN in a force sensor, in one joint's angle, rate and torque, and in the IMU, every other cycle: the
+// held-sample path and its recovery, each bad cycle seen taking that path.
+TEST(NoAllocation, OnlineSystemStepWithNaNMeasurements) {
+  SittingSystem s;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Measurement bad = s.meas;
+  bad.forceSensors[0][2] = nan;
+  bad.q[4] = bad.dq[4] = bad.tau[4] = nan;
+  bad.accel[2] = nan;
+  int badSteps = 0, pathTaken = 0, goodSteps = 0, recovered = 0, finiteCommands = 0;
+  NoMalloc guard;
+  for (int k = 0; k < 100; ++k) {
+    const bool isBad = k % 2 == 0;
+    const std::vector<JointCommand>& cmd = s.sys.step(s.plan, isBad ? bad : s.meas);
+    const OnlineSystemLog& L = s.sys.log();
+    finiteCommands += finite(cmd) ? 1 : 0;
+    if (isBad) {
+      ++badSteps;
+      pathTaken += L.nonFiniteForceSensors == 1 && L.heldJointSamples == 3 && L.imuSkipped &&
+                   L.estimation == QpStatus::InvalidInput && !L.zmpValid;
+    } else {
+      ++goodSteps;
+      recovered += L.nonFiniteForceSensors == 0 && L.heldJointSamples == 0 && !L.imuSkipped &&
+                   L.estimation == QpStatus::Optimal && L.zmpValid;
+    }
+  }
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step with NaN measurements";
+  EXPECT_EQ(pathTaken, badSteps) << "not every bad cycle took the NaN path";
+  EXPECT_EQ(recovered, goodSteps);
+  EXPECT_EQ(finiteCommands, 100);
+}
+
+// The distribution's relaxed path: both thighs breaking (f_max 50 N) cannot carry their share, so the ZMP
+// and force rows of the QP cannot hold with the hands alone and are relaxed.
+TEST(NoAllocation, OnlineSystemStepWithTheDistributionRelaxed) {
+  SittingSystem s;
+  for (const char* thigh : {"rleg_thigh_back", "lleg_thigh_back"}) s.plan.contacts[s.m.contactId(thigh)].fzMax = 50.0;
+  int relaxed = 0;
+  NoMalloc guard;
+  for (int k = 0; k < 100; ++k) {
+    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
+    s.sys.step(s.plan, s.meas);
+    relaxed += s.sys.log().distribution == DistributionStatus::MomentRelaxed;
+  }
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step on the relaxed distribution";
+  EXPECT_EQ(relaxed, 100);
+}
+
+// The distribution's fallback: a breaking thigh (f_max 10 N) planned with a 50 N tangential force that
+// friction cannot carry even at f_max, so no QP solution exists and the clipped plan is sent.
+TEST(NoAllocation, OnlineSystemStepWithTheDistributionFallingBack) {
+  SittingSystem s;
+  PlanContact& thigh = s.plan.contacts[s.m.contactId("rleg_thigh_back")];
+  thigh.fzMax = 10.0;
+  thigh.wrench[0] = 50.0;
+  int fallback = 0;
+  NoMalloc guard;
+  for (int k = 0; k < 100; ++k) {
+    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
+    s.sys.step(s.plan, s.meas);
+    fallback += s.sys.log().distribution == DistributionStatus::Fallback;
+  }
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step on the distribution's fallback";
+  EXPECT_EQ(fallback, 100);
 }

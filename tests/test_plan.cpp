@@ -26,8 +26,7 @@ const sim::PlanTrajectory& sidewaysPlan() {
   return p;
 }
 std::string tmp(const std::string& name) {
-  const std::string dir = test::sourcePath("build/test_plans");
-  std::filesystem::create_directories(dir);
+  static const std::string dir = test::scratchDir("plans");
   return dir + "/" + name;
 }
 void expectPlanError(const std::string& name, const std::string& text, const std::vector<std::string>& parts) {
@@ -206,7 +205,7 @@ TEST(Keyframes, MistakesNameTheMotionFileAndTheKeyframe) {
 TEST(Keyframes, TheSidewaysPlanRunsInTheCoSimulationAndTheRootFollowsIt) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_sideways.yaml"));
   s.duration = 5.2;  // through the first landing (cycle 1: lift at 3.2-3.6 s, shift to 4.2 s, land by 4.6 s)
-  const std::string out = test::sourcePath("build/test_runs/sideways_first_cycle");
+  const std::string out = test::scratchDir("sideways_first_cycle");
   const sim::RunSummary r = sim::runScenario(s, out, false);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);

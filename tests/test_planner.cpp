@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <cstring>
 #include <fstream>
-#include <unistd.h>
 
 namespace {
 
@@ -76,7 +75,7 @@ TEST(Planning, TheMotionYamlIsTheFullCandidate) {
   const Planning p = dmc::plan::loadPlanning(kPlanning);
   std::vector<double> x = p.search.x0;
   x[var(p, "lift")] = 0.025;
-  const std::string file = (std::filesystem::temp_directory_path() / "dmc_planner_motion.yaml").string();
+  const std::string file = dmc::test::scratchDir("planner_motion") + "/motion.yaml";
   std::ofstream(file) << dmc::plan::candidateMotionYaml(p, x);
   const auto a = dmc::sim::loadKeyframeMotion(file), b = dmc::sim::loadKeyframeMotion(p.motion, dmc::plan::candidateEdits(p, x, true));
   ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
@@ -95,7 +94,8 @@ void expectPlanningError(const std::string& from, const std::string& to, const s
   // In a scratch folder, with the scenario and motion made absolute.
   for (const char* dir : {"../scenarios/", "../motions/"})
     for (std::size_t k; (k = text.find(dir)) != std::string::npos;) text.replace(k, std::strlen(dir), dmc::test::sourcePath(dir + 3));
-  const std::string file = (std::filesystem::temp_directory_path() / ("dmc_test_planning_" + std::to_string(::getpid()) + ".yaml")).string();
+  static const std::string scratch = dmc::test::scratchDir("planning_errors");
+  const std::string file = scratch + "/planning.yaml";
   std::ofstream(file) << text;
   try {
     dmc::plan::loadPlanning(file);

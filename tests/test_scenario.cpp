@@ -17,12 +17,11 @@ using namespace dmc;
 namespace {
 std::string scenarioText() { return test::readAll(test::sourcePath("scenarios/sitting.yaml")); }
 std::string writeScenario(const std::string& name, const std::string& text) {
-  // Next to the real one, so that its relative robot path resolves.
-  const std::string dir = test::sourcePath("build/test_scenarios");
-  std::filesystem::create_directories(dir);
+  // In a scratch folder, with the robot path (relative to scenarios/) made absolute.
+  static const std::string dir = test::scratchDir("scenarios");
   const std::string p = dir + "/" + name;
   std::string t = text;
-  const std::string from = "robot: ../robots/", to = "robot: ../../robots/";
+  const std::string from = "robot: ../robots/", to = "robot: " + test::sourcePath("robots/");
   if (t.find(from) != std::string::npos) t.replace(t.find(from), from.size(), to);
   std::ofstream(p) << t;
   return p;
@@ -82,10 +81,50 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
                       {"sensors.magnetometer", "unknown key"});
 }
 
+// Every boolean key reads the YAML 1.2 core schema's booleans and nothing else: YAML 1.1's yes/no/on/off,
+// numbers, quoted strings, words and lists are errors naming the file and the key, never a silent false.
+TEST(Scenario, BooleanKeysAreTrueOrFalseAndAnythingElseIsAnErrorNamingTheKey) {
+  const std::string s = scenarioText();
+  const std::string table = "table: {top_center";
+  auto withTable = [&](const std::string& v) { return replaced(s, table, "table: {enabled: " + v + ", top_center"); };
+  EXPECT_FALSE(sim::loadScenario(writeScenario("table_false.yaml", withTable("false"))).scene.table.enabled);
+  EXPECT_TRUE(sim::loadScenario(writeScenario("table_true.yaml", withTable("true"))).scene.table.enabled);
+  EXPECT_FALSE(sim::loadScenario(writeScenario("table_FALSE.yaml", withTable("FALSE"))).scene.table.enabled);
+  EXPECT_TRUE(sim::loadScenario(writeScenario("table_True.yaml", withTable("True"))).scene.table.enabled);
+  expectScenarioError("table_yes.yaml", withTable("yes"), {"scene.table.enabled", "true or false", "'yes'"});
+  expectScenarioError("table_1.yaml", withTable("1"), {"scene.table.enabled", "true or false", "'1'"});
+  expectScenarioError("table_maybe.yaml", withTable("maybe"), {"scene.table.enabled", "true or false", "'maybe'"});
+  expectScenarioError("table_quoted.yaml", withTable("'true'"), {"scene.table.enabled", "the string 'true'"});
+  expectScenarioError("table_list.yaml", withTable("[true]"), {"scene.table.enabled", "true or false"});
+  expectScenarioError("table_empty.yaml", withTable("~"), {"scene.table.enabled", "true or false"});
+  // The same rule for every boolean key, through --set edits as well.
+  const std::string file = test::sourcePath("scenarios/sitting.yaml");
+  for (const char* key : {"scene.ground", "scene.table.enabled", "controller.stabilizer", "controller.friction_compensation"}) {
+    for (const char* bad : {"yes", "no", "on", "off", "y", "0", "1", "maybe", "'false'"}) {
+      try {
+        sim::loadScenario(file, {std::string(key) + "=" + bad});
+        ADD_FAILURE() << key << "=" << bad << " loaded";
+      } catch (const ModelError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("sitting.yaml"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(std::string(key) + ": must be true or false"), std::string::npos) << msg;
+      }
+    }
+    for (const bool v : {false, true}) {
+      const sim::Scenario r = sim::loadScenario(file, {std::string(key) + "=" + (v ? "true" : "false")});
+      const bool got = std::string(key) == "scene.ground"          ? r.scene.ground
+                       : std::string(key) == "scene.table.enabled" ? r.scene.table.enabled
+                       : std::string(key) == "controller.stabilizer" ? r.controller.stabilizer
+                                                                     : r.controller.frictionCompensation;
+      EXPECT_EQ(got, v) << key;
+    }
+  }
+}
+
 TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
   s.duration = 0.2;
-  const std::string base = test::sourcePath("build/test_runs");
+  const std::string base = test::scratchDir("same_seed");
   sim::runScenario(s, base + "/a", false);
   sim::runScenario(s, base + "/b", false);
   s.seed = s.cosim.seed = 2;
@@ -117,19 +156,19 @@ void expectSitsTenSeconds(const std::string& robot, const std::string& out) {
 }  // namespace
 
 TEST(Scenario, DmcJaxonSitsForTenSeconds) {
-  expectSitsTenSeconds(test::dmcJaxonSide(), test::sourcePath("build/test_runs/sit_dmc_jaxon"));
+  expectSitsTenSeconds(test::dmcJaxonSide(), test::scratchDir("sit_dmc_jaxon"));
 }
 
 TEST(Scenario, SharedJaxonSitsForTenSeconds) {
   DMC_REQUIRE_JAXON();
-  expectSitsTenSeconds(test::jaxonSide(), test::sourcePath("build/test_runs/sit_jaxon"));
+  expectSitsTenSeconds(test::jaxonSide(), test::scratchDir("sit_jaxon"));
 }
 
 namespace {
 sim::RunSummary runTorqueScenario(const std::string& file, const std::string& out) {
   const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/" + file));
   EXPECT_EQ(s.controller.mode, DMC_FW_MODE_CURRENT_TORQUE);
-  const sim::RunSummary r = sim::runScenario(s, test::sourcePath("build/test_runs/" + out), false);
+  const sim::RunSummary r = sim::runScenario(s, test::scratchDir(out), false);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_EQ(r.framesRejected, 0);
@@ -174,9 +213,9 @@ TEST(Scenario, ComplianceControlBringsTheHandForcesToThePlan) {
       if (name.find("palm") != std::string::npos) e = std::max(e, std::abs(fz - plan.contacts[m.contactId(name)].wrench[2]));
     return e;
   };
-  const sim::RunSummary stiff = sim::runScenario(s, test::sourcePath("build/test_runs/hands_position"), false);
+  const sim::RunSummary stiff = sim::runScenario(s, test::scratchDir("hands_position"), false);
   s.controller.compliance = true;
-  const sim::RunSummary comp = sim::runScenario(s, test::sourcePath("build/test_runs/hands_compliance"), false);
+  const sim::RunSummary comp = sim::runScenario(s, test::scratchDir("hands_compliance"), false);
   EXPECT_FALSE(comp.fell);
   EXPECT_LT(palmError(comp), 0.5 * palmError(stiff));
   RecordProperty("palm_fz_error_position_N", std::to_string(palmError(stiff)));
@@ -187,7 +226,7 @@ TEST(Scenario, AnUnknownPlannedContactIsAnErrorNamingTheKey) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
   s.controller.contacts.push_back("tail");
   try {
-    sim::runScenario(s, test::sourcePath("build/test_runs/bad_contact"), false);
+    sim::runScenario(s, test::scratchDir("bad_contact"), false);
     ADD_FAILURE() << "ran";
   } catch (const ModelError& e) {
     const std::string msg = e.what();
@@ -237,7 +276,7 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
     try {
       sim::Scenario s = sim::loadScenario(p);
       s.duration = 0.01;
-      sim::runScenario(s, test::sourcePath("build/test_runs/" + name), false);
+      sim::runScenario(s, test::scratchDir(name), false);
       ADD_FAILURE() << name << " ran";
     } catch (const ModelError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
@@ -277,7 +316,7 @@ TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
   EXPECT_GT(held.dot(n), 0.3 * p.length);
 
   s.duration = 2.3;
-  const std::string out = test::sourcePath("build/test_runs/impact_compliance");
+  const std::string out = test::scratchDir("impact_compliance");
   const sim::RunSummary run = sim::runScenario(s, out, false);
   EXPECT_FALSE(run.fell);
   // The log: before the release, the plane (a 1 m sphere reaching through the table and the robot) carries
@@ -315,7 +354,7 @@ TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
     std::vector<std::string> e = edits;
     e.push_back("duration=2.3");
     const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), e);
-    const std::string out = test::sourcePath("build/test_runs/" + name);
+    const std::string out = test::scratchDir(name);
     EXPECT_FALSE(sim::runScenario(s, out, false).fell) << name;
     const std::string j = test::readAll(out + "/summary.json");
     const auto at = j.find("\"lhsensor\": {\"peak_fz_N\": ");

@@ -14,7 +14,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 namespace {
 
@@ -63,9 +62,8 @@ std::size_t distinct(const Journal& j) {
 
 
 std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("dmc_search_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string p = (dir / name).string();
+  static const std::string dir = dmc::test::scratchDir("search");
+  const std::string p = dir + "/" + name;
   std::filesystem::remove(p);
   return p;
 }

@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <string>
+
+#include <unistd.h>
 
 namespace dmc::test {
 
@@ -30,6 +33,40 @@ inline const Model& dmcJaxon() {
   return m;
 }
 inline bool haveJaxon() { return std::filesystem::exists(jaxonUrdf()); }
+
+namespace detail {
+/// This process's folder under the system's temporary directory: a fresh name (ctest runs the tests of one
+/// binary as parallel processes, and a stale folder of an earlier process may be there), removed at exit
+/// unless DMC_KEEP_TEST_OUTPUT is set (to look at a failed run's files).
+class ScratchRoot {
+ public:
+  ScratchRoot() {
+    const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+    for (unsigned k = 0;; ++k) {
+      path_ = tmp / ("dmc-test-" + std::to_string(::getpid()) + "-" + std::to_string(k));
+      if (std::filesystem::create_directory(path_)) return;  // false: it exists, try the next name
+    }
+  }
+  ~ScratchRoot() {
+    std::error_code ec;
+    if (!std::getenv("DMC_KEEP_TEST_OUTPUT")) std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+}  // namespace detail
+
+/// An empty folder for one test's output files, never inside the source tree: `name` under this process's
+/// temporary folder (emptied if an earlier call made it).
+inline std::string scratchDir(const std::string& name) {
+  static const detail::ScratchRoot root;
+  const std::filesystem::path dir = root.path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
 
 #define DMC_REQUIRE_JAXON()                                                                  \
   do {                                                                                       \

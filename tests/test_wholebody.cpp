@@ -13,6 +13,8 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <random>
 #include <vector>
@@ -337,6 +339,62 @@ TEST(WrenchDistribution, InfeasibleTargetsRelaxTheMomentAndKeepTheLimits) {
   EXPECT_EQ(dist.solve(cs.data(), 2, Vec3(0, 0, 0.6), out.data()), DistributionStatus::InvalidInput);
 }
 
+// No QP solution at all (a breaking contact planned with more tangential force than friction allows at its
+// f_max): the fallback sends the planned wrenches clipped to each contact's limits. Every limit is checked
+// on every component, and clipped means clipped: a component inside its bound keeps its planned value, one
+// outside lands on the bound.
+TEST(WrenchDistribution, TheFallbackClipsEveryComponentIntoItsContactsLimits) {
+  WrenchDistributor dist(4);
+  std::vector<DistributionContact> cs(4);
+  for (int k = 0; k < 4; ++k) {
+    cs[k].placement = SE3(Eigen::AngleAxisd(0.1 * k, Vec3::UnitZ()).toRotationMatrix(), Vec3(0.3 * (k % 2), 0.2 * k - 0.3, 0.6));
+    cs[k].sizeX = 0.2 + 0.05 * k;
+    cs[k].sizeY = 0.1 + 0.02 * k;
+    cs[k].friction = 0.5 + 0.1 * k;
+    cs[k].fzMin = 5.0;
+  }
+  cs[0].fzMin = 0.0;  // breaking: every component beyond what 20 N allows
+  cs[0].fzMax = 20.0;
+  cs[0].reference << 30, -40, 100, 5, -6, 3;
+  cs[1].fzMin = 50.0;  // below f_min: raised, then n_x clipped at the raised f_z and the rest kept
+  cs[1].reference << -20, 10, 10, -4, 1, 0.5;
+  cs[2].reference << 10, -5, 300, 2, -3, 1;  // inside every limit: kept as planned
+  cs[3].fzMin = 30.0;  // f_min above f_max: f_max wins
+  cs[3].fzMax = 10.0;
+  cs[3].reference << 0, 0, 20, 0, 0, 0;
+  std::vector<Vec6> out(4);
+  ASSERT_EQ(dist.solve(cs.data(), 4, Vec3(0.1, 0, 0.6), out.data()), DistributionStatus::Fallback);
+  for (int k = 0; k < 4; ++k) {
+    const DistributionContact& c = cs[k];
+    const Vec6& w = out[k];
+    const double fz = w[2], lo = std::min(c.fzMin, c.fzMax), mu = c.friction, hx = c.sizeX / 2, hy = c.sizeY / 2;
+    EXPECT_GE(fz, lo) << k;
+    EXPECT_LE(fz, c.fzMax) << k;
+    EXPECT_EQ(fz, std::clamp(c.reference[2], lo, c.fzMax)) << k;
+    const double bound[6] = {mu * fz, mu * fz, fz, hy * fz, hx * fz, mu * std::min(hx, hy) * fz};
+    const char* what[6] = {"friction x", "friction y", "", "CoP y (n_x)", "CoP x (n_y)", "torsion"};
+    for (int i : {0, 1, 3, 4, 5}) {
+      EXPECT_LE(std::abs(w[i]), bound[i] * (1 + 1e-12)) << "contact " << k << ": " << what[i];
+      const double r = c.reference[i];
+      if (std::abs(r) <= bound[i]) EXPECT_EQ(w[i], r) << "contact " << k << ": " << what[i] << " changed inside its bound";
+      else EXPECT_NEAR(w[i], std::copysign(bound[i], r), 1e-12 * bound[i]) << "contact " << k << ": " << what[i];
+    }
+  }
+  EXPECT_EQ(out[0][2], 20.0);
+  EXPECT_EQ(out[1][2], 50.0);
+  EXPECT_EQ(out[3][2], 10.0);
+  EXPECT_EQ(out[2], cs[2].reference);
+  // The clip did touch the components the test means to check.
+  EXPECT_NE(out[0].head<2>(), cs[0].reference.head<2>());
+  EXPECT_NE(out[0].tail<3>(), cs[0].reference.tail<3>());
+  EXPECT_NE(out[1][3], cs[1].reference[3]);
+  // A solvable problem afterwards is solved again.
+  cs[0].reference << 0, 0, 10, 0, 0, 0;
+  cs[3].fzMin = 0.0;
+  cs[3].reference[2] = 5.0;
+  EXPECT_NE(dist.solve(cs.data(), 4, Vec3(0.1, 0, 0.6), out.data()), DistributionStatus::Fallback);
+}
+
 TEST(DampingControl, YieldsToAForceErrorAndReturnsWhenItIsGone) {
   DampingControlConfig c;
   DampingControl dc(c);
@@ -404,7 +462,8 @@ TEST(InverseKinematics, PlacesAHandAtAReachableTargetMovingOnlyItsArm) {
     task.frame = palm;
     task.target = d.oMf[palm];
     const VecX before = q;
-    const IkResult r = inverseKinematics(m, d, q, {task}, dofs, 200, 1e-8);
+    IkWorkspace ws(m, 1, dofs.size());
+    const IkResult r = inverseKinematics(m, d, ws, q, {task}, dofs, 200, 1e-8);
     forwardKinematics(m, d, q);
     updateFramePlacements(m, d);
     if (r.converged) {
@@ -431,7 +490,8 @@ TEST(InverseKinematics, AnUnreachableTargetStopsAtTheClosestPointWithoutBlowingU
   task.frame = palm;
   task.target = d.oMf[palm];
   task.target.p += Vec3(0, 2.0, 0);  // two metres to the left: out of reach
-  const IkResult r = inverseKinematics(m, d, q, {task}, chainDofs(m, palm, m.bodyId("CHEST_LINK2")), 300);
+  IkWorkspace ws;  // sized by the call
+  const IkResult r = inverseKinematics(m, d, ws, q, {task}, chainDofs(m, palm, m.bodyId("CHEST_LINK2")), 300);
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(q.allFinite());
   forwardKinematics(m, d, q);

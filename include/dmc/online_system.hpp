@@ -89,6 +89,13 @@ struct OnlineSystemLog {
   DistributionStatus distribution = DistributionStatus::Optimal;
   QpStatus estimation = QpStatus::Optimal;
   int distributionIterations = 0, estimationIterations = 0;
+  /// Non-finite samples of this step's measurement (a corrupt frame, a dead sensor), none of which reaches
+  /// the state: joint entries (q, dq, tau) held at their last good value; an IMU sample skipped (attitude
+  /// and root rates kept); force sensors that make the estimation refuse the step (it keeps its last
+  /// wrenches) and leave no measured ZMP.
+  int heldJointSamples = 0;
+  bool imuSkipped = false;
+  int nonFiniteForceSensors = 0;
   double tEstimate = 0, tEstimation = 0, tStabilizer = 0, tDistribution = 0, tTorque = 0, tTotal = 0;  ///< s
   VecX qEstimate;                 ///< the estimated configuration (nq)
 };
@@ -147,7 +154,7 @@ class OnlineSystem {
   /// One whole-body period. Returns the joint commands (actuated order).
   /// The plan's q, v, a, contacts (and tau if not empty) must have the model's sizes; the measurement's
   /// vectors the actuated count and model.forceSensors.size() (checked: a wrong size throws ModelError, a
-  /// NaN measurement keeps the filters' last values where it would poison them).
+  /// NaN measurement keeps the filters' last values where it would poison them; the log counts them).
   const std::vector<JointCommand>& step(const PlanSample& plan, const Measurement& meas) {
     checkSizes(plan, meas);
     using clock = std::chrono::steady_clock;
@@ -156,6 +163,8 @@ class OnlineSystem {
     forwardKinematics(m_, dref_, plan.q);
     updateFramePlacements(m_, dref_);
     estimateState(plan, meas);
+    log_.nonFiniteForceSensors = 0;
+    for (const Vec6& r : meas.forceSensors) log_.nonFiniteForceSensors += r.allFinite() ? 0 : 1;
     const auto t1 = clock::now();
     // 2. Estimation at the unsensed contacts in the plan.
     for (std::size_t i = 0; i < unsensed_.size(); ++i) {
@@ -306,14 +315,21 @@ class OnlineSystem {
     const double dt = c_.dt;
     const double alpha = 1.0 - std::exp(-2.0 * M_PI * c_.accelCutoffHz * dt);
     // Joints.
+    log_.heldJointSamples = 0;
+    log_.imuSkipped = false;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const Index b = joints_[j];
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
       // A non-finite sample (a corrupt frame decoded as NaN, a dead sensor) keeps the last good value, so
       // it never reaches the filters' state.
       if (std::isfinite(meas.q[jj])) q_[m_.idxQ[b]] = meas.q[jj];
+      else ++log_.heldJointSamples;
       if (std::isfinite(meas.tau[jj])) tau_[m_.idxV[b]] = meas.tau[jj];
-      if (!std::isfinite(meas.dq[jj])) continue;
+      else ++log_.heldJointSamples;
+      if (!std::isfinite(meas.dq[jj])) {
+        ++log_.heldJointSamples;
+        continue;
+      }
       v_[m_.idxV[b]] = meas.dq[jj];
       const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / dt : 0.0;
       qdd_[m_.idxV[b]] += alpha * (acc - qdd_[m_.idxV[b]]);
@@ -342,7 +358,11 @@ class OnlineSystem {
     if (n) q_.head<3>() += shift / n;
     // Root rates: angular from the gyro (root frame), its derivative filtered; linear acceleration from the
     // IMU's specific force (the root's own velocity is not needed: eq. 9 has no velocity term).
-    if (!meas.gyro.allFinite() || !meas.accel.allFinite()) { started_ = true; return; }
+    if (!meas.gyro.allFinite() || !meas.accel.allFinite()) {
+      log_.imuSkipped = true;
+      started_ = true;
+      return;
+    }
     const Vec3 w = Rimu * meas.gyro;
     const Vec3 wdot = started_ ? Vec3((w - wPrev_) / dt) : Vec3::Zero();
     wPrev_ = w;

@@ -14,8 +14,11 @@
 //
 // If the constraints cannot all hold (the modified ZMP outside what the contacts can realize, a contact
 // forced above its f_max), the moment rows move into the objective with a large weight and the QP is solved
-// again; if that fails too, the output is the reference wrenches clipped to each contact's limits. The
-// status says which happened. No heap allocation after construction.
+// again; if that fails too (a contact's own limits contradict each other or its fixed components, e.g. a
+// planned tangential force beyond mu f_max), the output is the reference wrenches clipped to each contact's
+// limits: f_z into [f_min, f_max], then f_x, f_y, n_x, n_y, n_z into the friction pyramid, CoP rectangle
+// and torsion bound that f_z allows (all six components: a fallback wrench must be one the contact can
+// carry). The status says which happened. No heap allocation after construction.
 #pragma once
 
 #include "qp.hpp"
@@ -86,7 +89,8 @@ class WrenchDistributor {
     if (count < 0 || count > maxContacts_ || !zmpTarget.allFinite()) return status_ = DistributionStatus::InvalidInput;
     for (int k = 0; k < count; ++k)
       if (!contacts[k].reference.allFinite() || !contacts[k].placement.p.allFinite() || !(contacts[k].fzMax >= 0) ||
-          !(contacts[k].friction >= 0) || !contacts[k].weight.allFinite() || !(contacts[k].weight.minCoeff() > 0))
+          !(contacts[k].friction >= 0) || !(contacts[k].sizeX >= 0) || !(contacts[k].sizeY >= 0) ||
+          !contacts[k].weight.allFinite() || !(contacts[k].weight.minCoeff() > 0))
         return status_ = DistributionStatus::InvalidInput;
     if (count == 0) return status_ = DistributionStatus::Optimal;
     nv_ = perContact_ * count;
@@ -116,10 +120,10 @@ class WrenchDistributor {
         int j = 0;
         for (int i = 0; i < 6; ++i)
           if (c_.components[i]) w[i] = x[perContact_ * k + j++];
+        out[k] = w;
       } else {
-        w[2] = std::clamp(w[2], std::max(0.0, contacts[k].fzMin), contacts[k].fzMax);
+        out[k] = clipped(contacts[k], w);
       }
-      out[k] = w;
     }
     return status_;
   }
@@ -127,6 +131,25 @@ class WrenchDistributor {
   DistributionStatus status() const { return status_; }
 
  private:
+  /// `w` moved into contact c's limits, component by component (the fallback's rule, see the top). Where
+  /// f_min > f_max, f_max wins: it is the limit a breaking contact must not exceed.
+  static Vec6 clipped(const DistributionContact& c, Vec6 w) {
+    const double fz = std::clamp(w[2], std::min(std::max(0.0, c.fzMin), c.fzMax), c.fzMax);
+    auto within = [](double v, double bound) { return std::clamp(v, -bound, bound); };
+    w[0] = within(w[0], c.friction * fz);             // friction pyramid
+    w[1] = within(w[1], c.friction * fz);
+    w[2] = fz;
+    w[3] = within(w[3], 0.5 * c.sizeY * fz);          // CoP y = n_x / f_z in [-hy, hy]
+    w[4] = within(w[4], 0.5 * c.sizeX * fz);          // CoP x = -n_y / f_z in [-hx, hx]
+    w[5] = within(w[5], torsionCoefficient(c) * fz);  // torsion
+    return w;
+  }
+
+  /// |n_z| <= mu min(hx, hy) f_z: a conservative torsion bound (the exact one depends on the pressure).
+  static double torsionCoefficient(const DistributionContact& c) {
+    return c.friction * std::min(0.5 * c.sizeX, 0.5 * c.sizeY);
+  }
+
   /// Column of component i of contact k, or -1 when it is not a variable.
   int col(int k, int i) const {
     if (!c_.components[i]) return -1;
@@ -200,7 +223,7 @@ class WrenchDistributor {
       a << 0, 0, -hy, -1, 0, 0; addRow(a, 0.0);
       a << 0, 0, -hx, 0, 1, 0;  addRow(a, 0.0);                          // CoP x = -n_y / f_z in [-hx, hx]
       a << 0, 0, -hx, 0, -1, 0; addRow(a, 0.0);
-      const double mt = mu * std::min(hx, hy);                           // torsion, conservative
+      const double mt = torsionCoefficient(c);                           // torsion
       a << 0, 0, -mt, 0, 0, 1;  addRow(a, 0.0);
       a << 0, 0, -mt, 0, 0, -1; addRow(a, 0.0);
     }

@@ -63,6 +63,18 @@ class Yaml {
     if (!std::isfinite(v)) fail("must be finite");
     return v;
   }
+  /// A boolean by the YAML 1.2 core schema: a plain scalar true, True, TRUE, false, False or FALSE (or one
+  /// tagged !!bool). Everything else is an error naming the file and key: YAML 1.1's yes/no/on/off/y/n
+  /// (which yaml-cpp's as<bool> would take), 1/0 and quoted 'true' (a string in YAML 1.2), so that a
+  /// typo or a value meant for another schema never silently reads as false.
+  bool boolean() const {
+    if (!n_.IsScalar()) fail("must be true or false");
+    const std::string& v = n_.Scalar();
+    if (n_.Tag() != "?" && n_.Tag() != "tag:yaml.org,2002:bool") fail("must be true or false (is the string '" + v + "')");
+    if (v == "true" || v == "True" || v == "TRUE") return true;
+    if (v == "false" || v == "False" || v == "FALSE") return false;
+    fail("must be true or false (is '" + v + "')");
+  }
   double positive() const {
     const double v = num();
     if (!(v > 0.0)) fail("must be > 0 (is " + std::to_string(v) + ")");
