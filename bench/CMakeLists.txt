@@ -12,6 +12,7 @@ endif()
 add_executable(dmc_bench_qp bench_qp.cpp)
 target_link_libraries(dmc_bench_qp PRIVATE dmc benchmark::benchmark dmc_warnings)
 
-add_executable(dmc_bench_online bench_online.cpp)
+# heap_counter.cpp replaces malloc: the step's allocations are reported (allocations_per_step).
+add_executable(dmc_bench_online bench_online.cpp heap_counter.cpp)
 target_link_libraries(dmc_bench_online PRIVATE dmc dmc_urdf benchmark::benchmark dmc_warnings)
 target_compile_definitions(dmc_bench_online PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,9 +2,12 @@
 // thighs): the whole OnlineSystem::step with its median and 99th percentile, each stage's share, and the
 // distribution QP and the estimation alone. Inputs: a sitting robot's static plan and the measurements of
 // a perfect robot, perturbed every cycle (noise on angles, torques, F/T and IMU) so no cycle repeats.
+// allocations_per_step counts every malloc inside the timed steps (heap_counter.cpp).
 #include "../tests/sitting_fixture.hpp"
 
 #include <dmc/urdf.hpp>
+
+#include "heap_counter.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -52,6 +55,13 @@ void BM_OnlineStep(benchmark::State& st) {
   std::vector<double> times;
   times.reserve(1 << 20);
   double stages[5] = {0, 0, 0, 0, 0};
+  long allocations = 0;  // inside the timed step only
+  {  // the counter must see an allocation, or a zero below would mean nothing
+    const long a = bench::heapAllocations();
+    std::vector<double> probe(8);
+    benchmark::DoNotOptimize(probe.data());
+    if (bench::heapAllocations() == a) st.SkipWithError("the heap counter does not count allocations");
+  }
   for (int k = 0; k < 200; ++k) {  // warm up the filters
     perturb(f.base, meas, rng);
     sys.step(f.plan, meas);
@@ -60,9 +70,11 @@ void BM_OnlineStep(benchmark::State& st) {
     st.PauseTiming();
     perturb(f.base, meas, rng);
     st.ResumeTiming();
+    const long a0 = bench::heapAllocations();
     const auto t0 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(sys.step(f.plan, meas).data());
     const auto t1 = std::chrono::steady_clock::now();
+    allocations += bench::heapAllocations() - a0;
     if (times.size() < times.capacity()) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     const OnlineSystemLog& L = sys.log();
     stages[0] += L.tEstimate;
@@ -77,6 +89,7 @@ void BM_OnlineStep(benchmark::State& st) {
   st.counters["p99_us"] = times[static_cast<std::size_t>(0.99 * (times.size() - 1))];
   const char* names[5] = {"state_us", "estimation_us", "zmp_stabilizer_us", "distribution_us", "torque_us"};
   for (int i = 0; i < 5; ++i) st.counters[names[i]] = 1e6 * stages[i] / n;
+  st.counters["allocations_per_step"] = static_cast<double>(allocations) / n;
 }
 BENCHMARK(BM_OnlineStep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 

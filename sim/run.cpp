@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include "../src/config/json.hpp"
+
 #include "posture.hpp"
 #include "keyframes.hpp"
 #include "online_layer.hpp"
@@ -55,10 +57,9 @@ struct FileCloser {
 /// truth, "meas" what the whole-body layer saw.
 class FrameLogger : public WholeBodyLayer {
  public:
-  /// Error statistics (estimation, ZMP tracking) are taken from `metricsStart` (s) on.
   FrameLogger(const Model& m, const SceneParams& scene, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online,
-              const std::string& path, double metricsStart)
-      : m_(m), cs_(cs), inner_(inner), online_(online), metricsStart_(metricsStart), d_(m),
+              const std::string& path)
+      : m_(m), cs_(cs), inner_(inner), online_(online), d_(m),
         file_(std::fopen(path.c_str(), "w")), nPendulums_(scene.pendulums.size()) {
     if (!file_) throw std::runtime_error(path + ": cannot be written");
     std::vector<std::string> cols{"t_s"};
@@ -114,7 +115,6 @@ class FrameLogger : public WholeBodyLayer {
     for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(file_.get(), "%s%s", i ? "," : "", cols[i].c_str());
     std::fprintf(file_.get(), "\n");
     row_.reserve(cols.size());
-    fzSum_.assign(m.contacts.size(), 0.0);
   }
 
   void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& seen,
@@ -132,7 +132,6 @@ class FrameLogger : public WholeBodyLayer {
     for (std::size_t c = 0; c < truth.size(); ++c) {
       for (int i = 0; i < 3; ++i) row_.push_back(truth[c].force[i]);
       for (int i = 0; i < 3; ++i) row_.push_back(truth[c].moment[i]);
-      if (c < fzSum_.size()) fzSum_[c] += truth[c].force.z();
     }
     const auto& ft = p.forceSensorWrenches();
     for (std::size_t i = 0; i < ft.size(); ++i) {
@@ -170,12 +169,6 @@ class FrameLogger : public WholeBodyLayer {
         row_.push_back(L.measured[k][2]);
         row_.push_back(L.distributed[k][2]);
         row_.push_back(online_->plan().contacts[k].inContact ? 1.0 : 0.0);
-        // Error statistics against the truth: estimated normal force of the unsensed planned contacts.
-        if (t >= metricsStart_ && !m_.contacts[k].sensed() && online_->plan().contacts[k].inContact) {
-          const double e = L.measured[k][2] - trueNormalForce(k);
-          estSq_ += e * e;
-          ++estN_;
-        }
       }
       const VecX& qp = online_->plan().q;
       row_.insert(row_.end(), {qp[0], qp[1], qp[2]});
@@ -183,55 +176,48 @@ class FrameLogger : public WholeBodyLayer {
       row_.push_back(static_cast<double>(L.distribution));
       row_.push_back(static_cast<double>(L.estimation));
       for (double t : {L.tEstimate, L.tEstimation, L.tStabilizer, L.tDistribution, L.tTorque, L.tTotal}) row_.push_back(1e6 * t);
-      if (L.zmpValid && t >= metricsStart_) {
-        zmpSq_ += (L.zmpMeas - L.zmpModified).head<2>().squaredNorm();
-        ++zmpN_;
-      }
     }
     for (std::size_t i = 0; i < row_.size(); ++i) std::fprintf(file_.get(), i ? ",%.9g" : "%.6f", row_[i]);
     std::fprintf(file_.get(), "\n");
-    ++samples_;
-  }
-
-  double estimationRms() const { return estN_ ? std::sqrt(estSq_ / estN_) : NAN; }
-  double zmpTrackingRms() const { return zmpN_ ? std::sqrt(zmpSq_ / zmpN_) : NAN; }
-
-  std::vector<double> meanFz() const {
-    std::vector<double> r(fzSum_);
-    for (double& x : r) x /= std::max(1L, samples_);
-    return r;
   }
 
  private:
-  /// The true normal force at contact k along its own normal (contact frame z).
-  double trueNormalForce(std::size_t k) {
-    const auto& truth = cs_.plant().contacts();
-    const Mat3& R = d_.oMf[m_.contacts[k].frame].R;  // trueZmp() ran FK on the true state this frame
-    return (R.transpose() * truth[k].force).z();
-  }
-
   const Model& m_;
   Cosim& cs_;
   WholeBodyLayer& inner_;
   const OnlineLayer* online_;
-  double metricsStart_;
-  double estSq_ = 0, zmpSq_ = 0;
-  long estN_ = 0, zmpN_ = 0;
   Data d_;
   std::unique_ptr<std::FILE, FileCloser> file_;
-  std::vector<double> row_, fzSum_;
+  std::vector<double> row_;
   VecX q_, v_;
-  long samples_ = 0;
   std::size_t nPendulums_;
 };
 
-/// The motion's quality figures (RunSummary: slip, peak forces, limits, effort), from every frame.
+/// Root-mean-square accumulator; NaN when it saw nothing.
+struct Rms {
+  double sq = 0.0;
+  long n = 0;
+  void add(double e) { addSquared(e * e); }
+  void addSquared(double e2) {
+    sq += e2;
+    ++n;
+  }
+  double value() const { return n ? std::sqrt(sq / static_cast<double>(n)) : NAN; }
+};
+
+/// The run's figures, from every frame, whether or not a log is written: the motion's quality (slip, peak
+/// forces, limits, effort; from t = 0), the mean true normal force per contact, and, under the online
+/// system, the estimation and ZMP-tracking errors from `metricsStart` on (estimated normal force of the
+/// unsensed planned contacts against the truth, over all such frames and over the landings: the
+/// `landingWindow` seconds after each planned make of an unsensed contact).
 class MotionMetrics : public WholeBodyLayer {
  public:
-  MotionMetrics(const Model& m, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online, double slipLoadN)
-      : m_(m), cs_(cs), inner_(inner), online_(online), slipLoadN_(slipLoadN), d_(m),
-        slip_(m.contacts.size(), 0.0), peak_(m.contacts.size(), 0.0), anchor_(m.contacts.size(), Vec3::Zero()),
-        loaded_(m.contacts.size(), false) {}
+  MotionMetrics(const Model& m, Cosim& cs, WholeBodyLayer& inner, const OnlineLayer* online, double slipLoadN,
+                double metricsStart, double landingWindow)
+      : m_(m), cs_(cs), inner_(inner), online_(online), slipLoadN_(slipLoadN), metricsStart_(metricsStart),
+        landingWindow_(landingWindow), d_(m), slip_(m.contacts.size(), 0.0), peak_(m.contacts.size(), 0.0),
+        fzSum_(m.contacts.size(), 0.0), anchor_(m.contacts.size(), Vec3::Zero()), loaded_(m.contacts.size(), false),
+        planned_(m.contacts.size(), true), madeAt_(m.contacts.size(), -INFINITY) {}
 
   void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& seen,
               std::vector<dmc_fw_command>& commands) override {
@@ -241,6 +227,9 @@ class MotionMetrics : public WholeBodyLayer {
     forwardKinematics(m_, d_, q_);
     updateFramePlacements(m_, d_);
     const auto& truth = p.contacts();
+    for (std::size_t k = 0; k < m_.contacts.size() && k < truth.size(); ++k) fzSum_[k] += truth[k].force.z();
+    ++samples_;
+    if (online_) estimationErrors(t);
     for (std::size_t k = 0; k < m_.contacts.size() && k < truth.size(); ++k) {
       const double f = truth[k].force.norm();
       peak_[k] = std::max(peak_[k], f);
@@ -280,22 +269,104 @@ class MotionMetrics : public WholeBodyLayer {
     r.torqueLimitedFraction = frames_ ? static_cast<double>(limitedFrames_) / frames_ : 0.0;
     r.velocityRatioMax = velocityRatioMax_;
     r.effort = frames_ ? effortSum_ / frames_ : 0.0;
+    r.estimationThighFzRms = estimation_.value();
+    r.landingThighFzRms = landing_.value();
+    r.landingSamples = landing_.n;
+    r.zmpTrackingRms = zmp_.value();
+    r.meanFz.clear();
+    for (std::size_t c = 0; c < fzSum_.size(); ++c)
+      r.meanFz.emplace_back(m_.contacts[c].name, fzSum_[c] / static_cast<double>(std::max(1L, samples_)));
   }
 
  private:
+  /// The online system's estimated normal forces against the truth, and its ZMP tracking (FK of the true
+  /// state is in d_).
+  void estimationErrors(double t) {
+    const OnlineSystemLog& L = online_->system().log();
+    const auto& truth = cs_.plant().contacts();
+    for (std::size_t k = 0; k < m_.contacts.size() && k < truth.size(); ++k) {
+      const bool inContact = online_->plan().contacts[k].inContact;
+      if (inContact && !planned_[k]) madeAt_[k] = t;
+      planned_[k] = inContact;
+      if (t < metricsStart_ || m_.contacts[k].sensed() || !inContact) continue;
+      const Mat3& R = d_.oMf[m_.contacts[k].frame].R;  // the true normal: contact frame z
+      const double e = L.measured[k][2] - (R.transpose() * truth[k].force).z();
+      estimation_.add(e);
+      if (t - madeAt_[k] <= landingWindow_) landing_.add(e);
+    }
+    if (L.zmpValid && t >= metricsStart_) zmp_.addSquared((L.zmpMeas - L.zmpModified).head<2>().squaredNorm());
+  }
+
   const Model& m_;
   Cosim& cs_;
   WholeBodyLayer& inner_;
   const OnlineLayer* online_;
-  double slipLoadN_;
+  double slipLoadN_, metricsStart_, landingWindow_;
   Data d_;
-  std::vector<double> slip_, peak_;
+  std::vector<double> slip_, peak_, fzSum_;
   std::vector<Vec3> anchor_;
-  std::vector<bool> loaded_;
+  std::vector<bool> loaded_, planned_;
+  std::vector<double> madeAt_;  ///< s: the last planned make of each contact
+  Rms estimation_, landing_, zmp_;
+  long samples_ = 0;
   VecX q_, v_;
   long frames_ = 0, limitedFrames_ = 0;
   double velocityRatioMax_ = 0.0, effortSum_ = 0.0;
 };
+
+/// What summary.json needs beside the RunSummary.
+struct SummaryExtras {
+  const Model& model;
+  const Scenario& scenario;
+  const std::vector<double>* peakFz;  ///< per force sensor, runs with pendulums
+  const std::vector<double>* peakF;
+  bool online;
+  const PlanTrajectory* plan;  ///< planned runs
+  const PlanReport* planReport;
+};
+
+/// The run folder's summary.json (every string through the one JSON writer: names are escaped).
+void writeSummaryJson(const std::string& path, const RunSummary& r, const SummaryExtras& x) {
+  using config::jsonNumber;
+  using config::jsonString;
+  std::ofstream js(path);
+  js << "{\n  \"real_time_factor\": " << jsonNumber(r.realTimeFactor) << ",\n  \"duration_s\": " << jsonNumber(r.duration)
+     << ",\n  \"fell\": " << (r.fell ? "true" : "false") << ",\n  \"seed\": " << x.scenario.seed
+     << ",\n  \"robot\": {\"name\": " << jsonString(x.model.name) << ", \"mass_kg\": " << jsonNumber(x.model.totalMass())
+     << "},\n  \"frames_rejected\": " << r.framesRejected << ",\n  \"firmware_faults\": " << r.faults
+     << ",\n  \"faulted_joints\": {";
+  for (std::size_t j = 0; j < r.faultedJoints.size(); ++j)
+    js << (j ? ", " : "") << jsonString(r.faultedJoints[j].first) << ": " << r.faultedJoints[j].second;
+  js << "},\n  \"contacts\": {";
+  for (std::size_t c = 0; c < r.meanFz.size(); ++c)
+    js << (c ? "," : "") << "\n    " << jsonString(r.meanFz[c].first) << ": {\"mean_fz_N\": " << jsonNumber(r.meanFz[c].second) << "}";
+  js << "\n  }";
+  if (x.peakFz) {
+    js << ",\n  \"force_sensors\": {";
+    for (std::size_t i = 0; i < x.peakFz->size(); ++i)
+      js << (i ? "," : "") << "\n    " << jsonString(x.model.forceSensors[i].name) << ": {\"peak_fz_N\": "
+         << jsonNumber((*x.peakFz)[i]) << ", \"peak_force_N\": " << jsonNumber((*x.peakF)[i]) << "}";
+    js << "\n  }";
+  }
+  if (x.online) {
+    js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << jsonNumber(r.estimationThighFzRms)
+       << ", \"landing_thigh_fz_rms_N\": " << jsonNumber(r.landingThighFzRms) << ", \"landing_samples\": " << r.landingSamples
+       << "},\n  \"zmp\": {\"tracking_rms_m\": " << jsonNumber(r.zmpTrackingRms) << "}";
+  }
+  js << ",\n  \"motion\": {\"hand_slip_m\": " << jsonNumber(r.handSlip) << ", \"hand_slip_contact\": " << jsonString(r.handSlipContact)
+     << ", \"peak_contact_force_N\": " << jsonNumber(r.peakContactForce) << ", \"peak_contact_force_contact\": "
+     << jsonString(r.peakContactForceContact) << ", \"torque_limited_fraction\": " << jsonNumber(r.torqueLimitedFraction)
+     << ", \"velocity_ratio_max\": " << jsonNumber(r.velocityRatioMax) << ", \"effort\": " << jsonNumber(r.effort) << "}";
+  if (x.plan) {
+    js << ",\n  \"plan\": {\"duration_s\": " << jsonNumber(x.plan->duration()) << ", \"planned_root_dy_m\": "
+       << jsonNumber(r.plannedRootDy) << ", \"achieved_root_dy_m\": " << jsonNumber(r.achievedRootDy)
+       << ", \"achieved_root_dx_m\": " << jsonNumber(r.achievedRootDx) << ", \"torque_ratio_max\": "
+       << jsonNumber(x.planReport->torqueRatioMax) << ", \"torque_ratio_joint\": " << jsonString(x.planReport->torqueRatioJoint)
+       << ", \"distribution_not_optimal_samples\": " << x.planReport->distributionNotOptimal << "}";
+  }
+  js << "\n}\n";
+  if (!js) throw std::runtime_error(path + ": cannot be written");
+}
 
 }  // namespace
 
@@ -410,14 +481,14 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
     layer = std::make_unique<PostureHold>(model, q0, s.controller);
   }
 
-  MotionMetrics metrics(model, cs, *layer, online, options.slipLoadN);
+  MotionMetrics metrics(model, cs, *layer, online, options.slipLoadN, s.metricsStart, options.landingWindow);
   std::unique_ptr<FrameLogger> logger;
   const bool files = !outDir.empty();
   if (files) {
     std::filesystem::create_directories(outDir);
     std::ofstream(outDir + "/scenario.yaml") << resolvedScenarioYaml(resolved);
     if (planned) writePlanCsv(model, trajectory, outDir + "/plan.csv", "the plan of " + s.path);
-    logger = std::make_unique<FrameLogger>(model, s.scene, cs, metrics, online, outDir + "/log.csv", s.metricsStart);
+    logger = std::make_unique<FrameLogger>(model, s.scene, cs, metrics, online, outDir + "/log.csv");
   }
   WholeBodyLayer& top = files ? static_cast<WholeBodyLayer&>(*logger) : metrics;
 
@@ -460,12 +531,6 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.realTimeFactor = wall > 0 ? r.duration / wall : 0.0;
   metrics.fill(r);
-  if (logger) {
-    r.estimationThighFzRms = logger->estimationRms();
-    r.zmpTrackingRms = logger->zmpTrackingRms();
-    const std::vector<double> fz = logger->meanFz();
-    for (std::size_t c = 0; c < fz.size(); ++c) r.meanFz.emplace_back(model.contacts[c].name, fz[c]);
-  }
   cs.plant().getState(q, v);
   r.achievedRootDx = q[0] - q0[0];
   if (planned) {
@@ -483,41 +548,9 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
   }
   if (!files) return r;
 
-  std::ofstream js(outDir + "/summary.json");
-  js.precision(9);
-  js << "{\n  \"real_time_factor\": " << r.realTimeFactor << ",\n  \"duration_s\": " << r.duration
-     << ",\n  \"fell\": " << (r.fell ? "true" : "false") << ",\n  \"seed\": " << s.seed
-     << ",\n  \"frames_rejected\": " << r.framesRejected << ",\n  \"firmware_faults\": " << r.faults
-     << ",\n  \"faulted_joints\": {";
-  for (std::size_t j = 0; j < r.faultedJoints.size(); ++j)
-    js << (j ? ", " : "") << "\"" << r.faultedJoints[j].first << "\": " << r.faultedJoints[j].second;
-  js << "},\n  \"contacts\": {";
-  for (std::size_t c = 0; c < r.meanFz.size(); ++c)
-    js << (c ? "," : "") << "\n    \"" << r.meanFz[c].first << "\": {\"mean_fz_N\": " << r.meanFz[c].second << "}";
-  js << "\n  }";
-  if (peaks) {
-    js << ",\n  \"force_sensors\": {";
-    for (std::size_t i = 0; i < peakFz.size(); ++i)
-      js << (i ? "," : "") << "\n    \"" << model.forceSensors[i].name << "\": {\"peak_fz_N\": " << peakFz[i]
-         << ", \"peak_force_N\": " << peakF[i] << "}";
-    js << "\n  }";
-  }
-  if (online) {
-    auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string("null"); };
-    js << ",\n  \"estimation\": {\"thigh_fz_rms_N\": " << num(r.estimationThighFzRms) << "},\n  \"zmp\": {\"tracking_rms_m\": "
-       << num(r.zmpTrackingRms) << "}";
-  }
-  js << ",\n  \"motion\": {\"hand_slip_m\": " << r.handSlip << ", \"hand_slip_contact\": \"" << r.handSlipContact
-     << "\", \"peak_contact_force_N\": " << r.peakContactForce << ", \"peak_contact_force_contact\": \""
-     << r.peakContactForceContact << "\", \"torque_limited_fraction\": " << r.torqueLimitedFraction
-     << ", \"velocity_ratio_max\": " << r.velocityRatioMax << ", \"effort\": " << r.effort << "}";
-  if (planned) {
-    js << ",\n  \"plan\": {\"duration_s\": " << trajectory.duration() << ", \"planned_root_dy_m\": " << r.plannedRootDy
-       << ", \"achieved_root_dy_m\": " << r.achievedRootDy << ", \"achieved_root_dx_m\": " << r.achievedRootDx
-       << ", \"torque_ratio_max\": " << planReport.torqueRatioMax << ", \"torque_ratio_joint\": \"" << planReport.torqueRatioJoint
-       << "\", \"distribution_not_optimal_samples\": " << planReport.distributionNotOptimal << "}";
-  }
-  js << "\n}\n";
+  SummaryExtras x{model, s, peaks ? &peakFz : nullptr, peaks ? &peakF : nullptr, online != nullptr,
+                  planned ? &trajectory : nullptr, &planReport};
+  writeSummaryJson(outDir + "/summary.json", r, x);
   return r;
 }
 

@@ -20,6 +20,10 @@ struct RunSummary {
   unsigned faults = 0;  ///< OR of every joint's latched faults at the end
   std::vector<std::pair<std::string, unsigned>> faultedJoints;  ///< joints with latched faults, and which
   double estimationThighFzRms = NAN;  ///< RMS of estimated - true normal force over the estimated planned contacts
+  /// The same over the landings only (RunOptions::landingWindow after each planned make of an unsensed
+  /// contact); NaN when the run has none.
+  double landingThighFzRms = NAN;
+  long landingSamples = 0;
   double zmpTrackingRms = NAN;        ///< RMS of measured - modified ZMP (horizontal), m
   double plannedRootDy = NAN, achievedRootDy = NAN;  ///< planned runs: lateral root displacement, m
   double achievedRootDx = 0.0;                        ///< m, true root x at the end minus at the start
@@ -48,6 +52,7 @@ struct RunOptions {
   PlanReport planReport;  ///< what is known of `plan` (its torque ratio)
   double slipLoadN = 20.0;  ///< N: a contact carrying more than this is loaded (slip metric)
   bool stopOnFall = false;  ///< end the run at the first frame the robot has fallen
+  double landingWindow = 0.5;  ///< s after a planned make of an unsensed contact that counts as its landing
 };
 
 /// The scenario's initial posture with its initial_joints applied (names and ranges checked: ModelError

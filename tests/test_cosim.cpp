@@ -4,8 +4,12 @@
 #include "cosim.hpp"
 #include "posture.hpp"
 #include "posture_hold.hpp"
+#include "run.hpp"
+
+#include "../src/config/json.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -180,4 +184,43 @@ TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
   RecordProperty("worst_contact_sample_error_of_rms", std::to_string(worstInstant));
   std::printf("multi-rate vs 40 kHz: trajectories %.2f %% of range (%s), contact impulses %.2f %% of RMS, "
               "2 ms samples %.2f %%\n", 100 * worstTraj, worstName.c_str(), 100 * worstForce, 100 * worstInstant);
+}
+
+TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {
+  // The planner's evaluations write no files; their estimation and ZMP figures must be the ones a logged
+  // run reports (they used to be NaN without a log).
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_push.yaml"));
+  s.duration = 1.5;
+  s.metricsStart = 0.5;
+  const std::string dir = test::scratchDir("metrics_with_and_without_log");
+  const sim::RunSummary logged = sim::runScenario(s, dir, false);
+  const sim::RunSummary bare = sim::runScenario(s, sim::RunOptions{});
+  ASSERT_TRUE(std::isfinite(logged.estimationThighFzRms));
+  ASSERT_TRUE(std::isfinite(logged.zmpTrackingRms));
+  EXPECT_EQ(bare.estimationThighFzRms, logged.estimationThighFzRms);
+  EXPECT_EQ(bare.zmpTrackingRms, logged.zmpTrackingRms);
+  EXPECT_EQ(bare.landingSamples, logged.landingSamples);
+  ASSERT_EQ(bare.meanFz.size(), logged.meanFz.size());
+  ASSERT_FALSE(bare.meanFz.empty());
+  for (std::size_t c = 0; c < bare.meanFz.size(); ++c) {
+    EXPECT_EQ(bare.meanFz[c].first, logged.meanFz[c].first);
+    EXPECT_EQ(bare.meanFz[c].second, logged.meanFz[c].second) << bare.meanFz[c].first;
+  }
+  // A static sitting run has no landing: the landing figure is null, not zero.
+  EXPECT_EQ(logged.landingSamples, 0);
+  EXPECT_TRUE(std::isnan(logged.landingThighFzRms));
+  const std::string js = test::readAll(dir + "/summary.json");
+  for (const char* key : {"\"robot\": {\"name\": \"dmc_jaxon\", \"mass_kg\": ", "\"thigh_fz_rms_N\": ",
+                          "\"landing_thigh_fz_rms_N\": null", "\"tracking_rms_m\": "})
+    EXPECT_NE(js.find(key), std::string::npos) << key;
+}
+
+TEST(Json, StringsAreEscapedAndNonFiniteNumbersAreNull) {
+  // The one JSON writer of summary.json, best.json and dmc-model's reports: a contact or joint name with a
+  // quote, a backslash or a control character must not break the file.
+  EXPECT_EQ(config::jsonString("larm_palm"), "\"larm_palm\"");
+  EXPECT_EQ(config::jsonString("a\"b\\c\nd\x01"), "\"a\\\"b\\\\c\\u000ad\\u0001\"");
+  EXPECT_EQ(config::jsonNumber(0.125), "0.125");
+  EXPECT_EQ(config::jsonNumber(NAN), "null");
+  EXPECT_EQ(config::jsonNumber(INFINITY), "null");
 }

@@ -1,6 +1,6 @@
 // dmc-model: inspect and validate a robot description.
 //   dmc-model info FILE                         DOF, mass, links, joints, motors, sensors, contacts
-//   dmc-model check-dynamics FILE [--samples N] [--tolerance T] [--seed S]
+//   dmc-model check-dynamics FILE [--samples N] [--tolerance T] [--seed S] [--json OUT]
 //                                               M, g, ID against Simbody on N random states
 // FILE is a dmc side file (.yaml) or a URDF. Exit status: 0 ok, 1 invalid input or failed check, 2 usage.
 #include <dmc/dmc.hpp>
@@ -8,9 +8,13 @@
 
 #include "dynamics_check.hpp"
 
+#include "../src/config/json.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -28,7 +32,7 @@ const char* jointTypeName(dmc::JointType t) {
 int usage(FILE* out) {
   std::fprintf(out,
                "usage: dmc-model info FILE\n"
-               "       dmc-model check-dynamics FILE [--samples N] [--tolerance T] [--seed S]\n"
+               "       dmc-model check-dynamics FILE [--samples N] [--tolerance T] [--seed S] [--json OUT]\n"
                "FILE: a dmc robot side file (.yaml) or a URDF.\n");
   return out == stdout ? 0 : 2;
 }
@@ -84,6 +88,19 @@ void printInfo(const dmc::Model& m) {
 
 }  // namespace
 
+namespace {
+/// The check's figures for the results summary (tools/experiments/summarize.py).
+void writeDynamicsReport(const std::string& path, const std::string& robot, const dmc::sim::DynamicsCheckResult& r, double tol) {
+  using dmc::config::jsonNumber;
+  std::ofstream js(path);
+  js << "{\"robot\": " << dmc::config::jsonString(robot) << ", \"samples\": " << r.samples
+     << ", \"max_rel_error\": " << jsonNumber(r.worst()) << ", \"max_rel_error_M\": " << jsonNumber(r.massMatrix)
+     << ", \"max_rel_error_g\": " << jsonNumber(r.gravity) << ", \"max_rel_error_id\": " << jsonNumber(r.inverseDynamics)
+     << ", \"tolerance\": " << jsonNumber(tol) << "}\n";
+  if (!js) throw std::runtime_error(path + ": cannot write the dynamics report");
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc < 2) return usage(stderr);
   const std::string cmd = argv[1];
@@ -93,6 +110,7 @@ int main(int argc, char** argv) {
   int samples = 100;
   double tol = 1e-9;
   unsigned long long seed = 1;
+  std::string jsonOut;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -106,6 +124,7 @@ int main(int argc, char** argv) {
       if (a == "--samples") samples = std::stoi(value("--samples"));
       else if (a == "--tolerance") tol = std::stod(value("--tolerance"));
       else if (a == "--seed") seed = std::stoull(value("--seed"));
+      else if (a == "--json") jsonOut = value("--json");
       else {
         std::fprintf(stderr, "dmc-model: unknown option '%s'\n", a.c_str());
         return usage(stderr);
@@ -131,6 +150,7 @@ int main(int argc, char** argv) {
       std::printf("  mass matrix        %.3e\n  gravity            %.3e\n  inverse dynamics   %.3e\n", r.massMatrix,
                   r.gravity, r.inverseDynamics);
       std::printf("  largest relative error %.3e (tolerance %.1e): %s\n", r.worst(), tol, r.worst() <= tol ? "PASS" : "FAIL");
+      if (!jsonOut.empty()) writeDynamicsReport(jsonOut, file, r, tol);
       return r.worst() <= tol ? 0 : 1;
     }
     std::fprintf(stderr, "dmc-model: unknown command '%s'\n", cmd.c_str());

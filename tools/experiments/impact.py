@@ -14,6 +14,7 @@ OUT/impact.png: the normal force over time at the scenario's own release angle (
 against the drop height.
 
 Usage: impact.py DMC_COSIM SCENARIO OUT_DIR [--angles 0.3,0.4,0.5,0.6,0.7] [--sensor lhsensor] [--duration S]
+                 [--set KEY=VALUE ...]
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
@@ -45,8 +46,10 @@ def scenario_value(path, key):
 
 
 
-def run(cosim, scenario, out_dir, angle, mode, duration):
+def run(cosim, scenario, out_dir, angle, mode, duration, edits):
     cmd = [cosim, scenario, "--out", out_dir, "--set", "bodies.0.release_angle=%r" % angle] + MODES[mode]
+    for e in edits:
+        cmd += ["--set", e]
     if duration:
         cmd += ["--duration", str(duration)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -62,6 +65,8 @@ def main(argv):
     ap.add_argument("--angles", default="0.3,0.4,0.5,0.6,0.7", help="release angles, rad")
     ap.add_argument("--sensor", default="lhsensor")
     ap.add_argument("--duration", type=float, default=None, help="simulated seconds per run (default: the scenario's)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario edit for every run (dmc-cosim --set), e.g. another arm posture")
     a = ap.parse_args(argv)
     angles = [float(x) for x in a.angles.split(",") if x]
     if not angles:
@@ -78,7 +83,7 @@ def main(argv):
         h = length * (1 - math.cos(angle))
         row = {"release_angle_rad": angle, "drop_height_m": h, "strike_speed_mps": math.sqrt(2 * 9.80665 * h)}
         for mode in MODES:
-            s = run(a.cosim, a.scenario, os.path.join(a.out, "angle_%.3f" % angle, mode), angle, mode, a.duration)
+            s = run(a.cosim, a.scenario, os.path.join(a.out, "angle_%.3f" % angle, mode), angle, mode, a.duration, a.set)
             row[mode + "_peak_N"] = s["force_sensors"][a.sensor]["peak_fz_N"]
             row[mode + "_fell"] = s["fell"]
         c = row["compliance_peak_N"]
@@ -93,6 +98,7 @@ def main(argv):
     nominal_row = min(heights, key=lambda r: abs(r["release_angle_rad"] - (nominal if nominal is not None else angles[0])))
     result = {
         "sensor": a.sensor,
+        "edits": a.set,
         "heights": heights,
         "nominal_release_angle_rad": nominal_row["release_angle_rad"],
         "peak_compliance_N": nominal_row["compliance_peak_N"],

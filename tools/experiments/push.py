@@ -7,9 +7,9 @@ the figures of merit to push.json in the same folder:
     and the simulator's true ZMP;
   * vertical force at the back of the left thigh: planned, modified (distributed), estimated, true;
   * vertical force at the left hand: planned, modified (distributed), measured (F/T sensor), true;
-  * settling time of the measured ZMP after each push: from the end of the push until it (smoothed over
-    50 ms) stays within max(5 mm, 10 % of the excursion) of its final value (the mean over the last 0.5 s
-    before the next push or the end).
+  * settling time after each push: from the end of the push until the measured ZMP (smoothed over 50 ms)
+    is within 5 mm (horizontal distance) of the modified ZMP and stays there until the next push or the end
+    (and it must be there for the last 0.5 s of that interval, or the push did not settle: null).
 
 Usage: push.py RUN_DIR [--thigh lleg_thigh_back] [--hand larm_palm]
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
@@ -53,27 +53,26 @@ def smooth(x, n):
     return out
 
 
-def settling_time(t, x, t_from, t_to):
-    """Time after t_from until x stays within the band around its final value (mean of the last 0.5 s)."""
-    x = smooth(x, 25)  # 50 ms at 500 Hz
+SETTLING_BAND_M = 0.005  # the measured ZMP within 5 mm of the modified one (smoothed over 50 ms)
+
+
+def settling_time(t, err, t_from, t_to):
+    """Time after t_from until the ZMP tracking error err (measured - modified, horizontal distance, m),
+    smoothed over 50 ms, is within SETTLING_BAND_M and stays there until t_to; None if it is still out in
+    the last 0.5 s before t_to (not settled before the next push or the end)."""
+    e = smooth(err, 25)  # 50 ms at 500 Hz
     t_to -= 0.05  # the smoothing window must not reach into the next push
-    idx = [i for i, ti in enumerate(t) if t_from <= ti < t_to and not math.isnan(x[i])]
+    idx = [i for i, ti in enumerate(t) if t_from <= ti < t_to and not math.isnan(e[i])]
     if len(idx) < 10:
         return None
-    tail = [x[i] for i in idx if t[i] >= t_to - 0.5]
-    if not tail:
-        return None
-    final = sum(tail) / len(tail)
-    excursion = max(abs(x[i] - final) for i in idx)
-    band = max(0.005, 0.1 * excursion)
     last_out = None
     for i in idx:
-        if abs(x[i] - final) > band:
+        if e[i] > SETTLING_BAND_M:
             last_out = t[i]
     if last_out is None:
         return 0.0
     if last_out >= t_to - 0.5:
-        return None  # not settled before the next push / the end
+        return None
     return last_out - t_from
 
 
@@ -84,7 +83,7 @@ def main(argv):
     ap.add_argument("--hand", default="larm_palm")
     a = ap.parse_args(argv)
     log = read_log(os.path.join(a.run_dir, "log.csv"))
-    need = ["zmp_ref_x_m", "zmp_mod_x_m", "zmp_meas_x_m", "zmp_x_true_m",
+    need = ["zmp_ref_x_m", "zmp_mod_x_m", "zmp_meas_x_m", "zmp_mod_y_m", "zmp_meas_y_m", "zmp_x_true_m",
             a.thigh + "_fz_plan_N", a.thigh + "_fz_com_N", a.thigh + "_fz_est_N", a.thigh + "_fz_true_N",
             a.hand + "_fz_plan_N", a.hand + "_fz_com_N", a.hand + "_fz_est_N", a.hand + "_fz_true_N"]
     missing = [c for c in need if c not in log]
@@ -94,9 +93,12 @@ def main(argv):
     pushes = [p for p in read_pushes(a.run_dir) if p["start"] < t[-1]]  # a shortened run may end before some
     ends = [p["start"] + p["duration"] for p in pushes]
     nexts = [p["start"] for p in pushes[1:]] + [t[-1]]
-    settle = [settling_time(t, log["zmp_meas_x_m"], e, n) for e, n in zip(ends, nexts)]
+    err = [math.hypot(mx - dx, my - dy) for mx, dx, my, dy in
+           zip(log["zmp_meas_x_m"], log["zmp_mod_x_m"], log["zmp_meas_y_m"], log["zmp_mod_y_m"])]
+    settle = [settling_time(t, err, e, n) for e, n in zip(ends, nexts)]
     impulses = [math.hypot(*p["force"]) * p["duration"] for p in pushes]
-    result = {"pushes": [{"start_s": p["start"], "impulse_Ns": i, "settling_time_s": s}
+    result = {"settling_band_m": SETTLING_BAND_M,
+              "pushes": [{"start_s": p["start"], "impulse_Ns": i, "settling_time_s": s, "settling_band_m": SETTLING_BAND_M}
                          for p, i, s in zip(pushes, impulses, settle)]}
     with open(os.path.join(a.run_dir, "push.json"), "w") as f:
         json.dump(result, f, indent=2)

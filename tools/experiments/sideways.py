@@ -129,7 +129,9 @@ def main(argv):
         row = {"case": name, "what": label, "friction_scale": scale, "contact_timing_offset_s": offset,
                "planned_m": -p["planned_root_dy_m"], "achieved_m": -p["achieved_root_dy_m"],
                "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"],
-               "thigh_fz_rms_N": s["estimation"]["thigh_fz_rms_N"]}
+               "thigh_fz_rms_N": s["estimation"]["thigh_fz_rms_N"],
+               # the estimation error while the thighs land (0.5 s after each planned make; dmc-cosim)
+               "landing_thigh_fz_rms_N": s["estimation"]["landing_thigh_fz_rms_N"]}
         row["achieved_pct"] = 100 * row["achieved_m"] / row["planned_m"] if row["planned_m"] else None
         rows.append(row)
         print("%-22s planned %.3f m, achieved %.3f m (%.0f %%), x drift %+.3f m, %s" %

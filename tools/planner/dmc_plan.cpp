@@ -6,6 +6,7 @@
 // journal makes the result independent of how the batch is shared out.
 #include "planning.hpp"
 
+#include "../../src/config/json.hpp"
 #include "../../src/config/yaml_reader.hpp"
 
 // The C API only (Open MPI would otherwise pull in its deprecated C++ bindings).
@@ -82,26 +83,8 @@ void parallelFor(const std::vector<std::size_t>& items, unsigned workers, F&& fn
   if (error) std::rethrow_exception(error);
 }
 
-std::string json(const std::string& v) {
-  std::string o = "\"";
-  for (const char c : v) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else o += c;
-  }
-  return o + "\"";
-}
-
-std::string jsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream ss;
-  ss.precision(9);
-  ss << v;
-  return ss.str();
-}
+using dmc::config::jsonNumber;
+std::string json(const std::string& v) { return dmc::config::jsonString(v); }
 
 /// FNV-1a of a file's bytes: resuming checks that the search's inputs are the ones it started with.
 std::string fingerprint(const std::string& path) {
