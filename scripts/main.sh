@@ -1,49 +1,100 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the main job: validate the default robot (and the shared JAXON when present)
-# against Simbody, then run the default co-simulation (sitting on a table for 10 s, firmware in the loop)
-# into results/sitting/ (log.csv, scenario.yaml, summary.json), and the torque-controlled sitting and push
-# scenarios under the online system into results/sitting_torque/ and results/sitting_push/; experiment A's
-# figure (results/sitting_push/push.png), push sweep (results/push_sweep/), experiment B's impact runs and
-# figure (results/impact/), experiment C's sideways shuffle in five conditions (results/sideways/), the
-# planner's search for that shuffle (results/plan/sideways/) and C on its plan (results/sideways_planned/),
-# and results/summary.{md,json}.
+# Sets up, builds and runs the main job, then checks every figure against its target:
+#  1. measurements: the robots' dynamics against Simbody (results/dynamics/), the firmware's cost on
+#     Cortex-M4 (results/firmware/: instructions per joint tick and their profile, sizes, bit-exactness)
+#     and a bounded fuzz run, the benchmarks (results/bench/: dynamics, the 500 Hz online step, the
+#     co-simulation's real-time factor) and the co-simulation's multi-rate convergence (results/cosim/);
+#  2. runs: the default co-simulation (10 s sitting, firmware in the loop) into results/sitting/, the
+#     torque-controlled sitting and push scenarios (results/sitting_torque/, results/sitting_push/);
+#  3. the paper's experiments: A (figure, settling, the largest survived push: results/push_sweep/), B
+#     (impact at five heights in both arm postures: results/impact/, results/impact_front/), C (the
+#     sideways shuffle in five conditions: results/sideways/), the planner's search for it
+#     (results/plan/sideways/) and C on its plan (results/sideways_planned/);
+#  4. results/summary.{md,json}, the committed snapshot docs/measured/summary.json and the README's
+#     measured tables regenerated from it (git diff shows what changed), and the target check
+#     (tools/experiments/targets.yaml): the table is printed and the job exits 1 if any target is missed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$(date +%s)
 bash scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
+py=/usr/bin/python3
+res=results
+mkdir -p "$res/dynamics" "$res/firmware" "$res/bench" "$res/cosim"
+
 tool=build/release/tools/dmc-model
 robots=(robots/dmc_jaxon/robot.yaml)
 [ -f ../shared/models/jaxon/jaxon_jvrc.urdf ] && robots+=(robots/jaxon_jvrc/robot.yaml)
 for r in "${robots[@]}"; do
   echo "== $r"
   "$tool" info "$r"
-  "$tool" check-dynamics "$r" --samples 1000
+  "$tool" check-dynamics "$r" --samples 1000 --json "$res/dynamics/$(basename "$(dirname "$r")").json"
 done
+
+echo "== firmware: Cortex-M4 cost (qemu instruction count), sizes, bit-exactness; a 20 s fuzz run"
+cmake --build --preset release --target fw_insn_count | grep -E 'bit-exact|steady|insn_per_joint_tick|profile|sizes|flash'
+cp build/release/firmware/target_insn_count/fw_cost.json "$res/firmware/fw_cost.json"
+bash firmware/tests/run_fuzz.sh clang firmware "$res/firmware/fuzz" 20 | tail -n 1
+cp "$res/firmware/fuzz/fuzz.json" "$res/firmware/fuzz.json"
+
+echo "== benchmarks (medians of 5 repetitions)"
+bench_json() { # bench_json BINARY OUT [args...]
+  local bin=$1 out=$2
+  shift 2
+  "$bin" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_out="$out" \
+    --benchmark_out_format=json "$@"
+}
+bench_json build/release/bench/dmc_bench_dynamics "$res/bench/dynamics.json"
+bench_json build/release/bench/dmc_bench_online "$res/bench/online.json"
+bench_json build/release/bench/dmc_bench_cosim "$res/bench/cosim.json"
+
+echo "== co-simulation: multi-rate mechanics against the all-40 kHz reference"
+build/release/tests/dmc_simbody_tests --gtest_filter='Cosim.MultiRateMechanicsConvergesToTheAll40kHzReference' \
+  --gtest_output="json:$res/cosim/convergence_gtest.json"
+"$py" tools/experiments/convergence.py "$res/cosim/convergence_gtest.json" "$res/cosim/convergence.json"
+
 echo "== default co-simulation"
-build/release/sim/dmc-cosim scenarios/sitting.yaml --out results/sitting
-cat results/sitting/summary.json
+build/release/sim/dmc-cosim scenarios/sitting.yaml --out "$res/sitting"
+cat "$res/sitting/summary.json"
 for s in sitting_torque sitting_push; do
   echo "== $s: CURRENT_TORQUE joints under the online system"
-  build/release/sim/dmc-cosim "scenarios/$s.yaml" --out "results/$s"
-  cat "results/$s/summary.json"
+  build/release/sim/dmc-cosim "scenarios/$s.yaml" --out "$res/$s"
+  cat "$res/$s/summary.json"
 done
 echo "== experiment A (paper Fig. 5): figure, settling times, largest survived push"
-/usr/bin/python3 tools/experiments/push.py results/sitting_push
-/usr/bin/python3 tools/experiments/push_sweep.py build/release/sim/dmc-cosim scenarios/sitting_push.yaml results/push_sweep
+"$py" tools/experiments/push.py "$res/sitting_push"
+"$py" tools/experiments/push_sweep.py build/release/sim/dmc-cosim scenarios/sitting_push.yaml "$res/push_sweep"
 echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque control, five release heights"
-/usr/bin/python3 tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml results/impact
+"$py" tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml "$res/impact"
+# The other arm posture: the struck forearm level in front like the other one (21.7 kg apparent mass at
+# the hand instead of 6.2): both regimes are reported, not one chosen (README, experiment B).
+"$py" tools/experiments/impact.py build/release/sim/dmc-cosim scenarios/impact.yaml "$res/impact_front" \
+  --set "initial_joints={LARM_JOINT1: -0.6, LARM_JOINT4: -0.9708, LARM_JOINT7: 0.0, RARM_JOINT1: -0.6, RARM_JOINT4: -0.9708, RARM_JOINT7: 0.0}"
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
-/usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways
-echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~27 min on 2 cores)"
-if [ -f results/plan/sideways/journal.txt ]; then  # an earlier (or interrupted) search: continue it
-  build/release/tools/dmc-plan --resume results/plan/sideways
+"$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways"
+echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~20 min on 2 cores)"
+if [ -f "$res/plan/sideways/journal.txt" ]; then  # an earlier (or interrupted) search: continue it
+  build/release/tools/dmc-plan --resume "$res/plan/sideways"
 else
-  build/release/tools/dmc-plan planning/sideways.yaml --out results/plan/sideways
+  build/release/tools/dmc-plan planning/sideways.yaml --out "$res/plan/sideways"
 fi
-/usr/bin/python3 tools/planner/methods.py convergence results/plan/sideways results/plan/sideways/convergence.png
+"$py" tools/planner/methods.py convergence "$res/plan/sideways" "$res/plan/sideways/convergence.png"
 echo "== experiment C on the planner's plan, five conditions"
-/usr/bin/python3 tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml results/sideways_planned \
-  --set "plan={file: $PWD/results/plan/sideways/plan.csv}"
-echo "== results/summary.md"
-/usr/bin/python3 tools/experiments/summarize.py results
+"$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways_planned" \
+  --set "plan={file: $PWD/$res/plan/sideways/plan.csv}"
+
+echo "== results/summary.md, the committed snapshot, the README's measured tables and its figures"
+cp "$res/sitting_push/push.png" docs/figures/push.png
+cp "$res/impact/impact.png" docs/figures/impact.png
+cp "$res/impact_front/impact.png" docs/figures/impact_front.png
+cp "$res/sideways/sideways.png" docs/figures/sideways.png
+cp "$res/sideways_planned/sideways.png" docs/figures/sideways_planned.png
+cp "$res/plan/sideways/convergence.png" docs/figures/planner_convergence.png
+echo "{\"main_wall_s\": $(($(date +%s) - start))}" >"$res/main_wall_s.json"
+"$py" tools/experiments/summarize.py "$res"
+mkdir -p docs/measured
+cp "$res/summary.json" docs/measured/summary.json
+"$py" tools/experiments/readme.py docs/measured/summary.json README.md
+echo "== targets (tools/experiments/targets.yaml)"
+"$py" tools/experiments/check_targets.py "$res"

@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm   # firmware target build and bit-exact runs
   clang libclang-rt-14-dev                                     # libFuzzer for the frame decoder
-  python3-matplotlib                                           # the experiments' figures (/usr/bin/python3)
+  python3-matplotlib python3-yaml                              # the experiments' figures and target checks (/usr/bin/python3)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -68,6 +68,20 @@ if(DMC_BUILD_SIM)
   set_tests_properties(cosim.default_short cosim.help cosim.bad_option cosim.missing_scenario PROPERTIES LABELS "cosim;cli")
 endif()
 
+# The measured figures (issue 13): every target as data, checked with negative controls (a lowered budget, a
+# raised bound, a missing figure, bad targets files); the README's tables against the committed snapshot
+# docs/measured/summary.json (readme.py --check, and a README with one figure changed must fail); summarize.py
+# on a fake results folder. Debian's python3 with PyYAML; scratch folders in the build tree.
+set(dmc_figures_test /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/experiments/test_targets.py)
+add_test(NAME targets.negative_control
+         COMMAND ${dmc_figures_test} --work ${CMAKE_CURRENT_BINARY_DIR}/targets_check TargetsTest)
+add_test(NAME readme.figures_match_snapshot
+         COMMAND ${dmc_figures_test} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_check ReadmeTest)
+add_test(NAME figures.summarize_fake_results
+         COMMAND ${dmc_figures_test} --work ${CMAKE_CURRENT_BINARY_DIR}/summarize_check SummarizeTest)
+set_tests_properties(targets.negative_control readme.figures_match_snapshot figures.summarize_fake_results
+                     PROPERTIES LABELS "figures;python" TIMEOUT 120)
+
 # Install the package into a scratch prefix and build a small consumer against find_package(dmc).
 add_test(NAME package.consumer
          COMMAND ${CMAKE_COMMAND} -DDMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer

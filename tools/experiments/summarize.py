@@ -1,106 +1,580 @@
 #!/usr/bin/env python3
-"""Collects the experiments' figures of merit into RESULTS/summary.json and RESULTS/summary.md, each next to
-the paper's value. Keys are fixed so that results compare over time; an experiment not run yet gives null.
+"""Collects every measured figure the README states into RESULTS/summary.json (and a readable
+RESULTS/summary.md), each next to the paper's value where the paper has one.
+
+summary.json is flat: {key: {"dmc": value, "paper": p, "unit": u, "what": "..."}}, value a number, a
+boolean, a string or null; tables are flat keys too (`sideways.nominal.achieved_pct`,
+`impact.side.height.2.torque_peak_N`). It is the one home of the figures: tools/experiments/targets.yaml
+bounds them (check_targets.py) and tools/experiments/readme.py writes the README's measured tables from it.
+A source file that is absent leaves its keys null, so a partial results folder still summarizes; a source
+that is present but lacks a field its writer promises is an error naming the file and the field.
 
 Usage: summarize.py RESULTS_DIR
-Reads RESULTS/sitting_push/{summary.json,push.json}, RESULTS/push_sweep/sweep.json and
-RESULTS/impact/impact.json, RESULTS/sideways/sideways.json, RESULTS/plan/sideways/best.json and
-RESULTS/sideways_planned/sideways.json (C on the planner's plan) when present.
+
+Sources under RESULTS_DIR (each optional):
+  sitting/, sitting_torque/, sitting_push/summary.json   dmc-cosim runs (robot, falls, estimation, ZMP)
+  sitting_push/push.json, push_sweep/sweep.json          experiment A (push.py, push_sweep.py)
+  impact/impact.json, impact_front/impact.json           experiment B, arm out to the side / forearm in front
+  sideways/sideways.json, sideways_planned/sideways.json experiment C, hand-made motion / the planner's plan
+  plan/sideways/{best.json,journal.txt,planning.yaml}    the planner's search (dmc-plan)
+  firmware/fw_cost.json                                  Cortex-M cost (firmware/target/check_target.sh)
+  firmware/fuzz.json                                     the frame fuzzer's run (firmware/tests/run_fuzz.sh)
+  dynamics/<robot>.json                                  dmc-model check-dynamics against Simbody
+  bench/{dynamics,online,cosim}.json                     google-benchmark JSON (median of the repetitions)
+  cosim/convergence.json                                 the co-simulation against an all-40 kHz run
+  ci_wall_s.json                                         the clean-clone CI wall time (scripts/ci_time.sh)
+  main_wall_s.json                                       the main job's wall time (scripts/main.sh)
 """
 import json
+import math
 import os
+import re
 import sys
 
-# (key, paper value, unit, what)
-ROWS = [
-    ("push.settling_time_s", 4.0, "s", "A: settling time of the measured ZMP after the first push (paper: about 4 s)"),
-    ("push.max_impulse_Ns", None, "N s", "A: largest push impulse survived (0.2 s push on the chest; not in the paper)"),
-    ("estimation.thigh_fz_rms_N", None, "N", "A: estimated vs true normal force at the thighs, RMS from the first push on"),
-    ("zmp.tracking_rms_m", None, "m", "A: measured vs modified ZMP, RMS from the first push on"),
-    ("impact.peak_compliance_N", 350.0, "N", "B: peak hand force, stiff joints + compliance control (nominal height)"),
-    ("impact.peak_torque_N", 300.0, "N", "B: peak hand force, current-based torque control (nominal height)"),
-    ("impact.reduction_pct", 14.0, "%", "B: reduction of the peak by torque control, mean over the release heights"),
-    ("impact.reduction_with_friction_comp_pct", None, "%",
-     "B: the same with the firmware's gear-friction compensation (the paper's next step)"),
-    ("sideways.planned_m", 0.10, "m", "C: planned sideways distance (paper: 10 cm in simulation)"),
-    ("sideways.achieved_m", 0.025, "m", "C: achieved distance at the planning friction (paper: 2.5 cm on the real robot)"),
-    ("planner.search_wall_s", None, "s", "planner: wall time of the search (issue 7: within 30 min on 2 cores)"),
-    ("planner.planned_m", 0.10, "m", "C on the planner's plan: planned sideways distance (issue 7: >= 10 cm)"),
-    ("planner.achieved_m", None, "m", "C on the planner's plan, dmc-cosim at the planning friction"),
-    ("planner.achieved_pct", None, "%", "C on the planner's plan: achieved / planned (issue 7: >= 90 %)"),
-]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sideways import CASES as SIDEWAYS_CASES  # noqa: E402  (C's conditions, in Table I's order)
+
+G = 9.81  # m/s^2: the README states estimation errors in % of the body weight, mass_kg * G
+ROBOTS = {"dmc_jaxon": "dmc_jaxon", "jaxon_jvrc": "jaxon"}  # summary name -> bench_dynamics' model name
+FIRMWARE_MODES = ["current_torque_fc", "current_torque", "position_fc", "position", "damp", "off"]
 
 
-def load(path):
+def fail(msg):
+    sys.exit("summarize.py: error: " + msg)
+
+
+class Summary:
+    """The flat summary, in the order the keys were put."""
+
+    def __init__(self):
+        self.rows = {}
+
+    def put(self, key, value, unit, what, paper=None):
+        if key in self.rows:
+            fail("key %s is written twice (a bug in summarize.py)" % key)
+        if isinstance(value, float) and not math.isfinite(value):
+            value = None  # JSON has no NaN; a non-finite figure was not measured
+        self.rows[key] = {"dmc": value, "paper": paper, "unit": unit, "what": what}
+
+    def value(self, key):
+        return self.rows[key]["dmc"]
+
+
+class Source:
+    """One JSON results file. Absent: every field is None. Present: a missing field is an error."""
+
+    def __init__(self, res, rel):
+        self.path = os.path.join(res, rel)
+        try:
+            with open(self.path) as f:
+                self.data = json.load(f)
+        except FileNotFoundError:
+            self.data = None
+        except ValueError as e:
+            fail("%s: not valid JSON (%s)" % (self.path, e))
+
+    def __bool__(self):
+        return self.data is not None
+
+    def get(self, *path, optional=False):
+        """The field at path (names and list indices); optional fields may be missing (then None)."""
+        if self.data is None:
+            return None
+        node = self.data
+        for part in path:
+            ok = (isinstance(node, dict) and part in node) or \
+                 (isinstance(node, list) and isinstance(part, int) and part < len(node))
+            if not ok:
+                if optional:
+                    return None
+                fail("%s: no field '%s'" % (self.path, ".".join(str(p) for p in path)))
+            node = node[part]
+        return node
+
+
+def pct_of_weight(force_N, weight_N):
+    return None if force_N is None or not weight_N else 100.0 * force_N / weight_N
+
+
+def body_weight(run):
+    """The robot's weight in N from a run's summary.json ("robot": {"mass_kg": ...}), None without it."""
+    mass = run.get("robot", "mass_kg", optional=True)
+    return None if mass is None else mass * G
+
+
+def min_or_none(values):
+    return min(values) if values and None not in values else None
+
+
+# --- the runs and the robot -------------------------------------------------------------------------------
+
+def runs(s, res):
+    found = [r for r in (Source(res, d + "/summary.json") for d in ("sitting_push", "sitting_torque", "sitting")) if r]
+    robot = next((r for r in found if r.get("robot", optional=True)), None)
+    s.put("robot.name", robot.get("robot", "name") if robot else None, "", "the robot of the runs")
+    s.put("robot.mass_kg", robot.get("robot", "mass_kg") if robot else None, "kg",
+          "its mass (the body weight behind every '%% of the body weight' is mass * %.2f m/s^2)" % G)
+    what = {"sitting": "the default co-simulation (sitting, 33 joints in POSITION, firmware in the loop)",
+            "sitting_torque": "sitting in CURRENT_TORQUE under the online system (sitting_torque.yaml)",
+            "sitting_push": "experiment A's run, pushed twice (sitting_push.yaml)"}
+    for name in ("sitting", "sitting_torque", "sitting_push"):
+        run = Source(res, name + "/summary.json")
+        s.put(name + ".duration_s", run.get("duration_s"), "s", what[name] + ": simulated time")
+        s.put(name + ".fell", run.get("fell"), "", what[name] + ": the robot fell")
+        s.put(name + ".frames_rejected", run.get("frames_rejected"), "", what[name] + ": frames the firmware rejected")
+        s.put(name + ".firmware_faults", run.get("firmware_faults"), "", what[name] + ": firmware fault bits, all joints")
+
+
+# --- firmware, dynamics, benchmarks -------------------------------------------------------------------------
+
+def firmware(s, res):
+    fw = Source(res, "firmware/fw_cost.json")
+    s.put("firmware.insn_worst_steady", fw.get("insn_worst_steady"), "instructions",
+          "Cortex-M4 instructions per joint per tick, worst steady mode (tick + 500 Hz frame decoding, CRC, validation)")
+    s.put("firmware.insn_worst_steady_mode", fw.get("insn_worst_steady_mode"), "", "that worst steady mode")
+    modes = fw.get("insn_per_joint_tick") or {}
+    for m in FIRMWARE_MODES + [m for m in modes if m not in FIRMWARE_MODES]:
+        s.put("firmware.insn." + m, modes.get(m), "instructions", "instructions per joint per tick, steady " + m)
+    s.put("firmware.insn_scenario_avg", fw.get("insn_scenario_avg"), "instructions",
+          "instructions per joint per tick, randomized scenario average (tick code only)")
+    s.put("firmware.flash_bytes", fw.get("flash_bytes"), "B", "controller flash (joint_controller.o + protocol.o text)")
+    s.put("firmware.static_ram_bytes", fw.get("static_ram_bytes"), "B", "controller static data (.data + .bss)")
+    s.put("firmware.state_bytes", fw.get("state_bytes"), "B", "RAM per joint (dmc_fw_state), on the target")
+    s.put("firmware.config_bytes", fw.get("config_bytes"), "B", "configuration per joint (dmc_fw_config), on the target")
+    s.put("firmware.tick_stack_bytes", fw.get("tick_stack_bytes"), "B", "dmc_fw_tick stack (gcc -fstack-usage)")
+    s.put("firmware.bit_exact", fw.get("bit_exact"), "", "host, M3 and M4 outputs identical on the vector run")
+    s.put("firmware.bit_exact_lines", fw.get("bit_exact_lines"), "lines", "output lines compared")
+    for stage, n in (fw.get("profile") or {}).items():  # free names, largest first as insn_profile.py wrote them
+        s.put("firmware.profile." + stage, n, "instructions", "worst steady mode, instructions per tick in " + stage)
+
+
+def dynamics(s, res):
+    for robot in ROBOTS:
+        d = Source(res, "dynamics/%s.json" % robot)
+        p = "dynamics.%s." % robot
+        s.put(p + "samples", d.get("samples"), "", robot + ": random states compared with Simbody")
+        s.put(p + "max_rel_error", d.get("max_rel_error"), "", robot + ": largest relative error of M, g and ID vs Simbody")
+        for part, what in (("M", "mass matrix"), ("g", "gravity"), ("id", "inverse dynamics with external wrenches")):
+            s.put(p + "max_rel_error_" + part, d.get("max_rel_error_" + part), "", robot + ": largest relative error, " + what)
+
+
+class Bench:
+    """A google-benchmark JSON file: each benchmark's median aggregate, or its only run without repetitions."""
+
+    UNITS = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+
+    def __init__(self, res, rel):
+        src = Source(res, rel)
+        self.path, self.runs = src.path, {}
+        entries = src.get("benchmarks") or []
+        for e in entries:
+            if e.get("aggregate_name") == "median":
+                self.runs[self.base_name(e.get("run_name", e["name"]))] = e
+        for e in entries:
+            if e.get("run_type", "iteration") == "iteration":
+                self.runs.setdefault(self.base_name(e.get("run_name", e["name"])), e)
+
+    @staticmethod
+    def base_name(name):
+        """The benchmark's name without google-benchmark's option suffixes (BM_X/min_time:2.000 -> BM_X)."""
+        return re.sub(r"/(min_time|min_warmup_time|repeats|iterations|real_time|manual_time|threads):[^/]*", "", name)
+
+    def group(self, names):
+        """True when every benchmark is there, False when none is (not run); a partial group is an error."""
+        have = [n in self.runs for n in names]
+        if any(have) and not all(have):
+            fail("%s: no benchmark %s" % (self.path, ", ".join(n for n, h in zip(names, have) if not h)))
+        return all(have) and bool(names)
+
+    def time_us(self, name):
+        e = self.runs[name]
+        return e["real_time"] * self.UNITS[e["time_unit"]]
+
+    def counter(self, name, counter, optional=False):
+        e = self.runs[name]
+        if counter not in e and not optional:
+            fail("%s: benchmark %s has no counter %s" % (self.path, name, counter))
+        return e.get(counter)
+
+
+PERF = [("rnea_us", "RNEA", "RNEA"), ("crba_us", "CRBA", "CRBA (mass matrix)"), ("gravity_us", "Gravity", "generalized gravity"),
+        ("joint_jacobians_us", "JointJacobians", "all joint Jacobians"),
+        ("contact_frame_jacobians_us", "ContactFrameJacobians", "joint Jacobians + every contact and sensor frame's Jacobian"),
+        ("com_jacobian_us", "CoMAndJacobian", "centre of mass and its Jacobian"),
+        ("fk_qva_us", "ForwardKinematicsQVA", "forward kinematics with q, v, a")]
+
+
+def bench_dynamics(s, res):
+    b = Bench(res, "bench/dynamics.json")
+    for robot, model in ROBOTS.items():
+        names = {}
+        for run_name in b.runs:  # "RNEA/dmc_jaxon_nv39": the model and its nv are in the name
+            m = re.match(r"^(\w+)/(.+)_nv(\d+)$", run_name)
+            if m and m.group(2) == model:
+                names[m.group(1)] = run_name
+        ok = b.group([names.get(family, "%s/%s_nv*" % (family, model)) for _, family, _ in PERF]) if names else False
+        p = "perf.%s." % robot
+        s.put(p + "nv", b.counter(names["RNEA"], "nv") if ok else None, "", robot + ": velocity dimension nv")
+        for key, family, what in PERF:
+            s.put(p + key, b.time_us(names[family]) if ok else None, "us", robot + ": " + what + " (median)")
+        s.put(p + "contact_frames", b.counter(names["ContactFrameJacobians"], "frames") if ok else None, "",
+              robot + ": contact and sensor frames in that Jacobian benchmark")
+
+
+def bench_online(s, res):
+    b = Bench(res, "bench/online.json")
+    step, qp, est = "BM_OnlineStep", "BM_DistributionQp", "BM_Estimation"
+    ok = b.group([step, qp, est])
+    c = (lambda n, k, optional=False: b.counter(n, k, optional)) if ok else (lambda *a, **k: None)
+    s.put("online.step_p50_us", c(step, "p50_us"), "us", "the whole 500 Hz OnlineSystem::step (dmc_jaxon, 2 sensed hands, "
+          "2 estimated thighs): median step time")
+    s.put("online.step_p99_us", c(step, "p99_us"), "us", "the same, 99th percentile step time")
+    for key, what in (("state_us", "state estimate"), ("estimation_us", "contact-wrench estimation"),
+                      ("zmp_stabilizer_us", "ZMP + stabilizer"), ("distribution_us", "wrench distribution"),
+                      ("torque_us", "torque generation")):
+        s.put("online." + key, c(step, key), "us", "the step's stage: " + what + " (mean per step)")
+    s.put("online.allocations_per_step", c(step, "allocations_per_step", optional=True), "",
+          "heap allocations per step (counted in the benchmark)")
+    s.put("online.qp_us", b.time_us(qp) if ok else None, "us", "the distribution QP alone")
+    s.put("online.qp_variables", c(qp, "variables"), "", "its variables")
+    s.put("online.estimation_alone_us", b.time_us(est) if ok else None, "us", "the contact-wrench estimation alone")
+
+
+def cosim(s, res):
+    b = Bench(res, "bench/cosim.json")
+    name = "CosimStep/sitting_dmc_jaxon"
+    ok = b.group([name])
+    s.put("cosim.step_us", b.time_us(name) if ok else None, "us",
+          "co-simulation wall time per 0.5 ms mechanical step, default sitting scenario (bench/dmc_bench_cosim)")
+    s.put("cosim.real_time_factor", b.counter(name, "real_time_factor") if ok else None, "",
+          "simulated seconds per wall second, one core")
+    conv = Source(res, "cosim/convergence.json")
+    s.put("cosim.trajectory_max_pct", conv.get("trajectory_max_pct"), "%",
+          "against an all-40 kHz run: largest trajectory deviation, % of the signal's range")
+    s.put("cosim.impulse_max_pct", conv.get("impulse_max_pct"), "%", "the same for 10 ms contact impulses")
+    s.put("cosim.sample_max_pct", conv.get("sample_max_pct"), "%", "the same for single 2 ms samples")
+
+
+# --- the experiments ----------------------------------------------------------------------------------------
+
+def estimation(s, res):
+    static, pushed = Source(res, "sitting_torque/summary.json"), Source(res, "sitting_push/summary.json")
+    f_static = static.get("estimation", "thigh_fz_rms_N")
+    f_push = pushed.get("estimation", "thigh_fz_rms_N")
+    s.put("estimation.static_thigh_fz_rms_N", f_static, "N",
+          "estimated vs true normal force at the thighs, RMS, sitting still (sitting_torque.yaml)")
+    s.put("estimation.static_thigh_fz_rms_pct_bw", pct_of_weight(f_static, body_weight(static)), "% of the body weight",
+          "the same in % of the body weight")
+    s.put("estimation.thigh_fz_rms_N", f_push, "N", "A: estimated vs true normal force at the thighs, RMS from the first push on")
+    s.put("estimation.push_thigh_fz_rms_pct_bw", pct_of_weight(f_push, body_weight(pushed)), "% of the body weight",
+          "the same in % of the body weight")
+    side = Source(res, "sideways/sideways.json")
+    cases = range(len(side.get("cases") or []))
+    f_land = next((side.get("cases", i, "landing_thigh_fz_rms_N", optional=True) for i in cases
+                   if side.get("cases", i, "case") == "nominal"), None)
+    s.put("estimation.sideways_landing_thigh_fz_rms_N", f_land, "N",
+          "C (hand-made, planning friction): thigh normal force estimation error, RMS over the landing phases")
+    s.put("estimation.sideways_landing_thigh_fz_rms_pct_bw",
+          pct_of_weight(f_land, body_weight(Source(res, "sideways/nominal/summary.json"))), "% of the body weight",
+          "the same in % of the body weight")
+    s.put("zmp.static_tracking_rms_m", static.get("zmp", "tracking_rms_m"), "m", "measured vs modified ZMP, RMS, sitting still")
+    s.put("zmp.tracking_rms_m", pushed.get("zmp", "tracking_rms_m"), "m", "A: measured vs modified ZMP, RMS from the first push on")
+
+
+def push(s, res):
+    pj = Source(res, "sitting_push/push.json")
+    pushes = pj.get("pushes") or []
+    first = pj.get("pushes", 0, "settling_time_s") if pushes else None
+    s.put("push.settling_time_s", first, "s", "A: settling time of the measured ZMP after the first push (paper: about 4 s)",
+          paper=4.0)
+    for i in range(max(2, len(pushes))):  # the scenario pushes twice; a shortened run may hold fewer
+        get = (lambda *f, **o: pj.get("pushes", i, *f, **o)) if i < len(pushes) else (lambda *f, **o: None)
+        k = "push.%d." % i
+        s.put(k + "impulse_Ns", get("impulse_Ns"), "N s", "A: push %d's impulse" % (i + 1))
+        s.put(k + "settling_time_s", get("settling_time_s"), "s",
+              "A: settling time of the measured ZMP after push %d (from its end)" % (i + 1), paper=4.0)
+        s.put(k + "settling_band_m", get("settling_band_m", optional=True), "m",
+              "A: the band that settling time is measured in")
+    sweep = Source(res, "push_sweep/sweep.json")
+    best = sweep.get("max_impulse_Ns")
+    trials = range(len(sweep.get("trials") or []))
+    failed = [sweep.get("trials", i, "impulse_Ns") for i in trials if not sweep.get("trials", i, "survived")]
+    above = [x for x in failed if best is not None and x > best]
+    s.put("push.max_impulse_Ns", best, "N s", "A: largest push impulse survived (0.2 s push on the chest; not in the paper)")
+    s.put("push.max_impulse_resolution_Ns", min(above) - best if above else None, "N s",
+          "A: the bisection's resolution (smallest failed impulse above it, minus it)")
+
+
+def impact(s, res, posture, rel, where):
+    src = Source(res, rel)
+    fields = ("release_angle_rad", "drop_height_m", "compliance_peak_N", "torque_peak_N", "reduction_pct", "torque_fc_peak_N",
+              "reduction_with_friction_comp_pct")
+    heights = [{f: src.get("heights", i, f) for f in fields} for i in range(len(src.get("heights") or []))]
+    p = "impact.%s." % posture
+    nominal_angle = src.get("nominal_release_angle_rad")
+    nominal = next((h for h in heights if h["release_angle_rad"] == nominal_angle), None)
+    s.put(p + "nominal_drop_m", nominal["drop_height_m"] if nominal else None, "m", "B, %s: the scenario's drop height" % where)
+    for key, field, what, paper in (
+            ("peak_compliance_N", "peak_compliance_N", "peak hand force, stiff joints + compliance control", 350.0),
+            ("peak_torque_N", "peak_torque_N", "peak hand force, current-based torque control", 300.0),
+            ("peak_torque_fc_N", "peak_torque_fc_N", "peak hand force, torque control + friction compensation", None),
+            ("mean_reduction_pct", "mean_reduction_pct", "reduction of the peak by torque control, mean over the heights", 14.0),
+            ("mean_reduction_with_friction_comp_pct", "mean_reduction_with_friction_comp_pct",
+             "the same with the firmware's gear-friction compensation, mean", None)):
+        unit = "N" if key.endswith("_N") else "%"
+        s.put(p + key, src.get(field), unit, "B, %s: %s%s" % (where, what, " (nominal height)" if unit == "N" else ""),
+              paper=paper if posture == "side" else None)
+    s.put(p + "reduction_min_pct", min_or_none([h["reduction_pct"] for h in heights]) if heights else None, "%",
+          "B, %s: smallest reduction by torque control over the heights (> 0: lower at every height)" % where)
+    gains = [h["reduction_with_friction_comp_pct"] - h["reduction_pct"] for h in heights]
+    s.put(p + "friction_comp_gain_min_pct", min_or_none(gains) if heights else None, "%",
+          "B, %s: smallest extra reduction by friction compensation (> 0: better at every height)" % where)
+    s.put(p + "any_fall", src.get("any_fall"), "", "B, %s: a fall in any run" % where)
+    for i, h in enumerate(heights):
+        k = "%sheight.%d." % (p, i)
+        s.put(k + "drop_m", h["drop_height_m"], "m", "B, %s: drop height %d" % (where, i + 1))
+        for field, unit, what in (("compliance_peak_N", "N", "peak, compliance control"),
+                                  ("torque_peak_N", "N", "peak, torque control"),
+                                  ("reduction_pct", "%", "reduction by torque control"),
+                                  ("torque_fc_peak_N", "N", "peak, torque control + friction compensation"),
+                                  ("reduction_with_friction_comp_pct", "%", "reduction with friction compensation")):
+            s.put(k + field, h[field], unit, "B, %s, height %d: %s" % (where, i + 1, what))
+
+
+def sideways(s, res, run, rel, title):
+    src = Source(res, rel)
+    by_case = {}
+    for i in range(len(src.get("cases") or [])):
+        row = {f: src.get("cases", i, f) for f in ("case", "what", "planned_m", "achieved_m", "achieved_pct", "drift_x_m", "fell")}
+        row["landing_thigh_fz_rms_N"] = src.get("cases", i, "landing_thigh_fz_rms_N", optional=True)
+        by_case[row["case"]] = row
+    names = list(SIDEWAYS_CASES) + [c for c in by_case if c not in SIDEWAYS_CASES]
+    for name in names:
+        c = by_case.get(name, {})
+        k = "%s.%s." % (run, name)
+        label = c.get("what", SIDEWAYS_CASES[name][0] if name in SIDEWAYS_CASES else name)
+        s.put(k + "case", label, "", "C, %s: the case's name" % title)
+        for field, unit, what in (("planned_m", "m", "planned sideways distance"), ("achieved_m", "m", "achieved distance"),
+                                  ("achieved_pct", "%", "achieved / planned"), ("drift_x_m", "m", "x drift (+ forward)"),
+                                  ("fell", "", "the robot fell"),
+                                  ("landing_thigh_fz_rms_N", "N", "thigh f_z estimation error, RMS over the landings")):
+            s.put(k + field, c.get(field), unit, "C, %s, %s: %s" % (title, label, what))
+    nominal = by_case.get("nominal", {})
+    drift = nominal.get("drift_x_m")
+    s.put(run + ".nominal.drift_x_abs_m", abs(drift) if drift is not None else None, "m",
+          "C, %s, planning friction: |x drift|" % title)
+    # The bounds speak of every case: with one of the five missing they are not measured.
+    others = [by_case.get(n, {}).get("achieved_pct") for n in SIDEWAYS_CASES if n != "nominal"]
+    s.put(run + ".other_cases_achieved_min_pct", min_or_none(others), "%", "C, %s: worst achieved / planned off nominal" % title)
+    s.put(run + ".other_cases_achieved_max_pct", max(others) if None not in others else None, "%",
+          "C, %s: best achieved / planned off nominal" % title)
+    fell = [by_case.get(n, {}).get("fell") for n in SIDEWAYS_CASES]
+    s.put(run + ".any_fall", True if True in fell else (None if None in fell else False), "",
+          "C, %s: any of the five cases fell" % title)
+
+
+def read_journal(path, n, m):
+    """dmc-plan's journal: [(x, values)] in request order, n variables and m terms a record (best.json's); a
+    last line cut short is dropped as dmc-plan does."""
     try:
         with open(path) as f:
-            return json.load(f)
+            text = f.read()
     except FileNotFoundError:
         return None
+    records = []
+    lines = text.split("\n")
+    for i, line in enumerate(lines[1:-1], 2):  # line 1 is the header; the last piece has no newline
+        try:
+            x, v = line.split(";")
+            rec = ([float.fromhex(t) for t in x.split()], [float.fromhex(t) for t in v.split()])
+        except ValueError:
+            fail("%s:%d: not a journal record" % (path, i))
+        if len(rec[0]) != n or len(rec[1]) != m:
+            fail("%s:%d: %d variables and %d terms, best.json has %d and %d" % (path, i, len(rec[0]), len(rec[1]), n, m))
+        records.append(rec)
+    return records
 
 
-def take(values, data, pairs):
-    """values[key] = data[field] for each (key, field), when the file was there."""
-    if data:
-        for key, field in pairs:
-            values[key] = data[field]
+def planning_populations(path):
+    """Each search stage's population from the planning file dmc-plan copied into its folder (not in best.json)."""
+    import yaml
+    try:
+        with open(path) as f:
+            doc = yaml.safe_load(f) or {}
+    except FileNotFoundError:
+        return []
+    except yaml.YAMLError as e:
+        fail("%s: not valid YAML (%s)" % (path, e))
+    stages = doc.get("search", {}).get("stages", []) if isinstance(doc, dict) else []
+    return [st.get("population") if isinstance(st, dict) else None for st in stages]
+
+
+def planner(s, res):
+    d = "plan/sideways/"
+    best = Source(res, d + "best.json")
+    s.put("planner.search_wall_s", best.get("search_wall_s"), "s", "planner: wall time of the search (issue 7: within 30 min on 2 cores)")
+    pops = planning_populations(os.path.join(res, d, "planning.yaml")) if best else []
+    for i in range(len(best.get("stages") or [])):
+        k = "planner.stage.%d." % i
+        s.put(k + "algorithm", best.get("stages", i, "algorithm"), "", "planner: stage %d's NLopt method" % (i + 1))
+        s.put(k + "evaluations", best.get("stages", i, "evaluations"), "", "planner: stage %d's evaluation budget" % (i + 1))
+        s.put(k + "population", pops[i] if i < len(pops) else None, "", "planner: stage %d's population (planning file)" % (i + 1))
+    for key, what in (("evaluations", "evaluations in the search"), ("discarded_speculative", "speculative evaluations discarded"),
+                      ("batches", "evaluation batches"), ("workers", "worker threads"), ("processes", "processes (MPI ranks)")):
+        s.put("planner." + key, best.get(key), "", "planner: " + what)
+    s.put("planner.fitness", best.get("search_evaluation", "fitness"), "", "planner: the best candidate's fitness (search evaluation)")
+    terms = list(best.get("search_evaluation") or {})  # the journal's values, in best.json's term order
+    names = list(best.get("variables") or {})
+    journal = read_journal(os.path.join(res, d, "journal.txt"), len(names), len(terms)) if best else None
+    fall = terms.index("fall") if "fall" in terms else None
+    s.put("planner.candidates", len(journal) if journal is not None else None, "", "planner: candidates in the journal")
+    s.put("planner.candidates_fell", sum(1 for _, v in journal if v[fall] > 0) if journal is not None and fall is not None
+          else None, "", "planner: candidates that fell or faulted")
+    first = journal[0] if journal else None  # NLopt's first request is the initial point: the template's values
+    s.put("planner.template_fitness", first[1][terms.index("fitness")] if first else None, "",
+          "planner: fitness of the template (hand-made motion), the search's first evaluation")
+    for name in names:
+        s.put("planner.variables." + name, best.get("variables", name), "", "planner: the best candidate's " + name)
+    for i, name in enumerate(names):
+        s.put("planner.template." + name, first[0][i] if first else None, "", "planner: the template's " + name)
+    verified = best.get("verification", optional=True) is not None  # absent after --no-verify
+    term = lambda t: best.get("verification", t) if verified else None
+    neg = lambda x: None if x is None else -x  # the shuffle goes to -y; distances are stated positive
+    s.put("planner.verify.planned_m", neg(term("planned_dy_m")), "m", "planner: the verification's planned distance")
+    s.put("planner.verify.achieved_m", neg(term("dy_m")), "m", "planner: the verification's achieved distance")
+    s.put("planner.verify.drift_x_m", term("dx_m"), "m", "planner: the verification's x drift")
+    s.put("planner.verify.fell", term("fall") > 0 if verified else None, "", "planner: the verification fell or faulted")
+    planned = Source(res, "sideways_planned/sideways.json")
+    s.put("planner.planned_m", planned.get("planned_m"), "m", "C on the planner's plan: planned sideways distance (issue 7: >= 10 cm)",
+          paper=0.10)
+    s.put("planner.achieved_m", planned.get("achieved_m"), "m", "C on the planner's plan, dmc-cosim at the planning friction")
+    pct = 100.0 * planned.get("achieved_m") / planned.get("planned_m") if planned and planned.get("planned_m") else None
+    s.put("planner.achieved_pct", pct, "%", "C on the planner's plan: achieved / planned (issue 7: >= 90 %)")
+
+
+SNAPSHOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "measured", "summary.json")
+
+
+def ci(s, res):
+    """The clean-clone CI time is measured by scripts/ci_time.sh, not by the main job: without its file in
+    RESULTS the committed snapshot's figure is carried over, and says so."""
+    src = Source(res, "ci_wall_s.json")
+    if src:
+        s.put("ci.wall_s", src.get("ci_wall_s"), "s", "clean-clone CI wall time (scripts/ci_time.sh)")
+    else:
+        previous = None
+        if os.path.exists(SNAPSHOT):
+            with open(SNAPSHOT) as f:
+                previous = json.load(f).get("ci.wall_s", {}).get("dmc")
+        s.put("ci.wall_s", previous, "s", "clean-clone CI wall time, carried over from docs/measured/summary.json "
+              "(scripts/ci_time.sh measures it; this main job did not)")
+    s.put("main.wall_s", Source(res, "main_wall_s.json").get("main_wall_s"), "s",
+          "the main job's wall time up to the summary (scripts/main.sh)")
+
+
+def fuzz(s, res):
+    f = Source(res, "firmware/fuzz.json")
+    s.put("firmware.fuzz.seconds", f.get("seconds"), "s", "frame fuzzer (libFuzzer, ASan+UBSan): time per run")
+    s.put("firmware.fuzz.executions", f.get("executions"), "", "frame fuzzer: inputs executed in that time")
+    s.put("firmware.fuzz.seed_corpus", f.get("seed_corpus"), "", "frame fuzzer: checked-in seed inputs")
+    s.put("firmware.fuzz.final_corpus", f.get("final_corpus"), "", "frame fuzzer: corpus size at the end of the run")
+
+
+def collect(res):
+    s = Summary()
+    runs(s, res)
+    firmware(s, res)
+    fuzz(s, res)
+    dynamics(s, res)
+    bench_dynamics(s, res)
+    bench_online(s, res)
+    estimation(s, res)
+    push(s, res)
+    impact(s, res, "side", "impact/impact.json", "arm out to the side")
+    s.put("impact.peak_compliance_N", s.value("impact.side.peak_compliance_N"), "N",
+          "B: peak hand force, stiff joints + compliance control (nominal height; = impact.side)", paper=350.0)
+    s.put("impact.peak_torque_N", s.value("impact.side.peak_torque_N"), "N",
+          "B: peak hand force, current-based torque control (nominal height; = impact.side)", paper=300.0)
+    s.put("impact.reduction_pct", s.value("impact.side.mean_reduction_pct"), "%",
+          "B: reduction of the peak by torque control, mean over the release heights (= impact.side)", paper=14.0)
+    s.put("impact.reduction_with_friction_comp_pct", s.value("impact.side.mean_reduction_with_friction_comp_pct"), "%",
+          "B: the same with the firmware's gear-friction compensation (the paper's next step; = impact.side)")
+    impact(s, res, "front", "impact_front/impact.json", "forearm level in front")
+    side = Source(res, "sideways/sideways.json")
+    s.put("sideways.planned_m", side.get("planned_m"), "m", "C: planned sideways distance (paper: 10 cm in simulation)", paper=0.10)
+    s.put("sideways.achieved_m", side.get("achieved_m"), "m",
+          "C: achieved distance at the planning friction (paper: 2.5 cm on the real robot)", paper=0.025)
+    sideways(s, res, "sideways", "sideways/sideways.json", "hand-made motion")
+    sideways(s, res, "sideways_planned", "sideways_planned/sideways.json", "the planner's plan")
+    planner(s, res)
+    cosim(s, res)
+    ci(s, res)
+    return s
+
+
+# --- output ---------------------------------------------------------------------------------------------------
+
+def fmt(v):
+    if v is None:
+        return "—"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, float)):
+        return "%.4g" % v
+    return str(v)
+
+
+def markdown(s):
+    rows = s.rows
+    lines = ["# dmc results against the paper", "", "| key | what | paper | dmc | unit |", "|---|---|---|---|---|"]
+    for k, r in rows.items():
+        lines.append("| `%s` | %s | %s | %s | %s |" % (k, r["what"], fmt(r["paper"]),
+                                                     "not run yet" if r["dmc"] is None else fmt(r["dmc"]), r["unit"]))
+    for run, title in (("sideways", "C: moved distance per case (Table I), hand-made motion"),
+                       ("sideways_planned", "C: moved distance per case, the planner's plan")):
+        cases = [k[len(run) + 1:-len(".case")] for k in rows if k.startswith(run + ".") and k.endswith(".case")]
+        if all(rows["%s.%s.achieved_m" % (run, c)]["dmc"] is None for c in cases):
+            continue
+        lines += ["", "## " + title, "", "| case | planned [m] | achieved [m] | achieved [%] | x drift [m] | fell |",
+                  "|---|---|---|---|---|---|"]
+        for c in cases:
+            v = lambda f: rows["%s.%s.%s" % (run, c, f)]["dmc"]
+            lines.append("| %s | %s | %s | %s | %s | %s |" % (v("case"), fmt(v("planned_m")), fmt(v("achieved_m")),
+                                                          fmt(v("achieved_pct")), fmt(v("drift_x_m")), fmt(v("fell"))))
+    for posture in ("side", "front"):
+        p = "impact.%s.height." % posture
+        n = len([k for k in rows if k.startswith(p) and k.endswith(".drop_m")])
+        if not n:
+            continue
+        lines += ["", "## B: peak hand force per release height (%s)" % posture, "",
+                  "| drop [cm] | compliance [N] | torque [N] | reduction [%] | torque + friction comp. [N] | reduction [%] |",
+                  "|---|---|---|---|---|---|"]
+        for i in range(n):
+            v = lambda f: rows["%s%d.%s" % (p, i, f)]["dmc"]
+            lines.append("| %.1f | %.0f | %.0f | %.1f | %.0f | %.1f |" % (100 * v("drop_m"), v("compliance_peak_N"),
+                                                                      v("torque_peak_N"), v("reduction_pct"),
+                                                                      v("torque_fc_peak_N"),
+                                                                      v("reduction_with_friction_comp_pct")))
+    return "\n".join(lines) + "\n"
 
 
 def main(argv):
     if len(argv) != 1:
         sys.exit("usage: summarize.py RESULTS_DIR")
     res = argv[0]
-    values = {k: None for k, *_ in ROWS}
-    push = load(os.path.join(res, "sitting_push", "push.json"))
-    if push and push["pushes"]:
-        values["push.settling_time_s"] = push["pushes"][0]["settling_time_s"]
-    run = load(os.path.join(res, "sitting_push", "summary.json"))
-    if run:
-        values["estimation.thigh_fz_rms_N"] = run.get("estimation", {}).get("thigh_fz_rms_N")
-        values["zmp.tracking_rms_m"] = run.get("zmp", {}).get("tracking_rms_m")
-    sweep = load(os.path.join(res, "push_sweep", "sweep.json"))
-    if sweep:
-        values["push.max_impulse_Ns"] = sweep["max_impulse_Ns"]
-    impact = load(os.path.join(res, "impact", "impact.json"))
-    take(values, impact, [("impact.peak_compliance_N", "peak_compliance_N"), ("impact.peak_torque_N", "peak_torque_N"),
-                          ("impact.reduction_pct", "mean_reduction_pct"),
-                          ("impact.reduction_with_friction_comp_pct", "mean_reduction_with_friction_comp_pct")])
-    side = load(os.path.join(res, "sideways", "sideways.json"))
-    take(values, side, [("sideways.planned_m", "planned_m"), ("sideways.achieved_m", "achieved_m")])
-    take(values, load(os.path.join(res, "plan", "sideways", "best.json")), [("planner.search_wall_s", "search_wall_s")])
-    planned = load(os.path.join(res, "sideways_planned", "sideways.json"))
-    take(values, planned, [("planner.planned_m", "planned_m"), ("planner.achieved_m", "achieved_m")])
-    if planned:
-        values["planner.achieved_pct"] = 100.0 * planned["achieved_m"] / planned["planned_m"]
-    out = {k: {"dmc": values[k], "paper": p, "unit": u} for k, p, u, _ in ROWS}
+    if not os.path.isdir(res):
+        fail("%s: no such folder" % res)
+    s = collect(res)
+    out = {"_source": {"dmc": "measured: tools/experiments/summarize.py on a results folder", "paper": None, "unit": "",
+                       "what": "where these figures come from"}}
+    out.update(s.rows)
     with open(os.path.join(res, "summary.json"), "w") as f:
-        json.dump(out, f, indent=2)
-    fmt = lambda v: "—" if v is None else ("%.3g" % v)
-    lines = ["# dmc results against the paper", "", "| key | what | paper | dmc | unit |", "|---|---|---|---|---|"]
-    for k, p, u, what in ROWS:
-        lines.append("| `%s` | %s | %s | %s | %s |" % (k, what, fmt(p), fmt(values[k]) if values[k] is not None
-                                                     else "not run yet", u))
-    for title, table in (("C: moved distance per case (Table I), hand-made motion", side),
-                         ("C: moved distance per case, the planner's plan", planned)):
-        if not table:
-            continue
-        lines += ["", "## " + title, "",
-                  "| case | planned [m] | achieved [m] | achieved [%] | x drift [m] | fell |", "|---|---|---|---|---|---|"]
-        for r in table["cases"]:
-            lines.append("| %s | %.3f | %.3f | %.0f | %+.3f | %s |" % (r["what"], r["planned_m"], r["achieved_m"],
-                                                                   r["achieved_pct"], r["drift_x_m"],
-                                                                   "yes" if r["fell"] else "no"))
-    if impact:
-        lines += ["", "## B: peak hand force per release height", "",
-                  "| drop [cm] | compliance [N] | torque [N] | reduction [%] | torque + friction comp. [N] | reduction [%] |",
-                  "|---|---|---|---|---|---|"]
-        for r in impact["heights"]:
-            lines.append("| %.1f | %.0f | %.0f | %.1f | %.0f | %.1f |" % (100 * r["drop_height_m"], r["compliance_peak_N"],
-                                                                      r["torque_peak_N"], r["reduction_pct"],
-                                                                      r["torque_fc_peak_N"], r["reduction_with_friction_comp_pct"]))
+        json.dump(out, f, indent=2, ensure_ascii=False)
+        f.write("\n")
+    text = markdown(s)
     with open(os.path.join(res, "summary.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+        f.write(text)
+    print(text, end="")
 
 
 if __name__ == "__main__":

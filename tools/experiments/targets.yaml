@@ -1,0 +1,236 @@
+# Every quantitative target of dmc, as data: tools/experiments/check_targets.py RESULTS_DIR checks them
+# against RESULTS_DIR/summary.json (tools/experiments/summarize.py) and exits 1 on any miss; a figure that
+# is missing or null is a miss ("not measured"), never a pass. readme.py states the bounds in the README.
+#
+# Each entry: key (a key of summary.json), what (one line: the figure and where its bound comes from),
+# comparison ("<=", ">=", "<", ">", "==", or true / false for a boolean), bound and unit (numeric
+# comparisons only; unit may be ""). Quote the comparisons: a bare > starts a YAML block scalar. Write
+# small bounds with a dot (1.0e-9): YAML 1.1 reads 1e-9 as a string.
+#
+# Where each group's figures come from (under the results folder; summarize.py's docstring has the list):
+#   firmware     firmware/fw_cost.json          firmware/target/check_target.sh on qemu (Cortex-M4)
+#   dynamics     dynamics/<robot>.json          dmc-model check-dynamics --samples 1000 (against Simbody)
+#   online       bench/online.json              bench/dmc_bench_online (google-benchmark, median of 5)
+#   estimation   sitting_torque/, sitting_push/ dmc-cosim summary.json; sideways/sideways.json (C's landings)
+#   runs         sitting/, sitting_torque/      dmc-cosim summary.json
+#   A            sitting_push/push.json         push.py; push_sweep/sweep.json: push_sweep.py
+#   B            impact/, impact_front/         impact.py (impact.json), arm out to the side / forearm in front
+#   C            sideways/, sideways_planned/   sideways.py (sideways.json), hand-made motion / planner's plan
+#   planner      plan/sideways/best.json        dmc-plan; sideways_planned/sideways.json
+#   co-sim       bench/cosim.json               bench/dmc_bench_cosim; cosim/convergence.json (all-40 kHz run)
+#   CI           ci_wall_s.json                 the clean-clone CI run's wall time
+format: 1
+targets:
+  # --- firmware (issue 3) ---
+  - key: firmware.insn_worst_steady
+    what: Cortex-M4 instructions per joint per tick, worst steady mode; the per-joint budget of issue 3
+    comparison: "<="
+    bound: 300
+    unit: instructions
+  - key: firmware.flash_bytes
+    what: controller flash (joint_controller.o + protocol.o text); the flash budget of issue 3, 8 KiB
+    comparison: "<="
+    bound: 8192
+    unit: B
+  - key: firmware.state_bytes
+    what: RAM per joint (dmc_fw_state, on the target); the per-joint RAM budget of issue 3
+    comparison: "<="
+    bound: 256
+    unit: B
+  - key: firmware.config_bytes
+    what: configuration per joint (dmc_fw_config, on the target); the same per-joint budget of issue 3
+    comparison: "<="
+    bound: 256
+    unit: B
+  - key: firmware.static_ram_bytes
+    what: controller static data; none, so every joint's state is the caller's (no globals)
+    comparison: "=="
+    bound: 0
+    unit: B
+  - key: firmware.bit_exact
+    what: host, Cortex-M3 and Cortex-M4 outputs identical word for word (the host build is what the co-simulation runs)
+    comparison: true
+
+  # --- dynamics against Simbody ---
+  - key: dynamics.dmc_jaxon.max_rel_error
+    what: dmc_jaxon, M, g and ID vs Simbody on 1,000 random states; dmc-model check-dynamics' default tolerance
+    comparison: "<="
+    bound: 1.0e-9
+    unit: ""
+  - key: dynamics.jaxon_jvrc.max_rel_error
+    what: the shared JAXON URDF, the same check (measured when ../shared/models/jaxon/ exists)
+    comparison: "<="
+    bound: 1.0e-9
+    unit: ""
+
+  # --- the 500 Hz online step ---
+  - key: online.step_p50_us
+    what: OnlineSystem::step median; the 500 Hz period is 2,000 us, this leaves the rest of the cycle a 40x margin
+    comparison: "<="
+    bound: 50
+    unit: us
+  - key: online.step_p99_us
+    what: OnlineSystem::step 99th percentile; a 20x margin on the 2,000 us period
+    comparison: "<="
+    bound: 100
+    unit: us
+  - key: online.allocations_per_step
+    what: heap allocations per step; none, so a real-time thread never waits on the allocator
+    comparison: "=="
+    bound: 0
+    unit: ""
+
+  # --- contact-wrench estimation (issue 5) ---
+  - key: estimation.static_thigh_fz_rms_pct_bw
+    what: thigh normal force estimated vs true, RMS, sitting still (sitting_torque.yaml); issue 5's 5 % of the body weight
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: estimation.push_thigh_fz_rms_pct_bw
+    what: the same from the first push on (experiment A, sitting_push.yaml); issue 5's 10 % under disturbance
+    comparison: "<="
+    bound: 10
+    unit: "%"
+  - key: estimation.sideways_landing_thigh_fz_rms_pct_bw
+    what: the same over C's thigh landings (hand-made motion, planning friction), impacts like a push; the pushed bound
+    comparison: "<="
+    bound: 10
+    unit: "%"
+
+  # --- the runs the README says hold ---
+  - key: sitting.fell
+    what: the default co-simulation (POSITION joints) holds its 10 s sitting on the table
+    comparison: false
+  - key: sitting.frames_rejected
+    what: the default co-simulation's firmware rejects no frame (CRC, sequence and range checks all pass)
+    comparison: "=="
+    bound: 0
+    unit: ""
+  - key: sitting.firmware_faults
+    what: the default co-simulation latches no firmware fault
+    comparison: "=="
+    bound: 0
+    unit: ""
+  - key: sitting_torque.fell
+    what: sitting in CURRENT_TORQUE under the online system holds its 10 s
+    comparison: false
+
+  # --- A: posture stabilization while sitting ---
+  - key: push.0.settling_time_s
+    what: A, the measured ZMP settles after the 12 N s push; the paper's robot took about 4 s, the simulation should be far faster
+    comparison: "<="
+    bound: 1.0
+    unit: s
+  - key: push.1.settling_time_s
+    what: A, the same after the 16 N s push
+    comparison: "<="
+    bound: 1.0
+    unit: s
+  - key: push.max_impulse_Ns
+    what: A, largest 0.2 s chest push after which the robot still sits as planned; well above the scenario's 16 N s
+    comparison: ">="
+    bound: 40
+    unit: N s
+
+  # --- B: impact absorption ---
+  - key: impact.side.reduction_min_pct
+    what: B, arm out to the side, torque control lowers the peak at every height (the paper's claim)
+    comparison: ">"
+    bound: 0
+    unit: "%"
+  - key: impact.side.mean_reduction_pct
+    what: B, arm out to the side, mean reduction over the heights at least the paper's 14 %
+    comparison: ">="
+    bound: 14
+    unit: "%"
+  - key: impact.side.friction_comp_gain_min_pct
+    what: B, arm out to the side, friction compensation lowers the peak further at every height (the paper's next step)
+    comparison: ">"
+    bound: 0
+    unit: "%"
+  - key: impact.front.reduction_min_pct
+    what: B, forearm level in front, torque control still lowers the peak at every height
+    comparison: ">"
+    bound: 0
+    unit: "%"
+
+  # --- C: sideways locomotion, hand-made motion ---
+  - key: sideways.nominal.achieved_pct
+    what: C hand-made, planning friction, achieved / planned; the same 90 % as the planner's plan (issue 7)
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: sideways.nominal.drift_x_abs_m
+    what: C hand-made, planning friction, |x drift|; the shuffle is sideways, 3 cm of creep is the tolerance
+    comparison: "<="
+    bound: 0.03
+    unit: m
+  - key: sideways.other_cases_achieved_min_pct
+    what: C hand-made, the four off-nominal cases, worst achieved / planned; a regression bound (issue 16 raises it to 90 %)
+    comparison: ">="
+    bound: 60
+    unit: "%"
+  - key: sideways.any_fall
+    what: C hand-made, no case falls
+    comparison: false
+
+  # --- C: on the planner's plan ---
+  - key: sideways_planned.nominal.achieved_pct
+    what: C on the plan, planning friction, achieved / planned; issue 7's 90 %
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: sideways_planned.nominal.drift_x_abs_m
+    what: C on the plan, planning friction, |x drift|; the same 3 cm
+    comparison: "<="
+    bound: 0.03
+    unit: m
+  - key: sideways_planned.other_cases_achieved_min_pct
+    what: C on the plan, the four off-nominal cases, worst achieved / planned; the same regression bound (issue 16)
+    comparison: ">="
+    bound: 60
+    unit: "%"
+  - key: sideways_planned.any_fall
+    what: C on the plan, no case falls
+    comparison: false
+
+  # --- the planner (issue 7) ---
+  - key: planner.achieved_pct
+    what: the plan run by dmc-cosim achieves 90 % of its planned distance (issue 7)
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: planner.search_wall_s
+    what: the search finishes within 30 min on 2 cores (issue 7)
+    comparison: "<="
+    bound: 1800
+    unit: s
+
+  # --- co-simulation ---
+  - key: cosim.real_time_factor
+    what: the default sitting scenario runs at least in real time on one core (bench/dmc_bench_cosim)
+    comparison: ">="
+    bound: 1.0
+    unit: x
+  - key: cosim.trajectory_max_pct
+    what: 0.5 ms mechanics vs an all-40 kHz run, trajectories within 5 % of their range (the multi-rate coupling is converged)
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: cosim.impulse_max_pct
+    what: the same for 10 ms contact impulses
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: cosim.sample_max_pct
+    what: the same for single 2 ms samples (noisier than the impulses, so a wider bound)
+    comparison: "<="
+    bound: 10
+    unit: "%"
+
+  # --- CI ---
+  - key: ci.wall_s
+    what: the clean-clone CI run (scripts/test.sh) within an hour
+    comparison: "<="
+    bound: 3600
+    unit: s

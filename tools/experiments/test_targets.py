@@ -1,0 +1,547 @@
+#!/usr/bin/env python3
+"""Tests of the measured-figures path: summarize.py on a fake results folder, check_targets.py and readme.py,
+each with negative controls (a broken target, a missing figure, a bad targets file, a README with one
+figure changed must all fail).
+
+Usage: test_targets.py --work DIR [unittest arguments, e.g. TargetsTest]
+DIR is a scratch folder (emptied first). Run with /usr/bin/python3 (Debian's, with PyYAML). CTest runs the
+three classes as targets.negative_control (TargetsTest), readme.figures_match_snapshot (ReadmeTest: README.md
+against docs/measured/summary.json, readme.py --check) and figures.summarize_fake_results (SummarizeTest).
+"""
+import copy
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+PY = sys.executable
+SNAPSHOT = os.path.join(ROOT, "docs", "measured", "summary.json")
+README = os.path.join(ROOT, "README.md")
+TARGETS = os.path.join(HERE, "targets.yaml")
+WORK = None  # set by main()
+
+sys.dont_write_bytecode = True  # a test writes only into its scratch folder, never __pycache__ in the source tree
+os.environ["PYTHONDONTWRITEBYTECODE"] = "1"  # nor do the scripts it runs
+sys.path.insert(0, HERE)
+import check_targets  # noqa: E402
+
+
+def run(script, *args):
+    """(exit status, stdout + stderr) of one of the experiment scripts."""
+    p = subprocess.run([PY, os.path.join(HERE, script)] + [str(a) for a in args], capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def scratch(name):
+    d = os.path.join(WORK, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def edit_json(path, change):
+    """Loads the JSON file, applies change(document) in place, writes it back; returns the document."""
+    with open(path) as f:
+        d = json.load(f)
+    change(d)
+    write_json(path, d)
+    return d
+
+
+def write_json(path, data):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(data, f, indent=1)
+
+
+# --- a complete fake results folder: every source, every figure inside its target --------------------------
+
+TERMS = ["fitness", "goal", "tracking", "fall", "slip", "torque", "velocity", "force", "effort", "invalid", "dx_m", "dy_m",
+         "planned_dy_m"]
+VARIABLES = {"shift": -0.03, "forward": 0.0053, "lift": 0.0242, "shift_end_s": 1.395, "hand_lift": 0.03,
+             "shoulder_push_Nm": 0.0, "hip_press_Nm": 27.1}
+TEMPLATE = [-0.03, 0.0, 0.02, 1.6, 0.03, 0.0, 0.0]
+MASS = 119.9
+
+
+def bench_entries(name, unit, median, counters, mean_offset=1000.0):
+    """google-benchmark's aggregates of one benchmark; mean and stddev differ so that taking them is caught."""
+    out = []
+    for agg, shift in (("mean", mean_offset), ("median", 0.0), ("stddev", -median + 0.1)):
+        e = {"name": name + "_" + agg, "run_name": name, "run_type": "aggregate", "aggregate_name": agg, "repetitions": 5,
+             "real_time": median + shift, "cpu_time": median + shift, "time_unit": unit}
+        e.update({k: v + (shift if agg != "median" else 0.0) for k, v in counters.items()})
+        out.append(e)
+    return out
+
+
+def cosim_run(extra=None):
+    run_ = {"real_time_factor": 1.1, "duration_s": 10.0, "fell": False, "seed": 1, "frames_rejected": 0,
+            "firmware_faults": 0, "faulted_joints": {}, "contacts": {}, "robot": {"name": "dmc_jaxon", "mass_kg": MASS}}
+    run_.update(extra or {})
+    return run_
+
+
+def case(name, what, achieved_pct, drift, landing=30.0):
+    return {"case": name, "what": what, "friction_scale": 1.0, "contact_timing_offset_s": 0.0, "planned_m": 0.12,
+            "achieved_m": 0.12 * achieved_pct / 100, "achieved_pct": achieved_pct, "drift_x_m": drift, "fell": False,
+            "thigh_fz_rms_N": 25.0, "landing_thigh_fz_rms_N": landing}
+
+
+CASES = [("nominal", "planning friction", 104.0, -0.024), ("friction-40", "friction -40 %", 101.0, -0.029),
+         ("friction+40", "friction +40 %", 94.0, -0.083), ("contacts-50ms-early", "contacts 50 ms early", 69.0, -0.145),
+         ("contacts-50ms-late", "contacts 50 ms late", 119.0, -0.042)]
+
+
+def impact_result(reductions):
+    heights = []
+    for i, (r, r_fc) in enumerate(reductions):
+        c = 300.0 + 20 * i
+        heights.append({"release_angle_rad": 0.3 + 0.1 * i, "drop_height_m": 0.05 * (i + 1), "strike_speed_mps": 1.0,
+                        "compliance_peak_N": c, "torque_peak_N": c * (1 - r / 100), "torque_fc_peak_N": c * (1 - r_fc / 100),
+                        "reduction_pct": r, "reduction_with_friction_comp_pct": r_fc,
+                        "compliance_fell": False, "torque_fell": False, "torque_fc_fell": False})
+    mean = lambda k: sum(h[k] for h in heights) / len(heights)
+    nominal = heights[3]
+    return {"sensor": "lhsensor", "heights": heights, "nominal_release_angle_rad": nominal["release_angle_rad"],
+            "peak_compliance_N": nominal["compliance_peak_N"], "peak_torque_N": nominal["torque_peak_N"],
+            "peak_torque_fc_N": nominal["torque_fc_peak_N"], "mean_reduction_pct": mean("reduction_pct"),
+            "mean_reduction_with_friction_comp_pct": mean("reduction_with_friction_comp_pct"),
+            "torque_lower_at_every_height": True, "friction_comp_lower_at_every_height": True, "any_fall": False}
+
+
+def journal(records):
+    lines = ["dmc-plan journal 1 n=%d m=%d" % (len(VARIABLES), len(TERMS))]
+    for x, v in records:
+        lines.append(" ".join(float(a).hex() for a in x) + " ; " + " ".join(float(a).hex() for a in v))
+    return "\n".join(lines) + "\n"
+
+
+def terms(fitness, fall=0.0, dx=-0.006, dy=-0.113):
+    v = dict.fromkeys(TERMS, 0.0)
+    v.update(fitness=fitness, fall=fall, dx_m=dx, dy_m=dy, planned_dy_m=-0.12)
+    return v
+
+
+def write_fake_results(res):
+    """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
+    write_json(res + "/sitting/summary.json", cosim_run())
+    write_json(res + "/sitting_torque/summary.json", cosim_run({"estimation": {"thigh_fz_rms_N": 15.0},
+                                                                "zmp": {"tracking_rms_m": 0.003}}))
+    write_json(res + "/sitting_push/summary.json", cosim_run({"estimation": {"thigh_fz_rms_N": 22.0},
+                                                              "zmp": {"tracking_rms_m": 0.006}}))
+    write_json(res + "/sitting_push/push.json", {"pushes": [
+        {"start_s": 2.5, "impulse_Ns": 12.0, "settling_time_s": 0.16, "settling_band_m": 0.005},
+        {"start_s": 8.5, "impulse_Ns": 16.0, "settling_time_s": 0.25, "settling_band_m": 0.0062}]})
+    write_json(res + "/push_sweep/sweep.json", {"push_duration_s": 0.2, "max_impulse_Ns": 51.9, "trials": [
+        {"impulse_Ns": 5.0, "survived": True}, {"impulse_Ns": 80.0, "survived": False}, {"impulse_Ns": 53.1, "survived": False},
+        {"impulse_Ns": 51.9, "survived": True}]})
+    write_json(res + "/impact/impact.json", impact_result([(11.8, 14.7), (14.0, 16.0), (16.0, 18.1), (15.4, 17.4), (23.3, 25.8)]))
+    write_json(res + "/impact_front/impact.json", impact_result([(4.0, 5.0), (5.5, 6.0), (6.2, 7.0), (6.8, 7.9), (7.1, 8.0)]))
+    for d in ("sideways", "sideways_planned"):
+        cases = [case(*c) for c in CASES]
+        write_json(res + "/%s/sideways.json" % d, {"cases": cases, "planned_m": 0.12, "achieved_m": cases[0]["achieved_m"],
+                                                   "achieved_pct": cases[0]["achieved_pct"], "any_fall": False})
+        write_json(res + "/%s/nominal/summary.json" % d, cosim_run())
+    plan = res + "/plan/sideways"
+    write_json(plan + "/best.json", {
+        "planning": "planning/sideways.yaml", "seed": 1,
+        "stages": [{"algorithm": "esch", "evaluations": 176, "nlopt_result": 5}, {"algorithm": "sbplx", "evaluations": 48,
+                                                                                   "nlopt_result": 5}],
+        "evaluations": 224, "resumed_after": 0, "discarded_speculative": 7, "batches": 40, "search_wall_s": 1525.0,
+        "workers": 2, "processes": 1, "variables": VARIABLES, "search_evaluation": terms(1.83),
+        "verification": terms(2.1, dy=-0.113)})
+    records = [(TEMPLATE, list(terms(3.39).values()))] + \
+              [([v * 1.01 for v in VARIABLES.values()], list(terms(5.0 + i, fall=1.0 if i < 4 else 0.0).values()))
+               for i in range(223)]
+    with open(plan + "/journal.txt", "w") as f:
+        f.write(journal(records))
+    with open(plan + "/planning.yaml", "w") as f:
+        f.write("search:\n  seed: 1\n  stages:\n    - {algorithm: esch, evaluations: 176, population: 16}\n"
+                "    - {algorithm: sbplx, evaluations: 48}\n")
+    write_json(res + "/firmware/fw_cost.json", {
+        "insn_per_joint_tick": {"current_torque_fc": 296.0, "current_torque": 294.0, "position": 294.0, "damp": 255.0,
+                                "off": 180.0},
+        "insn_worst_steady": 296.0, "insn_worst_steady_mode": "current_torque_fc", "insn_budget": 300, "insn_scenario_avg": 214.0,
+        "flash_bytes": 4392, "flash_budget": 8192, "static_ram_bytes": 0, "state_bytes": 144, "config_bytes": 184,
+        "ram_budget_per_joint": 256, "tick_stack_bytes": 64, "bit_exact": True, "bit_exact_lines": 32848,
+        "profile": {"dmc_fw_tick": 120.5, "current_loop": 80.25, "dmc_fw_receive": 60.0, "crc16": 35.25}})
+    for robot in ("dmc_jaxon", "jaxon_jvrc"):
+        write_json(res + "/dynamics/%s.json" % robot, {"robot": "robots/%s/robot.yaml" % robot, "samples": 1000,
+                                                       "max_rel_error": 3e-15, "max_rel_error_M": 1e-15, "max_rel_error_g": 2e-15,
+                                                       "max_rel_error_id": 3e-15, "tolerance": 1e-9})
+    dyn = []
+    for model, nv, scale in (("dmc_jaxon", 39, 1.0), ("jaxon", 44, 1.2)):
+        for family, ns in (("RNEA", 2250), ("CRBA", 2780), ("Gravity", 1430), ("ForwardKinematicsQ", 700),
+                           ("ForwardKinematicsQVA", 1650), ("JointJacobians", 1000), ("ContactFrameJacobians", 1690),
+                           ("EveryFrameJacobian", 5000), ("FrameJdotV", 400), ("CoMAndJacobian", 1770)):
+            counters = {"nv": float(nv)} if family in ("RNEA", "CRBA") else {"frames": 10.0} if family == "ContactFrameJacobians" else {}
+            dyn += bench_entries("%s/%s_nv%d" % (family, model, nv), "ns", ns * scale, counters)
+    write_json(res + "/bench/dynamics.json", {"context": {}, "benchmarks": dyn})
+    write_json(res + "/bench/online.json", {"context": {}, "benchmarks":
+        bench_entries("BM_OnlineStep/min_time:2.000", "us", 21.5, {"p50_us": 21.0, "p99_us": 41.0, "state_us": 2.8, "estimation_us": 8.5,
+                                                    "zmp_stabilizer_us": 5.1, "distribution_us": 4.0, "torque_us": 2.4,
+                                                    "allocations_per_step": 0.0}) +
+        bench_entries("BM_DistributionQp", "us", 3.6, {"variables": 12.0, "iterations": 3.0}) +
+        bench_entries("BM_Estimation", "us", 6.8, {})})
+    write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks":
+        bench_entries("CosimStep/sitting_dmc_jaxon/min_time:3.000", "us", 429.0, {"sim_s_per_step": 0.0005, "real_time_factor": 1.17})})
+    write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
+    write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
+    write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
+
+
+def summarize(res):
+    rc, out = run("summarize.py", res)
+    assert rc == 0, out
+    with open(os.path.join(res, "summary.json")) as f:
+        return json.load(f)
+
+
+def value(summary, key):
+    return summary[key]["dmc"]
+
+
+# --- the tests -------------------------------------------------------------------------------------------------
+
+class SummarizeTest(unittest.TestCase):
+    """summarize.py reads every source into flat keys; absent sources leave their keys null."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.res = scratch("fake_results")
+        write_fake_results(cls.res)
+        cls.s = summarize(cls.res)
+
+    def test_flat_entries_of_the_fixed_format(self):
+        for k, e in self.s.items():
+            self.assertEqual(set(e), {"dmc", "paper", "unit", "what"}, k)
+            self.assertNotIsInstance(e["dmc"], (dict, list), k)
+            self.assertTrue(e["what"], k)
+
+    def test_every_target_met_on_the_fake_results(self):
+        rc, out = run("check_targets.py", self.res)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("all", out)
+
+    def test_benchmarks_take_the_median_in_microseconds(self):
+        self.assertAlmostEqual(value(self.s, "perf.dmc_jaxon.rnea_us"), 2.25)
+        self.assertAlmostEqual(value(self.s, "perf.jaxon_jvrc.rnea_us"), 2.7)
+        self.assertEqual(value(self.s, "perf.jaxon_jvrc.nv"), 44)
+        self.assertEqual(value(self.s, "perf.dmc_jaxon.contact_frames"), 10)
+        self.assertAlmostEqual(value(self.s, "online.step_p99_us"), 41.0)
+        self.assertAlmostEqual(value(self.s, "online.qp_us"), 3.6)
+        self.assertAlmostEqual(value(self.s, "cosim.real_time_factor"), 1.17)
+        self.assertEqual(value(self.s, "online.allocations_per_step"), 0)
+
+    def test_derived_figures(self):
+        w = MASS * 9.81
+        self.assertAlmostEqual(value(self.s, "estimation.static_thigh_fz_rms_pct_bw"), 100 * 15 / w)
+        self.assertAlmostEqual(value(self.s, "estimation.sideways_landing_thigh_fz_rms_pct_bw"), 100 * 30 / w)
+        self.assertAlmostEqual(value(self.s, "impact.side.reduction_min_pct"), 11.8)
+        self.assertAlmostEqual(value(self.s, "impact.side.friction_comp_gain_min_pct"), 2.0)  # 15.4 -> 17.4 and 14 -> 16
+        self.assertAlmostEqual(value(self.s, "impact.side.height.3.torque_peak_N"), 360 * (1 - 0.154))
+        self.assertEqual(value(self.s, "impact.reduction_pct"), value(self.s, "impact.side.mean_reduction_pct"))
+        self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
+        self.assertAlmostEqual(value(self.s, "sideways.nominal.drift_x_abs_m"), 0.024)
+        self.assertEqual(value(self.s, "sideways.other_cases_achieved_min_pct"), 69.0)
+        self.assertIs(value(self.s, "sideways.any_fall"), False)
+        self.assertEqual(value(self.s, "planner.candidates"), 224)
+        self.assertEqual(value(self.s, "planner.candidates_fell"), 4)
+        self.assertAlmostEqual(value(self.s, "planner.template_fitness"), 3.39)
+        self.assertAlmostEqual(value(self.s, "planner.template.lift"), 0.02)
+        self.assertEqual(value(self.s, "planner.stage.0.population"), 16)
+        self.assertIsNone(value(self.s, "planner.stage.1.population"))
+        self.assertAlmostEqual(value(self.s, "planner.verify.achieved_m"), 0.113)
+        self.assertEqual(value(self.s, "firmware.insn_worst_steady_mode"), "current_torque_fc")
+        self.assertEqual(list(k for k in self.s if k.startswith("firmware.profile.")),
+                         ["firmware.profile." + k for k in ("dmc_fw_tick", "current_loop", "dmc_fw_receive", "crc16")])
+
+    def test_absent_sources_leave_null(self):
+        res = scratch("partial_results")
+        write_fake_results(res)
+        shutil.rmtree(res + "/bench")
+        shutil.rmtree(res + "/impact_front")
+        os.remove(res + "/sideways/sideways.json")
+        s = summarize(res)
+        self.assertEqual(set(self.s) - set(s), {k for k in self.s if k.startswith("impact.front.height.")})
+        for k in ("online.step_p50_us", "perf.dmc_jaxon.rnea_us", "cosim.step_us", "impact.front.reduction_min_pct",
+                  "sideways.nominal.achieved_pct", "sideways.any_fall", "estimation.sideways_landing_thigh_fz_rms_N"):
+            self.assertIsNone(value(s, k), k)
+        self.assertIsNotNone(value(s, "impact.side.reduction_min_pct"))
+        rc, out = run("check_targets.py", res)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("not measured", out)
+
+    def test_a_missing_case_leaves_the_every_case_figures_unmeasured(self):
+        res = scratch("four_cases")
+        write_fake_results(res)
+        p = res + "/sideways/sideways.json"
+        d = edit_json(p, lambda d: d.update(cases=[c for c in d["cases"] if c["case"] != "friction+40"]))
+        s = summarize(res)
+        self.assertIsNone(value(s, "sideways.other_cases_achieved_min_pct"))
+        self.assertIsNone(value(s, "sideways.any_fall"))
+        d["cases"][2]["fell"] = True
+        write_json(p, d)
+        self.assertIs(value(summarize(res), "sideways.any_fall"), True)  # a fall is a fall, whatever is missing
+
+    def test_a_present_source_without_a_promised_field_is_an_error(self):
+        res = scratch("broken_source")
+        write_fake_results(res)
+        edit_json(res + "/impact/impact.json", lambda d: d["heights"][2].pop("torque_peak_N"))
+        rc, out = run("summarize.py", res)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("impact.json", out)
+        self.assertIn("heights.2.torque_peak_N", out)
+
+    def test_readme_renders_the_fake_results(self):
+        readme = os.path.join(WORK, "fake_README.md")
+        shutil.copy(README, readme)
+        rc, out = run("readme.py", os.path.join(self.res, "summary.json"), readme)
+        self.assertEqual(rc, 0, out)
+        with open(readme, encoding="utf-8") as f:
+            text = f.read()
+        for expected in ("| `dmc_fw_tick` | 120.5 | 41 % |", "CURRENT_TORQUE + friction comp.", "**296**",
+                         "| 25.0 cm | 380 N |", "| 20.0 cm (nominal) | 360 N |", "3.0e-15",
+                         "ESCH 176 evaluations (population 16) + Sbplx 48", "4 of the 224 candidates fell",
+                         "(bisection to 1.2 N s)", "**0.16 / 0.25 s**"):
+            self.assertIn(expected, text)
+        rc, out = run("readme.py", os.path.join(self.res, "summary.json"), readme, "--check")
+        self.assertEqual(rc, 0, out)
+
+
+class TargetsTest(unittest.TestCase):
+    """check_targets.py on the committed snapshot, and on copies of it with a figure or a target broken."""
+
+    def setUp(self):
+        self.dir = scratch("targets_" + self._testMethodName)
+        with open(SNAPSHOT) as f:
+            self.snapshot = json.load(f)
+        with open(TARGETS) as f:
+            self.targets_text = f.read()
+
+    def check(self, summary=None, targets_text=None):
+        """Runs check_targets.py on (a copy of) the snapshot and targets; (exit status, output, targets.json)."""
+        path = os.path.join(self.dir, "summary.json")
+        write_json(path, self.snapshot if summary is None else summary)
+        targets = TARGETS
+        if targets_text is not None:
+            targets = os.path.join(self.dir, "targets.yaml")
+            with open(targets, "w") as f:
+                f.write(targets_text)
+        rc, out = run("check_targets.py", self.dir, "--targets", targets)
+        result = None
+        if rc in (0, 1):
+            with open(os.path.join(self.dir, "targets.json")) as f:
+                result = json.load(f)
+            self.assertTrue(os.path.getsize(os.path.join(self.dir, "targets.md")) > 0)
+        return rc, out, result
+
+    def expected_misses(self, summary):
+        """The misses, worked out here independently of check_targets.py's evaluation."""
+        ops = {"<=": lambda a, b: a <= b, ">=": lambda a, b: a >= b, "<": lambda a, b: a < b, ">": lambda a, b: a > b,
+               "==": lambda a, b: a == b}
+        misses = []
+        for t in check_targets.load_targets(TARGETS):
+            v = summary.get(t["key"], {}).get("dmc")
+            if t["comparison"] in ("true", "false"):
+                ok = v is (t["comparison"] == "true")
+            else:
+                ok = isinstance(v, (int, float)) and not isinstance(v, bool) and ops[t["comparison"]](v, t["bound"])
+            if not ok:
+                misses.append(t["key"])
+        return misses
+
+    def test_snapshot_as_it_is(self):
+        rc, out, result = self.check()
+        misses = self.expected_misses(self.snapshot)
+        self.assertEqual(result["misses"], misses, out)
+        self.assertEqual(rc, 1 if misses else 0, out)
+        for key in misses:
+            self.assertRegex(out, r"\| %s +\|.*MISS" % key.replace(".", r"\."))
+
+    def test_met_targets_pass(self):
+        summary = copy.deepcopy(self.snapshot)
+        met = {"firmware.insn_worst_steady": 294, "firmware.bit_exact": True, "sideways.any_fall": False}
+        for k, v in met.items():
+            summary[k]["dmc"] = v
+        rc, out, result = self.check(summary)
+        rows = {r["key"]: r for r in result["targets"]}
+        for k in met:
+            self.assertTrue(rows[k]["passed"], out)
+            self.assertRegex(out, r"\| %s +\|[^\n]*\| pass" % k.replace(".", r"\."))
+
+    def test_instruction_budget_below_the_measured_count_is_a_miss(self):
+        measured = self.snapshot["firmware.insn_worst_steady"]["dmc"]
+        self.assertIsNotNone(measured)
+        bound = 250 if measured > 250 else measured // 2  # the issue's example, or below whatever was measured
+        text = self.targets_text.replace("    comparison: \"<=\"\n    bound: 300\n", "    comparison: \"<=\"\n    bound: %d\n" % bound)
+        self.assertNotEqual(text, self.targets_text)
+        rc, out, result = self.check(targets_text=text)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("firmware.insn_worst_steady", result["misses"])
+        self.assertRegex(out, r"\| firmware\.insn_worst_steady +\| ≤ %d instructions +\| %s instructions +\| MISS"
+                         % (bound, check_targets.number(measured)))
+        # ... and nothing else changed: the other misses are the snapshot's own.
+        self.assertEqual(set(result["misses"]) - {"firmware.insn_worst_steady"}, set(self.expected_misses(self.snapshot)))
+
+    def test_mean_reduction_bound_above_the_measured_mean_is_a_miss(self):
+        measured = self.snapshot["impact.side.mean_reduction_pct"]["dmc"]
+        self.assertIsNotNone(measured)
+        old = "  - key: impact.side.mean_reduction_pct\n"
+        i = self.targets_text.index(old)
+        j = self.targets_text.index("    bound: 14\n", i)
+        text = self.targets_text[:j] + "    bound: %r\n" % (measured + 0.1) + self.targets_text[j + len("    bound: 14\n"):]
+        rc, out, result = self.check(targets_text=text)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("impact.side.mean_reduction_pct", result["misses"])
+        self.assertNotIn("impact.side.mean_reduction_pct", self.expected_misses(self.snapshot))
+        # The same bound exactly at the measured mean passes (>= is inclusive).
+        text = self.targets_text[:j] + "    bound: %r\n" % measured + self.targets_text[j + len("    bound: 14\n"):]
+        rc, out, result = self.check(targets_text=text)
+        self.assertNotIn("impact.side.mean_reduction_pct", result["misses"])
+
+    def test_missing_or_null_figure_is_a_miss_never_a_pass(self):
+        summary = copy.deepcopy(self.snapshot)
+        summary["firmware.flash_bytes"]["dmc"] = None
+        del summary["push.max_impulse_Ns"]
+        rc, out, result = self.check(summary)
+        self.assertEqual(rc, 1, out)
+        rows = {r["key"]: r for r in result["targets"]}
+        self.assertFalse(rows["firmware.flash_bytes"]["passed"])
+        self.assertEqual(rows["firmware.flash_bytes"]["note"], "not measured")
+        self.assertFalse(rows["push.max_impulse_Ns"]["passed"])
+        self.assertIn("not measured", rows["push.max_impulse_Ns"]["note"])
+        self.assertRegex(out, r"\| firmware\.flash_bytes +\|.*MISS \(not measured\)")
+
+    def test_wrong_types_are_misses(self):
+        summary = copy.deepcopy(self.snapshot)
+        summary["firmware.bit_exact"]["dmc"] = 1          # a number where a boolean is bounded
+        summary["sideways.any_fall"]["dmc"] = "no"        # a string
+        summary["firmware.static_ram_bytes"]["dmc"] = False  # a boolean where a number is bounded (False == 0!)
+        rc, out, result = self.check(summary)
+        self.assertEqual(rc, 1, out)
+        rows = {r["key"]: r for r in result["targets"]}
+        self.assertEqual(rows["firmware.bit_exact"]["note"], "not a boolean")
+        self.assertEqual(rows["sideways.any_fall"]["note"], "not a boolean")
+        self.assertEqual(rows["firmware.static_ram_bytes"]["note"], "not a number")
+
+    def bad(self, text, *expected):
+        rc, out, _ = self.check(targets_text=text)
+        self.assertEqual(rc, 2, out)
+        self.assertIn("targets.yaml", out)
+        for e in expected:
+            self.assertIn(e, out)
+
+    def test_bad_targets_files_exit_2_naming_the_entry(self):
+        t = self.targets_text
+        self.bad(t.replace('comparison: "<="\n    bound: 8192', 'comparison: "=<"\n    bound: 8192', 1),
+                 "firmware.flash_bytes", "unknown comparison")
+        self.bad(t.replace("    unit: B\n", "", 1), "firmware.flash_bytes", "missing field 'unit'")
+        self.bad(t.replace("  - key: firmware.flash_bytes\n    what:", "  - key: firmware.flash_bytes\n    wat:", 1),
+                 "firmware.flash_bytes", "missing field 'what'")
+        self.bad(t + "extras: 1\n", "unknown top-level key 'extras'")
+        self.bad(t.replace("    bound: 1.0e-9\n", "    bound: 1e-9\n", 1), "dynamics.dmc_jaxon.max_rel_error", "not a finite number")
+        self.bad(t.replace("    comparison: true\n", "    comparison: true\n    bound: 1\n", 1), "firmware.bit_exact",
+                 "unknown field 'bound'")
+        self.bad(t + "  - key: ci.wall_s\n    what: again\n    comparison: \"<=\"\n    bound: 1\n    unit: s\n",
+                 "ci.wall_s", "twice")
+        self.bad("targets: [\n", "not valid YAML")
+
+    def test_bad_summary_exits_2(self):
+        path = os.path.join(self.dir, "summary.json")
+        with open(path, "w") as f:
+            f.write("{\"firmware.flash_bytes\": 4392}")
+        rc, out = run("check_targets.py", self.dir)
+        self.assertEqual(rc, 2, out)
+        self.assertIn("firmware.flash_bytes", out)
+        rc, out = run("check_targets.py", os.path.join(self.dir, "nowhere"))
+        self.assertEqual(rc, 2, out)
+        self.assertIn("summary.json", out)
+
+
+class ReadmeTest(unittest.TestCase):
+    """README.md states exactly the figures of the committed snapshot (docs/measured/summary.json)."""
+
+    def setUp(self):
+        self.dir = scratch("readme_" + self._testMethodName)
+        with open(README, encoding="utf-8") as f:
+            self.text = f.read()
+
+    def check_copy(self, text, summary=SNAPSHOT):
+        path = os.path.join(self.dir, "README.md")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        return run("readme.py", summary, path, "--check")
+
+    def test_readme_matches_the_snapshot(self):
+        rc, out = run("readme.py", SNAPSHOT, README, "--check")
+        self.assertEqual(rc, 0, out)
+
+    def test_a_changed_figure_in_a_table_fails(self):
+        lines = self.text.split("\n")
+        n = next(i for i, l in enumerate(lines) if l.startswith("| dmc_jaxon, nv = "))  # the Performance table
+        cells = lines[n].split(" | ")
+        digit = re.search(r"\d", cells[1])
+        self.assertIsNotNone(digit, "the snapshot has no RNEA time for dmc_jaxon: " + lines[n])
+        cells[1] = cells[1][:digit.start()] + str((int(digit.group()) + 1) % 10) + cells[1][digit.end():]
+        lines[n] = " | ".join(cells)
+        rc, out = self.check_copy("\n".join(lines))
+        self.assertEqual(rc, 1, out)
+        self.assertIn("-" + lines[n], out)  # the diff shows the changed line
+
+    def test_a_changed_figure_in_prose_fails(self):
+        marker = "<!-- dmc:v push.max_impulse_Ns %.1f -->"
+        self.assertIn(marker, self.text)
+        i = self.text.index(marker) + len(marker)
+        j = self.text.index("<!-- /dmc:v -->", i)
+        rc, out = self.check_copy(self.text[:i] + "99.9" + self.text[j:])
+        self.assertEqual(rc, 1, out)
+        self.assertIn("99.9", out)
+
+    def test_a_changed_snapshot_fails(self):
+        with open(SNAPSHOT) as f:
+            s = json.load(f)
+        s["online.step_p99_us"]["dmc"] = 77.0
+        path = os.path.join(self.dir, "summary.json")
+        write_json(path, s)
+        rc, out = self.check_copy(self.text, path)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("77 µs", out)
+
+    def test_broken_markers_are_errors(self):
+        rc, out = self.check_copy(self.text.replace("<!-- dmc:end planner -->", "", 1))
+        self.assertEqual(rc, 2, out)
+        self.assertIn("dmc:begin", out)
+        rc, out = self.check_copy(self.text.replace("<!-- dmc:v push.max_impulse_Ns", "<!-- dmc:v push.max_impulse_N", 1))
+        self.assertEqual(rc, 2, out)
+        self.assertIn("push.max_impulse_N", out)
+        rc, out = self.check_copy(self.text.replace("<!-- dmc:begin cosim -->", "<!-- dmc:begin cosimm -->", 1)
+                                  .replace("<!-- dmc:end cosim -->", "<!-- dmc:end cosimm -->", 1))
+        self.assertEqual(rc, 2, out)
+        self.assertIn("unknown block 'cosimm'", out)
+
+
+def main():
+    global WORK
+    argv = sys.argv[1:]
+    if "--work" not in argv or argv.index("--work") + 1 >= len(argv):
+        sys.exit("usage: test_targets.py --work DIR [unittest arguments]")
+    k = argv.index("--work")
+    WORK = os.path.abspath(argv[k + 1])
+    del argv[k:k + 2]
+    shutil.rmtree(WORK, ignore_errors=True)
+    os.makedirs(WORK)
+    result = unittest.main(argv=[sys.argv[0]] + argv, verbosity=2, exit=False).result
+    if not result.testsRun:
+        sys.exit("test_targets.py: no test ran (a misspelt test name?)")  # Python 3.11 calls that OK
+    sys.exit(0 if result.wasSuccessful() else 1)
+
+
+if __name__ == "__main__":
+    main()
