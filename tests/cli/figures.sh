@@ -20,7 +20,7 @@ test -s "$work/impact/impact.png"
   --duration 3.0 --cases nominal,contacts-50ms-early >/dev/null
 test -s "$work/sideways/sideways.png"
 "$py" "$src/tools/experiments/summarize.py" "$work" >/dev/null
-"$py" - "$work" <<'PY'
+"$py" - "$work" "$src" <<'PY'
 import json, math, sys
 w = sys.argv[1]
 s = json.load(open(w + "/summary.json"))
@@ -62,8 +62,13 @@ assert abs(v("sideways.achieved_m")) < 0.02, s        # 3 s: the setup only, no 
 assert v("sideways.nominal.achieved_m") == v("sideways.achieved_m")
 assert v("sideways.contacts-50ms-early.planned_m") == c["cases"][1]["planned_m"]
 assert v("sideways.friction-40.achieved_m") is None and v("sideways.other_cases_achieved_min_pct") is None  # 2 of 5 cases
-for k in ("firmware.insn_worst_steady", "online.step_p99_us", "cosim.real_time_factor", "planner.search_wall_s", "ci.wall_s"):
+for k in ("firmware.insn_worst_steady", "online.step_p99_us", "cosim.real_time_factor", "planner.search_wall_s"):
     assert v(k) is None, k  # not run here
+# The CI time is not the main job's to measure: without ci_wall_s.json it is carried over from the committed
+# snapshot, and says so.
+snapshot = json.load(open(sys.argv[2] + "/docs/measured/summary.json"))
+assert v("ci.wall_s") == snapshot["ci.wall_s"]["dmc"], s["ci.wall_s"]
+assert "carried over" in s["ci.wall_s"]["what"], s["ci.wall_s"]
 assert "Table I" in open(w + "/summary.md").read()
 PY
 # The targets on this partial folder: figures it did not measure are misses, never passes.
