@@ -292,20 +292,34 @@ TEST(NoAllocation, OnlineSystemStepWithNaNMeasurements) {
   EXPECT_EQ(finiteCommands, 100);
 }
 
+namespace {
+struct StepCount {
+  long allocations;
+  int withStatus;  ///< steps whose distribution ended with the status asked for
+};
+
+/// 100 steps under the allocation guard, a joint torque nudged each step so that no two are alike.
+StepCount stepCounting(SittingSystem& s, DistributionStatus status) {
+  StepCount c{0, 0};
+  NoMalloc guard;
+  for (int k = 0; k < 100; ++k) {
+    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
+    s.sys.step(s.plan, s.meas);
+    c.withStatus += s.sys.log().distribution == status;
+  }
+  c.allocations = guard.count();
+  return c;
+}
+}  // namespace
+
 // The distribution's relaxed path: both thighs breaking (f_max 50 N) cannot carry their share, so the ZMP
 // and force rows of the QP cannot hold with the hands alone and are relaxed.
 TEST(NoAllocation, OnlineSystemStepWithTheDistributionRelaxed) {
   SittingSystem s;
   for (const char* thigh : {"rleg_thigh_back", "lleg_thigh_back"}) s.plan.contacts[s.m.contactId(thigh)].fzMax = 50.0;
-  int relaxed = 0;
-  NoMalloc guard;
-  for (int k = 0; k < 100; ++k) {
-    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
-    s.sys.step(s.plan, s.meas);
-    relaxed += s.sys.log().distribution == DistributionStatus::MomentRelaxed;
-  }
-  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step on the relaxed distribution";
-  EXPECT_EQ(relaxed, 100);
+  const StepCount c = stepCounting(s, DistributionStatus::MomentRelaxed);
+  EXPECT_EQ(c.allocations, 0) << "heap allocations inside OnlineSystem::step on the relaxed distribution";
+  EXPECT_EQ(c.withStatus, 100);
 }
 
 // The distribution's fallback: a breaking thigh (f_max 10 N) planned with a 50 N tangential force that
@@ -315,13 +329,7 @@ TEST(NoAllocation, OnlineSystemStepWithTheDistributionFallingBack) {
   PlanContact& thigh = s.plan.contacts[s.m.contactId("rleg_thigh_back")];
   thigh.fzMax = 10.0;
   thigh.wrench[0] = 50.0;
-  int fallback = 0;
-  NoMalloc guard;
-  for (int k = 0; k < 100; ++k) {
-    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
-    s.sys.step(s.plan, s.meas);
-    fallback += s.sys.log().distribution == DistributionStatus::Fallback;
-  }
-  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step on the distribution's fallback";
-  EXPECT_EQ(fallback, 100);
+  const StepCount c = stepCounting(s, DistributionStatus::Fallback);
+  EXPECT_EQ(c.allocations, 0) << "heap allocations inside OnlineSystem::step on the distribution's fallback";
+  EXPECT_EQ(c.withStatus, 100);
 }

@@ -1,5 +1,5 @@
 # Side file (docs/robot-description.md, format 1) for the third-party JAXON model
-# /work/shared/models/jaxon/jaxon_jvrc.urdf (see its README.md; CC BY-SA 4.0). The URDF is NOT copied into
+# ../shared/models/jaxon/jaxon_jvrc.urdf (see its README.md; CC BY-SA 4.0). The URDF is NOT copied into
 # this repository: only joint and link names and positions of sensors/contacts appear here.
 #
 # Motor constants and gear ratios: the model's README (from the rtmros_choreonoid VRML model). The finger
