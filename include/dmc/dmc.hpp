@@ -14,3 +14,4 @@
 #include <dmc/generalized_gravity.hpp>
 #include <dmc/rnea.hpp>
 #include <dmc/energy.hpp>
+#include <dmc/errors.hpp>

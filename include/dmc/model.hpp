@@ -7,6 +7,7 @@
 // frame of the link that the moving joint (or the root) attaches to.
 #pragma once
 
+#include <dmc/errors.hpp>
 #include <dmc/spatial.hpp>
 
 #include <limits>
@@ -19,11 +20,6 @@ namespace dmc {
 using Index = int;
 constexpr Index kInvalidIndex = -1;
 
-/// A description that cannot be turned into a valid model; the message names the source and element.
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// The joint that connects a body to its parent. FreeFlyer and Fixed occur only at the root.
 enum class JointType : unsigned char { FreeFlyer, Fixed, Revolute, Prismatic };
