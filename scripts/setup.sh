@@ -9,6 +9,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm   # firmware target build and bit-exact runs
   clang libclang-rt-14-dev                                     # libFuzzer for the frame decoder
   python3-matplotlib python3-yaml                              # the experiments' figures and target checks (/usr/bin/python3)
+  universal-ctags                                              # the function-length check (tools/check_function_length.py)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -82,6 +82,14 @@ add_test(NAME figures.summarize_fake_results
 set_tests_properties(targets.negative_control readme.figures_match_snapshot figures.summarize_fake_results
                      PROPERTIES LABELS "figures;python" TIMEOUT 120)
 
+# Code shape (issue 14): no function in the production code over 80 lines unless the README's exception list
+# says why (Universal Ctags finds the functions); the check's own negative controls run on fixture trees.
+set(dmc_shape_test /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/test_code_shape.py)
+add_test(NAME code.function_length COMMAND ${dmc_shape_test} --work ${CMAKE_CURRENT_BINARY_DIR}/shape_check FunctionLengthTree)
+add_test(NAME code.function_length_controls
+         COMMAND ${dmc_shape_test} --work ${CMAKE_CURRENT_BINARY_DIR}/shape_check FunctionLengthControls)
+set_tests_properties(code.function_length code.function_length_controls PROPERTIES LABELS "code;python" TIMEOUT 120)
+
 # Install the package into a scratch prefix and build a small consumer against find_package(dmc).
 add_test(NAME package.consumer
          COMMAND ${CMAKE_COMMAND} -DDMC_BUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
