@@ -1,5 +1,9 @@
 #include "cosim.hpp"
 
+extern "C" {
+#include "dmc_fw/frame_si.h"
+}
+
 #include <dmc/crba.hpp>
 
 #include <cmath>
@@ -156,7 +160,7 @@ void Cosim::step(WholeBodyLayer& wb) {
       const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(qj)};
       dmc_fw_outputs out;
       dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
-      act_[j].tick(out.pwm_enable != 0, out.duty_q15 / 32768.0, dq, dt);
+      act_[j].tick(out.pwm_enable != 0, dmc_fw_duty_to_si(out.duty_q15), dq, dt);
       tauSum[j] += act_[j].jointTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
     }
     ++tick_;

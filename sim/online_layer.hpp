@@ -10,6 +10,10 @@
 #include "posture_hold.hpp"
 #include "scenario.hpp"
 
+extern "C" {
+#include "dmc_fw/frame_si.h"
+}
+
 #include <dmc/compliance_control.hpp>
 #include <dmc/online_system.hpp>
 #include <dmc/static_plan.hpp>
@@ -54,9 +58,10 @@ class OnlineLayer : public WholeBodyLayer {
   void step(const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s, std::vector<dmc_fw_command>& cmd) {
     for (std::size_t j = 0; j < joints.size(); ++j) {
       const Eigen::Index i = static_cast<Eigen::Index>(j);
-      meas_.q[i] = joints[j].q_q24 / 16777216.0;
-      meas_.dq[i] = joints[j].dq_q16 / 65536.0;
-      meas_.tau[i] = joints[j].tau_q16 / 65536.0;
+      const dmc_fw_state_si si = dmc_fw_state_to_si(&joints[j]);
+      meas_.q[i] = si.q;
+      meas_.dq[i] = si.dq;
+      meas_.tau[i] = si.tau;
     }
     for (std::size_t k = 0; k < s.forceSensors.size(); ++k) meas_.forceSensors[k] = s.forceSensors[k];
     if (!s.imus.empty()) {
