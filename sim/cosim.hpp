@@ -60,6 +60,7 @@ class Cosim {
   double time() const { return plant_.time(); }
 
   Plant& plant() { return plant_; }
+  const Plant& plant() const { return plant_; }
   const std::vector<dmc_fw_state>& firmware() const { return fw_; }
   /// The body of each actuated joint (the order of firmware(), actuators() and the frames).
   const std::vector<Index>& jointBodies() const { return joints_; }

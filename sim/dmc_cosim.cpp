@@ -1,6 +1,7 @@
 // dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S] [--set KEY=VALUE ...]: run a co-simulation scenario.
 #include "run.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -19,6 +20,20 @@ int usage(std::FILE* out) {
                DMC_DEFAULT_SCENARIO);
   return out == stdout ? 0 : 2;
 }
+/// A progress bar on stderr, redrawn when the percentage changes.
+class ProgressBar {
+ public:
+  void operator()(const dmc::sim::RunProgress& p) {
+    const int pct = static_cast<int>(100 * p.step / std::max(1L, p.steps));
+    if (pct == shown_) return;
+    shown_ = pct;
+    std::fprintf(stderr, "\r[%-40.*s] %3d%%  t %6.2f s  %.2fx real time", pct * 40 / 100,
+                 "########################################", pct, p.simTime, p.wallTime > 0 ? p.simTime / p.wallTime : 0.0);
+  }
+
+ private:
+  int shown_ = -1;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,7 +65,12 @@ int main(int argc, char** argv) {
     if (seed >= 0) { s.seed = static_cast<std::uint64_t>(seed); s.cosim.seed = s.seed; }
     if (duration > 0) s.duration = duration;
     if (out.empty()) out = "results/" + std::filesystem::path(scenario).stem().string();
-    const auto r = dmc::sim::runScenario(s, out, isatty(2) != 0);
+    dmc::sim::RunOptions o;
+    o.outDir = out;
+    const bool bar = isatty(2) != 0;
+    if (bar) o.progress = ProgressBar();
+    const auto r = dmc::sim::runScenario(s, o);
+    if (bar) std::fprintf(stderr, "\n");
     std::printf("%s: %.2f s simulated, %.2fx real time, %s, %ld frames rejected, firmware faults 0x%x -> %s\n",
                 scenario.c_str(), r.duration, r.realTimeFactor, r.fell ? "FELL" : "did not fall", r.framesRejected,
                 r.faults, out.c_str());

@@ -9,6 +9,8 @@
 #include "../src/config/json.hpp"
 
 #include <chrono>
+#include <filesystem>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -213,6 +215,46 @@ TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {
   for (const char* key : {"\"robot\": {\"name\": \"dmc_jaxon\", \"mass_kg\": ", "\"thigh_fz_rms_N\": ",
                           "\"landing_thigh_fz_rms_N\": null", "\"tracking_rms_m\": "})
     EXPECT_NE(js.find(key), std::string::npos) << key;
+}
+
+/// summary.json without its timing line (the real-time factor).
+std::string summaryWithoutTiming(const std::string& path) {
+  std::istringstream in(test::readAll(path));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("\"real_time_factor\"") == std::string::npos) out += line + "\n";
+  return out;
+}
+
+TEST(Run, TheSummaryIsTheSameWhetherOrNotALogIsWritten) {
+  // The metrics are computed from every frame by the Simulation, not by the log: a run folder without
+  // log.csv reports the same keys and values, and so does a run without files.
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_push.yaml"));
+  s.duration = 1.0;
+  s.metricsStart = 0.5;
+  const auto robot = sim::Robot::load(s.robot);
+  sim::RunOptions logged, unlogged, bare;
+  logged.outDir = test::scratchDir("summary_with_log");
+  unlogged.outDir = test::scratchDir("summary_without_log");
+  unlogged.writeLog = false;
+  const sim::RunSummary a = sim::runScenario(*robot, s, logged), b = sim::runScenario(*robot, s, unlogged),
+                        c = sim::runScenario(*robot, s, bare);
+  EXPECT_TRUE(std::filesystem::exists(logged.outDir + "/log.csv"));
+  EXPECT_FALSE(std::filesystem::exists(unlogged.outDir + "/log.csv"));
+  const std::string ja = summaryWithoutTiming(logged.outDir + "/summary.json");
+  ASSERT_NE(ja.find("\"thigh_fz_rms_N\": "), std::string::npos) << ja;
+  EXPECT_EQ(ja, summaryWithoutTiming(unlogged.outDir + "/summary.json"));
+  for (const sim::RunSummary* r : {&b, &c}) {
+    EXPECT_EQ(r->estimationThighFzRms, a.estimationThighFzRms);
+    EXPECT_EQ(r->zmpTrackingRms, a.zmpTrackingRms);
+    EXPECT_EQ(r->handSlip, a.handSlip);
+    EXPECT_EQ(r->peakContactForce, a.peakContactForce);
+    EXPECT_EQ(r->torqueLimitedFraction, a.torqueLimitedFraction);
+    EXPECT_EQ(r->velocityRatioMax, a.velocityRatioMax);
+    EXPECT_EQ(r->effort, a.effort);
+    EXPECT_EQ(r->meanFz, a.meanFz);
+    EXPECT_EQ(r->achievedRootDx, a.achievedRootDx);
+  }
 }
 
 TEST(Json, StringsAreEscapedAndNonFiniteNumbersAreNull) {
