@@ -228,7 +228,7 @@ TEST(Scenario, AnUnknownPlannedContactIsAnErrorNamingTheKey) {
   try {
     sim::runScenario(s, test::scratchDir("bad_contact"), false);
     ADD_FAILURE() << "ran";
-  } catch (const ModelError& e) {
+  } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("sitting_torque.yaml"), std::string::npos) << msg;
     EXPECT_NE(msg.find("controller.contacts[4]"), std::string::npos) << msg;
@@ -278,7 +278,7 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
       s.duration = 0.01;
       sim::runScenario(s, test::scratchDir(name), false);
       ADD_FAILURE() << name << " ran";
-    } catch (const ModelError& e) {
+    } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
       for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
