@@ -1,6 +1,7 @@
 // The planning file and the candidate -> motion mapping (tools/planner/planning.hpp): start values from
 // the template, symmetric keys, rounding, the evaluation's shorter motion, and errors naming file and key.
 #include "planning.hpp"
+#include "report.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -132,11 +134,61 @@ TEST(Planning, AnInfeasibleCandidateIsInvalidNotAnError) {
   std::vector<double> x = p.search.x0;
   x[i] = 2.5;
   std::string failure;
-  const std::vector<double> v = dmc::plan::evaluateCandidate(p, x, false, "", &failure);
+  const std::vector<double> v = dmc::plan::evaluateCandidate(p, dmc::plan::loadEvaluationInputs(p), x, false, "", &failure);
   ASSERT_EQ(v.size(), static_cast<std::size_t>(dmc::plan::kTerms));
   EXPECT_EQ(v[dmc::plan::kInvalid], 1.0);
   EXPECT_EQ(v[dmc::plan::kFitness], p.weights.invalid);
   EXPECT_NE(failure.find("keyframe times must increase"), std::string::npos) << failure;
+}
+
+/// Parses `json` with Python's json module and checks that every one of `keys` (a path of object keys,
+/// '/'-separated) holds the string in `expected`.
+void expectJsonString(const std::string& json, const std::vector<std::string>& keys, const std::string& expected) {
+  const std::string dir = dmc::test::scratchDir("json_parse");
+  std::ofstream(dir + "/expected.txt", std::ios::binary) << expected;
+  std::string paths;
+  for (const auto& k : keys) paths += " " + k;
+  const std::string cmd = "python3 -c 'import json, sys\n"
+                          "d = json.load(open(sys.argv[1], encoding=\"utf-8\"))\n"
+                          "e = open(sys.argv[2], encoding=\"utf-8\", newline=\"\").read()\n"
+                          "for p in sys.argv[3:]:\n"
+                          "    v = d\n"
+                          "    for k in p.split(\"/\"): v = v[k]\n"
+                          "    assert v == e, (p, v, e)' " + json + " " + dir + "/expected.txt" + paths;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(Json, DmcCosimAndDmcPlanWriteNamesThatNeedEscaping) {
+  // The one JSON writer behind summary.json (dmc-cosim, the planner's verification) and best.json: a
+  // name with a quote, a backslash and a control character survives a real JSON parser in both.
+  const std::string odd = "odd \"name\" \\ with\ta tab";
+  const std::string scratch = dmc::test::scratchDir("json_escaping");
+
+  auto robot = std::make_shared<dmc::sim::Robot>(*dmc::sim::Robot::load(dmc::test::sourcePath("robots/dmc_jaxon/robot.yaml")));
+  robot->model.name = odd;
+  dmc::sim::Scenario s = dmc::sim::loadScenario(dmc::test::sourcePath("scenarios/sitting.yaml"));
+  s.duration = 0.01;
+  dmc::sim::RunOptions o;
+  o.outDir = scratch + "/" + odd;  // a run folder whose path needs escaping too
+  o.writeLog = false;
+  dmc::sim::runScenario(*robot, s, o);
+  std::filesystem::copy_file(o.outDir + "/summary.json", scratch + "/summary.json");
+  expectJsonString(scratch + "/summary.json", {"robot/name"}, odd);
+
+  const Planning p = dmc::plan::loadPlanning(kPlanning);
+  dmc::plan::SearchResult res;
+  res.x = p.search.x0;
+  dmc::plan::BestReport best;
+  best.planningPath = scratch + "/" + odd + "/planning.yaml";
+  best.planning = &p;
+  best.result = &res;
+  best.searchValues.assign(dmc::plan::kTerms, 0.5);
+  best.verified = true;
+  best.verification.assign(dmc::plan::kTerms, NAN);  // not finite: null, still JSON
+  best.verificationFailure = odd;
+  dmc::plan::writeBestJson(scratch + "/best.json", best);
+  expectJsonString(scratch + "/best.json", {"verification_failure"}, odd);
+  expectJsonString(scratch + "/best.json", {"planning"}, best.planningPath);
 }
 
 }  // namespace

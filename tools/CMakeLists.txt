@@ -6,7 +6,7 @@ install(TARGETS dmc-model RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # co-simulation; evaluations on threads and, under mpirun, across processes.
 find_package(NLopt REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)
-add_library(dmc_planner STATIC planner/search.cpp planner/planning.cpp)
+add_library(dmc_planner STATIC planner/search.cpp planner/planning.cpp planner/report.cpp)
 target_include_directories(dmc_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)
 target_link_libraries(dmc_planner PUBLIC dmc_cosim_lib NLopt::nlopt PRIVATE yaml-cpp dmc_warnings)
 add_executable(dmc-plan planner/dmc_plan.cpp)

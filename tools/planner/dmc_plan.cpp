@@ -5,8 +5,8 @@
 // binary: rank 0 searches, every rank (rank 0 too) evaluates its share of each batch on its threads. The
 // journal makes the result independent of how the batch is shared out.
 #include "planning.hpp"
+#include "report.hpp"
 
-#include "../../src/config/json.hpp"
 #include "../../src/config/yaml_reader.hpp"
 
 // The C API only (Open MPI would otherwise pull in its deprecated C++ bindings).
@@ -83,9 +83,6 @@ void parallelFor(const std::vector<std::size_t>& items, unsigned workers, F&& fn
   if (error) std::rethrow_exception(error);
 }
 
-using dmc::config::jsonNumber;
-std::string json(const std::string& v) { return dmc::config::jsonString(v); }
-
 /// FNV-1a of a file's bytes: resuming checks that the search's inputs are the ones it started with.
 std::string fingerprint(const std::string& path) {
   std::uint64_t h = 1469598103934665603ull;
@@ -98,8 +95,10 @@ std::string fingerprint(const std::string& path) {
 /// Evaluates batches on the threads of every rank (one rank without MPI).
 class Evaluator {
  public:
-  Evaluator(const Planning& p, unsigned workers, int rank, int size, bool mpi)
-      : p_(p), workers_(workers), rank_(rank), size_(size), mpi_(mpi) {}
+  Evaluator(const Planning& p, const dmc::plan::EvaluationInputs& in, unsigned workers, int rank, int size, bool mpi)
+      : p_(p), in_(in), workers_(workers), rank_(rank), size_(size), mpi_(mpi) {}
+  unsigned workers() const { return workers_; }
+  int processes() const { return size_; }
 
   /// Rank 0: evaluate `xs` (`full`: all cycles).
   std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& xs, bool full = false) const {
@@ -145,7 +144,7 @@ class Evaluator {
     for (int i = rank_; i < count; i += size_) items.push_back(static_cast<std::size_t>(i));
     parallelFor(items, workers_, [&](std::size_t i) {
       const std::vector<double> x(flat.begin() + i * n, flat.begin() + (i + 1) * n);
-      const std::vector<double> v = dmc::plan::evaluateCandidate(p_, x, full);
+      const std::vector<double> v = dmc::plan::evaluateCandidate(p_, in_, x, full);
       std::copy(v.begin(), v.end(), mine.begin() + i * m);
     });
     if (!mpi_) return mine;
@@ -154,16 +153,11 @@ class Evaluator {
   }
 
   const Planning& p_;
+  const dmc::plan::EvaluationInputs& in_;
   unsigned workers_;
   int rank_, size_;
   bool mpi_;
 };
-
-void writeJsonTerms(std::ostream& js, const std::vector<double>& v) {
-  js << "{";
-  for (int t = 0; t < dmc::plan::kTerms; ++t) js << (t ? ", " : "") << "\"" << dmc::plan::kTermNames[t] << "\": " << v[t];
-  js << "}";
-}
 
 double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   auto ranks = [](const std::vector<double>& v) {
@@ -190,10 +184,23 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : NAN;
 }
 
-int run(int argc, char** argv, int rank, int size, bool mpi) {
+/// Wall-clock seconds since the search started.
+class Stopwatch {
+ public:
+  double operator()() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+struct Arguments {
   std::string planningPath, out, resume;
-  long workersArg = -1, rankCheck = 0;
-  bool verify = true;
+  long workers = -1, rankCheck = 0;
+  bool verify = true, help = false;
+};
+
+Arguments parseArguments(int argc, char** argv) {
+  Arguments r;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -207,93 +214,91 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
       if (v.empty() || *end || n < lo || n > 100000) throw std::invalid_argument("bad value for " + a + ": '" + v + "'");
       return n;
     };
-    if (a == "--help" || a == "-h") return rank == 0 ? usage(stdout) : 0;
-    else if (a == "--out") out = value();
-    else if (a == "--resume") resume = value();
-    else if (a == "--workers") workersArg = count(1);
-    else if (a == "--rank-check") rankCheck = count(2);
-    else if (a == "--no-verify") verify = false;
+    if (a == "--help" || a == "-h") r.help = true;
+    else if (a == "--out") r.out = value();
+    else if (a == "--resume") r.resume = value();
+    else if (a == "--workers") r.workers = count(1);
+    else if (a == "--rank-check") r.rankCheck = count(2);
+    else if (a == "--no-verify") r.verify = false;
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
-    else if (planningPath.empty()) planningPath = a;
+    else if (r.planningPath.empty()) r.planningPath = a;
     else throw std::invalid_argument("more than one planning file");
+    if (r.help) return r;
   }
-  if (!resume.empty()) {
-    if (!planningPath.empty() || !out.empty()) throw std::invalid_argument("--resume DIR takes the planning file and folder from DIR");
-    out = resume;
-    const std::string src = out + "/planning_source.txt";
-    if (!fs::exists(src)) throw std::runtime_error(out + ": not a dmc-plan folder (no planning_source.txt)");
-    planningPath = text(src);
-    while (!planningPath.empty() && (planningPath.back() == '\n' || planningPath.back() == '\r')) planningPath.pop_back();
-    if (!fs::exists(planningPath)) throw std::runtime_error(planningPath + ": the planning file of the search in " + out + " no longer exists");
-    if (text(planningPath) != text(out + "/planning.yaml"))
-      throw std::runtime_error(planningPath + ": changed since the search in " + out + " started (its copy: " + out +
-                               "/planning.yaml); remove " + out + " to search again");
-  }
-  if (planningPath.empty()) throw std::invalid_argument("no planning file");
-  const Planning p = dmc::plan::loadPlanning(planningPath);
-  // The files a search's evaluations depend on besides the planning file: a resumed search must see the
-  // same ones (its journal answers for them).
+  return r;
+}
+
+/// --resume DIR: the planning file and the folder come from DIR, and the planning file must be the one
+/// the search started with.
+void takeResumedSearch(Arguments& a) {
+  if (a.resume.empty()) return;
+  if (!a.planningPath.empty() || !a.out.empty()) throw std::invalid_argument("--resume DIR takes the planning file and folder from DIR");
+  a.out = a.resume;
+  const std::string src = a.out + "/planning_source.txt";
+  if (!fs::exists(src)) throw std::runtime_error(a.out + ": not a dmc-plan folder (no planning_source.txt)");
+  a.planningPath = text(src);
+  while (!a.planningPath.empty() && (a.planningPath.back() == '\n' || a.planningPath.back() == '\r')) a.planningPath.pop_back();
+  if (!fs::exists(a.planningPath))
+    throw std::runtime_error(a.planningPath + ": the planning file of the search in " + a.out + " no longer exists");
+  if (text(a.planningPath) != text(a.out + "/planning.yaml"))
+    throw std::runtime_error(a.planningPath + ": changed since the search in " + a.out + " started (its copy: " + a.out +
+                             "/planning.yaml); remove " + a.out + " to search again");
+}
+
+/// A new search records its inputs in the folder; a resumed one must find the same scenario and motion
+/// template (its journal answers for them).
+void prepareSearchFolder(const Arguments& a, const Planning& p, const std::string& journalPath) {
   std::ostringstream inputs;
   for (const std::string& f : {p.scenario, p.motion}) inputs << fingerprint(f) << " " << f << "\n";
-  const unsigned workers = workersArg > 0 ? static_cast<unsigned>(workersArg)
-                                          : mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
-  const Evaluator evaluate(p, workers, rank, size, mpi);
-  if (rank != 0) {
-    evaluate.serve();
-    return 0;
-  }
-  if (out.empty()) out = "results/plan/" + fs::path(planningPath).stem().string();
-  fs::create_directories(out);
-  const std::size_t n = p.variables.size();
-  const auto start = std::chrono::steady_clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-
-  if (rankCheck > 0) {
-    // The start and rankCheck-1 uniform random candidates (seeded), short and full.
-    std::mt19937_64 rng(p.search.seed);
-    std::vector<std::vector<double>> xs{p.search.x0};
-    while (static_cast<long>(xs.size()) < rankCheck) {
-      std::vector<double> x(n);
-      for (std::size_t i = 0; i < n; ++i) x[i] = std::uniform_real_distribution<double>(p.search.lower[i], p.search.upper[i])(rng);
-      xs.push_back(x);
-    }
-    const auto shortV = evaluate(xs, false), fullV = evaluate(xs, true);
-    evaluate.stop();
-    std::ofstream csv(out + "/rank_check.csv");
-    csv.precision(9);
-    csv << "candidate,fitness_short,fitness_full,dy_short_m,dy_full_m,fall_short,fall_full\n";
-    std::vector<double> a, b;
-    for (std::size_t i = 0; i < xs.size(); ++i) {
-      csv << i << "," << shortV[i][0] << "," << fullV[i][0] << "," << shortV[i][dmc::plan::kDy] << "," << fullV[i][dmc::plan::kDy]
-          << "," << shortV[i][dmc::plan::kFall] << "," << fullV[i][dmc::plan::kFall] << "\n";
-      a.push_back(shortV[i][0]);
-      b.push_back(fullV[i][0]);
-    }
-    const double rho = spearman(a, b);
-    std::ofstream(out + "/rank_check.json") << "{\"candidates\": " << xs.size() << ", \"spearman\": " << jsonNumber(rho)
-                                            << ", \"wall_s\": " << wall() << "}\n";
-    std::printf("rank check: %zu candidates, Spearman rank correlation short vs full %.3f (%s/rank_check.csv)\n", xs.size(), rho, out.c_str());
-    return 0;
-  }
-
-  const std::string journalPath = out + "/journal.txt";
-  if (resume.empty()) {
+  if (a.resume.empty()) {
     if (fs::exists(journalPath))
-      throw std::runtime_error(out + ": holds a search already (continue it with --resume " + out + ", or choose another --out)");
-    fs::copy_file(planningPath, out + "/planning.yaml", fs::copy_options::overwrite_existing);
-    std::ofstream(out + "/planning_source.txt") << fs::absolute(planningPath).lexically_normal().string() << "\n";
-    std::ofstream(out + "/inputs.txt") << inputs.str();
-  } else if (text(out + "/inputs.txt") != inputs.str()) {
-    throw std::runtime_error(out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
-                             text(out + "/inputs.txt") + "now:\n" + inputs.str() + "); remove " + out + " to search again");
+      throw std::runtime_error(a.out + ": holds a search already (continue it with --resume " + a.out + ", or choose another --out)");
+    fs::copy_file(a.planningPath, a.out + "/planning.yaml", fs::copy_options::overwrite_existing);
+    std::ofstream(a.out + "/planning_source.txt") << fs::absolute(a.planningPath).lexically_normal().string() << "\n";
+    std::ofstream(a.out + "/inputs.txt") << inputs.str();
+  } else if (text(a.out + "/inputs.txt") != inputs.str()) {
+    throw std::runtime_error(a.out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
+                             text(a.out + "/inputs.txt") + "now:\n" + inputs.str() + "); remove " + a.out + " to search again");
   }
-  dmc::plan::Journal journal(journalPath, n, dmc::plan::kTerms);
-  const std::size_t resumed = journal.size();
+}
+
+/// --rank-check N: the start and N-1 uniform random candidates (seeded), evaluated short and full, and how
+/// alike the two rank them.
+void rankCheck(const Planning& p, const Evaluator& evaluate, long count, const std::string& out, const Stopwatch& wall) {
+  const std::size_t n = p.variables.size();
+  std::mt19937_64 rng(p.search.seed);
+  std::vector<std::vector<double>> xs{p.search.x0};
+  while (static_cast<long>(xs.size()) < count) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = std::uniform_real_distribution<double>(p.search.lower[i], p.search.upper[i])(rng);
+    xs.push_back(x);
+  }
+  const auto shortV = evaluate(xs, false), fullV = evaluate(xs, true);
+  evaluate.stop();
+  std::ofstream csv(out + "/rank_check.csv");
+  csv.precision(9);
+  csv << "candidate,fitness_short,fitness_full,dy_short_m,dy_full_m,fall_short,fall_full\n";
+  std::vector<double> a, b;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    csv << i << "," << shortV[i][0] << "," << fullV[i][0] << "," << shortV[i][dmc::plan::kDy] << "," << fullV[i][dmc::plan::kDy]
+        << "," << shortV[i][dmc::plan::kFall] << "," << fullV[i][dmc::plan::kFall] << "\n";
+    a.push_back(shortV[i][0]);
+    b.push_back(fullV[i][0]);
+  }
+  const double rho = spearman(a, b);
+  dmc::plan::writeRankCheckJson(out + "/rank_check.json", xs.size(), rho, wall());
+  std::printf("rank check: %zu candidates, Spearman rank correlation short vs full %.3f (%s/rank_check.csv)\n", xs.size(), rho, out.c_str());
+}
+
+/// The search, journaled (a resumed one continues its journal), with its progress on stderr.
+dmc::plan::SearchResult search(const Planning& p, const Evaluator& evaluate, dmc::plan::Journal& journal, const Stopwatch& wall) {
   std::size_t budget = 0;
   for (const auto& s : p.search.stages) budget += static_cast<std::size_t>(s.evaluations);
-  const std::size_t batch = p.batch ? p.batch : static_cast<std::size_t>(workers) * static_cast<std::size_t>(size);
-  std::fprintf(stderr, "dmc-plan: %zu variables, %zu evaluations, %u worker thread(s) x %d process(es), batch %zu%s\n", n, budget,
-               workers, size, batch, resumed ? (", resuming after " + std::to_string(resumed)).c_str() : "");
+  const std::size_t batch = p.batch ? p.batch : static_cast<std::size_t>(evaluate.workers()) * static_cast<std::size_t>(evaluate.processes());
+  const std::size_t resumed = journal.size();
+  std::fprintf(stderr, "dmc-plan: %zu variables, %zu evaluations, %u worker thread(s) x %d process(es), batch %zu%s\n",
+               p.variables.size(), budget, evaluate.workers(), evaluate.processes(), batch,
+               resumed ? (", resuming after " + std::to_string(resumed)).c_str() : "");
   const bool tty = isatty(2) != 0;
   std::size_t lastShown = 0;
   auto progress = [&](const dmc::plan::Journal& j) {
@@ -307,62 +312,90 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
   const dmc::plan::SearchResult res = dmc::plan::runSearch(
       p.search, journal, [&](const std::vector<std::vector<double>>& xs) { return evaluate(xs); }, batch, progress);
   if (tty) std::fprintf(stderr, "\n");
-  const double searchWall = wall();
+  return res;
+}
 
-  // The best candidate's record (the search's own evaluation of it).
-  std::vector<double> bestValues;
-  for (const auto& r : journal.records())
-    if (r.x == res.x) bestValues = r.values;
-  if (bestValues.empty()) bestValues = evaluate({res.x})[0];
-  {
-    std::ofstream csv(out + "/convergence.csv");
-    csv.precision(9);
-    csv << "evaluation,stage,fitness,best_fitness\n";
-    double best = HUGE_VAL;
-    std::size_t stage = 0;
-    for (std::size_t i = 0; i < journal.size(); ++i) {
-      while (stage + 1 < res.stageEnd.size() && i >= res.stageEnd[stage]) ++stage;
-      best = std::min(best, journal.records()[i].values[0]);
-      csv << i + 1 << "," << p.search.stages[stage].algorithm << "," << journal.records()[i].values[0] << "," << best << "\n";
-    }
+void writeConvergence(const std::string& path, const Planning& p, const dmc::plan::Journal& journal, const dmc::plan::SearchResult& res) {
+  std::ofstream csv(path);
+  csv.precision(9);
+  csv << "evaluation,stage,fitness,best_fitness\n";
+  double best = HUGE_VAL;
+  std::size_t stage = 0;
+  for (std::size_t i = 0; i < journal.size(); ++i) {
+    while (stage + 1 < res.stageEnd.size() && i >= res.stageEnd[stage]) ++stage;
+    best = std::min(best, journal.records()[i].values[0]);
+    csv << i + 1 << "," << p.search.stages[stage].algorithm << "," << journal.records()[i].values[0] << "," << best << "\n";
   }
-  std::ofstream(out + "/motion.yaml") << dmc::plan::candidateMotionYaml(p, res.x);
+}
 
-  std::vector<double> full;
-  std::string failure;
-  if (verify) {
-    evaluate.stop();  // the verification runs here alone and writes its run folder
-    full = dmc::plan::evaluateCandidate(p, res.x, true, out + "/verify", &failure);
-    if (fs::exists(out + "/verify/plan.csv")) fs::copy_file(out + "/verify/plan.csv", out + "/plan.csv", fs::copy_options::overwrite_existing);
-  } else {
-    evaluate.stop();
+void printResult(const dmc::plan::BestReport& r, const std::string& out) {
+  const dmc::plan::SearchResult& res = *r.result;
+  std::printf("dmc-plan: best fitness %.4f after %zu evaluations (%.0f s; %zu speculative discarded)\n", res.f, res.evaluations,
+              r.searchWall, res.discarded);
+  for (std::size_t i = 0; i < r.planning->variables.size(); ++i)
+    std::printf("  %-14s %.6g\n", r.planning->variables[i].name.c_str(), res.x[i]);
+  if (!r.verified) return;
+  const std::vector<double>& full = r.verification;
+  std::printf("  full motion: root dy %.4f m (planned %.4f), dx %.4f m, %s -> %s\n", full[dmc::plan::kDy], full[dmc::plan::kPlannedDy],
+              full[dmc::plan::kDx],
+              full[dmc::plan::kInvalid] ? ("INVALID: " + r.verificationFailure).c_str() : full[dmc::plan::kFall] ? "FELL" : "did not fall",
+              out.c_str());
+}
+
+/// The search and its result files: journal.txt, convergence.csv, motion.yaml, verify/ and plan.csv (the
+/// full run of the best candidate), best.json.
+int searchAndReport(const Arguments& a, const Planning& p, const dmc::plan::EvaluationInputs& in, const Evaluator& evaluate,
+                    const Stopwatch& wall) {
+  const std::string journalPath = a.out + "/journal.txt";
+  prepareSearchFolder(a, p, journalPath);
+  dmc::plan::Journal journal(journalPath, p.variables.size(), dmc::plan::kTerms);
+  dmc::plan::BestReport best;
+  best.planningPath = a.planningPath;
+  best.planning = &p;
+  best.resumedAfter = journal.size();
+  const dmc::plan::SearchResult res = search(p, evaluate, journal, wall);
+  best.result = &res;
+  best.searchWall = wall();
+  best.workers = evaluate.workers();
+  best.processes = evaluate.processes();
+  for (const auto& r : journal.records())  // the search's own evaluation of the best candidate
+    if (r.x == res.x) best.searchValues = r.values;
+  if (best.searchValues.empty()) best.searchValues = evaluate({res.x})[0];
+  writeConvergence(a.out + "/convergence.csv", p, journal, res);
+  std::ofstream(a.out + "/motion.yaml") << dmc::plan::candidateMotionYaml(p, res.x);
+  evaluate.stop();  // the verification runs here alone and writes its run folder
+  if (a.verify) {
+    best.verified = true;
+    best.verification = dmc::plan::evaluateCandidate(p, in, res.x, true, a.out + "/verify", &best.verificationFailure);
+    if (fs::exists(a.out + "/verify/plan.csv"))
+      fs::copy_file(a.out + "/verify/plan.csv", a.out + "/plan.csv", fs::copy_options::overwrite_existing);
   }
-  std::ofstream js(out + "/best.json");
-  js.precision(9);
-  js << "{\n  \"planning\": " << json(planningPath) << ",\n  \"seed\": " << p.search.seed << ",\n  \"stages\": [";
-  for (std::size_t s = 0; s < p.search.stages.size(); ++s)
-    js << (s ? ", " : "") << "{\"algorithm\": \"" << p.search.stages[s].algorithm << "\", \"evaluations\": " << p.search.stages[s].evaluations
-       << ", \"nlopt_result\": " << (s < res.nloptResult.size() ? res.nloptResult[s] : 0) << "}";
-  js << "],\n  \"evaluations\": " << res.evaluations << ",\n  \"resumed_after\": " << resumed << ",\n  \"discarded_speculative\": "
-     << res.discarded << ",\n  \"batches\": " << res.rounds << ",\n  \"search_wall_s\": " << searchWall << ",\n  \"workers\": " << workers
-     << ",\n  \"processes\": " << size << ",\n  \"variables\": {";
-  for (std::size_t i = 0; i < n; ++i) js << (i ? ", " : "") << "\"" << p.variables[i].name << "\": " << res.x[i];
-  js << "},\n  \"search_evaluation\": ";
-  writeJsonTerms(js, bestValues);
-  if (verify) {
-    js << ",\n  \"verification\": ";
-    writeJsonTerms(js, full);
-    if (!failure.empty()) js << ",\n  \"verification_failure\": " << json(failure);
-  }
-  js << "\n}\n";
-  std::printf("dmc-plan: best fitness %.4f after %zu evaluations (%.0f s; %zu speculative discarded)\n", res.f, res.evaluations, searchWall,
-              res.discarded);
-  for (std::size_t i = 0; i < n; ++i) std::printf("  %-14s %.6g\n", p.variables[i].name.c_str(), res.x[i]);
-  if (verify)
-    std::printf("  full motion: root dy %.4f m (planned %.4f), dx %.4f m, %s -> %s\n", full[dmc::plan::kDy], full[dmc::plan::kPlannedDy],
-                full[dmc::plan::kDx], full[dmc::plan::kInvalid] ? ("INVALID: " + failure).c_str() : full[dmc::plan::kFall] ? "FELL" : "did not fall",
-                out.c_str());
+  dmc::plan::writeBestJson(a.out + "/best.json", best);
+  printResult(best, a.out);
   return 0;
+}
+
+int run(int argc, char** argv, int rank, int size, bool mpi) {
+  Arguments a = parseArguments(argc, argv);
+  if (a.help) return rank == 0 ? usage(stdout) : 0;
+  takeResumedSearch(a);
+  if (a.planningPath.empty()) throw std::invalid_argument("no planning file");
+  const Planning p = dmc::plan::loadPlanning(a.planningPath);
+  const dmc::plan::EvaluationInputs in = dmc::plan::loadEvaluationInputs(p);  // once per process
+  const unsigned workers = a.workers > 0 ? static_cast<unsigned>(a.workers) : mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
+  const Evaluator evaluate(p, in, workers, rank, size, mpi);
+  if (rank != 0) {
+    evaluate.serve();
+    return 0;
+  }
+  if (a.out.empty()) a.out = "results/plan/" + fs::path(a.planningPath).stem().string();
+  fs::create_directories(a.out);
+  const Stopwatch wall;
+  if (a.rankCheck > 0) {
+    rankCheck(p, evaluate, a.rankCheck, a.out, wall);
+    return 0;
+  }
+  return searchAndReport(a, p, in, evaluate, wall);
 }
 
 }  // namespace

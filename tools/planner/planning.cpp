@@ -223,12 +223,12 @@ std::vector<std::string> candidateEdits(const Planning& p, const std::vector<dou
   return e;
 }
 
-std::vector<double> evaluateCandidate(const Planning& p, const std::vector<double>& x, bool full, const std::string& outDir,
-                                      std::string* failure) {
+std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs& in, const std::vector<double>& x,
+                                      bool full, const std::string& outDir, std::string* failure) {
   std::vector<double> v(kTerms, 0.0);
   try {
-    sim::Scenario s = sim::loadScenario(p.scenario, p.scenarioEdits);
-    const Model model = urdf::loadRobot(s.robot);
+    const Model& model = in.robot->model;
+    sim::Scenario s = in.scenario;
     const sim::KeyframeMotion mo = sim::loadKeyframeMotion(p.motion, candidateEdits(p, x, full));
     sim::RunOptions o;
     const sim::PlanTrajectory traj = sim::planFromKeyframes(model, mo, sim::initialConfiguration(model, s), &o.planReport);
@@ -237,7 +237,7 @@ std::vector<double> evaluateCandidate(const Planning& p, const std::vector<doubl
     o.plan = &traj;
     o.slipLoadN = p.slipLoadN;
     o.stopOnFall = outDir.empty();  // a fall ends an evaluation; a verification run is kept whole
-    const sim::RunSummary r = sim::runScenario(s, o);
+    const sim::RunSummary r = sim::runScenario(*in.robot, s, o);
     const double scale = full ? 1.0 : static_cast<double>(p.evalCycles) / p.motionCycles;
     const double gx = p.goalX * scale, gy = p.goalY * scale;
     v[kGoal] = std::hypot(r.achievedRootDx - gx, r.achievedRootDy - gy) / std::hypot(gx, gy);

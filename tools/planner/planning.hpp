@@ -19,6 +19,7 @@
 
 #include <run.hpp>
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,11 +69,23 @@ Planning loadPlanning(const std::string& path);
 /// cycles, else the evaluation's cycles and end hold.
 std::vector<std::string> candidateEdits(const Planning& p, const std::vector<double>& x, bool full);
 
+/// What every evaluation of a planning shares, loaded once by loadPlanning's caller: the scenario (with
+/// the evaluation's scenario edits) and its robot. Read-only: the evaluations' threads share it.
+struct EvaluationInputs {
+  sim::Scenario scenario;
+  std::shared_ptr<const sim::Robot> robot;
+};
+inline EvaluationInputs loadEvaluationInputs(const Planning& p) {
+  EvaluationInputs in{sim::loadScenario(p.scenario, p.scenarioEdits), nullptr};
+  in.robot = sim::Robot::load(in.scenario.robot);
+  return in;
+}
+
 /// The candidate's values (kTerms of them). Any failure of the candidate (its motion is not feasible, the
 /// plan cannot be made) is the kInvalid term, not an exception; `outDir` non-empty: a run folder as
 /// dmc-cosim writes. Thread-safe.
-std::vector<double> evaluateCandidate(const Planning& p, const std::vector<double>& x, bool full,
-                                      const std::string& outDir = "", std::string* failure = nullptr);
+std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs& in, const std::vector<double>& x,
+                                      bool full, const std::string& outDir = "", std::string* failure = nullptr);
 
 /// The candidate's motion as a standalone motion file (the template with its edits applied), YAML.
 std::string candidateMotionYaml(const Planning& p, const std::vector<double>& x);
