@@ -3,6 +3,8 @@
 #include "../src/config/yaml_reader.hpp"
 
 #include <cstdlib>
+#include <iterator>
+#include <ostream>
 #include <filesystem>
 #include <sstream>
 #include <utility>
@@ -12,6 +14,42 @@ namespace dmc::sim {
 namespace {
 
 using config::Yaml;
+
+// Each section of the file has its reader and, next to it, its writer: the resolved scenario.yaml is
+// written by the code that reads that section, field for field, so the two cannot drift apart (the
+// round-trip test reads every scenario, writes it, reads that and writes it again). The writers assume
+// the stream's precision is 17 significant digits (doubles round-trip).
+
+const char* boolText(bool b) { return b ? "true" : "false"; }
+
+void writeVec3(std::ostream& o, const Vec3& v) { o << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; }
+
+void writeNames(std::ostream& o, const std::vector<std::string>& names) {
+  o << "[";
+  for (std::size_t i = 0; i < names.size(); ++i) o << (i ? ", " : "") << names[i];
+  o << "]";
+}
+
+std::vector<std::string> readNames(const Yaml& y) {
+  std::vector<std::string> names;
+  y.forEachListItem([&](const Yaml& i) { names.push_back(i.str()); });
+  return names;
+}
+
+int positiveInt(const Yaml& y) {
+  const double v = y.positive();
+  if (v != std::floor(v) || v > 1e9) y.fail("must be a positive whole number");
+  return static_cast<int>(v);
+}
+
+/// A path in the file, relative to the file's folder, that must name an existing file.
+std::string existingFile(const Yaml& y, const std::string& scenarioPath) {
+  const std::string f = (std::filesystem::path(scenarioPath).parent_path() / y.str()).lexically_normal().string();
+  if (!std::filesystem::is_regular_file(f)) y.fail(f + ": file does not exist");
+  return f;
+}
+
+// --- a contact material (scene.robot_material, scene.environment_material, bodies[].material)
 
 void readMaterial(const Yaml& y, ContactMaterialParams& m) {
   y.allowOnly({"stiffness", "dissipation", "static_friction", "dynamic_friction", "viscous_friction"});
@@ -25,26 +63,16 @@ void readMaterial(const Yaml& y, ContactMaterialParams& m) {
   if (m.dynamicFriction > m.staticFriction) y.fail("dynamic_friction must not exceed static_friction");
 }
 
-int positiveInt(const Yaml& y) {
-  const double v = y.positive();
-  if (v != std::floor(v) || v > 1e9) y.fail("must be a positive whole number");
-  return static_cast<int>(v);
+void writeMaterial(std::ostream& o, const ContactMaterialParams& m) {
+  o << "{stiffness: " << m.stiffness << ", dissipation: " << m.dissipation << ", static_friction: " << m.staticFriction
+    << ", dynamic_friction: " << m.dynamicFriction << ", viscous_friction: " << m.viscousFriction << "}";
 }
 
-}  // namespace
+// --- format, robot, duration, seed, initial_posture
 
-Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  YAML::Node root = config::parseYamlFile(path, config::readTextFile(path));
-  config::applyEdits(root, overrides);
-  const Yaml top(root, overrides.empty() ? path : path + " (with --set edits)");
-  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
-                "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan"});
+void readHeader(const Yaml& top, Scenario& s) {
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
-  Scenario s;
-  s.path = path;
-  const std::filesystem::path robot = top.child("robot").str();
-  s.robot = (std::filesystem::path(path).parent_path() / robot).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(s.robot)) top.child("robot").fail(s.robot + ": file does not exist");
+  s.robot = existingFile(top.child("robot"), s.path);
   if (top.has("duration")) s.duration = top.child("duration").positive();
   if (top.has("seed")) {
     const double v = top.child("seed").num();
@@ -55,196 +83,374 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     s.initialPosture = top.child("initial_posture").str();
     if (s.initialPosture != "sitting") top.child("initial_posture").fail("unknown posture (known: sitting)");
   }
-  if (top.has("plan")) {
-    const Yaml p = top.child("plan");
-    p.allowOnly({"keyframes", "file"});
-    if (p.has("keyframes") == p.has("file")) p.fail("give either keyframes (a motion file) or file (a plan file)");
-    const char* key = p.has("keyframes") ? "keyframes" : "file";
-    const std::string f =
-        (std::filesystem::path(path).parent_path() / p.child(key).str()).lexically_normal().string();
-    if (!std::filesystem::is_regular_file(f)) p.child(key).fail(f + ": file does not exist");
-    (p.has("keyframes") ? s.planKeyframes : s.planFile) = std::filesystem::absolute(f).string();
+}
+
+void writeHeader(std::ostream& o, const Scenario& s) {
+  o << "# resolved from " << s.path << "\nformat: 1\nrobot: " << std::filesystem::absolute(s.robot).string()
+    << "\nduration: " << s.duration << "\nseed: " << s.seed << "\ninitial_posture: " << s.initialPosture << "\n";
+}
+
+// --- plan: {keyframes: FILE} or {file: FILE}
+
+void readPlan(const Yaml& p, Scenario& s) {
+  p.allowOnly({"keyframes", "file"});
+  if (p.has("keyframes") == p.has("file")) p.fail("give either keyframes (a motion file) or file (a plan file)");
+  const bool keyframes = p.has("keyframes");
+  const std::string f = existingFile(p.child(keyframes ? "keyframes" : "file"), s.path);
+  (keyframes ? s.planKeyframes : s.planFile) = std::filesystem::absolute(f).string();
+}
+
+void writePlan(std::ostream& o, const Scenario& s) {
+  if (!s.planKeyframes.empty()) o << "plan: {keyframes: " << s.planKeyframes << "}\n";
+  if (!s.planFile.empty()) o << "plan: {file: " << s.planFile << "}\n";
+}
+
+// --- initial_joints: {JOINT: rad, ...} (names are checked against the robot when the run starts)
+
+void readInitialJoints(const Yaml& y, Scenario& s) {
+  y.forEachMapItem([&](const std::string& k, const Yaml& v) { s.initialJoints.emplace_back(k, v.num()); });
+}
+
+void writeInitialJoints(std::ostream& o, const Scenario& s) {
+  o << "initial_joints: {";
+  for (std::size_t i = 0; i < s.initialJoints.size(); ++i)
+    o << (i ? ", " : "") << s.initialJoints[i].first << ": " << s.initialJoints[i].second;
+  o << "}\n";
+}
+
+// --- scene: ground, table, materials, sensor planes
+
+SensorPlane readSensorPlane(const Yaml& y) {
+  y.allowOnly({"sensor", "radius", "outward"});
+  SensorPlane p;
+  p.sensor = y.child("sensor").str();
+  if (y.has("radius")) p.radius = y.child("radius").positive();
+  if (y.has("outward")) {
+    p.outward = y.child("outward").vec3();
+    if (!(p.outward.norm() > 1e-9)) y.child("outward").fail("must not be zero");
+    p.outward.normalize();
   }
-  if (top.has("initial_joints"))  // names are checked against the robot when the run starts
-    top.child("initial_joints").forEachMapItem(
-        [&](const std::string& k, const Yaml& y) { s.initialJoints.emplace_back(k, y.num()); });
-  if (top.has("scene")) {
-    const Yaml sc = top.child("scene");
-    sc.allowOnly({"ground", "ground_height", "table", "robot_material", "environment_material", "transition_velocity",
-                  "sensor_planes"});
-    if (sc.has("sensor_planes"))
-      sc.child("sensor_planes").forEachListItem([&](const Yaml& y) {
-        y.allowOnly({"sensor", "radius", "outward"});
-        SensorPlane p;
-        p.sensor = y.child("sensor").str();
-        if (y.has("radius")) p.radius = y.child("radius").positive();
-        if (y.has("outward")) {
-          p.outward = y.child("outward").vec3();
-          if (!(p.outward.norm() > 1e-9)) y.child("outward").fail("must not be zero");
-          p.outward.normalize();
-        }
-        s.scene.sensorPlanes.push_back(p);
-      });
-    if (sc.has("ground")) s.scene.ground = sc.child("ground").boolean();
-    if (sc.has("ground_height")) s.scene.groundHeight = sc.child("ground_height").num();
-    if (sc.has("transition_velocity")) s.scene.transitionVelocity = sc.child("transition_velocity").positive();
-    if (sc.has("table")) {
-      const Yaml t = sc.child("table");
-      t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "layer_thickness"});
-      if (t.has("enabled")) s.scene.table.enabled = t.child("enabled").boolean();
-      if (t.has("top_center")) s.scene.table.topCenter = t.child("top_center").vec3();
-      if (t.has("size")) {
-        s.scene.table.size = t.child("size").vec3();
-        if (!(s.scene.table.size.minCoeff() > 0)) t.child("size").fail("every side must be > 0");
-      }
-      if (t.has("mesh_edge_length")) s.scene.table.meshEdgeLength = t.child("mesh_edge_length").positive();
-      if (t.has("layer_thickness")) s.scene.table.layerThickness = t.child("layer_thickness").positive();
-    }
-    if (sc.has("robot_material")) readMaterial(sc.child("robot_material"), s.scene.robotMaterial);
-    if (sc.has("environment_material")) readMaterial(sc.child("environment_material"), s.scene.environmentMaterial);
+  return p;
+}
+
+void writeSensorPlane(std::ostream& o, const SensorPlane& p) {
+  o << "{sensor: " << p.sensor << ", radius: " << p.radius << ", outward: ";
+  writeVec3(o, p.outward);
+  o << "}";
+}
+
+void readTable(const Yaml& t, TableParams& table) {
+  t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "layer_thickness"});
+  if (t.has("enabled")) table.enabled = t.child("enabled").boolean();
+  if (t.has("top_center")) table.topCenter = t.child("top_center").vec3();
+  if (t.has("size")) {
+    table.size = t.child("size").vec3();
+    if (!(table.size.minCoeff() > 0)) t.child("size").fail("every side must be > 0");
   }
-  if (top.has("timing")) {
-    const Yaml t = top.child("timing");
-    t.allowOnly({"tick_rate", "ticks_per_mechanical_step", "ticks_per_frame", "command_latency_ticks"});
-    if (t.has("tick_rate")) s.cosim.tickRate = t.child("tick_rate").positive();
-    if (t.has("ticks_per_mechanical_step")) s.cosim.ticksPerMechanicalStep = positiveInt(t.child("ticks_per_mechanical_step"));
-    if (t.has("ticks_per_frame")) s.cosim.ticksPerFrame = positiveInt(t.child("ticks_per_frame"));
-    if (t.has("command_latency_ticks")) {
-      const double v = t.child("command_latency_ticks").num();
-      if (v < 0 || v != std::floor(v)) t.child("command_latency_ticks").fail("must be a whole number >= 0");
-      s.cosim.commandLatencyTicks = static_cast<int>(v);
-    }
+  if (t.has("mesh_edge_length")) table.meshEdgeLength = t.child("mesh_edge_length").positive();
+  if (t.has("layer_thickness")) table.layerThickness = t.child("layer_thickness").positive();
+}
+
+void writeTable(std::ostream& o, const TableParams& t) {
+  o << "{enabled: " << boolText(t.enabled) << ", top_center: ";
+  writeVec3(o, t.topCenter);
+  o << ", size: ";
+  writeVec3(o, t.size);
+  o << ", mesh_edge_length: " << t.meshEdgeLength << ", layer_thickness: " << t.layerThickness << "}";
+}
+
+void readScene(const Yaml& sc, SceneParams& scene) {
+  sc.allowOnly({"ground", "ground_height", "table", "robot_material", "environment_material", "transition_velocity",
+                "sensor_planes"});
+  if (sc.has("sensor_planes"))
+    sc.child("sensor_planes").forEachListItem([&](const Yaml& y) { scene.sensorPlanes.push_back(readSensorPlane(y)); });
+  if (sc.has("ground")) scene.ground = sc.child("ground").boolean();
+  if (sc.has("ground_height")) scene.groundHeight = sc.child("ground_height").num();
+  if (sc.has("transition_velocity")) scene.transitionVelocity = sc.child("transition_velocity").positive();
+  if (sc.has("table")) readTable(sc.child("table"), scene.table);
+  if (sc.has("robot_material")) readMaterial(sc.child("robot_material"), scene.robotMaterial);
+  if (sc.has("environment_material")) readMaterial(sc.child("environment_material"), scene.environmentMaterial);
+}
+
+void writeScene(std::ostream& o, const SceneParams& scene) {
+  o << "scene:\n  ground: " << boolText(scene.ground) << "\n  ground_height: " << scene.groundHeight
+    << "\n  transition_velocity: " << scene.transitionVelocity << "\n  table: ";
+  writeTable(o, scene.table);
+  o << "\n  robot_material: ";
+  writeMaterial(o, scene.robotMaterial);
+  o << "\n  environment_material: ";
+  writeMaterial(o, scene.environmentMaterial);
+  o << "\n  sensor_planes: [";
+  for (std::size_t i = 0; i < scene.sensorPlanes.size(); ++i) {
+    o << (i ? ", " : "");
+    writeSensorPlane(o, scene.sensorPlanes[i]);
   }
-  if (top.has("actuators")) {
-    const Yaml a = top.child("actuators");
-    a.allowOnly({"coulomb_friction", "viscous_friction", "adc_noise_counts", "friction_comp_fraction",
-                 "friction_comp_band_radps"});
-    if (a.has("friction_comp_fraction")) {
-      s.cosim.frictionCompFraction = a.child("friction_comp_fraction").num();
-      if (!(s.cosim.frictionCompFraction >= 0 && s.cosim.frictionCompFraction <= 1.0))
-        a.child("friction_comp_fraction").fail("must be in [0, 1] (more than the friction drives the joint)");
-    }
-    if (a.has("friction_comp_band_radps")) {
-      s.cosim.frictionCompBand = a.child("friction_comp_band_radps").positive();
-      // Narrower than the gear model's stiction transition, the compensation would out-push the friction
-      // near rest (negative damping).
-      if (s.cosim.frictionCompBand < ActuatorParams{}.frictionSmoothing)
-        a.child("friction_comp_band_radps").fail("must be at least the gear model's stiction transition (" +
-                                                 std::to_string(ActuatorParams{}.frictionSmoothing) + " rad/s)");
-    }
-    if (a.has("coulomb_friction")) s.cosim.coulombFriction = a.child("coulomb_friction").num();
-    if (a.has("viscous_friction")) s.cosim.viscousFriction = a.child("viscous_friction").num();
-    if (a.has("adc_noise_counts")) s.cosim.adcNoiseCounts = a.child("adc_noise_counts").num();
-    if (s.cosim.coulombFriction < 0 || s.cosim.viscousFriction < 0 || s.cosim.adcNoiseCounts < 0)
-      a.fail("friction and noise must be >= 0");
+  o << "]\n";
+}
+
+// --- metrics: {start_s}
+
+void readMetrics(const Yaml& y, Scenario& s) {
+  y.allowOnly({"start_s"});
+  if (y.has("start_s")) {
+    s.metricsStart = y.child("start_s").num();
+    if (!(s.metricsStart >= 0)) y.child("start_s").fail("must be >= 0");
   }
-  if (top.has("metrics")) {
-    const Yaml y = top.child("metrics");
-    y.allowOnly({"start_s"});
-    if (y.has("start_s")) {
-      s.metricsStart = y.child("start_s").num();
-      if (!(s.metricsStart >= 0)) y.child("start_s").fail("must be >= 0");
-    }
+}
+
+void writeMetrics(std::ostream& o, const Scenario& s) { o << "metrics: {start_s: " << s.metricsStart << "}\n"; }
+
+// --- disturbances: a list of pushes
+
+Disturbance readDisturbance(const Yaml& y) {
+  y.allowOnly({"link", "point", "force", "start", "duration"});
+  Disturbance d;
+  d.link = y.child("link").str();
+  if (y.has("point")) d.point = y.child("point").vec3();
+  d.force = y.child("force").vec3();
+  d.start = y.child("start").num();
+  d.duration = y.child("duration").positive();
+  if (d.start < 0) y.child("start").fail("must be >= 0");
+  return d;
+}
+
+void writeDisturbances(std::ostream& o, const std::vector<Disturbance>& ds) {
+  o << "disturbances:" << (ds.empty() ? " []" : "");
+  for (const auto& d : ds) {
+    o << "\n  - {link: " << d.link << ", point: ";
+    writeVec3(o, d.point);
+    o << ", force: ";
+    writeVec3(o, d.force);
+    o << ", start: " << d.start << ", duration: " << d.duration << "}";
   }
-  if (top.has("disturbances")) {
-    top.child("disturbances").forEachListItem([&](const Yaml& y) {
-      y.allowOnly({"link", "point", "force", "start", "duration"});
-      Disturbance d;
-      d.link = y.child("link").str();
-      if (y.has("point")) d.point = y.child("point").vec3();
-      d.force = y.child("force").vec3();
-      d.start = y.child("start").num();
-      d.duration = y.child("duration").positive();
-      if (d.start < 0) y.child("start").fail("must be >= 0");
-      s.scene.disturbances.push_back(d);
-    });
+  o << "\n";
+}
+
+// --- bodies: a list of pendulums, each with a pivot or aimed at a force sensor
+
+/// `environment`: the material of a body whose own material is partly given.
+void readBody(const Yaml& y, const ContactMaterialParams& environment, Scenario& s) {
+  y.allowOnly({"name", "type", "mass", "radius", "pivot", "aim", "length", "axis", "release_angle", "release_time",
+               "material"});
+  const std::string type = y.child("type").str();
+  if (type != "pendulum") y.child("type").fail("unknown body type '" + type + "' (known: pendulum)");
+  PendulumParams p;
+  p.name = y.child("name").str();
+  p.mass = y.child("mass").positive();
+  p.radius = y.child("radius").positive();
+  if (y.has("aim") == y.has("pivot")) y.fail("give exactly one of pivot (world, m) or aim (a force sensor)");
+  if (y.has("aim") && y.has("axis")) y.child("axis").fail("an aimed pendulum's axis follows from the sensor plane");
+  s.pendulumAim.push_back(y.has("aim") ? y.child("aim").str() : std::string());
+  if (y.has("pivot")) p.pivot = y.child("pivot").vec3();
+  if (y.has("material")) {
+    p.material = environment;
+    readMaterial(y.child("material"), *p.material);
   }
-  if (top.has("bodies")) {
-    top.child("bodies").forEachListItem([&](const Yaml& y) {
-      y.allowOnly({"name", "type", "mass", "radius", "pivot", "aim", "length", "axis", "release_angle", "release_time",
-                   "material"});
-      const std::string type = y.child("type").str();
-      if (type != "pendulum") y.child("type").fail("unknown body type '" + type + "' (known: pendulum)");
-      PendulumParams p;
-      p.name = y.child("name").str();
-      p.mass = y.child("mass").positive();
-      p.radius = y.child("radius").positive();
-      if (y.has("aim") == y.has("pivot")) y.fail("give exactly one of pivot (world, m) or aim (a force sensor)");
-      if (y.has("aim") && y.has("axis")) y.child("axis").fail("an aimed pendulum's axis follows from the sensor plane");
-      s.pendulumAim.push_back(y.has("aim") ? y.child("aim").str() : std::string());
-      if (y.has("pivot")) p.pivot = y.child("pivot").vec3();
-      if (y.has("material")) {
-        p.material = s.scene.environmentMaterial;
-        readMaterial(y.child("material"), *p.material);
-      }
-      p.length = y.child("length").positive();
-      if (p.length <= p.radius) y.child("length").fail("must exceed the radius");
-      if (y.has("axis")) {
-        p.axis = y.child("axis").vec3();
-        if (!(p.axis.norm() > 1e-9)) y.child("axis").fail("must not be zero");
-      }
-      if (y.has("release_angle")) p.releaseAngle = y.child("release_angle").num();
-      if (y.has("release_time")) p.releaseTime = y.child("release_time").num();
-      s.scene.pendulums.push_back(p);
-    });
+  p.length = y.child("length").positive();
+  if (p.length <= p.radius) y.child("length").fail("must exceed the radius");
+  if (y.has("axis")) {
+    p.axis = y.child("axis").vec3();
+    if (!(p.axis.norm() > 1e-9)) y.child("axis").fail("must not be zero");
   }
-  if (top.has("sensors")) {
-    const Yaml y = top.child("sensors");
-    SensorNoise& n = s.cosim.sensors;
-    const std::pair<const char*, double*> keys[] = {
-        {"force_noise_N", &n.forceN},           {"moment_noise_Nm", &n.momentNm},
-        {"force_bias_N", &n.forceBiasN},        {"moment_bias_Nm", &n.momentBiasNm},
-        {"accel_noise_mps2", &n.accelMps2},     {"accel_bias_mps2", &n.accelBiasMps2},
-        {"gyro_noise_radps", &n.gyroRadps},     {"gyro_bias_radps", &n.gyroBiasRadps}};
-    std::vector<std::string> names;
-    for (const auto& k : keys) names.emplace_back(k.first);
-    y.allowOnlyRange(names);
-    for (const auto& k : keys)
-      if (y.has(k.first)) {
-        *k.second = y.child(k.first).num();
-        if (!(*k.second >= 0)) y.child(k.first).fail("must be >= 0 (a standard deviation)");
-      }
+  if (y.has("release_angle")) p.releaseAngle = y.child("release_angle").num();
+  if (y.has("release_time")) p.releaseTime = y.child("release_time").num();
+  s.scene.pendulums.push_back(p);
+}
+
+void writeBody(std::ostream& o, const PendulumParams& p, const std::string& aim) {
+  o << "\n  - {name: " << p.name << ", type: pendulum, mass: " << p.mass << ", radius: " << p.radius;
+  if (!aim.empty()) {
+    o << ", aim: " << aim;
+  } else {
+    o << ", pivot: ";
+    writeVec3(o, p.pivot);
+    o << ", axis: ";
+    writeVec3(o, p.axis);
   }
-  if (top.has("controller")) {
-    const Yaml c = top.child("controller");
-    c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
-                 "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation",
-                 "contact_timing_offset_s"});
-    if (c.has("free_contacts"))
-      c.child("free_contacts").forEachListItem([&](const Yaml& y) { s.controller.freeContacts.push_back(y.str()); });
-    if (c.has("friction_compensation")) s.controller.frictionCompensation = c.child("friction_compensation").boolean();
-    if (c.has("contact_timing_offset_s")) {
-      s.controller.contactTimingOffset = c.child("contact_timing_offset_s").num();
-      if (std::abs(s.controller.contactTimingOffset) > 1.0) c.child("contact_timing_offset_s").fail("must be within +-1 s");
-    }
-    if (c.has("friction")) s.controller.friction = c.child("friction").positive();
-    if (c.has("fz_min")) {
-      s.controller.fzMin = c.child("fz_min").num();
-      if (!(s.controller.fzMin >= 0)) c.child("fz_min").fail("must be >= 0");
-    }
-    if (c.has("zmp_height_contacts"))
-      c.child("zmp_height_contacts").forEachListItem([&](const Yaml& y) { s.controller.zmpHeightContacts.push_back(y.str()); });
-    if (c.has("mode")) {
-      const std::string m = c.child("mode").str();
-      if (m == "position") s.controller.mode = DMC_FW_MODE_POSITION;
-      else if (m == "damp") s.controller.mode = DMC_FW_MODE_DAMP;
-      else if (m == "off") s.controller.mode = DMC_FW_MODE_OFF;
-      else if (m == "torque") s.controller.mode = DMC_FW_MODE_CURRENT_TORQUE;
-      else if (m == "compliance") { s.controller.mode = DMC_FW_MODE_POSITION; s.controller.compliance = true; }
-      else c.child("mode").fail("unknown mode '" + m + "' (known: position, compliance, torque, damp, off)");
-    }
-    if (c.has("contacts")) {
-      s.controller.contacts.clear();
-      c.child("contacts").forEachListItem([&](const Yaml& y) { s.controller.contacts.push_back(y.str()); });
-    }
-    if (c.has("stabilizer")) s.controller.stabilizer = c.child("stabilizer").boolean();
-    if (c.has("bandwidth_hz")) s.controller.bandwidthHz = c.child("bandwidth_hz").positive();
-    if (c.has("damping_ratio")) s.controller.dampingRatio = c.child("damping_ratio").num();
-    if (c.has("kp_max")) s.controller.kpMax = c.child("kp_max").num();
-    if (c.has("kd_max")) s.controller.kdMax = c.child("kd_max").num();
-    if (s.controller.dampingRatio < 0 || s.controller.kpMax < 0 || s.controller.kdMax < 0)
-      c.fail("damping_ratio and gain limits must be >= 0");
+  o << ", length: " << p.length;
+  if (p.material) {
+    o << ", material: ";
+    writeMaterial(o, *p.material);
   }
+  o << ", release_angle: " << p.releaseAngle << ", release_time: " << p.releaseTime << "}";
+}
+
+void writeBodies(std::ostream& o, const Scenario& s) {
+  o << "bodies:" << (s.scene.pendulums.empty() ? " []" : "");
+  for (std::size_t k = 0; k < s.scene.pendulums.size(); ++k)
+    writeBody(o, s.scene.pendulums[k], k < s.pendulumAim.size() ? s.pendulumAim[k] : std::string());
+  o << "\n";
+}
+
+// --- timing: the firmware rate and the co-simulation's steps
+
+void readTiming(const Yaml& t, CosimParams& c) {
+  t.allowOnly({"tick_rate", "ticks_per_mechanical_step", "ticks_per_frame", "command_latency_ticks"});
+  if (t.has("tick_rate")) c.tickRate = t.child("tick_rate").positive();
+  if (t.has("ticks_per_mechanical_step")) c.ticksPerMechanicalStep = positiveInt(t.child("ticks_per_mechanical_step"));
+  if (t.has("ticks_per_frame")) c.ticksPerFrame = positiveInt(t.child("ticks_per_frame"));
+  if (t.has("command_latency_ticks")) {
+    const double v = t.child("command_latency_ticks").num();
+    if (v < 0 || v != std::floor(v)) t.child("command_latency_ticks").fail("must be a whole number >= 0");
+    c.commandLatencyTicks = static_cast<int>(v);
+  }
+}
+
+void writeTiming(std::ostream& o, const CosimParams& c) {
+  o << "timing: {tick_rate: " << c.tickRate << ", ticks_per_mechanical_step: " << c.ticksPerMechanicalStep
+    << ", ticks_per_frame: " << c.ticksPerFrame << ", command_latency_ticks: " << c.commandLatencyTicks << "}\n";
+}
+
+// --- actuators: gear friction, ADC noise, the firmware's friction compensation
+
+void readActuators(const Yaml& a, CosimParams& c) {
+  a.allowOnly({"coulomb_friction", "viscous_friction", "adc_noise_counts", "friction_comp_fraction",
+               "friction_comp_band_radps"});
+  if (a.has("friction_comp_fraction")) {
+    c.frictionCompFraction = a.child("friction_comp_fraction").num();
+    if (!(c.frictionCompFraction >= 0 && c.frictionCompFraction <= 1.0))
+      a.child("friction_comp_fraction").fail("must be in [0, 1] (more than the friction drives the joint)");
+  }
+  if (a.has("friction_comp_band_radps")) {
+    c.frictionCompBand = a.child("friction_comp_band_radps").positive();
+    // Narrower than the gear model's stiction transition, the compensation would out-push the friction
+    // near rest (negative damping).
+    if (c.frictionCompBand < ActuatorParams{}.frictionSmoothing)
+      a.child("friction_comp_band_radps").fail("must be at least the gear model's stiction transition (" +
+                                               std::to_string(ActuatorParams{}.frictionSmoothing) + " rad/s)");
+  }
+  if (a.has("coulomb_friction")) c.coulombFriction = a.child("coulomb_friction").num();
+  if (a.has("viscous_friction")) c.viscousFriction = a.child("viscous_friction").num();
+  if (a.has("adc_noise_counts")) c.adcNoiseCounts = a.child("adc_noise_counts").num();
+  if (c.coulombFriction < 0 || c.viscousFriction < 0 || c.adcNoiseCounts < 0) a.fail("friction and noise must be >= 0");
+}
+
+void writeActuators(std::ostream& o, const CosimParams& c) {
+  o << "actuators: {coulomb_friction: " << c.coulombFriction << ", viscous_friction: " << c.viscousFriction
+    << ", adc_noise_counts: " << c.adcNoiseCounts << ", friction_comp_fraction: " << c.frictionCompFraction
+    << ", friction_comp_band_radps: " << c.frictionCompBand << "}\n";
+}
+
+// --- sensors: noise and bias of the F/T sensors and IMUs, one table for both directions
+
+using NoiseKey = std::pair<const char*, double SensorNoise::*>;
+constexpr NoiseKey kNoiseKeys[] = {
+    {"force_noise_N", &SensorNoise::forceN},          {"moment_noise_Nm", &SensorNoise::momentNm},
+    {"force_bias_N", &SensorNoise::forceBiasN},       {"moment_bias_Nm", &SensorNoise::momentBiasNm},
+    {"accel_noise_mps2", &SensorNoise::accelMps2},    {"accel_bias_mps2", &SensorNoise::accelBiasMps2},
+    {"gyro_noise_radps", &SensorNoise::gyroRadps},    {"gyro_bias_radps", &SensorNoise::gyroBiasRadps}};
+
+void readSensors(const Yaml& y, SensorNoise& n) {
+  std::vector<std::string> names;
+  for (const auto& k : kNoiseKeys) names.emplace_back(k.first);
+  y.allowOnlyRange(names);
+  for (const auto& [key, field] : kNoiseKeys)
+    if (y.has(key)) {
+      n.*field = y.child(key).num();
+      if (!(n.*field >= 0)) y.child(key).fail("must be >= 0 (a standard deviation)");
+    }
+}
+
+void writeSensors(std::ostream& o, const SensorNoise& n) {
+  o << "sensors: {";
+  for (std::size_t i = 0; i < std::size(kNoiseKeys); ++i)
+    o << (i ? ", " : "") << kNoiseKeys[i].first << ": " << n.*kNoiseKeys[i].second;
+  o << "}\n";
+}
+
+// --- controller
+
+struct ModeName {
+  const char* name;
+  int mode;
+  bool compliance;
+};
+// "compliance" is POSITION with the damping-control baseline; the writer finds it by the flag.
+constexpr ModeName kModes[] = {{"position", DMC_FW_MODE_POSITION, false},
+                               {"damp", DMC_FW_MODE_DAMP, false},
+                               {"off", DMC_FW_MODE_OFF, false},
+                               {"torque", DMC_FW_MODE_CURRENT_TORQUE, false},
+                               {"compliance", DMC_FW_MODE_POSITION, true}};
+
+void readMode(const Yaml& y, ControllerSettings& c) {
+  const std::string m = y.str();
+  for (const ModeName& k : kModes)
+    if (m == k.name) {
+      c.mode = k.mode;
+      if (k.compliance) c.compliance = true;
+      return;
+    }
+  y.fail("unknown mode '" + m + "' (known: position, compliance, torque, damp, off)");
+}
+
+const char* modeName(const ControllerSettings& c) {
+  if (c.compliance) return "compliance";
+  for (const ModeName& k : kModes)
+    if (!k.compliance && k.mode == c.mode) return k.name;
+  return "off";
+}
+
+void readController(const Yaml& c, ControllerSettings& s) {
+  c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
+               "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s"});
+  if (c.has("free_contacts")) s.freeContacts = readNames(c.child("free_contacts"));
+  if (c.has("friction_compensation")) s.frictionCompensation = c.child("friction_compensation").boolean();
+  if (c.has("contact_timing_offset_s")) {
+    s.contactTimingOffset = c.child("contact_timing_offset_s").num();
+    if (std::abs(s.contactTimingOffset) > 1.0) c.child("contact_timing_offset_s").fail("must be within +-1 s");
+  }
+  if (c.has("friction")) s.friction = c.child("friction").positive();
+  if (c.has("fz_min")) {
+    s.fzMin = c.child("fz_min").num();
+    if (!(s.fzMin >= 0)) c.child("fz_min").fail("must be >= 0");
+  }
+  if (c.has("zmp_height_contacts")) s.zmpHeightContacts = readNames(c.child("zmp_height_contacts"));
+  if (c.has("mode")) readMode(c.child("mode"), s);
+  if (c.has("contacts")) s.contacts = readNames(c.child("contacts"));
+  if (c.has("stabilizer")) s.stabilizer = c.child("stabilizer").boolean();
+  if (c.has("bandwidth_hz")) s.bandwidthHz = c.child("bandwidth_hz").positive();
+  if (c.has("damping_ratio")) s.dampingRatio = c.child("damping_ratio").num();
+  if (c.has("kp_max")) s.kpMax = c.child("kp_max").num();
+  if (c.has("kd_max")) s.kdMax = c.child("kd_max").num();
+  if (s.dampingRatio < 0 || s.kpMax < 0 || s.kdMax < 0) c.fail("damping_ratio and gain limits must be >= 0");
+}
+
+void writeController(std::ostream& o, const ControllerSettings& c) {
+  o << "controller: {mode: " << modeName(c) << ", bandwidth_hz: " << c.bandwidthHz << ", damping_ratio: " << c.dampingRatio
+    << ", kp_max: " << c.kpMax << ", kd_max: " << c.kdMax << ", contacts: ";
+  writeNames(o, c.contacts);
+  o << ", stabilizer: " << boolText(c.stabilizer) << ", friction: " << c.friction << ", fz_min: " << c.fzMin
+    << ", zmp_height_contacts: ";
+  writeNames(o, c.zmpHeightContacts);
+  o << ", free_contacts: ";
+  writeNames(o, c.freeContacts);
+  o << ", friction_compensation: " << boolText(c.frictionCompensation)
+    << ", contact_timing_offset_s: " << c.contactTimingOffset << "}\n";
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = config::parseConfigFile(path);
+  config::applyEdits(root, overrides);
+  const Yaml top = Yaml::config(root, overrides.empty() ? path : path + " (with --set edits)");
+  top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
+                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan"});
+  Scenario s;
+  s.path = path;
+  readHeader(top, s);
+  if (top.has("plan")) readPlan(top.child("plan"), s);
+  if (top.has("initial_joints")) readInitialJoints(top.child("initial_joints"), s);
+  if (top.has("scene")) readScene(top.child("scene"), s.scene);
+  if (top.has("timing")) readTiming(top.child("timing"), s.cosim);
+  if (top.has("actuators")) readActuators(top.child("actuators"), s.cosim);
+  if (top.has("metrics")) readMetrics(top.child("metrics"), s);
+  if (top.has("disturbances"))
+    top.child("disturbances").forEachListItem([&](const Yaml& y) { s.scene.disturbances.push_back(readDisturbance(y)); });
+  if (top.has("bodies"))  // after the scene: a body's material starts from the environment's
+    top.child("bodies").forEachListItem([&](const Yaml& y) { readBody(y, s.scene.environmentMaterial, s); });
+  if (top.has("sensors")) readSensors(top.child("sensors"), s.cosim.sensors);
+  if (top.has("controller")) readController(top.child("controller"), s.controller);
   s.cosim.seed = s.seed;
   return s;
 }
@@ -252,91 +458,17 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 std::string resolvedScenarioYaml(const Scenario& s) {
   std::ostringstream o;
   o.precision(17);
-  auto v3 = [&](const Vec3& v) { o << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
-  auto mat = [&](const ContactMaterialParams& m) {
-    o << "{stiffness: " << m.stiffness << ", dissipation: " << m.dissipation << ", static_friction: " << m.staticFriction
-      << ", dynamic_friction: " << m.dynamicFriction << ", viscous_friction: " << m.viscousFriction << "}";
-  };
-  o << "# resolved from " << s.path << "\nformat: 1\nrobot: " << std::filesystem::absolute(s.robot).string()
-    << "\nduration: " << s.duration << "\nseed: " << s.seed << "\ninitial_posture: " << s.initialPosture
-    << "\ninitial_joints: {";
-  for (std::size_t i = 0; i < s.initialJoints.size(); ++i)
-    o << (i ? ", " : "") << s.initialJoints[i].first << ": " << s.initialJoints[i].second;
-  o << "}\nscene:\n"
-    << "  ground: " << (s.scene.ground ? "true" : "false") << "\n  ground_height: " << s.scene.groundHeight
-    << "\n  transition_velocity: " << s.scene.transitionVelocity << "\n  table: {enabled: "
-    << (s.scene.table.enabled ? "true" : "false") << ", top_center: ";
-  v3(s.scene.table.topCenter);
-  o << ", size: ";
-  v3(s.scene.table.size);
-  o << ", mesh_edge_length: " << s.scene.table.meshEdgeLength << ", layer_thickness: " << s.scene.table.layerThickness
-    << "}\n  robot_material: ";
-  mat(s.scene.robotMaterial);
-  o << "\n  environment_material: ";
-  mat(s.scene.environmentMaterial);
-  o << "\n  sensor_planes: [";
-  for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
-    o << (i ? ", " : "") << "{sensor: " << s.scene.sensorPlanes[i].sensor << ", radius: " << s.scene.sensorPlanes[i].radius
-      << ", outward: ";
-    v3(s.scene.sensorPlanes[i].outward);
-    o << "}";
-  }
-  o << "]";
-  o << "\nmetrics: {start_s: " << s.metricsStart << "}";
-  o << "\ndisturbances:" << (s.scene.disturbances.empty() ? " []" : "");
-  for (const auto& d : s.scene.disturbances) {
-    o << "\n  - {link: " << d.link << ", point: ";
-    v3(d.point);
-    o << ", force: ";
-    v3(d.force);
-    o << ", start: " << d.start << ", duration: " << d.duration << "}";
-  }
-  o << "\nbodies:" << (s.scene.pendulums.empty() ? " []" : "");
-  for (std::size_t k = 0; k < s.scene.pendulums.size(); ++k) {
-    const PendulumParams& p = s.scene.pendulums[k];
-    o << "\n  - {name: " << p.name << ", type: pendulum, mass: " << p.mass << ", radius: " << p.radius;
-    if (k < s.pendulumAim.size() && !s.pendulumAim[k].empty()) {
-      o << ", aim: " << s.pendulumAim[k];
-    } else {
-      o << ", pivot: ";
-      v3(p.pivot);
-      o << ", axis: ";
-      v3(p.axis);
-    }
-    o << ", length: " << p.length;
-    if (p.material) {
-      o << ", material: ";
-      mat(*p.material);
-    }
-    o << ", release_angle: " << p.releaseAngle << ", release_time: " << p.releaseTime << "}";
-  }
-  o << "\ntiming: {tick_rate: " << s.cosim.tickRate << ", ticks_per_mechanical_step: " << s.cosim.ticksPerMechanicalStep
-    << ", ticks_per_frame: " << s.cosim.ticksPerFrame << ", command_latency_ticks: " << s.cosim.commandLatencyTicks
-    << "}\nactuators: {coulomb_friction: " << s.cosim.coulombFriction << ", viscous_friction: " << s.cosim.viscousFriction
-    << ", adc_noise_counts: " << s.cosim.adcNoiseCounts << ", friction_comp_fraction: " << s.cosim.frictionCompFraction
-    << ", friction_comp_band_radps: " << s.cosim.frictionCompBand << "}\nsensors: {force_noise_N: " << s.cosim.sensors.forceN
-    << ", moment_noise_Nm: " << s.cosim.sensors.momentNm << ", force_bias_N: " << s.cosim.sensors.forceBiasN
-    << ", moment_bias_Nm: " << s.cosim.sensors.momentBiasNm << ", accel_noise_mps2: " << s.cosim.sensors.accelMps2
-    << ", accel_bias_mps2: " << s.cosim.sensors.accelBiasMps2 << ", gyro_noise_radps: " << s.cosim.sensors.gyroRadps
-    << ", gyro_bias_radps: " << s.cosim.sensors.gyroBiasRadps << "}\ncontroller: {mode: "
-    << (s.controller.compliance                         ? "compliance"
-        : s.controller.mode == DMC_FW_MODE_POSITION       ? "position"
-        : s.controller.mode == DMC_FW_MODE_DAMP         ? "damp"
-        : s.controller.mode == DMC_FW_MODE_CURRENT_TORQUE ? "torque"
-                                                          : "off")
-    << ", bandwidth_hz: " << s.controller.bandwidthHz << ", damping_ratio: " << s.controller.dampingRatio
-    << ", kp_max: " << s.controller.kpMax << ", kd_max: " << s.controller.kdMax << ", contacts: [";
-  for (std::size_t i = 0; i < s.controller.contacts.size(); ++i) o << (i ? ", " : "") << s.controller.contacts[i];
-  o << "], stabilizer: " << (s.controller.stabilizer ? "true" : "false") << ", friction: " << s.controller.friction
-    << ", fz_min: " << s.controller.fzMin << ", zmp_height_contacts: [";
-  for (std::size_t i = 0; i < s.controller.zmpHeightContacts.size(); ++i)
-    o << (i ? ", " : "") << s.controller.zmpHeightContacts[i];
-  o << "], free_contacts: [";
-  for (std::size_t i = 0; i < s.controller.freeContacts.size(); ++i) o << (i ? ", " : "") << s.controller.freeContacts[i];
-  o << "], friction_compensation: " << (s.controller.frictionCompensation ? "true" : "false")
-    << ", contact_timing_offset_s: " << s.controller.contactTimingOffset << "}\n";
-  if (!s.planKeyframes.empty()) o << "plan: {keyframes: " << s.planKeyframes << "}\n";
-  if (!s.planFile.empty()) o << "plan: {file: " << s.planFile << "}\n";
+  writeHeader(o, s);
+  writeInitialJoints(o, s);
+  writeScene(o, s.scene);
+  writeMetrics(o, s);
+  writeDisturbances(o, s.scene.disturbances);
+  writeBodies(o, s);
+  writeTiming(o, s.cosim);
+  writeActuators(o, s.cosim);
+  writeSensors(o, s.cosim.sensors);
+  writeController(o, s.controller);
+  writePlan(o, s);
   return o.str();
 }
 

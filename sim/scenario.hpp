@@ -1,6 +1,6 @@
 // Scenario files (YAML, format 1; scenarios/sitting.yaml is the reference): robot, scene, timing,
-// actuators, initial posture, controller, duration, seed. Unknown keys and bad values are errors that
-// name the file and the key.
+// actuators, initial posture, controller, duration, seed. Unknown keys and bad values are errors
+// (dmc::ConfigError) that name the file and the key.
 #pragma once
 
 #include "cosim.hpp"

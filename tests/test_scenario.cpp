@@ -31,7 +31,7 @@ void expectScenarioError(const std::string& name, const std::string& text, const
   try {
     sim::loadScenario(p);
     ADD_FAILURE() << name << " loaded";
-  } catch (const ModelError& e) {
+  } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(name), std::string::npos) << msg;
     for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
@@ -55,6 +55,58 @@ TEST(Scenario, TheDefaultLoads) {
   const std::string once = sim::resolvedScenarioYaml(s);
   const std::string p = writeScenario("resolved.yaml", once);
   EXPECT_EQ(body(sim::resolvedScenarioYaml(sim::loadScenario(p))), body(once));
+}
+
+// Every scenario of scenarios/: read, written resolved, that read again and written again gives the same
+// text (the section readers and writers agree), and the two reads agree in every value a run uses.
+TEST(Scenario, EveryScenarioRoundTripsThroughItsResolvedYaml) {
+  auto body = [](const std::string& text) { return text.substr(text.find('\n')); };  // after "# resolved from"
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string name = entry.path().filename().string();
+    const sim::Scenario a = sim::loadScenario(entry.path().string());
+    const std::string once = sim::resolvedScenarioYaml(a);
+    const sim::Scenario b = sim::loadScenario(writeScenario("roundtrip_" + name, once));
+    const std::string twice = sim::resolvedScenarioYaml(b);
+    EXPECT_EQ(body(twice), body(once)) << name;
+    EXPECT_EQ(b.robot, a.robot) << name;
+    EXPECT_EQ(b.planKeyframes, a.planKeyframes) << name;
+    EXPECT_EQ(b.planFile, a.planFile) << name;
+    EXPECT_EQ(b.duration, a.duration) << name;
+    EXPECT_EQ(b.seed, a.seed) << name;
+    EXPECT_EQ(b.cosim.seed, a.cosim.seed) << name;
+    EXPECT_EQ(b.initialJoints, a.initialJoints) << name;
+    EXPECT_EQ(b.pendulumAim, a.pendulumAim) << name;
+    EXPECT_EQ(b.metricsStart, a.metricsStart) << name;
+    EXPECT_EQ(b.scene.table.topCenter, a.scene.table.topCenter) << name;
+    EXPECT_EQ(b.scene.table.size, a.scene.table.size) << name;
+    EXPECT_EQ(b.scene.robotMaterial.stiffness, a.scene.robotMaterial.stiffness) << name;
+    EXPECT_EQ(b.scene.environmentMaterial.dynamicFriction, a.scene.environmentMaterial.dynamicFriction) << name;
+    ASSERT_EQ(b.scene.pendulums.size(), a.scene.pendulums.size()) << name;
+    for (std::size_t k = 0; k < a.scene.pendulums.size(); ++k) {
+      EXPECT_EQ(b.scene.pendulums[k].pivot, a.scene.pendulums[k].pivot) << name;
+      EXPECT_EQ(b.scene.pendulums[k].releaseAngle, a.scene.pendulums[k].releaseAngle) << name;
+      EXPECT_EQ(b.scene.pendulums[k].material.has_value(), a.scene.pendulums[k].material.has_value()) << name;
+    }
+    ASSERT_EQ(b.scene.sensorPlanes.size(), a.scene.sensorPlanes.size()) << name;
+    for (std::size_t k = 0; k < a.scene.sensorPlanes.size(); ++k)
+      EXPECT_EQ(b.scene.sensorPlanes[k].outward, a.scene.sensorPlanes[k].outward) << name;
+    EXPECT_EQ(b.scene.disturbances.size(), a.scene.disturbances.size()) << name;
+    EXPECT_EQ(b.cosim.tickRate, a.cosim.tickRate) << name;
+    EXPECT_EQ(b.cosim.commandLatencyTicks, a.cosim.commandLatencyTicks) << name;
+    EXPECT_EQ(b.cosim.frictionCompBand, a.cosim.frictionCompBand) << name;
+    EXPECT_EQ(b.cosim.sensors.gyroBiasRadps, a.cosim.sensors.gyroBiasRadps) << name;
+    EXPECT_EQ(b.controller.mode, a.controller.mode) << name;
+    EXPECT_EQ(b.controller.compliance, a.controller.compliance) << name;
+    EXPECT_EQ(b.controller.contacts, a.controller.contacts) << name;
+    EXPECT_EQ(b.controller.freeContacts, a.controller.freeContacts) << name;
+    EXPECT_EQ(b.controller.zmpHeightContacts, a.controller.zmpHeightContacts) << name;
+    EXPECT_EQ(b.controller.contactTimingOffset, a.controller.contactTimingOffset) << name;
+    EXPECT_EQ(b.controller.kpMax, a.controller.kpMax) << name;
+  }
+  EXPECT_GE(files, 5);
 }
 
 TEST(Scenario, MistakesNameTheFileAndTheKey) {
@@ -104,7 +156,7 @@ TEST(Scenario, BooleanKeysAreTrueOrFalseAndAnythingElseIsAnErrorNamingTheKey) {
       try {
         sim::loadScenario(file, {std::string(key) + "=" + bad});
         ADD_FAILURE() << key << "=" << bad << " loaded";
-      } catch (const ModelError& e) {
+      } catch (const ConfigError& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("sitting.yaml"), std::string::npos) << msg;
         EXPECT_NE(msg.find(std::string(key) + ": must be true or false"), std::string::npos) << msg;
@@ -255,7 +307,7 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
     try {
       sim::loadScenario(impact, {edit});
       ADD_FAILURE() << edit << " loaded";
-    } catch (const ModelError& e) {
+    } catch (const ConfigError& e) {
       for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
