@@ -23,6 +23,8 @@
 
 #include <dmc/model.hpp>
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,8 +48,32 @@ struct KeyframeMotion {
   std::vector<Keyframe> keyframes;          ///< setup and cycles flattened, absolute displacements
 };
 
+/// A motion file read and parsed once, for many edited copies (the planner's candidates: one template,
+/// thousands of edits). Copies share the parsed file, which no method changes, so any number of threads
+/// may use one template (or its copies) at once. Errors (dmc::ConfigError) name the file and the key.
+class MotionTemplate {
+ public:
+  MotionTemplate() = default;  ///< empty: assign a loaded one before use
+  /// Reads and parses the file (errors: missing, unreadable, YAML syntax).
+  static MotionTemplate load(const std::string& path);
+  const std::string& path() const;
+  /// The motion with "key.path=value" edits applied first (as dmc-cosim --set), in order.
+  KeyframeMotion withEdits(const std::vector<std::string>& edits = {}) const;
+  /// The edited file as YAML text (a standalone motion file, without comments).
+  std::string yamlWithEdits(const std::vector<std::string>& edits) const;
+  /// The number at a key path of the unedited file ("cycles", "cycle.0.root.1"), if there is one.
+  std::optional<double> number(const std::string& keyPath) const;
+  /// Whether the unedited file has a key path ("cycle").
+  bool has(const std::string& keyPath) const;
+
+ private:
+  struct Parsed;  // the YAML tree, opaque here (no yaml-cpp in this header)
+  std::shared_ptr<const Parsed> parsed_;
+};
+
 /// Reads a motion file, with "key.path=value" edits applied first (as dmc-cosim --set; the planner's
-/// candidates). Errors name the file and the key.
+/// candidates). Errors (dmc::ConfigError) name the file and the key. One read: MotionTemplate::load(path)
+/// .withEdits(edits); many edits of one file: load the template once.
 KeyframeMotion loadKeyframeMotion(const std::string& path, const std::vector<std::string>& edits = {});
 
 struct PlanReport {
@@ -58,8 +84,9 @@ struct PlanReport {
   double plannedRootDisplacementY = 0.0;  ///< m, last sample minus first
 };
 
-/// The plan of `motion` from the initial configuration q0 (names checked against the model: ModelError
-/// naming the motion file and the key).
+/// The plan of `motion` from the initial configuration q0 (names checked against the model; a motion the
+/// robot cannot follow -- a joint out of its range, no contact carrying it: ConfigError naming the motion
+/// file and the key or instant).
 PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& motion, const VecX& q0, PlanReport* report = nullptr);
 
 }  // namespace dmc::sim

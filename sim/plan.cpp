@@ -1,5 +1,7 @@
 #include "plan.hpp"
 
+#include <dmc/errors.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -46,7 +48,7 @@ std::vector<std::string> planColumns(const Model& m) {
 
 void writePlanCsv(const Model& m, const PlanTrajectory& plan, const std::string& path, const std::string& comment) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw ModelError(path + ": cannot be written");
+  if (!f) throw RuntimeError(path + ": cannot be written");
   std::fprintf(f, "# dmc plan, format 1: %zu samples every %.9g s", plan.samples.size(), plan.dt);
   if (!comment.empty()) std::fprintf(f, "; %s", comment.c_str());
   std::fprintf(f, "\n");
@@ -73,99 +75,134 @@ void writePlanCsv(const Model& m, const PlanTrajectory& plan, const std::string&
     }
     std::fprintf(f, "\n");
   }
-  if (std::fclose(f) != 0) throw ModelError(path + ": write error");
+  if (std::fclose(f) != 0) throw RuntimeError(path + ": write error");
 }
 
-PlanTrajectory readPlanCsv(const Model& m, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path + ": cannot be opened");
-  const auto cols = planColumns(m);
-  std::string line;
-  int lineNo = 0;
-  std::vector<std::string> head;
-  auto stripCr = [](std::string& l) { if (!l.empty() && l.back() == '\r') l.pop_back(); };  // CRLF files
-  while (std::getline(in, line)) {
-    ++lineNo;
-    stripCr(line);
-    if (line.empty() || line[0] == '#') continue;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
-    break;
-  }
-  if (head.empty()) throw ModelError(path + ": no header row");
-  std::vector<int> at(cols.size(), -1);  // file column of each expected column
-  for (std::size_t i = 0; i < head.size(); ++i) {
-    bool known = false;
-    for (std::size_t c = 0; c < cols.size(); ++c)
-      if (cols[c] == head[i]) {
-        if (at[c] >= 0) throw ModelError(path + ": line " + std::to_string(lineNo) + ": column '" + head[i] + "' appears twice");
-        at[c] = static_cast<int>(i);
-        known = true;
-      }
-    if (!known) throw ModelError(path + ": line " + std::to_string(lineNo) + ": unknown column '" + head[i] + "' for this robot");
-  }
-  for (std::size_t c = 0; c < cols.size(); ++c)
-    if (at[c] < 0) throw ModelError(path + ": line " + std::to_string(lineNo) + ": column '" + cols[c] + "' is missing");
+namespace {
 
-  PlanTrajectory plan;
-  const auto js = joints(m);
-  const bool ff = m.hasFreeFlyer();
-  plan.floatingBase = ff;
-  std::vector<double> row(head.size());
-  std::vector<double> times;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    stripCr(line);
-    if (line.empty() || line[0] == '#') continue;
+// Reading a plan file: the header row, the columns against the model's, then one sample per row; every
+// error names the file and the line (and the column where there is one).
+class PlanCsvReader {
+ public:
+  PlanCsvReader(const Model& m, const std::string& path) : m_(m), path_(path), in_(path), js_(joints(m)) {
+    if (!in_) throw ConfigError(path + ": cannot be opened");
+  }
+
+  PlanTrajectory read() {
+    readHeader();
+    PlanTrajectory plan;
+    plan.floatingBase = m_.hasFreeFlyer();
+    std::vector<double> row(head_.size()), times;
+    std::string line;
+    while (nextLine(line)) {
+      parseRow(line, row);
+      times.push_back(row[static_cast<std::size_t>(at_[0])]);
+      plan.samples.push_back(sample(row));
+    }
+    if (plan.samples.size() < 2) throw ConfigError(path_ + ": a plan needs at least two samples");
+    plan.dt = uniformStep(times);
+    return plan;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ConfigError(path_ + ": line " + std::to_string(lineNo_) + ": " + what);
+  }
+  /// The next line that is not empty or a comment (CRLF files too).
+  bool nextLine(std::string& line) {
+    while (std::getline(in_, line)) {
+      ++lineNo_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (!line.empty() && line[0] != '#') return true;
+    }
+    return false;
+  }
+  /// The header row, and the file column of each of the model's columns.
+  void readHeader() {
+    std::string line;
+    if (nextLine(line))
+      for (std::stringstream ss(line); std::getline(ss, line, ',');) head_.push_back(line);
+    if (head_.empty()) throw ConfigError(path_ + ": no header row");
+    const auto cols = planColumns(m_);
+    at_.assign(cols.size(), -1);
+    for (std::size_t i = 0; i < head_.size(); ++i) {
+      bool known = false;
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        if (cols[c] == head_[i]) {
+          if (at_[c] >= 0) fail("column '" + head_[i] + "' appears twice");
+          at_[c] = static_cast<int>(i);
+          known = true;
+        }
+      if (!known) fail("unknown column '" + head_[i] + "' for this robot");
+    }
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      if (at_[c] < 0) fail("column '" + cols[c] + "' is missing");
+  }
+  /// One row's numbers, in file order.
+  void parseRow(const std::string& text, std::vector<double>& row) const {
     std::size_t n = 0;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) {
-      if (n >= row.size()) throw ModelError(path + ": line " + std::to_string(lineNo) + ": more values than columns");
+    std::string cell;
+    for (std::stringstream ss(text); std::getline(ss, cell, ',');) {
+      if (n >= row.size()) fail("more values than columns");
       char* end = nullptr;
-      const double x = std::strtod(line.c_str(), &end);
-      if (line.empty() || *end != '\0' || !std::isfinite(x))
-        throw ModelError(path + ": line " + std::to_string(lineNo) + ": column '" + head[n] + "': '" + line +
-                         "' is not a finite number");
+      const double x = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0' || !std::isfinite(x))
+        fail("column '" + head_[n] + "': '" + cell + "' is not a finite number");
       row[n++] = x;
     }
-    if (n != row.size())
-      throw ModelError(path + ": line " + std::to_string(lineNo) + ": " + std::to_string(n) + " values for " +
-                       std::to_string(row.size()) + " columns");
-    std::size_t c = 0;
-    auto next = [&]() { return row[static_cast<std::size_t>(at[c++])]; };
-    times.push_back(next());
+    if (n != row.size()) fail(std::to_string(n) + " values for " + std::to_string(row.size()) + " columns");
+  }
+  /// The sample of a row (its columns in planColumns order, after t_s).
+  PlanSample sample(const std::vector<double>& row) const {
+    std::size_t c = 1;
+    auto next = [&]() { return row[static_cast<std::size_t>(at_[c++])]; };
+    const bool ff = m_.hasFreeFlyer();
     PlanSample s;
-    s.q = VecX::Zero(m.nq);
-    s.v = VecX::Zero(m.nv);
-    s.a = VecX::Zero(m.nv);
-    s.tau = VecX::Zero(static_cast<Eigen::Index>(js.size()));
+    s.q = VecX::Zero(m_.nq);
+    s.v = VecX::Zero(m_.nv);
+    s.a = VecX::Zero(m_.nv);
+    s.tau = VecX::Zero(static_cast<Eigen::Index>(js_.size()));
     if (ff) for (int i = 0; i < 7; ++i) s.q[i] = next();
-    for (Index b : js) s.q[m.idxQ[b]] = next();
+    for (Index b : js_) s.q[m_.idxQ[b]] = next();
     if (ff) for (int i = 0; i < 6; ++i) s.v[i] = next();
-    for (Index b : js) s.v[m.idxV[b]] = next();
+    for (Index b : js_) s.v[m_.idxV[b]] = next();
     if (ff) for (int i = 0; i < 6; ++i) s.a[i] = next();
-    for (Index b : js) s.a[m.idxV[b]] = next();
-    for (std::size_t j = 0; j < js.size(); ++j) s.tau[static_cast<Eigen::Index>(j)] = next();
-    s.contacts.resize(m.contacts.size());
-    for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+    for (Index b : js_) s.a[m_.idxV[b]] = next();
+    for (std::size_t j = 0; j < js_.size(); ++j) s.tau[static_cast<Eigen::Index>(j)] = next();
+    s.contacts.resize(m_.contacts.size());
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
       const double flag = next();
-      if (flag != 0.0 && flag != 1.0)
-        throw ModelError(path + ": line " + std::to_string(lineNo) + ": " + m.contacts[k].name + "_in_contact must be 0 or 1");
+      if (flag != 0.0 && flag != 1.0) fail(m_.contacts[k].name + "_in_contact must be 0 or 1");
       s.contacts[k].inContact = flag == 1.0;
       for (int i = 0; i < 6; ++i) s.contacts[k].wrench[i] = next();
       s.contacts[k].fzMax = next();
     }
-    if (ff && std::abs(s.q.segment<4>(3).norm() - 1.0) > 1e-6)
-      throw ModelError(path + ": line " + std::to_string(lineNo) + ": the root quaternion is not unit length");
-    plan.samples.push_back(std::move(s));
+    if (ff && std::abs(s.q.segment<4>(3).norm() - 1.0) > 1e-6) fail("the root quaternion is not unit length");
+    return s;
   }
-  if (plan.samples.size() < 2) throw ModelError(path + ": a plan needs at least two samples");
-  plan.dt = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
-  if (!(plan.dt > 0) || std::abs(times[0]) > 1e-9) throw ModelError(path + ": t_s must start at 0 and increase");
-  for (std::size_t k = 1; k < times.size(); ++k)
-    if (std::abs(times[k] - plan.dt * static_cast<double>(k)) > 1e-6 * plan.dt + 1e-12 * std::abs(times[k]))
-      throw ModelError(path + ": sample " + std::to_string(k) + " (t_s " + std::to_string(times[k]) +
-                       "): samples must be uniformly spaced by " + std::to_string(plan.dt) + " s");
-  return plan;
-}
+  /// The samples' uniform time step.
+  double uniformStep(const std::vector<double>& times) const {
+    const double dt = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
+    if (!(dt > 0) || std::abs(times[0]) > 1e-9) throw ConfigError(path_ + ": t_s must start at 0 and increase");
+    for (std::size_t k = 1; k < times.size(); ++k)
+      if (std::abs(times[k] - dt * static_cast<double>(k)) > 1e-6 * dt + 1e-12 * std::abs(times[k]))
+        throw ConfigError(path_ + ": sample " + std::to_string(k) + " (t_s " + std::to_string(times[k]) +
+                          "): samples must be uniformly spaced by " + std::to_string(dt) + " s");
+    return dt;
+  }
+
+  const Model& m_;
+  const std::string& path_;
+  std::ifstream in_;
+  std::vector<Index> js_;
+  int lineNo_ = 0;
+  std::vector<std::string> head_;
+  std::vector<int> at_;  // file column of each expected column
+};
+
+}  // namespace
+
+PlanTrajectory readPlanCsv(const Model& m, const std::string& path) { return PlanCsvReader(m, path).read(); }
 
 void PlanTrajectory::sampleAt(double t, PlanSample& out, double contactShift) const {
   const std::size_t n = samples.size();

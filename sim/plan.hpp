@@ -38,9 +38,9 @@ struct PlanTrajectory {
 
 /// Column names of the plan file for this model, in file order.
 std::vector<std::string> planColumns(const Model& m);
-/// Writes a plan file; a header comment carries `comment`.
+/// Writes a plan file; a header comment carries `comment` (RuntimeError when it cannot be written).
 void writePlanCsv(const Model& m, const PlanTrajectory& plan, const std::string& path, const std::string& comment = "");
-/// Reads a plan file for this model. Errors (ModelError) name the file, the line and the column: missing
+/// Reads a plan file for this model. Errors (ConfigError) name the file, the line and the column: missing
 /// or unknown columns, non-numbers, non-finite values, time steps that are not uniform, a root quaternion
 /// that is not unit length, an in_contact value other than 0 or 1.
 PlanTrajectory readPlanCsv(const Model& m, const std::string& path);

@@ -12,6 +12,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <thread>
 #include <sstream>
 
 using namespace dmc;
@@ -35,7 +37,7 @@ void expectPlanError(const std::string& name, const std::string& text, const std
   try {
     sim::readPlanCsv(test::dmcJaxon(), p);
     ADD_FAILURE() << name << " was read";
-  } catch (const ModelError& e) {
+  } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
@@ -168,6 +170,52 @@ TEST(Keyframes, ThePlanIsDynamicallyConsistentAndPutsTheHandsWhereTheMotionSays)
   RecordProperty("planted_hand_motion_m", std::to_string(worstHand));
 }
 
+// A template read once gives, for any edits, the motion and the text that reading the file with those edits
+// gives; from several threads at once too.
+TEST(Keyframes, AMotionTemplateReadOnceEqualsReadingTheFileEachTime) {
+  const std::string file = test::sourcePath("motions/sideways.yaml");
+  const sim::MotionTemplate t = sim::MotionTemplate::load(file);
+  EXPECT_EQ(t.path(), file);
+  EXPECT_EQ(t.number("cycles"), std::optional<double>(4.0));
+  EXPECT_TRUE(t.has("cycle"));
+  EXPECT_FALSE(t.has("cycle.99"));
+  EXPECT_FALSE(t.number("setup").has_value());
+  const std::vector<std::vector<std::string>> edits{{}, {"cycles=1", "end_hold_s=0.5"}, {"ramp_s=0.2", "cycle.1.root.1=-0.01"}};
+  auto same = [](const sim::KeyframeMotion& a, const sim::KeyframeMotion& b) {
+    if (a.path != b.path || a.dt != b.dt || a.rampS != b.rampS || a.placedContacts != b.placedContacts ||
+        a.keyframes.size() != b.keyframes.size())
+      return false;
+    for (std::size_t i = 0; i < a.keyframes.size(); ++i)
+      if (a.keyframes[i].t != b.keyframes[i].t || a.keyframes[i].root != b.keyframes[i].root ||
+          a.keyframes[i].placed != b.keyframes[i].placed || a.keyframes[i].joints != b.keyframes[i].joints ||
+          a.keyframes[i].tau != b.keyframes[i].tau || a.keyframes[i].contacts != b.keyframes[i].contacts)
+        return false;
+    return true;
+  };
+  for (const auto& e : edits) EXPECT_TRUE(same(t.withEdits(e), sim::loadKeyframeMotion(file, e)));
+  // The template itself is never edited.
+  const std::string text = t.yamlWithEdits({});
+  EXPECT_NE(t.yamlWithEdits({"cycles=2"}), text);
+  EXPECT_EQ(t.yamlWithEdits({}), text);
+  EXPECT_EQ(t.number("cycles"), std::optional<double>(4.0));
+  std::vector<std::thread> threads;
+  std::vector<int> ok(4, 0);
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      for (int r = 0; r < 5; ++r) ok[static_cast<std::size_t>(k)] += same(t.withEdits(edits[r % 3]), t.withEdits(edits[r % 3])) &&
+                                                                     t.yamlWithEdits({}) == text;
+    });
+  for (auto& th : threads) th.join();
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(ok[static_cast<std::size_t>(k)], 5);
+  try {
+    t.withEdits({"cycle.1.root.9=1"});
+    ADD_FAILURE() << "an edit past the list's end was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("cycle.1.root.9"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim::MotionTemplate::load(file + ".missing"), ConfigError);
+}
+
 TEST(Keyframes, MistakesNameTheMotionFileAndTheKeyframe) {
   const Model& m = test::dmcJaxon();
   const std::string good = test::readAll(test::sourcePath("motions/sideways.yaml"));
@@ -178,7 +226,7 @@ TEST(Keyframes, MistakesNameTheMotionFileAndTheKeyframe) {
       const sim::KeyframeMotion mo = sim::loadKeyframeMotion(p);
       sim::planFromKeyframes(m, mo, sim::initialConfiguration(m, sim::loadScenario(test::sourcePath("scenarios/sitting_sideways.yaml"))));
       ADD_FAILURE() << name << " was accepted";
-    } catch (const ModelError& e) {
+    } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
       for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
