@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -37,174 +38,160 @@ std::vector<std::string> stringList(const Yaml& y) {
   return r;
 }
 
-/// The number at a key path of a YAML tree (list items by index), if there is one. Recursion, not a
-/// walking node variable: assigning to a yaml-cpp node handle rewrites the node.
-bool numberAt(const YAML::Node& n, const std::vector<std::string>& keys, std::size_t i, double& out) {
-  if (i == keys.size()) {
-    if (!n.IsScalar()) return false;
-    try {
-      out = n.as<double>();
-      return true;
-    } catch (const YAML::Exception&) {
-      return false;
-    }
-  }
-  const std::string& k = keys[i];
-  if (n.IsSequence()) {
-    char* end = nullptr;
-    const long idx = std::strtol(k.c_str(), &end, 10);
-    if (k.empty() || *end || idx < 0 || static_cast<std::size_t>(idx) >= n.size()) return false;
-    return numberAt(n[static_cast<std::size_t>(idx)], keys, i + 1, out);
-  }
-  if (!n.IsMap() || !n[k]) return false;
-  return numberAt(n[k], keys, i + 1, out);
-}
-
-bool numberAt(const YAML::Node& n, const std::string& path, double& out) {
-  return numberAt(n, config::splitKeyPath(path, path), 0, out);
-}
-
 double rounded(const Variable& v, double x) {
   if (v.step > 0) x = std::clamp(std::round(x / v.step) * v.step, v.lower, v.upper);
   return x;
 }
 
+void readGoal(const Yaml& g, Planning& p) {
+  g.allowOnly({"root_displacement_m"});
+  const Yaml d = g.child("root_displacement_m");
+  std::vector<double> v;
+  d.forEachListItem([&](const Yaml& i) { v.push_back(i.num()); });
+  if (v.size() != 2) d.fail("must be [x, y] (m, world)");
+  p.goalX = v[0];
+  p.goalY = v[1];
+  if (std::hypot(p.goalX, p.goalY) < 1e-3) d.fail("the goal must move the root (at least 1 mm)");
+}
+
+/// The template: its cycles (the verification runs them all). `key`: the planning file's motion key.
+void readTemplate(const Yaml& key, Planning& p) {
+  p.motionTemplate = sim::MotionTemplate::load(p.motion);
+  const std::optional<double> cycles = p.motionTemplate.number("cycles");
+  if (!cycles || !p.motionTemplate.has("cycle")) key.fail("the motion template must have cycle keyframes and cycles: N");
+  p.motionCycles = static_cast<int>(*cycles);
+}
+
+void readEvaluation(const Yaml& e, Planning& p) {
+  e.allowOnly({"cycles", "end_hold_s", "scenario_edits", "motion_edits"});
+  if (e.has("cycles")) {
+    const double c = e.child("cycles").positive();
+    if (c != std::floor(c) || c > p.motionCycles)
+      e.child("cycles").fail("must be a whole number 1 .. the motion's cycles (" + std::to_string(p.motionCycles) + ")");
+    p.evalCycles = static_cast<int>(c);
+  }
+  if (e.has("end_hold_s")) {
+    p.evalEndHold = e.child("end_hold_s").num();
+    if (p.evalEndHold < 0) e.child("end_hold_s").fail("must be >= 0");
+  }
+  if (e.has("scenario_edits")) p.scenarioEdits = stringList(e.child("scenario_edits"));
+  if (e.has("motion_edits")) p.motionEdits = stringList(e.child("motion_edits"));
+}
+
+void readLimits(const Yaml& l, Planning& p) {
+  l.allowOnly({"contact_force_N", "slip_scale_m", "slip_load_N"});
+  if (l.has("contact_force_N")) p.contactForceLimit = l.child("contact_force_N").positive();
+  if (l.has("slip_scale_m")) p.slipScale = l.child("slip_scale_m").positive();
+  if (l.has("slip_load_N")) p.slipLoadN = l.child("slip_load_N").positive();
+}
+
+void readWeights(const Yaml& w, Weights& W) {
+  w.allowOnly({"goal", "tracking", "fall", "slip", "torque", "velocity", "force", "effort", "invalid"});
+  auto rd = [&](const char* k, double& v) {
+    if (!w.has(k)) return;
+    v = w.child(k).num();
+    if (v < 0) w.child(k).fail("must be >= 0");
+  };
+  rd("goal", W.goal); rd("tracking", W.tracking); rd("fall", W.fall); rd("slip", W.slip); rd("torque", W.torque);
+  rd("velocity", W.velocity); rd("force", W.force); rd("effort", W.effort); rd("invalid", W.invalid);
+}
+
+/// One variable; its start value defaults to the template's own (the search starts from the hand-made motion).
+Variable readVariable(const Yaml& y, const Planning& p) {
+  y.allowOnly({"name", "lower", "upper", "initial", "step", "keys"});
+  Variable v;
+  v.name = y.child("name").str();
+  for (const Variable& o : p.variables)
+    if (o.name == v.name) y.child("name").fail("'" + v.name + "' is already a variable");
+  v.lower = y.child("lower").num();
+  v.upper = y.child("upper").num();
+  if (!(v.lower < v.upper)) y.fail("needs lower < upper");
+  if (y.has("step")) v.step = y.child("step").positive();
+  y.child("keys").forEachMapItem([&](const std::string& k, const Yaml& f) {
+    try {
+      config::splitKeyPath(k, "keys");
+    } catch (const ConfigError&) {
+      f.fail("'" + k + "' has an empty key in its path");
+    }
+    v.keys.emplace_back(k, f.num());
+  });
+  if (v.keys.empty()) y.child("keys").fail("a variable must set at least one key of the motion");
+  std::string from;
+  if (y.has("initial")) {
+    v.initial = y.child("initial").num();
+  } else {
+    const std::optional<double> t = p.motionTemplate.number(v.keys[0].first);
+    if (t && v.keys[0].second != 0) v.initial = *t / v.keys[0].second;
+    else from = " (no number at " + v.keys[0].first + " in the template)";
+  }
+  if (!(v.initial >= v.lower && v.initial <= v.upper))
+    y.fail("the start value " + exact(v.initial) + from + " is outside [lower, upper] (give initial:)");
+  return v;
+}
+
+/// A whole number in [0, max] (the message's range text), as T.
+template <class T>
+T wholeNumber(const Yaml& y, double max, const std::string& range) {
+  const double v = y.num();
+  if (v < 0 || v != std::floor(v) || v > max) y.fail("must be a whole number " + range);
+  return static_cast<T>(v);
+}
+
+Stage readStage(const Yaml& y, bool first, std::size_t variables) {
+  y.allowOnly({"algorithm", "evaluations", "population"});
+  Stage st;
+  st.algorithm = y.child("algorithm").str();
+  if (!knownAlgorithm(st.algorithm)) y.child("algorithm").fail("unknown (isres, esch, crs2; local: bobyqa, sbplx, neldermead, cobyla)");
+  if (first && !globalAlgorithm(st.algorithm)) y.child("algorithm").fail("the first stage must be a global method");
+  const double e = y.child("evaluations").positive();
+  if (e != std::floor(e) || e > 1e7) y.child("evaluations").fail("must be a whole number");
+  st.evaluations = static_cast<int>(e);
+  if (y.has("population")) {
+    const double pop = y.child("population").positive();
+    if (pop != std::floor(pop) || pop < 2 || pop > 1e5) y.child("population").fail("must be a whole number >= 2");
+    st.population = static_cast<int>(pop);
+    if (st.algorithm == "crs2" && pop < static_cast<double>(variables + 1))
+      y.child("population").fail("CRS2 needs a population of at least the variables + 1 (" + std::to_string(variables + 1) + ")");
+  }
+  return st;
+}
+
+void readSearch(const Yaml& s, Planning& p) {
+  s.allowOnly({"seed", "batch", "stages"});
+  if (s.has("seed")) p.search.seed = wholeNumber<std::uint64_t>(s.child("seed"), 4e9, "0 .. 4e9");
+  if (s.has("batch")) p.batch = wholeNumber<std::size_t>(s.child("batch"), 1e4, "0 .. 10000 (0: the worker count)");
+  s.child("stages").forEachListItem(
+      [&](const Yaml& y) { p.search.stages.push_back(readStage(y, p.search.stages.empty(), p.variables.size())); });
+  if (p.search.stages.empty()) s.child("stages").fail("needs at least one stage");
+  for (const Variable& v : p.variables) {
+    p.search.lower.push_back(v.lower);
+    p.search.upper.push_back(v.upper);
+    p.search.x0.push_back(v.initial);
+  }
+}
+
 }  // namespace
 
 Planning loadPlanning(const std::string& path) {
-  const Yaml top(config::parseYamlFile(path, config::readTextFile(path)), path);
+  const Yaml top = Yaml::config(config::parseConfigFile(path), path);
   top.allowOnly({"format", "scenario", "motion", "goal", "evaluation", "limits", "weights", "variables", "search"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Planning p;
   p.path = path;
   p.scenario = absolute(path, top.child("scenario").str());
   p.motion = absolute(path, top.child("motion").str());
-  {
-    const Yaml g = top.child("goal");
-    g.allowOnly({"root_displacement_m"});
-    const Yaml d = g.child("root_displacement_m");
-    std::vector<double> v;
-    d.forEachListItem([&](const Yaml& i) { v.push_back(i.num()); });
-    if (v.size() != 2) d.fail("must be [x, y] (m, world)");
-    p.goalX = v[0];
-    p.goalY = v[1];
-    if (std::hypot(p.goalX, p.goalY) < 1e-3) d.fail("the goal must move the root (at least 1 mm)");
-  }
-  // The template: its cycles (the verification runs them all).
-  const YAML::Node motion = config::parseYamlFile(p.motion, config::readTextFile(p.motion));
-  if (!motion["cycles"] || !motion["cycle"]) top.child("motion").fail("the motion template must have cycle keyframes and cycles: N");
-  p.motionCycles = motion["cycles"].as<int>();
-  if (top.has("evaluation")) {
-    const Yaml e = top.child("evaluation");
-    e.allowOnly({"cycles", "end_hold_s", "scenario_edits", "motion_edits"});
-    if (e.has("cycles")) {
-      const double c = e.child("cycles").positive();
-      if (c != std::floor(c) || c > p.motionCycles) e.child("cycles").fail("must be a whole number 1 .. the motion's cycles (" + std::to_string(p.motionCycles) + ")");
-      p.evalCycles = static_cast<int>(c);
-    }
-    if (e.has("end_hold_s")) {
-      p.evalEndHold = e.child("end_hold_s").num();
-      if (p.evalEndHold < 0) e.child("end_hold_s").fail("must be >= 0");
-    }
-    if (e.has("scenario_edits")) p.scenarioEdits = stringList(e.child("scenario_edits"));
-    if (e.has("motion_edits")) p.motionEdits = stringList(e.child("motion_edits"));
-  }
-  if (top.has("limits")) {
-    const Yaml l = top.child("limits");
-    l.allowOnly({"contact_force_N", "slip_scale_m", "slip_load_N"});
-    if (l.has("contact_force_N")) p.contactForceLimit = l.child("contact_force_N").positive();
-    if (l.has("slip_scale_m")) p.slipScale = l.child("slip_scale_m").positive();
-    if (l.has("slip_load_N")) p.slipLoadN = l.child("slip_load_N").positive();
-  }
-  if (top.has("weights")) {
-    const Yaml w = top.child("weights");
-    w.allowOnly({"goal", "tracking", "fall", "slip", "torque", "velocity", "force", "effort", "invalid"});
-    auto rd = [&](const char* k, double& v) {
-      if (!w.has(k)) return;
-      v = w.child(k).num();
-      if (v < 0) w.child(k).fail("must be >= 0");
-    };
-    Weights& W = p.weights;
-    rd("goal", W.goal); rd("tracking", W.tracking); rd("fall", W.fall); rd("slip", W.slip); rd("torque", W.torque);
-    rd("velocity", W.velocity); rd("force", W.force); rd("effort", W.effort); rd("invalid", W.invalid);
-  }
-  top.child("variables").forEachListItem([&](const Yaml& y) {
-    y.allowOnly({"name", "lower", "upper", "initial", "step", "keys"});
-    Variable v;
-    v.name = y.child("name").str();
-    for (const Variable& o : p.variables)
-      if (o.name == v.name) y.child("name").fail("'" + v.name + "' is already a variable");
-    v.lower = y.child("lower").num();
-    v.upper = y.child("upper").num();
-    if (!(v.lower < v.upper)) y.fail("needs lower < upper");
-    if (y.has("step")) v.step = y.child("step").positive();
-    y.child("keys").forEachMapItem([&](const std::string& k, const Yaml& f) {
-      try {
-        config::splitKeyPath(k, "keys");
-      } catch (const ModelError&) {
-        f.fail("'" + k + "' has an empty key in its path");
-      }
-      v.keys.emplace_back(k, f.num());
-    });
-    if (v.keys.empty()) y.child("keys").fail("a variable must set at least one key of the motion");
-    std::string from;
-    if (y.has("initial")) {
-      v.initial = y.child("initial").num();
-    } else {  // the template's own value: the search starts from the hand-made motion
-      double t = 0.0;
-      if (numberAt(motion, v.keys[0].first, t) && v.keys[0].second != 0) v.initial = t / v.keys[0].second;
-      else from = " (no number at " + v.keys[0].first + " in the template)";
-    }
-    if (!(v.initial >= v.lower && v.initial <= v.upper))
-      y.fail("the start value " + exact(v.initial) + from + " is outside [lower, upper] (give initial:)");
-    p.variables.push_back(v);
-  });
+  readGoal(top.child("goal"), p);
+  readTemplate(top.child("motion"), p);
+  if (top.has("evaluation")) readEvaluation(top.child("evaluation"), p);
+  if (top.has("limits")) readLimits(top.child("limits"), p);
+  if (top.has("weights")) readWeights(top.child("weights"), p.weights);
+  top.child("variables").forEachListItem([&](const Yaml& y) { p.variables.push_back(readVariable(y, p)); });
   if (p.variables.empty()) top.child("variables").fail("needs at least one variable");
-  {
-    const Yaml s = top.child("search");
-    s.allowOnly({"seed", "batch", "stages"});
-    if (s.has("seed")) {
-      const double v = s.child("seed").num();
-      if (v < 0 || v != std::floor(v) || v > 4e9) s.child("seed").fail("must be a whole number 0 .. 4e9");
-      p.search.seed = static_cast<std::uint64_t>(v);
-    }
-    if (s.has("batch")) {
-      const double v = s.child("batch").num();
-      if (v < 0 || v != std::floor(v) || v > 1e4) s.child("batch").fail("must be a whole number 0 .. 10000 (0: the worker count)");
-      p.batch = static_cast<std::size_t>(v);
-    }
-    bool first = true;
-    s.child("stages").forEachListItem([&](const Yaml& y) {
-      y.allowOnly({"algorithm", "evaluations", "population"});
-      Stage st;
-      st.algorithm = y.child("algorithm").str();
-      if (!knownAlgorithm(st.algorithm)) y.child("algorithm").fail("unknown (isres, esch, crs2; local: bobyqa, sbplx, neldermead, cobyla)");
-      if (first && !globalAlgorithm(st.algorithm)) y.child("algorithm").fail("the first stage must be a global method");
-      const double e = y.child("evaluations").positive();
-      if (e != std::floor(e) || e > 1e7) y.child("evaluations").fail("must be a whole number");
-      st.evaluations = static_cast<int>(e);
-      if (y.has("population")) {
-        const double pop = y.child("population").positive();
-        if (pop != std::floor(pop) || pop < 2 || pop > 1e5) y.child("population").fail("must be a whole number >= 2");
-        st.population = static_cast<int>(pop);
-        if (st.algorithm == "crs2" && pop < static_cast<double>(p.variables.size() + 1))
-          y.child("population").fail("CRS2 needs a population of at least the variables + 1 (" +
-                                     std::to_string(p.variables.size() + 1) + ")");
-      }
-      p.search.stages.push_back(st);
-      first = false;
-    });
-    if (p.search.stages.empty()) s.child("stages").fail("needs at least one stage");
-  }
-  for (const Variable& v : p.variables) {
-    p.search.lower.push_back(v.lower);
-    p.search.upper.push_back(v.upper);
-    p.search.x0.push_back(v.initial);
-  }
+  readSearch(top.child("search"), p);
   // Every key must exist where the motion reader expects it: read the starting candidate now, so a typo
   // fails here, naming the key, and not as an invalid candidate in every evaluation.
   sim::loadScenario(p.scenario, p.scenarioEdits);
-  for (bool full : {false, true}) sim::loadKeyframeMotion(p.motion, candidateEdits(p, p.search.x0, full));
+  for (bool full : {false, true}) p.motionTemplate.withEdits(candidateEdits(p, p.search.x0, full));
   return p;
 }
 
@@ -265,12 +252,9 @@ std::vector<double> evaluateCandidate(const Planning& p, const std::vector<doubl
 }
 
 std::string candidateMotionYaml(const Planning& p, const std::vector<double>& x) {
-  YAML::Node root = config::parseYamlFile(p.motion, config::readTextFile(p.motion));
-  config::applyEdits(root, candidateEdits(p, x, true));
-  YAML::Emitter out;
-  out << root;
   return "# Written by dmc-plan from " + p.path + ": the template " + p.motion +
-         " with the best candidate's values (sim/keyframes.hpp).\n" + out.c_str() + "\n";
+         " with the best candidate's values (sim/keyframes.hpp).\n" + p.motionTemplate.yamlWithEdits(candidateEdits(p, x, true)) +
+         "\n";
 }
 
 }  // namespace dmc::plan

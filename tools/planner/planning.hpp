@@ -46,6 +46,7 @@ extern const char* const kTermNames[kTerms];
 struct Planning {
   std::string path;
   std::string scenario, motion;            ///< absolute
+  sim::MotionTemplate motionTemplate;      ///< the motion file, read once (every candidate edits it)
   std::vector<std::string> scenarioEdits;  ///< evaluation.scenario_edits (--set style) for every run
   std::vector<std::string> motionEdits;    ///< fixed edits of the template, before the variables'
   double goalX = 0.0, goalY = 0.0;         ///< m, the root's displacement over the whole motion (world)
@@ -61,7 +62,7 @@ struct Planning {
   std::size_t batch = 0;  ///< evaluations per parallel batch; 0: the worker count
 };
 
-/// Reads a planning file; errors name the file and the key.
+/// Reads a planning file (and its motion template); errors (dmc::ConfigError) name the file and the key.
 Planning loadPlanning(const std::string& path);
 
 /// The template edits for candidate x: the fixed ones, then the variables'; `full`: with the motion's own
