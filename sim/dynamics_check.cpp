@@ -17,6 +17,72 @@ double relErr(const MatX& a, const MatX& ref) {
   return (a - ref).norm() / (n > 1e-300 ? n : 1.0);
 }
 
+/// External wrenches on every contact and sensor frame (or on the last body's frame if there are none).
+std::vector<FrameWrench> wrenchFrames(const Model& model) {
+  std::vector<FrameWrench> fext;
+  for (Index f = 0; f < static_cast<Index>(model.frames.size()); ++f)
+    if (model.frames[f].type == FrameType::Contact || model.frames[f].type == FrameType::Sensor)
+      fext.push_back({f, Force::Zero(), ReferenceFrame::Local});
+  if (fext.empty()) fext.push_back({static_cast<Index>(model.frames.size() - 1), Force::Zero(), ReferenceFrame::Local});
+  return fext;
+}
+
+MatX simbodyMassMatrix(const SimbodyTree& tree, const SimTK::State& s, int nu) {
+  SimTK::Matrix Ms;
+  tree.matter.calcM(s, Ms);
+  MatX M(nu, nu);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nu; ++j) M(i, j) = Ms(i, j);
+  return M;
+}
+
+/// Simbody's gravity with `fext` added as body forces (at the body origin, in ground axes); d holds the
+/// kinematics of the sample.
+SimTK::Vector_<SimTK::SpatialVec> bodyForces(const Model& model, const Data& d, const SimbodyTree& tree,
+                                             const SimTK::State& s, const std::vector<FrameWrench>& fext) {
+  SimTK::Vector_<SimTK::SpatialVec> forces = tree.gravity->getBodyForces(s);
+  for (const auto& w : fext) {
+    const Frame& fr = model.frames[w.frame];
+    const SE3 oMf = d.oMi[fr.body] * fr.placement;
+    Vec3 fw = Vec3::Zero(), nw = Vec3::Zero();  // world axes, moment about the frame origin
+    switch (w.reference) {
+      case ReferenceFrame::Local: fw = oMf.R * w.wrench.lin; nw = oMf.R * w.wrench.ang; break;
+      case ReferenceFrame::WorldAligned: fw = w.wrench.lin; nw = w.wrench.ang; break;
+      case ReferenceFrame::World: fw = w.wrench.lin; nw = w.wrench.ang - oMf.p.cross(fw); break;
+    }
+    const SimTK::MobilizedBodyIndex mi = tree.linkBody.at(model.bodyNames[fr.body]);
+    const Vec3 origin = fromSim(tree.matter.getMobilizedBody(mi).getBodyOriginLocation(s));
+    forces[mi] += SimTK::SpatialVec(toSim(nw + (oMf.p - origin).cross(fw)), toSim(fw));
+  }
+  return forces;
+}
+
+/// Simbody's generalized forces for u-dot under `forces` (its inverse dynamics), as dmc numbers.
+VecX simbodyResidual(const SimbodyTree& tree, const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& forces,
+                     const SimTK::Vector& udot) {
+  const int nu = s.getNU();
+  SimTK::Vector res;
+  tree.matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(nu, 0.0), forces, udot, res);
+  VecX tau(nu);
+  for (int i = 0; i < nu; ++i) tau[i] = res[i];
+  return tau;
+}
+
+/// dmc's u-dot in Simbody's u (T maps dmc velocities to Simbody's u). The root's u-dot also carries the
+/// rate of change of the local-to-ground velocity map: d/dt(R v_local) = R (a_local + w x v_local).
+SimTK::Vector simbodyUdot(const Model& model, const StateMap& map, const SimTK::State& s, const MatX& T, const VecX& v,
+                          const VecX& a) {
+  VecX udot = T * a;
+  if (model.hasFreeFlyer()) {
+    const int iu = map.uIndex(0, s);
+    const Vec3 vl = v.segment<3>(0), wl = v.segment<3>(3);
+    udot.segment<3>(iu + 3) += T.block<3, 3>(iu + 3, 0) * wl.cross(vl);
+  }
+  SimTK::Vector u(static_cast<int>(udot.size()));
+  for (int i = 0; i < u.size(); ++i) u[i] = udot[i];
+  return u;
+}
+
 }  // namespace
 
 DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::string& urdfPath, int samples,
@@ -33,13 +99,7 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
   std::normal_distribution<double> n01(0.0, 1.0);
   DynamicsCheckResult r;
   r.samples = samples;
-  // External wrenches on every contact and sensor frame (or on the last body's frame if there are none).
-  std::vector<FrameWrench> fext;
-  for (Index f = 0; f < static_cast<Index>(model.frames.size()); ++f)
-    if (model.frames[f].type == FrameType::Contact || model.frames[f].type == FrameType::Sensor)
-      fext.push_back({f, Force::Zero(), ReferenceFrame::Local});
-  if (fext.empty()) fext.push_back({static_cast<Index>(model.frames.size() - 1), Force::Zero(), ReferenceFrame::Local});
-
+  std::vector<FrameWrench> fext = wrenchFrames(model);
   for (int k = 0; k < samples; ++k) {
     const VecX q = randomConfiguration(model, rng);
     VecX v(model.nv), a(model.nv);
@@ -48,61 +108,24 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
       w.wrench = Force(Vec3(n01(rng), n01(rng), n01(rng)) * 50.0, Vec3(n01(rng), n01(rng), n01(rng)) * 5.0);
       w.reference = static_cast<ReferenceFrame>(k % 3);
     }
-
-    // dmc -> Simbody state; T maps dmc velocities to Simbody's u. The root's u-dot also carries the
-    // rate of change of the local-to-ground velocity map: d/dt(R v_local) = R (a_local + w x v_local).
     map.toSimbody(q, v, s);
     const MatX T = map.velocityMap(q, s);
-    VecX udot = T * a;
-    if (model.hasFreeFlyer()) {
-      const int iu = map.uIndex(0, s);
-      const Vec3 vl = v.segment<3>(0), wl = v.segment<3>(3);
-      udot.segment<3>(iu + 3) += T.block<3, 3>(iu + 3, 0) * wl.cross(vl);
-    }
+    const SimTK::Vector udot = simbodyUdot(model, map, s, T, v, a);
     tree->system.realize(s, SimTK::Stage::Velocity);
 
-    // Mass matrix.
-    SimTK::Matrix Ms;
-    tree->matter.calcM(s, Ms);
-    MatX Mref(nu, nu);
-    for (int i = 0; i < nu; ++i)
-      for (int j = 0; j < nu; ++j) Mref(i, j) = Ms(i, j);
     crba(model, d, q);
-    r.massMatrix = std::max(r.massMatrix, relErr(d.M, T.transpose() * Mref * T));
-
+    r.massMatrix = std::max(r.massMatrix, relErr(d.M, T.transpose() * simbodyMassMatrix(*tree, s, nu) * T));
     // Inverse dynamics with gravity and external wrenches.
-    SimTK::Vector_<SimTK::SpatialVec> bodyForces = tree->gravity->getBodyForces(s);
     forwardKinematics(model, d, q);
-    for (const auto& w : fext) {
-      const Frame& fr = model.frames[w.frame];
-      const SE3 oMf = d.oMi[fr.body] * fr.placement;
-      Vec3 fw = Vec3::Zero(), nw = Vec3::Zero();  // world axes, moment about the frame origin
-      switch (w.reference) {
-        case ReferenceFrame::Local: fw = oMf.R * w.wrench.lin; nw = oMf.R * w.wrench.ang; break;
-        case ReferenceFrame::WorldAligned: fw = w.wrench.lin; nw = w.wrench.ang; break;
-        case ReferenceFrame::World: fw = w.wrench.lin; nw = w.wrench.ang - oMf.p.cross(fw); break;
-      }
-      // Simbody applies body forces at the body origin, in ground axes.
-      const SimTK::MobilizedBodyIndex mi = tree->linkBody.at(model.bodyNames[fr.body]);
-      const Vec3 origin = fromSim(tree->matter.getMobilizedBody(mi).getBodyOriginLocation(s));
-      bodyForces[mi] += SimTK::SpatialVec(toSim(nw + (oMf.p - origin).cross(fw)), toSim(fw));
-    }
-    SimTK::Vector udotS(nu), res;
-    for (int i = 0; i < nu; ++i) udotS[i] = udot[i];
-    tree->matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(nu, 0.0), bodyForces, udotS, res);
-    VecX tauRef(nu);
-    for (int i = 0; i < nu; ++i) tauRef[i] = res[i];
+    const VecX tauRef = simbodyResidual(*tree, s, bodyForces(model, d, *tree, s, fext), udot);
     rnea(model, d, q, v, a, fext);
     r.inverseDynamics = std::max(r.inverseDynamics, relErr(d.tau, T.transpose() * tauRef));
-
     // Generalized gravity: residual at rest with gravity only.
     s.updU() = 0.0;
     tree->system.realize(s, SimTK::Stage::Velocity);
-    tree->matter.calcResidualForceIgnoringConstraints(s, SimTK::Vector(nu, 0.0), tree->gravity->getBodyForces(s),
-                                                      SimTK::Vector(nu, 0.0), res);
-    for (int i = 0; i < nu; ++i) tauRef[i] = res[i];
+    const VecX gRef = simbodyResidual(*tree, s, tree->gravity->getBodyForces(s), SimTK::Vector(nu, 0.0));
     computeGeneralizedGravity(model, d, q);
-    r.gravity = std::max(r.gravity, relErr(d.g, T.transpose() * tauRef));
+    r.gravity = std::max(r.gravity, relErr(d.g, T.transpose() * gRef));
   }
   return r;
 }

@@ -79,6 +79,16 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
   // Ground and table: a clique of their own only so that sensor planes (which join it) ignore them.
   const SimTK::ContactCliqueId environment = SimTK::ContactSurface::createNewContactClique();
   const SimTK::ContactMaterial robotMat = material(scene.robotMaterial);
+  const std::vector<bool> planeOnSensor = sensorsWithPlanes(scene);
+  addSensorPlates();
+  addRobotSpheres(planeOnSensor, robotMat, robot);
+  addSensorPlanes(scene, robotMat, robot, environment);
+  surfaceIndex_.resize(sphereGroup_.size());
+  addEnvironment(scene, environment);
+}
+
+/// Per force sensor: whether a sensor plane replaces its hand (the planes checked against the robot).
+std::vector<bool> Plant::sensorsWithPlanes(const SceneParams& scene) const {
   std::vector<bool> planeOnSensor(model_.forceSensors.size(), false);
   for (const SensorPlane& sp : scene.sensorPlanes) {
     const Index s = model_.findForceSensor(sp.sensor);
@@ -87,7 +97,11 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
       throw std::invalid_argument("sensor plane on '" + sp.sensor + "': radius and outward must be non-zero");
     planeOnSensor[static_cast<std::size_t>(s)] = true;
   }
-  // Massless sensor plates on welds (a weld adds no degree of freedom, so a massless body is allowed).
+  return planeOnSensor;
+}
+
+/// Massless sensor plates on welds (a weld adds no degree of freedom, so a massless body is allowed).
+void Plant::addSensorPlates() {
   for (const ForceSensor& fs : model_.forceSensors) {
     const Frame& fr = model_.frames[fs.frame];
     SimTK::MobilizedBody& parent = tree_->matter.updMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
@@ -95,6 +109,17 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     SimTK::MobilizedBody::Weld weld(parent, toSim(fr.placement), plate, SimTK::Transform());
     plates_.push_back(weld.getMobilizedBodyIndex());
   }
+}
+
+void Plant::recordSurface(int group, SimTK::MobilizedBodyIndex body, int ordinal) {
+  sphereGroup_.push_back(group);
+  surfaceMobod_.push_back(static_cast<int>(body));
+  surfaceOrdinal_.push_back(ordinal);
+}
+
+/// The model's contact spheres; those of a sensed contact sit on its sensor's plate (they load the sensor).
+void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor, const SimTK::ContactMaterial& mat,
+                            SimTK::ContactCliqueId robot) {
   for (const ContactSphere& sp : model_.contactSpheres) {
     int group = static_cast<int>(model_.contacts.size());  // "other" unless the body carries a named contact
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
@@ -109,17 +134,19 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
       X = model_.frames[model_.forceSensors[s].frame].placement.inverse() * X;
     }
     SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(mi);
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), mat);
     surf.joinClique(robot);
-    const int ordinal = mb.updBody().addContactSurface(toSim(X), surf);
-    sphereGroup_.push_back(group);
-    surfaceMobod_.push_back(static_cast<int>(mi));
-    surfaceOrdinal_.push_back(ordinal);
+    recordSurface(group, mi, mb.updBody().addContactSurface(toSim(X), surf));
   }
+}
+
+/// Each sensor plane as one large sphere on its sensor's plate, touching only the pendulums.
+void Plant::addSensorPlanes(const SceneParams& scene, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot,
+                            SimTK::ContactCliqueId environment) {
   for (const SensorPlane& sp : scene.sensorPlanes) {
-    const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked above
+    const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked in sensorsWithPlanes
     SimTK::MobilizedBody& plate = tree_->matter.updMobilizedBody(plates_[s]);
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), robotMat);
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), mat);
     surf.joinClique(robot);
     surf.joinClique(environment);
     // Centre on the inward normal, so the surface passes through the sensor origin.
@@ -129,11 +156,12 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     int group = static_cast<int>(model_.contacts.size());
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
       if (model_.contacts[c].sensor == static_cast<Index>(s)) group = static_cast<int>(c);
-    sphereGroup_.push_back(group);
-    surfaceMobod_.push_back(static_cast<int>(plates_[s]));
-    surfaceOrdinal_.push_back(ordinal);
+    recordSurface(group, plates_[s], ordinal);
   }
-  surfaceIndex_.resize(sphereGroup_.size());
+}
+
+/// The ground (a half-space) and the table (a brick mesh), on Simbody's ground body.
+void Plant::addEnvironment(const SceneParams& scene, SimTK::ContactCliqueId environment) {
   const SimTK::ContactMaterial envMat = material(scene.environmentMaterial);
   SimTK::Body& ground = tree_->matter.updGround().updBody();
   if (scene.ground) {

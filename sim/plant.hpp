@@ -172,6 +172,14 @@ class Plant {
 
  private:
   void attachContactGeometry(const SceneParams& scene);
+  // attachContactGeometry's steps.
+  std::vector<bool> sensorsWithPlanes(const SceneParams& scene) const;
+  void addSensorPlates();
+  void addRobotSpheres(const std::vector<bool>& planeOnSensor, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot);
+  void addSensorPlanes(const SceneParams& scene, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot,
+                       SimTK::ContactCliqueId environment);
+  void addEnvironment(const SceneParams& scene, SimTK::ContactCliqueId environment);
+  void recordSurface(int group, SimTK::MobilizedBodyIndex body, int ordinal);
   void updateContacts();
   void realizeAccelerations();
   void applyDisturbances(double t);

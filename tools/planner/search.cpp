@@ -183,8 +183,9 @@ void Journal::rewrite() const {
   if (std::rename(tmp.c_str(), path_.c_str()) != 0) throw std::runtime_error(path_ + ": cannot be replaced");
 }
 
-SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEvaluator& evaluate, std::size_t batch,
-                       const std::function<void(const Journal&)>& progress) {
+namespace {
+
+void checkProblem(const SearchProblem& p) {
   const std::size_t n = p.x0.size();
   if (n == 0 || p.lower.size() != n || p.upper.size() != n) throw std::runtime_error("search: bounds and start point differ in size");
   for (std::size_t i = 0; i < n; ++i)
@@ -195,8 +196,88 @@ SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEval
     if (!findAlgorithm(s.algorithm)) throw std::runtime_error("search: unknown algorithm '" + s.algorithm + "'");
     if (s.evaluations < 1) throw std::runtime_error("search: a stage needs at least one evaluation");
   }
-  if (batch < 1) batch = 1;
+}
 
+/// One NLopt run of stage `s` from x, answered by the replay; x and f are its result.
+nlopt_result runStage(const SearchProblem& p, const Stage& s, Replay& r, std::vector<double>& x, double& f) {
+  const Algorithm* a = findAlgorithm(s.algorithm);
+  std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter> opt(nlopt_create(a->id, static_cast<unsigned>(x.size())));
+  if (!opt) throw std::runtime_error("search: NLopt cannot create " + s.algorithm);
+  r.opt = opt.get();
+  nlopt_set_lower_bounds(r.opt, p.lower.data());
+  nlopt_set_upper_bounds(r.opt, p.upper.data());
+  nlopt_set_maxeval(r.opt, s.evaluations);
+  if (s.population > 0) nlopt_set_population(r.opt, static_cast<unsigned>(s.population));
+  nlopt_set_min_objective(r.opt, objective, &r);
+  const nlopt_result code = nlopt_optimize(r.opt, x.data(), &f);
+  r.opt = nullptr;
+  if (r.error) std::rethrow_exception(r.error);
+  return code;
+}
+
+/// Replays every stage from the start; false when it stopped for points the journal does not hold
+/// (r.pending). res gets each completed stage's end and NLopt result.
+bool replayStages(const SearchProblem& p, const Journal& journal, Replay& r, SearchResult& res, std::vector<double>& x,
+                  double& f) {
+  res.stageEnd.clear();
+  res.nloptResult.clear();
+  std::size_t stageStart = 0;
+  for (const Stage& s : p.stages) {
+    const nlopt_result code = runStage(p, s, r, x, f);
+    if (!r.pending.empty()) return false;  // stopped to evaluate; the stage's x and f are not real
+    // NLopt's failures after evaluations (a local method's round-off limit, a degenerate simplex) end
+    // the stage, not the search: its result is the stage's best evaluated point.
+    if (code < 0) {
+      if (r.cursor == stageStart)
+        throw std::runtime_error("search: " + s.algorithm + " failed before evaluating (NLopt code " + std::to_string(code) + ")");
+      f = HUGE_VAL;
+      for (std::size_t k = stageStart; k < r.cursor; ++k)
+        if (journal.records()[k].values[0] < f) {
+          f = journal.records()[k].values[0];
+          x = journal.records()[k].x;
+        }
+    }
+    res.stageEnd.push_back(r.cursor);
+    res.nloptResult.push_back(code);
+    stageStart = r.cursor;
+  }
+  return true;
+}
+
+/// The records of the pending points. A point evaluated before (a local stage starts at the best one) is
+/// answered from the journal or its first occurrence in the batch: evaluations are deterministic.
+std::vector<Record> evaluatePending(const Journal& journal, const std::vector<std::vector<double>>& pending,
+                                    const BatchEvaluator& evaluate) {
+  std::vector<Record> add(pending.size());
+  std::vector<std::vector<double>> fresh;
+  std::vector<long> from(add.size(), -1);  // index into fresh
+  for (std::size_t i = 0; i < add.size(); ++i) {
+    add[i].x = pending[i];
+    const std::size_t n = add[i].x.size();
+    for (const Record& old : journal.records())
+      if (sameBits(old.x, add[i].x.data(), n)) add[i].values = old.values;
+    for (std::size_t k = 0; k < i && add[i].values.empty() && from[i] < 0; ++k)
+      if (sameBits(add[k].x, add[i].x.data(), n)) { add[i].values = add[k].values; from[i] = from[k]; }
+    if (add[i].values.empty() && from[i] < 0) {
+      from[i] = static_cast<long>(fresh.size());
+      fresh.push_back(add[i].x);
+    }
+  }
+  const std::vector<std::vector<double>> values = fresh.empty() ? std::vector<std::vector<double>>{} : evaluate(fresh);
+  if (values.size() != fresh.size()) throw std::logic_error("search: the evaluator returned the wrong number of results");
+  for (std::size_t i = 0; i < add.size(); ++i) {
+    if (from[i] >= 0) add[i].values = values[static_cast<std::size_t>(from[i])];
+    if (add[i].values.empty() || std::isnan(add[i].values[0])) throw std::logic_error("search: the evaluator returned no fitness");
+  }
+  return add;
+}
+
+}  // namespace
+
+SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEvaluator& evaluate, std::size_t batch,
+                       const std::function<void(const Journal&)>& progress) {
+  checkProblem(p);
+  if (batch < 1) batch = 1;
   SearchResult res;
   for (;;) {
     nlopt_srand(static_cast<unsigned long>(p.seed));  // the same random stream in every replay
@@ -205,42 +286,7 @@ SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEval
     r.batch = batch;
     std::vector<double> x = p.x0;
     double f = HUGE_VAL;
-    bool complete = true;
-    res.stageEnd.clear();
-    res.nloptResult.clear();
-    std::size_t stageStart = 0;
-    for (const Stage& s : p.stages) {
-      const Algorithm* a = findAlgorithm(s.algorithm);
-      std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter> opt(nlopt_create(a->id, static_cast<unsigned>(n)));
-      if (!opt) throw std::runtime_error("search: NLopt cannot create " + s.algorithm);
-      r.opt = opt.get();
-      nlopt_set_lower_bounds(r.opt, p.lower.data());
-      nlopt_set_upper_bounds(r.opt, p.upper.data());
-      nlopt_set_maxeval(r.opt, s.evaluations);
-      if (s.population > 0) nlopt_set_population(r.opt, static_cast<unsigned>(s.population));
-      nlopt_set_min_objective(r.opt, objective, &r);
-      const nlopt_result code = nlopt_optimize(r.opt, x.data(), &f);
-      if (r.error) std::rethrow_exception(r.error);
-      if (!r.pending.empty()) {  // stopped to evaluate; the stage's x and f are not real
-        complete = false;
-        break;
-      }
-      // NLopt's failures after evaluations (a local method's round-off limit, a degenerate simplex) end
-      // the stage, not the search: its result is the stage's best evaluated point.
-      if (code < 0) {
-        if (r.cursor == stageStart)
-          throw std::runtime_error("search: " + s.algorithm + " failed before evaluating (NLopt code " + std::to_string(code) + ")");
-        f = HUGE_VAL;
-        for (std::size_t k = stageStart; k < r.cursor; ++k)
-          if (journal.records()[k].values[0] < f) {
-            f = journal.records()[k].values[0];
-            x = journal.records()[k].x;
-          }
-      }
-      res.stageEnd.push_back(r.cursor);
-      res.nloptResult.push_back(code);
-      stageStart = r.cursor;
-    }
+    const bool complete = replayStages(p, journal, r, res, x, f);
     if (r.cutAt != static_cast<std::size_t>(-1)) {
       res.discarded += journal.size() - r.cutAt;
       journal.truncate(r.cutAt);
@@ -254,29 +300,7 @@ SearchResult runSearch(const SearchProblem& p, Journal& journal, const BatchEval
       res.evaluations = journal.size();
       return res;
     }
-    // A point evaluated before (a local stage starts at the best one) is answered from the journal or
-    // its first occurrence in the batch: evaluations are deterministic.
-    std::vector<Record> add(r.pending.size());
-    std::vector<std::vector<double>> fresh;
-    std::vector<long> from(add.size(), -1);  // index into fresh
-    for (std::size_t i = 0; i < add.size(); ++i) {
-      add[i].x = r.pending[i];
-      for (const Record& old : journal.records())
-        if (sameBits(old.x, add[i].x.data(), n)) add[i].values = old.values;
-      for (std::size_t k = 0; k < i && add[i].values.empty() && from[i] < 0; ++k)
-        if (sameBits(add[k].x, add[i].x.data(), n)) { add[i].values = add[k].values; from[i] = from[k]; }
-      if (add[i].values.empty() && from[i] < 0) {
-        from[i] = static_cast<long>(fresh.size());
-        fresh.push_back(add[i].x);
-      }
-    }
-    const std::vector<std::vector<double>> values = fresh.empty() ? std::vector<std::vector<double>>{} : evaluate(fresh);
-    if (values.size() != fresh.size()) throw std::logic_error("search: the evaluator returned the wrong number of results");
-    for (std::size_t i = 0; i < add.size(); ++i) {
-      if (from[i] >= 0) add[i].values = values[static_cast<std::size_t>(from[i])];
-      if (add[i].values.empty() || std::isnan(add[i].values[0])) throw std::logic_error("search: the evaluator returned no fitness");
-    }
-    journal.append(add);
+    journal.append(evaluatePending(journal, r.pending, evaluate));
     ++res.rounds;
     if (progress) progress(journal);
   }
