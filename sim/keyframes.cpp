@@ -441,6 +441,7 @@ class WrenchPlanner {
 
   /// `share`: the sample's load shares, per contact.
   void sample(double t, const double* share, PlanSample& ps, PlanReport& rep) {
+    // Phase 3: the inverse dynamics' root rows, in world axes about the world origin.
     forwardKinematics(m_, d_, ps.q);
     updateFramePlacements(m_, d_);
     const VecX& id = rnea(m_, d_, ps.q, ps.v, ps.a);
@@ -448,6 +449,7 @@ class WrenchPlanner {
     const Vec3 F = R * id.head<3>(), N = R * id.segment<3>(3) + ps.q.head<3>().cross(R * id.head<3>());  // about the world origin
     const double wsum = support(ps, share, t);
     const int k = spread(F, share, wsum);
+    // Phase 5: f_z, n_x, n_y distributed for the motion's ZMP.
     const DistributionStatus st = dist_.solve(dc_.data(), k, zmp(F, N), out_.data());
     if (st != DistributionStatus::Optimal) ++rep.distributionNotOptimal;
     checkTorques(ps, rep);
@@ -541,9 +543,13 @@ PlanTrajectory planFromKeyframes(const Model& m, const KeyframeMotion& mo, const
   PostureSampler postures(m, mo, tl, q0, d);  // the placed contacts' initial placements: from d, at q0
   PlanTrajectory plan = emptyPlan(mo);
   PlanReport rep;
+  // 1. q per sample (inverse kinematics of the placed contacts), the torque offsets.
   for (std::size_t s = 0; s < plan.samples.size(); ++s) postures.sample(sampleTime(mo, s), plan.samples[s], rep);
+  // The contacts' states and load shares (with their ramps) per sample.
   const std::vector<double> shares = contactStates(m, mo, tl, plan);
+  // 2. v and a by central differences.
   differentiate(m, plan);
+  // 3.-6. the required wrench, spread by share, distributed to the ZMP; the torques against the limits.
   WrenchPlanner wrenches(m, mo, d);
   const std::size_t nc = m.contacts.size();
   for (std::size_t s = 0; s < plan.samples.size(); ++s)

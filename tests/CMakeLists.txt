@@ -24,7 +24,7 @@ if(DMC_BUILD_SIM)
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
 
   # The planner: its search engine on analytic problems, and dmc-plan end to end (threads, MPI, resume).
-  add_executable(dmc_planner_tests test_search.cpp test_planner.cpp)
+  add_executable(dmc_planner_tests test_search.cpp test_planner.cpp test_planning_file.cpp)
   target_link_libraries(dmc_planner_tests PRIVATE dmc_planner GTest::gtest_main dmc_warnings)
   target_compile_definitions(dmc_planner_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_planner_tests PROPERTIES LABELS "core;planner" DISCOVERY_TIMEOUT 60)
