@@ -66,9 +66,9 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
 
 }  // namespace
 
-Cosim::Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params)
+Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, const CosimParams& params)
     : model_(model), p_(params),
-      plant_(model, urdfPath, scene, params.ticksPerMechanicalStep / params.tickRate),
+      plant_(model, urdf, scene, params.ticksPerMechanicalStep / params.tickRate),
       sensors_(model, params.sensors, params.seed) {
   if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
     throw std::invalid_argument("Cosim: tick counts must be positive");

@@ -51,7 +51,11 @@ class WholeBodyLayer {
 
 class Cosim {
  public:
-  Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params);
+  /// `urdf` must be the URDF `model` was loaded from (the plant's Simbody tree is built from it).
+  Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, const CosimParams& params);
+  /// The same, reading the URDF file now.
+  Cosim(const Model& model, const std::string& urdfPath, const SceneParams& scene, const CosimParams& params)
+      : Cosim(model, UrdfDocument::read(urdfPath), scene, params) {}
 
   /// Place the robot and (re)start every firmware instance (OFF, calibrating) at the given state.
   void reset(const VecX& q, const VecX& v);

@@ -16,11 +16,11 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
 
 }  // namespace
 
-Plant::Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
+Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
              bool reflectedRotorInertia)
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw std::invalid_argument("Plant: the mechanical step must be > 0");
-  tree_ = buildSimbodyTree(urdfPath, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
+  tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
   contact_->setTransitionVelocity(scene.transitionVelocity);

@@ -121,11 +121,15 @@ class Plant {
   /// the contacts the sensor measures sit on that plate; the weld's reaction is then exactly the wrench the
   /// sensor transmits. The mass beyond a real sensor (the hand, the sole plate) is merged into the link
   /// here, i.e. the readings are those of a sensor whose distal-mass offset has been calibrated out.
-  /// `urdfPath` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
+  /// `urdf` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
   /// With `reflectedRotorInertia`, each joint with motor data gets gear_ratio^2 * rotor_inertia as armature
   /// (see the top of this file).
-  Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
+  Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
         bool reflectedRotorInertia = true);
+  /// The same, reading the URDF file now.
+  Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
+        bool reflectedRotorInertia = true)
+      : Plant(model, UrdfDocument::read(urdfPath), scene, mechanicalStep, reflectedRotorInertia) {}
 
   /// Set the whole state (dmc conventions); restarts the integrator at time t.
   void setState(const VecX& q, const VecX& v, double t = 0.0);

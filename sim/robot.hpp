@@ -1,7 +1,9 @@
 // A robot as the co-simulation needs it, loaded once and shared by every run that uses it (dmc-plan's
-// candidates, the tests): dmc's model and the files the plant builds its Simbody tree from. A run never
-// loads a robot itself.
+// candidates, the tests): dmc's model and the URDF text the plant builds its Simbody tree from. A run never
+// loads a robot itself, nor reads any of its files.
 #pragma once
+
+#include "urdf_simbody.hpp"
 
 #include <dmc/model.hpp>
 #include <dmc/urdf.hpp>
@@ -13,7 +15,7 @@ namespace dmc::sim {
 
 struct Robot {
   std::string sideFile;  ///< the side file (robot.yaml) it was loaded from
-  std::string urdfPath;  ///< the URDF `model` came from: the plant reads it for its Simbody tree
+  UrdfDocument urdf;     ///< the URDF `model` came from, read once: the plant builds its Simbody tree from it
   Model model;
 
   /// Loads a side file (DescriptionError naming the file). Shared: the model is read-only from here on,
@@ -22,7 +24,7 @@ struct Robot {
     auto r = std::make_shared<Robot>();
     r->sideFile = sideFile;
     r->model = urdf::loadRobot(sideFile);
-    r->urdfPath = urdf::resolveUrdfPath(sideFile);
+    r->urdf = UrdfDocument::read(urdf::resolveUrdfPath(sideFile));
     return r;
   }
 };

@@ -34,7 +34,7 @@ MetricsOptions withPeaks(MetricsOptions o, const Scenario& s) {
 }  // namespace
 
 Simulation::Simulation(const PreparedRun& run, const MetricsOptions& metrics, bool stopOnFall)
-    : run_(run), m_(run.robot->model), cs_(m_, run.robot->urdfPath, run.scenario.scene, run.scenario.cosim),
+    : run_(run), m_(run.robot->model), cs_(m_, run.robot->urdf, run.scenario.scene, run.scenario.cosim),
       layer_(controllerLayer(run, online_)),
       metrics_(m_, cs_.jointBodies(), online_ != nullptr, withPeaks(metrics, run.scenario)), tap_(*this), d_(m_),
       stopOnFall_(stopOnFall) {

@@ -33,14 +33,18 @@ SimTK::Rotation alignAxis(const urdf::Vector3& a, SimTK::CoordinateAxis which) {
 
 }  // namespace
 
-std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot, const SimTK::Vec3& g,
-                                              bool realize) {
-  std::ifstream in(urdfPath);
-  if (!in) throw std::runtime_error(urdfPath + ": cannot be opened");
+UrdfDocument UrdfDocument::read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be opened");
   std::stringstream ss;
   ss << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(ss.str());
-  if (!u || !u->getRoot()) throw std::runtime_error(urdfPath + ": not a valid URDF");
+  return UrdfDocument{path, ss.str()};
+}
+
+std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool freeRoot, const SimTK::Vec3& g,
+                                              bool realize) {
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(urdfDoc.xml);
+  if (!u || !u->getRoot()) throw std::runtime_error(urdfDoc.path + ": not a valid URDF");
 
   auto t = std::make_unique<SimbodyTree>();
   t->freeRoot = freeRoot;
@@ -88,7 +92,7 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool 
           break;
         }
         default:
-          throw std::runtime_error(urdfPath + ": joint '" + j->name + "': type not supported by the Simbody plant");
+          throw std::runtime_error(urdfDoc.path + ": joint '" + j->name + "': type not supported by the Simbody plant");
       }
       t->linkBody[child->name] = idx;
       visit(*child);

@@ -26,11 +26,26 @@ struct SimbodyTree {
   bool freeRoot = true;
 };
 
-/// Builds a Simbody tree from a URDF file. With `realize` (the default) its topology is realized; pass
+/// A URDF's text, read once: a run builds its plant from the text its Robot read at load time, so nothing
+/// is read from the file system once the run has been prepared.
+struct UrdfDocument {
+  std::string path;  ///< where it was read from (names it in errors)
+  std::string xml;
+  /// Reads the file (std::runtime_error naming it when it cannot be opened).
+  static UrdfDocument read(const std::string& path);
+};
+
+/// Builds a Simbody tree from a URDF document. With `realize` (the default) its topology is realized; pass
 /// false to add more (contact geometry, environment, forces) and call system.realizeTopology() yourself.
 /// Throws std::runtime_error naming the file on a URDF that urdfdom cannot parse.
-std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot = true,
+std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdf, bool freeRoot = true,
                                               const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665),
                                               bool realize = true);
+/// The same from a file, read now.
+inline std::unique_ptr<SimbodyTree> buildSimbodyTree(const std::string& urdfPath, bool freeRoot = true,
+                                                     const SimTK::Vec3& gravity = SimTK::Vec3(0, 0, -9.80665),
+                                                     bool realize = true) {
+  return buildSimbodyTree(UrdfDocument::read(urdfPath), freeRoot, gravity, realize);
+}
 
 }  // namespace dmc::sim

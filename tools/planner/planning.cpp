@@ -216,7 +216,7 @@ std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs&
   try {
     const Model& model = in.robot->model;
     sim::Scenario s = in.scenario;
-    const sim::KeyframeMotion mo = sim::loadKeyframeMotion(p.motion, candidateEdits(p, x, full));
+    const sim::KeyframeMotion mo = p.motionTemplate.withEdits(candidateEdits(p, x, full));
     sim::RunOptions o;
     const sim::PlanTrajectory traj = sim::planFromKeyframes(model, mo, sim::initialConfiguration(model, s), &o.planReport);
     s.duration = traj.duration();
