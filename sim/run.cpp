@@ -49,8 +49,7 @@ RunSummary runScenario(const Scenario& s, const RunOptions& options) {
   return runScenario(*robot, s, options);
 }
 
-RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress) {
-  if (progress) throw std::invalid_argument("runScenario: a progress display is RunOptions::progress");
+RunSummary runScenario(const Scenario& s, const std::string& outDir) {
   RunOptions o;
   o.outDir = outDir;
   return runScenario(s, o);

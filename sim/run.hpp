@@ -42,8 +42,8 @@ struct RunOptions {
 RunSummary runScenario(const Robot& robot, const Scenario& s, const RunOptions& options);
 /// Loads the scenario's robot and runs it.
 RunSummary runScenario(const Scenario& s, const RunOptions& options);
-/// Runs the scenario into a run folder, without a progress display (`progress` must be false: the
-/// display is RunOptions::progress, a callback, so that the simulation prints nothing).
-RunSummary runScenario(const Scenario& s, const std::string& outDir, bool progress);
+/// Runs the scenario into a run folder (no progress display: that is RunOptions::progress, a callback,
+/// so that the simulation itself prints nothing).
+RunSummary runScenario(const Scenario& s, const std::string& outDir);
 
 }  // namespace dmc::sim

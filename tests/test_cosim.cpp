@@ -195,7 +195,7 @@ TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {
   s.duration = 1.5;
   s.metricsStart = 0.5;
   const std::string dir = test::scratchDir("metrics_with_and_without_log");
-  const sim::RunSummary logged = sim::runScenario(s, dir, false);
+  const sim::RunSummary logged = sim::runScenario(s, dir);
   const sim::RunSummary bare = sim::runScenario(s, sim::RunOptions{});
   ASSERT_TRUE(std::isfinite(logged.estimationThighFzRms));
   ASSERT_TRUE(std::isfinite(logged.zmpTrackingRms));

@@ -254,7 +254,7 @@ TEST(Keyframes, TheSidewaysPlanRunsInTheCoSimulationAndTheRootFollowsIt) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_sideways.yaml"));
   s.duration = 5.2;  // through the first landing (cycle 1: lift at 3.2-3.6 s, shift to 4.2 s, land by 4.6 s)
   const std::string out = test::scratchDir("sideways_first_cycle");
-  const sim::RunSummary r = sim::runScenario(s, out, false);
+  const sim::RunSummary r = sim::runScenario(s, out);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_NEAR(r.achievedRootDy, -0.03, 0.01);  // the first 3 cm

@@ -177,10 +177,10 @@ TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
   s.duration = 0.2;
   const std::string base = test::scratchDir("same_seed");
-  sim::runScenario(s, base + "/a", false);
-  sim::runScenario(s, base + "/b", false);
+  sim::runScenario(s, base + "/a");
+  sim::runScenario(s, base + "/b");
   s.seed = s.cosim.seed = 2;
-  sim::runScenario(s, base + "/c", false);
+  sim::runScenario(s, base + "/c");
   const std::string a = test::readAll(base + "/a/log.csv"), b = test::readAll(base + "/b/log.csv"), c = test::readAll(base + "/c/log.csv");
   ASSERT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b);
@@ -194,7 +194,7 @@ namespace {
 void expectSitsTenSeconds(const std::string& robot, const std::string& out) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
   s.robot = robot;
-  const sim::RunSummary r = sim::runScenario(s, out, false);
+  const sim::RunSummary r = sim::runScenario(s, out);
   EXPECT_DOUBLE_EQ(r.duration, 10.0);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
@@ -220,7 +220,7 @@ namespace {
 sim::RunSummary runTorqueScenario(const std::string& file, const std::string& out) {
   const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/" + file));
   EXPECT_EQ(s.controller.mode, DMC_FW_MODE_CURRENT_TORQUE);
-  const sim::RunSummary r = sim::runScenario(s, test::scratchDir(out), false);
+  const sim::RunSummary r = sim::runScenario(s, test::scratchDir(out));
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_EQ(r.framesRejected, 0);
@@ -265,9 +265,9 @@ TEST(Scenario, ComplianceControlBringsTheHandForcesToThePlan) {
       if (name.find("palm") != std::string::npos) e = std::max(e, std::abs(fz - plan.contacts[m.contactId(name)].wrench[2]));
     return e;
   };
-  const sim::RunSummary stiff = sim::runScenario(s, test::scratchDir("hands_position"), false);
+  const sim::RunSummary stiff = sim::runScenario(s, test::scratchDir("hands_position"));
   s.controller.compliance = true;
-  const sim::RunSummary comp = sim::runScenario(s, test::scratchDir("hands_compliance"), false);
+  const sim::RunSummary comp = sim::runScenario(s, test::scratchDir("hands_compliance"));
   EXPECT_FALSE(comp.fell);
   EXPECT_LT(palmError(comp), 0.5 * palmError(stiff));
   RecordProperty("palm_fz_error_position_N", std::to_string(palmError(stiff)));
@@ -278,7 +278,7 @@ TEST(Scenario, AnUnknownPlannedContactIsAnErrorNamingTheKey) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
   s.controller.contacts.push_back("tail");
   try {
-    sim::runScenario(s, test::scratchDir("bad_contact"), false);
+    sim::runScenario(s, test::scratchDir("bad_contact"));
     ADD_FAILURE() << "ran";
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
@@ -328,7 +328,7 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
     try {
       sim::Scenario s = sim::loadScenario(p);
       s.duration = 0.01;
-      sim::runScenario(s, test::scratchDir(name), false);
+      sim::runScenario(s, test::scratchDir(name));
       ADD_FAILURE() << name << " ran";
     } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
@@ -369,7 +369,7 @@ TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
 
   s.duration = 2.3;
   const std::string out = test::scratchDir("impact_compliance");
-  const sim::RunSummary run = sim::runScenario(s, out, false);
+  const sim::RunSummary run = sim::runScenario(s, out);
   EXPECT_FALSE(run.fell);
   // The log: before the release, the plane (a 1 m sphere reaching through the table and the robot) carries
   // nothing -- it touches only the weight; at the strike, the F/T sensor reads the plane's true contact.
@@ -407,7 +407,7 @@ TEST(Scenario, TorqueControlAbsorbsTheImpactBetterAndFrictionCompensationMore) {
     e.push_back("duration=2.3");
     const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), e);
     const std::string out = test::scratchDir(name);
-    EXPECT_FALSE(sim::runScenario(s, out, false).fell) << name;
+    EXPECT_FALSE(sim::runScenario(s, out).fell) << name;
     const std::string j = test::readAll(out + "/summary.json");
     const auto at = j.find("\"lhsensor\": {\"peak_fz_N\": ");
     EXPECT_NE(at, std::string::npos);

@@ -57,7 +57,7 @@ def exceptions(readme):
     """{(path, name): line number in the README} of the long-function exception list."""
     try:
         with open(readme, encoding="utf-8") as f:
-            lines = f.read().splitlines()
+            lines = [line.strip() for line in f.read().splitlines()]
     except OSError as e:
         raise BadInput(f"{readme}: {e.strerror}")
     if lines.count(BEGIN) != 1 or lines.count(END) != 1 or lines.index(BEGIN) > lines.index(END):
