@@ -204,14 +204,12 @@ static bool current_controlled(uint8_t mode) {
   return ((modes >> mode) & 1u) != 0u; /* mode < DMC_FW_MODE_COUNT: validated on receipt */
 }
 
-/* DAMP: i_ref = -D_damp dq, Q16 A. */
-static int32_t damping_law(const dmc_fw_state* s, const dmc_fw_config* c, bool* arith) {
-  return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
-}
+/* ---- the reference of each mode (moteus: ISR_Do<Mode>) ------------------------------------------------ */
 
 /* POSITION and CURRENT_TORQUE (torque = true): the joint law, current reference in Q16 A before the
  * current limit. Called with a constant `torque`, so each mode gets its own inlined copy. */
-static int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, uint16_t* limits, bool* arith) {
+static inline int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, uint16_t* limits,
+                                bool* arith) {
   const dmc_fw_command* k = &s->cmd;
   *limits |= s->cmd_limits; /* the clamps applied to the command in force */
   /* First-order hold of the position reference (see the design note at the top). */
@@ -244,6 +242,24 @@ static int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, u
   return dmc_fw_sat32(dmc_fw_round_shift(i32, 16), arith);
 }
 
+/* CURRENT_TORQUE: i_ref = tau_ref / (Kt r) + P (q_ref - q) + D (dq_ref - dq) [+ friction feed-forward]. */
+static inline int32_t reference_current_torque(dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits,
+                                               bool* arith) {
+  return joint_law(s, c, true, limits, arith);
+}
+
+/* POSITION: i_ref = P (q_ref - q) + D (dq_ref - dq). */
+static inline int32_t reference_position(dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits, bool* arith) {
+  return joint_law(s, c, false, limits, arith);
+}
+
+/* DAMP: i_ref = -D_damp dq, Q16 A. */
+static inline int32_t reference_damp(const dmc_fw_state* s, const dmc_fw_config* c, bool* arith) {
+  return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
+}
+
+/* ---- the stages after the reference ------------------------------------------------------------------ */
+
 /* A change of the mode in force: between current-controlled modes the step in i_ref is captured for the
  * bumpless blend; leaving current control clears the integrator. */
 static void change_mode(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref, bool* arith) {
@@ -266,6 +282,14 @@ static int32_t blend_step(dmc_fw_state* s, const dmc_fw_config* c, int32_t i_ref
   const int32_t off = step * (int32_t)s->blend_left + (rem * (int32_t)s->blend_left) / (int32_t)c->blend_ticks;
   --s->blend_left;
   return dmc_fw_add(i_ref, off, arith);
+}
+
+/* Bumpless transfer (see the design note at the top): the mode change, then the blend while it lasts. */
+static inline int32_t bumpless_transfer(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref,
+                                        bool* arith) {
+  if (mode != s->mode) change_mode(s, c, mode, i_ref, arith);
+  if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, arith);
+  return i_ref;
 }
 
 /* The current limit: the peak rating, derated to the continuous one by I^2 t. */
@@ -323,6 +347,32 @@ static int32_t duty_of(const dmc_fw_state* s, const dmc_fw_config* c, int32_t v)
   return dmc_fw_clamp(duty, -c->duty_max_q15, c->duty_max_q15, &hit);
 }
 
+/* The current loop of the current-controlled modes: the limited reference through the PI to the duty
+ * (Q15); OFF and BRAKE drive no current, so their loop state is cleared. */
+static inline int32_t drive_current(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref,
+                                    uint16_t* limits) {
+  if (!current_controlled(mode)) {
+    s->i_ref_q16 = 0;
+    s->integ_q16 = 0;
+    s->v_q16 = 0;
+    return 0;
+  }
+  s->i_ref_q16 = i_ref;
+  s->v_q16 = current_pi(s, c, limits);
+  return duty_of(s, c, s->v_q16);
+}
+
+/* The outputs of one tick, from the state the stages left. */
+static inline void write_outputs(const dmc_fw_state* s, uint8_t mode, int32_t duty, dmc_fw_outputs* out) {
+  out->duty_q15 = (int16_t)duty;
+  out->pwm_enable = (uint8_t)(mode != DMC_FW_MODE_OFF);
+  out->mode = mode;
+  out->v_cmd_q16 = s->v_q16;
+  out->i_ref_q16 = s->i_ref_q16;
+  out->limits = s->limits;
+  out->faults = s->faults;
+}
+
 /* A configuration fault: nothing can be trusted, so the windings are shorted. */
 static void hold_config_fault(dmc_fw_state* s, dmc_fw_outputs* out) {
   s->mode = DMC_FW_MODE_BRAKE;
@@ -336,6 +386,8 @@ static void hold_config_fault(dmc_fw_state* s, dmc_fw_outputs* out) {
   out->faults = s->faults;
 }
 
+/* One tick: sense, supervise (every 16th tick), protect, the mode's reference, bumpless transfer, current
+ * limit, current loop, outputs. */
 void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
   ++s->tick;
   if (s->faults & DMC_FW_FAULT_CONFIG) {
@@ -347,36 +399,20 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
   sense(s, c, in, &arith);
   if ((s->tick & 15u) == 0u) supervise(s, c, in);
   protect(s, c);
-  const bool derate = s->derate != 0u;
   const uint8_t mode = mode_in_force(s);
-  int32_t i_ref = 0; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
-  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i_ref = joint_law(s, c, true, &limits, &arith);
-  else if (mode == DMC_FW_MODE_POSITION) i_ref = joint_law(s, c, false, &limits, &arith);
-  else if (mode == DMC_FW_MODE_DAMP) i_ref = damping_law(s, c, &arith);
-  if (mode != s->mode) change_mode(s, c, mode, i_ref, &arith);
-  if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, &arith);
-  i_ref = limit_current(c, i_ref, derate, &limits);
-  int32_t v = 0;
-  int32_t duty = 0;
-  if (current_controlled(mode)) {
-    s->i_ref_q16 = i_ref;
-    v = current_pi(s, c, &limits);
-    duty = duty_of(s, c, v);
-  } else {
-    s->i_ref_q16 = 0;
-    s->integ_q16 = 0;
+  int32_t i_ref;
+  switch (mode) {
+    case DMC_FW_MODE_CURRENT_TORQUE: i_ref = reference_current_torque(s, c, &limits, &arith); break;
+    case DMC_FW_MODE_POSITION: i_ref = reference_position(s, c, &limits, &arith); break;
+    case DMC_FW_MODE_DAMP: i_ref = reference_damp(s, c, &arith); break;
+    default: i_ref = 0; break; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
   }
-  s->v_q16 = v;
+  i_ref = bumpless_transfer(s, c, mode, i_ref, &arith);
+  i_ref = limit_current(c, i_ref, s->derate != 0u, &limits);
+  const int32_t duty = drive_current(s, c, mode, i_ref, &limits);
   if (arith) limits |= DMC_FW_LIMIT_ARITHMETIC;
   s->limits = limits;
-
-  out->duty_q15 = (int16_t)duty;
-  out->pwm_enable = (uint8_t)(mode != DMC_FW_MODE_OFF);
-  out->mode = mode;
-  out->v_cmd_q16 = v;
-  out->i_ref_q16 = s->i_ref_q16;
-  out->limits = limits;
-  out->faults = s->faults;
+  write_outputs(s, mode, duty, out);
 }
 
 /* ---- commands and state ----------------------------------------------------------------------------- */
