@@ -21,6 +21,79 @@ int dmc_fw_to_q(double value, int frac_bits, int32_t* out) {
 
 double dmc_fw_from_q(int64_t value, int frac_bits) { return ldexp((double)value, -frac_bits); }
 
+/* ---- dmc_fw_config_error: names and descriptions (host only: the target carries no strings) --------- */
+
+typedef struct {
+  const char* name;
+  const char* description;
+} config_error_text;
+
+#define CONFIG_ERROR(code, what) [DMC_FW_CONFIG_##code] = {"DMC_FW_CONFIG_" #code, what}
+static const config_error_text config_error_texts[DMC_FW_CONFIG_ERROR_COUNT] = {
+    CONFIG_ERROR(OK, "the configuration is usable"),
+    CONFIG_ERROR(NULL, "no configuration"),
+    CONFIG_ERROR(MAGIC_MISMATCH, "magic must be DMC_FW_CONFIG_MAGIC (another config layout version)"),
+    CONFIG_ERROR(TICK_RATE, "tick_rate_hz must be > 0"),
+    CONFIG_ERROR(ADC_MAX, "adc_max must be > 0"),
+    CONFIG_ERROR(ADC_CALIBRATION_TICKS, "adc_calibration_ticks must be 0 .. 65535"),
+    CONFIG_ERROR(RAD_PER_COUNT, "rad_per_count_q48 must be > 0"),
+    CONFIG_ERROR(VEL_PER_COUNT, "vel_per_count_q32 must be > 0"),
+    CONFIG_ERROR(ENCODER_MAX_STEP, "encoder_max_step must be 1 .. 16383 counts per tick"),
+    CONFIG_ERROR(AMP_PER_COUNT, "amp_per_count_q24 must be in (0, 0.25) A per count"),
+    CONFIG_ERROR(VOLT_PER_COUNT, "volt_per_count_q24 must be in (0, 0.25) V per count"),
+    CONFIG_ERROR(VEL_ALPHA, "vel_alpha_q30 must be in (0, 1]"),
+    CONFIG_ERROR(INV_KT_R, "inv_kt_r_q16 must be > 0"),
+    CONFIG_ERROR(KT_R, "kt_r_q16 must be > 0"),
+    CONFIG_ERROR(KE_R, "ke_r_q16 must be >= 0"),
+    CONFIG_ERROR(RESISTANCE, "resistance_q16 must be >= 0"),
+    CONFIG_ERROR(PI_KP, "pi_kp_q16 must be >= 0"),
+    CONFIG_ERROR(PI_KI, "pi_ki_q16 must be >= 0"),
+    CONFIG_ERROR(DUTY_MAX, "duty_max_q15 must be 1 .. 32767"),
+    CONFIG_ERROR(CURRENT_MAX, "current_max_q16 must be in (0, 8000] A"),
+    CONFIG_ERROR(CURRENT_CONTINUOUS, "current_continuous_q16 must be in (0, current_max]"),
+    CONFIG_ERROR(CURRENT_TRIP, "current_trip_q16 must be >= current_max"),
+    CONFIG_ERROR(I2_CONTINUOUS, "i2_continuous_q16 must be current_continuous^2"),
+    CONFIG_ERROR(TORQUE_MAX, "torque_max_q16 must be > 0"),
+    CONFIG_ERROR(Q_ORDER, "q_min_q24 must be < q_max_q24"),
+    CONFIG_ERROR(Q_RANGE, "q_min_q24 and q_max_q24 must be within +-64 rad"),
+    CONFIG_ERROR(Q_MARGIN, "q_margin_q24 must be in [0, 16] rad"),
+    CONFIG_ERROR(DQ_MAX, "dq_max_q16 must be in (0, 256) rad/s"),
+    CONFIG_ERROR(KP_MAX, "kp_max_q16 must be >= 0"),
+    CONFIG_ERROR(KD_MAX, "kd_max_q16 must be >= 0"),
+    CONFIG_ERROR(DAMP_KD, "damp_kd_q16 must be >= 0"),
+    CONFIG_ERROR(FC_COULOMB, "fc_coulomb_q16 must be >= 0"),
+    CONFIG_ERROR(FC_VISCOUS, "fc_viscous_q16 must be >= 0"),
+    CONFIG_ERROR(FC_INV_BAND, "fc_inv_band_q16 must be >= 0"),
+    CONFIG_ERROR(FC_MAX, "fc_max_q16 must be in [0, current_max]"),
+    CONFIG_ERROR(VBUS_MIN, "vbus_min_q16 must be > 0"),
+    CONFIG_ERROR(VBUS_MAX, "vbus_max_q16 must be in (vbus_min, 120] V"),
+    CONFIG_ERROR(I2T_LIMIT, "i2t_limit_q16 must be > 0"),
+    CONFIG_ERROR(I2T_TRIP, "i2t_trip_q16 must be in [i2t_limit, 2^60]"),
+    CONFIG_ERROR(INV_TICK_RATE, "inv_tick_rate_q32 must be in (0, 2^24) (tick rate above 256 Hz)"),
+    CONFIG_ERROR(REFERENCE_STEP, "dq_max * dt must be below 2^-9 rad per tick (lower dq_max or raise the tick rate)"),
+    CONFIG_ERROR(EXTRAPOLATION_TICKS, "extrapolation_ticks must be < 4096"),
+    CONFIG_ERROR(BLEND_TICKS, "blend_ticks must be <= 32767"),
+    CONFIG_ERROR(OVERCURRENT_TICKS, "overcurrent_ticks must be > 0"),
+    CONFIG_ERROR(ADC_SATURATION_TICKS, "adc_saturation_ticks must be > 0"),
+    CONFIG_ERROR(WATCHDOG_TICKS, "watchdog_ticks must be > 0"),
+};
+#undef CONFIG_ERROR
+
+static const config_error_text* config_error_text_of(dmc_fw_config_error code) {
+  const unsigned i = (unsigned)code;
+  return i < (unsigned)DMC_FW_CONFIG_ERROR_COUNT && config_error_texts[i].name ? &config_error_texts[i] : NULL;
+}
+
+const char* dmc_fw_config_error_name(dmc_fw_config_error code) {
+  const config_error_text* t = config_error_text_of(code);
+  return t ? t->name : "?";
+}
+
+const char* dmc_fw_config_error_description(dmc_fw_config_error code) {
+  const config_error_text* t = config_error_text_of(code);
+  return t ? t->description : "?";
+}
+
 void dmc_fw_physical_defaults(dmc_fw_physical_config* p) {
   memset(p, 0, sizeof *p);
   p->joint_id = 0;
@@ -186,6 +259,13 @@ int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* 
   c->adc_saturation_ticks = (uint16_t)ticks(&x, "adc_saturation_s", p->adc_saturation_s, rate, 65535.0);
   if (c->adc_saturation_ticks < 1) c->adc_saturation_ticks = 1;
 
-  if (!x.failed && dmc_fw_config_check(c) != 0) fail(&x, "configuration", "rejected by dmc_fw_config_check", 0.0);
+  if (!x.failed) {
+    /* The physical checks above should leave nothing for the target's check; if they do, say which. */
+    const dmc_fw_config_error e = dmc_fw_config_check(c);
+    if (e != DMC_FW_CONFIG_OK && err && err_len)
+      snprintf(err, err_len, "configuration rejected by dmc_fw_config_check: %s (%d): %s", dmc_fw_config_error_name(e),
+               (int)e, dmc_fw_config_error_description(e));
+    if (e != DMC_FW_CONFIG_OK) x.failed = 1;
+  }
   return x.failed ? -1 : 0;
 }

@@ -25,39 +25,87 @@ static void inc16(uint16_t* x) {
   if (*x != 0xFFFFu) ++*x;
 }
 
-int dmc_fw_config_check(const dmc_fw_config* c) {
-  if (c == NULL || c->magic != DMC_FW_CONFIG_MAGIC) return -1;
-  if (c->tick_rate_hz <= 0 || c->adc_max <= 0 || c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535)
-    return -1;
-  /* Sensor scales bound every measured signal by construction (so the tick needs no saturation there):
-   * |i| < 65535 * 0.25 A, V_bus < 65535 * 0.25 V, |raw velocity| < 16384 * 2^31 / 2^32 rad/s < 2^29 Q16. */
-  if (c->rad_per_count_q48 <= 0 || c->vel_per_count_q32 <= 0 || c->encoder_max_step <= 0 ||
-      c->encoder_max_step >= 16384 || c->amp_per_count_q24 <= 0 || c->amp_per_count_q24 >= (1 << 22) ||
-      c->volt_per_count_q24 <= 0 || c->volt_per_count_q24 >= (1 << 22))
-    return -1;
-  if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return -1;
-  if (c->inv_kt_r_q16 <= 0 || c->kt_r_q16 <= 0 || c->ke_r_q16 < 0 || c->resistance_q16 < 0) return -1;
-  if (c->pi_kp_q16 < 0 || c->pi_ki_q16 < 0 || c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return -1;
-  if (c->current_max_q16 <= 0 || c->current_max_q16 > (int32_t)(8000 * 65536) || c->current_continuous_q16 <= 0 ||
-      c->current_continuous_q16 > c->current_max_q16 || c->current_trip_q16 < c->current_max_q16 ||
-      c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
-    return -1;
-  if (c->torque_max_q16 <= 0 || c->q_min_q24 >= c->q_max_q24 || c->q_margin_q24 < 0 || c->dq_max_q16 <= 0) return -1;
-  if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24) || c->q_margin_q24 > (16 << 24)) return -1;
-  if (c->kp_max_q16 < 0 || c->kd_max_q16 < 0 || c->damp_kd_q16 < 0) return -1;
-  if (c->fc_coulomb_q16 < 0 || c->fc_viscous_q16 < 0 || c->fc_inv_band_q16 < 0 || c->fc_max_q16 < 0 ||
-      c->fc_max_q16 > c->current_max_q16)
-    return -1;
+/* ---- configuration check: one numbered reason per check (dmc_fw_config_error), in groups ----------- */
+
+/* Sensor scales bound every measured signal by construction (so the tick needs no saturation there):
+ * |i| < 65535 * 0.25 A, V_bus < 65535 * 0.25 V, |raw velocity| < 16384 * 2^31 / 2^32 rad/s < 2^29 Q16. */
+static dmc_fw_config_error check_sensing(const dmc_fw_config* c) {
+  if (c->tick_rate_hz <= 0) return DMC_FW_CONFIG_TICK_RATE;
+  if (c->adc_max <= 0) return DMC_FW_CONFIG_ADC_MAX;
+  if (c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535) return DMC_FW_CONFIG_ADC_CALIBRATION_TICKS;
+  if (c->rad_per_count_q48 <= 0) return DMC_FW_CONFIG_RAD_PER_COUNT;
+  if (c->vel_per_count_q32 <= 0) return DMC_FW_CONFIG_VEL_PER_COUNT;
+  if (c->encoder_max_step <= 0 || c->encoder_max_step >= 16384) return DMC_FW_CONFIG_ENCODER_MAX_STEP;
+  if (c->amp_per_count_q24 <= 0 || c->amp_per_count_q24 >= (1 << 22)) return DMC_FW_CONFIG_AMP_PER_COUNT;
+  if (c->volt_per_count_q24 <= 0 || c->volt_per_count_q24 >= (1 << 22)) return DMC_FW_CONFIG_VOLT_PER_COUNT;
+  if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return DMC_FW_CONFIG_VEL_ALPHA;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_motor_and_current_loop(const dmc_fw_config* c) {
+  if (c->inv_kt_r_q16 <= 0) return DMC_FW_CONFIG_INV_KT_R;
+  if (c->kt_r_q16 <= 0) return DMC_FW_CONFIG_KT_R;
+  if (c->ke_r_q16 < 0) return DMC_FW_CONFIG_KE_R;
+  if (c->resistance_q16 < 0) return DMC_FW_CONFIG_RESISTANCE;
+  if (c->pi_kp_q16 < 0) return DMC_FW_CONFIG_PI_KP;
+  if (c->pi_ki_q16 < 0) return DMC_FW_CONFIG_PI_KI;
+  if (c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return DMC_FW_CONFIG_DUTY_MAX;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_limits(const dmc_fw_config* c) {
+  if (c->current_max_q16 <= 0 || c->current_max_q16 > (int32_t)(8000 * 65536)) return DMC_FW_CONFIG_CURRENT_MAX;
+  if (c->current_continuous_q16 <= 0 || c->current_continuous_q16 > c->current_max_q16)
+    return DMC_FW_CONFIG_CURRENT_CONTINUOUS;
+  if (c->current_trip_q16 < c->current_max_q16) return DMC_FW_CONFIG_CURRENT_TRIP;
+  if (c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
+    return DMC_FW_CONFIG_I2_CONTINUOUS;
+  if (c->torque_max_q16 <= 0) return DMC_FW_CONFIG_TORQUE_MAX;
+  if (c->q_min_q24 >= c->q_max_q24) return DMC_FW_CONFIG_Q_ORDER;
+  if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24)) return DMC_FW_CONFIG_Q_RANGE;
+  if (c->q_margin_q24 < 0 || c->q_margin_q24 > (16 << 24)) return DMC_FW_CONFIG_Q_MARGIN;
+  if (c->dq_max_q16 <= 0 || c->dq_max_q16 >= (1 << 24)) return DMC_FW_CONFIG_DQ_MAX;
+  if (c->kp_max_q16 < 0) return DMC_FW_CONFIG_KP_MAX;
+  if (c->kd_max_q16 < 0) return DMC_FW_CONFIG_KD_MAX;
+  if (c->damp_kd_q16 < 0) return DMC_FW_CONFIG_DAMP_KD;
   /* Bus voltage bounds keep v * 256 inside int32 for the duty division. */
-  if (c->vbus_min_q16 <= 0 || c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return -1;
-  if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return -1;
+  if (c->vbus_min_q16 <= 0) return DMC_FW_CONFIG_VBUS_MIN;
+  if (c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return DMC_FW_CONFIG_VBUS_MAX;
+  if (c->i2t_limit_q16 <= 0) return DMC_FW_CONFIG_I2T_LIMIT;
+  if (c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return DMC_FW_CONFIG_I2T_TRIP;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_friction_compensation(const dmc_fw_config* c) {
+  if (c->fc_coulomb_q16 < 0) return DMC_FW_CONFIG_FC_COULOMB;
+  if (c->fc_viscous_q16 < 0) return DMC_FW_CONFIG_FC_VISCOUS;
+  if (c->fc_inv_band_q16 < 0) return DMC_FW_CONFIG_FC_INV_BAND;
+  if (c->fc_max_q16 < 0 || c->fc_max_q16 > c->current_max_q16) return DMC_FW_CONFIG_FC_MAX;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_timing(const dmc_fw_config* c) {
   /* The per-tick reference step dq_max * dt must fit Q40 in int32 (78 rad/s at 40 kHz), and
    * extrapolation_ticks < 2^12 keeps step * t inside int64. */
-  if (c->dq_max_q16 >= (1 << 24) || c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return -1;
-  if ((int64_t)c->dq_max_q16 * c->inv_tick_rate_q32 >= ((int64_t)1 << 39)) return -1;
-  if (c->extrapolation_ticks >= 4096u || c->blend_ticks > 32767u) return -1;
-  if (c->overcurrent_ticks == 0 || c->adc_saturation_ticks == 0 || c->watchdog_ticks == 0) return -1;
-  return 0;
+  if (c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return DMC_FW_CONFIG_INV_TICK_RATE;
+  if ((int64_t)c->dq_max_q16 * c->inv_tick_rate_q32 >= ((int64_t)1 << 39)) return DMC_FW_CONFIG_REFERENCE_STEP;
+  if (c->extrapolation_ticks >= 4096u) return DMC_FW_CONFIG_EXTRAPOLATION_TICKS;
+  if (c->blend_ticks > 32767u) return DMC_FW_CONFIG_BLEND_TICKS;
+  if (c->overcurrent_ticks == 0) return DMC_FW_CONFIG_OVERCURRENT_TICKS;
+  if (c->adc_saturation_ticks == 0) return DMC_FW_CONFIG_ADC_SATURATION_TICKS;
+  if (c->watchdog_ticks == 0) return DMC_FW_CONFIG_WATCHDOG_TICKS;
+  return DMC_FW_CONFIG_OK;
+}
+
+dmc_fw_config_error dmc_fw_config_check(const dmc_fw_config* c) {
+  if (c == NULL) return DMC_FW_CONFIG_NULL;
+  if (c->magic != DMC_FW_CONFIG_MAGIC) return DMC_FW_CONFIG_MAGIC_MISMATCH;
+  dmc_fw_config_error e = check_sensing(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_motor_and_current_loop(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_limits(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_friction_compensation(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_timing(c);
+  return e;
 }
 
 void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24) {
@@ -68,7 +116,7 @@ void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int3
   s->cmd.mode = DMC_FW_MODE_OFF;
   s->cmd.q_ref_q24 = q_init_q24;
   s->mode = DMC_FW_MODE_OFF;
-  if (dmc_fw_config_check(c) != 0) {
+  if (dmc_fw_config_check(c) != DMC_FW_CONFIG_OK) {
     s->faults = DMC_FW_FAULT_CONFIG;
     return;
   }

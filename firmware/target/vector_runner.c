@@ -332,7 +332,7 @@ int main(void) {
     J->seq = (uint16_t)(0xFFC0u + 7u * j); /* the sequence number wraps during the run */
     J->silent_from = 2000u + 1500u * j;
     J->silent_to = J->silent_from + J->cfg.watchdog_ticks + 2u * FRAME_PERIOD;
-    const int chk = dmc_fw_config_check(&J->cfg);
+    const dmc_fw_config_error chk = dmc_fw_config_check(&J->cfg);
     dmc_fw_init(&J->st, &J->cfg, J->encoder, dmc_vector_q_init_q24[j]);
     out_str("C j=");
     out_dec(j);
@@ -341,7 +341,7 @@ int main(void) {
     out_kv("q0", (uint32_t)J->st.q_q24, 8);
     out_kv("f", J->st.faults, 4);
     out_ch('\n');
-    if (chk != 0) fail("config_check", j);
+    if (chk != DMC_FW_CONFIG_OK) fail("config_check", j);
     prev[j].duty_q15 = 0;
     prev[j].pwm_enable = 0;
   }
@@ -354,6 +354,11 @@ int main(void) {
     dmc_fw_inputs in = {2048u, 3277u, 0u};
     dmc_fw_outputs o;
     dmc_fw_tick(&st, &broken, &in, &o);
+    const dmc_fw_config_error e = dmc_fw_config_check(&broken);
+    if (e != DMC_FW_CONFIG_DUTY_MAX) fail("config_check reason", 9u);
+    out_str("B");
+    out_kv("check", (uint32_t)e, 2);
+    out_ch('\n');
     out_str("B");
     print_outputs(0u, 9u, &o);
   }

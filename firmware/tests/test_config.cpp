@@ -1,12 +1,14 @@
 // Physical -> fixed-point configuration: values within quantization, every bad field named.
 #include "fw_test_support.hpp"
 
+#include <set>
+
 using namespace fwtest;
 
 TEST(Config, DefaultsConvertAndRoundTripWithinQuantization) {
   const dmc_fw_physical_config p = hipPitch();
   const dmc_fw_config c = makeConfig(p);
-  EXPECT_EQ(dmc_fw_config_check(&c), 0);
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_OK);
   EXPECT_NEAR(q16(c.inv_kt_r_q16), 1.0 / (0.0205 * 240), 1.0 / 65536);
   EXPECT_NEAR(q16(c.kt_r_q16), 0.0205 * 240, 1.0 / 65536);
   EXPECT_NEAR(dmc_fw_from_q(c.rad_per_count_q48, 48), 2 * M_PI / (4096 * 240), 1e-14);
@@ -55,7 +57,7 @@ TEST(Config, EveryUnrepresentableOrInconsistentValueIsAnErrorNamingTheField) {
 TEST(Config, TheTargetCheckRejectsACorruptedConfiguration) {
   dmc_fw_config c = makeConfig(hipPitch());
   c.magic ^= 1;
-  EXPECT_NE(dmc_fw_config_check(&c), 0);
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_MAGIC_MISMATCH);
   dmc_fw_state s;
   dmc_fw_init(&s, &c, 0, 0);
   EXPECT_TRUE(s.faults & DMC_FW_FAULT_CONFIG);
@@ -66,4 +68,96 @@ TEST(Config, TheTargetCheckRejectsACorruptedConfiguration) {
   EXPECT_EQ(out.duty_q15, 0);
   dmc_fw_clear_faults(&s);
   EXPECT_TRUE(s.faults & DMC_FW_FAULT_CONFIG);  // not clearable
+}
+
+// Every dmc_fw_config_error code: a valid configuration edited so that exactly that check fails (where a
+// field bounds another, the other is moved out of the way), the code returned, and its name and
+// description on the host. A code added without a case here fails the coverage check at the end.
+TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
+#define CODE(x) DMC_FW_CONFIG_##x, "DMC_FW_CONFIG_" #x
+  struct Case {
+    dmc_fw_config_error code;
+    const char* name;
+    std::function<void(dmc_fw_config&)> edit;
+  };
+  const std::vector<Case> cases = {
+      {CODE(MAGIC_MISMATCH), [](auto& c) { c.magic ^= 1; }},
+      {CODE(TICK_RATE), [](auto& c) { c.tick_rate_hz = 0; }},
+      {CODE(ADC_MAX), [](auto& c) { c.adc_max = 0; }},
+      {CODE(ADC_CALIBRATION_TICKS), [](auto& c) { c.adc_calibration_ticks = 65536; }},
+      {CODE(RAD_PER_COUNT), [](auto& c) { c.rad_per_count_q48 = 0; }},
+      {CODE(VEL_PER_COUNT), [](auto& c) { c.vel_per_count_q32 = -1; }},
+      {CODE(ENCODER_MAX_STEP), [](auto& c) { c.encoder_max_step = 16384; }},
+      {CODE(AMP_PER_COUNT), [](auto& c) { c.amp_per_count_q24 = 1 << 22; }},
+      {CODE(VOLT_PER_COUNT), [](auto& c) { c.volt_per_count_q24 = 0; }},
+      {CODE(VEL_ALPHA), [](auto& c) { c.vel_alpha_q30 = DMC_FW_ONE_Q30 + 1; }},
+      {CODE(INV_KT_R), [](auto& c) { c.inv_kt_r_q16 = 0; }},
+      {CODE(KT_R), [](auto& c) { c.kt_r_q16 = 0; }},
+      {CODE(KE_R), [](auto& c) { c.ke_r_q16 = -1; }},
+      {CODE(RESISTANCE), [](auto& c) { c.resistance_q16 = -1; }},
+      {CODE(PI_KP), [](auto& c) { c.pi_kp_q16 = -1; }},
+      {CODE(PI_KI), [](auto& c) { c.pi_ki_q16 = -1; }},
+      {CODE(DUTY_MAX), [](auto& c) { c.duty_max_q15 = 32768; }},
+      {CODE(CURRENT_MAX), [](auto& c) { c.current_max_q16 = 8000 * 65536 + 1; c.current_trip_q16 = INT32_MAX; }},
+      {CODE(CURRENT_CONTINUOUS), [](auto& c) { c.current_continuous_q16 = 0; c.i2_continuous_q16 = 0; }},
+      {CODE(CURRENT_TRIP), [](auto& c) { c.current_trip_q16 = c.current_max_q16 - 1; }},
+      {CODE(I2_CONTINUOUS), [](auto& c) { c.i2_continuous_q16 += 1; }},
+      {CODE(TORQUE_MAX), [](auto& c) { c.torque_max_q16 = 0; }},
+      {CODE(Q_ORDER), [](auto& c) { c.q_min_q24 = c.q_max_q24; }},
+      {CODE(Q_RANGE), [](auto& c) { c.q_min_q24 = -(64 << 24) - 1; }},
+      {CODE(Q_MARGIN), [](auto& c) { c.q_margin_q24 = (16 << 24) + 1; }},
+      {CODE(DQ_MAX), [](auto& c) { c.dq_max_q16 = 0; }},
+      {CODE(KP_MAX), [](auto& c) { c.kp_max_q16 = -1; }},
+      {CODE(KD_MAX), [](auto& c) { c.kd_max_q16 = -1; }},
+      {CODE(DAMP_KD), [](auto& c) { c.damp_kd_q16 = -1; }},
+      {CODE(FC_COULOMB), [](auto& c) { c.fc_coulomb_q16 = -1; }},
+      {CODE(FC_VISCOUS), [](auto& c) { c.fc_viscous_q16 = -1; }},
+      {CODE(FC_INV_BAND), [](auto& c) { c.fc_inv_band_q16 = -1; }},
+      {CODE(FC_MAX), [](auto& c) { c.fc_max_q16 = c.current_max_q16 + 1; }},
+      {CODE(VBUS_MIN), [](auto& c) { c.vbus_min_q16 = 0; }},
+      {CODE(VBUS_MAX), [](auto& c) { c.vbus_max_q16 = 120 * 65536 + 1; }},
+      {CODE(I2T_LIMIT), [](auto& c) { c.i2t_limit_q16 = 0; }},
+      {CODE(I2T_TRIP), [](auto& c) { c.i2t_trip_q16 = c.i2t_limit_q16 - 1; }},
+      {CODE(INV_TICK_RATE), [](auto& c) { c.inv_tick_rate_q32 = 0; }},
+      {CODE(REFERENCE_STEP), [](auto& c) { c.dq_max_q16 = (1 << 24) - 1; }},  // 256 rad/s at 40 kHz
+      {CODE(EXTRAPOLATION_TICKS), [](auto& c) { c.extrapolation_ticks = 4096; }},
+      {CODE(BLEND_TICKS), [](auto& c) { c.blend_ticks = 32768; }},
+      {CODE(OVERCURRENT_TICKS), [](auto& c) { c.overcurrent_ticks = 0; }},
+      {CODE(ADC_SATURATION_TICKS), [](auto& c) { c.adc_saturation_ticks = 0; }},
+      {CODE(WATCHDOG_TICKS), [](auto& c) { c.watchdog_ticks = 0; }},
+  };
+  const dmc_fw_config good = makeConfig(hipPitch());
+  std::set<int> covered = {DMC_FW_CONFIG_NULL};
+  EXPECT_EQ(dmc_fw_config_check(nullptr), DMC_FW_CONFIG_NULL);
+  EXPECT_STREQ(dmc_fw_config_error_name(DMC_FW_CONFIG_NULL), "DMC_FW_CONFIG_NULL");
+  for (const auto& k : cases) {
+    dmc_fw_config c = good;
+    k.edit(c);
+    EXPECT_EQ(dmc_fw_config_check(&c), k.code) << k.name;
+    EXPECT_STREQ(dmc_fw_config_error_name(k.code), k.name);
+    EXPECT_STRNE(dmc_fw_config_error_description(k.code), "?") << k.name;
+    EXPECT_TRUE(covered.insert(k.code).second) << k.name << " twice";
+    dmc_fw_state s;  // dmc_fw_init runs the same check
+    dmc_fw_init(&s, &c, 0, 0);
+    EXPECT_EQ(s.faults, DMC_FW_FAULT_CONFIG) << k.name;
+  }
+  for (int code = 1; code < DMC_FW_CONFIG_ERROR_COUNT; ++code) EXPECT_EQ(covered.count(code), 1u) << "code " << code;
+  EXPECT_STREQ(dmc_fw_config_error_name(DMC_FW_CONFIG_OK), "DMC_FW_CONFIG_OK");
+  EXPECT_STREQ(dmc_fw_config_error_name(static_cast<dmc_fw_config_error>(DMC_FW_CONFIG_ERROR_COUNT)), "?");
+#undef CODE
+}
+
+// A physical configuration that passes every physical check but not the target's: the host message says
+// which check, by name. At 1 kHz, 255 rad/s is a quarter radian per tick: too large a reference step.
+TEST(Config, TheHostMessageNamesTheTargetCheckThatFailed) {
+  dmc_fw_physical_config p = hipPitch();
+  p.tick_rate_hz = 1000.0;
+  p.current_bandwidth_hz = 100.0;
+  p.dq_max = 255.0;
+  dmc_fw_config c;
+  char err[256] = {0};
+  EXPECT_EQ(dmc_fw_config_from_physical(&p, &c, err, sizeof err), -1);
+  EXPECT_NE(std::string(err).find("DMC_FW_CONFIG_REFERENCE_STEP"), std::string::npos) << err;
+  EXPECT_NE(std::string(err).find(dmc_fw_config_error_description(DMC_FW_CONFIG_REFERENCE_STEP)), std::string::npos)
+      << err;
 }

@@ -61,8 +61,14 @@ typedef struct {
  * motor, gear and limit fields it knows. */
 void dmc_fw_physical_defaults(dmc_fw_physical_config* p);
 
-/* 0 on success; otherwise -1 with a message naming the field in err. */
+/* 0 on success; otherwise -1 with a message naming the field in err (a configuration that only the
+ * target's dmc_fw_config_check() rejects is named by its dmc_fw_config_error). */
 int dmc_fw_config_from_physical(const dmc_fw_physical_config* p, dmc_fw_config* out, char* err, size_t err_len);
+
+/* The name of a dmc_fw_config_check() result ("DMC_FW_CONFIG_Q_ORDER") and what that check requires
+ * ("q_min < q_max"); "?" for a number that is no code (e.g. one reported by a newer board). */
+const char* dmc_fw_config_error_name(dmc_fw_config_error code);
+const char* dmc_fw_config_error_description(dmc_fw_config_error code);
 
 /* Fixed-point conversions used by the host side (the whole-body layer and tests), rounding to nearest. */
 int dmc_fw_to_q(double value, int frac_bits, int32_t* out); /* 0 ok, -1 out of range or not finite */

@@ -208,8 +208,63 @@ typedef struct {
   dmc_fw_rx_stats rx;
 } dmc_fw_state;
 
-/* Cheap validation of a configuration (also run by dmc_fw_init): 0 if usable. */
-int dmc_fw_config_check(const dmc_fw_config* c);
+/* Why dmc_fw_config_check() rejected a configuration: the first check that failed (moteus: errc). The
+ * numbers are part of the interface (a board may report them): append new codes, never renumber. Each
+ * code is named for the field(s) it checks; the host's dmc_fw_config_error_name() / _description()
+ * (config_host.h) spell them out. */
+typedef enum {
+  DMC_FW_CONFIG_OK = 0,
+  DMC_FW_CONFIG_NULL = 1,                   /* no configuration at all */
+  DMC_FW_CONFIG_MAGIC_MISMATCH = 2,         /* magic != DMC_FW_CONFIG_MAGIC (another layout version) */
+  DMC_FW_CONFIG_TICK_RATE = 3,              /* tick_rate_hz > 0 */
+  DMC_FW_CONFIG_ADC_MAX = 4,                /* adc_max > 0 */
+  DMC_FW_CONFIG_ADC_CALIBRATION_TICKS = 5,  /* 0 <= adc_calibration_ticks <= 65535 */
+  DMC_FW_CONFIG_RAD_PER_COUNT = 6,          /* rad_per_count_q48 > 0 */
+  DMC_FW_CONFIG_VEL_PER_COUNT = 7,          /* vel_per_count_q32 > 0 */
+  DMC_FW_CONFIG_ENCODER_MAX_STEP = 8,       /* 0 < encoder_max_step < 16384 */
+  DMC_FW_CONFIG_AMP_PER_COUNT = 9,          /* 0 < amp_per_count_q24 < 2^22 (0.25 A per count) */
+  DMC_FW_CONFIG_VOLT_PER_COUNT = 10,        /* 0 < volt_per_count_q24 < 2^22 (0.25 V per count) */
+  DMC_FW_CONFIG_VEL_ALPHA = 11,             /* 0 < vel_alpha_q30 <= 1 */
+  DMC_FW_CONFIG_INV_KT_R = 12,              /* inv_kt_r_q16 > 0 */
+  DMC_FW_CONFIG_KT_R = 13,                  /* kt_r_q16 > 0 */
+  DMC_FW_CONFIG_KE_R = 14,                  /* ke_r_q16 >= 0 */
+  DMC_FW_CONFIG_RESISTANCE = 15,            /* resistance_q16 >= 0 */
+  DMC_FW_CONFIG_PI_KP = 16,                 /* pi_kp_q16 >= 0 */
+  DMC_FW_CONFIG_PI_KI = 17,                 /* pi_ki_q16 >= 0 */
+  DMC_FW_CONFIG_DUTY_MAX = 18,              /* 0 < duty_max_q15 <= 32767 */
+  DMC_FW_CONFIG_CURRENT_MAX = 19,           /* 0 < current_max <= 8000 A */
+  DMC_FW_CONFIG_CURRENT_CONTINUOUS = 20,    /* 0 < current_continuous <= current_max */
+  DMC_FW_CONFIG_CURRENT_TRIP = 21,          /* current_trip >= current_max */
+  DMC_FW_CONFIG_I2_CONTINUOUS = 22,         /* i2_continuous_q16 == current_continuous^2 */
+  DMC_FW_CONFIG_TORQUE_MAX = 23,            /* torque_max_q16 > 0 */
+  DMC_FW_CONFIG_Q_ORDER = 24,               /* q_min < q_max */
+  DMC_FW_CONFIG_Q_RANGE = 25,               /* -64 rad <= q_min, q_max <= 64 rad */
+  DMC_FW_CONFIG_Q_MARGIN = 26,              /* 0 <= q_margin <= 16 rad */
+  DMC_FW_CONFIG_DQ_MAX = 27,                /* 0 < dq_max_q16 < 2^24 */
+  DMC_FW_CONFIG_KP_MAX = 28,                /* kp_max_q16 >= 0 */
+  DMC_FW_CONFIG_KD_MAX = 29,                /* kd_max_q16 >= 0 */
+  DMC_FW_CONFIG_DAMP_KD = 30,               /* damp_kd_q16 >= 0 */
+  DMC_FW_CONFIG_FC_COULOMB = 31,            /* fc_coulomb_q16 >= 0 */
+  DMC_FW_CONFIG_FC_VISCOUS = 32,            /* fc_viscous_q16 >= 0 */
+  DMC_FW_CONFIG_FC_INV_BAND = 33,           /* fc_inv_band_q16 >= 0 */
+  DMC_FW_CONFIG_FC_MAX = 34,                /* 0 <= fc_max <= current_max */
+  DMC_FW_CONFIG_VBUS_MIN = 35,              /* vbus_min_q16 > 0 */
+  DMC_FW_CONFIG_VBUS_MAX = 36,              /* vbus_min < vbus_max <= 120 V */
+  DMC_FW_CONFIG_I2T_LIMIT = 37,             /* i2t_limit_q16 > 0 */
+  DMC_FW_CONFIG_I2T_TRIP = 38,              /* i2t_limit <= i2t_trip <= 2^60 */
+  DMC_FW_CONFIG_INV_TICK_RATE = 39,         /* 0 < inv_tick_rate_q32 < 2^24 */
+  DMC_FW_CONFIG_REFERENCE_STEP = 40,        /* dq_max * dt < 2^-9 rad per tick (fits Q40 in int32) */
+  DMC_FW_CONFIG_EXTRAPOLATION_TICKS = 41,   /* extrapolation_ticks < 4096 */
+  DMC_FW_CONFIG_BLEND_TICKS = 42,           /* blend_ticks <= 32767 */
+  DMC_FW_CONFIG_OVERCURRENT_TICKS = 43,     /* overcurrent_ticks > 0 */
+  DMC_FW_CONFIG_ADC_SATURATION_TICKS = 44,  /* adc_saturation_ticks > 0 */
+  DMC_FW_CONFIG_WATCHDOG_TICKS = 45,        /* watchdog_ticks > 0 */
+  DMC_FW_CONFIG_ERROR_COUNT = 46            /* one past the last code */
+} dmc_fw_config_error;
+
+/* Cheap validation of a configuration, the only one (dmc_fw_init runs it and faults on anything but OK):
+ * DMC_FW_CONFIG_OK if usable, else the first check that failed. */
+dmc_fw_config_error dmc_fw_config_check(const dmc_fw_config* c);
 
 /* Start in OFF with the ADC-offset calibration running. `encoder` is the raw counter now and q_init_q24
  * the absolute joint angle now (from an absolute encoder or the simulator). */
