@@ -9,6 +9,7 @@
  * compares. Output is plain integers only (no floating-point text), so it is identical on every host
  * whose double arithmetic is IEEE binary64. */
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -79,22 +80,108 @@ static int build(const joint_spec* j, dmc_fw_config* c, int32_t* q0) {
   return 0;
 }
 
-/* int32 / int64 literals that are valid C for every value, including the minimum. */
-static void p32(FILE* f, const char* field, int32_t v) {
-  if (v == INT32_MIN)
-    fprintf(f, "    .%s = INT32_MIN,\n", field);
-  else
-    fprintf(f, "    .%s = %" PRId32 ",\n", field, v);
-}
-static void pu32(FILE* f, const char* field, uint32_t v) { fprintf(f, "    .%s = %" PRIu32 "u,\n", field, v); }
-static void p64(FILE* f, const char* field, int64_t v) {
-  if (v == INT64_MIN)
-    fprintf(f, "    .%s = INT64_MIN,\n", field);
-  else
-    fprintf(f, "    .%s = INT64_C(%" PRId64 "),\n", field, v);
+/* Every field of dmc_fw_config after magic, joint_id and reserved, in the order written: one row per field
+ * (the kind picks the literal), so a new field is one new row. */
+typedef enum { FIELD_I32, FIELD_U32, FIELD_I64, FIELD_U16 } field_kind;
+typedef struct {
+  const char* name;
+  size_t offset;
+  field_kind kind;
+} field_spec;
+
+#define FIELD(f, kind) {#f, offsetof(dmc_fw_config, f), kind}
+static const field_spec config_fields[] = {
+    FIELD(tick_rate_hz, FIELD_I32),           FIELD(rad_per_count_q48, FIELD_I32),
+    FIELD(vel_per_count_q32, FIELD_I32),      FIELD(encoder_max_step, FIELD_I32),
+    FIELD(vel_alpha_q30, FIELD_I32),          FIELD(amp_per_count_q24, FIELD_I32),
+    FIELD(adc_offset_nominal, FIELD_I32),     FIELD(adc_max, FIELD_I32),
+    FIELD(adc_calibration_ticks, FIELD_I32),  FIELD(adc_offset_tolerance, FIELD_I32),
+    FIELD(volt_per_count_q24, FIELD_I32),     FIELD(inv_kt_r_q16, FIELD_I32),
+    FIELD(kt_r_q16, FIELD_I32),               FIELD(ke_r_q16, FIELD_I32),
+    FIELD(resistance_q16, FIELD_I32),         FIELD(pi_kp_q16, FIELD_I32),
+    FIELD(pi_ki_q16, FIELD_I32),              FIELD(duty_max_q15, FIELD_I32),
+    FIELD(current_max_q16, FIELD_I32),        FIELD(current_continuous_q16, FIELD_I32),
+    FIELD(current_trip_q16, FIELD_I32),       FIELD(torque_max_q16, FIELD_I32),
+    FIELD(q_min_q24, FIELD_I32),              FIELD(q_max_q24, FIELD_I32),
+    FIELD(q_margin_q24, FIELD_I32),           FIELD(dq_max_q16, FIELD_I32),
+    FIELD(kp_max_q16, FIELD_I32),             FIELD(kd_max_q16, FIELD_I32),
+    FIELD(damp_kd_q16, FIELD_I32),            FIELD(vbus_min_q16, FIELD_I32),
+    FIELD(vbus_max_q16, FIELD_I32),           FIELD(i2t_limit_q16, FIELD_I64),
+    FIELD(i2_continuous_q16, FIELD_I64),      FIELD(i2t_trip_q16, FIELD_I64),
+    FIELD(fc_coulomb_q16, FIELD_I32),         FIELD(fc_viscous_q16, FIELD_I32),
+    FIELD(fc_inv_band_q16, FIELD_I32),        FIELD(fc_max_q16, FIELD_I32),
+    FIELD(inv_tick_rate_q32, FIELD_I32),      FIELD(watchdog_ticks, FIELD_U32),
+    FIELD(extrapolation_ticks, FIELD_U32),    FIELD(blend_ticks, FIELD_U32),
+    FIELD(overcurrent_ticks, FIELD_U16),      FIELD(adc_saturation_ticks, FIELD_U16),
+};
+#undef FIELD
+
+/* One field as a literal that is valid C for every value, including the minimum of its type. */
+static void emit_field(FILE* f, const dmc_fw_config* c, const field_spec* fs) {
+  const unsigned char* at = (const unsigned char*)c + fs->offset;
+  fprintf(f, "    .%s = ", fs->name);
+  switch (fs->kind) {
+    case FIELD_I32: {
+      int32_t v;
+      memcpy(&v, at, sizeof v);
+      if (v == INT32_MIN) fprintf(f, "INT32_MIN,\n");
+      else fprintf(f, "%" PRId32 ",\n", v);
+      break;
+    }
+    case FIELD_U32: {
+      uint32_t v;
+      memcpy(&v, at, sizeof v);
+      fprintf(f, "%" PRIu32 "u,\n", v);
+      break;
+    }
+    case FIELD_I64: {
+      int64_t v;
+      memcpy(&v, at, sizeof v);
+      if (v == INT64_MIN) fprintf(f, "INT64_MIN,\n");
+      else fprintf(f, "INT64_C(%" PRId64 "),\n", v);
+      break;
+    }
+    case FIELD_U16: {
+      uint16_t v;
+      memcpy(&v, at, sizeof v);
+      fprintf(f, "%u,\n", (unsigned)v);
+      break;
+    }
+  }
 }
 
-static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
+static size_t field_size(field_kind k) { return k == FIELD_I64 ? 8u : k == FIELD_U16 ? 2u : 4u; }
+
+/* The table must be the whole struct: sorted by offset, the fields after the header follow each other with
+ * nothing between two of them but alignment padding, so that a field added to dmc_fw_config without a row
+ * stops the generator (one that fits the struct's trailing padding is caught only by the layout version,
+ * DMC_FW_CONFIG_MAGIC, which such a change must bump). The rows keep the order the header was always
+ * written in. */
+static int fields_cover_config(void) {
+  enum { N = sizeof config_fields / sizeof config_fields[0] };
+  const field_spec* by_offset[N];
+  for (size_t i = 0; i < N; ++i) {
+    size_t k = i;
+    for (; k > 0 && by_offset[k - 1]->offset > config_fields[i].offset; --k) by_offset[k] = by_offset[k - 1];
+    by_offset[k] = &config_fields[i];
+  }
+  size_t end = offsetof(dmc_fw_config, reserved) + sizeof(((dmc_fw_config*)0)->reserved);
+  for (size_t i = 0; i < N; ++i) {
+    const size_t size = field_size(by_offset[i]->kind), aligned = (end + size - 1u) / size * size;
+    if (by_offset[i]->offset != aligned) {
+      fprintf(stderr, "gen_vector_config: a dmc_fw_config field before '%s' has no row\n", by_offset[i]->name);
+      return 0;
+    }
+    end = aligned + size;
+  }
+  if ((end + 7u) / 8u * 8u != sizeof(dmc_fw_config)) {
+    fprintf(stderr, "gen_vector_config: dmc_fw_config fields after the last row have no row\n");
+    return 0;
+  }
+  return 1;
+}
+
+static void emit_preamble(FILE* f) {
   fprintf(f,
           "/* GENERATED by firmware/target/gen_vector_config.c -- do not edit.\n"
           " * Regenerate: dmc_fw_gen_vector_config firmware/target/vector_config.h\n"
@@ -108,61 +195,22 @@ static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
           "_Static_assert(DMC_FW_CONFIG_MAGIC == 0x%08" PRIX32 "u, \"vector_config.h: config layout version changed\");\n"
           "_Static_assert(sizeof(dmc_fw_config) == %u, \"vector_config.h: dmc_fw_config changed\");\n\n",
           N_JOINTS, (uint32_t)DMC_FW_CONFIG_MAGIC, (unsigned)sizeof(dmc_fw_config));
+}
+
+static void emit_config(FILE* f, const dmc_fw_config* c, const joint_spec* s) {
+  fprintf(f, "  { /* %s: gear %.1f, %.0f Nm */\n", s->name, s->gear_ratio, s->torque_max);
+  fprintf(f, "    .magic = 0x%08" PRIX32 "u,\n", c->magic);
+  fprintf(f, "    .joint_id = %u,\n", (unsigned)c->joint_id);
+  fprintf(f, "    .reserved = {%u, %u, %u},\n", (unsigned)c->reserved[0], (unsigned)c->reserved[1],
+          (unsigned)c->reserved[2]);
+  for (size_t i = 0; i < sizeof config_fields / sizeof config_fields[0]; ++i) emit_field(f, c, &config_fields[i]);
+  fprintf(f, "  },\n");
+}
+
+static void emit(FILE* f, const dmc_fw_config* cs, const int32_t* q0) {
+  emit_preamble(f);
   fprintf(f, "static const dmc_fw_config dmc_vector_config[DMC_VECTOR_JOINTS] = {\n");
-  for (int j = 0; j < N_JOINTS; ++j) {
-    const dmc_fw_config* c = &cs[j];
-    const joint_spec* s = &joints[j];
-    fprintf(f, "  { /* %s: gear %.1f, %.0f Nm */\n", s->name, s->gear_ratio, s->torque_max);
-    fprintf(f, "    .magic = 0x%08" PRIX32 "u,\n", c->magic);
-    fprintf(f, "    .joint_id = %u,\n", (unsigned)c->joint_id);
-    fprintf(f, "    .reserved = {%u, %u, %u},\n", (unsigned)c->reserved[0], (unsigned)c->reserved[1],
-            (unsigned)c->reserved[2]);
-    p32(f, "tick_rate_hz", c->tick_rate_hz);
-    p32(f, "rad_per_count_q48", c->rad_per_count_q48);
-    p32(f, "vel_per_count_q32", c->vel_per_count_q32);
-    p32(f, "encoder_max_step", c->encoder_max_step);
-    p32(f, "vel_alpha_q30", c->vel_alpha_q30);
-    p32(f, "amp_per_count_q24", c->amp_per_count_q24);
-    p32(f, "adc_offset_nominal", c->adc_offset_nominal);
-    p32(f, "adc_max", c->adc_max);
-    p32(f, "adc_calibration_ticks", c->adc_calibration_ticks);
-    p32(f, "adc_offset_tolerance", c->adc_offset_tolerance);
-    p32(f, "volt_per_count_q24", c->volt_per_count_q24);
-    p32(f, "inv_kt_r_q16", c->inv_kt_r_q16);
-    p32(f, "kt_r_q16", c->kt_r_q16);
-    p32(f, "ke_r_q16", c->ke_r_q16);
-    p32(f, "resistance_q16", c->resistance_q16);
-    p32(f, "pi_kp_q16", c->pi_kp_q16);
-    p32(f, "pi_ki_q16", c->pi_ki_q16);
-    p32(f, "duty_max_q15", c->duty_max_q15);
-    p32(f, "current_max_q16", c->current_max_q16);
-    p32(f, "current_continuous_q16", c->current_continuous_q16);
-    p32(f, "current_trip_q16", c->current_trip_q16);
-    p32(f, "torque_max_q16", c->torque_max_q16);
-    p32(f, "q_min_q24", c->q_min_q24);
-    p32(f, "q_max_q24", c->q_max_q24);
-    p32(f, "q_margin_q24", c->q_margin_q24);
-    p32(f, "dq_max_q16", c->dq_max_q16);
-    p32(f, "kp_max_q16", c->kp_max_q16);
-    p32(f, "kd_max_q16", c->kd_max_q16);
-    p32(f, "damp_kd_q16", c->damp_kd_q16);
-    p32(f, "vbus_min_q16", c->vbus_min_q16);
-    p32(f, "vbus_max_q16", c->vbus_max_q16);
-    p64(f, "i2t_limit_q16", c->i2t_limit_q16);
-    p64(f, "i2_continuous_q16", c->i2_continuous_q16);
-    p64(f, "i2t_trip_q16", c->i2t_trip_q16);
-    p32(f, "fc_coulomb_q16", c->fc_coulomb_q16);
-    p32(f, "fc_viscous_q16", c->fc_viscous_q16);
-    p32(f, "fc_inv_band_q16", c->fc_inv_band_q16);
-    p32(f, "fc_max_q16", c->fc_max_q16);
-    p32(f, "inv_tick_rate_q32", c->inv_tick_rate_q32);
-    pu32(f, "watchdog_ticks", c->watchdog_ticks);
-    pu32(f, "extrapolation_ticks", c->extrapolation_ticks);
-    pu32(f, "blend_ticks", c->blend_ticks);
-    fprintf(f, "    .overcurrent_ticks = %u,\n", (unsigned)c->overcurrent_ticks);
-    fprintf(f, "    .adc_saturation_ticks = %u,\n", (unsigned)c->adc_saturation_ticks);
-    fprintf(f, "  },\n");
-  }
+  for (int j = 0; j < N_JOINTS; ++j) emit_config(f, &cs[j], &joints[j]);
   fprintf(f, "};\n\n");
   fprintf(f, "/* Raw motor-encoder counter and absolute joint angle (Q8.24 rad) at dmc_fw_init. */\n");
   fprintf(f, "static const uint16_t dmc_vector_encoder_init[DMC_VECTOR_JOINTS] = {");
@@ -178,6 +226,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "usage: %s [OUTPUT.h]\n", argv[0]);
     return 2;
   }
+  if (!fields_cover_config()) return 1;
   dmc_fw_config cs[N_JOINTS];
   int32_t q0[N_JOINTS];
   memset(cs, 0, sizeof cs);
