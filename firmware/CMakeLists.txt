@@ -10,7 +10,7 @@ target_link_libraries(dmc_fw PUBLIC m)
 if(DMC_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_executable(dmc_fw_tests tests/test_fixed.cpp tests/test_config.cpp tests/test_protocol.cpp
+  add_executable(dmc_fw_tests tests/test_fixed.cpp tests/test_config.cpp tests/test_protocol.cpp tests/test_frame_si.cpp
                               tests/test_controller.cpp tests/test_closed_loop.cpp)
   target_link_libraries(dmc_fw_tests PRIVATE dmc_fw GTest::gtest_main dmc_warnings)
   gtest_discover_tests(dmc_fw_tests PROPERTIES LABELS "firmware" DISCOVERY_TIMEOUT 60)

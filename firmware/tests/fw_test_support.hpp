@@ -5,6 +5,7 @@
 extern "C" {
 #include "dmc_fw/config_host.h"
 #include "dmc_fw/fixed.h"
+#include "dmc_fw/frame_si.h"
 #include "dmc_fw/protocol.h"
 }
 
@@ -94,7 +95,7 @@ struct Plant {
 
   /// Advance one controller period with the bridge output held.
   void step(const dmc_fw_outputs& out, double dt, int substeps = 10) {
-    const double volts = out.pwm_enable ? static_cast<double>(out.duty_q15) / 32768.0 * vbus : 0.0;  // Q15 duty
+    const double volts = out.pwm_enable ? dmc_fw_duty_to_si(out.duty_q15) * vbus : 0.0;
     const double h = dt / substeps;
     for (int k = 0; k < substeps; ++k) {
       auto f = [&](double ii, double qq, double ww, double tt, double& di, double& dqq, double& dw) {

@@ -72,7 +72,7 @@ TEST(ClosedLoop, CurrentTorqueModeRealizesTheTorqueReference) {
     ASSERT_EQ(dmc_fw_write_state(&l.st, &l.cfg, sb, sizeof sb), sizeof sb);
     dmc_fw_state_frame s;
     ASSERT_EQ(dmc_fw_decode_state(sb, sizeof sb, &s), DMC_FW_RX_OK);
-    EXPECT_NEAR(q16(s.tau_q16), tau, 0.01 * tau + 0.5);  // Kt r i estimate reported back
+    EXPECT_NEAR(dmc_fw_state_to_si(&s).tau, tau, 0.01 * tau + 0.5);  // Kt r i estimate reported back
   }
 }
 

@@ -124,7 +124,7 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
       ASSERT_NEAR(q24(b.st.q_q24), q, 1e-7);
       ASSERT_NEAR(q16(b.out.i_ref_q16), iref, 2e-3) << frame << ":" << k;
       ASSERT_NEAR(q16(b.out.v_cmd_q16), v, 2e-2) << frame << ":" << k;  // Ke r dq amplifies the dq LSBs
-      ASSERT_NEAR(b.out.duty_q15 / 32768.0, v / 80.0, 1e-3);
+      ASSERT_NEAR(dmc_fw_duty_to_si(b.out.duty_q15), v / 80.0, 1e-3);
       ++compared;
     }
   }
