@@ -465,55 +465,78 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
 
 /* ---- commands and state ----------------------------------------------------------------------------- */
 
+/* What only the receiver can judge of a well-formed frame: that it is for this joint, newer than the
+ * command in force, and inside what the joint accepts at all. */
+static dmc_fw_rx_result validate_command(const dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k,
+                                         uint8_t joint) {
+  if (joint != c->joint_id) return DMC_FW_RX_WRONG_JOINT;
+  if (s->have_cmd) {
+    const uint16_t d = (uint16_t)(k->seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
+    if (d == 0u || d >= 0x8000u) return DMC_FW_RX_STALE;
+  }
+  const bool bad_mode = k->mode >= DMC_FW_MODE_COUNT;
+  const bool bad_gain = k->kp_q16 < 0 || k->kd_q16 < 0;
+  const bool bad_flags = (k->flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
+  const bool far = (int64_t)k->q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
+                   (int64_t)k->q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
+  return bad_mode || bad_gain || bad_flags || far ? DMC_FW_RX_OUT_OF_RANGE : DMC_FW_RX_OK;
+}
+
+/* A rejected frame is counted by its reason (and changes nothing else). */
+static void count_rejection(dmc_fw_rx_stats* rx, dmc_fw_rx_result r) {
+  switch (r) {
+    case DMC_FW_RX_OK: break;
+    case DMC_FW_RX_BAD_LENGTH: inc16(&rx->bad_length); break;
+    case DMC_FW_RX_BAD_HEADER: inc16(&rx->bad_header); break;
+    case DMC_FW_RX_BAD_CRC: inc16(&rx->bad_crc); break;
+    case DMC_FW_RX_WRONG_JOINT: inc16(&rx->wrong_joint); break;
+    case DMC_FW_RX_STALE: inc16(&rx->stale); break;
+    case DMC_FW_RX_OUT_OF_RANGE: inc16(&rx->out_of_range); break;
+  }
+}
+
+/* An accepted command's references clamped into what the joint can do; returns the limits that acted. */
+static uint16_t clamp_command(const dmc_fw_config* c, dmc_fw_command* k) {
+  uint16_t lim = 0;
+  bool hit = false;
+  k->q_ref_q24 = dmc_fw_clamp(k->q_ref_q24, c->q_min_q24, c->q_max_q24, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_POSITION;
+  hit = false;
+  k->dq_ref_q16 = dmc_fw_clamp(k->dq_ref_q16, -c->dq_max_q16, c->dq_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_VELOCITY;
+  hit = false;
+  k->tau_ref_q16 = dmc_fw_clamp(k->tau_ref_q16, -c->torque_max_q16, c->torque_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_TORQUE;
+  hit = false;
+  k->kp_q16 = dmc_fw_clamp(k->kp_q16, 0, c->kp_max_q16, &hit);
+  k->kd_q16 = dmc_fw_clamp(k->kd_q16, 0, c->kd_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_GAIN;
+  return lim;
+}
+
+/* The clamped command goes into force: the extrapolation step, the watchdog restarted. */
+static void apply_command(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k, uint16_t lim) {
+  s->cmd = *k;
+  s->cmd_limits = lim;
+  /* dq_ref * dt in Q40 (config check bounds it inside int32). */
+  s->q_step_q40 = (int32_t)dmc_fw_round_shift((int64_t)k->dq_ref_q16 * c->inv_tick_rate_q32, 8);
+  s->ticks_since_cmd = 0;
+  s->have_cmd = 1;
+  inc16(&s->rx.accepted);
+  if (k->flags & DMC_FW_FLAG_CLEAR_FAULTS) dmc_fw_clear_faults(s);
+}
+
 dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len) {
   dmc_fw_command k;
   uint8_t joint = 0;
   dmc_fw_rx_result r = dmc_fw_decode_command(frame, len, &k, &joint);
-  if (r == DMC_FW_RX_OK && joint != c->joint_id) r = DMC_FW_RX_WRONG_JOINT;
-  if (r == DMC_FW_RX_OK && s->have_cmd) {
-    const uint16_t d = (uint16_t)(k.seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
-    if (d == 0u || d >= 0x8000u) r = DMC_FW_RX_STALE;
+  if (r == DMC_FW_RX_OK) r = validate_command(s, c, &k, joint);
+  if (r != DMC_FW_RX_OK) {
+    count_rejection(&s->rx, r);
+    return r;
   }
-  if (r == DMC_FW_RX_OK) {
-    const bool bad_mode = k.mode >= DMC_FW_MODE_COUNT;
-    const bool bad_gain = k.kp_q16 < 0 || k.kd_q16 < 0;
-    const bool bad_flags = (k.flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
-    const bool far = (int64_t)k.q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
-                     (int64_t)k.q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
-    if (bad_mode || bad_gain || bad_flags || far) r = DMC_FW_RX_OUT_OF_RANGE;
-  }
-  switch (r) {
-    case DMC_FW_RX_OK: break;
-    case DMC_FW_RX_BAD_LENGTH: inc16(&s->rx.bad_length); return r;
-    case DMC_FW_RX_BAD_HEADER: inc16(&s->rx.bad_header); return r;
-    case DMC_FW_RX_BAD_CRC: inc16(&s->rx.bad_crc); return r;
-    case DMC_FW_RX_WRONG_JOINT: inc16(&s->rx.wrong_joint); return r;
-    case DMC_FW_RX_STALE: inc16(&s->rx.stale); return r;
-    case DMC_FW_RX_OUT_OF_RANGE: inc16(&s->rx.out_of_range); return r;
-  }
-  /* Accepted: clamp references into what the joint can do, remembering which limits acted. */
-  uint16_t lim = 0;
-  bool hit = false;
-  k.q_ref_q24 = dmc_fw_clamp(k.q_ref_q24, c->q_min_q24, c->q_max_q24, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_POSITION;
-  hit = false;
-  k.dq_ref_q16 = dmc_fw_clamp(k.dq_ref_q16, -c->dq_max_q16, c->dq_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_VELOCITY;
-  hit = false;
-  k.tau_ref_q16 = dmc_fw_clamp(k.tau_ref_q16, -c->torque_max_q16, c->torque_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_TORQUE;
-  hit = false;
-  k.kp_q16 = dmc_fw_clamp(k.kp_q16, 0, c->kp_max_q16, &hit);
-  k.kd_q16 = dmc_fw_clamp(k.kd_q16, 0, c->kd_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_GAIN;
-  s->cmd = k;
-  s->cmd_limits = lim;
-  /* dq_ref * dt in Q40 (config check bounds it inside int32). */
-  s->q_step_q40 = (int32_t)dmc_fw_round_shift((int64_t)k.dq_ref_q16 * c->inv_tick_rate_q32, 8);
-  s->ticks_since_cmd = 0;
-  s->have_cmd = 1;
-  inc16(&s->rx.accepted);
-  if (k.flags & DMC_FW_FLAG_CLEAR_FAULTS) dmc_fw_clear_faults(s);
+  const uint16_t lim = clamp_command(c, &k);
+  apply_command(s, c, &k, lim);
   return r;
 }
 

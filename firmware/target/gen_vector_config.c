@@ -116,41 +116,32 @@ static const field_spec config_fields[] = {
 };
 #undef FIELD
 
+static size_t field_size(field_kind k) { return k == FIELD_I64 ? 8u : k == FIELD_U16 ? 2u : 4u; }
+
 /* One field as a literal that is valid C for every value, including the minimum of its type. */
 static void emit_field(FILE* f, const dmc_fw_config* c, const field_spec* fs) {
-  const unsigned char* at = (const unsigned char*)c + fs->offset;
+  union {
+    int32_t i32;
+    uint32_t u32;
+    int64_t i64;
+    uint16_t u16;
+  } v;
+  memcpy(&v, (const unsigned char*)c + fs->offset, field_size(fs->kind));
   fprintf(f, "    .%s = ", fs->name);
   switch (fs->kind) {
-    case FIELD_I32: {
-      int32_t v;
-      memcpy(&v, at, sizeof v);
-      if (v == INT32_MIN) fprintf(f, "INT32_MIN,\n");
-      else fprintf(f, "%" PRId32 ",\n", v);
+    case FIELD_I32:
+      if (v.i32 == INT32_MIN) fputs("INT32_MIN", f);
+      else fprintf(f, "%" PRId32, v.i32);
       break;
-    }
-    case FIELD_U32: {
-      uint32_t v;
-      memcpy(&v, at, sizeof v);
-      fprintf(f, "%" PRIu32 "u,\n", v);
+    case FIELD_U32: fprintf(f, "%" PRIu32 "u", v.u32); break;
+    case FIELD_I64:
+      if (v.i64 == INT64_MIN) fputs("INT64_MIN", f);
+      else fprintf(f, "INT64_C(%" PRId64 ")", v.i64);
       break;
-    }
-    case FIELD_I64: {
-      int64_t v;
-      memcpy(&v, at, sizeof v);
-      if (v == INT64_MIN) fprintf(f, "INT64_MIN,\n");
-      else fprintf(f, "INT64_C(%" PRId64 "),\n", v);
-      break;
-    }
-    case FIELD_U16: {
-      uint16_t v;
-      memcpy(&v, at, sizeof v);
-      fprintf(f, "%u,\n", (unsigned)v);
-      break;
-    }
+    case FIELD_U16: fprintf(f, "%u", (unsigned)v.u16); break;
   }
+  fputs(",\n", f);
 }
-
-static size_t field_size(field_kind k) { return k == FIELD_I64 ? 8u : k == FIELD_U16 ? 2u : 4u; }
 
 /* The table must be the whole struct: sorted by offset, the fields after the header follow each other with
  * nothing between two of them but alignment padding, so that a field added to dmc_fw_config without a row

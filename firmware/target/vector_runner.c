@@ -320,9 +320,8 @@ static void print_outputs(uint32_t tick, unsigned j, const dmc_fw_outputs* o) {
   out_ch('\n');
 }
 
-int main(void) {
-  dmc_fw_outputs prev[DMC_VECTOR_JOINTS];
-  out_str("dmc_fw vector runner\n");
+/* The four scenario joints: configuration, initial counter and angle, ADC zero error, silent stretch. */
+static void init_joints(dmc_fw_outputs* prev) {
   for (unsigned j = 0; j < DMC_VECTOR_JOINTS; ++j) {
     joint* J = &joints[j];
     J->cfg = dmc_vector_config[j];
@@ -345,72 +344,78 @@ int main(void) {
     prev[j].duty_q15 = 0;
     prev[j].pwm_enable = 0;
   }
-  /* One instance with a broken configuration: it must come up faulted and braking. */
-  {
-    dmc_fw_config broken = dmc_vector_config[0];
-    broken.duty_max_q15 = 0;
-    dmc_fw_state st;
-    dmc_fw_init(&st, &broken, 0u, 0);
-    dmc_fw_inputs in = {2048u, 3277u, 0u};
-    dmc_fw_outputs o;
-    dmc_fw_tick(&st, &broken, &in, &o);
-    const dmc_fw_config_error e = dmc_fw_config_check(&broken);
-    if (e != DMC_FW_CONFIG_DUTY_MAX) fail("config_check reason", 9u);
-    out_str("B");
-    out_kv("check", (uint32_t)e, 2);
-    out_ch('\n');
-    out_str("B");
-    print_outputs(0u, 9u, &o);
-  }
+}
 
-  for (uint32_t tick = 0; tick < DMC_VECTOR_TICKS; ++tick) {
-    for (unsigned j = 0; j < DMC_VECTOR_JOINTS; ++j) {
-      joint* J = &joints[j];
-      if (tick % FRAME_PERIOD == (7u + 20u * j) % FRAME_PERIOD) frame_slot(J, j, tick);
-      dmc_fw_inputs in;
-      make_inputs(J, &prev[j], &in);
-      dmc_fw_tick(&J->st, &J->cfg, &in, &prev[j]);
-      print_outputs(tick, j, &prev[j]);
-      ++J->mode_ticks[prev[j].mode < DMC_FW_MODE_COUNT ? prev[j].mode : DMC_FW_MODE_COUNT];
-      J->faults_seen |= prev[j].faults;
-      count_friction_region(J, &prev[j]);
-      J->limits_seen |= prev[j].limits;
-      if (tick % FRAME_PERIOD == FRAME_PERIOD - 1u) print_state(J, j);
-    }
-  }
+/* One instance with a broken configuration: it must come up faulted and braking, for the right reason. */
+static void run_broken_instance(void) {
+  dmc_fw_config broken = dmc_vector_config[0];
+  broken.duty_max_q15 = 0;
+  dmc_fw_state st;
+  dmc_fw_init(&st, &broken, 0u, 0);
+  dmc_fw_inputs in = {2048u, 3277u, 0u};
+  dmc_fw_outputs o;
+  dmc_fw_tick(&st, &broken, &in, &o);
+  const dmc_fw_config_error e = dmc_fw_config_check(&broken);
+  if (e != DMC_FW_CONFIG_DUTY_MAX) fail("config_check reason", 9u);
+  out_str("B");
+  out_kv("check", (uint32_t)e, 2);
+  out_ch('\n');
+  out_str("B");
+  print_outputs(0u, 9u, &o);
+}
 
+/* One tick of one joint: its frame slot, inputs, the controller, the printed outputs and coverage. */
+static void tick_joint(joint* J, unsigned j, uint32_t tick, dmc_fw_outputs* prev) {
+  if (tick % FRAME_PERIOD == (7u + 20u * j) % FRAME_PERIOD) frame_slot(J, j, tick);
+  dmc_fw_inputs in;
+  make_inputs(J, prev, &in);
+  dmc_fw_tick(&J->st, &J->cfg, &in, prev);
+  print_outputs(tick, j, prev);
+  ++J->mode_ticks[prev->mode < DMC_FW_MODE_COUNT ? prev->mode : DMC_FW_MODE_COUNT];
+  J->faults_seen |= prev->faults;
+  count_friction_region(J, prev);
+  J->limits_seen |= prev->limits;
+  if (tick % FRAME_PERIOD == FRAME_PERIOD - 1u) print_state(J, j);
+}
+
+static void out_counts(const char* label, const uint32_t* n, unsigned count) {
+  out_str(label);
+  for (unsigned i = 0; i < count; ++i) {
+    out_ch(' ');
+    out_dec(n[i]);
+  }
+}
+
+/* Per-joint coverage lines, and the self-check that the friction path was really exercised: both signs,
+ * the linear band and the bound. */
+static void print_coverage(void) {
   uint32_t fc_all[3] = {0u, 0u, 0u};
   bool fc_limit_seen = false;
   for (unsigned j = 0; j < DMC_VECTOR_JOINTS; ++j) {
     const joint* J = &joints[j];
     out_str("coverage j=");
     out_dec(j);
-    out_str(" modes");
-    for (unsigned m = 0; m <= DMC_FW_MODE_COUNT; ++m) {
-      out_ch(' ');
-      out_dec(J->mode_ticks[m]);
-    }
-    out_str(" rx");
-    for (unsigned r = 0; r <= DMC_FW_RX_OUT_OF_RANGE + 1u; ++r) {
-      out_ch(' ');
-      out_dec(J->rx_count[r]);
-    }
+    out_counts(" modes", J->mode_ticks, DMC_FW_MODE_COUNT + 1u);
+    out_counts(" rx", J->rx_count, DMC_FW_RX_OUT_OF_RANGE + 2u);
     out_kv("faults_seen", J->faults_seen, 4);
     out_kv("limits_seen", J->limits_seen, 4);
-    out_str(" friction_comp");
-    for (unsigned r = 0; r < 3u; ++r) {
-      out_ch(' ');
-      out_dec(J->fc_ticks[r]);
-    }
+    out_counts(" friction_comp", J->fc_ticks, 3u);
     out_ch('\n');
-    fc_all[0] += J->fc_ticks[0];
-    fc_all[1] += J->fc_ticks[1];
-    fc_all[2] += J->fc_ticks[2];
+    for (unsigned r = 0; r < 3u; ++r) fc_all[r] += J->fc_ticks[r];
     fc_limit_seen |= (J->limits_seen & DMC_FW_LIMIT_FRICTION_COMP) != 0u;
   }
-  /* The friction path must really be exercised: both signs, the linear band and the bound. */
   if (fc_all[0] == 0u || fc_all[1] == 0u || fc_all[2] == 0u) fail("friction compensation region coverage", 0u);
   if (!fc_limit_seen) fail("friction compensation bound never reached", 0u);
+}
+
+int main(void) {
+  dmc_fw_outputs prev[DMC_VECTOR_JOINTS];
+  out_str("dmc_fw vector runner\n");
+  init_joints(prev);
+  run_broken_instance();
+  for (uint32_t tick = 0; tick < DMC_VECTOR_TICKS; ++tick)
+    for (unsigned j = 0; j < DMC_VECTOR_JOINTS; ++j) tick_joint(&joints[j], j, tick, &prev[j]);
+  print_coverage();
   out_str("ticks: ");
   out_dec(DMC_VECTOR_TICKS);
   out_str(" joints: ");
