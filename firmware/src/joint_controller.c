@@ -25,39 +25,87 @@ static void inc16(uint16_t* x) {
   if (*x != 0xFFFFu) ++*x;
 }
 
-int dmc_fw_config_check(const dmc_fw_config* c) {
-  if (c == NULL || c->magic != DMC_FW_CONFIG_MAGIC) return -1;
-  if (c->tick_rate_hz <= 0 || c->adc_max <= 0 || c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535)
-    return -1;
-  /* Sensor scales bound every measured signal by construction (so the tick needs no saturation there):
-   * |i| < 65535 * 0.25 A, V_bus < 65535 * 0.25 V, |raw velocity| < 16384 * 2^31 / 2^32 rad/s < 2^29 Q16. */
-  if (c->rad_per_count_q48 <= 0 || c->vel_per_count_q32 <= 0 || c->encoder_max_step <= 0 ||
-      c->encoder_max_step >= 16384 || c->amp_per_count_q24 <= 0 || c->amp_per_count_q24 >= (1 << 22) ||
-      c->volt_per_count_q24 <= 0 || c->volt_per_count_q24 >= (1 << 22))
-    return -1;
-  if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return -1;
-  if (c->inv_kt_r_q16 <= 0 || c->kt_r_q16 <= 0 || c->ke_r_q16 < 0 || c->resistance_q16 < 0) return -1;
-  if (c->pi_kp_q16 < 0 || c->pi_ki_q16 < 0 || c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return -1;
-  if (c->current_max_q16 <= 0 || c->current_max_q16 > (int32_t)(8000 * 65536) || c->current_continuous_q16 <= 0 ||
-      c->current_continuous_q16 > c->current_max_q16 || c->current_trip_q16 < c->current_max_q16 ||
-      c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
-    return -1;
-  if (c->torque_max_q16 <= 0 || c->q_min_q24 >= c->q_max_q24 || c->q_margin_q24 < 0 || c->dq_max_q16 <= 0) return -1;
-  if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24) || c->q_margin_q24 > (16 << 24)) return -1;
-  if (c->kp_max_q16 < 0 || c->kd_max_q16 < 0 || c->damp_kd_q16 < 0) return -1;
-  if (c->fc_coulomb_q16 < 0 || c->fc_viscous_q16 < 0 || c->fc_inv_band_q16 < 0 || c->fc_max_q16 < 0 ||
-      c->fc_max_q16 > c->current_max_q16)
-    return -1;
+/* ---- configuration check: one numbered reason per check (dmc_fw_config_error), in groups ----------- */
+
+/* Sensor scales bound every measured signal by construction (so the tick needs no saturation there):
+ * |i| < 65535 * 0.25 A, V_bus < 65535 * 0.25 V, |raw velocity| < 16384 * 2^31 / 2^32 rad/s < 2^29 Q16. */
+static dmc_fw_config_error check_sensing(const dmc_fw_config* c) {
+  if (c->tick_rate_hz <= 0) return DMC_FW_CONFIG_TICK_RATE;
+  if (c->adc_max <= 0) return DMC_FW_CONFIG_ADC_MAX;
+  if (c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535) return DMC_FW_CONFIG_ADC_CALIBRATION_TICKS;
+  if (c->rad_per_count_q48 <= 0) return DMC_FW_CONFIG_RAD_PER_COUNT;
+  if (c->vel_per_count_q32 <= 0) return DMC_FW_CONFIG_VEL_PER_COUNT;
+  if (c->encoder_max_step <= 0 || c->encoder_max_step >= 16384) return DMC_FW_CONFIG_ENCODER_MAX_STEP;
+  if (c->amp_per_count_q24 <= 0 || c->amp_per_count_q24 >= (1 << 22)) return DMC_FW_CONFIG_AMP_PER_COUNT;
+  if (c->volt_per_count_q24 <= 0 || c->volt_per_count_q24 >= (1 << 22)) return DMC_FW_CONFIG_VOLT_PER_COUNT;
+  if (c->vel_alpha_q30 <= 0 || c->vel_alpha_q30 > DMC_FW_ONE_Q30) return DMC_FW_CONFIG_VEL_ALPHA;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_motor_and_current_loop(const dmc_fw_config* c) {
+  if (c->inv_kt_r_q16 <= 0) return DMC_FW_CONFIG_INV_KT_R;
+  if (c->kt_r_q16 <= 0) return DMC_FW_CONFIG_KT_R;
+  if (c->ke_r_q16 < 0) return DMC_FW_CONFIG_KE_R;
+  if (c->resistance_q16 < 0) return DMC_FW_CONFIG_RESISTANCE;
+  if (c->pi_kp_q16 < 0) return DMC_FW_CONFIG_PI_KP;
+  if (c->pi_ki_q16 < 0) return DMC_FW_CONFIG_PI_KI;
+  if (c->duty_max_q15 <= 0 || c->duty_max_q15 > 32767) return DMC_FW_CONFIG_DUTY_MAX;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_limits(const dmc_fw_config* c) {
+  if (c->current_max_q16 <= 0 || c->current_max_q16 > (int32_t)(8000 * 65536)) return DMC_FW_CONFIG_CURRENT_MAX;
+  if (c->current_continuous_q16 <= 0 || c->current_continuous_q16 > c->current_max_q16)
+    return DMC_FW_CONFIG_CURRENT_CONTINUOUS;
+  if (c->current_trip_q16 < c->current_max_q16) return DMC_FW_CONFIG_CURRENT_TRIP;
+  if (c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
+    return DMC_FW_CONFIG_I2_CONTINUOUS;
+  if (c->torque_max_q16 <= 0) return DMC_FW_CONFIG_TORQUE_MAX;
+  if (c->q_min_q24 >= c->q_max_q24) return DMC_FW_CONFIG_Q_ORDER;
+  if (c->q_min_q24 < -(64 << 24) || c->q_max_q24 > (64 << 24)) return DMC_FW_CONFIG_Q_RANGE;
+  if (c->q_margin_q24 < 0 || c->q_margin_q24 > (16 << 24)) return DMC_FW_CONFIG_Q_MARGIN;
+  if (c->dq_max_q16 <= 0 || c->dq_max_q16 >= (1 << 24)) return DMC_FW_CONFIG_DQ_MAX;
+  if (c->kp_max_q16 < 0) return DMC_FW_CONFIG_KP_MAX;
+  if (c->kd_max_q16 < 0) return DMC_FW_CONFIG_KD_MAX;
+  if (c->damp_kd_q16 < 0) return DMC_FW_CONFIG_DAMP_KD;
   /* Bus voltage bounds keep v * 256 inside int32 for the duty division. */
-  if (c->vbus_min_q16 <= 0 || c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return -1;
-  if (c->i2t_limit_q16 <= 0 || c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return -1;
+  if (c->vbus_min_q16 <= 0) return DMC_FW_CONFIG_VBUS_MIN;
+  if (c->vbus_max_q16 <= c->vbus_min_q16 || c->vbus_max_q16 > (int32_t)(120 * 65536)) return DMC_FW_CONFIG_VBUS_MAX;
+  if (c->i2t_limit_q16 <= 0) return DMC_FW_CONFIG_I2T_LIMIT;
+  if (c->i2t_trip_q16 < c->i2t_limit_q16 || c->i2t_trip_q16 > ((int64_t)1 << 60)) return DMC_FW_CONFIG_I2T_TRIP;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_friction_compensation(const dmc_fw_config* c) {
+  if (c->fc_coulomb_q16 < 0) return DMC_FW_CONFIG_FC_COULOMB;
+  if (c->fc_viscous_q16 < 0) return DMC_FW_CONFIG_FC_VISCOUS;
+  if (c->fc_inv_band_q16 < 0) return DMC_FW_CONFIG_FC_INV_BAND;
+  if (c->fc_max_q16 < 0 || c->fc_max_q16 > c->current_max_q16) return DMC_FW_CONFIG_FC_MAX;
+  return DMC_FW_CONFIG_OK;
+}
+
+static dmc_fw_config_error check_timing(const dmc_fw_config* c) {
   /* The per-tick reference step dq_max * dt must fit Q40 in int32 (78 rad/s at 40 kHz), and
    * extrapolation_ticks < 2^12 keeps step * t inside int64. */
-  if (c->dq_max_q16 >= (1 << 24) || c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return -1;
-  if ((int64_t)c->dq_max_q16 * c->inv_tick_rate_q32 >= ((int64_t)1 << 39)) return -1;
-  if (c->extrapolation_ticks >= 4096u || c->blend_ticks > 32767u) return -1;
-  if (c->overcurrent_ticks == 0 || c->adc_saturation_ticks == 0 || c->watchdog_ticks == 0) return -1;
-  return 0;
+  if (c->inv_tick_rate_q32 <= 0 || c->inv_tick_rate_q32 >= (1 << 24)) return DMC_FW_CONFIG_INV_TICK_RATE;
+  if ((int64_t)c->dq_max_q16 * c->inv_tick_rate_q32 >= ((int64_t)1 << 39)) return DMC_FW_CONFIG_REFERENCE_STEP;
+  if (c->extrapolation_ticks >= 4096u) return DMC_FW_CONFIG_EXTRAPOLATION_TICKS;
+  if (c->blend_ticks > 32767u) return DMC_FW_CONFIG_BLEND_TICKS;
+  if (c->overcurrent_ticks == 0) return DMC_FW_CONFIG_OVERCURRENT_TICKS;
+  if (c->adc_saturation_ticks == 0) return DMC_FW_CONFIG_ADC_SATURATION_TICKS;
+  if (c->watchdog_ticks == 0) return DMC_FW_CONFIG_WATCHDOG_TICKS;
+  return DMC_FW_CONFIG_OK;
+}
+
+dmc_fw_config_error dmc_fw_config_check(const dmc_fw_config* c) {
+  if (c == NULL) return DMC_FW_CONFIG_NULL;
+  if (c->magic != DMC_FW_CONFIG_MAGIC) return DMC_FW_CONFIG_MAGIC_MISMATCH;
+  dmc_fw_config_error e = check_sensing(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_motor_and_current_loop(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_limits(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_friction_compensation(c);
+  if (e == DMC_FW_CONFIG_OK) e = check_timing(c);
+  return e;
 }
 
 void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24) {
@@ -68,7 +116,7 @@ void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int3
   s->cmd.mode = DMC_FW_MODE_OFF;
   s->cmd.q_ref_q24 = q_init_q24;
   s->mode = DMC_FW_MODE_OFF;
-  if (dmc_fw_config_check(c) != 0) {
+  if (dmc_fw_config_check(c) != DMC_FW_CONFIG_OK) {
     s->faults = DMC_FW_FAULT_CONFIG;
     return;
   }
@@ -204,14 +252,12 @@ static bool current_controlled(uint8_t mode) {
   return ((modes >> mode) & 1u) != 0u; /* mode < DMC_FW_MODE_COUNT: validated on receipt */
 }
 
-/* DAMP: i_ref = -D_damp dq, Q16 A. */
-static int32_t damping_law(const dmc_fw_state* s, const dmc_fw_config* c, bool* arith) {
-  return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
-}
+/* ---- the reference of each mode (moteus: ISR_Do<Mode>) ------------------------------------------------ */
 
 /* POSITION and CURRENT_TORQUE (torque = true): the joint law, current reference in Q16 A before the
  * current limit. Called with a constant `torque`, so each mode gets its own inlined copy. */
-static int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, uint16_t* limits, bool* arith) {
+static inline int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, uint16_t* limits,
+                                bool* arith) {
   const dmc_fw_command* k = &s->cmd;
   *limits |= s->cmd_limits; /* the clamps applied to the command in force */
   /* First-order hold of the position reference (see the design note at the top). */
@@ -244,6 +290,24 @@ static int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool torque, u
   return dmc_fw_sat32(dmc_fw_round_shift(i32, 16), arith);
 }
 
+/* CURRENT_TORQUE: i_ref = tau_ref / (Kt r) + P (q_ref - q) + D (dq_ref - dq) [+ friction feed-forward]. */
+static inline int32_t reference_current_torque(dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits,
+                                               bool* arith) {
+  return joint_law(s, c, true, limits, arith);
+}
+
+/* POSITION: i_ref = P (q_ref - q) + D (dq_ref - dq). */
+static inline int32_t reference_position(dmc_fw_state* s, const dmc_fw_config* c, uint16_t* limits, bool* arith) {
+  return joint_law(s, c, false, limits, arith);
+}
+
+/* DAMP: i_ref = -D_damp dq, Q16 A. */
+static inline int32_t reference_damp(const dmc_fw_state* s, const dmc_fw_config* c, bool* arith) {
+  return dmc_fw_sat32(dmc_fw_round_shift(-(int64_t)c->damp_kd_q16 * s->dq_q16, 16), arith);
+}
+
+/* ---- the stages after the reference ------------------------------------------------------------------ */
+
 /* A change of the mode in force: between current-controlled modes the step in i_ref is captured for the
  * bumpless blend; leaving current control clears the integrator. */
 static void change_mode(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref, bool* arith) {
@@ -266,6 +330,14 @@ static int32_t blend_step(dmc_fw_state* s, const dmc_fw_config* c, int32_t i_ref
   const int32_t off = step * (int32_t)s->blend_left + (rem * (int32_t)s->blend_left) / (int32_t)c->blend_ticks;
   --s->blend_left;
   return dmc_fw_add(i_ref, off, arith);
+}
+
+/* Bumpless transfer (see the design note at the top): the mode change, then the blend while it lasts. */
+static inline int32_t bumpless_transfer(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref,
+                                        bool* arith) {
+  if (mode != s->mode) change_mode(s, c, mode, i_ref, arith);
+  if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, arith);
+  return i_ref;
 }
 
 /* The current limit: the peak rating, derated to the continuous one by I^2 t. */
@@ -323,6 +395,32 @@ static int32_t duty_of(const dmc_fw_state* s, const dmc_fw_config* c, int32_t v)
   return dmc_fw_clamp(duty, -c->duty_max_q15, c->duty_max_q15, &hit);
 }
 
+/* The current loop of the current-controlled modes: the limited reference through the PI to the duty
+ * (Q15); OFF and BRAKE drive no current, so their loop state is cleared. */
+static inline int32_t drive_current(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref,
+                                    uint16_t* limits) {
+  if (!current_controlled(mode)) {
+    s->i_ref_q16 = 0;
+    s->integ_q16 = 0;
+    s->v_q16 = 0;
+    return 0;
+  }
+  s->i_ref_q16 = i_ref;
+  s->v_q16 = current_pi(s, c, limits);
+  return duty_of(s, c, s->v_q16);
+}
+
+/* The outputs of one tick, from the state the stages left. */
+static inline void write_outputs(const dmc_fw_state* s, uint8_t mode, int32_t duty, dmc_fw_outputs* out) {
+  out->duty_q15 = (int16_t)duty;
+  out->pwm_enable = (uint8_t)(mode != DMC_FW_MODE_OFF);
+  out->mode = mode;
+  out->v_cmd_q16 = s->v_q16;
+  out->i_ref_q16 = s->i_ref_q16;
+  out->limits = s->limits;
+  out->faults = s->faults;
+}
+
 /* A configuration fault: nothing can be trusted, so the windings are shorted. */
 static void hold_config_fault(dmc_fw_state* s, dmc_fw_outputs* out) {
   s->mode = DMC_FW_MODE_BRAKE;
@@ -336,6 +434,8 @@ static void hold_config_fault(dmc_fw_state* s, dmc_fw_outputs* out) {
   out->faults = s->faults;
 }
 
+/* One tick: sense, supervise (every 16th tick), protect, the mode's reference, bumpless transfer, current
+ * limit, current loop, outputs. */
 void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out) {
   ++s->tick;
   if (s->faults & DMC_FW_FAULT_CONFIG) {
@@ -347,89 +447,96 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
   sense(s, c, in, &arith);
   if ((s->tick & 15u) == 0u) supervise(s, c, in);
   protect(s, c);
-  const bool derate = s->derate != 0u;
   const uint8_t mode = mode_in_force(s);
-  int32_t i_ref = 0; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
-  if (mode == DMC_FW_MODE_CURRENT_TORQUE) i_ref = joint_law(s, c, true, &limits, &arith);
-  else if (mode == DMC_FW_MODE_POSITION) i_ref = joint_law(s, c, false, &limits, &arith);
-  else if (mode == DMC_FW_MODE_DAMP) i_ref = damping_law(s, c, &arith);
-  if (mode != s->mode) change_mode(s, c, mode, i_ref, &arith);
-  if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, &arith);
-  i_ref = limit_current(c, i_ref, derate, &limits);
-  int32_t v = 0;
-  int32_t duty = 0;
-  if (current_controlled(mode)) {
-    s->i_ref_q16 = i_ref;
-    v = current_pi(s, c, &limits);
-    duty = duty_of(s, c, v);
-  } else {
-    s->i_ref_q16 = 0;
-    s->integ_q16 = 0;
+  int32_t i_ref;
+  switch (mode) {
+    case DMC_FW_MODE_CURRENT_TORQUE: i_ref = reference_current_torque(s, c, &limits, &arith); break;
+    case DMC_FW_MODE_POSITION: i_ref = reference_position(s, c, &limits, &arith); break;
+    case DMC_FW_MODE_DAMP: i_ref = reference_damp(s, c, &arith); break;
+    default: i_ref = 0; break; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
   }
-  s->v_q16 = v;
+  i_ref = bumpless_transfer(s, c, mode, i_ref, &arith);
+  i_ref = limit_current(c, i_ref, s->derate != 0u, &limits);
+  const int32_t duty = drive_current(s, c, mode, i_ref, &limits);
   if (arith) limits |= DMC_FW_LIMIT_ARITHMETIC;
   s->limits = limits;
-
-  out->duty_q15 = (int16_t)duty;
-  out->pwm_enable = (uint8_t)(mode != DMC_FW_MODE_OFF);
-  out->mode = mode;
-  out->v_cmd_q16 = v;
-  out->i_ref_q16 = s->i_ref_q16;
-  out->limits = limits;
-  out->faults = s->faults;
+  write_outputs(s, mode, duty, out);
 }
 
 /* ---- commands and state ----------------------------------------------------------------------------- */
+
+/* What only the receiver can judge of a well-formed frame: that it is for this joint, newer than the
+ * command in force, and inside what the joint accepts at all. */
+static dmc_fw_rx_result validate_command(const dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k,
+                                         uint8_t joint) {
+  if (joint != c->joint_id) return DMC_FW_RX_WRONG_JOINT;
+  if (s->have_cmd) {
+    const uint16_t d = (uint16_t)(k->seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
+    if (d == 0u || d >= 0x8000u) return DMC_FW_RX_STALE;
+  }
+  const bool bad_mode = k->mode >= DMC_FW_MODE_COUNT;
+  const bool bad_gain = k->kp_q16 < 0 || k->kd_q16 < 0;
+  const bool bad_flags = (k->flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
+  const bool far = (int64_t)k->q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
+                   (int64_t)k->q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
+  return bad_mode || bad_gain || bad_flags || far ? DMC_FW_RX_OUT_OF_RANGE : DMC_FW_RX_OK;
+}
+
+/* A rejected frame is counted by its reason (and changes nothing else). */
+static void count_rejection(dmc_fw_rx_stats* rx, dmc_fw_rx_result r) {
+  switch (r) {
+    case DMC_FW_RX_OK: break;
+    case DMC_FW_RX_BAD_LENGTH: inc16(&rx->bad_length); break;
+    case DMC_FW_RX_BAD_HEADER: inc16(&rx->bad_header); break;
+    case DMC_FW_RX_BAD_CRC: inc16(&rx->bad_crc); break;
+    case DMC_FW_RX_WRONG_JOINT: inc16(&rx->wrong_joint); break;
+    case DMC_FW_RX_STALE: inc16(&rx->stale); break;
+    case DMC_FW_RX_OUT_OF_RANGE: inc16(&rx->out_of_range); break;
+  }
+}
+
+/* An accepted command's references clamped into what the joint can do; returns the limits that acted. */
+static uint16_t clamp_command(const dmc_fw_config* c, dmc_fw_command* k) {
+  uint16_t lim = 0;
+  bool hit = false;
+  k->q_ref_q24 = dmc_fw_clamp(k->q_ref_q24, c->q_min_q24, c->q_max_q24, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_POSITION;
+  hit = false;
+  k->dq_ref_q16 = dmc_fw_clamp(k->dq_ref_q16, -c->dq_max_q16, c->dq_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_VELOCITY;
+  hit = false;
+  k->tau_ref_q16 = dmc_fw_clamp(k->tau_ref_q16, -c->torque_max_q16, c->torque_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_TORQUE;
+  hit = false;
+  k->kp_q16 = dmc_fw_clamp(k->kp_q16, 0, c->kp_max_q16, &hit);
+  k->kd_q16 = dmc_fw_clamp(k->kd_q16, 0, c->kd_max_q16, &hit);
+  if (hit) lim |= DMC_FW_LIMIT_GAIN;
+  return lim;
+}
+
+/* The clamped command goes into force: the extrapolation step, the watchdog restarted. */
+static void apply_command(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k, uint16_t lim) {
+  s->cmd = *k;
+  s->cmd_limits = lim;
+  /* dq_ref * dt in Q40 (config check bounds it inside int32). */
+  s->q_step_q40 = (int32_t)dmc_fw_round_shift((int64_t)k->dq_ref_q16 * c->inv_tick_rate_q32, 8);
+  s->ticks_since_cmd = 0;
+  s->have_cmd = 1;
+  inc16(&s->rx.accepted);
+  if (k->flags & DMC_FW_FLAG_CLEAR_FAULTS) dmc_fw_clear_faults(s);
+}
 
 dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len) {
   dmc_fw_command k;
   uint8_t joint = 0;
   dmc_fw_rx_result r = dmc_fw_decode_command(frame, len, &k, &joint);
-  if (r == DMC_FW_RX_OK && joint != c->joint_id) r = DMC_FW_RX_WRONG_JOINT;
-  if (r == DMC_FW_RX_OK && s->have_cmd) {
-    const uint16_t d = (uint16_t)(k.seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
-    if (d == 0u || d >= 0x8000u) r = DMC_FW_RX_STALE;
+  if (r == DMC_FW_RX_OK) r = validate_command(s, c, &k, joint);
+  if (r != DMC_FW_RX_OK) {
+    count_rejection(&s->rx, r);
+    return r;
   }
-  if (r == DMC_FW_RX_OK) {
-    const bool bad_mode = k.mode >= DMC_FW_MODE_COUNT;
-    const bool bad_gain = k.kp_q16 < 0 || k.kd_q16 < 0;
-    const bool bad_flags = (k.flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
-    const bool far = (int64_t)k.q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
-                     (int64_t)k.q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
-    if (bad_mode || bad_gain || bad_flags || far) r = DMC_FW_RX_OUT_OF_RANGE;
-  }
-  switch (r) {
-    case DMC_FW_RX_OK: break;
-    case DMC_FW_RX_BAD_LENGTH: inc16(&s->rx.bad_length); return r;
-    case DMC_FW_RX_BAD_HEADER: inc16(&s->rx.bad_header); return r;
-    case DMC_FW_RX_BAD_CRC: inc16(&s->rx.bad_crc); return r;
-    case DMC_FW_RX_WRONG_JOINT: inc16(&s->rx.wrong_joint); return r;
-    case DMC_FW_RX_STALE: inc16(&s->rx.stale); return r;
-    case DMC_FW_RX_OUT_OF_RANGE: inc16(&s->rx.out_of_range); return r;
-  }
-  /* Accepted: clamp references into what the joint can do, remembering which limits acted. */
-  uint16_t lim = 0;
-  bool hit = false;
-  k.q_ref_q24 = dmc_fw_clamp(k.q_ref_q24, c->q_min_q24, c->q_max_q24, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_POSITION;
-  hit = false;
-  k.dq_ref_q16 = dmc_fw_clamp(k.dq_ref_q16, -c->dq_max_q16, c->dq_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_VELOCITY;
-  hit = false;
-  k.tau_ref_q16 = dmc_fw_clamp(k.tau_ref_q16, -c->torque_max_q16, c->torque_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_TORQUE;
-  hit = false;
-  k.kp_q16 = dmc_fw_clamp(k.kp_q16, 0, c->kp_max_q16, &hit);
-  k.kd_q16 = dmc_fw_clamp(k.kd_q16, 0, c->kd_max_q16, &hit);
-  if (hit) lim |= DMC_FW_LIMIT_GAIN;
-  s->cmd = k;
-  s->cmd_limits = lim;
-  /* dq_ref * dt in Q40 (config check bounds it inside int32). */
-  s->q_step_q40 = (int32_t)dmc_fw_round_shift((int64_t)k.dq_ref_q16 * c->inv_tick_rate_q32, 8);
-  s->ticks_since_cmd = 0;
-  s->have_cmd = 1;
-  inc16(&s->rx.accepted);
-  if (k.flags & DMC_FW_FLAG_CLEAR_FAULTS) dmc_fw_clear_faults(s);
+  const uint16_t lim = clamp_command(c, &k);
+  apply_command(s, c, &k, lim);
   return r;
 }
 
