@@ -196,3 +196,43 @@ TEST(BrokenUrdf, MissingFileAndDirectory) {
   expectError(test::sourcePath("tests/data/does_not_exist.urdf"), {"does not exist"});
   EXPECT_THROW(urdf::loadRobot(test::sourcePath("tests/data")), ModelError);
 }
+
+// Model::actuated: the one-dof joints in body order, their velocity indices contiguous after the root.
+TEST(DmcJaxon, ListsTheActuatedJointsInBodyOrder) {
+  const Model& m = test::dmcJaxon();
+  ASSERT_EQ(static_cast<int>(m.actuated.size()), m.numActuated());
+  for (std::size_t j = 0; j < m.actuated.size(); ++j) {
+    const Index b = m.actuated[j];
+    EXPECT_TRUE(m.isActuated(b));
+    EXPECT_EQ(m.idxV[b], m.actuatedOffset() + static_cast<int>(j)) << m.jointNames[b];
+    if (j > 0) {
+      EXPECT_GT(b, m.actuated[j - 1]);
+    }
+  }
+  EXPECT_FALSE(m.isActuated(0));  // the free flyer
+}
+
+// Model::find / has: one lookup per kind of name, kInvalidIndex when absent; id() throws naming kind and name.
+TEST(DmcJaxon, FindsEveryKindOfName) {
+  const Model& m = test::dmcJaxon();
+  using K = Model::NameKind;
+  EXPECT_EQ(m.find(K::Body, "RARM_LINK7"), m.bodyId("RARM_LINK7"));
+  EXPECT_EQ(m.find(K::Joint, "RLEG_JOINT3"), m.jointId("RLEG_JOINT3"));
+  EXPECT_EQ(m.find(K::Frame, "rleg_sole"), m.frameId("rleg_sole"));
+  EXPECT_EQ(m.contacts[m.find(K::Contact, "lleg_thigh_back")].name, "lleg_thigh_back");
+  ASSERT_FALSE(m.forceSensors.empty());
+  EXPECT_EQ(m.find(K::ForceSensor, m.forceSensors.back().name), static_cast<Index>(m.forceSensors.size()) - 1);
+  ASSERT_FALSE(m.imus.empty());
+  EXPECT_EQ(m.find(K::Imu, m.imus[0].name), 0);
+  EXPECT_TRUE(m.has(K::Frame, "RARM_HAND"));
+  for (K k : {K::Body, K::Joint, K::Frame, K::Contact, K::ForceSensor, K::Imu}) {
+    EXPECT_EQ(m.find(k, "no_such_name"), kInvalidIndex);
+    EXPECT_FALSE(m.has(k, "no_such_name"));
+  }
+  try {
+    m.id(K::ForceSensor, "no_such_name");
+    FAIL() << "no throw";
+  } catch (const std::out_of_range& e) {
+    EXPECT_NE(std::string(e.what()).find("force sensor 'no_such_name'"), std::string::npos) << e.what();
+  }
+}

@@ -66,7 +66,7 @@ class EndEffectorOffset {
   EndEffectorOffset(const Model& m, Index frame, double lambda2 = 1e-3)
       : m_(m), d_(m), frame_(frame), lambda2_(lambda2), J_(Mat6X::Zero(6, m.nv)) {
     for (Index b = m.frames.at(frame).body; b > 0; b = m.parent[b])
-      if (m.jointNv[b] == 1) joints_.push_back(b);
+      if (m.isActuated(b)) joints_.push_back(b);
     Jc_ = MatX::Zero(3, static_cast<Eigen::Index>(joints_.size()));
     dq_ = VecX::Zero(static_cast<Eigen::Index>(joints_.size()));
   }

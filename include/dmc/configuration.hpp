@@ -41,7 +41,7 @@ inline void integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v, Eigen::Mat
       if (Q.dot(Q0) < 0.0) Q.coeffs() = -Q.coeffs();  // stay on the same hemisphere as q
       qout.template segment<3>(iq) = M.p;
       qout.template segment<4>(iq + 3) = Q.coeffs();  // (x, y, z, w)
-    } else if (m.jointNv[b] == 1) {
+    } else if (m.isActuated(b)) {
       qout[iq] = q[iq] + v[iv];
     }
   }
@@ -63,7 +63,7 @@ inline void difference(const Model& m, ConstVecRefQ q0, ConstVecRefQ q1, Eigen::
       const Motion nu = log6(detail::freeFlyerPlacement(q0, iq).inverse() * detail::freeFlyerPlacement(q1, iq));
       vout.template segment<3>(iv) = nu.lin;
       vout.template segment<3>(iv + 3) = nu.ang;
-    } else if (m.jointNv[b] == 1) {
+    } else if (m.isActuated(b)) {
       vout[iv] = q1[iq] - q0[iq];
     }
   }
@@ -93,7 +93,7 @@ inline VecX randomConfiguration(const Model& m, Rng& rng) {
       for (int k = 0; k < 3; ++k) q[iq + k] = u(rng);
       Eigen::Vector4d c(n(rng), n(rng), n(rng), n(rng));
       q.segment<4>(iq + 3) = c.normalized();
-    } else if (m.jointNv[b] == 1) {
+    } else if (m.isActuated(b)) {
       double lo = m.lowerPositionLimit[iq], hi = m.upperPositionLimit[iq];
       if (!std::isfinite(lo) || !std::isfinite(hi)) { lo = -M_PI; hi = M_PI; }
       q[iq] = lo + 0.5 * (u(rng) + 1.0) * (hi - lo);

@@ -123,7 +123,7 @@ inline IkResult inverseKinematics(const Model& m, Data& d, IkWorkspace& w, VecX&
 inline std::vector<Index> chainDofs(const Model& m, Index frame, Index stopBody = 0) {
   std::vector<Index> out;
   for (Index b = m.frames[frame].body; b > 0 && b != stopBody; b = m.parent[b])
-    if (m.jointNv[b] == 1) out.push_back(m.idxV[b]);
+    if (m.isActuated(b)) out.push_back(m.idxV[b]);
   return out;
 }
 

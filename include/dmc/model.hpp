@@ -104,6 +104,11 @@ struct Model {
   std::vector<std::string> bodyNames; ///< the link that defines the body frame
   std::vector<std::string> jointNames;///< joint above the body ("root_joint" for the root)
   std::vector<MotorData> motors;      ///< per body: the motor of the joint above it
+  /// The actuated joints: the bodies whose joint has one dof (isActuated: revolute or prismatic), in body
+  /// order. Actuated joint j, the j-th entry of every per-joint vector (measurements, commands, gains,
+  /// planned torques), is the joint above body actuated[j]: angle q[idxQ[actuated[j]]], rate
+  /// v[idxV[actuated[j]]] (= v[actuatedOffset() + j]). Filled once by ModelBuilder.
+  std::vector<Index> actuated;
 
   // Per configuration / velocity coordinate.
   VecX lowerPositionLimit, upperPositionLimit;  ///< size nq (free flyer: -inf / +inf)
@@ -147,40 +152,66 @@ struct Model {
     return m;
   }
 
-  Index bodyId(const std::string& n) const { return find(bodyNames, n, "body"); }
-  Index jointId(const std::string& n) const { return find(jointNames, n, "joint"); }
-  Index frameId(const std::string& n) const {
-    for (Index i = 0; i < static_cast<Index>(frames.size()); ++i)
-      if (frames[i].name == n) return i;
-    throw std::out_of_range("model '" + name + "' has no frame '" + n + "'");
-  }
-  bool hasFrame(const std::string& n) const {
-    for (const auto& f : frames)
-      if (f.name == n) return true;
-    return false;
-  }
-  Index contactId(const std::string& n) const {
-    for (Index i = 0; i < static_cast<Index>(contacts.size()); ++i)
-      if (contacts[i].name == n) return i;
-    throw std::out_of_range("model '" + name + "' has no contact '" + n + "'");
-  }
-  /// The force sensor named n, or kInvalidIndex.
-  Index findForceSensor(const std::string& n) const {
-    for (Index i = 0; i < static_cast<Index>(forceSensors.size()); ++i)
-      if (forceSensors[i].name == n) return i;
+  /// The one-dof test behind `actuated`: the joint above body b is revolute or prismatic (one coordinate).
+  bool isActuated(Index b) const { return jointNv[b] == 1; }
+
+  /// The names a model gives, one kind each (see find).
+  enum class NameKind { Body, Joint, Frame, Contact, ForceSensor, Imu };
+
+  /// Index of the element of that kind and name (body: its link name; joint: the joint above the body,
+  /// "root_joint" for the root; frame: model.frames; contact, force sensor, IMU: their lists), or
+  /// kInvalidIndex. Names are unique per kind (the builder and the loader check it).
+  Index find(NameKind kind, const std::string& n) const {
+    switch (kind) {
+      case NameKind::Body: return indexOf(bodyNames, n);
+      case NameKind::Joint: return indexOf(jointNames, n);
+      case NameKind::Frame: return indexOfNamed(frames, n);
+      case NameKind::Contact: return indexOfNamed(contacts, n);
+      case NameKind::ForceSensor: return indexOfNamed(forceSensors, n);
+      case NameKind::Imu: return indexOfNamed(imus, n);
+    }
     return kInvalidIndex;
   }
-  Index forceSensorId(const std::string& n) const {
-    for (Index i = 0; i < static_cast<Index>(forceSensors.size()); ++i)
-      if (forceSensors[i].name == n) return i;
-    throw std::out_of_range("model '" + name + "' has no force sensor '" + n + "'");
+  bool has(NameKind kind, const std::string& n) const { return find(kind, n) != kInvalidIndex; }
+  /// find(), throwing std::out_of_range "model 'name' has no <kind> 'n'" when there is none.
+  Index id(NameKind kind, const std::string& n) const {
+    const Index i = find(kind, n);
+    if (i == kInvalidIndex) throw std::out_of_range("model '" + name + "' has no " + kindName(kind) + " '" + n + "'");
+    return i;
+  }
+  static const char* kindName(NameKind kind) {
+    switch (kind) {
+      case NameKind::Body: return "body";
+      case NameKind::Joint: return "joint";
+      case NameKind::Frame: return "frame";
+      case NameKind::Contact: return "contact";
+      case NameKind::ForceSensor: return "force sensor";
+      case NameKind::Imu: return "IMU";
+    }
+    return "name";
   }
 
+  // The lookups sim/ and tools/ call, as one-line wrappers of find/id.
+  Index bodyId(const std::string& n) const { return id(NameKind::Body, n); }
+  Index jointId(const std::string& n) const { return id(NameKind::Joint, n); }
+  Index frameId(const std::string& n) const { return id(NameKind::Frame, n); }
+  bool hasFrame(const std::string& n) const { return has(NameKind::Frame, n); }
+  Index contactId(const std::string& n) const { return id(NameKind::Contact, n); }
+  /// The force sensor named n, or kInvalidIndex.
+  Index findForceSensor(const std::string& n) const { return find(NameKind::ForceSensor, n); }
+  Index forceSensorId(const std::string& n) const { return id(NameKind::ForceSensor, n); }
+
  private:
-  Index find(const std::vector<std::string>& v, const std::string& n, const char* what) const {
+  static Index indexOf(const std::vector<std::string>& v, const std::string& n) {
     for (Index i = 0; i < static_cast<Index>(v.size()); ++i)
       if (v[i] == n) return i;
-    throw std::out_of_range("model '" + name + "' has no " + what + " '" + n + "'");
+    return kInvalidIndex;
+  }
+  template <class T>
+  static Index indexOfNamed(const std::vector<T>& v, const std::string& n) {
+    for (Index i = 0; i < static_cast<Index>(v.size()); ++i)
+      if (v[i].name == n) return i;
+    return kInvalidIndex;
   }
 };
 
