@@ -5,8 +5,8 @@
 //
 // where tau is the measured joint torque (Kt r i from the joint currents; zero on the free-flyer rows),
 // w_sen the F/T readings, qdd the root acceleration (IMU) and the filtered second derivative of the joint
-// angles, and C_w the friction pyramid, the CoP inside the contact rectangle, torsion and f_z >= 0 (and
-// f_z <= f_max). Coriolis and centrifugal terms are neglected as in the paper; `coriolis = true` adds them
+// angles, and C_w the contact wrench cone (ContactWrenchCone: friction pyramid, the CoP inside the contact
+// rectangle, torsion and f_z >= 0, f_z <= f_max). Coriolis and centrifugal terms are neglected as in the paper; `coriolis = true` adds them
 // (M qdd + C(q, v) v + g through RNEA with the velocity). `offset` absorbs model errors and is calibrated
 // while the estimated contacts are known to be free (calibrateOffset).
 //
@@ -21,6 +21,7 @@
 // wrench), so a well-planned load split is kept where the dynamics cannot tell.
 #pragma once
 
+#include "contact_wrench_cone.hpp"
 #include "data.hpp"
 #include "jacobian.hpp"
 #include "model.hpp"
@@ -184,29 +185,13 @@ class ContactWrenchEstimator {
     b_ -= tau;
   }
 
+  /// C_w w <= d_w of contact e (its wrench in columns col..col+5): the contact wrench cone with f_z >= 0.
   void addLimits(const EstimatedContact& e, int col, int& rows) {
-    const double mu = e.friction, hx = 0.5 * e.sizeX, hy = 0.5 * e.sizeY, mt = mu * std::min(hx, hy);
-    auto row = [&](double fx, double fy, double fz, double nx, double ny, double nz, double d) {
-      C_(rows, col + 0) = fx;
-      C_(rows, col + 1) = fy;
-      C_(rows, col + 2) = fz;
-      C_(rows, col + 3) = nx;
-      C_(rows, col + 4) = ny;
-      C_(rows, col + 5) = nz;
+    const ContactWrenchCone cone{e.friction, e.sizeX, e.sizeY, 0.0, e.fzMax};
+    cone.forEachRow([&](const Vec6& a, double d) {
+      C_.block<1, 6>(rows, col) = a.transpose();
       dvec_[rows++] = d;
-    };
-    row(0, 0, -1, 0, 0, 0, 0.0);     // f_z >= 0: the environment only pushes
-    row(0, 0, 1, 0, 0, 0, e.fzMax);
-    row(1, 0, -mu, 0, 0, 0, 0.0);    // friction pyramid
-    row(-1, 0, -mu, 0, 0, 0, 0.0);
-    row(0, 1, -mu, 0, 0, 0, 0.0);
-    row(0, -1, -mu, 0, 0, 0, 0.0);
-    row(0, 0, -hy, 1, 0, 0, 0.0);    // CoP inside the rectangle (link width)
-    row(0, 0, -hy, -1, 0, 0, 0.0);
-    row(0, 0, -hx, 0, 1, 0, 0.0);
-    row(0, 0, -hx, 0, -1, 0, 0.0);
-    row(0, 0, -mt, 0, 0, 1, 0.0);    // torsion
-    row(0, 0, -mt, 0, 0, -1, 0.0);
+    });
   }
 
   const Model& m_;

@@ -4,7 +4,8 @@
 //   minimize   sum_k (w_k - w_ref,k)^T W_k (w_k - w_ref,k)
 //   subject to S_f sum_k f_k = S_f sum_k f_ref,k                        (total force, selected rows)
 //              S_m sum_k (p_k - p*_zmp) x f_k + n_k = 0                  (moment about the modified ZMP)
-//              friction pyramid, CoP inside the contact rectangle, f_min <= f_z <= f_max   (per contact)
+//              the contact wrench cone (ContactWrenchCone: friction pyramid, CoP inside the contact
+//              rectangle, torsion, f_min <= f_z <= f_max)                            (per contact)
 //
 // Wrenches are in each contact's own frame (z: the contact normal, into the robot; n about the frame
 // origin); the equalities are in world axes. Only the components selected in `components` are decision
@@ -21,6 +22,7 @@
 // carry). The status says which happened. No heap allocation after construction.
 #pragma once
 
+#include "contact_wrench_cone.hpp"
 #include "qp.hpp"
 #include "spatial.hpp"
 
@@ -122,7 +124,7 @@ class WrenchDistributor {
           if (c_.components[i]) w[i] = x[perContact_ * k + j++];
         out[k] = w;
       } else {
-        out[k] = clipped(contacts[k], w);
+        out[k] = cone(contacts[k]).clip(w);
       }
     }
     return status_;
@@ -131,23 +133,9 @@ class WrenchDistributor {
   DistributionStatus status() const { return status_; }
 
  private:
-  /// `w` moved into contact c's limits, component by component (the fallback's rule, see the top). Where
-  /// f_min > f_max, f_max wins: it is the limit a breaking contact must not exceed.
-  static Vec6 clipped(const DistributionContact& c, Vec6 w) {
-    const double fz = std::clamp(w[2], std::min(std::max(0.0, c.fzMin), c.fzMax), c.fzMax);
-    auto within = [](double v, double bound) { return std::clamp(v, -bound, bound); };
-    w[0] = within(w[0], c.friction * fz);             // friction pyramid
-    w[1] = within(w[1], c.friction * fz);
-    w[2] = fz;
-    w[3] = within(w[3], 0.5 * c.sizeY * fz);          // CoP y = n_x / f_z in [-hy, hy]
-    w[4] = within(w[4], 0.5 * c.sizeX * fz);          // CoP x = -n_y / f_z in [-hx, hx]
-    w[5] = within(w[5], torsionCoefficient(c) * fz);  // torsion
-    return w;
-  }
-
-  /// |n_z| <= mu min(hx, hy) f_z: a conservative torsion bound (the exact one depends on the pressure).
-  static double torsionCoefficient(const DistributionContact& c) {
-    return c.friction * std::min(0.5 * c.sizeX, 0.5 * c.sizeY);
+  /// Contact c's limits (f_min taken as at least 0).
+  static ContactWrenchCone cone(const DistributionContact& c) {
+    return {c.friction, c.sizeX, c.sizeY, std::max(0.0, c.fzMin), c.fzMax};
   }
 
   /// Column of component i of contact k, or -1 when it is not a variable.
@@ -195,13 +183,12 @@ class WrenchDistributor {
         }
         beq_[neq_++] = rhs;
       }
-    // Per-contact limits in the contact frame: a row a^T w <= d on the full local wrench, with the fixed
-    // components moved to the right side.
+    // Per-contact limits in the contact frame: each row a^T w <= d of the contact's cone, on the full local
+    // wrench, with the fixed components moved to the right side.
     nin_ = 0;
     for (int k = 0; k < count; ++k) {
       const DistributionContact& c = cs[k];
-      const double mu = c.friction, hx = 0.5 * c.sizeX, hy = 0.5 * c.sizeY;
-      auto addRow = [&](const Vec6& a, double dd) {
+      cone(c).forEachRow([&](const Vec6& a, double dd) {
         bool any = false;
         double rhs = dd;
         for (int i = 0; i < 6; ++i) {
@@ -211,21 +198,7 @@ class WrenchDistributor {
         }
         if (!any) return;  // nothing to decide: a fixed component's limit is the plan's business
         din_[nin_++] = rhs;
-      };
-      Vec6 a;
-      a << 0, 0, -1, 0, 0, 0; addRow(a, -std::max(0.0, c.fzMin));      // f_z >= f_min
-      a << 0, 0, 1, 0, 0, 0;  addRow(a, c.fzMax);                        // f_z <= f_max
-      a << 1, 0, -mu, 0, 0, 0;  addRow(a, 0.0);                          // |f_x| <= mu f_z
-      a << -1, 0, -mu, 0, 0, 0; addRow(a, 0.0);
-      a << 0, 1, -mu, 0, 0, 0;  addRow(a, 0.0);                          // |f_y| <= mu f_z
-      a << 0, -1, -mu, 0, 0, 0; addRow(a, 0.0);
-      a << 0, 0, -hy, 1, 0, 0;  addRow(a, 0.0);                          // CoP y = n_x / f_z in [-hy, hy]
-      a << 0, 0, -hy, -1, 0, 0; addRow(a, 0.0);
-      a << 0, 0, -hx, 0, 1, 0;  addRow(a, 0.0);                          // CoP x = -n_y / f_z in [-hx, hx]
-      a << 0, 0, -hx, 0, -1, 0; addRow(a, 0.0);
-      const double mt = torsionCoefficient(c);                           // torsion
-      a << 0, 0, -mt, 0, 0, 1;  addRow(a, 0.0);
-      a << 0, 0, -mt, 0, 0, -1; addRow(a, 0.0);
+      });
     }
   }
 
