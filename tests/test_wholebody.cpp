@@ -4,6 +4,9 @@
 
 #include <dmc/attitude_estimator.hpp>
 #include <dmc/compliance_control.hpp>
+#include <dmc/configuration.hpp>
+#include <dmc/contact_wrench_cone.hpp>
+#include <dmc/forward_kinematics.hpp>
 #include <dmc/inverse_kinematics.hpp>
 #include <dmc/lipm_stabilizer.hpp>
 #include <dmc/support_polygon.hpp>
@@ -60,12 +63,64 @@ TEST(Zmp, HandComputedMultiContactCases) {
   EXPECT_EQ(keep, Vec3(7, 7, 7));
   air.add(Vec3::Zero(), Vec3(0, 0, NAN), Vec3::Zero());
   EXPECT_FALSE(air.zmp(0.0, 1e-3, keep));
-  // The paper's height rule.
-  const double h[2] = {0.61, 0.59};
-  const bool both[2] = {true, true}, right[2] = {true, false}, none[2] = {false, false};
-  EXPECT_DOUBLE_EQ(zmpHeight(h, both, 2, 0.0), 0.6);
-  EXPECT_DOUBLE_EQ(zmpHeight(h, right, 2, 0.0), 0.61);
-  EXPECT_DOUBLE_EQ(zmpHeight(h, none, 2, 0.5), 0.5);
+}
+
+// The paper's height rule: touching unsensed contacts (the thighs), else touching sensed ones, else 0; an
+// explicit list overrides while one of its contacts touches.
+TEST(Zmp, PlaneHeightFollowsThePapersRule) {
+  const Model& m = test::dmcJaxon();
+  Data d(m);
+  std::mt19937_64 rng(3);
+  const VecX q = randomConfiguration(m, rng);
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  auto z = [&](const char* n) { return d.oMf[m.contacts[m.contactId(n)].frame].p.z(); };
+  std::vector<bool> touch(m.contacts.size(), false);
+  auto set = [&](std::initializer_list<const char*> names) {
+    std::fill(touch.begin(), touch.end(), false);
+    for (const char* n : names) touch[m.contactId(n)] = true;
+  };
+  auto h = [&](const std::vector<int>& list = {}) {
+    return zmpPlaneHeight(m, d, [&](std::size_t k) { return bool(touch[k]); }, list);
+  };
+  set({"rarm_palm", "larm_palm", "rleg_thigh_back", "lleg_thigh_back"});
+  EXPECT_EQ(h(), (z("rleg_thigh_back") + z("lleg_thigh_back")) / 2);
+  set({"rarm_palm", "rleg_thigh_back"});
+  EXPECT_EQ(h(), z("rleg_thigh_back"));
+  set({"rarm_palm", "larm_palm"});
+  EXPECT_EQ(h(), (z("rarm_palm") + z("larm_palm")) / 2);
+  set({});
+  EXPECT_EQ(h(), 0.0);
+  const std::vector<int> palm{static_cast<int>(m.contactId("rarm_palm"))};
+  set({"rarm_palm", "rleg_thigh_back"});
+  EXPECT_EQ(h(palm), z("rarm_palm"));
+  set({"rleg_thigh_back"});
+  EXPECT_EQ(h(palm), z("rleg_thigh_back"));  // the listed contact does not touch: the rule
+}
+
+// The cone's rows and its clip agree: a clipped wrench satisfies every row, and one inside is kept.
+TEST(ContactWrenchCone, ClipSatisfiesTheRows) {
+  const ContactWrenchCone cone{0.5, 0.2, 0.1, 10.0, 400.0};
+  std::mt19937_64 rng(5);
+  int kept = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec6 w = test::randomVector(6, rng, 60.0) + Vec6(0, 0, 200, 0, 0, 0);
+    const Vec6 c = cone.clip(w);
+    bool inside = true;
+    int rows = 0;
+    cone.forEachRow([&](const Vec6& a, double dd) {
+      EXPECT_LE(a.dot(c), dd + 1e-9) << "row " << rows;
+      inside = inside && a.dot(w) <= dd;
+      ++rows;
+    });
+    EXPECT_EQ(rows, ContactWrenchCone::kRows);
+    if (inside) {
+      EXPECT_EQ(c, w);
+      ++kept;
+    }
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_DOUBLE_EQ(cone.torsionCoefficient(), 0.5 * 0.05);
 }
 
 TEST(SupportPolygon, HullContainmentAndProjection) {

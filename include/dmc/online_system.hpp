@@ -11,8 +11,10 @@
 //   6. torques tau = ID(q_ref, v_ref, a_ref) - J(q_ref)^T w_com (eq. 6), sent with q_ref, v_ref and the
 //      small P/D gains of eq. 7 (which runs in the joint firmware).
 //
-// Orderings: contacts follow model.contacts, sensors model.forceSensors, joints the actuated joints in
-// model order (body 1..n with one dof). No heap allocation in step().
+// step() runs these stages in this order, one private member function each (estimateState,
+// estimateContacts, measureZmp, stabilize, distribute, computeTorques), each documented with what it reads
+// and writes. Orderings: contacts follow model.contacts, sensors model.forceSensors, joints model.actuated.
+// No heap allocation in step().
 #pragma once
 
 #include "attitude_estimator.hpp"
@@ -115,12 +117,10 @@ class OnlineSystem {
     if (!(c_.friction >= 0) || !(c_.fzMin >= 0) || !(c_.dt > 0) || !(c_.estimationFriction >= 0) ||
         !(c_.distributionWeight.minCoeff() > 0))
       throw ModelError("OnlineSystemConfig: friction and fzMin must be >= 0, weights > 0, dt > 0");
-    for (Index b = 1; b < m.nbodies; ++b)
-      if (m.jointNv[b] == 1) joints_.push_back(b);
     const std::size_t nc = m.contacts.size();
     for (std::size_t k = 0; k < nc; ++k)
       if (!m.contacts[k].sensed()) unsensed_.push_back(static_cast<int>(k));
-    cmd_.resize(joints_.size());
+    cmd_.resize(m.actuated.size());
     log_.measured.assign(nc, Vec6::Zero());
     log_.distributed.assign(nc, Vec6::Zero());
     dc_.resize(nc);
@@ -159,123 +159,17 @@ class OnlineSystem {
     checkSizes(plan, meas);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    // Reference kinematics (contact placements), used by every stage below.
-    forwardKinematics(m_, dref_, plan.q);
-    updateFramePlacements(m_, dref_);
+    referenceKinematics(plan);
     estimateState(plan, meas);
-    log_.nonFiniteForceSensors = 0;
-    for (const Vec6& r : meas.forceSensors) log_.nonFiniteForceSensors += r.allFinite() ? 0 : 1;
     const auto t1 = clock::now();
-    // 2. Estimation at the unsensed contacts in the plan.
-    for (std::size_t i = 0; i < unsensed_.size(); ++i) {
-      estActive_[i] = plan.contacts[unsensed_[i]].inContact;
-      if (c_.usePlanAsPrior) est_.setPrior(static_cast<int>(i), plan.contacts[unsensed_[i]].wrench);
-    }
-    log_.estimation = est_.estimate(q_, v_, qdd_, tau_, meas.forceSensors.data(), estActive_.get(), estOut_.data());
-    log_.estimationIterations = est_.iterations();
+    estimateContacts(plan, meas);
     const auto t2 = clock::now();
-    // 3. Measured ZMP on the plane of the planned unsensed contacts (the paper's rule), from the estimated
-    // configuration's contact positions.
-    forwardKinematics(m_, d_, q_);
-    updateFramePlacements(m_, d_);
-    ZmpAccumulator meas3, ref3;
-    double hSum = 0, hSensed = 0;
-    int hN = 0, hS = 0;
-    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
-      const ContactSurface& cs = m_.contacts[k];
-      const SE3& X = d_.oMf[cs.frame];
-      Vec6 w = Vec6::Zero();
-      if (cs.sensed()) {
-        // The sensor's reading moved to the contact frame (same body).
-        const SE3& S = d_.oMf[m_.forceSensors[cs.sensor].frame];
-        const Vec6& r = meas.forceSensors[cs.sensor];
-        const Vec3 fw = S.R * r.head<3>(), nw = S.R * r.tail<3>() + (S.p - X.p).cross(fw);
-        w << X.R.transpose() * fw, X.R.transpose() * nw;
-      } else {
-        for (std::size_t i = 0; i < unsensed_.size(); ++i)
-          if (unsensed_[i] == static_cast<int>(k)) w = estOut_[i];
-      }
-      log_.measured[k] = w;
-      meas3.add(X.p, X.R * w.head<3>(), X.R * w.tail<3>());
-      const SE3& Xr = dref_.oMf[cs.frame];
-      if (plan.contacts[k].inContact) {
-        ref3.add(Xr.p, Xr.R * plan.contacts[k].wrench.head<3>(), Xr.R * plan.contacts[k].wrench.tail<3>());
-        if (cs.sensed()) { hSensed += Xr.p.z(); ++hS; }
-        else { hSum += Xr.p.z(); ++hN; }
-      }
-    }
-    double h = hN ? hSum / hN : hS ? hSensed / hS : 0.0;
-    if (!c_.zmpHeightContacts.empty()) {
-      double sum = 0;
-      int n = 0;
-      for (int k : c_.zmpHeightContacts)
-        if (plan.contacts[k].inContact) { sum += dref_.oMf[m_.contacts[k].frame].p.z(); ++n; }
-      if (n) h = sum / n;
-    }
-    Vec3 zref(0, 0, h);
-    ref3.zmp(h, c_.minZmpForce, zref);
-    log_.zmpRef = zref;
-    log_.zmpValid = meas3.zmp(h, c_.minZmpForce, log_.zmpMeas);
-    // 4. Stabilizer.
-    const Vec3 com = centerOfMass(m_, d_, q_);
-    if (!comPrevValid_) comPrev_ = com;
-    const Vec3 comVel = (com - comPrev_) / c_.dt;
-    comPrev_ = com;
-    comPrevValid_ = true;
-    centerOfMass(m_, dref_, plan.q, plan.v);
-    const Vec3 comRef = dref_.com, comVelRef = dref_.vcom;
-    support_.clear();
-    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
-      if (plan.contacts[k].inContact)
-        support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
-    Vec3 target = zref;
-    if (c_.stabilize) {
-      const auto& so = stab_.update(comRef, comVelRef, zref, com, comVel, log_.zmpValid ? &log_.zmpMeas : nullptr, support_);
-      target = so.modifiedZmp;
-      log_.comVel = so.filteredComVelocity;
-    } else {
-      log_.comVel = comVel;
-    }
-    log_.zmpModified = target;
-    log_.com = com;
-    log_.comRef = comRef;
+    measureZmp(plan, meas);
+    stabilize(plan);
     const auto t3 = clock::now();
-    // 5. Distribution over the planned contacts.
-    int n = 0;
-    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
-      if (!plan.contacts[k].inContact) continue;
-      DistributionContact& dc = dc_[n];
-      dc.placement = dref_.oMf[m_.contacts[k].frame];
-      dc.reference = plan.contacts[k].wrench;
-      dc.sizeX = m_.contacts[k].size_x;
-      dc.sizeY = m_.contacts[k].size_y;
-      dc.friction = c_.friction;
-      dc.weight = c_.distributionWeight;
-      dc.fzMax = plan.contacts[k].fzMax;
-      dc.fzMin = std::min(c_.fzMin, dc.fzMax);
-      dcIndex_[n++] = static_cast<int>(k);
-    }
-    log_.distribution = dist_.solve(dc_.data(), n, target, dcOut_.data());
-    log_.distributionIterations = dist_.iterations();
-    for (auto& w : log_.distributed) w.setZero();
-    for (int i = 0; i < n; ++i) log_.distributed[dcIndex_[i]] = dcOut_[i];
+    distribute(plan);
     const auto t4 = clock::now();
-    // 6. Torques by inverse dynamics with the distributed wrenches (eq. 6).
-    for (int i = 0; i < n; ++i) {
-      fext_[i].frame = m_.contacts[dcIndex_[i]].frame;
-      fext_[i].wrench = Force(dcOut_[i].head<3>(), dcOut_[i].tail<3>());
-      fext_[i].reference = ReferenceFrame::Local;
-    }
-    const VecX& tau = rnea(m_, dref_, plan.q, plan.v, plan.a, fext_.data(), static_cast<std::size_t>(n));
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const Index b = joints_[j];
-      JointCommand& c = cmd_[j];
-      c.qRef = plan.q[m_.idxQ[b]];
-      c.dqRef = plan.v[m_.idxV[b]];
-      c.tauRef = tau[m_.idxV[b]] + (plan.tau.size() ? plan.tau[static_cast<Eigen::Index>(j)] : 0.0);
-      c.kp = c_.kp.empty() ? 0.0 : c_.kp[j];
-      c.kd = c_.kd.empty() ? 0.0 : c_.kd[j];
-    }
+    computeTorques(plan);
     const auto t5 = clock::now();
     auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
     log_.tEstimate = sec(t0, t1);
@@ -310,15 +204,30 @@ class OnlineSystem {
       throw ModelError("OnlineSystem::step: the measurement's sizes do not match the model");
   }
 
-  /// Needs dref_'s frame placements at plan.q.
+  /// Reads plan.q; writes dref_'s placements (the planned contacts' placements, used by every stage).
+  void referenceKinematics(const PlanSample& plan) {
+    forwardKinematics(m_, dref_, plan.q);
+    updateFramePlacements(m_, dref_);
+  }
+
+  /// Stage 1. Reads the measurement, plan.q (yaw, root position) and dref_; writes the estimated state q_,
+  /// v_, qdd_, tau_ (and d_ at an intermediate q_), the filters' memory and the log's counts of non-finite
+  /// samples.
   void estimateState(const PlanSample& plan, const Measurement& meas) {
-    const double dt = c_.dt;
-    const double alpha = 1.0 - std::exp(-2.0 * M_PI * c_.accelCutoffHz * dt);
-    // Joints.
+    const double alpha = 1.0 - std::exp(-2.0 * M_PI * c_.accelCutoffHz * c_.dt);
     log_.heldJointSamples = 0;
     log_.imuSkipped = false;
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      const Index b = joints_[j];
+    estimateJoints(meas, alpha);
+    if (m_.hasFreeFlyer()) estimateRoot(plan, meas, alpha);
+    started_ = true;
+    log_.nonFiniteForceSensors = 0;
+    for (const Vec6& r : meas.forceSensors) log_.nonFiniteForceSensors += r.allFinite() ? 0 : 1;
+  }
+
+  /// Joint angles, rates and torques from the measurement; joint accelerations by filtered differentiation.
+  void estimateJoints(const Measurement& meas, double alpha) {
+    for (std::size_t j = 0; j < m_.actuated.size(); ++j) {
+      const Index b = m_.actuated[j];
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
       // A non-finite sample (a corrupt frame decoded as NaN, a dead sensor) keeps the last good value, so
       // it never reaches the filters' state.
@@ -331,12 +240,16 @@ class OnlineSystem {
         continue;
       }
       v_[m_.idxV[b]] = meas.dq[jj];
-      const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / dt : 0.0;
+      const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / c_.dt : 0.0;
       qdd_[m_.idxV[b]] += alpha * (acc - qdd_[m_.idxV[b]]);
       dqPrev_[jj] = meas.dq[jj];
     }
-    if (!m_.hasFreeFlyer()) { started_ = true; return; }
-    // Root attitude: IMU tilt, plan yaw.
+  }
+
+  /// The free flyer: attitude from the IMU (tilt; yaw from the plan), position anchored so that the
+  /// planned contacts sit where planned, rates and accelerations from the IMU.
+  void estimateRoot(const PlanSample& plan, const Measurement& meas, double alpha) {
+    const double dt = c_.dt;
     const Frame& imu = m_.frames[m_.imus[0].frame];
     const Mat3 Rimu = imu.placement.R;  // IMU in its body; the IMU sits on the root here
     att_.update(meas.gyro, meas.accel, Rimu, dt);
@@ -360,7 +273,6 @@ class OnlineSystem {
     // IMU's specific force (the root's own velocity is not needed: eq. 9 has no velocity term).
     if (!meas.gyro.allFinite() || !meas.accel.allFinite()) {
       log_.imuSkipped = true;
-      started_ = true;
       return;
     }
     const Vec3 w = Rimu * meas.gyro;
@@ -374,7 +286,135 @@ class OnlineSystem {
     const Vec3 aImu = Rimu * meas.accel + R.transpose() * m_.gravity;
     const Vec3 aRoot = aImu - qdd_.segment<3>(3).cross(r) - w.cross(w.cross(r));
     qdd_.head<3>() += alpha * (aRoot - qdd_.head<3>());
-    started_ = true;
+  }
+
+  /// Stage 2. Reads the estimated state, the force sensors and the plan's contacts (which unsensed ones
+  /// to estimate, their planned wrenches as priors); writes estOut_ (per unsensed contact, contact frame)
+  /// and the log's estimation status.
+  void estimateContacts(const PlanSample& plan, const Measurement& meas) {
+    for (std::size_t i = 0; i < unsensed_.size(); ++i) {
+      estActive_[i] = plan.contacts[unsensed_[i]].inContact;
+      if (c_.usePlanAsPrior) est_.setPrior(static_cast<int>(i), plan.contacts[unsensed_[i]].wrench);
+    }
+    log_.estimation = est_.estimate(q_, v_, qdd_, tau_, meas.forceSensors.data(), estActive_.get(), estOut_.data());
+    log_.estimationIterations = est_.iterations();
+  }
+
+  /// Stage 3. Reads q_ (contact placements: d_ is recomputed at it), the sensed and estimated wrenches, the
+  /// plan's contacts and dref_; writes log_.measured, the reference ZMP log_.zmpRef and the measured one
+  /// log_.zmpMeas / zmpValid, on the plane zmpPlaneHeight gives (the paper's rule) at the planned contacts.
+  void measureZmp(const PlanSample& plan, const Measurement& meas) {
+    forwardKinematics(m_, d_, q_);
+    updateFramePlacements(m_, d_);
+    ZmpAccumulator measured, reference;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      const ContactSurface& cs = m_.contacts[k];
+      const SE3& X = d_.oMf[cs.frame];
+      const Vec6 w = cs.sensed() ? sensedWrench(cs, X, meas) : estimatedWrench(static_cast<int>(k));
+      log_.measured[k] = w;
+      measured.add(X.p, X.R * w.head<3>(), X.R * w.tail<3>());
+      const SE3& Xr = dref_.oMf[cs.frame];
+      if (plan.contacts[k].inContact)
+        reference.add(Xr.p, Xr.R * plan.contacts[k].wrench.head<3>(), Xr.R * plan.contacts[k].wrench.tail<3>());
+    }
+    const double h = zmpPlaneHeight(m_, dref_, [&](std::size_t k) { return plan.contacts[k].inContact; },
+                                    c_.zmpHeightContacts);
+    Vec3 zref(0, 0, h);
+    reference.zmp(h, c_.minZmpForce, zref);
+    log_.zmpRef = zref;
+    log_.zmpValid = measured.zmp(h, c_.minZmpForce, log_.zmpMeas);
+  }
+
+  /// The reading of contact cs's sensor moved to the contact frame X (same body), [f; n].
+  Vec6 sensedWrench(const ContactSurface& cs, const SE3& X, const Measurement& meas) const {
+    const SE3& S = d_.oMf[m_.forceSensors[cs.sensor].frame];
+    const Vec6& r = meas.forceSensors[cs.sensor];
+    const Vec3 fw = S.R * r.head<3>(), nw = S.R * r.tail<3>() + (S.p - X.p).cross(fw);
+    Vec6 w;
+    w << X.R.transpose() * fw, X.R.transpose() * nw;
+    return w;
+  }
+  /// The estimator's wrench at unsensed contact k.
+  Vec6 estimatedWrench(int k) const {
+    Vec6 w = Vec6::Zero();
+    for (std::size_t i = 0; i < unsensed_.size(); ++i)
+      if (unsensed_[i] == k) w = estOut_[i];
+    return w;
+  }
+
+  /// Stage 4. Reads q_ (CoM), the plan (reference CoM and its velocity, support region) and the ZMPs of
+  /// stage 3; writes the CoM memory, the stabilizer's state and log_.zmpModified (the distribution's
+  /// target), com, comRef, comVel.
+  void stabilize(const PlanSample& plan) {
+    const Vec3 com = centerOfMass(m_, d_, q_);
+    if (!comPrevValid_) comPrev_ = com;
+    const Vec3 comVel = (com - comPrev_) / c_.dt;
+    comPrev_ = com;
+    comPrevValid_ = true;
+    centerOfMass(m_, dref_, plan.q, plan.v);
+    const Vec3 comRef = dref_.com, comVelRef = dref_.vcom;
+    support_.clear();
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
+      if (plan.contacts[k].inContact)
+        support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
+    Vec3 target = log_.zmpRef;
+    if (c_.stabilize) {
+      const auto& so =
+          stab_.update(comRef, comVelRef, log_.zmpRef, com, comVel, log_.zmpValid ? &log_.zmpMeas : nullptr, support_);
+      target = so.modifiedZmp;
+      log_.comVel = so.filteredComVelocity;
+    } else {
+      log_.comVel = comVel;
+    }
+    log_.zmpModified = target;
+    log_.com = com;
+    log_.comRef = comRef;
+  }
+
+  /// Stage 5. Reads the plan's contacts (placements from dref_, wrenches, f_max) and log_.zmpModified;
+  /// writes dc_, dcIndex_ and dcOut_ (the first nDistributed_ entries: the contacts in the plan) and the
+  /// log's distributed wrenches and status.
+  void distribute(const PlanSample& plan) {
+    int n = 0;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      if (!plan.contacts[k].inContact) continue;
+      DistributionContact& dc = dc_[n];
+      dc.placement = dref_.oMf[m_.contacts[k].frame];
+      dc.reference = plan.contacts[k].wrench;
+      dc.sizeX = m_.contacts[k].size_x;
+      dc.sizeY = m_.contacts[k].size_y;
+      dc.friction = c_.friction;
+      dc.weight = c_.distributionWeight;
+      dc.fzMax = plan.contacts[k].fzMax;
+      dc.fzMin = std::min(c_.fzMin, dc.fzMax);
+      dcIndex_[n++] = static_cast<int>(k);
+    }
+    nDistributed_ = n;
+    log_.distribution = dist_.solve(dc_.data(), n, log_.zmpModified, dcOut_.data());
+    log_.distributionIterations = dist_.iterations();
+    for (auto& w : log_.distributed) w.setZero();
+    for (int i = 0; i < n; ++i) log_.distributed[dcIndex_[i]] = dcOut_[i];
+  }
+
+  /// Stage 6. Reads the plan (q, v, a, tau) and the distributed wrenches; writes cmd_: tau = ID(q_ref,
+  /// v_ref, a_ref) - J^T w_com (eq. 6) plus the planned torques, with q_ref, v_ref and the gains.
+  void computeTorques(const PlanSample& plan) {
+    const int n = nDistributed_;
+    for (int i = 0; i < n; ++i) {
+      fext_[i].frame = m_.contacts[dcIndex_[i]].frame;
+      fext_[i].wrench = Force(dcOut_[i].head<3>(), dcOut_[i].tail<3>());
+      fext_[i].reference = ReferenceFrame::Local;
+    }
+    const VecX& tau = rnea(m_, dref_, plan.q, plan.v, plan.a, fext_.data(), static_cast<std::size_t>(n));
+    for (std::size_t j = 0; j < m_.actuated.size(); ++j) {
+      const Index b = m_.actuated[j];
+      JointCommand& c = cmd_[j];
+      c.qRef = plan.q[m_.idxQ[b]];
+      c.dqRef = plan.v[m_.idxV[b]];
+      c.tauRef = tau[m_.idxV[b]] + (plan.tau.size() ? plan.tau[static_cast<Eigen::Index>(j)] : 0.0);
+      c.kp = c_.kp.empty() ? 0.0 : c_.kp[j];
+      c.kd = c_.kd.empty() ? 0.0 : c_.kd[j];
+    }
   }
 
   const Model& m_;
@@ -385,7 +425,6 @@ class OnlineSystem {
   WrenchDistributor dist_;
   ContactWrenchEstimator est_;
   SupportPolygon<64> support_;
-  std::vector<Index> joints_;
   std::vector<int> unsensed_, dcIndex_;
   std::vector<JointCommand> cmd_;
   std::vector<DistributionContact> dc_;
@@ -395,6 +434,7 @@ class OnlineSystem {
   OnlineSystemLog log_;
   VecX q_, v_, qdd_, tau_, dqPrev_;
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
+  int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
   bool started_ = false, comPrevValid_ = false;
 };
 

@@ -8,6 +8,7 @@
 #include "forward_kinematics.hpp"
 #include "online_system.hpp"
 #include "wrench_distribution.hpp"
+#include "zmp.hpp"
 
 #include <string>
 #include <vector>
@@ -29,8 +30,6 @@ inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<s
   const double weight = -m.totalMass() * m.gravity.z();
   std::vector<DistributionContact> dc;
   std::vector<Index> ids;
-  double h = 0, hs = 0;
-  int nh = 0, ns = 0;
   for (const auto& name : contacts) {
     const Index k = m.contactId(name);
     DistributionContact c;
@@ -41,19 +40,16 @@ inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<s
     c.fzMin = 0.05 * c.reference[2];
     dc.push_back(c);
     ids.push_back(k);
-    if (!m.contacts[k].sensed()) { h += c.placement.p.z(); ++nh; }
-    else { hs += c.placement.p.z(); ++ns; }
+    p.contacts[k].inContact = true;
   }
   WrenchDistributor dist(static_cast<int>(dc.size()));
   std::vector<Vec6> out(dc.size());
-  const Vec3 target(com.x(), com.y(), nh ? h / nh : ns ? hs / ns : 0.0);
+  const double h = zmpPlaneHeight(m, d, [&](std::size_t k) { return p.contacts[k].inContact; });
+  const Vec3 target(com.x(), com.y(), h);
   const DistributionStatus st = dist.solve(dc.data(), static_cast<int>(dc.size()), target, out.data());
   if (st != DistributionStatus::Optimal)
     throw ModelError(std::string("static plan: the contacts cannot hold the posture (") + toString(st) + ")");
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    p.contacts[ids[i]].inContact = true;
-    p.contacts[ids[i]].wrench = out[i];
-  }
+  for (std::size_t i = 0; i < ids.size(); ++i) p.contacts[ids[i]].wrench = out[i];
   return p;
 }
 

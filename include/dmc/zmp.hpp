@@ -6,11 +6,14 @@
 // With F = sum f_k and N = sum (p_k x f_k + n_k) (the total moment about the world origin):
 //   p_x = (h F_x - N_y) / F_z,   p_y = (N_x + h F_y) / F_z.
 // It exists only while the contacts push (F_z > 0); callers pass a threshold below which they get no ZMP.
+// The plane's height h follows the paper's rule, zmpPlaneHeight.
 #pragma once
 
+#include "data.hpp"
 #include "spatial.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace dmc {
 
@@ -46,14 +49,30 @@ struct ZmpAccumulator {
   }
 };
 
-/// The paper's rule for the ZMP height (section III-A), generalized: the mean height of the reference
-/// contacts that touch now (both thighs: their midpoint; one: that one), else `fallback`.
-inline double zmpHeight(const double* heights, const bool* touching, int n, double fallback) {
+/// The height of the ZMP plane, the paper's rule (section III-A): the mean height of the touching unsensed
+/// contacts (both thighs: their midpoint; one: that one), else of the touching sensed ones, else the ground
+/// (0). A non-empty `contacts` (model.contacts indices) overrides the rule: the mean height of those of them
+/// that touch (the rule still decides when none does). `touching(k)` (k: a model.contacts index, as
+/// std::size_t) says whether contact k touches; the heights are the z of the contact frames in `d.oMf`
+/// (updateFramePlacements of the configuration whose contacts count). Sums in model.contacts order (the
+/// override: in its own order). No allocation.
+template <class Touching>
+double zmpPlaneHeight(const Model& m, const Data& d, Touching&& touching, const std::vector<int>& contacts = {}) {
+  double unsensed = 0.0, sensed = 0.0;
+  int nUnsensed = 0, nSensed = 0;
+  for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+    if (!touching(k)) continue;
+    const double z = d.oMf[m.contacts[k].frame].p.z();
+    if (m.contacts[k].sensed()) { sensed += z; ++nSensed; }
+    else { unsensed += z; ++nUnsensed; }
+  }
+  double h = nUnsensed ? unsensed / nUnsensed : nSensed ? sensed / nSensed : 0.0;
   double sum = 0.0;
-  int k = 0;
-  for (int i = 0; i < n; ++i)
-    if (touching[i]) { sum += heights[i]; ++k; }
-  return k > 0 ? sum / k : fallback;
+  int n = 0;
+  for (int k : contacts)
+    if (touching(static_cast<std::size_t>(k))) { sum += d.oMf[m.contacts[k].frame].p.z(); ++n; }
+  if (n) h = sum / n;
+  return h;
 }
 
 }  // namespace dmc
