@@ -406,47 +406,70 @@ class QpSolver {
     }
   }
 
-  // The method proper; inputs validated and H factorized (nH_ == n).
+  // The method proper; inputs validated and H factorized (nH_ == n). Its phases: the unconstrained minimum,
+  // the equalities, the inequality scales, the dual active-set loop over the inequalities, the results.
   QpStatus run(const ConstVecRef& g, const ConstMatRef& Aeq, const ConstVecRef& beq, const ConstMatRef& Cin,
                const ConstVecRef& din, VecRef xOut) {
     const int n = nH_;
     const int neq = static_cast<int>(Aeq.rows()), nin = static_cast<int>(Cin.rows());
     const int maxIt = settings_.maxIterations > 0 ? settings_.maxIterations : 10 * (n + neq + nin) + 10;
-    const double tol = settings_.tolerance, depTol2 = settings_.dependencyTolerance * settings_.dependencyTolerance;
+    startUnconstrained(n, g);
+    int it = 0;
+    QpStatus st = addEqualities(n, Aeq, beq, maxIt, it);
+    if (st == QpStatus::Optimal) {
+      if (q_ > 0) refreshIterate(n, g);  // the minimum on the equalities and its μ
+      computeRowScales(n, Cin);
+      st = addInequalities(n, g, Cin, din, neq, maxIt, it);
+    }
+    iterations_ = it;
+    if (st != QpStatus::Optimal) return st;
+    // Optimal: publish (unless finite data overflowed on the way, e.g. |g| ~ 1e300: then x stays untouched).
+    if (!finite(x_.head(n))) return QpStatus::InvalidInput;
+    xOut = x_.head(n);
+    publishActiveSet(neq, nin);
+    publishViolationAndObjective(n, g, Aeq, beq, nin);
+    return QpStatus::Optimal;
+  }
 
-    // Unconstrained minimum x = -J0 J0ᵀ g = -H⁻¹ g with J0 = L⁻ᵀ; J = J0, nothing active.
+  double tolerance() const { return settings_.tolerance; }
+  double dependencyTolerance2() const { return settings_.dependencyTolerance * settings_.dependencyTolerance; }
+
+  // Unconstrained minimum x = -J0 J0ᵀ g = -H⁻¹ g with J0 = L⁻ᵀ; J = J0, nothing active.
+  void startUnconstrained(int n, const ConstVecRef& g) {
     J_.topLeftCorner(n, n) = Linv_.topLeftCorner(n, n).transpose();
     w_.head(n).noalias() = Linv_.topLeftCorner(n, n) * g;
     x_.head(n).noalias() = -Linv_.topLeftCorner(n, n).transpose() * w_.head(n);
     q_ = qEq_ = 0;
-    int it = 0;
+  }
 
-    // Equalities, in order, each with a full (signed) step; the iterate is only needed once they are all in.
+  // Equalities, in order, each with a full (signed) step; the iterate is only needed once they are all in.
+  // Optimal when all are in (or skipped as consistent and redundant), else Infeasible or IterationLimit.
+  QpStatus addEqualities(int n, const ConstMatRef& Aeq, const ConstVecRef& beq, int maxIt, int& it) {
+    const int neq = static_cast<int>(Aeq.rows());
     for (int i = 0; i < neq; ++i) {
       np_.head(n) = Aeq.row(i).transpose();
       double d2sq = 0.0;
       const double dsq = computeD(n, d2sq);
-      if (d2sq <= depTol2 * dsq) {
+      if (d2sq <= dependencyTolerance2() * dsq) {
         // Dependent on the equalities already in (or a zero row): a_i = -N_A r, so at any point satisfying
         // those, a_iᵀ x - b_i = -(b_i + b_Aᵀ r). Consistent within round-off of that combination: skip.
         computeR();
         double v = beq[i];
         for (int j = 0; j < q_; ++j) v += r_[j] * bAct_[j];
-        if (std::abs(v) <= tol * std::max(1.0, combinationScale(beq[i]))) continue;
-        iterations_ = it;
+        if (std::abs(v) <= tolerance() * std::max(1.0, combinationScale(beq[i]))) continue;
         return QpStatus::Infeasible;
       }
-      if (it >= maxIt) {
-        iterations_ = it;
-        return QpStatus::IterationLimit;
-      }
+      if (it >= maxIt) return QpStatus::IterationLimit;
       addConstraint(n, i, beq[i]);
       ++qEq_;
       ++it;
     }
-    if (q_ > 0) refreshIterate(n, g);  // the minimum on the equalities and its μ
+    return QpStatus::Optimal;
+  }
 
-    // Inequality scales.
+  // Inequality scales ‖Cinᵢ‖₁ and 1/‖Cinᵢ‖₂; every inequality inactive.
+  void computeRowScales(int n, const ConstMatRef& Cin) {
+    const int nin = static_cast<int>(Cin.rows());
     rowL1_.head(nin).setZero();
     rowInvL2_.head(nin).setZero();  // holds ‖Cinᵢ‖² until inverted below
     for (int j = 0; j < (nin > 0 ? n : 0); ++j) {
@@ -460,102 +483,125 @@ class QpSolver {
       rowInvL2_[i] = rowInvL2_[i] > 0.0 ? 1.0 / std::sqrt(rowInvL2_[i]) : 1.0;
       inActive_[i] = 0;
     }
+  }
 
+  // The dual loop: while an inactive inequality is violated, add the most violated one. Optimal when none
+  // is (slack_ then holds Cin x - din at the final x), else Infeasible or IterationLimit.
+  QpStatus addInequalities(int n, const ConstVecRef& g, const ConstMatRef& Cin, const ConstVecRef& din, int neq,
+                           int maxIt, int& it) {
     int skipped = 0;  // rows marked 2 in inActive_
     for (;;) {
-      // The most violated inactive inequality (by distance |viol| / ‖Cinᵢ‖), the warm-start rows first.
-      if (nin > 0) {
-        slack_.head(nin).noalias() = Cin * x_.head(n);
-        slack_.head(nin) -= din;
-      }
-      const double xInf = x_.head(n).lpNorm<Eigen::Infinity>();
-      int p = -1;
-      double best = 0.0;
-      auto consider = [&](int i) {
-        if (inActive_[i]) return;
-        const double viol = slack_[i];
-        if (!(viol > tol * std::max({1.0, std::abs(din[i]), rowL1_[i] * xInf}))) return;
-        const double score = viol * rowInvL2_[i];
-        if (p < 0 || score > best) {
-          p = i;
-          best = score;
-        }
-      };
-      if (warmStart_)
-        for (int k = 0; k < prevCount_; ++k)
-          if (prevActive_[k] < nin) consider(prevActive_[k]);
-      if (p < 0)
-        for (int i = 0; i < nin; ++i) consider(i);
-      if (p < 0) break;  // primal feasible: optimal
-
-      np_.head(n) = Cin.row(p).transpose();
-      // Multiplier of p while it is being added (recomputed with the others once p is in).
-      double up = 0.0;
-      // A partial step of length t that stops where active row k's multiplier reaches zero: drop k.
-      auto partialStepAndDrop = [&](double t, int k) {
-        step(n, t);
-        up += t;
-        inActive_[active_[k] - neq] = 0;
-        dropConstraint(n, k);
-        clearSkipped(nin, skipped);
-        ++it;
-      };
-      for (;;) {
-        if (it >= maxIt) {
-          iterations_ = it;
-          return QpStatus::IterationLimit;
-        }
-        const double viol = np_.head(n).dot(x_.head(n)) - din[p];
-        double d2sq = 0.0;
-        const double dsq = computeD(n, d2sq);
-        const bool dependent = d2sq <= depTol2 * dsq;
-        computeR();
-        // Partial (dual) step: the first active inequality whose multiplier reaches zero.
-        double t1 = kInf;
-        int k = -1;
-        for (int j = qEq_; j < q_; ++j)
-          if (r_[j] < 0.0) {
-            const double ratio = u_[j] / -r_[j];
-            if (ratio < t1) {
-              t1 = ratio;
-              k = j;
-            }
-          }
-        if (dependent) {
-          if (k < 0) {
-            // No primal direction and no dual bound: np = -N_A r with r ≥ 0 on the inequalities, a Farkas
-            // certificate whose value is the violation. Within round-off of that combination (degenerate
-            // vertex, ill-conditioned H) p is redundant with the active set: skip it until the next drop
-            // (only before any step towards p: afterwards the multipliers already carry p's term).
-            if (up == 0.0 && viol <= tol * std::max(1.0, combinationScale(din[p]))) {
-              inActive_[p] = 2;
-              ++skipped;
-              break;
-            }
-            iterations_ = it;  // otherwise the constraints are infeasible
-            return QpStatus::Infeasible;
-          }
-          z_.head(n).setZero();
-          partialStepAndDrop(t1, k);
-          continue;
-        }
-        const double t2 = std::max(viol, 0.0) / d2sq;  // full step: p becomes active
-        if (t2 <= t1) {
-          addConstraint(n, neq + p, din[p]);
-          inActive_[p] = 1;
-          refreshIterate(n, g);
-          ++it;
-          break;
-        }
-        computeZ(n);
-        partialStepAndDrop(t1, k);
-      }
+      const int p = mostViolated(n, Cin, din);
+      if (p < 0) return QpStatus::Optimal;  // primal feasible: optimal
+      const QpStatus st = addInequality(n, g, Cin, din, neq, p, maxIt, it, skipped);
+      if (st != QpStatus::Optimal) return st;
     }
+  }
 
-    // Optimal: publish (unless finite data overflowed on the way, e.g. |g| ~ 1e300: then x stays untouched).
-    iterations_ = it;
-    if (!finite(x_.head(n))) return QpStatus::InvalidInput;
-    xOut = x_.head(n);
+  // The most violated inactive inequality (by distance |viol| / ‖Cinᵢ‖), the warm-start rows first; -1 for
+  // none. Sets slack_ = Cin x - din.
+  int mostViolated(int n, const ConstMatRef& Cin, const ConstVecRef& din) {
+    const int nin = static_cast<int>(Cin.rows());
+    if (nin > 0) {
+      slack_.head(nin).noalias() = Cin * x_.head(n);
+      slack_.head(nin) -= din;
+    }
+    const double xInf = x_.head(n).lpNorm<Eigen::Infinity>(), tol = tolerance();
+    int p = -1;
+    double best = 0.0;
+    auto consider = [&](int i) {
+      if (inActive_[i]) return;
+      const double viol = slack_[i];
+      if (!(viol > tol * std::max({1.0, std::abs(din[i]), rowL1_[i] * xInf}))) return;
+      const double score = viol * rowInvL2_[i];
+      if (p < 0 || score > best) {
+        p = i;
+        best = score;
+      }
+    };
+    if (warmStart_)
+      for (int k = 0; k < prevCount_; ++k)
+        if (prevActive_[k] < nin) consider(prevActive_[k]);
+    if (p < 0)
+      for (int i = 0; i < nin; ++i) consider(i);
+    return p;
+  }
+
+  // The first active inequality whose multiplier reaches zero along r (the partial, dual step): its position
+  // k (-1 for none) and step t1 (+inf for none).
+  int firstBlocking(double& t1) const {
+    t1 = kInf;
+    int k = -1;
+    for (int j = qEq_; j < q_; ++j)
+      if (r_[j] < 0.0) {
+        const double ratio = u_[j] / -r_[j];
+        if (ratio < t1) {
+          t1 = ratio;
+          k = j;
+        }
+      }
+    return k;
+  }
+
+  // Moves primal and dual variables until violated row p is satisfied, dropping the active inequalities
+  // whose multipliers reach zero on the way. Optimal when p is active (or skipped as redundant within
+  // round-off), else Infeasible or IterationLimit. The steps cannot be split further: each partial step
+  // and drop changes the factors the next direction is computed from, so the loop is one piece.
+  QpStatus addInequality(int n, const ConstVecRef& g, const ConstMatRef& Cin, const ConstVecRef& din, int neq, int p,
+                         int maxIt, int& it, int& skipped) {
+    const int nin = static_cast<int>(Cin.rows());
+    np_.head(n) = Cin.row(p).transpose();
+    double up = 0.0;  // multiplier of p while it is being added (recomputed with the others once p is in)
+    // A partial step of length t that stops where active row k's multiplier reaches zero: drop k.
+    auto partialStepAndDrop = [&](double t, int k) {
+      step(n, t);
+      up += t;
+      inActive_[active_[k] - neq] = 0;
+      dropConstraint(n, k);
+      clearSkipped(nin, skipped);
+      ++it;
+    };
+    for (;;) {
+      if (it >= maxIt) return QpStatus::IterationLimit;
+      const double viol = np_.head(n).dot(x_.head(n)) - din[p];
+      double d2sq = 0.0;
+      const double dsq = computeD(n, d2sq);
+      const bool dependent = d2sq <= dependencyTolerance2() * dsq;
+      computeR();
+      double t1;
+      const int k = firstBlocking(t1);
+      if (dependent) {
+        if (k < 0) {
+          // No primal direction and no dual bound: np = -N_A r with r ≥ 0 on the inequalities, a Farkas
+          // certificate whose value is the violation. Within round-off of that combination (degenerate
+          // vertex, ill-conditioned H) p is redundant with the active set: skip it until the next drop
+          // (only before any step towards p: afterwards the multipliers already carry p's term).
+          if (up == 0.0 && viol <= tolerance() * std::max(1.0, combinationScale(din[p]))) {
+            inActive_[p] = 2;
+            ++skipped;
+            return QpStatus::Optimal;
+          }
+          return QpStatus::Infeasible;  // otherwise the constraints are infeasible
+        }
+        z_.head(n).setZero();
+        partialStepAndDrop(t1, k);
+        continue;
+      }
+      const double t2 = std::max(viol, 0.0) / d2sq;  // full step: p becomes active
+      if (t2 <= t1) {
+        addConstraint(n, neq + p, din[p]);
+        inActive_[p] = 1;
+        refreshIterate(n, g);
+        ++it;
+        return QpStatus::Optimal;
+      }
+      computeZ(n);
+      partialStepAndDrop(t1, k);
+    }
+  }
+
+  // μ, λ and the sorted active set of an Optimal solve; remembered for the next warm start.
+  void publishActiveSet(int neq, int nin) {
     mu_.head(neq).setZero();
     lambda_.head(nin).setZero();
     activeOutCount_ = 0;
@@ -573,7 +619,11 @@ class QpSolver {
     prevActive_.head(prevCount_) = activeOut_.head(prevCount_);
     neqOut_ = neq;
     ninOut_ = nin;
+  }
 
+  void publishViolationAndObjective(int n, const ConstVecRef& g, const ConstMatRef& Aeq, const ConstVecRef& beq,
+                                    int nin) {
+    const int neq = static_cast<int>(Aeq.rows());
     double viol = 0.0;
     if (neq > 0) {
       eqRes_.head(neq).noalias() = Aeq * x_.head(n);
@@ -590,7 +640,6 @@ class QpSolver {
       quad += t * t;
     }
     objective_ = 0.5 * quad + g.dot(x_.head(n));
-    return QpStatus::Optimal;
   }
 
   int nCap_, eqCap_, inCap_;
