@@ -62,8 +62,8 @@ SE3 toSE3(const ::urdf::Pose& p) {
   return {Q.normalized().toRotationMatrix(), Vec3(p.position.x, p.position.y, p.position.z)};
 }
 
-Model buildFromUrdf(const std::string& xml, const std::string& source, const LoadOptions& options,
-                    const std::string& rootLink = "") {
+/// urdfdom's model of the text, its console messages carried in the error when it fails.
+::urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos) throw ModelError(source + ": the file is empty");
   ::urdf::ModelInterfaceSharedPtr u;
   std::string messages;
@@ -81,73 +81,82 @@ Model buildFromUrdf(const std::string& xml, const std::string& source, const Loa
     messages = h.text();
   }
   if (!u) throw ModelError(source + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
+  return u;
+}
 
+LinkSpec linkSpecOf(const ::urdf::Link& l) {
+  LinkSpec s;
+  s.name = l.name;
+  if (l.inertial) {
+    const auto& in = *l.inertial;
+    Mat3 I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const SE3 X = toSE3(in.origin);  // inertial frame in the link frame
+    s.inertia = Inertia(in.mass, X.p, X.R * I * X.R.transpose());
+  }
+  return s;
+}
+
+JointSpecType jointTypeOf(const ::urdf::Joint& j, const std::string& source) {
+  switch (j.type) {
+    case ::urdf::Joint::FIXED: return JointSpecType::Fixed;
+    case ::urdf::Joint::REVOLUTE: return JointSpecType::Revolute;
+    case ::urdf::Joint::CONTINUOUS: return JointSpecType::Continuous;
+    case ::urdf::Joint::PRISMATIC: return JointSpecType::Prismatic;
+    case ::urdf::Joint::FLOATING:
+      throw ModelError(source + ": joint '" + j.name + "': unsupported joint type 'floating' (only the root may float)");
+    case ::urdf::Joint::PLANAR:
+      throw ModelError(source + ": joint '" + j.name + "': unsupported joint type 'planar'");
+    default:
+      throw ModelError(source + ": joint '" + j.name + "': unknown joint type");
+  }
+}
+
+JointSpec jointSpecOf(const ::urdf::Joint& j, const std::string& source) {
+  JointSpec s;
+  s.name = j.name;
+  s.parent = j.parent_link_name;
+  s.child = j.child_link_name;
+  s.origin = toSE3(j.parent_to_joint_origin_transform);
+  s.axis = Vec3(j.axis.x, j.axis.y, j.axis.z);
+  s.type = jointTypeOf(j, source);
+  if (j.limits) {
+    if (s.type != JointSpecType::Continuous) {
+      s.lower = j.limits->lower;
+      s.upper = j.limits->upper;
+    }
+    if (j.limits->velocity > 0.0) s.velocity = j.limits->velocity;
+    if (j.limits->effort > 0.0) s.effort = j.limits->effort;
+    if (std::isnan(j.limits->velocity) || std::isnan(j.limits->effort)) s.velocity = std::nan("");
+  }
+  return s;
+}
+
+/// Calls add(element) for each element urdfdom parsed, in the file's declaration order first (urdfdom keeps
+/// them in maps; the file's order gives a stable, readable body numbering), then any it did not find there.
+template <class Get, class All, class Add>
+void inDeclarationOrder(const std::string& xml, const std::string& tag, Get get, const All& all, Add add) {
+  std::set<std::string> added;
+  for (const auto& n : declarationOrder(xml, tag)) {
+    auto e = get(n);
+    if (e && added.insert(n).second) add(*e);
+  }
+  for (const auto& e : all)
+    if (added.insert(e->name).second) add(*e);
+}
+
+Model buildFromUrdf(const std::string& xml, const std::string& source, const LoadOptions& options,
+                    const std::string& rootLink = "") {
+  const ::urdf::ModelInterfaceSharedPtr u = parseUrdf(xml, source);
   ModelBuilder b(source, u->getName());
   std::vector<::urdf::LinkSharedPtr> links;
   u->getLinks(links);
-  // urdfdom keeps links and joints in maps; use the file's order for a stable, readable body numbering.
-  const std::vector<std::string> order = declarationOrder(xml, "link");
-  std::set<std::string> added;
-  auto addLink = [&](const ::urdf::LinkConstSharedPtr& l) {
-    LinkSpec s;
-    s.name = l->name;
-    if (l->inertial) {
-      const auto& in = *l->inertial;
-      Mat3 I;
-      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      const SE3 X = toSE3(in.origin);  // inertial frame in the link frame
-      s.inertia = Inertia(in.mass, X.p, X.R * I * X.R.transpose());
-    }
-    b.addLink(std::move(s));
-    added.insert(l->name);
-  };
-  for (const auto& n : order) {
-    auto l = u->getLink(n);
-    if (l && !added.count(n)) addLink(l);
-  }
-  for (const auto& l : links)
-    if (!added.count(l->name)) addLink(l);
-
-  const std::vector<std::string> jorder = declarationOrder(xml, "joint");
-  std::set<std::string> jadded;
-  auto addJoint = [&](const ::urdf::JointConstSharedPtr& j) {
-    JointSpec s;
-    s.name = j->name;
-    s.parent = j->parent_link_name;
-    s.child = j->child_link_name;
-    s.origin = toSE3(j->parent_to_joint_origin_transform);
-    s.axis = Vec3(j->axis.x, j->axis.y, j->axis.z);
-    switch (j->type) {
-      case ::urdf::Joint::FIXED: s.type = JointSpecType::Fixed; break;
-      case ::urdf::Joint::REVOLUTE: s.type = JointSpecType::Revolute; break;
-      case ::urdf::Joint::CONTINUOUS: s.type = JointSpecType::Continuous; break;
-      case ::urdf::Joint::PRISMATIC: s.type = JointSpecType::Prismatic; break;
-      case ::urdf::Joint::FLOATING:
-        throw ModelError(source + ": joint '" + j->name + "': unsupported joint type 'floating' (only the root may float)");
-      case ::urdf::Joint::PLANAR:
-        throw ModelError(source + ": joint '" + j->name + "': unsupported joint type 'planar'");
-      default:
-        throw ModelError(source + ": joint '" + j->name + "': unknown joint type");
-    }
-    if (j->limits) {
-      if (s.type != JointSpecType::Continuous) {
-        s.lower = j->limits->lower;
-        s.upper = j->limits->upper;
-      }
-      if (j->limits->velocity > 0.0) s.velocity = j->limits->velocity;
-      if (j->limits->effort > 0.0) s.effort = j->limits->effort;
-      if (std::isnan(j->limits->velocity) || std::isnan(j->limits->effort)) s.velocity = std::nan("");
-    }
-    b.addJoint(std::move(s));
-    jadded.insert(j->name);
-  };
-  for (const auto& n : jorder) {
-    auto j = u->getJoint(n);
-    if (j && !jadded.count(n)) addJoint(j);
-  }
-  for (const auto& [n, j] : u->joints_)
-    if (!jadded.count(n)) addJoint(j);
-
+  inDeclarationOrder(xml, "link", [&](const std::string& n) { return u->getLink(n); }, links,
+                     [&](const ::urdf::Link& l) { b.addLink(linkSpecOf(l)); });
+  std::vector<::urdf::JointSharedPtr> joints;
+  for (const auto& nj : u->joints_) joints.push_back(nj.second);
+  inDeclarationOrder(xml, "joint", [&](const std::string& n) { return u->getJoint(n); }, joints,
+                     [&](const ::urdf::Joint& j) { b.addJoint(jointSpecOf(j, source)); });
   return b.build(options.root, rootLink);
 }
 
@@ -167,7 +176,7 @@ const Frame& linkFrame(const Model& m, const Yaml& y, const std::string& link) {
 }
 
 void addFrame(Model& m, const Yaml& y, const std::string& name, FrameType type, const SE3& inLink, const Frame& lf) {
-  if (m.hasFrame(name)) y.fail("frame name '" + name + "' is already used");
+  if (m.has(Model::NameKind::Frame, name)) y.fail("frame name '" + name + "' is already used");
   m.frames.push_back({name, lf.body, lf.placement * inLink, type});
 }
 
@@ -183,35 +192,31 @@ bool isSideFile(const std::string& path) {
   return ext == ".yaml" || ext == ".yml";
 }
 
-Model loadSideFile(const std::string& path, const LoadOptions& options) {
-  const Yaml top(parseYaml(path), path, "");
-  top.allowOnly({"format", "urdf", "root_link", "motors", "joints", "force_sensors", "imus", "contacts",
-                 "contact_geometry"});
-  if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
-  const std::string urdfPath = urdfPathOf(top, path);
-  if (!fs::is_regular_file(urdfPath)) top.child("urdf").fail(urdfPath + ": file does not exist");
-  const std::string rootLink = top.has("root_link") ? top.child("root_link").str() : "";
-  Model m = buildFromUrdf(config::readTextFile(urdfPath), urdfPath, options, rootLink);
-
+std::map<std::string, MotorData> readMotorTypes(const Yaml& top) {
   std::map<std::string, MotorData> motorTypes;
-  if (top.has("motors"))
-    top.child("motors").forEachMapItem([&](const std::string& n, const Yaml& y) {
-      y.allowOnly({"torque_constant", "rotor_inertia", "resistance", "inductance", "bus_voltage"});
-      MotorData md;
-      md.present = true;
-      md.type = n;
-      md.torque_constant = y.child("torque_constant").positive();
-      md.rotor_inertia = y.child("rotor_inertia").positive();
-      md.resistance = y.child("resistance").positive();
-      md.inductance = y.child("inductance").positive();
-      md.bus_voltage = y.child("bus_voltage").positive();
-      motorTypes[n] = md;
-    });
+  if (!top.has("motors")) return motorTypes;
+  top.child("motors").forEachMapItem([&](const std::string& n, const Yaml& y) {
+    y.allowOnly({"torque_constant", "rotor_inertia", "resistance", "inductance", "bus_voltage"});
+    MotorData md;
+    md.present = true;
+    md.type = n;
+    md.torque_constant = y.child("torque_constant").positive();
+    md.rotor_inertia = y.child("rotor_inertia").positive();
+    md.resistance = y.child("resistance").positive();
+    md.inductance = y.child("inductance").positive();
+    md.bus_voltage = y.child("bus_voltage").positive();
+    motorTypes[n] = md;
+  });
+  return motorTypes;
+}
+
+/// joints: one entry per moving joint of the URDF, its motor type and gear ratio.
+void readJointMotors(Model& m, const Yaml& top, const std::map<std::string, MotorData>& motorTypes) {
   const Yaml joints = top.child("joints");
   joints.forEachMapItem([&](const std::string& n, const Yaml& y) {
     y.allowOnly({"motor", "gear_ratio"});
     Index b = kInvalidIndex;
-    for (Index i = 1; i < m.nbodies; ++i)
+    for (Index i = 1; i < m.nbodies; ++i)  // the moving joints (body 0's "root_joint" is not one)
       if (m.jointNames[i] == n) b = i;
     if (b == kInvalidIndex) y.fail("no moving joint of that name in the URDF");
     const std::string type = y.child("motor").str();
@@ -223,55 +228,75 @@ Model loadSideFile(const std::string& path, const LoadOptions& options) {
   });
   for (Index b = 1; b < m.nbodies; ++b)
     if (!m.motors[b].present) joints.fail("joint '" + m.jointNames[b] + "' of the URDF has no entry");
+}
 
-  if (top.has("force_sensors"))
-    top.child("force_sensors").forEachMapItem([&](const std::string& n, const Yaml& y) {
-      y.allowOnly({"link", "xyz", "rpy"});
-      const Frame& lf = linkFrame(m, y.child("link"), y.child("link").str());
-      const Frame copy = lf;
-      addFrame(m, y, n, FrameType::Sensor, placementOf(y), copy);
-      m.forceSensors.push_back({n, static_cast<Index>(m.frames.size() - 1)});
-    });
-  if (top.has("imus"))
-    top.child("imus").forEachMapItem([&](const std::string& n, const Yaml& y) {
-      y.allowOnly({"link", "xyz", "rpy"});
-      const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
-      addFrame(m, y, n, FrameType::Imu, placementOf(y), copy);
-      m.imus.push_back({n, static_cast<Index>(m.frames.size() - 1)});
-    });
-  if (top.has("contacts"))
-    top.child("contacts").forEachMapItem([&](const std::string& n, const Yaml& y) {
-      y.allowOnly({"link", "xyz", "rpy", "size", "sensor"});
-      const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
-      addFrame(m, y, n, FrameType::Contact, placementOf(y), copy);
-      ContactSurface c;
-      c.name = n;
-      c.frame = static_cast<Index>(m.frames.size() - 1);
-      const Yaml size = y.child("size");
-      if (!size.node().IsSequence() || size.node().size() != 2) size.fail("must be a list of 2 numbers [x, y]");
-      c.size_x = Yaml(size.node()[0], "", "").num();
-      c.size_y = Yaml(size.node()[1], "", "").num();
-      if (!(c.size_x > 0.0) || !(c.size_y > 0.0)) size.fail("sides must be > 0");
-      if (y.has("sensor")) {
-        const std::string s = y.child("sensor").str();
-        for (Index i = 0; i < static_cast<Index>(m.forceSensors.size()); ++i)
-          if (m.forceSensors[i].name == s) c.sensor = i;
-        if (c.sensor == kInvalidIndex) y.child("sensor").fail("unknown force sensor '" + s + "'");
-        if (m.frames[m.forceSensors[c.sensor].frame].body != copy.body)
-          y.child("sensor").fail("sensor '" + s + "' is not on the same body as the contact");
-      }
-      m.contacts.push_back(c);
-    });
-  if (top.has("contact_geometry"))
-    top.child("contact_geometry").forEachListItem([&](const Yaml& y) {
-      y.allowOnly({"link", "radius", "xyz"});
-      const Frame& lf = linkFrame(m, y.child("link"), y.child("link").str());
-      ContactSphere s;
-      s.body = lf.body;
-      s.center = lf.placement.act(y.has("xyz") ? y.child("xyz").vec3() : Vec3::Zero());
-      s.radius = y.child("radius").positive();
-      m.contactSpheres.push_back(s);
-    });
+/// force_sensors / imus: named frames on links. Returns each new frame's index through add(name, frame).
+template <class Add>
+void readSensorFrames(Model& m, const Yaml& top, const char* key, FrameType type, Add add) {
+  if (!top.has(key)) return;
+  top.child(key).forEachMapItem([&](const std::string& n, const Yaml& y) {
+    y.allowOnly({"link", "xyz", "rpy"});
+    const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
+    addFrame(m, y, n, type, placementOf(y), copy);
+    add(n, static_cast<Index>(m.frames.size() - 1));
+  });
+}
+
+/// contacts: rectangles on links, optionally measured by a force sensor on the same body.
+void readContacts(Model& m, const Yaml& top) {
+  if (!top.has("contacts")) return;
+  top.child("contacts").forEachMapItem([&](const std::string& n, const Yaml& y) {
+    y.allowOnly({"link", "xyz", "rpy", "size", "sensor"});
+    const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
+    addFrame(m, y, n, FrameType::Contact, placementOf(y), copy);
+    ContactSurface c;
+    c.name = n;
+    c.frame = static_cast<Index>(m.frames.size() - 1);
+    const Yaml size = y.child("size");
+    if (!size.node().IsSequence() || size.node().size() != 2) size.fail("must be a list of 2 numbers [x, y]");
+    c.size_x = Yaml(size.node()[0], "", "").num();
+    c.size_y = Yaml(size.node()[1], "", "").num();
+    if (!(c.size_x > 0.0) || !(c.size_y > 0.0)) size.fail("sides must be > 0");
+    if (y.has("sensor")) {
+      const std::string s = y.child("sensor").str();
+      c.sensor = m.find(Model::NameKind::ForceSensor, s);
+      if (c.sensor == kInvalidIndex) y.child("sensor").fail("unknown force sensor '" + s + "'");
+      if (m.frames[m.forceSensors[c.sensor].frame].body != copy.body)
+        y.child("sensor").fail("sensor '" + s + "' is not on the same body as the contact");
+    }
+    m.contacts.push_back(c);
+  });
+}
+
+/// contact_geometry: the simulator's spheres.
+void readContactGeometry(Model& m, const Yaml& top) {
+  if (!top.has("contact_geometry")) return;
+  top.child("contact_geometry").forEachListItem([&](const Yaml& y) {
+    y.allowOnly({"link", "radius", "xyz"});
+    const Frame& lf = linkFrame(m, y.child("link"), y.child("link").str());
+    ContactSphere s;
+    s.body = lf.body;
+    s.center = lf.placement.act(y.has("xyz") ? y.child("xyz").vec3() : Vec3::Zero());
+    s.radius = y.child("radius").positive();
+    m.contactSpheres.push_back(s);
+  });
+}
+
+Model loadSideFile(const std::string& path, const LoadOptions& options) {
+  const Yaml top(parseYaml(path), path, "");
+  top.allowOnly({"format", "urdf", "root_link", "motors", "joints", "force_sensors", "imus", "contacts",
+                 "contact_geometry"});
+  if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
+  const std::string urdfPath = urdfPathOf(top, path);
+  if (!fs::is_regular_file(urdfPath)) top.child("urdf").fail(urdfPath + ": file does not exist");
+  const std::string rootLink = top.has("root_link") ? top.child("root_link").str() : "";
+  Model m = buildFromUrdf(config::readTextFile(urdfPath), urdfPath, options, rootLink);
+  readJointMotors(m, top, readMotorTypes(top));
+  readSensorFrames(m, top, "force_sensors", FrameType::Sensor,
+                   [&](const std::string& n, Index f) { m.forceSensors.push_back({n, f}); });
+  readSensorFrames(m, top, "imus", FrameType::Imu, [&](const std::string& n, Index f) { m.imus.push_back({n, f}); });
+  readContacts(m, top);
+  readContactGeometry(m, top);
   return m;
 }
 
