@@ -313,5 +313,59 @@ TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
   // Wrong sizes are refused.
   Measurement shortMeas = good;
   shortMeas.q.resize(3);
-  EXPECT_THROW(sys.step(plan, shortMeas), ModelError);
+  EXPECT_THROW(sys.step(plan, shortMeas), std::invalid_argument);
+}
+
+namespace {
+/// Runs f, which must throw ConfigError whose message holds every part.
+template <class F>
+void expectConfigError(F f, std::initializer_list<const char*> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no ConfigError; expected " << *parts.begin();
+  } catch (const ConfigError& e) {
+    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+// Every config struct checks itself: the first bad field is named with its rule, unit and value, and the
+// algorithms' constructors refuse a bad config.
+TEST(Configs, CheckNamesTheBadFieldItsUnitAndValue) {
+  const Model& m = test::dmcJaxon();
+  expectConfigError([] { LipmStabilizerConfig c; c.dt = -1; LipmStabilizer s(c); },
+                    {"LipmStabilizerConfig.dt: must be > 0 s, got -1"});
+  expectConfigError([] { LipmStabilizerConfig c; c.supportMargin = -0.5; c.check(); },
+                    {"LipmStabilizerConfig.supportMargin", ">= 0 m", "-0.5"});
+  expectConfigError([] { LipmStabilizerConfig c; c.k2 = NAN; c.check(); }, {"LipmStabilizerConfig.k2", "finite", "nan"});
+  expectConfigError([] { DistributionConfig c; c.relaxedMomentWeight = 0; WrenchDistributor d(2, c); },
+                    {"DistributionConfig.relaxedMomentWeight", "> 0 per (N m)^2", "got 0"});
+  expectConfigError([&] { ContactWrenchEstimatorConfig c; c.momentRegularization = -1e-4;
+                          ContactWrenchEstimator e(m, {}, {}, c); },
+                    {"ContactWrenchEstimatorConfig.momentRegularization", "> 0 per (N m)^2", "-0.0001"});
+  expectConfigError([] { ContactWrenchEstimatorConfig c; c.jointWeight = -1; c.check(); },
+                    {"ContactWrenchEstimatorConfig.jointWeight", ">= 0"});
+  expectConfigError([] { DampingControlConfig c; c.damping.y() = 0; DampingControl d(c); },
+                    {"DampingControlConfig.damping[1]", "> 0 N s/m", "got 0"});
+  expectConfigError([] { DampingControlConfig c; c.dt = 0; c.check(); }, {"DampingControlConfig.dt", "> 0 s"});
+  expectConfigError([&] { OnlineSystemConfig c; c.dt = -0.002; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.dt: must be > 0 s, got -0.002"});
+  expectConfigError([&] { OnlineSystemConfig c; c.friction = -0.1; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.friction", ">= 0", "-0.1"});
+  expectConfigError([&] { OnlineSystemConfig c; c.distributionWeight[4] = 0; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.distributionWeight[4]", "> 0"});
+  expectConfigError([&] { OnlineSystemConfig c; c.accelCutoffHz = NAN; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.accelCutoffHz", "> 0 Hz", "nan"});
+  expectConfigError([&] { OnlineSystemConfig c; c.stabilizer.maxCorrection = -1; OnlineSystem s(m, c); },
+                    {"LipmStabilizerConfig.maxCorrection", ">= 0 m"});
+  expectConfigError([&] { OnlineSystemConfig c; c.kp.assign(5, 1.0); OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.kp", "33", "got 5"});
+  expectConfigError([&] { OnlineSystemConfig c; c.zmpHeightContacts = {99}; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.zmpHeightContacts", "got 99"});
+  // The defaults are valid, and the stabilizer runs at the online system's period (one owner of dt).
+  OnlineSystemConfig c;
+  c.dt = 0.001;
+  c.stabilizer.dt = 0.5;
+  const OnlineSystem s(m, c);
+  EXPECT_EQ(s.config().stabilizer.dt, 0.001);
 }

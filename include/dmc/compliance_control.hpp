@@ -9,6 +9,7 @@
 // restricted to the joints that move it. Runs at the whole-body rate; the joints do the rest at 40 kHz.
 #pragma once
 
+#include "config_check.hpp"
 #include "data.hpp"
 #include "forward_kinematics.hpp"
 #include "jacobian.hpp"
@@ -28,12 +29,23 @@ struct DampingControlConfig {
   double maxDisplacement = 0.1;           ///< m
   double dt = 0.002;                      ///< s
   double ikDamping = 1e-3;                ///< damped least squares lambda^2, m^2
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    using namespace config_check;
+    positiveEach("DampingControlConfig.damping", damping, "N s/m");
+    nonNegativeEach("DampingControlConfig.stiffness", stiffness, "N/m");
+    nonNegative("DampingControlConfig.maxDisplacement", maxDisplacement, "m");
+    positive("DampingControlConfig.dt", dt, "s");
+    nonNegative("DampingControlConfig.ikDamping", ikDamping, "m^2");
+  }
 };
 
 /// The force-error-driven displacement of one end effector.
 class DampingControl {
  public:
-  explicit DampingControl(const DampingControlConfig& c = {}) : c_(c) {}
+  /// Throws ConfigError when c.check() does.
+  explicit DampingControl(const DampingControlConfig& c = {}) : c_(c) { c_.check(); }
   void reset() { dx_.setZero(); }
   /// One period; forces in world axes, N. Returns the displacement (world, m). NaN inputs keep it.
   const Vec3& update(const Vec3& fMeas, const Vec3& fRef) {
@@ -71,6 +83,7 @@ class EndEffectorOffset {
     dq_ = VecX::Zero(static_cast<Eigen::Index>(joints_.size()));
   }
   void apply(VecX& q, const Vec3& dx) {
+    DMC_CHECK_ARGUMENT_SIZE(q.size(), m_.nq, "EndEffectorOffset::apply: q");
     if (!dx.allFinite() || dx.isZero(0.0)) return;
     computeFrameJacobian(m_, d_, q, frame_, ReferenceFrame::WorldAligned, J_);
     for (std::size_t i = 0; i < joints_.size(); ++i)

@@ -21,6 +21,7 @@
 // wrench), so a well-planned load split is kept where the dynamics cannot tell.
 #pragma once
 
+#include "config_check.hpp"
 #include "contact_wrench_cone.hpp"
 #include "data.hpp"
 #include "jacobian.hpp"
@@ -40,12 +41,23 @@ struct EstimatedContact {
 };
 
 struct ContactWrenchEstimatorConfig {
-  double rootForceWeight = 1.0;     ///< W_eq on the free-flyer force rows (per N^2)
-  double rootMomentWeight = 1.0;    ///< on the free-flyer moment rows (per (N m)^2)
-  double jointWeight = 0.05;        ///< on the joint rows: they include gear friction the model lacks
-  double forceRegularization = 1e-6;   ///< W_w on forces (per N^2)
-  double momentRegularization = 1e-4;  ///< W_w on moments (per (N m)^2)
+  double rootForceWeight = 1.0;     ///< W_eq on the free-flyer force rows, per N^2
+  double rootMomentWeight = 1.0;    ///< on the free-flyer moment rows, per (N m)^2
+  double jointWeight = 0.05;        ///< on the joint rows, per (N m)^2 (per N^2 for prismatic): they
+                                    ///< include gear friction the model lacks
+  double forceRegularization = 1e-6;   ///< W_w on forces, per N^2 (> 0: it keeps the QP strictly convex)
+  double momentRegularization = 1e-4;  ///< W_w on moments, per (N m)^2 (> 0)
   bool coriolis = false;
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    using namespace config_check;
+    nonNegative("ContactWrenchEstimatorConfig.rootForceWeight", rootForceWeight, "per N^2");
+    nonNegative("ContactWrenchEstimatorConfig.rootMomentWeight", rootMomentWeight, "per (N m)^2");
+    nonNegative("ContactWrenchEstimatorConfig.jointWeight", jointWeight, "per (N m)^2");
+    positive("ContactWrenchEstimatorConfig.forceRegularization", forceRegularization, "per N^2");
+    positive("ContactWrenchEstimatorConfig.momentRegularization", momentRegularization, "per (N m)^2");
+  }
 };
 
 class ContactWrenchEstimator {
@@ -55,11 +67,12 @@ class ContactWrenchEstimator {
                          const ContactWrenchEstimatorConfig& c = {})
       : m_(m), d_(m), c_(c), contacts_(std::move(contacts)), sensors_(std::move(sensorFrames)),
         qp_(6 * static_cast<int>(contacts_.size()), 0, 12 * static_cast<int>(contacts_.size())) {
+    c_.check();
     const int nc = static_cast<int>(contacts_.size());
     for (const auto& e : contacts_)
-      if (e.frame >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad contact frame");
+      if (e.frame >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad contact frame");
     for (Index f : sensors_)
-      if (f >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad sensor frame");
+      if (f >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad sensor frame");
     offset_ = VecX::Zero(m.nv);
     b_ = VecX::Zero(m.nv);
     weq_ = VecX::Constant(m.nv, c_.jointWeight);
@@ -172,6 +185,10 @@ class ContactWrenchEstimator {
  private:
   /// b_ = M qdd + g (+ C v) + offset - tau - J_sen^T w_sen, through RNEA with the sensor wrenches applied.
   void computeResidualBase(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* ws) {
+    DMC_CHECK_ARGUMENT_SIZE(q.size(), m_.nq, "ContactWrenchEstimator: q");
+    DMC_CHECK_ARGUMENT_SIZE(v.size(), m_.nv, "ContactWrenchEstimator: v");
+    DMC_CHECK_ARGUMENT_SIZE(qdd.size(), m_.nv, "ContactWrenchEstimator: qdd");
+    DMC_CHECK_ARGUMENT_SIZE(tau.size(), m_.nv, "ContactWrenchEstimator: tau");
     for (std::size_t i = 0; i < sensors_.size(); ++i) {
       fext_[i].frame = sensors_[i];
       fext_[i].wrench = Force(ws[i].head<3>(), ws[i].tail<3>());

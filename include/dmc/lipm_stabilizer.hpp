@@ -9,6 +9,7 @@
 // differentiated kinematics. The result is clamped to the support region (see SupportPolygon) with a margin.
 #pragma once
 
+#include "config_check.hpp"
 #include "spatial.hpp"
 #include "support_polygon.hpp"
 
@@ -17,11 +18,25 @@
 namespace dmc {
 
 struct LipmStabilizerConfig {
-  double k1 = -1.48412, k2 = -0.486727, k3 = -0.198033;  ///< CoM position, CoM velocity, ZMP error gains
-  double comVelocityCutoffHz = 4.0;
-  double dt = 0.002;           ///< control period, s
+  double k1 = -1.48412;   ///< CoM position error gain, m of ZMP per m (dimensionless)
+  double k2 = -0.486727;  ///< CoM velocity error gain, m of ZMP per m/s, s
+  double k3 = -0.198033;  ///< ZMP error gain, m per m (dimensionless)
+  double comVelocityCutoffHz = 4.0;  ///< Hz, the measured CoM velocity's low-pass
+  double dt = 0.002;           ///< control period, s (inside OnlineSystem: set from OnlineSystemConfig.dt)
   double supportMargin = 0.01; ///< m kept from the support region's boundary
   double maxCorrection = 0.15; ///< m: the modification is bounded before the support clamp
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    using namespace config_check;
+    finite("LipmStabilizerConfig.k1", k1, "");
+    finite("LipmStabilizerConfig.k2", k2, "s");
+    finite("LipmStabilizerConfig.k3", k3, "");
+    positive("LipmStabilizerConfig.comVelocityCutoffHz", comVelocityCutoffHz, "Hz");
+    positive("LipmStabilizerConfig.dt", dt, "s");
+    nonNegative("LipmStabilizerConfig.supportMargin", supportMargin, "m");
+    nonNegative("LipmStabilizerConfig.maxCorrection", maxCorrection, "m");
+  }
 };
 
 struct LipmStabilizerOutput {
@@ -34,7 +49,11 @@ struct LipmStabilizerOutput {
 
 class LipmStabilizer {
  public:
-  explicit LipmStabilizer(const LipmStabilizerConfig& c = {}) : c_(c) { reset(); }
+  /// Throws ConfigError when c.check() does.
+  explicit LipmStabilizer(const LipmStabilizerConfig& c = {}) : c_(c) {
+    c_.check();
+    reset();
+  }
 
   void reset() {
     initialized_ = false;

@@ -59,26 +59,53 @@ struct JointCommand {
 };
 
 struct OnlineSystemConfig {
-  double dt = 0.002;
-  LipmStabilizerConfig stabilizer;
+  double dt = 0.002;            ///< s, the whole-body period; the one owner (stabilizer.dt is set from it)
+  LipmStabilizerConfig stabilizer;  ///< its dt is ignored: OnlineSystem sets it to dt
   DistributionConfig distribution;
   ContactWrenchEstimatorConfig estimator;
   bool stabilize = true;        ///< false: the planned ZMP goes to the distributor unmodified
   bool usePlanAsPrior = true;   ///< estimator regularization towards the planned wrench (see estimator)
-  double friction = 0.5;        ///< the distribution's friction pyramid
-  double estimationFriction = 0.8;  ///< the estimator's (what the environment can at most do)
+  double friction = 0.5;        ///< the distribution's friction pyramid, dimensionless
+  double estimationFriction = 0.8;  ///< the estimator's (what the environment can at most do), dimensionless
   double estimationFzMax = 5000.0;  ///< N
   /// W_k of the distribution, per component [f; n] (per N^2, per (N m)^2).
   Vec6 distributionWeight = (Vec6() << 1, 1, 1, 100, 100, 100).finished();
   double fzMin = 5.0;           ///< N, a contact in the plan keeps at least this much
-  double accelCutoffHz = 15.0;  ///< low-pass of the differentiated joint and root rates
+  double accelCutoffHz = 15.0;  ///< Hz, low-pass of the differentiated joint and root rates
   double attitudeGain = 1.0;    ///< 1/s
   double minZmpForce = 20.0;    ///< N: below it there is no measured ZMP
   /// The ZMP plane's height: the mean height of these contacts (model.contacts indices) while the plan has
   /// them in contact. Empty: the paper's rule, the planned unsensed contacts (both thighs: their midpoint;
-  /// one: that one), else the sensed ones.
+  /// one: that one), else the sensed ones (zmpPlaneHeight).
   std::vector<int> zmpHeightContacts;
   std::vector<double> kp, kd;   ///< per actuated joint (A/rad, A/(rad/s)); empty: zero
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value (the nested configs' too,
+  /// except stabilizer.dt, which OnlineSystem replaces by dt). The fields that depend on the model (kp, kd,
+  /// zmpHeightContacts) are checked by OnlineSystem's constructor.
+  void check() const {
+    using namespace config_check;
+    positive("OnlineSystemConfig.dt", dt, "s");
+    LipmStabilizerConfig s = stabilizer;
+    s.dt = dt;
+    s.check();
+    distribution.check();
+    estimator.check();
+    nonNegative("OnlineSystemConfig.friction", friction, "");
+    nonNegative("OnlineSystemConfig.estimationFriction", estimationFriction, "");
+    nonNegative("OnlineSystemConfig.estimationFzMax", estimationFzMax, "N");
+    positiveEach("OnlineSystemConfig.distributionWeight", distributionWeight, "per N^2 / per (N m)^2");
+    nonNegative("OnlineSystemConfig.fzMin", fzMin, "N");
+    positive("OnlineSystemConfig.accelCutoffHz", accelCutoffHz, "Hz");
+    nonNegative("OnlineSystemConfig.attitudeGain", attitudeGain, "1/s");
+    positive("OnlineSystemConfig.minZmpForce", minZmpForce, "N");
+  }
+  /// This config with stabilizer.dt = dt (the stabilizer runs at the whole-body period).
+  OnlineSystemConfig withOneDt() const {
+    OnlineSystemConfig c = *this;
+    c.stabilizer.dt = dt;
+    return c;
+  }
 };
 
 /// Everything an engineer wants to plot, updated by every step().
@@ -104,19 +131,13 @@ struct OnlineSystemLog {
 
 class OnlineSystem {
  public:
+  /// Throws ConfigError for a bad config (c.check(), and kp, kd, zmpHeightContacts against the model) and
+  /// DescriptionError for a robot without an IMU.
   OnlineSystem(const Model& m, const OnlineSystemConfig& c)
-      : m_(m), c_(c), d_(m), dref_(m), stab_(c.stabilizer), att_(c.attitudeGain),
+      : m_(m), c_(checked(m, c).withOneDt()), d_(m), dref_(m), stab_(c_.stabilizer), att_(c.attitudeGain),
         dist_(static_cast<int>(m.contacts.size()), c.distribution),
         est_(m, estimatedContacts(m, c), sensorFrames(m), c.estimator) {
     const int na = m.numActuated();
-    if (!c_.kp.empty() && static_cast<int>(c_.kp.size()) != na) throw ModelError("OnlineSystemConfig.kp: one per actuated joint");
-    if (!c_.kd.empty() && static_cast<int>(c_.kd.size()) != na) throw ModelError("OnlineSystemConfig.kd: one per actuated joint");
-    if (m.imus.empty()) throw ModelError("OnlineSystem: the robot has no IMU");
-    for (int k : c_.zmpHeightContacts)
-      if (k < 0 || k >= static_cast<int>(m.contacts.size())) throw ModelError("OnlineSystemConfig.zmpHeightContacts: no such contact");
-    if (!(c_.friction >= 0) || !(c_.fzMin >= 0) || !(c_.dt > 0) || !(c_.estimationFriction >= 0) ||
-        !(c_.distributionWeight.minCoeff() > 0))
-      throw ModelError("OnlineSystemConfig: friction and fzMin must be >= 0, weights > 0, dt > 0");
     const std::size_t nc = m.contacts.size();
     for (std::size_t k = 0; k < nc; ++k)
       if (!m.contacts[k].sensed()) unsensed_.push_back(static_cast<int>(k));
@@ -153,8 +174,9 @@ class OnlineSystem {
 
   /// One whole-body period. Returns the joint commands (actuated order).
   /// The plan's q, v, a, contacts (and tau if not empty) must have the model's sizes; the measurement's
-  /// vectors the actuated count and model.forceSensors.size() (checked: a wrong size throws ModelError, a
-  /// NaN measurement keeps the filters' last values where it would poison them; the log counts them).
+  /// vectors the actuated count and model.forceSensors.size() (checked: a wrong size throws
+  /// std::invalid_argument unless DMC_NO_ARGUMENT_CHECKS is defined; a NaN measurement keeps the filters'
+  /// last values where it would poison them; the log counts them).
   const std::vector<JointCommand>& step(const PlanSample& plan, const Measurement& meas) {
     checkSizes(plan, meas);
     using clock = std::chrono::steady_clock;
@@ -183,6 +205,23 @@ class OnlineSystem {
   }
 
  private:
+  static const OnlineSystemConfig& checked(const Model& m, const OnlineSystemConfig& c) {
+    c.check();
+    const std::size_t na = m.actuated.size();
+    if (!c.kp.empty() && c.kp.size() != na)
+      throw ConfigError("OnlineSystemConfig.kp: must have one gain per actuated joint (" + std::to_string(na) +
+                        "), got " + std::to_string(c.kp.size()));
+    if (!c.kd.empty() && c.kd.size() != na)
+      throw ConfigError("OnlineSystemConfig.kd: must have one gain per actuated joint (" + std::to_string(na) +
+                        "), got " + std::to_string(c.kd.size()));
+    for (int k : c.zmpHeightContacts)
+      if (k < 0 || k >= static_cast<int>(m.contacts.size()))
+        throw ConfigError("OnlineSystemConfig.zmpHeightContacts: must be model.contacts indices (0.." +
+                          std::to_string(m.contacts.size()) + "), got " + std::to_string(k));
+    if (m.imus.empty()) throw DescriptionError("OnlineSystem: the robot '" + m.name + "' has no IMU");
+    return c;
+  }
+
   static std::vector<EstimatedContact> estimatedContacts(const Model& m, const OnlineSystemConfig& cfg) {
     std::vector<EstimatedContact> e;
     for (const auto& c : m.contacts)
@@ -195,13 +234,18 @@ class OnlineSystem {
     return f;
   }
 
+  /// Wrong sizes are the caller's bug: std::invalid_argument naming the argument.
   void checkSizes(const PlanSample& p, const Measurement& me) const {
     const int na = m_.numActuated();
-    if (p.q.size() != m_.nq || p.v.size() != m_.nv || p.a.size() != m_.nv || p.contacts.size() != m_.contacts.size() ||
-        (p.tau.size() != 0 && p.tau.size() != na))
-      throw ModelError("OnlineSystem::step: the plan sample's sizes do not match the model");
-    if (me.q.size() != na || me.dq.size() != na || me.tau.size() != na || me.forceSensors.size() != m_.forceSensors.size())
-      throw ModelError("OnlineSystem::step: the measurement's sizes do not match the model");
+    DMC_CHECK_ARGUMENT_SIZE(p.q.size(), m_.nq, "OnlineSystem::step: plan.q");
+    DMC_CHECK_ARGUMENT_SIZE(p.v.size(), m_.nv, "OnlineSystem::step: plan.v");
+    DMC_CHECK_ARGUMENT_SIZE(p.a.size(), m_.nv, "OnlineSystem::step: plan.a");
+    DMC_CHECK_ARGUMENT_SIZE(p.contacts.size(), m_.contacts.size(), "OnlineSystem::step: plan.contacts");
+    if (p.tau.size() != 0) DMC_CHECK_ARGUMENT_SIZE(p.tau.size(), na, "OnlineSystem::step: plan.tau");
+    DMC_CHECK_ARGUMENT_SIZE(me.q.size(), na, "OnlineSystem::step: measurement.q");
+    DMC_CHECK_ARGUMENT_SIZE(me.dq.size(), na, "OnlineSystem::step: measurement.dq");
+    DMC_CHECK_ARGUMENT_SIZE(me.tau.size(), na, "OnlineSystem::step: measurement.tau");
+    DMC_CHECK_ARGUMENT_SIZE(me.forceSensors.size(), m_.forceSensors.size(), "OnlineSystem::step: measurement.forceSensors");
   }
 
   /// Reads plan.q; writes dref_'s placements (the planned contacts' placements, used by every stage).

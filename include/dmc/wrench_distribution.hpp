@@ -22,6 +22,7 @@
 // carry). The status says which happened. No heap allocation after construction.
 #pragma once
 
+#include "config_check.hpp"
 #include "contact_wrench_cone.hpp"
 #include "qp.hpp"
 #include "spatial.hpp"
@@ -64,12 +65,16 @@ struct DistributionConfig {
   std::array<bool, 3> momentRows{true, true, false};   ///< S_m: world x, y, z about p*_zmp
   double relaxedMomentWeight = 1e6;                    ///< per (N m)^2, when the moment rows are relaxed
   bool warmStart = true;
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const { config_check::positive("DistributionConfig.relaxedMomentWeight", relaxedMomentWeight, "per (N m)^2"); }
 };
 
 class WrenchDistributor {
  public:
   WrenchDistributor(int maxContacts, const DistributionConfig& c = {})
       : c_(c), maxContacts_(maxContacts), nv_(0), qp_(6 * maxContacts, 6, 12 * maxContacts) {
+    c_.check();
     for (bool b : c_.components) perContact_ += b ? 1 : 0;
     const int n = perContact_ * maxContacts;
     H_ = MatX::Zero(n, n);
