@@ -246,3 +246,43 @@ TEST(Configuration, NeutralAndRandomRespectLimits) {
     }
   }
 }
+
+// Entry checks: a vector argument of the wrong size throws std::invalid_argument naming the function and
+// the argument (DMC_CHECK_ARGUMENT_SIZE), before anything reads it.
+TEST(ArgumentChecks, WrongSizesNameTheFunctionAndTheArgument) {
+  const Model& m = test::dmcJaxon();
+  Data d(m);
+  const VecX q = neutral(m), v = VecX::Zero(m.nv), shortQ = VecX::Zero(3), shortV = VecX::Zero(m.nv - 1);
+  auto expectNamed = [](auto f, const std::string& what, const std::string& sizes) {
+    try {
+      f();
+      ADD_FAILURE() << "no throw for " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what + " has size " + sizes), std::string::npos) << e.what();
+    }
+  };
+  const std::string q3 = "3, expected " + std::to_string(m.nq), vShort = std::to_string(m.nv - 1) + ", expected " +
+                                                                      std::to_string(m.nv);
+  expectNamed([&] { forwardKinematics(m, d, shortQ); }, "forwardKinematics: q", q3);
+  expectNamed([&] { forwardKinematics(m, d, q, shortV); }, "forwardKinematics: v", vShort);
+  expectNamed([&] { forwardKinematics(m, d, q, v, shortV); }, "forwardKinematics: a", vShort);
+  expectNamed([&] { rnea(m, d, shortQ, v, v); }, "rnea: q", q3);
+  expectNamed([&] { rnea(m, d, q, v, shortV); }, "rnea: a", vShort);
+  expectNamed([&] { crba(m, d, shortQ); }, "crba: q", q3);
+  expectNamed([&] { computeJointJacobians(m, d, shortQ); }, "computeJointJacobians: q", q3);
+  expectNamed([&] { centerOfMass(m, d, q, shortV); }, "centerOfMass: v", vShort);
+  expectNamed([&] { jacobianCenterOfMass(m, d, shortQ); }, "jacobianCenterOfMass: q", q3);
+  expectNamed([&] { computeGeneralizedGravity(m, d, shortQ); }, "computeGeneralizedGravity: q", q3);
+  expectNamed([&] { kineticEnergy(m, d, q, shortV); }, "kineticEnergy: v", vShort);
+  expectNamed([&] { potentialEnergy(m, d, shortQ); }, "potentialEnergy: q", q3);
+  expectNamed([&] { integrate(m, q, shortV); }, "integrate: v", vShort);
+  expectNamed([&] { difference(m, shortQ, q); }, "difference: q0", q3);
+  Mat6X J(6, m.nv - 1);
+  computeJointJacobians(m, d, q);
+  expectNamed([&] { getFrameJacobian(m, d, 0, ReferenceFrame::Local, J); }, "getFrameJacobian: J columns", vShort);
+  IkWorkspace w;
+  VecX qs = shortQ;
+  expectNamed([&] { inverseKinematics(m, d, w, qs, {{0, SE3::Identity()}}, {6}); }, "inverseKinematics: q", q3);
+  // The right sizes pass.
+  EXPECT_NO_THROW(rnea(m, d, q, v, v));
+}

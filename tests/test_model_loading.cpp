@@ -232,7 +232,7 @@ TEST(DmcJaxon, FindsEveryKindOfName) {
   try {
     m.id(K::ForceSensor, "no_such_name");
     FAIL() << "no throw";
-  } catch (const std::out_of_range& e) {
+  } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("force sensor 'no_such_name'"), std::string::npos) << e.what();
   }
 }

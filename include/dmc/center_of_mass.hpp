@@ -28,6 +28,7 @@ inline void clearSubtreeMass(Data& d) {
 
 /// data.com (and placements).
 inline const Vec3& centerOfMass(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "centerOfMass: q");
   forwardKinematics(m, d, q);
   detail::clearSubtreeMass(d);
   detail::accumulateSubtreeMass(m, d);
@@ -37,6 +38,8 @@ inline const Vec3& centerOfMass(const Model& m, Data& d, ConstVecRef q) {
 
 /// data.com and data.vcom (and placements, twists).
 inline const Vec3& centerOfMass(const Model& m, Data& d, ConstVecRef q, ConstVecRef v) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "centerOfMass: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "centerOfMass: v");
   forwardKinematics(m, d, q, v);
   detail::clearSubtreeMass(d);
   detail::accumulateSubtreeMass(m, d);
@@ -52,6 +55,7 @@ inline const Vec3& centerOfMass(const Model& m, Data& d, ConstVecRef q, ConstVec
 
 /// data.Jcom (3 x nv) and data.com; also computes data.J.
 inline const Mat3X& jacobianCenterOfMass(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "jacobianCenterOfMass: q");
   computeJointJacobians(m, d, q);
   detail::clearSubtreeMass(d);
   detail::accumulateSubtreeMass(m, d);

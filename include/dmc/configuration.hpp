@@ -1,6 +1,7 @@
 // Configuration-space operations: neutral, integrate, difference, normalize, random configurations.
 #pragma once
 
+#include <dmc/argument_checks.hpp>
 #include <dmc/model.hpp>
 
 #include <random>
@@ -32,6 +33,9 @@ inline VecX neutral(const Model& m) {
 template <class Out>
 inline void integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v, Eigen::MatrixBase<Out> const& qout_) {
   auto& qout = const_cast<Eigen::MatrixBase<Out>&>(qout_);
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "integrate: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "integrate: v");
+  DMC_CHECK_ARGUMENT_SIZE(qout.size(), m.nq, "integrate: qout");
   for (Index b = 0; b < m.nbodies; ++b) {
     const int iq = m.idxQ[b], iv = m.idxV[b];
     if (m.jointType[b] == JointType::FreeFlyer) {
@@ -57,6 +61,9 @@ inline VecX integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v) {
 template <class Out>
 inline void difference(const Model& m, ConstVecRefQ q0, ConstVecRefQ q1, Eigen::MatrixBase<Out> const& vout_) {
   auto& vout = const_cast<Eigen::MatrixBase<Out>&>(vout_);
+  DMC_CHECK_ARGUMENT_SIZE(q0.size(), m.nq, "difference: q0");
+  DMC_CHECK_ARGUMENT_SIZE(q1.size(), m.nq, "difference: q1");
+  DMC_CHECK_ARGUMENT_SIZE(vout.size(), m.nv, "difference: vout");
   for (Index b = 0; b < m.nbodies; ++b) {
     const int iq = m.idxQ[b], iv = m.idxV[b];
     if (m.jointType[b] == JointType::FreeFlyer) {

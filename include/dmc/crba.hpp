@@ -14,6 +14,7 @@ namespace dmc {
 /// entries that couple two different branches of the tree stay as Data's constructor set them (zero), so
 /// do not write into data.M (copy it).
 inline const MatX& crba(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "crba: q");
   computeJointJacobians(m, d, q);
   for (Index b = 0; b < m.nbodies; ++b) d.oYcrb[b] = WorldInertia::fromBody(m.inertia[b], d.oMi[b]);
   const bool ff = m.hasFreeFlyer();

@@ -2,6 +2,7 @@
 // accelerations.
 #pragma once
 
+#include <dmc/argument_checks.hpp>
 #include <dmc/data.hpp>
 #include <dmc/joint.hpp>
 
@@ -33,16 +34,22 @@ inline void forwardPass(const Model& m, Data& d, ConstVecRef q, const Eigen::Ref
 
 /// Placements: data.liMi, data.oMi.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "forwardKinematics: q");
   detail::forwardPass<detail::Accel::None>(m, d, q, nullptr, nullptr);
 }
 
 /// Placements and body twists data.v.
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "forwardKinematics: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "forwardKinematics: v");
   detail::forwardPass<detail::Accel::None>(m, d, q, &v, nullptr);
 }
 
 /// Placements, twists and spatial accelerations data.a (no gravity; body frame).
 inline void forwardKinematics(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "forwardKinematics: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "forwardKinematics: v");
+  DMC_CHECK_ARGUMENT_SIZE(a.size(), m.nv, "forwardKinematics: a");
   detail::forwardPass<detail::Accel::Given>(m, d, q, &v, &a);
 }
 

@@ -7,6 +7,7 @@ namespace dmc {
 
 /// data.g; also placements, data.J and subtree masses.
 inline const VecX& computeGeneralizedGravity(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "computeGeneralizedGravity: q");
   computeJointJacobians(m, d, q);
   detail::clearSubtreeMass(d);
   detail::accumulateSubtreeMass(m, d);

@@ -69,6 +69,7 @@ struct IkWorkspace {
 inline IkResult inverseKinematics(const Model& m, Data& d, IkWorkspace& w, VecX& q, const std::vector<IkTask>& tasks,
                                   const std::vector<Index>& dofs, int maxIterations = 100, double tolerance = 1e-7,
                                   double lambda = 1e-3, double maxStep = 0.2) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "inverseKinematics: q");
   IkResult r;
   if (dofs.empty() || tasks.empty()) return r;  // nothing to move, or nothing to reach
   w.fit(m, tasks.size(), dofs.size());

@@ -14,6 +14,7 @@ inline Motion worldColumn(const Model& m, const Data& d, Index b, int k) {
 
 /// Placements and data.J: every joint's motion-subspace columns as twists at the world origin.
 inline void computeJointJacobians(const Model& m, Data& d, ConstVecRef q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "computeJointJacobians: q");
   for (Index b = 0; b < m.nbodies; ++b) {
     detail::updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const int i = m.idxV[b];
@@ -33,6 +34,8 @@ inline void computeJointJacobians(const Model& m, Data& d, ConstVecRef q) {
 /// J must be 6 x nv; columns of joints that do not move the frame are zero.
 template <class Mat>
 inline void getFrameJacobian(const Model& m, Data& d, Index frame, ReferenceFrame rf, Eigen::MatrixBase<Mat>& J) {
+  DMC_CHECK_ARGUMENT_SIZE(J.rows(), 6, "getFrameJacobian: J rows");
+  DMC_CHECK_ARGUMENT_SIZE(J.cols(), m.nv, "getFrameJacobian: J columns");
   const Frame& f = m.frames[frame];
   const SE3& oMf = updateFramePlacement(m, d, frame);
   J.derived().setZero();
@@ -67,6 +70,7 @@ inline void getFrameJacobian(const Model& m, Data& d, Index frame, ReferenceFram
 template <class Mat>
 inline void computeFrameJacobian(const Model& m, Data& d, ConstVecRef q, Index frame, ReferenceFrame rf,
                                  Eigen::MatrixBase<Mat>& J) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "computeFrameJacobian: q");
   computeJointJacobians(m, d, q);
   getFrameJacobian(m, d, frame, rf, J);
 }
@@ -75,6 +79,8 @@ inline void computeFrameJacobian(const Model& m, Data& d, ConstVecRef q, Index f
 /// J_rf qdd + Jdot v. For WorldAligned this is the classical acceleration [p-ddot; w-dot] in world axes.
 /// Runs forwardKinematics(q, v, 0) into data (data.a is overwritten).
 inline Motion frameJdotV(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, Index frame, ReferenceFrame rf) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "frameJdotV: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "frameJdotV: v");
   detail::forwardPass<detail::Accel::Zero>(m, d, q, &v, nullptr);
   if (rf == ReferenceFrame::WorldAligned) return frameClassicalAcceleration(m, d, frame, rf);
   return frameAcceleration(m, d, frame, rf);

@@ -173,10 +173,12 @@ struct Model {
     return kInvalidIndex;
   }
   bool has(NameKind kind, const std::string& n) const { return find(kind, n) != kInvalidIndex; }
-  /// find(), throwing std::out_of_range "model 'name' has no <kind> 'n'" when there is none.
+  /// find(), throwing ConfigError "model 'name' has no <kind> 'n'" when there is none (the name comes
+  /// from a configuration: a scenario, a motion, a plan; callers that know the file and key should use
+  /// find() and say so in their own message).
   Index id(NameKind kind, const std::string& n) const {
     const Index i = find(kind, n);
-    if (i == kInvalidIndex) throw std::out_of_range("model '" + name + "' has no " + kindName(kind) + " '" + n + "'");
+    if (i == kInvalidIndex) throw ConfigError("model '" + name + "' has no " + kindName(kind) + " '" + n + "'");
     return i;
   }
   static const char* kindName(NameKind kind) {

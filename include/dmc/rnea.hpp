@@ -16,6 +16,9 @@ struct FrameWrench {
 
 namespace detail {
 inline void rneaForward(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "rnea: q");
+  DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "rnea: v");
+  DMC_CHECK_ARGUMENT_SIZE(a.size(), m.nv, "rnea: a");
   for (Index b = 0; b < m.nbodies; ++b) {
     updateBodyPlacement(m, d.liMi, d.oMi, b, q);
     const Index p = m.parent[b];

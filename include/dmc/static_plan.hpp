@@ -48,7 +48,7 @@ inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<s
   const Vec3 target(com.x(), com.y(), h);
   const DistributionStatus st = dist.solve(dc.data(), static_cast<int>(dc.size()), target, out.data());
   if (st != DistributionStatus::Optimal)
-    throw ModelError(std::string("static plan: the contacts cannot hold the posture (") + toString(st) + ")");
+    throw ConfigError(std::string("static plan: the contacts cannot hold the posture (") + toString(st) + ")");
   for (std::size_t i = 0; i < ids.size(); ++i) p.contacts[ids[i]].wrench = out[i];
   return p;
 }
