@@ -20,7 +20,9 @@ namespace dmc::detail {
 }  // namespace dmc::detail
 
 #ifdef DMC_NO_ARGUMENT_CHECKS
-#define DMC_CHECK_ARGUMENT_SIZE(size, expected, what) ((void)0)
+// Unevaluated (sizeof), so the arguments count as used and nothing runs.
+#define DMC_CHECK_ARGUMENT_SIZE(size, expected, what) \
+  ((void)sizeof(static_cast<long long>(size) == static_cast<long long>(expected)), (void)sizeof(what))
 #else
 /// Throws std::invalid_argument "<what> has size <size>, expected <expected>" when they differ.
 #define DMC_CHECK_ARGUMENT_SIZE(size, expected, what)                                              \

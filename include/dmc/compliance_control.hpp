@@ -32,12 +32,11 @@ struct DampingControlConfig {
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
   void check() const {
-    using namespace config_check;
-    positiveEach("DampingControlConfig.damping", damping, "N s/m");
-    nonNegativeEach("DampingControlConfig.stiffness", stiffness, "N/m");
-    nonNegative("DampingControlConfig.maxDisplacement", maxDisplacement, "m");
-    positive("DampingControlConfig.dt", dt, "s");
-    nonNegative("DampingControlConfig.ikDamping", ikDamping, "m^2");
+    config_check::Fields("DampingControlConfig")
+        .positiveEach("damping", damping, "N s/m")
+        .nonNegativeEach("stiffness", stiffness, "N/m")
+        .nonNegative({{"maxDisplacement", maxDisplacement, "m"}, {"ikDamping", ikDamping, "m^2"}})
+        .positive({{"dt", dt, "s"}});
   }
 };
 

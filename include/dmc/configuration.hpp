@@ -15,6 +15,23 @@ inline SE3 freeFlyerPlacement(const Eigen::Ref<const VecX>& q, int i) {
   const Quat Q(q[i + 6], q[i + 3], q[i + 4], q[i + 5]);
   return {Q.normalized().toRotationMatrix(), q.segment<3>(i)};
 }
+
+/// An output argument (Eigen's const-reference idiom, so that blocks bind), its size checked.
+template <class Out>
+inline Eigen::MatrixBase<Out>& output(const Eigen::MatrixBase<Out>& out, int size, const char* what) {
+  DMC_CHECK_ARGUMENT_SIZE(out.size(), size, what);
+  return const_cast<Eigen::MatrixBase<Out>&>(out);
+}
+
+/// The configuration walk every operation below shares: for each body in order, freeFlyer(iq, iv) for the
+/// free-flyer root and oneDof(iq, iv) for an actuated joint (a fixed root has no coordinates).
+template <class FreeFlyer, class OneDof>
+inline void forEachJoint(const Model& m, FreeFlyer&& freeFlyer, OneDof&& oneDof) {
+  for (Index b = 0; b < m.nbodies; ++b) {
+    if (m.jointType[b] == JointType::FreeFlyer) freeFlyer(m.idxQ[b], m.idxV[b]);
+    else if (m.isActuated(b)) oneDof(m.idxQ[b], m.idxV[b]);
+  }
+}
 }  // namespace detail
 
 /// Root at the origin with identity orientation; joints at 0 clamped into their limits.
@@ -32,23 +49,20 @@ inline VecX neutral(const Model& m) {
 /// (free flyer: the root twist v is in the root frame, qout = q * exp(v)). qout may alias q.
 template <class Out>
 inline void integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v, Eigen::MatrixBase<Out> const& qout_) {
-  auto& qout = const_cast<Eigen::MatrixBase<Out>&>(qout_);
   DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "integrate: q");
   DMC_CHECK_ARGUMENT_SIZE(v.size(), m.nv, "integrate: v");
-  DMC_CHECK_ARGUMENT_SIZE(qout.size(), m.nq, "integrate: qout");
-  for (Index b = 0; b < m.nbodies; ++b) {
-    const int iq = m.idxQ[b], iv = m.idxV[b];
-    if (m.jointType[b] == JointType::FreeFlyer) {
-      const Quat Q0(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
-      const SE3 M = detail::freeFlyerPlacement(q, iq) * exp6(Motion(v.segment<3>(iv), v.segment<3>(iv + 3)));
-      Quat Q(M.R);
-      if (Q.dot(Q0) < 0.0) Q.coeffs() = -Q.coeffs();  // stay on the same hemisphere as q
-      qout.template segment<3>(iq) = M.p;
-      qout.template segment<4>(iq + 3) = Q.coeffs();  // (x, y, z, w)
-    } else if (m.isActuated(b)) {
-      qout[iq] = q[iq] + v[iv];
-    }
-  }
+  auto& qout = detail::output(qout_, m.nq, "integrate: qout");
+  detail::forEachJoint(
+      m,
+      [&](int iq, int iv) {
+        const Quat Q0(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
+        const SE3 M = detail::freeFlyerPlacement(q, iq) * exp6(Motion(v.segment<3>(iv), v.segment<3>(iv + 3)));
+        Quat Q(M.R);
+        if (Q.dot(Q0) < 0.0) Q.coeffs() = -Q.coeffs();  // stay on the same hemisphere as q
+        qout.template segment<3>(iq) = M.p;
+        qout.template segment<4>(iq + 3) = Q.coeffs();  // (x, y, z, w)
+      },
+      [&](int iq, int iv) { qout[iq] = q[iq] + v[iv]; });
 }
 
 inline VecX integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v) {
@@ -60,20 +74,15 @@ inline VecX integrate(const Model& m, ConstVecRefQ q, ConstVecRefQ v) {
 /// vout = q1 (-) q0: the constant velocity that takes q0 to q1 in unit time (inverse of integrate).
 template <class Out>
 inline void difference(const Model& m, ConstVecRefQ q0, ConstVecRefQ q1, Eigen::MatrixBase<Out> const& vout_) {
-  auto& vout = const_cast<Eigen::MatrixBase<Out>&>(vout_);
+  auto& vout = detail::output(vout_, m.nv, "difference: vout");
   DMC_CHECK_ARGUMENT_SIZE(q0.size(), m.nq, "difference: q0");
   DMC_CHECK_ARGUMENT_SIZE(q1.size(), m.nq, "difference: q1");
-  DMC_CHECK_ARGUMENT_SIZE(vout.size(), m.nv, "difference: vout");
-  for (Index b = 0; b < m.nbodies; ++b) {
-    const int iq = m.idxQ[b], iv = m.idxV[b];
-    if (m.jointType[b] == JointType::FreeFlyer) {
-      const Motion nu = log6(detail::freeFlyerPlacement(q0, iq).inverse() * detail::freeFlyerPlacement(q1, iq));
-      vout.template segment<3>(iv) = nu.lin;
-      vout.template segment<3>(iv + 3) = nu.ang;
-    } else if (m.isActuated(b)) {
-      vout[iv] = q1[iq] - q0[iq];
-    }
-  }
+  auto rootTwist = [&](int iq, int iv) {
+    const Motion nu = log6(detail::freeFlyerPlacement(q0, iq).inverse() * detail::freeFlyerPlacement(q1, iq));
+    vout.template segment<3>(iv) = nu.lin;
+    vout.template segment<3>(iv + 3) = nu.ang;
+  };
+  detail::forEachJoint(m, rootTwist, [&](int iq, int iv) { vout[iv] = q1[iq] - q0[iq]; });
 }
 
 inline VecX difference(const Model& m, ConstVecRefQ q0, ConstVecRefQ q1) {
@@ -94,18 +103,18 @@ inline VecX randomConfiguration(const Model& m, Rng& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
   VecX q = neutral(m);
-  for (Index b = 0; b < m.nbodies; ++b) {
-    const int iq = m.idxQ[b];
-    if (m.jointType[b] == JointType::FreeFlyer) {
-      for (int k = 0; k < 3; ++k) q[iq + k] = u(rng);
-      Eigen::Vector4d c(n(rng), n(rng), n(rng), n(rng));
-      q.segment<4>(iq + 3) = c.normalized();
-    } else if (m.isActuated(b)) {
-      double lo = m.lowerPositionLimit[iq], hi = m.upperPositionLimit[iq];
-      if (!std::isfinite(lo) || !std::isfinite(hi)) { lo = -M_PI; hi = M_PI; }
-      q[iq] = lo + 0.5 * (u(rng) + 1.0) * (hi - lo);
-    }
-  }
+  detail::forEachJoint(
+      m,
+      [&](int iq, int) {
+        for (int k = 0; k < 3; ++k) q[iq + k] = u(rng);
+        Eigen::Vector4d c(n(rng), n(rng), n(rng), n(rng));
+        q.segment<4>(iq + 3) = c.normalized();
+      },
+      [&](int iq, int) {
+        double lo = m.lowerPositionLimit[iq], hi = m.upperPositionLimit[iq];
+        if (!std::isfinite(lo) || !std::isfinite(hi)) { lo = -M_PI; hi = M_PI; }
+        q[iq] = lo + 0.5 * (u(rng) + 1.0) * (hi - lo);
+      });
   return q;
 }
 

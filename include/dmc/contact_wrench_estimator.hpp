@@ -51,12 +51,11 @@ struct ContactWrenchEstimatorConfig {
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
   void check() const {
-    using namespace config_check;
-    nonNegative("ContactWrenchEstimatorConfig.rootForceWeight", rootForceWeight, "per N^2");
-    nonNegative("ContactWrenchEstimatorConfig.rootMomentWeight", rootMomentWeight, "per (N m)^2");
-    nonNegative("ContactWrenchEstimatorConfig.jointWeight", jointWeight, "per (N m)^2");
-    positive("ContactWrenchEstimatorConfig.forceRegularization", forceRegularization, "per N^2");
-    positive("ContactWrenchEstimatorConfig.momentRegularization", momentRegularization, "per (N m)^2");
+    config_check::Fields("ContactWrenchEstimatorConfig")
+        .nonNegative({{"rootForceWeight", rootForceWeight, "per N^2"}, {"rootMomentWeight", rootMomentWeight, "per (N m)^2"},
+                      {"jointWeight", jointWeight, "per (N m)^2"}})
+        .positive({{"forceRegularization", forceRegularization, "per N^2"},
+                   {"momentRegularization", momentRegularization, "per (N m)^2"}});
   }
 };
 

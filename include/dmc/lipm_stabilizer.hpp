@@ -28,14 +28,10 @@ struct LipmStabilizerConfig {
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
   void check() const {
-    using namespace config_check;
-    finite("LipmStabilizerConfig.k1", k1, "");
-    finite("LipmStabilizerConfig.k2", k2, "s");
-    finite("LipmStabilizerConfig.k3", k3, "");
-    positive("LipmStabilizerConfig.comVelocityCutoffHz", comVelocityCutoffHz, "Hz");
-    positive("LipmStabilizerConfig.dt", dt, "s");
-    nonNegative("LipmStabilizerConfig.supportMargin", supportMargin, "m");
-    nonNegative("LipmStabilizerConfig.maxCorrection", maxCorrection, "m");
+    config_check::Fields("LipmStabilizerConfig")
+        .finite({{"k1", k1, ""}, {"k2", k2, "s"}, {"k3", k3, ""}})
+        .positive({{"comVelocityCutoffHz", comVelocityCutoffHz, "Hz"}, {"dt", dt, "s"}})
+        .nonNegative({{"supportMargin", supportMargin, "m"}, {"maxCorrection", maxCorrection, "m"}});
   }
 };
 

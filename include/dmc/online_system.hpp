@@ -84,21 +84,15 @@ struct OnlineSystemConfig {
   /// except stabilizer.dt, which OnlineSystem replaces by dt). The fields that depend on the model (kp, kd,
   /// zmpHeightContacts) are checked by OnlineSystem's constructor.
   void check() const {
-    using namespace config_check;
-    positive("OnlineSystemConfig.dt", dt, "s");
-    LipmStabilizerConfig s = stabilizer;
-    s.dt = dt;
-    s.check();
+    const config_check::Fields f("OnlineSystemConfig");
+    f.positive({{"dt", dt, "s"}});
+    withOneDt().stabilizer.check();
     distribution.check();
     estimator.check();
-    nonNegative("OnlineSystemConfig.friction", friction, "");
-    nonNegative("OnlineSystemConfig.estimationFriction", estimationFriction, "");
-    nonNegative("OnlineSystemConfig.estimationFzMax", estimationFzMax, "N");
-    positiveEach("OnlineSystemConfig.distributionWeight", distributionWeight, "per N^2 / per (N m)^2");
-    nonNegative("OnlineSystemConfig.fzMin", fzMin, "N");
-    positive("OnlineSystemConfig.accelCutoffHz", accelCutoffHz, "Hz");
-    nonNegative("OnlineSystemConfig.attitudeGain", attitudeGain, "1/s");
-    positive("OnlineSystemConfig.minZmpForce", minZmpForce, "N");
+    f.nonNegative({{"friction", friction, ""}, {"estimationFriction", estimationFriction, ""},
+                   {"estimationFzMax", estimationFzMax, "N"}, {"fzMin", fzMin, "N"}, {"attitudeGain", attitudeGain, "1/s"}})
+        .positiveEach("distributionWeight", distributionWeight, "per N^2 / per (N m)^2")
+        .positive({{"accelCutoffHz", accelCutoffHz, "Hz"}, {"minZmpForce", minZmpForce, "N"}});
   }
   /// This config with stabilizer.dt = dt (the stabilizer runs at the whole-body period).
   OnlineSystemConfig withOneDt() const {

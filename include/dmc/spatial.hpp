@@ -41,37 +41,37 @@ inline Mat3 skew(const Vec3& v) {
   return S;
 }
 
-/// Twist [v; w].
-struct Motion {
+/// What twists and wrenches share: a linear and an angular 3-vector and their linear algebra. `D` is the
+/// concrete type (Motion or Force), so the two never mix by accident.
+template <class D>
+struct SpatialPair {
   Vec3 lin = Vec3::Zero();
   Vec3 ang = Vec3::Zero();
-  Motion() = default;
-  Motion(const Vec3& l, const Vec3& a) : lin(l), ang(a) {}
-  static Motion Zero() { return {}; }
+  SpatialPair() = default;
+  SpatialPair(const Vec3& l, const Vec3& a) : lin(l), ang(a) {}
+  static D Zero() { return D(); }
   Vec6 toVector() const { Vec6 x; x << lin, ang; return x; }
-  static Motion fromVector(const Eigen::Ref<const Vec6>& x) { return {x.head<3>(), x.tail<3>()}; }
-  Motion operator+(const Motion& o) const { return {lin + o.lin, ang + o.ang}; }
-  Motion operator-(const Motion& o) const { return {lin - o.lin, ang - o.ang}; }
-  Motion operator*(double s) const { return {lin * s, ang * s}; }
-  Motion& operator+=(const Motion& o) { lin += o.lin; ang += o.ang; return *this; }
+  static D fromVector(const Eigen::Ref<const Vec6>& x) { return D(x.head<3>(), x.tail<3>()); }
+  D operator+(const D& o) const { return D(lin + o.lin, ang + o.ang); }
+  D operator-(const D& o) const { return D(lin - o.lin, ang - o.ang); }
+  D operator*(double s) const { return D(lin * s, ang * s); }
+  D& operator+=(const D& o) { lin += o.lin; ang += o.ang; return self(); }
+  D& operator-=(const D& o) { lin -= o.lin; ang -= o.ang; return self(); }
+
+ private:
+  D& self() { return static_cast<D&>(*this); }
+};
+
+/// Twist [v; w].
+struct Motion : SpatialPair<Motion> {
+  using SpatialPair::SpatialPair;
   /// Motion cross product (this x m): the rate of change of m carried along with this twist.
   Motion cross(const Motion& m) const { return {ang.cross(m.lin) + lin.cross(m.ang), ang.cross(m.ang)}; }
 };
 
-/// Wrench [f; n].
-struct Force {
-  Vec3 lin = Vec3::Zero();  ///< force
-  Vec3 ang = Vec3::Zero();  ///< moment about the frame origin
-  Force() = default;
-  Force(const Vec3& l, const Vec3& a) : lin(l), ang(a) {}
-  static Force Zero() { return {}; }
-  Vec6 toVector() const { Vec6 x; x << lin, ang; return x; }
-  static Force fromVector(const Eigen::Ref<const Vec6>& x) { return {x.head<3>(), x.tail<3>()}; }
-  Force operator+(const Force& o) const { return {lin + o.lin, ang + o.ang}; }
-  Force operator-(const Force& o) const { return {lin - o.lin, ang - o.ang}; }
-  Force operator*(double s) const { return {lin * s, ang * s}; }
-  Force& operator+=(const Force& o) { lin += o.lin; ang += o.ang; return *this; }
-  Force& operator-=(const Force& o) { lin -= o.lin; ang -= o.ang; return *this; }
+/// Wrench [f; n]: lin the force, ang the moment about the frame origin.
+struct Force : SpatialPair<Force> {
+  using SpatialPair::SpatialPair;
   /// Power m . f.
   double dot(const Motion& m) const { return lin.dot(m.lin) + ang.dot(m.ang); }
 };

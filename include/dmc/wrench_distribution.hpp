@@ -67,7 +67,9 @@ struct DistributionConfig {
   bool warmStart = true;
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
-  void check() const { config_check::positive("DistributionConfig.relaxedMomentWeight", relaxedMomentWeight, "per (N m)^2"); }
+  void check() const {
+    config_check::Fields("DistributionConfig").positive({{"relaxedMomentWeight", relaxedMomentWeight, "per (N m)^2"}});
+  }
 };
 
 class WrenchDistributor {
