@@ -5,8 +5,8 @@
 //
 // where tau is the measured joint torque (Kt r i from the joint currents; zero on the free-flyer rows),
 // w_sen the F/T readings, qdd the root acceleration (IMU) and the filtered second derivative of the joint
-// angles, and C_w the friction pyramid, the CoP inside the contact rectangle, torsion and f_z >= 0 (and
-// f_z <= f_max). Coriolis and centrifugal terms are neglected as in the paper; `coriolis = true` adds them
+// angles, and C_w the contact wrench cone (ContactWrenchCone: friction pyramid, the CoP inside the contact
+// rectangle, torsion and f_z >= 0, f_z <= f_max). Coriolis and centrifugal terms are neglected as in the paper; `coriolis = true` adds them
 // (M qdd + C(q, v) v + g through RNEA with the velocity). `offset` absorbs model errors and is calibrated
 // while the estimated contacts are known to be free (calibrateOffset).
 //
@@ -21,6 +21,8 @@
 // wrench), so a well-planned load split is kept where the dynamics cannot tell.
 #pragma once
 
+#include "config_check.hpp"
+#include "contact_wrench_cone.hpp"
 #include "data.hpp"
 #include "jacobian.hpp"
 #include "model.hpp"
@@ -39,12 +41,22 @@ struct EstimatedContact {
 };
 
 struct ContactWrenchEstimatorConfig {
-  double rootForceWeight = 1.0;     ///< W_eq on the free-flyer force rows (per N^2)
-  double rootMomentWeight = 1.0;    ///< on the free-flyer moment rows (per (N m)^2)
-  double jointWeight = 0.05;        ///< on the joint rows: they include gear friction the model lacks
-  double forceRegularization = 1e-6;   ///< W_w on forces (per N^2)
-  double momentRegularization = 1e-4;  ///< W_w on moments (per (N m)^2)
+  double rootForceWeight = 1.0;     ///< W_eq on the free-flyer force rows, per N^2
+  double rootMomentWeight = 1.0;    ///< on the free-flyer moment rows, per (N m)^2
+  double jointWeight = 0.05;        ///< on the joint rows, per (N m)^2 (per N^2 for prismatic): they
+                                    ///< include gear friction the model lacks
+  double forceRegularization = 1e-6;   ///< W_w on forces, per N^2 (> 0: it keeps the QP strictly convex)
+  double momentRegularization = 1e-4;  ///< W_w on moments, per (N m)^2 (> 0)
   bool coriolis = false;
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    config_check::Fields("ContactWrenchEstimatorConfig")
+        .nonNegative({{"rootForceWeight", rootForceWeight, "per N^2"}, {"rootMomentWeight", rootMomentWeight, "per (N m)^2"},
+                      {"jointWeight", jointWeight, "per (N m)^2"}})
+        .positive({{"forceRegularization", forceRegularization, "per N^2"},
+                   {"momentRegularization", momentRegularization, "per (N m)^2"}});
+  }
 };
 
 class ContactWrenchEstimator {
@@ -54,11 +66,12 @@ class ContactWrenchEstimator {
                          const ContactWrenchEstimatorConfig& c = {})
       : m_(m), d_(m), c_(c), contacts_(std::move(contacts)), sensors_(std::move(sensorFrames)),
         qp_(6 * static_cast<int>(contacts_.size()), 0, 12 * static_cast<int>(contacts_.size())) {
+    c_.check();
     const int nc = static_cast<int>(contacts_.size());
     for (const auto& e : contacts_)
-      if (e.frame >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad contact frame");
+      if (e.frame >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad contact frame");
     for (Index f : sensors_)
-      if (f >= static_cast<Index>(m.frames.size())) throw ModelError("ContactWrenchEstimator: bad sensor frame");
+      if (f >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad sensor frame");
     offset_ = VecX::Zero(m.nv);
     b_ = VecX::Zero(m.nv);
     weq_ = VecX::Constant(m.nv, c_.jointWeight);
@@ -171,6 +184,10 @@ class ContactWrenchEstimator {
  private:
   /// b_ = M qdd + g (+ C v) + offset - tau - J_sen^T w_sen, through RNEA with the sensor wrenches applied.
   void computeResidualBase(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* ws) {
+    DMC_CHECK_ARGUMENT_SIZE(q.size(), m_.nq, "ContactWrenchEstimator: q");
+    DMC_CHECK_ARGUMENT_SIZE(v.size(), m_.nv, "ContactWrenchEstimator: v");
+    DMC_CHECK_ARGUMENT_SIZE(qdd.size(), m_.nv, "ContactWrenchEstimator: qdd");
+    DMC_CHECK_ARGUMENT_SIZE(tau.size(), m_.nv, "ContactWrenchEstimator: tau");
     for (std::size_t i = 0; i < sensors_.size(); ++i) {
       fext_[i].frame = sensors_[i];
       fext_[i].wrench = Force(ws[i].head<3>(), ws[i].tail<3>());
@@ -184,29 +201,13 @@ class ContactWrenchEstimator {
     b_ -= tau;
   }
 
+  /// C_w w <= d_w of contact e (its wrench in columns col..col+5): the contact wrench cone with f_z >= 0.
   void addLimits(const EstimatedContact& e, int col, int& rows) {
-    const double mu = e.friction, hx = 0.5 * e.sizeX, hy = 0.5 * e.sizeY, mt = mu * std::min(hx, hy);
-    auto row = [&](double fx, double fy, double fz, double nx, double ny, double nz, double d) {
-      C_(rows, col + 0) = fx;
-      C_(rows, col + 1) = fy;
-      C_(rows, col + 2) = fz;
-      C_(rows, col + 3) = nx;
-      C_(rows, col + 4) = ny;
-      C_(rows, col + 5) = nz;
+    const ContactWrenchCone cone{e.friction, e.sizeX, e.sizeY, 0.0, e.fzMax};
+    cone.forEachRow([&](const Vec6& a, double d) {
+      C_.block<1, 6>(rows, col) = a.transpose();
       dvec_[rows++] = d;
-    };
-    row(0, 0, -1, 0, 0, 0, 0.0);     // f_z >= 0: the environment only pushes
-    row(0, 0, 1, 0, 0, 0, e.fzMax);
-    row(1, 0, -mu, 0, 0, 0, 0.0);    // friction pyramid
-    row(-1, 0, -mu, 0, 0, 0, 0.0);
-    row(0, 1, -mu, 0, 0, 0, 0.0);
-    row(0, -1, -mu, 0, 0, 0, 0.0);
-    row(0, 0, -hy, 1, 0, 0, 0.0);    // CoP inside the rectangle (link width)
-    row(0, 0, -hy, -1, 0, 0, 0.0);
-    row(0, 0, -hx, 0, 1, 0, 0.0);
-    row(0, 0, -hx, 0, -1, 0, 0.0);
-    row(0, 0, -mt, 0, 0, 1, 0.0);    // torsion
-    row(0, 0, -mt, 0, 0, -1, 0.0);
+    });
   }
 
   const Model& m_;

@@ -69,6 +69,7 @@ struct IkWorkspace {
 inline IkResult inverseKinematics(const Model& m, Data& d, IkWorkspace& w, VecX& q, const std::vector<IkTask>& tasks,
                                   const std::vector<Index>& dofs, int maxIterations = 100, double tolerance = 1e-7,
                                   double lambda = 1e-3, double maxStep = 0.2) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "inverseKinematics: q");
   IkResult r;
   if (dofs.empty() || tasks.empty()) return r;  // nothing to move, or nothing to reach
   w.fit(m, tasks.size(), dofs.size());
@@ -123,7 +124,7 @@ inline IkResult inverseKinematics(const Model& m, Data& d, IkWorkspace& w, VecX&
 inline std::vector<Index> chainDofs(const Model& m, Index frame, Index stopBody = 0) {
   std::vector<Index> out;
   for (Index b = m.frames[frame].body; b > 0 && b != stopBody; b = m.parent[b])
-    if (m.jointNv[b] == 1) out.push_back(m.idxV[b]);
+    if (m.isActuated(b)) out.push_back(m.idxV[b]);
   return out;
 }
 
