@@ -72,8 +72,7 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
       sensors_(model, params.sensors, params.seed) {
   if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
     throw std::invalid_argument("Cosim: tick counts must be positive");
-  for (Index b = 1; b < model.nbodies; ++b)
-    if (model.jointNv[b] == 1) joints_.push_back(b);
+  joints_ = model.actuated;
   const int n = static_cast<int>(joints_.size());
   cfg_.resize(n);
   fw_.resize(n);

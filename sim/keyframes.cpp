@@ -8,6 +8,7 @@
 #include <dmc/inverse_kinematics.hpp>
 #include <dmc/rnea.hpp>
 #include <dmc/wrench_distribution.hpp>
+#include <dmc/zmp.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -226,13 +227,13 @@ class Timeline {
   Timeline(const Model& m, const KeyframeMotion& mo) : m_(m), mo_(mo) {}
 
   Index contactIndex(const std::string& n, const std::string& where) const {
-    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
-      if (m_.contacts[k].name == n) return static_cast<Index>(k);
+    const Index c = m_.find(Model::NameKind::Contact, n);
+    if (c != kInvalidIndex) return c;
     throw ConfigError(mo_.path + ": " + where + ": the robot has no contact '" + n + "'");
   }
   Index jointIndex(const std::string& n, const std::string& where) const {
-    for (Index b = 1; b < m_.nbodies; ++b)
-      if (m_.jointNames[b] == n && m_.jointNv[b] == 1) return b;
+    const Index b = m_.find(Model::NameKind::Joint, n);
+    if (b != kInvalidIndex && m_.isActuated(b)) return b;
     throw ConfigError(mo_.path + ": " + where + ": the robot has no one-degree-of-freedom joint '" + n + "'");
   }
   /// Every name of every keyframe against the model.
@@ -307,7 +308,7 @@ std::vector<Placed> placedContacts(const Model& m, const KeyframeMotion& mo, con
   for (auto& p : placed) {
     for (Index b = m.frames[m.contacts[p.contact].frame].body; b > 0; b = m.parent[b]) {
       if (count[static_cast<std::size_t>(b)] > 1) break;
-      if (m.jointNv[b] == 1) p.dofs.push_back(m.idxV[b]);
+      if (m.isActuated(b)) p.dofs.push_back(m.idxV[b]);
       if (children[static_cast<std::size_t>(m.parent[b])] > 1) break;  // the limb starts here
     }
     if (p.dofs.empty())
@@ -354,7 +355,7 @@ class PostureSampler {
     q_.head<3>() = q0_.head<3>() + A.root + u * (B.root - A.root);
     q_.segment<4>(3) = q0_.segment<4>(3);
     for (Index b = 1; b < m_.nbodies; ++b)
-      if (m_.jointNv[b] == 1 && !isLimb_[static_cast<std::size_t>(m_.idxV[b])])
+      if (m_.isActuated(b) && !isLimb_[static_cast<std::size_t>(m_.idxV[b])])
         q_[m_.idxQ[b]] = q0_[m_.idxQ[b]] + jointValue(A.joints, B.joints, b, u);
     for (auto& p : placed_) {
       const std::string& name = m_.contacts[p.contact].name;
@@ -369,7 +370,7 @@ class PostureSampler {
     ps.tau = VecX::Zero(m_.numActuated());
     int j = 0;
     for (Index b = 1; b < m_.nbodies; ++b)
-      if (m_.jointNv[b] == 1) ps.tau[j++] = jointValue(A.tau, B.tau, b, u);
+      if (m_.isActuated(b)) ps.tau[j++] = jointValue(A.tau, B.tau, b, u);
   }
 
  private:
@@ -380,7 +381,7 @@ class PostureSampler {
   // The motion must stay inside the joint ranges.
   void checkRanges(double t) const {
     for (Index b = 1; b < m_.nbodies; ++b) {
-      if (m_.jointNv[b] != 1) continue;
+      if (!m_.isActuated(b)) continue;
       const Index iq = m_.idxQ[b];
       if (q_[iq] < m_.lowerPositionLimit[iq] - 1e-9 || q_[iq] > m_.upperPositionLimit[iq] + 1e-9)
         throw ConfigError(mo_.path + ": at t " + std::to_string(t) + " s joint " + m_.jointNames[b] + " leaves its range (" +
@@ -456,22 +457,19 @@ class WrenchPlanner {
   }
 
  private:
-  // Phase 4a: the contacts in contact (active_), their summed load share and the ZMP's height: the mean
-  // height of the unsensed contacts in contact (the thighs), else of the sensed ones.
+  // Phase 4a: the contacts in contact (active_), their summed load share and the ZMP's height (the
+  // paper's rule, zmpPlaneHeight: the unsensed contacts in contact -- the thighs --, else the sensed ones).
   double support(const PlanSample& ps, const double* share, double t) {
-    double wsum = 0, h = 0, hs = 0;
-    int nh = 0, ns = 0;
+    double wsum = 0;
     active_.clear();
     for (std::size_t c = 0; c < m_.contacts.size(); ++c) {
       if (!ps.contacts[c].inContact) continue;
       active_.push_back(static_cast<Index>(c));
       wsum += share[c];
-      const double z = d_.oMf[m_.contacts[c].frame].p.z();
-      if (m_.contacts[c].sensed()) { hs += z; ++ns; } else { h += z; ++nh; }
     }
     if (active_.empty() || !(wsum > 1e-9))
       throw ConfigError(mo_.path + ": at t " + std::to_string(t) + " s no contact carries the robot");
-    zh_ = nh ? h / nh : hs / ns;
+    zh_ = zmpPlaneHeight(m_, d_, [&](std::size_t c) { return ps.contacts[c].inContact; });
     return wsum;
   }
   Vec3 zmp(const Vec3& F, const Vec3& N) const {
@@ -510,7 +508,7 @@ class WrenchPlanner {
     const VecX& tau = rnea(m_, d_, ps.q, ps.v, ps.a, fext_.data(), nf);
     int j = 0;
     for (Index b = 1; b < m_.nbodies; ++b) {
-      if (m_.jointNv[b] != 1) continue;
+      if (!m_.isActuated(b)) continue;
       const double total = tau[m_.idxV[b]] + ps.tau[j++];
       const double lim = m_.effortLimit[m_.idxV[b]];
       if (std::isfinite(lim) && lim > 0 && std::abs(total) / lim > rep.torqueRatioMax) {

@@ -138,7 +138,7 @@ class ComplianceLayer : public WholeBodyLayer {
     }
     std::size_t j = 0;
     for (Index b = 1; b < m_.nbodies; ++b) {
-      if (m_.jointNv[b] != 1) continue;
+      if (!m_.isActuated(b)) continue;
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = DMC_FW_MODE_POSITION;
       dmc_fw_to_q(qref_[m_.idxQ[b]], 24, &cmd[j].q_ref_q24);

@@ -11,13 +11,6 @@
 namespace dmc::sim {
 namespace {
 
-std::vector<Index> joints(const Model& m) {
-  std::vector<Index> j;
-  for (Index b = 1; b < m.nbodies; ++b)
-    if (m.jointNv[b] == 1) j.push_back(b);
-  return j;
-}
-
 const char* kRootQ[] = {"root_x_m", "root_y_m", "root_z_m", "root_qx", "root_qy", "root_qz", "root_qw"};
 const char* kRootV[] = {"root_vx_local_mps", "root_vy_local_mps", "root_vz_local_mps",
                         "root_wx_local_radps", "root_wy_local_radps", "root_wz_local_radps"};
@@ -29,7 +22,7 @@ const char* kWrench[] = {"_fx_N", "_fy_N", "_fz_N", "_nx_Nm", "_ny_Nm", "_nz_Nm"
 
 std::vector<std::string> planColumns(const Model& m) {
   std::vector<std::string> c{"t_s"};
-  const auto js = joints(m);
+  const std::vector<Index>& js = m.actuated;
   const bool ff = m.hasFreeFlyer();
   if (ff) for (const char* n : kRootQ) c.emplace_back(n);
   for (Index b : js) c.push_back(m.jointNames[b] + "_q_rad");
@@ -55,7 +48,7 @@ void writePlanCsv(const Model& m, const PlanTrajectory& plan, const std::string&
   const auto cols = planColumns(m);
   for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", cols[i].c_str());
   std::fprintf(f, "\n");
-  const auto js = joints(m);
+  const std::vector<Index>& js = m.actuated;
   const bool ff = m.hasFreeFlyer();
   for (std::size_t k = 0; k < plan.samples.size(); ++k) {
     const PlanSample& s = plan.samples[k];
@@ -84,7 +77,7 @@ namespace {
 // error names the file and the line (and the column where there is one).
 class PlanCsvReader {
  public:
-  PlanCsvReader(const Model& m, const std::string& path) : m_(m), path_(path), in_(path), js_(joints(m)) {
+  PlanCsvReader(const Model& m, const std::string& path) : m_(m), path_(path), in_(path), js_(m.actuated) {
     if (!in_) throw ConfigError(path + ": cannot be opened");
   }
 

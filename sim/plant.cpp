@@ -59,7 +59,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   mobilityForces_ = SimTK::Vector(state_.getNU(), 0.0);
   armatureU_ = SimTK::Vector(state_.getNU(), 0.0);
   for (Index b = 1; b < model_.nbodies; ++b)
-    if (reflectedRotorInertia && model_.jointNv[b] == 1 && model_.motors[b].present &&
+    if (reflectedRotorInertia && model_.isActuated(b) && model_.motors[b].present &&
         model_.motors[b].reflectedInertia() > 0.0) {
       actuatedU_.push_back(map_->uIndex(b, state_));
       actuatedV_.push_back(model_.idxV[b]);
@@ -213,14 +213,14 @@ void Plant::getState(VecX& q, VecX& v) const {
 void Plant::setJointTorques(const VecX& tau) {
   if (tau.size() != model_.numActuated()) throw std::invalid_argument("Plant::setJointTorques: wrong size");
   for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.jointNv[b] == 1) mobilityForces_[map_->uIndex(b, state_)] = tau[model_.idxV[b] - model_.actuatedOffset()];
+    if (model_.isActuated(b)) mobilityForces_[map_->uIndex(b, state_)] = tau[model_.idxV[b] - model_.actuatedOffset()];
   torques_->setAllMobilityForces(state_, mobilityForces_);
   accelTime_ = -1.0;  // the accelerations (and the reactions) change with the torques
 }
 
 void Plant::lockJoints(bool locked) {
   for (Index b = 1; b < model_.nbodies; ++b) {
-    if (model_.jointNv[b] != 1) continue;
+    if (!model_.isActuated(b)) continue;
     if (locked) map_->mobod(b).lock(state_, SimTK::Motion::Position);
     else map_->mobod(b).unlock(state_);
   }
@@ -251,7 +251,7 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
       const Mat3 R = Quat(qd_[6], qd_[3], qd_[4], qd_[5]).toRotationMatrix();
       const Vec3 w = R * rhs_.segment<3>(iv + 3), lin = R * rhs_.segment<3>(iv);
       for (int i = 0; i < 3; ++i) { udot[iu + i] += w[i]; udot[iu + 3 + i] += lin[i]; }
-    } else if (model_.jointNv[b] == 1) {
+    } else if (model_.isActuated(b)) {
       udot[iu] += rhs_[iv];
     }
   }

@@ -20,7 +20,7 @@ inline void postureGains(const Model& m, const VecX& q0, const ControllerSetting
   kp.clear();
   kd.clear();
   for (Index b = 1; b < m.nbodies; ++b) {
-    if (m.jointNv[b] != 1) continue;
+    if (!m.isActuated(b)) continue;
     const MotorData& mo = m.motors[b];
     const double J = d.M(m.idxV[b], m.idxV[b]) + mo.reflectedInertia();
     const double ktr = mo.torque_constant * mo.gear_ratio;
@@ -35,7 +35,7 @@ class PostureHold : public WholeBodyLayer {
   PostureHold(const Model& m, const VecX& q0, const ControllerSettings& c) : c_(c) {
     postureGains(m, q0, c, kp_, kd_);
     for (Index b = 1; b < m.nbodies; ++b)
-      if (m.jointNv[b] == 1) q0_.push_back(q0[m.idxQ[b]]);
+      if (m.isActuated(b)) q0_.push_back(q0[m.idxQ[b]]);
   }
   void update(double, const std::vector<dmc_fw_state_frame>&, const SensorReadings&,
               std::vector<dmc_fw_command>& cmd) override {

@@ -22,17 +22,13 @@ void checkNames(const Model& model, const Scenario& s) {
   for (const auto& [list, key] : lists)
     for (std::size_t i = 0; i < list->size(); ++i) {
       const std::string where = s.path + ": controller." + key + "[" + std::to_string(i) + "]: ";
-      if (!model.hasFrame((*list)[i])) throw ConfigError(where + "the robot has no contact '" + (*list)[i] + "'");
-      bool known = false;
-      for (const auto& c : model.contacts)
-        if (c.name == (*list)[i]) {
-          known = true;
-          if (list == &s.controller.freeContacts && !c.sensed()) throw ConfigError(where + "'" + c.name + "' has no force sensor");
-        }
-      if (!known) throw ConfigError(where + "the robot has no contact '" + (*list)[i] + "'");
+      const Index c = model.find(Model::NameKind::Contact, (*list)[i]);
+      if (c == kInvalidIndex) throw ConfigError(where + "the robot has no contact '" + (*list)[i] + "'");
+      if (list == &s.controller.freeContacts && !model.contacts[static_cast<std::size_t>(c)].sensed())
+        throw ConfigError(where + "'" + (*list)[i] + "' has no force sensor");
     }
   for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
-    if (model.findForceSensor(s.scene.sensorPlanes[i].sensor) == kInvalidIndex)
+    if (!model.has(Model::NameKind::ForceSensor, s.scene.sensorPlanes[i].sensor))
       throw ConfigError(s.path + ": scene.sensor_planes[" + std::to_string(i) + "].sensor: the robot has no force sensor '" +
                         s.scene.sensorPlanes[i].sensor + "'");
   }
@@ -44,10 +40,8 @@ VecX initialConfiguration(const Model& m, const Scenario& s) {
   VecX q = sittingConfiguration(m, s.scene.table);
   for (const auto& [joint, angle] : s.initialJoints) {
     const std::string where = s.path + ": initial_joints." + joint + ": ";
-    Index b = -1;
-    for (Index k = 1; k < m.nbodies; ++k)
-      if (m.jointNames[k] == joint) b = k;
-    if (b < 0 || m.jointNv[b] != 1) throw ConfigError(where + "the robot has no one-degree-of-freedom joint of that name");
+    const Index b = m.find(Model::NameKind::Joint, joint);
+    if (b == kInvalidIndex || !m.isActuated(b)) throw ConfigError(where + "the robot has no one-degree-of-freedom joint of that name");
     const Index iq = m.idxQ[b];
     if (!std::isfinite(angle) || angle < m.lowerPositionLimit[iq] || angle > m.upperPositionLimit[iq])
       throw ConfigError(where + std::to_string(angle) + " rad is outside the joint's range [" +

@@ -23,21 +23,12 @@ namespace {
 /// holds the frame placements of the true configuration.
 Vec3 trueZmp(const Model& m, const Data& d, const std::vector<ContactTruth>& truth) {
   ZmpAccumulator acc;
-  double hUnsensed = 0, hSensed = 0;
-  int nUnsensed = 0, nSensed = 0;
   for (std::size_t c = 0; c < truth.size(); ++c) {
-    if (c < m.contacts.size()) {
-      const Vec3 o = d.oMf[m.contacts[c].frame].p;
-      acc.add(o, truth[c].force, truth[c].moment);
-      if (truth[c].activePoints > 0) {
-        if (m.contacts[c].sensed()) { hSensed += o.z(); ++nSensed; }
-        else { hUnsensed += o.z(); ++nUnsensed; }
-      }
-    } else {
-      acc.add(Vec3::Zero(), truth[c].force, truth[c].moment);  // unnamed spheres: moment about the origin
-    }
+    // Unnamed spheres (beyond the named contacts): their moment is already about the origin.
+    const Vec3 o = c < m.contacts.size() ? Vec3(d.oMf[m.contacts[c].frame].p) : Vec3::Zero();
+    acc.add(o, truth[c].force, truth[c].moment);
   }
-  const double h = nUnsensed ? hUnsensed / nUnsensed : nSensed ? hSensed / nSensed : 0.0;
+  const double h = zmpPlaneHeight(m, d, [&](std::size_t c) { return c < truth.size() && truth[c].activePoints > 0; });
   Vec3 z = Vec3::Constant(NAN);
   acc.zmp(h, 1.0, z);
   return z;

@@ -30,7 +30,7 @@ void StateMap::toSimbody(const VecX& q, const VecX& v, SimTK::State& s) const {
                                                 SimTK::Vec3(q[iq], q[iq + 1], q[iq + 2])));
       const Vec3 w = R * v.segment<3>(iv + 3), lin = R * v.segment<3>(iv);
       mb.setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(w.x(), w.y(), w.z()), SimTK::Vec3(lin.x(), lin.y(), lin.z())));
-    } else if (model_.jointNv[b] == 1) {
+    } else if (model_.isActuated(b)) {
       mb.setOneQ(s, 0, q[iq]);
       mb.setOneU(s, 0, v[iv]);
     }
@@ -51,7 +51,7 @@ void StateMap::fromSimbody(const SimTK::State& s, VecX& q, VecX& v) const {
       const Mat3 R = Q.toRotationMatrix();
       v.segment<3>(iv + 3) = R.transpose() * Vec3(V[0][0], V[0][1], V[0][2]);
       v.segment<3>(iv) = R.transpose() * Vec3(V[1][0], V[1][1], V[1][2]);
-    } else if (model_.jointNv[b] == 1) {
+    } else if (model_.isActuated(b)) {
       q[iq] = mb.getOneQ(s, 0);
       v[iv] = mb.getOneU(s, 0);
     }
@@ -66,7 +66,7 @@ MatX StateMap::velocityMap(const VecX& q, const SimTK::State& s) const {
       const Mat3 R = Quat(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]).normalized().toRotationMatrix();
       T.block<3, 3>(iu, iv + 3) = R;
       T.block<3, 3>(iu + 3, iv) = R;
-    } else if (model_.jointNv[b] == 1) {
+    } else if (model_.isActuated(b)) {
       T(iu, iv) = 1.0;
     }
   }
