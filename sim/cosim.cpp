@@ -4,6 +4,7 @@ extern "C" {
 #include "dmc_fw/frame_si.h"
 }
 
+#include <dmc/errors.hpp>
 #include <dmc/crba.hpp>
 
 #include <cmath>
@@ -15,14 +16,14 @@ namespace {
 
 int32_t toQ(double v, int frac) {
   int32_t out = 0;
-  if (dmc_fw_to_q(v, frac, &out) != 0) throw std::runtime_error("value " + std::to_string(v) + " does not fit Q" + std::to_string(frac));
+  if (dmc_fw_to_q(v, frac, &out) != 0) throw ConfigError("value " + std::to_string(v) + " does not fit Q" + std::to_string(frac));
   return out;
 }
 
 /// The firmware configuration of one joint, from the robot description (SI, then converted).
 dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, const CosimParams& p) {
   const MotorData& mo = m.motors[b];
-  if (!mo.present) throw std::runtime_error("joint '" + m.jointNames[b] + "' has no motor data (side file)");
+  if (!mo.present) throw DescriptionError("joint '" + m.jointNames[b] + "' has no motor data (side file)");
   dmc_fw_physical_config f;
   dmc_fw_physical_defaults(&f);
   f.joint_id = jointId;
@@ -71,7 +72,7 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
       plant_(model, urdf, scene, params.ticksPerMechanicalStep / params.tickRate),
       sensors_(model, params.sensors, params.seed) {
   if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
-    throw std::invalid_argument("Cosim: tick counts must be positive");
+    throw ConfigError("Cosim: tick counts must be positive");
   joints_ = model.actuated;
   const int n = static_cast<int>(joints_.size());
   cfg_.resize(n);
@@ -84,7 +85,7 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     const dmc_fw_physical_config f = firmwarePhysical(model, joints_[j], j, p_);
     char err[256] = {0};
     if (dmc_fw_config_from_physical(&f, &cfg_[j], err, sizeof err) != 0)
-      throw std::runtime_error("joint '" + model.jointNames[joints_[j]] + "': firmware configuration: " + err);
+      throw ConfigError("joint '" + model.jointNames[joints_[j]] + "': firmware configuration: " + err);
     ActuatorParams a;
     a.motor = model.motors[joints_[j]];
     a.coulombFriction = p_.coulombFriction;

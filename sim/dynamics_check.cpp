@@ -3,6 +3,7 @@
 #include "state_map.hpp"
 #include "urdf_simbody.hpp"
 
+#include <dmc/errors.hpp>
 #include <dmc/dmc.hpp>
 
 #include <random>
@@ -91,7 +92,7 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
   SimTK::State s = tree->system.getDefaultState();
   const int nu = s.getNU();
   if (nu != model.nv)
-    throw std::runtime_error(urdfPath + ": Simbody tree has " + std::to_string(nu) + " mobilities, dmc model " +
+    throw DescriptionError(urdfPath + ": Simbody tree has " + std::to_string(nu) + " mobilities, dmc model " +
                              std::to_string(model.nv));
   const StateMap map(model, *tree);
   Data d(model);

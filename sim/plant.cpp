@@ -1,5 +1,6 @@
 #include "plant.hpp"
 
+#include <dmc/errors.hpp>
 #include <dmc/configuration.hpp>
 #include <dmc/crba.hpp>
 
@@ -19,7 +20,7 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
 Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
              bool reflectedRotorInertia)
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
-  if (!(mechanicalStep > 0.0)) throw std::invalid_argument("Plant: the mechanical step must be > 0");
+  if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
   tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
   tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
   contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
@@ -28,15 +29,15 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   attachContactGeometry(scene);
   for (const Disturbance& d : scene.disturbances) {
     const auto it = tree_->linkBody.find(d.link);
-    if (it == tree_->linkBody.end()) throw std::invalid_argument("disturbance: the robot has no link '" + d.link + "'");
+    if (it == tree_->linkBody.end()) throw ConfigError("disturbance: the robot has no link '" + d.link + "'");
     if (!(d.duration >= 0.0) || !d.force.allFinite() || !d.point.allFinite())
-      throw std::invalid_argument("disturbance on '" + d.link + "': bad force, point or duration");
+      throw ConfigError("disturbance on '" + d.link + "': bad force, point or duration");
     disturbanceBody_.push_back(it->second);
     disturbanceStation_.push_back(d.point);
   }
   for (const PendulumParams& pp : scene.pendulums) {
     if (!(pp.mass > 0) || !(pp.radius > 0) || !(pp.length > pp.radius) || !(pp.axis.norm() > 0))
-      throw std::invalid_argument("pendulum '" + pp.name + "': mass, radius, length and axis must be positive");
+      throw ConfigError("pendulum '" + pp.name + "': mass, radius, length and axis must be positive");
     // Pin about `axis` through the pivot: the mobilizer's z is the swing axis; the mass hangs at -z_world.
     const Vec3 a = pp.axis.normalized();
     const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), a).toRotationMatrix();
@@ -92,9 +93,9 @@ std::vector<bool> Plant::sensorsWithPlanes(const SceneParams& scene) const {
   std::vector<bool> planeOnSensor(model_.forceSensors.size(), false);
   for (const SensorPlane& sp : scene.sensorPlanes) {
     const Index s = model_.findForceSensor(sp.sensor);
-    if (s == kInvalidIndex) throw std::invalid_argument("sensor plane: the robot has no force sensor '" + sp.sensor + "'");
+    if (s == kInvalidIndex) throw ConfigError("sensor plane: the robot has no force sensor '" + sp.sensor + "'");
     if (!(sp.radius > 0) || !(sp.outward.norm() > 1e-9))
-      throw std::invalid_argument("sensor plane on '" + sp.sensor + "': radius and outward must be non-zero");
+      throw ConfigError("sensor plane on '" + sp.sensor + "': radius and outward must be non-zero");
     planeOnSensor[static_cast<std::size_t>(s)] = true;
   }
   return planeOnSensor;
@@ -324,9 +325,9 @@ void Plant::advance() {
   set(t0 + h, [&](int i) { return q0_[i] + h / 6 * (k1q_[i] + 4 * k2q_[i] + k3q_[i]); },
       [&](int i) { return u0_[i] + h / 6 * (k1u_[i] + 4 * k2u_[i] + k3u_[i]); });
   for (int i = 0; i < nq; ++i)
-    if (!std::isfinite(s.getQ()[i])) throw std::runtime_error("Plant::advance: the state is not finite");
+    if (!std::isfinite(s.getQ()[i])) throw RuntimeError("Plant::advance: the state is not finite");
   for (int i = 0; i < nu; ++i)
-    if (!std::isfinite(s.getU()[i])) throw std::runtime_error("Plant::advance: the state is not finite");
+    if (!std::isfinite(s.getU()[i])) throw RuntimeError("Plant::advance: the state is not finite");
   tree_->system.realize(s, SimTK::Stage::Position);
   s.autoUpdateDiscreteVariables();  // accept the step: the contact tracker's "previous contacts"
 }

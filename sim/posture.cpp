@@ -1,5 +1,6 @@
 #include "posture.hpp"
 
+#include <dmc/errors.hpp>
 #include <dmc/dmc.hpp>
 
 #include <limits>
@@ -26,7 +27,7 @@ VecX sittingConfiguration(const Model& m, const TableParams& table, double clear
     if (link.find("LEG_LINK2") == std::string::npos && sp.body != 0) continue;  // thighs and pelvis only
     lowest = std::min(lowest, d.oMi[sp.body].act(sp.center).z() - sp.radius);
   }
-  if (!std::isfinite(lowest)) throw std::runtime_error("sittingConfiguration: no thigh or pelvis contact spheres");
+  if (!std::isfinite(lowest)) throw DescriptionError("sittingConfiguration: no thigh or pelvis contact spheres");
   const double kneeX = d.oMi[m.bodyId("RLEG_LINK3")].p.x();
   const double front = table.topCenter.x() + table.size.x() / 2;
   q[0] += front + kneeOverhang - kneeX;

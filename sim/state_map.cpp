@@ -1,5 +1,7 @@
 #include "state_map.hpp"
 
+#include <dmc/errors.hpp>
+
 #include <stdexcept>
 
 namespace dmc::sim {
@@ -12,7 +14,7 @@ StateMap::StateMap(const Model& model, const SimbodyTree& tree) : model_(model),
     }
     const auto it = tree.jointBody.find(model.jointNames[b]);
     if (it == tree.jointBody.end())
-      throw std::runtime_error("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
+      throw DescriptionError("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
     mob_[b] = it->second;
   }
 }

@@ -1,5 +1,7 @@
 #include "urdf_simbody.hpp"
 
+#include <dmc/errors.hpp>
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
@@ -35,7 +37,7 @@ SimTK::Rotation alignAxis(const urdf::Vector3& a, SimTK::CoordinateAxis which) {
 
 UrdfDocument UrdfDocument::read(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot be opened");
+  if (!in) throw DescriptionError(path + ": cannot be opened");
   std::stringstream ss;
   ss << in.rdbuf();
   return UrdfDocument{path, ss.str()};
@@ -44,7 +46,7 @@ UrdfDocument UrdfDocument::read(const std::string& path) {
 std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool freeRoot, const SimTK::Vec3& g,
                                               bool realize) {
   const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(urdfDoc.xml);
-  if (!u || !u->getRoot()) throw std::runtime_error(urdfDoc.path + ": not a valid URDF");
+  if (!u || !u->getRoot()) throw DescriptionError(urdfDoc.path + ": not a valid URDF");
 
   auto t = std::make_unique<SimbodyTree>();
   t->freeRoot = freeRoot;
@@ -92,7 +94,7 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
           break;
         }
         default:
-          throw std::runtime_error(urdfDoc.path + ": joint '" + j->name + "': type not supported by the Simbody plant");
+          throw DescriptionError(urdfDoc.path + ": joint '" + j->name + "': type not supported by the Simbody plant");
       }
       t->linkBody[child->name] = idx;
       visit(*child);

@@ -97,7 +97,7 @@ void writeDynamicsReport(const std::string& path, const std::string& robot, cons
      << ", \"max_rel_error\": " << jsonNumber(r.worst()) << ", \"max_rel_error_M\": " << jsonNumber(r.massMatrix)
      << ", \"max_rel_error_g\": " << jsonNumber(r.gravity) << ", \"max_rel_error_id\": " << jsonNumber(r.inverseDynamics)
      << ", \"tolerance\": " << jsonNumber(tol) << "}\n";
-  if (!js) throw std::runtime_error(path + ": cannot write the dynamics report");
+  if (!js) throw dmc::RuntimeError(path + ": cannot write the dynamics report");
 }
 }  // namespace
 

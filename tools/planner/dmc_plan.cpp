@@ -9,6 +9,8 @@
 
 #include "../../src/config/yaml_reader.hpp"
 
+#include <dmc/errors.hpp>
+
 // The C API only (Open MPI would otherwise pull in its deprecated C++ bindings).
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
@@ -235,13 +237,13 @@ void takeResumedSearch(Arguments& a) {
   if (!a.planningPath.empty() || !a.out.empty()) throw std::invalid_argument("--resume DIR takes the planning file and folder from DIR");
   a.out = a.resume;
   const std::string src = a.out + "/planning_source.txt";
-  if (!fs::exists(src)) throw std::runtime_error(a.out + ": not a dmc-plan folder (no planning_source.txt)");
+  if (!fs::exists(src)) throw dmc::ConfigError(a.out + ": not a dmc-plan folder (no planning_source.txt)");
   a.planningPath = text(src);
   while (!a.planningPath.empty() && (a.planningPath.back() == '\n' || a.planningPath.back() == '\r')) a.planningPath.pop_back();
   if (!fs::exists(a.planningPath))
-    throw std::runtime_error(a.planningPath + ": the planning file of the search in " + a.out + " no longer exists");
+    throw dmc::ConfigError(a.planningPath + ": the planning file of the search in " + a.out + " no longer exists");
   if (text(a.planningPath) != text(a.out + "/planning.yaml"))
-    throw std::runtime_error(a.planningPath + ": changed since the search in " + a.out + " started (its copy: " + a.out +
+    throw dmc::ConfigError(a.planningPath + ": changed since the search in " + a.out + " started (its copy: " + a.out +
                              "/planning.yaml); remove " + a.out + " to search again");
 }
 
@@ -252,12 +254,12 @@ void prepareSearchFolder(const Arguments& a, const Planning& p, const std::strin
   for (const std::string& f : {p.scenario, p.motion}) inputs << fingerprint(f) << " " << f << "\n";
   if (a.resume.empty()) {
     if (fs::exists(journalPath))
-      throw std::runtime_error(a.out + ": holds a search already (continue it with --resume " + a.out + ", or choose another --out)");
+      throw dmc::ConfigError(a.out + ": holds a search already (continue it with --resume " + a.out + ", or choose another --out)");
     fs::copy_file(a.planningPath, a.out + "/planning.yaml", fs::copy_options::overwrite_existing);
     std::ofstream(a.out + "/planning_source.txt") << fs::absolute(a.planningPath).lexically_normal().string() << "\n";
     std::ofstream(a.out + "/inputs.txt") << inputs.str();
   } else if (text(a.out + "/inputs.txt") != inputs.str()) {
-    throw std::runtime_error(a.out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
+    throw dmc::ConfigError(a.out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
                              text(a.out + "/inputs.txt") + "now:\n" + inputs.str() + "); remove " + a.out + " to search again");
   }
 }

@@ -2,6 +2,7 @@
 
 #include "../../src/config/yaml_reader.hpp"
 
+#include <dmc/errors.hpp>
 #include <dmc/urdf.hpp>
 
 #include <algorithm>
@@ -239,7 +240,7 @@ std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs&
     v[kDy] = r.achievedRootDy;
     v[kPlannedDy] = r.plannedRootDy;
     for (int t = kGoal; t < kTerms; ++t)
-      if (!std::isfinite(v[t])) throw std::runtime_error(std::string("the ") + kTermNames[t] + " term is not finite");
+      if (!std::isfinite(v[t])) throw dmc::RuntimeError(std::string("the ") + kTermNames[t] + " term is not finite");
   } catch (const std::exception& e) {
     v.assign(kTerms, 0.0);
     v[kInvalid] = 1.0;

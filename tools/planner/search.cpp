@@ -1,5 +1,7 @@
 #include "search.hpp"
 
+#include <dmc/errors.hpp>
+
 #include <nlopt.h>
 
 #include <cerrno>
@@ -50,7 +52,7 @@ void writeRecord(std::FILE* f, const Record& r) {
 
 void syncClose(std::FILE* f, const std::string& path) {
   const bool ok = std::fflush(f) == 0 && fsync(fileno(f)) == 0;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": cannot be written");
+  if (std::fclose(f) != 0 || !ok) throw dmc::RuntimeError(path + ": cannot be written");
 }
 
 bool sameBits(const std::vector<double>& a, const double* b, std::size_t n) {
@@ -112,7 +114,7 @@ Journal::Journal(const std::string& path, std::size_t n, std::size_t m) : path_(
     return;
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": exists but cannot be read");
+  if (!in) throw dmc::RuntimeError(path + ": exists but cannot be read");
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t pos = 0, lineNo = 0;
   bool cut = false;
@@ -128,7 +130,7 @@ Journal::Journal(const std::string& path, std::size_t n, std::size_t m) : path_(
     const std::string where = path + ":" + std::to_string(lineNo) + ": ";
     if (lineNo == 1) {
       if (line != header(n, m))
-        throw std::runtime_error(where + "not a journal of this planning problem (expected '" + header(n, m) + "', found '" + line + "')");
+        throw dmc::ConfigError(where + "not a journal of this planning problem (expected '" + header(n, m) + "', found '" + line + "')");
       continue;
     }
     Record r;
@@ -136,21 +138,21 @@ Journal::Journal(const std::string& path, std::size_t n, std::size_t m) : path_(
     bool values = false;
     for (std::string tok; ls >> tok;) {
       if (tok == ";") {
-        if (values) throw std::runtime_error(where + "two ';' in a record");
+        if (values) throw dmc::ConfigError(where + "two ';' in a record");
         values = true;
         continue;
       }
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(tok.c_str(), &end);
-      if (*end != '\0' || errno == ERANGE) throw std::runtime_error(where + "'" + tok + "' is not a number");
+      if (*end != '\0' || errno == ERANGE) throw dmc::ConfigError(where + "'" + tok + "' is not a number");
       (values ? r.values : r.x).push_back(v);
     }
     if (!values || r.x.size() != n || r.values.size() != m)
-      throw std::runtime_error(where + "a record needs " + std::to_string(n) + " coordinates, ';' and " + std::to_string(m) + " values");
+      throw dmc::ConfigError(where + "a record needs " + std::to_string(n) + " coordinates, ';' and " + std::to_string(m) + " values");
     records_.push_back(std::move(r));
   }
-  if (lineNo == 0 || (lineNo == 1 && cut)) throw std::runtime_error(path + ": empty or cut before its header");
+  if (lineNo == 0 || (lineNo == 1 && cut)) throw dmc::ConfigError(path + ": empty or cut before its header");
   if (cut) rewrite();
 }
 
@@ -160,7 +162,7 @@ void Journal::append(const std::vector<Record>& rs) {
   records_.insert(records_.end(), rs.begin(), rs.end());
   if (path_.empty()) return;
   std::FILE* f = std::fopen(path_.c_str(), "a");
-  if (!f) throw std::runtime_error(path_ + ": cannot be written");
+  if (!f) throw dmc::RuntimeError(path_ + ": cannot be written");
   for (const Record& r : rs) writeRecord(f, r);
   syncClose(f, path_);
 }
@@ -176,25 +178,25 @@ void Journal::rewrite() const {
   // Written aside and renamed: a kill during the rewrite leaves the old journal or the new one.
   const std::string tmp = path_ + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error(tmp + ": cannot be written");
+  if (!f) throw dmc::RuntimeError(tmp + ": cannot be written");
   std::fprintf(f, "%s\n", header(n_, m_).c_str());
   for (const Record& r : records_) writeRecord(f, r);
   syncClose(f, tmp);
-  if (std::rename(tmp.c_str(), path_.c_str()) != 0) throw std::runtime_error(path_ + ": cannot be replaced");
+  if (std::rename(tmp.c_str(), path_.c_str()) != 0) throw dmc::RuntimeError(path_ + ": cannot be replaced");
 }
 
 namespace {
 
 void checkProblem(const SearchProblem& p) {
   const std::size_t n = p.x0.size();
-  if (n == 0 || p.lower.size() != n || p.upper.size() != n) throw std::runtime_error("search: bounds and start point differ in size");
+  if (n == 0 || p.lower.size() != n || p.upper.size() != n) throw dmc::ConfigError("search: bounds and start point differ in size");
   for (std::size_t i = 0; i < n; ++i)
     if (!(p.lower[i] < p.upper[i]) || !(p.x0[i] >= p.lower[i] && p.x0[i] <= p.upper[i]))
-      throw std::runtime_error("search: variable " + std::to_string(i) + ": needs lower < upper and the start inside");
-  if (p.stages.empty()) throw std::runtime_error("search: no stages");
+      throw dmc::ConfigError("search: variable " + std::to_string(i) + ": needs lower < upper and the start inside");
+  if (p.stages.empty()) throw dmc::ConfigError("search: no stages");
   for (const Stage& s : p.stages) {
-    if (!findAlgorithm(s.algorithm)) throw std::runtime_error("search: unknown algorithm '" + s.algorithm + "'");
-    if (s.evaluations < 1) throw std::runtime_error("search: a stage needs at least one evaluation");
+    if (!findAlgorithm(s.algorithm)) throw dmc::ConfigError("search: unknown algorithm '" + s.algorithm + "'");
+    if (s.evaluations < 1) throw dmc::ConfigError("search: a stage needs at least one evaluation");
   }
 }
 
@@ -202,7 +204,7 @@ void checkProblem(const SearchProblem& p) {
 nlopt_result runStage(const SearchProblem& p, const Stage& s, Replay& r, std::vector<double>& x, double& f) {
   const Algorithm* a = findAlgorithm(s.algorithm);
   std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter> opt(nlopt_create(a->id, static_cast<unsigned>(x.size())));
-  if (!opt) throw std::runtime_error("search: NLopt cannot create " + s.algorithm);
+  if (!opt) throw dmc::RuntimeError("search: NLopt cannot create " + s.algorithm);
   r.opt = opt.get();
   nlopt_set_lower_bounds(r.opt, p.lower.data());
   nlopt_set_upper_bounds(r.opt, p.upper.data());
@@ -229,7 +231,7 @@ bool replayStages(const SearchProblem& p, const Journal& journal, Replay& r, Sea
     // the stage, not the search: its result is the stage's best evaluated point.
     if (code < 0) {
       if (r.cursor == stageStart)
-        throw std::runtime_error("search: " + s.algorithm + " failed before evaluating (NLopt code " + std::to_string(code) + ")");
+        throw dmc::RuntimeError("search: " + s.algorithm + " failed before evaluating (NLopt code " + std::to_string(code) + ")");
       f = HUGE_VAL;
       for (std::size_t k = stageStart; k < r.cursor; ++k)
         if (journal.records()[k].values[0] < f) {
