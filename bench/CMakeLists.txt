@@ -4,7 +4,7 @@ target_link_libraries(dmc_bench_dynamics PRIVATE dmc dmc_urdf benchmark::benchma
 target_compile_definitions(dmc_bench_dynamics PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(DMC_BUILD_SIM)
-  add_executable(dmc_bench_cosim bench_cosim.cpp)
+  add_executable(dmc_bench_cosim bench_cosim.cpp heap_counter.cpp)
   target_link_libraries(dmc_bench_cosim PRIVATE dmc_cosim_lib benchmark::benchmark dmc_warnings)
   target_compile_definitions(dmc_bench_cosim PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

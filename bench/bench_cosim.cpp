@@ -1,39 +1,111 @@
-// Real-time factor of the co-simulation: one 0.5 ms mechanical step of the default sitting scenario
-// (Simbody plant with contacts, 33 actuators, 33 firmware instances at 40 kHz, frames at 500 Hz).
-#include "posture.hpp"
-#include "posture_hold.hpp"
+// Real-time factor of the co-simulation, and where a mechanical step's time goes.
+//
+// Each benchmark is one whole run as dmc-cosim makes it -- the Simbody plant with contacts, the actuators,
+// every joint's firmware at 40 kHz, the controller layer at 500 Hz, the metrics and log.csv (into a
+// temporary folder) -- timed per 0.5 ms mechanical step after a 0.5 s settle on the table:
+//   sitting         scenarios/sitting.yaml (POSITION posture hold, the default scenario);
+//   sitting_torque  scenarios/sitting_torque.yaml (CURRENT_TORQUE under the online system).
+// Each in both contact paths, in the same run (absolute times differ between machines, ratios do not):
+//   analytic  the plant's analytic sphere contact (sim/contact_force.hpp) and the armature factored once
+//             per step: the defaults;
+//   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, and the
+//             armature factored at every Runge-Kutta stage. What is not selectable (the log's formatter, the
+//             actuator's cached constants) speeds both paths, so the ratio understates the gain.
+// Counters: real_time_factor (simulated s per wall s), us_<stage> (exclusive wall time per step of each
+// stage of sim/step_profile.hpp), allocations_per_step (every heap allocation inside the timed steps). The
+// per-stage table is printed after the benchmarks.
+#include "heap_counter.hpp"
+#include "recorder.hpp"
 #include "run.hpp"
-
-#include <dmc/crba.hpp>
-#include <dmc/urdf.hpp>
+#include "simulation.hpp"
+#include "step_profile.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
 namespace {
 
-void BM_CosimMechanicalStep(benchmark::State& st, const std::string& scenario) {
-  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario);
-  const dmc::Model m = dmc::urdf::loadRobot(s.robot);
-  dmc::sim::Cosim cs(m, dmc::urdf::resolveUrdfPath(s.robot), s.scene, s.cosim);
-  const dmc::VecX q0 = dmc::sim::sittingConfiguration(m, s.scene.table);
-  cs.reset(q0, dmc::VecX::Zero(m.nv));
-  dmc::sim::PostureHold wb(m, q0, s.controller);
-  for (int k = 0; k < 1000; ++k) cs.step(wb);  // settle on the table first (0.5 s)
-  for (auto _ : st) cs.step(wb);
+using dmc::sim::StepProfile;
+
+std::map<std::string, StepProfile>& profiles() {
+  static std::map<std::string, StepProfile> p;
+  return p;
+}
+
+void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& contact) {
+  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "duration=60"});
+  const std::shared_ptr<const dmc::sim::Robot> robot = dmc::sim::Robot::load(s.robot);
+  const dmc::sim::PreparedRun run = dmc::sim::prepareRun(*robot, s);
+  dmc::sim::Simulation sim(run, dmc::sim::MetricsOptions{}, false);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dmc_bench_cosim_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  dmc::sim::Recorder recorder(sim, (dir / "log.csv").string());
+  sim.setFrameObserver(&recorder);
+  for (int k = 0; k < 1000; ++k) sim.step();  // settle on the table first (0.5 s)
+  StepProfile profile;
+  sim.cosim().setProfile(&profile);
+  const long alloc0 = dmc::bench::heapAllocations();
+  profile.start();
+  for (auto _ : st) {
+    if (sim.finished()) st.SkipWithError("the scenario ended inside the timing");
+    sim.step();
+    ++profile.steps;
+  }
+  const long allocs = dmc::bench::heapAllocations() - alloc0;
+  sim.cosim().setProfile(nullptr);
+  std::filesystem::remove_all(dir);
   const double h = s.cosim.ticksPerMechanicalStep / s.cosim.tickRate;
   st.counters["sim_s_per_step"] = h;
   // Simulated seconds per wall second: the real-time factor.
   st.counters["real_time_factor"] = benchmark::Counter(h * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["allocations_per_step"] = static_cast<double>(allocs) / static_cast<double>(profile.steps);
+  for (int i = 0; i < StepProfile::kCount; ++i)
+    st.counters[std::string("us_") + StepProfile::name(i)] = 1e6 * profile.seconds()[i] / static_cast<double>(profile.steps);
+  profiles()[label] = profile;
+}
+
+/// The per-stage table: microseconds per mechanical step, one column per benchmark (the last repetition).
+void printTable() {
+  const auto& p = profiles();
+  if (p.empty()) return;
+  std::printf("\nPer-stage wall time of one mechanical step, us (exclusive; sim/step_profile.hpp)\n%-14s", "stage");
+  for (const auto& [name, prof] : p) std::printf(" %16.16s", name.c_str());
+  std::printf("\n");
+  std::map<std::string, double> total;
+  for (int i = 0; i < StepProfile::kCount; ++i) {
+    std::printf("%-14s", StepProfile::name(i));
+    for (const auto& [name, prof] : p) {
+      const double us = 1e6 * prof.seconds()[i] / static_cast<double>(prof.steps);
+      total[name] += us;
+      std::printf(" %16.1f", us);
+    }
+    std::printf("\n");
+  }
+  std::printf("%-14s", "total");
+  for (const auto& [name, prof] : p) std::printf(" %16.1f", total[name]);
+  std::printf("\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::RegisterBenchmark("CosimStep/sitting_dmc_jaxon", BM_CosimMechanicalStep,
-                               std::string(DMC_SOURCE_DIR) + "/scenarios/sitting.yaml")
-      ->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+  const std::string dir = std::string(DMC_SOURCE_DIR) + "/scenarios/";
+  for (const char* scenario : {"sitting", "sitting_torque"})
+    for (const char* contact : {"analytic", "mesh"})
+      benchmark::RegisterBenchmark((std::string("CosimStep/") + scenario + "/" + contact).c_str(), BM_CosimStep,
+                                   std::string(scenario) + "/" + contact, dir + scenario + ".yaml", std::string(contact))
+          ->Unit(benchmark::kMicrosecond)
+          ->MinTime(2.0);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  printTable();
   return 0;
 }

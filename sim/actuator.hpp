@@ -3,11 +3,12 @@
 // bus-voltage ADC). Double precision; integrated per firmware tick (25 us at 40 kHz).
 #pragma once
 
+#include "gaussian.hpp"
+
 #include <dmc/model.hpp>
 
 #include <cmath>
 #include <cstdint>
-#include <random>
 
 namespace dmc::sim {
 
@@ -25,22 +26,26 @@ struct ActuatorParams {
 class Actuator {
  public:
   Actuator() = default;
-  explicit Actuator(const ActuatorParams& p, std::uint64_t seed) : p_(p), rng_(seed) {}
+  explicit Actuator(const ActuatorParams& p, std::uint64_t seed) : p_(p), noise_(seed) {}
 
   /// One tick of the electrical dynamics under the bridge output, at joint velocity dq (held over the
   /// tick). Exact solution of L di/dt = v - R i - Ke r dq for constant v and dq.
   void tick(bool enabled, double duty, double dq, double dt) {
     const double ke = p_.motor.torque_constant * p_.motor.gear_ratio;  // V per joint rad/s
-    const double R = p_.motor.resistance, L = p_.motor.inductance;
+    const double R = p_.motor.resistance;
+    if (dt != decayDt_) {  // the tick is constant: exp once
+      decay_ = std::exp(-R * dt / p_.motor.inductance);
+      decayDt_ = dt;
+    }
     if (enabled) {
       const double v = duty * p_.motor.bus_voltage;
       const double iss = (v - ke * dq) / R;
-      i_ = iss + (i_ - iss) * std::exp(-R * dt / L);
+      i_ = iss + (i_ - iss) * decay_;
     } else {
       // Bridge off: the current freewheels through the diodes against the bus and stops at zero.
       const double v = i_ > 0 ? -p_.motor.bus_voltage : p_.motor.bus_voltage;
       const double iss = (v - ke * dq) / R;
-      const double next = iss + (i_ - iss) * std::exp(-R * dt / L);
+      const double next = iss + (i_ - iss) * decay_;
       i_ = (next > 0) == (i_ > 0) ? next : 0.0;
     }
   }
@@ -49,11 +54,14 @@ class Actuator {
   /// Torque delivered to the joint: Kt r i minus gear friction. `stopLimit` (>= 0, Nm) bounds the friction
   /// by what would just stop the joint within one mechanical step (J |dq| / h): friction applied explicitly
   /// over a step must never reverse the motion, or a light joint chatters numerically.
-  double jointTorque(double dq, double stopLimit = INFINITY) const {
-    const double tm = p_.motor.torque_constant * p_.motor.gear_ratio * i_;
+  double jointTorque(double dq, double stopLimit = INFINITY) const { return motorTorque() - frictionTorque(dq, stopLimit); }
+  /// The two parts of jointTorque: Kt r i, and the gear friction (a function of dq alone, so a caller that
+  /// holds dq over many ticks evaluates it once).
+  double motorTorque() const { return p_.motor.torque_constant * p_.motor.gear_ratio * i_; }
+  double frictionTorque(double dq, double stopLimit = INFINITY) const {
     double friction = p_.coulombFriction * std::tanh(dq / p_.frictionSmoothing) + p_.viscousFriction * dq;
     if (std::abs(friction) > stopLimit) friction = std::copysign(stopLimit, friction);
-    return tm - friction;
+    return friction;
   }
 
   /// Sensor samples at joint angle q (the encoder is on the motor shaft).
@@ -62,7 +70,7 @@ class Actuator {
     return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
   }
   std::uint16_t currentAdc() {
-    const double adc = std::round(p_.adcOffsetCounts + i_ / p_.adcAmpPerCount + p_.adcNoiseCounts * noise_(rng_));
+    const double adc = std::round(p_.adcOffsetCounts + i_ / p_.adcAmpPerCount + p_.adcNoiseCounts * noise_());
     return static_cast<std::uint16_t>(std::min(p_.adcMaxCounts, std::max(0.0, adc)));
   }
   std::uint16_t vbusAdc() const {
@@ -73,8 +81,8 @@ class Actuator {
  private:
   ActuatorParams p_;
   double i_ = 0.0;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  double decay_ = 1.0, decayDt_ = -1.0;  ///< exp(-R dt / L) for the last tick length
+  Gaussian noise_;
 };
 
 }  // namespace dmc::sim

@@ -112,6 +112,7 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   }
   tick_ = 0;
   inFlight_.clear();
+  inFlightHead_ = 0;
   sensors_.reset(model_, p_.seed);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     act_[j] = Actuator(act_[j].params(), p_.seed * 1000003u + j);
@@ -125,6 +126,7 @@ void Cosim::reset(const VecX& q, const VecX& v) {
 
 void Cosim::frame(WholeBodyLayer& wb) {
   uint8_t buf[DMC_FW_STATE_FRAME_SIZE];
+  StageScope bus(profile_, StepProfile::BusAndSensors);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     // Over the wire and back: the whole-body layer sees only what the state frame carries.
     const size_t n = dmc_fw_write_state(&fw_[j], &cfg_[j], buf, sizeof buf);
@@ -132,7 +134,10 @@ void Cosim::frame(WholeBodyLayer& wb) {
       throw std::logic_error("Cosim: a state frame failed to round-trip");
   }
   sensors_.sample(plant_, readings_);
-  wb.update(plant_.time(), stateFrames_, readings_, commands_);
+  {
+    StageScope layer(profile_, StepProfile::WholeBody);
+    wb.update(plant_.time(), stateFrames_, readings_, commands_);
+  }
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     commands_[j].seq = ++seq_[j];
     InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), {}};
@@ -145,14 +150,17 @@ void Cosim::step(WholeBodyLayer& wb) {
   plant_.getState(q_, v_);
   const int n = static_cast<int>(joints_.size());
   const double dt = 1.0 / p_.tickRate;
-  VecX tauSum = VecX::Zero(n);
+  tauSum_.setZero(n);
+  // The joint rates are held over the step: so is the gear friction.
+  friction_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double dq = v_[model_.idxV[joints_[j]]];
+    friction_[j] = act_[j].frictionTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
+  }
   for (int k = 0; k < p_.ticksPerMechanicalStep; ++k) {
     if (tick_ % p_.ticksPerFrame == 0) frame(wb);
-    while (!inFlight_.empty() && inFlight_.front().deliverTick <= tick_) {
-      const InFlight& f = inFlight_.front();
-      dmc_fw_receive(&fw_[f.joint], &cfg_[f.joint], f.bytes.data(), f.bytes.size());
-      inFlight_.pop_front();
-    }
+    deliverCommands();
+    StageScope firmware(profile_, StepProfile::Firmware);
     for (int j = 0; j < n; ++j) {
       const Index b = joints_[j];
       const double dq = v_[model_.idxV[b]];
@@ -161,13 +169,29 @@ void Cosim::step(WholeBodyLayer& wb) {
       dmc_fw_outputs out;
       dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
       act_[j].tick(out.pwm_enable != 0, dmc_fw_duty_to_si(out.duty_q15), dq, dt);
-      tauSum[j] += act_[j].jointTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
+      tauSum_[j] += act_[j].motorTorque() - friction_[j];
     }
     ++tick_;
   }
-  tauApplied_ = tauSum / p_.ticksPerMechanicalStep;
+  tauApplied_ = tauSum_ / p_.ticksPerMechanicalStep;
   plant_.setJointTorques(tauApplied_);
   plant_.advance();
+}
+
+/// Hands every command frame due by now to its joint. The queue is a vector read from a head index and
+/// compacted in place, so that it allocates only while it first grows (a std::deque allocates as it moves).
+void Cosim::deliverCommands() {
+  while (inFlightHead_ < inFlight_.size() && inFlight_[inFlightHead_].deliverTick <= tick_) {
+    const InFlight& f = inFlight_[inFlightHead_++];
+    dmc_fw_receive(&fw_[f.joint], &cfg_[f.joint], f.bytes.data(), f.bytes.size());
+  }
+  if (inFlightHead_ == inFlight_.size()) {
+    inFlight_.clear();
+    inFlightHead_ = 0;
+  } else if (inFlightHead_ > inFlight_.size() / 2) {
+    inFlight_.erase(inFlight_.begin(), inFlight_.begin() + static_cast<std::ptrdiff_t>(inFlightHead_));
+    inFlightHead_ = 0;
+  }
 }
 
 long Cosim::framesRejected() const {

@@ -17,7 +17,6 @@ extern "C" {
 }
 
 #include <array>
-#include <deque>
 #include <vector>
 
 namespace dmc::sim {
@@ -75,10 +74,17 @@ class Cosim {
   const SensorReadings& sensorReadings() const { return readings_; }
   const std::vector<dmc_fw_state_frame>& stateFrames() const { return stateFrames_; }
   long framesRejected() const;
+  /// Per-stage timing of every step into `p` (kept by the caller; nullptr: off). See step_profile.hpp.
+  void setProfile(StepProfile* p) {
+    profile_ = p;
+    plant_.setProfile(p);
+  }
+  StepProfile* profile() const { return profile_; }
 
  private:
   struct InFlight { long deliverTick; int joint; std::array<uint8_t, DMC_FW_COMMAND_FRAME_SIZE> bytes; };
   void frame(WholeBodyLayer& wb);
+  void deliverCommands();
 
   const Model& model_;
   CosimParams p_;
@@ -91,11 +97,13 @@ class Cosim {
   std::vector<dmc_fw_command> commands_;
   SensorModel sensors_;
   SensorReadings readings_;
-  std::deque<InFlight> inFlight_;
+  std::vector<InFlight> inFlight_;  ///< sent, not yet delivered: [inFlightHead_, end), in send order
+  std::size_t inFlightHead_ = 0;
   std::vector<uint16_t> seq_;
   long tick_ = 0;
-  VecX q_, v_, tauApplied_;
-  VecX jointInertia_;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
+  VecX q_, v_, tauApplied_, tauSum_, friction_;
+  VecX jointInertia_;
+  StepProfile* profile_ = nullptr;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
 };
 
 }  // namespace dmc::sim

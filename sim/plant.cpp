@@ -15,6 +15,21 @@ SimTK::ContactMaterial material(const ContactMaterialParams& p) {
   return SimTK::ContactMaterial(p.stiffness, p.dissipation, p.staticFriction, p.dynamicFriction, p.viscousFriction);
 }
 
+contact::Material lawMaterial(const ContactMaterialParams& p) {
+  return {p.stiffness, p.dissipation, p.staticFriction, p.dynamicFriction, p.viscousFriction};
+}
+
+ContactSite siteOf(ContactSite::Kind kind, SimTK::MobilizedBodyIndex body, const Vec3& station, double radius,
+                   const ContactMaterialParams& m) {
+  ContactSite s;
+  s.kind = kind;
+  s.body = body;
+  s.station = station;
+  s.radius = radius;
+  s.material = lawMaterial(m);
+  return s;
+}
+
 }  // namespace
 
 Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
@@ -22,11 +37,12 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
   tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
-  tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
-  contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
-  contact_->setTransitionVelocity(scene.transitionVelocity);
+  if (scene.contactModel == ContactModel::SimbodyMesh) {
+    tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
+    contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
+    contact_->setTransitionVelocity(scene.transitionVelocity);
+  }
   torques_ = std::make_unique<SimTK::Force::DiscreteForces>(tree_->forces, tree_->matter);
-  attachContactGeometry(scene);
   for (const Disturbance& d : scene.disturbances) {
     const auto it = tree_->linkBody.find(d.link);
     if (it == tree_->linkBody.end()) throw ConfigError("disturbance: the robot has no link '" + d.link + "'");
@@ -35,28 +51,14 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     disturbanceBody_.push_back(it->second);
     disturbanceStation_.push_back(d.point);
   }
-  for (const PendulumParams& pp : scene.pendulums) {
-    if (!(pp.mass > 0) || !(pp.radius > 0) || !(pp.length > pp.radius) || !(pp.axis.norm() > 0))
-      throw ConfigError("pendulum '" + pp.name + "': mass, radius, length and axis must be positive");
-    // Pin about `axis` through the pivot: the mobilizer's z is the swing axis; the mass hangs at -z_world.
-    const Vec3 a = pp.axis.normalized();
-    const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), a).toRotationMatrix();
-    const Vec3 down = R.transpose() * Vec3(0, 0, -1);  // straight down in the pin frame
-    SimTK::Body::Rigid bob(SimTK::MassProperties(pp.mass, toSim(Vec3(down * pp.length)),
-                                                 SimTK::UnitInertia::sphere(pp.radius) * pp.mass +
-                                                     SimTK::Inertia(toSim(Vec3(down * pp.length)), pp.mass)));
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(pp.radius),
-                               material(pp.material ? *pp.material : scene.environmentMaterial));
-    bob.addContactSurface(SimTK::Transform(toSim(Vec3(down * pp.length))), surf);
-    SimTK::MobilizedBody::Pin pin(tree_->matter.updGround(), toSim(SE3(R, pp.pivot)), bob, SimTK::Transform());
-    pendulum_.push_back(pin.getMobilizedBodyIndex());
-  }
+  attachContactGeometry(scene);
   tree_->system.realizeTopology();
   map_ = std::make_unique<StateMap>(model_, *tree_);
   state_ = tree_->system.getDefaultState();
   tree_->system.realizeModel(state_);
+  surfaceIndex_.resize(surfaceOrdinal_.size());
   for (std::size_t k = 0; k < surfaceIndex_.size(); ++k)
-    surfaceIndex_[k] = tracker_->getContactSurfaceIndex(SimTK::MobilizedBodyIndex(surfaceMobod_[k]), surfaceOrdinal_[k]);
+    surfaceIndex_[k] = tracker_->getContactSurfaceIndex(sites_[k].body, surfaceOrdinal_[k]);
   mobilityForces_ = SimTK::Vector(state_.getNU(), 0.0);
   armatureU_ = SimTK::Vector(state_.getNU(), 0.0);
   for (Index b = 1; b < model_.nbodies; ++b)
@@ -76,16 +78,17 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
 }
 
 void Plant::attachContactGeometry(const SceneParams& scene) {
-  const SimTK::ContactCliqueId robot = SimTK::ContactSurface::createNewContactClique();  // no self-contact
-  // Ground and table: a clique of their own only so that sensor planes (which join it) ignore them.
-  const SimTK::ContactCliqueId environment = SimTK::ContactSurface::createNewContactClique();
-  const SimTK::ContactMaterial robotMat = material(scene.robotMaterial);
+  if (scene.contactModel == ContactModel::SimbodyMesh) {
+    robotClique_ = SimTK::ContactSurface::createNewContactClique();  // no self-contact
+    // Ground and table: a clique of their own only so that sensor planes (which join it) ignore them.
+    environmentClique_ = SimTK::ContactSurface::createNewContactClique();
+  }
   const std::vector<bool> planeOnSensor = sensorsWithPlanes(scene);
   addSensorPlates();
-  addRobotSpheres(planeOnSensor, robotMat, robot);
-  addSensorPlanes(scene, robotMat, robot, environment);
-  surfaceIndex_.resize(sphereGroup_.size());
-  addEnvironment(scene, environment);
+  addRobotSpheres(planeOnSensor);
+  addSensorPlanes(scene);
+  addPendulums(scene);
+  addEnvironment(scene);
 }
 
 /// Per force sensor: whether a sensor plane replaces its hand (the planes checked against the robot).
@@ -112,63 +115,97 @@ void Plant::addSensorPlates() {
   }
 }
 
-void Plant::recordSurface(int group, SimTK::MobilizedBodyIndex body, int ordinal) {
-  sphereGroup_.push_back(group);
-  surfaceMobod_.push_back(static_cast<int>(body));
-  surfaceOrdinal_.push_back(ordinal);
+void Plant::addSite(const ContactSite& site, int group) {
+  if (scene_.contactModel == ContactModel::SimbodyMesh) {
+    const contact::Material& m = site.material;
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(site.radius),
+                               SimTK::ContactMaterial(m.stiffness, m.dissipation, m.staticFriction, m.dynamicFriction,
+                                                      m.viscousFriction));
+    if (site.kind != ContactSite::Free) surf.joinClique(robotClique_);
+    if (site.kind == ContactSite::SensorPlane) surf.joinClique(environmentClique_);
+    SimTK::Body& body = tree_->matter.updMobilizedBody(site.body).updBody();
+    surfaceOrdinal_.push_back(body.addContactSurface(SimTK::Transform(toSim(site.station)), surf));
+  }
+  sites_.push_back(site);
+  siteGroup_.push_back(group);
 }
 
 /// The model's contact spheres; those of a sensed contact sit on its sensor's plate (they load the sensor).
-void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor, const SimTK::ContactMaterial& mat,
-                            SimTK::ContactCliqueId robot) {
+void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
   for (const ContactSphere& sp : model_.contactSpheres) {
     int group = static_cast<int>(model_.contacts.size());  // "other" unless the body carries a named contact
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
       if (model_.frames[model_.contacts[c].frame].body == sp.body) group = static_cast<int>(c);
-    SimTK::MobilizedBodyIndex mi = tree_->linkBody.at(model_.bodyNames[sp.body]);
-    SE3 X;  // sphere placement in the body it is attached to
-    X.p = sp.center;
+    ContactSite site = siteOf(ContactSite::Robot, tree_->linkBody.at(model_.bodyNames[sp.body]), sp.center, sp.radius,
+                              scene_.robotMaterial);
     if (group < static_cast<int>(model_.contacts.size()) && model_.contacts[group].sensed()) {
       const Index s = model_.contacts[group].sensor;
       if (planeOnSensor[static_cast<std::size_t>(s)]) continue;  // the hand is removed: its plane only
-      mi = plates_[s];
-      X = model_.frames[model_.forceSensors[s].frame].placement.inverse() * X;
+      site.body = plates_[s];
+      site.station = model_.frames[model_.forceSensors[s].frame].placement.inverse().act(sp.center);
     }
-    SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(mi);
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), mat);
-    surf.joinClique(robot);
-    recordSurface(group, mi, mb.updBody().addContactSurface(toSim(X), surf));
+    addSite(site, group);
   }
 }
 
 /// Each sensor plane as one large sphere on its sensor's plate, touching only the pendulums.
-void Plant::addSensorPlanes(const SceneParams& scene, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot,
-                            SimTK::ContactCliqueId environment) {
+void Plant::addSensorPlanes(const SceneParams& scene) {
   for (const SensorPlane& sp : scene.sensorPlanes) {
     const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked in sensorsWithPlanes
-    SimTK::MobilizedBody& plate = tree_->matter.updMobilizedBody(plates_[s]);
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(sp.radius), mat);
-    surf.joinClique(robot);
-    surf.joinClique(environment);
     // Centre on the inward normal, so the surface passes through the sensor origin.
-    const int ordinal =
-        plate.updBody().addContactSurface(SimTK::Transform(toSim(Vec3(-sp.radius * sp.outward.normalized()))), surf);
+    const ContactSite site = siteOf(ContactSite::SensorPlane, plates_[s], Vec3(-sp.radius * sp.outward.normalized()),
+                                    sp.radius, scene.robotMaterial);
     // Its truth is that of the sensor's contact (or "other" when no contact names the sensor).
     int group = static_cast<int>(model_.contacts.size());
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
       if (model_.contacts[c].sensor == static_cast<Index>(s)) group = static_cast<int>(c);
-    recordSurface(group, plates_[s], ordinal);
+    addSite(site, group);
   }
 }
 
-/// The ground (a half-space) and the table (a brick mesh), on Simbody's ground body.
-void Plant::addEnvironment(const SceneParams& scene, SimTK::ContactCliqueId environment) {
+/// Each pendulum: a point mass on a pin about `axis` through the pivot, its contact sphere at the mass.
+void Plant::addPendulums(const SceneParams& scene) {
+  for (const PendulumParams& pp : scene.pendulums) {
+    if (!(pp.mass > 0) || !(pp.radius > 0) || !(pp.length > pp.radius) || !(pp.axis.norm() > 0))
+      throw ConfigError("pendulum '" + pp.name + "': mass, radius, length and axis must be positive");
+    // The mobilizer's z is the swing axis; the mass hangs at -z_world.
+    const Vec3 a = pp.axis.normalized();
+    const Mat3 R = Quat::FromTwoVectors(Vec3::UnitZ(), a).toRotationMatrix();
+    const Vec3 down = R.transpose() * Vec3(0, 0, -1);  // straight down in the pin frame
+    SimTK::Body::Rigid bob(SimTK::MassProperties(pp.mass, toSim(Vec3(down * pp.length)),
+                                                 SimTK::UnitInertia::sphere(pp.radius) * pp.mass +
+                                                     SimTK::Inertia(toSim(Vec3(down * pp.length)), pp.mass)));
+    SimTK::MobilizedBody::Pin pin(tree_->matter.updGround(), toSim(SE3(R, pp.pivot)), bob, SimTK::Transform());
+    pendulum_.push_back(pin.getMobilizedBodyIndex());
+    addSite(siteOf(ContactSite::Free, pin.getMobilizedBodyIndex(), Vec3(down * pp.length), pp.radius,
+                   pp.material ? *pp.material : scene.environmentMaterial),
+            -1);
+  }
+}
+
+/// The ground (a half-space) and the table: the analytic element's environment, or on Simbody's ground
+/// body a half-space and a brick mesh (mesh path). Called last: the element takes every site.
+void Plant::addEnvironment(const SceneParams& scene) {
+  if (scene.contactModel == ContactModel::Analytic) {
+    ContactEnvironment env;
+    env.ground = scene.ground;
+    env.groundHeight = scene.groundHeight;
+    env.table = scene.table.enabled;
+    env.tableHalf = scene.table.size / 2.0;
+    env.tableCenter = scene.table.topCenter - Vec3(0, 0, env.tableHalf.z());
+    env.layerThickness = scene.table.layerThickness;
+    env.material = lawMaterial(scene.environmentMaterial);
+    env.transitionVelocity = scene.transitionVelocity;
+    analytic_ = new AnalyticContact(tree_->matter, sites_, env);
+    SimTK::Force::Custom(tree_->forces, analytic_);  // the force subsystem owns the element
+    return;
+  }
   const SimTK::ContactMaterial envMat = material(scene.environmentMaterial);
   SimTK::Body& ground = tree_->matter.updGround().updBody();
   if (scene.ground) {
     // Simbody's half-space is x >= 0 with outward normal -x; rotate it so the solid is z <= groundHeight.
     SimTK::ContactSurface half(SimTK::ContactGeometry::HalfSpace(), envMat);
-    half.joinClique(environment);
+    half.joinClique(environmentClique_);
     ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis),
                                               SimTK::Vec3(0, 0, scene.groundHeight)),
                              half);
@@ -180,7 +217,7 @@ void Plant::addEnvironment(const SceneParams& scene, SimTK::ContactCliqueId envi
     const SimTK::PolygonalMesh mesh = SimTK::PolygonalMesh::createBrickMesh(toSim(half), resolution);
     const Vec3 centre = scene.table.topCenter - Vec3(0, 0, half.z());
     SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(mesh), envMat, scene.table.layerThickness);
-    top.joinClique(environment);
+    top.joinClique(environmentClique_);
     ground.addContactSurface(SimTK::Transform(toSim(centre)), top);
   }
 }
@@ -230,18 +267,36 @@ void Plant::lockJoints(bool locked) {
   accelTime_ = truthTime_ = -1.0;
 }
 
-void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot) {
-  tree_->system.realize(s, SimTK::Stage::Acceleration);
-  qdot = s.getQDot();
-  udot = s.getUDot();
-  if (actuatedU_.empty() || locked_) return;
-  // (M + D) udot = M udot_s  <=>  udot = udot_s + x,  (M + D) x = -D udot_s. D acts on joint rates only,
-  // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates and maps back through
-  // the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root frame).
+void Plant::factorArmature(const SimTK::State& s) {
+  StageScope a(profile_, StepProfile::Armature);
   map_->fromSimbody(s, qd_, vd_);
   crba(model_, data_, qd_);
   for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
   llt_.compute(data_.M);
+}
+
+void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor) {
+  {
+    StageScope k(profile_, StepProfile::Kinematics);
+    tree_->system.realize(s, SimTK::Stage::Velocity);
+  }
+  {
+    StageScope f(profile_, StepProfile::Forces);
+    tree_->system.realize(s, SimTK::Stage::Dynamics);
+  }
+  {
+    StageScope a(profile_, StepProfile::ForwardDynamics);
+    tree_->system.realize(s, SimTK::Stage::Acceleration);
+  }
+  qdot = s.getQDot();
+  udot = s.getUDot();
+  if (actuatedU_.empty() || locked_) return;
+  if (factor || scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s);
+  StageScope a(profile_, StepProfile::Armature);
+  // (M + D) udot = M udot_s  <=>  udot = udot_s + x,  (M + D) x = -D udot_s. D acts on joint rates only,
+  // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates and maps back through
+  // the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root frame, rotated by
+  // the root's orientation at s itself).
   rhs_.setZero();
   for (std::size_t j = 0; j < actuatedV_.size(); ++j)
     rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
@@ -249,7 +304,7 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
   for (Index b = 0; b < model_.nbodies; ++b) {
     const int iu = map_->uIndex(b, s), iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
-      const Mat3 R = Quat(qd_[6], qd_[3], qd_[4], qd_[5]).toRotationMatrix();
+      const Mat3 R = fromSim(map_->mobod(b).getBodyRotation(s));
       const Vec3 w = R * rhs_.segment<3>(iv + 3), lin = R * rhs_.segment<3>(iv);
       for (int i = 0; i < 3; ++i) { udot[iu + i] += w[i]; udot[iu + 3 + i] += lin[i]; }
     } else if (model_.isActuated(b)) {
@@ -301,13 +356,41 @@ Vec3 Plant::pendulumVelocity(std::size_t k) const {
 }
 
 void Plant::advance() {
-  // Kutta's third-order method: k1 at t, k2 at t + h/2, k3 at t + h from y - h k1 + 2 h k2.
+  StageScope scope(profile_, StepProfile::Integrator);
   SimTK::State& s = state_;
   const double t0 = s.getTime(), h = h_;
   applyDisturbances(t0 + 0.5 * h);
   q0_ = s.getQ();
   u0_ = s.getU();
-  derivatives(s, k1q_, k1u_);
+  derivatives(s, k1q_, k1u_, true);
+  if (scene_.integrator == Integrator::SemiImplicitEuler) advanceSemiImplicit(h);
+  else advanceKutta3(h);
+  for (int i = 0; i < s.getNQ(); ++i)
+    if (!std::isfinite(s.getQ()[i])) throw RuntimeError("Plant::advance: the state is not finite");
+  for (int i = 0; i < s.getNU(); ++i)
+    if (!std::isfinite(s.getU()[i])) throw RuntimeError("Plant::advance: the state is not finite");
+  if (tracker_) {  // accept the step: the contact tracker's "previous contacts" (mesh path)
+    tree_->system.realize(s, SimTK::Stage::Position);
+    s.autoUpdateDiscreteVariables();
+  }
+}
+
+/// u1 = u0 + h udot(q0, u0), then q1 = q0 + h N(q0) u1 (k1 is the start's derivatives).
+void Plant::advanceSemiImplicit(double h) {
+  SimTK::State& s = state_;
+  SimTK::Vector& u = s.updU();  // invalidates Velocity only: q0's Position stage stays realized
+  for (int i = 0; i < u.size(); ++i) u[i] = u0_[i] + h * k1u_[i];
+  tree_->matter.multiplyByN(s, false, s.getU(), k2q_);
+  SimTK::Vector& q = s.updQ();
+  for (int i = 0; i < q.size(); ++i) q[i] = q0_[i] + h * k2q_[i];
+  normalizeRootQuaternion(s);
+  s.setTime(s.getTime() + h);
+}
+
+/// Kutta's third-order method: k1 at t, k2 at t + h/2, k3 at t + h from y - h k1 + 2 h k2.
+void Plant::advanceKutta3(double h) {
+  SimTK::State& s = state_;
+  const double t0 = s.getTime();
   const int nq = q0_.size(), nu = u0_.size();
   auto set = [&](double t, auto&& q, auto&& u) {
     s.setTime(t);
@@ -318,30 +401,56 @@ void Plant::advance() {
     normalizeRootQuaternion(s);
   };
   set(t0 + 0.5 * h, [&](int i) { return q0_[i] + 0.5 * h * k1q_[i]; }, [&](int i) { return u0_[i] + 0.5 * h * k1u_[i]; });
-  derivatives(s, k2q_, k2u_);
+  derivatives(s, k2q_, k2u_, false);
   set(t0 + h, [&](int i) { return q0_[i] + h * (2 * k2q_[i] - k1q_[i]); },
       [&](int i) { return u0_[i] + h * (2 * k2u_[i] - k1u_[i]); });
-  derivatives(s, k3q_, k3u_);
+  derivatives(s, k3q_, k3u_, false);
   set(t0 + h, [&](int i) { return q0_[i] + h / 6 * (k1q_[i] + 4 * k2q_[i] + k3q_[i]); },
       [&](int i) { return u0_[i] + h / 6 * (k1u_[i] + 4 * k2u_[i] + k3u_[i]); });
-  for (int i = 0; i < nq; ++i)
-    if (!std::isfinite(s.getQ()[i])) throw RuntimeError("Plant::advance: the state is not finite");
-  for (int i = 0; i < nu; ++i)
-    if (!std::isfinite(s.getU()[i])) throw RuntimeError("Plant::advance: the state is not finite");
-  tree_->system.realize(s, SimTK::Stage::Position);
-  s.autoUpdateDiscreteVariables();  // accept the step: the contact tracker's "previous contacts"
 }
 
 const SimTK::Vector& Plant::udot() {
-  derivatives(state_, k1q_, udot_);
+  derivatives(state_, k1q_, udot_, true);
   return udot_;
 }
 
 void Plant::updateContacts() {
-  const SimTK::State& s = state_;
-  if (truthTime_ == s.getTime()) return;
-  tree_->system.realize(s, SimTK::Stage::Dynamics);
+  if (truthTime_ == state_.getTime()) return;
+  StageScope scope(profile_, StepProfile::Truth);
   for (auto& t : truth_) t = ContactTruth{};
+  if (analytic_) updateContactsAnalytic();
+  else updateContactsSimbody();
+  truthTime_ = state_.getTime();
+}
+
+/// The world origin of contact group g's frame (the world origin for "other").
+Vec3 Plant::groupOrigin(int group) const {
+  if (group >= static_cast<int>(model_.contacts.size())) return Vec3::Zero();
+  const Frame& fr = model_.frames[model_.contacts[group].frame];
+  const SimTK::Transform X =
+      tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body])).getBodyTransform(state_);
+  return fromSim(X * toSim(fr.placement.p));
+}
+
+void Plant::addToTruth(int group, const Vec3& point, const Vec3& force, const Vec3& pureMoment) {
+  ContactTruth& t = truth_[static_cast<std::size_t>(group)];
+  t.force += force;
+  t.moment += pureMoment + (point - groupOrigin(group)).cross(force);
+  ++t.activePoints;
+}
+
+void Plant::updateContactsAnalytic() {
+  tree_->system.realize(state_, SimTK::Stage::Velocity);
+  analytic_->evaluate(state_, pairs_);
+  for (const SiteContact& c : pairs_) {
+    const int group = siteGroup_[static_cast<std::size_t>(c.site)];
+    if (group >= 0) addToTruth(group, c.point, c.force, Vec3::Zero());  // the robot's side is always `site`
+  }
+}
+
+void Plant::updateContactsSimbody() {
+  const SimTK::State& s = state_;
+  tree_->system.realize(s, SimTK::Stage::Dynamics);
   const SimTK::ContactSnapshot& snap = tracker_->getActiveContacts(s);
   const int n = contact_->getNumContactForces(s);
   for (int i = 0; i < n; ++i) {
@@ -351,26 +460,13 @@ void Plant::updateContacts() {
     int group = -1;
     double sign = 0.0;
     for (std::size_t k = 0; k < surfaceIndex_.size() && group < 0; ++k) {
-      if (surfaceIndex_[k] == c.getSurface2()) { group = sphereGroup_[k]; sign = 1.0; }
-      else if (surfaceIndex_[k] == c.getSurface1()) { group = sphereGroup_[k]; sign = -1.0; }
+      if (surfaceIndex_[k] == c.getSurface2()) { group = siteGroup_[k]; sign = 1.0; }
+      else if (surfaceIndex_[k] == c.getSurface1()) { group = siteGroup_[k]; sign = -1.0; }
     }
     if (group < 0) continue;
-    const Vec3 point = fromSim(f.getContactPoint());
-    const Vec3 force = sign * fromSim(f.getForceOnSurface2()[1]);
-    const Vec3 pure = sign * fromSim(f.getForceOnSurface2()[0]);
-    ContactTruth& t = truth_[group];
-    Vec3 origin = Vec3::Zero();
-    if (group < static_cast<int>(model_.contacts.size())) {
-      const Frame& fr = model_.frames[model_.contacts[group].frame];
-      const SimTK::Transform X = tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]))
-                                     .getBodyTransform(s);
-      origin = fromSim(X * toSim(fr.placement.p));
-    }
-    t.force += force;
-    t.moment += pure + (point - origin).cross(force);
-    ++t.activePoints;
+    addToTruth(group, fromSim(f.getContactPoint()), sign * fromSim(f.getForceOnSurface2()[1]),
+               sign * fromSim(f.getForceOnSurface2()[0]));
   }
-  truthTime_ = s.getTime();
 }
 
 const std::vector<ContactTruth>& Plant::contacts() {
@@ -381,6 +477,7 @@ const std::vector<ContactTruth>& Plant::contacts() {
 void Plant::realizeAccelerations() {
   const SimTK::State& s = state_;
   if (accelTime_ == s.getTime()) return;
+  StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
   for (std::size_t k = 0; k < plates_.size(); ++k) {
     const SimTK::MobilizedBody& plate = tree_->matter.getMobilizedBody(plates_[k]);

@@ -16,7 +16,9 @@
 // ON the robot, in world axes.
 #pragma once
 
+#include "contact_force.hpp"
 #include "state_map.hpp"
+#include "step_profile.hpp"
 #include "urdf_simbody.hpp"
 
 #include <dmc/data.hpp>
@@ -87,7 +89,26 @@ struct SensorPlane {
   Vec3 outward = Vec3(0.0, 0.0, -1.0);     ///< plane normal out of the robot, sensor axes
 };
 
+/// How the plant computes contact forces. Both use the same laws per pair (see contact_force.hpp).
+enum class ContactModel {
+  Analytic,     ///< closed-form sphere against half-space, box and sphere, as one Simbody force element
+  SimbodyMesh,  ///< Simbody's contact tracker and compliant contact; the table as a triangle mesh (elastic foundation)
+};
+
+/// When the plant factors (M + D) for the reflected rotor inertia: once per mechanical step at its start
+/// configuration (the mass matrix moves by about h |qdot| |dM/dq| / |M|, 1e-4 or less, within a step), or at
+/// every Runge-Kutta stage (the previous path, exact to the integrator's order).
+enum class ArmatureSolve { PerStep, PerStage };
+
+/// The plant's fixed-step integrator: Kutta's third-order Runge-Kutta (three evaluations per step), or
+/// semi-implicit (symplectic) Euler (one: u from the start's accelerations, then q from the new u).
+enum class Integrator { Kutta3, SemiImplicitEuler };
+
 struct SceneParams {
+  // The plant's numerics (scenario section `plant:`).
+  Integrator integrator = Integrator::Kutta3;
+  ContactModel contactModel = ContactModel::Analytic;
+  ArmatureSolve armatureSolve = ArmatureSolve::PerStep;
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;
@@ -152,7 +173,8 @@ class Plant {
   /// Advance one mechanical step.
   void advance();
 
-  /// Contact truth: one entry per model.contacts (named contacts), then one for every other sphere.
+  /// Contact truth: one entry per model.contacts (named contacts), then one for every other sphere. A
+  /// robot sphere against a pendulum counts once (its "active point") like one against the ground.
   const std::vector<ContactTruth>& contacts();
   /// True wrench through each force sensor (model.forceSensors order): what the world beyond the sensor
   /// applies to the robot, sensor axes, moment about the sensor origin, [f; n]. It is the reaction of the
@@ -172,6 +194,11 @@ class Plant {
 
   const Model& model() const { return model_; }
   const SimbodyTree& tree() const { return *tree_; }
+  /// Per-stage timing of advance() and of the truth queries into `p` (kept by the caller; nullptr: off).
+  void setProfile(StepProfile* p) {
+    profile_ = p;
+    if (analytic_) analytic_->setProfile(p);
+  }
   const SimTK::State& state() const;
 
  private:
@@ -179,22 +206,33 @@ class Plant {
   // attachContactGeometry's steps.
   std::vector<bool> sensorsWithPlanes(const SceneParams& scene) const;
   void addSensorPlates();
-  void addRobotSpheres(const std::vector<bool>& planeOnSensor, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot);
-  void addSensorPlanes(const SceneParams& scene, const SimTK::ContactMaterial& mat, SimTK::ContactCliqueId robot,
-                       SimTK::ContactCliqueId environment);
-  void addEnvironment(const SceneParams& scene, SimTK::ContactCliqueId environment);
-  void recordSurface(int group, SimTK::MobilizedBodyIndex body, int ordinal);
+  void addRobotSpheres(const std::vector<bool>& planeOnSensor);
+  void addSensorPlanes(const SceneParams& scene);
+  void addPendulums(const SceneParams& scene);
+  void addEnvironment(const SceneParams& scene);
+  /// One contact sphere: a site of the analytic element, or a Simbody contact surface (mesh path).
+  void addSite(const ContactSite& site, int group);
+  void updateContactsSimbody();
+  void updateContactsAnalytic();
+  Vec3 groupOrigin(int group) const;
+  void addToTruth(int group, const Vec3& point, const Vec3& force, const Vec3& pureMoment);
   void updateContacts();
   void realizeAccelerations();
   void applyDisturbances(double t);
 
   const Model& model_;
   std::unique_ptr<SimbodyTree> tree_;
-  std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;
-  std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;
+  std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;      ///< mesh path only
+  std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;    ///< mesh path only
+  AnalyticContact* analytic_ = nullptr;  ///< analytic path: the element (owned by its Force::Custom)
+  SimTK::ContactCliqueId robotClique_, environmentClique_;  ///< mesh path
   std::unique_ptr<SimTK::Force::DiscreteForces> torques_;
   std::unique_ptr<StateMap> map_;
-  void derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot);
+  /// The derivatives at s; `factor`: (re)factor M + D at s first (else the last factorization is used).
+  void derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor);
+  void factorArmature(const SimTK::State& s);
+  void advanceKutta3(double h);
+  void advanceSemiImplicit(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
   SimTK::State state_;
@@ -206,9 +244,11 @@ class Plant {
   Eigen::LLT<MatX, Eigen::Upper> llt_;  ///< sized by its first compute() (Eigen's sized constructor leaves its status unset)
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
-  std::vector<int> sphereGroup_;                    ///< per robot contact sphere: contact group
-  std::vector<int> surfaceMobod_, surfaceOrdinal_;  ///< where each sphere was attached
-  std::vector<SimTK::ContactSurfaceIndex> surfaceIndex_;
+  std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)
+  std::vector<int> siteGroup_;      ///< per site: its contact group (-1: not the robot's)
+  std::vector<int> surfaceOrdinal_;  ///< mesh path, per site: its surface on its body
+  std::vector<SimTK::ContactSurfaceIndex> surfaceIndex_;  ///< mesh path, per site
+  std::vector<SiteContact> pairs_;  ///< analytic path: the truth's scratch
   std::vector<ContactTruth> truth_;
   double truthTime_ = -1.0;
   std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor
@@ -222,6 +262,7 @@ class Plant {
   Vec3 disturbanceNow_ = Vec3::Zero();
   SimTK::Vector_<SimTK::SpatialVec> bodyForces_;  ///< the disturbances' body forces, reused every step
   SimTK::Vector mobilityForces_;
+  StepProfile* profile_ = nullptr;
 };
 
 }  // namespace dmc::sim

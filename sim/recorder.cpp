@@ -12,6 +12,7 @@ extern "C" {
 #include <dmc/errors.hpp>
 #include <dmc/zmp.hpp>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 
@@ -193,8 +194,17 @@ void Recorder::frame(const Frame& f) {
     sample_.pendulumX[k] = plant_.pendulumPosition(k);
     sample_.pendulumV[k] = plant_.pendulumVelocity(k);
   }
-  for (std::size_t i = 0; i < columns_.size(); ++i) std::fprintf(file_.get(), i ? ",%.9g" : "%.6f", columns_[i].get(sample_));
-  std::fprintf(file_.get(), "\n");
+  // One row in one write; std::to_chars gives what printf's %.6f and %.9g give, without the locale.
+  row_.resize(columns_.size() * 32 + 2);
+  char* p = row_.data();
+  char* const end = row_.data() + row_.size();
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (i) *p++ = ',';
+    const double v = columns_[i].get(sample_);
+    p = i ? std::to_chars(p, end, v, std::chars_format::general, 9).ptr : std::to_chars(p, end, v, std::chars_format::fixed, 6).ptr;
+  }
+  *p++ = '\n';
+  std::fwrite(row_.data(), 1, static_cast<std::size_t>(p - row_.data()), file_.get());
   sample_.frame = nullptr;  // the frame lives for this call only
 }
 

@@ -56,6 +56,7 @@ class Recorder : public FrameObserver {
   std::unique_ptr<std::FILE, Closer> file_;
   LogSample sample_;
   std::string path_;
+  std::vector<char> row_;  ///< one formatted row
 };
 
 /// scenario.yaml and, on planned runs, plan.csv; creates the folder.

@@ -187,6 +187,36 @@ void writeScene(std::ostream& o, const SceneParams& scene) {
   o << "]\n";
 }
 
+// --- plant: the plant's numerics {contact: analytic | mesh, armature_solve: step | stage}
+
+void readPlantNumerics(const Yaml& y, SceneParams& scene) {
+  y.allowOnly({"contact", "armature_solve", "integrator"});
+  if (y.has("integrator")) {
+    const std::string m = y.child("integrator").str();
+    if (m == "rk3") scene.integrator = Integrator::Kutta3;
+    else if (m == "semi_implicit_euler") scene.integrator = Integrator::SemiImplicitEuler;
+    else y.child("integrator").fail("must be rk3 or semi_implicit_euler");
+  }
+  if (y.has("contact")) {
+    const std::string m = y.child("contact").str();
+    if (m == "analytic") scene.contactModel = ContactModel::Analytic;
+    else if (m == "mesh") scene.contactModel = ContactModel::SimbodyMesh;
+    else y.child("contact").fail("must be analytic or mesh");
+  }
+  if (y.has("armature_solve")) {
+    const std::string m = y.child("armature_solve").str();
+    if (m == "step") scene.armatureSolve = ArmatureSolve::PerStep;
+    else if (m == "stage") scene.armatureSolve = ArmatureSolve::PerStage;
+    else y.child("armature_solve").fail("must be step or stage");
+  }
+}
+
+void writePlantNumerics(std::ostream& o, const SceneParams& scene) {
+  o << "plant: {contact: " << (scene.contactModel == ContactModel::Analytic ? "analytic" : "mesh")
+    << ", armature_solve: " << (scene.armatureSolve == ArmatureSolve::PerStep ? "step" : "stage")
+    << ", integrator: " << (scene.integrator == Integrator::Kutta3 ? "rk3" : "semi_implicit_euler") << "}\n";
+}
+
 // --- metrics: {start_s}
 
 void readMetrics(const Yaml& y, Scenario& s) {
@@ -434,7 +464,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   config::applyEdits(root, overrides);
   const Yaml top = Yaml::config(root, overrides.empty() ? path : path + " (with --set edits)");
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
-                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan"});
+                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan", "plant"});
   Scenario s;
   s.path = path;
   readHeader(top, s);
@@ -442,6 +472,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   if (top.has("initial_joints")) readInitialJoints(top.child("initial_joints"), s);
   if (top.has("scene")) readScene(top.child("scene"), s.scene);
   if (top.has("timing")) readTiming(top.child("timing"), s.cosim);
+  if (top.has("plant")) readPlantNumerics(top.child("plant"), s.scene);
   if (top.has("actuators")) readActuators(top.child("actuators"), s.cosim);
   if (top.has("metrics")) readMetrics(top.child("metrics"), s);
   if (top.has("disturbances"))
@@ -464,6 +495,7 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   writeDisturbances(o, s.scene.disturbances);
   writeBodies(o, s);
   writeTiming(o, s.cosim);
+  writePlantNumerics(o, s.scene);
   writeActuators(o, s.cosim);
   writeSensors(o, s.cosim.sensors);
   writeController(o, s.controller);

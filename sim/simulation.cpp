@@ -49,20 +49,29 @@ void Simulation::Tap::update(double t, const std::vector<dmc_fw_state_frame>& jo
                              std::vector<dmc_fw_command>& commands) {
   s_.layer_->update(t, joints, seen, commands);
   // The truth at the frame instant, its forward kinematics once for every reader.
+  StageScope truth(s_.cs_.profile(), StepProfile::Truth);
   Plant& p = s_.cs_.plant();
   p.getState(s_.q_, s_.v_);
   forwardKinematics(s_.m_, s_.d_, s_.q_);
   updateFramePlacements(s_.m_, s_.d_);
   const Frame f{t, joints, seen, s_.q_, s_.v_, s_.d_, p.contacts(), s_.cs_.appliedTorques(), s_.online_};
   s_.metrics_.frame(f);
-  if (s_.observer_) s_.observer_->frame(f);
+  if (s_.observer_) {
+    StageScope log(s_.cs_.profile(), StepProfile::Log);
+    s_.observer_->frame(f);
+  }
 }
 
 void Simulation::step() {
   if (finished()) return;
   cs_.step(tap_);
+  {
+    // The new state's velocities: realized here for the fall check, reused by the next step's first stage.
+    StageScope kinematics(cs_.profile(), StepProfile::Kinematics);
+    cs_.plant().getState(q_, v_);
+  }
+  StageScope truth(cs_.profile(), StepProfile::Truth);
   if (metrics_.options().sensorPeaks) metrics_.mechanicalStep(cs_.plant().forceSensorWrenches());
-  cs_.plant().getState(q_, v_);
   // Fell: the pelvis dropped 15 cm or tilted more than 45 degrees.
   const Quat Q(q_[6], q_[3], q_[4], q_[5]);
   if (q_[2] < run_.q0[2] - 0.15 || (Q.normalized().toRotationMatrix().col(2).z() < std::cos(M_PI / 4))) fell_ = true;

@@ -93,9 +93,11 @@ struct Recorder : sim::WholeBodyLayer {
   std::vector<VecX> qs, fz;
 };
 
-std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration) {
+std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration,
+                                  sim::Integrator integrator = sim::Integrator::Kutta3) {
   const Model& m = test::dmcJaxon();
   sim::SceneParams scene;
+  scene.integrator = integrator;
   // A push on the chest while it lands: impacts, load shifts between hands and thighs, position loops.
   sim::Disturbance push;
   push.link = "CHEST_LINK2";
@@ -130,11 +132,13 @@ double rmsDiff(const std::vector<VecX>& a, const std::vector<VecX>& b, Get get) 
 }
 }  // namespace
 
-TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
+namespace {
+/// The default multi-rate co-simulation (mechanics at 2 kHz) against the same with everything at 40 kHz.
+void expectMultiRateConverges(sim::Integrator integrator) {
   const Model& m = test::dmcJaxon();
   const double duration = 0.4;
-  const auto ref = runDrop(1, duration);   // mechanics, electrics and firmware all at 40 kHz
-  const auto fast = runDrop(20, duration);  // the default: mechanics at 2 kHz
+  const auto ref = runDrop(1, duration, integrator);    // mechanics, electrics and firmware all at 40 kHz
+  const auto fast = runDrop(20, duration, integrator);  // the default: mechanics at 2 kHz
   ASSERT_EQ(ref->qs.size(), fast->qs.size());
   ASSERT_GT(ref->qs.size(), 150u);
   // Trajectories: RMS difference within 5 % of the reference's range of motion, per coordinate, the range
@@ -181,11 +185,20 @@ TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
     worstInstant = std::max(worstInstant, ei);
   }
   EXPECT_LT(worstForce, 0.05);
-  RecordProperty("worst_trajectory_error_of_range", std::to_string(worstTraj));
-  RecordProperty("worst_contact_impulse_error_of_rms", std::to_string(worstForce));
-  RecordProperty("worst_contact_sample_error_of_rms", std::to_string(worstInstant));
+  ::testing::Test::RecordProperty("worst_trajectory_error_of_range", std::to_string(worstTraj));
+  ::testing::Test::RecordProperty("worst_contact_impulse_error_of_rms", std::to_string(worstForce));
+  ::testing::Test::RecordProperty("worst_contact_sample_error_of_rms", std::to_string(worstInstant));
   std::printf("multi-rate vs 40 kHz: trajectories %.2f %% of range (%s), contact impulses %.2f %% of RMS, "
               "2 ms samples %.2f %%\n", 100 * worstTraj, worstName.c_str(), 100 * worstForce, 100 * worstInstant);
+}
+}  // namespace
+
+TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) { expectMultiRateConverges(sim::Integrator::Kutta3); }
+
+// The one-evaluation integrator (plant.integrator: semi_implicit_euler) is first order: within the same
+// bounds, but about five times further from the reference than Kutta's third-order default.
+TEST(Cosim, MultiRateMechanicsConvergesWithSemiImplicitEulerToo) {
+  expectMultiRateConverges(sim::Integrator::SemiImplicitEuler);
 }
 
 TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {

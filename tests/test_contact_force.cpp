@@ -1,0 +1,207 @@
+// The analytic contact (sim/contact_force.hpp) against Simbody's own compliant contact on the same pairs:
+// a free sphere on Simbody's half-space and against another sphere (Hertz, the same law: agreement to
+// rounding), and on a fine triangle mesh of a brick (elastic foundation: the analytic force is the mesh's
+// continuum limit, so they agree to the mesh's discretization); and the laws' energies against their forces.
+#include "contact_force.hpp"
+#include "state_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Simbody.h>
+
+#include <cmath>
+#include <memory>
+
+using namespace dmc;
+using namespace dmc::sim;
+
+namespace {
+
+const contact::Material kRobot{1e7, 1.0, 0.8, 0.6, 0.0};
+const contact::Material kEnvironment{5e7, 1.0, 0.8, 0.6, 0.1};
+contact::Material frictionless(contact::Material m) {
+  m.staticFriction = m.dynamicFriction = m.viscousFriction = 0.0;
+  return m;
+}
+
+SimTK::ContactMaterial simbodyMaterial(const contact::Material& m) {
+  return SimTK::ContactMaterial(m.stiffness, m.dissipation, m.staticFriction, m.dynamicFriction, m.viscousFriction);
+}
+
+/// A free sphere (radius r) against ground geometry, both with Simbody's compliant contact and, on the same
+/// bodies, the analytic element (evaluated, not applied).
+struct Scene {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::ContactTrackerSubsystem tracker{system};
+  SimTK::CompliantContactSubsystem contact{system, tracker};
+  SimTK::MobilizedBodyIndex ball, other;
+  std::unique_ptr<AnalyticContact> analytic;
+  SimTK::State state;
+  double r = 0.04;
+
+  enum Ground { HalfSpace, Brick, Sphere };
+  Scene(Ground g, double meshEdge = 0.002, bool friction = true) {
+    const contact::Material robot = friction ? kRobot : frictionless(kRobot);
+    const contact::Material environment = friction ? kEnvironment : frictionless(kEnvironment);
+    contact.setTransitionVelocity(0.01);
+    SimTK::Body::Rigid body(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::UnitInertia::sphere(r)));
+    body.addContactSurface(SimTK::Transform(), SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(r), simbodyMaterial(robot)));
+    ball = SimTK::MobilizedBody::Free(matter.updGround(), body).getMobilizedBodyIndex();
+    std::vector<ContactSite> sites{{ContactSite::Robot, ball, Vec3::Zero(), r, robot}};
+    ContactEnvironment env;
+    env.material = environment;
+    SimTK::Body& ground = matter.updGround().updBody();
+    if (g == HalfSpace) {
+      ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis), SimTK::Vec3(0)),
+                               SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), simbodyMaterial(environment)));
+      env.ground = true;
+    } else if (g == Brick) {
+      const SimTK::Vec3 half(0.1, 0.1, 0.05);
+      const int resolution = static_cast<int>(0.1 / meshEdge + 0.5);
+      SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(SimTK::PolygonalMesh::createBrickMesh(half, resolution)),
+                                simbodyMaterial(environment), 0.02);
+      ground.addContactSurface(SimTK::Transform(SimTK::Vec3(0, 0, -0.05)), top);
+      env.table = true;
+      env.tableCenter = Vec3(0, 0, -0.05);
+      env.tableHalf = fromSim(half);
+      env.layerThickness = 0.02;
+    } else {
+      // A second free sphere (a "pendulum": kind Free), radius 0.08, the environment's material.
+      SimTK::Body::Rigid bob(SimTK::MassProperties(15.0, SimTK::Vec3(0), SimTK::UnitInertia::sphere(0.08)));
+      bob.addContactSurface(SimTK::Transform(),
+                            SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(0.08), simbodyMaterial(environment)));
+      other = SimTK::MobilizedBody::Free(matter.updGround(), bob).getMobilizedBodyIndex();
+      sites.push_back({ContactSite::Free, other, Vec3::Zero(), 0.08, environment});
+    }
+    system.realizeTopology();
+    state = system.getDefaultState();
+    analytic = std::make_unique<AnalyticContact>(matter, sites, env);
+  }
+
+  /// The ball's centre at p with velocity v and angular velocity w (world); the other sphere at rest at 0.
+  void place(const Vec3& p, const Vec3& v, const Vec3& w) {
+    matter.getMobilizedBody(ball).setQToFitTransform(state, SimTK::Transform(toSim(p)));
+    matter.getMobilizedBody(ball).setUToFitVelocity(state, SimTK::SpatialVec(toSim(w), toSim(v)));
+    system.realize(state, SimTK::Stage::Position);
+    state.autoUpdateDiscreteVariables();
+    system.realize(state, SimTK::Stage::Dynamics);
+  }
+
+  /// Simbody's force on the ball (world) and where it acts; false when Simbody reports no force.
+  bool simbodyForce(Vec3& force, Vec3& point, Vec3& moment) const {
+    if (contact.getNumContactForces(state) != 1) return false;
+    const SimTK::ContactForce& f = contact.getContactForce(state, 0);
+    const SimTK::Contact& c = tracker.getActiveContacts(state).getContactById(f.getContactId());
+    const SimTK::ContactSurfaceIndex ballSurface = tracker.getContactSurfaceIndex(ball, 0);
+    const double sign = c.getSurface2() == ballSurface ? 1.0 : -1.0;
+    force = sign * fromSim(f.getForceOnSurface2()[1]);
+    moment = sign * fromSim(f.getForceOnSurface2()[0]);
+    point = fromSim(f.getContactPoint());
+    return true;
+  }
+  bool analyticForce(Vec3& force, Vec3& point) const {
+    std::vector<SiteContact> out;
+    analytic->evaluate(state, out);
+    if (out.size() != 1) return false;
+    force = out[0].force;
+    point = out[0].point;
+    return true;
+  }
+};
+
+struct Case {
+  double depth;
+  Vec3 velocity, omega;
+};
+
+const Case kCases[] = {
+    {0.0005, Vec3::Zero(), Vec3::Zero()},
+    {0.002, Vec3(0, 0, -0.05), Vec3::Zero()},           // pressing in
+    {0.002, Vec3(0, 0, 0.05), Vec3::Zero()},            // leaving
+    {0.001, Vec3(0.004, -0.002, 0.0), Vec3::Zero()},    // sticking (below the transition velocity)
+    {0.002, Vec3(-0.006, 0.003, 0.0), Vec3::Zero()},    // sticking, deeper
+    {0.001, Vec3(0.03, 0.01, -0.01), Vec3::Zero()},     // sliding (Stribeck's fall to dynamic)
+    {0.0015, Vec3(0.2, 0.0, 0.0), Vec3(0.0, 3.0, 0.5)},  // sliding fast and spinning
+};
+
+}  // namespace
+
+TEST(AnalyticContact, SphereOnAHalfSpaceIsSimbodysHertzContact) {
+  Scene s(Scene::HalfSpace);
+  for (const Case& c : kCases) {
+    s.place(Vec3(0.1, -0.2, s.r - c.depth), c.velocity, c.omega);
+    Vec3 fs, ps, ms, fa, pa;
+    ASSERT_TRUE(s.simbodyForce(fs, ps, ms));
+    ASSERT_TRUE(s.analyticForce(fa, pa));
+    EXPECT_LT((fa - fs).norm(), 1e-9 * fs.norm()) << "depth " << c.depth << ": " << fa.transpose() << " vs " << fs.transpose();
+    EXPECT_LT((pa - ps).norm(), 1e-12) << "depth " << c.depth;
+    EXPECT_LT(ms.norm(), 1e-12);  // Hertz acts at a point
+  }
+}
+
+TEST(AnalyticContact, SphereAgainstASphereIsSimbodysHertzContact) {
+  Scene s(Scene::Sphere);
+  s.matter.getMobilizedBody(s.other).setQToFitTransform(s.state, SimTK::Transform());
+  for (const Case& c : kCases) {
+    // The ball below-left of the bob, overlapping by `depth` along a slanted line.
+    const Vec3 dir = Vec3(1, 2, -2).normalized();
+    s.place(dir * (0.08 + s.r - c.depth), c.velocity, c.omega);
+    Vec3 fs, ps, ms, fa, pa;
+    ASSERT_TRUE(s.simbodyForce(fs, ps, ms));
+    ASSERT_TRUE(s.analyticForce(fa, pa));
+    EXPECT_LT((fa - fs).norm(), 1e-9 * fs.norm()) << "depth " << c.depth << ": " << fa.transpose() << " vs " << fs.transpose();
+    // The point divides the overlap by the deformation shares, whichever surface Simbody takes first.
+    EXPECT_LT((pa - ps).norm(), 1e-12);
+  }
+}
+
+TEST(AnalyticContact, SphereOnAFineBrickMeshIsTheElasticFoundationsContinuumLimit) {
+  // 2 mm faces under a patch of 6 to 12 mm radius: the mesh's force is the face sum of the law the
+  // analytic element integrates. Springs, dissipation and their integral first, without friction.
+  {
+    Scene s(Scene::Brick, 0.002, /*friction=*/false);
+    for (const Case& c : kCases) {
+      if (c.depth < 0.001) continue;  // a 4 mm patch spans too few faces to be a continuum
+      s.place(Vec3(0.003, -0.004, s.r - c.depth), c.velocity, c.omega);
+      Vec3 fs, ps, ms, fa, pa;
+      ASSERT_TRUE(s.simbodyForce(fs, ps, ms));
+      ASSERT_TRUE(s.analyticForce(fa, pa));
+      EXPECT_NEAR(fa.z(), fs.z(), 0.02 * fs.z()) << "depth " << c.depth << " vz " << c.velocity.z();
+      EXPECT_LT(Vec3(pa - ps).head<2>().norm(), 0.002) << "depth " << c.depth;  // the patch centre, to a face
+    }
+  }
+  // Friction: the same coefficient of the same normal force, against the same slip. Only tangential motion:
+  // Simbody's springs point radially, so a normal approach slips them radially and its per-face friction
+  // then pushes back along the approach too (about +17 % normal force pressing in at 5 cm/s, -17 % leaving);
+  // the analytic patch has friction from its tangential slip alone.
+  Scene s(Scene::Brick, 0.002, /*friction=*/true);
+  for (const Case& c : kCases) {
+    if (c.depth < 0.001 || c.velocity.z() != 0.0) continue;
+    s.place(Vec3(0.003, -0.004, s.r - c.depth), c.velocity, c.omega);
+    Vec3 fs, ps, ms, fa, pa;
+    ASSERT_TRUE(s.simbodyForce(fs, ps, ms));
+    ASSERT_TRUE(s.analyticForce(fa, pa));
+    EXPECT_NEAR(fa.z(), fs.z(), 0.02 * fs.z()) << "depth " << c.depth;
+    const Vec3 ts(fs.x(), fs.y(), 0), ta(fa.x(), fa.y(), 0);
+    EXPECT_NEAR(ta.norm(), ts.norm(), 0.02 * ts.norm() + 0.01 * fs.z()) << "depth " << c.depth;
+    EXPECT_GT(ta.normalized().dot(ts.normalized()), 0.999);
+  }
+}
+
+TEST(AnalyticContact, TheLawsEnergiesAreTheirForcesIntegrals) {
+  const contact::PairLaw hz = contact::hertzPair(kEnvironment, kRobot);
+  const contact::PairLaw ef = contact::foundationPair(kRobot, kEnvironment, 0.02);
+  const double r = 0.04;
+  for (double d : {1e-4, 1e-3, 3e-3, 1e-2}) {
+    const double h = 1e-7;
+    const double fh = (contact::hertzEnergy(hz, r, d + h) - contact::hertzEnergy(hz, r, d - h)) / (2 * h);
+    EXPECT_NEAR(fh, contact::hertzNormal(hz, r, d, 0.0), 1e-6 * fh);
+    const double fe = (contact::foundationEnergy(ef, r, d + h) - contact::foundationEnergy(ef, r, d - h)) / (2 * h);
+    EXPECT_NEAR(fe, contact::foundationNormal(ef, r, d, 0.0), 1e-6 * fe);
+  }
+  // No force out of contact, none pulling when leaving fast.
+  EXPECT_EQ(contact::hertzNormal(hz, r, -1e-3, 0.0), 0.0);
+  EXPECT_EQ(contact::foundationNormal(ef, r, 1e-3, -10.0), 0.0);
+}
