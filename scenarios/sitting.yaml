@@ -12,6 +12,10 @@ scene:
   robot_material: {stiffness: 1.0e7, dissipation: 1.0, static_friction: 0.8, dynamic_friction: 0.6, viscous_friction: 0.0}
   environment_material: {stiffness: 5.0e7, dissipation: 1.0, static_friction: 0.8, dynamic_friction: 0.6, viscous_friction: 0.0}
 timing: {tick_rate: 40000, ticks_per_mechanical_step: 20, ticks_per_frame: 80, command_latency_ticks: 1}
+# The plant's numerics: contact analytic (closed-form, sim/contact_force.hpp) or mesh (Simbody's tracker on a
+# triangle mesh of the table, the previous path); the rotor-inertia factorization once per step or at every
+# Runge-Kutta stage; integrator rk3 (Kutta, three evaluations a step) or semi_implicit_euler (one).
+plant: {contact: analytic, armature_solve: step, integrator: rk3}
 actuators: {coulomb_friction: 2.0, viscous_friction: 1.0, adc_noise_counts: 0.5}
 # Standard deviations: white noise per 500 Hz sample; biases drawn once per run from the seed.
 sensors: {force_noise_N: 1.0, moment_noise_Nm: 0.05, force_bias_N: 0.0, moment_bias_Nm: 0.0,

@@ -3,7 +3,8 @@
 #  1. measurements: the robots' dynamics against Simbody (results/dynamics/), the firmware's cost on
 #     Cortex-M4 (results/firmware/: instructions per joint tick and their profile, sizes, bit-exactness)
 #     and a bounded fuzz run, the benchmarks (results/bench/: dynamics, the 500 Hz online step, the
-#     co-simulation's real-time factor) and the co-simulation's multi-rate convergence (results/cosim/);
+#     co-simulation's real-time factor and per-stage table), the co-simulation's multi-rate convergence
+#     (results/cosim/) and its analytic contact against Simbody's mesh contact (results/contact/);
 #  2. runs: the default co-simulation (10 s sitting, firmware in the loop) into results/sitting/, the
 #     torque-controlled sitting and push scenarios (results/sitting_torque/, results/sitting_push/);
 #  3. the paper's experiments: A (figure, settling, the largest survived push: results/push_sweep/), B
@@ -54,6 +55,8 @@ echo "== co-simulation: multi-rate mechanics against the all-40 kHz reference"
 build/release/tests/dmc_simbody_tests --gtest_filter='Cosim.MultiRateMechanicsConvergesToTheAll40kHzReference' \
   --gtest_output="json:$res/cosim/convergence_gtest.json"
 "$py" tools/experiments/convergence.py "$res/cosim/convergence_gtest.json" "$res/cosim/convergence.json"
+echo "== the plant's analytic contact against Simbody's mesh contact on the same scenes"
+"$py" tools/experiments/contact_check.py build/release/sim/dmc-cosim "$res/contact"
 
 echo "== default co-simulation"
 build/release/sim/dmc-cosim scenarios/sitting.yaml --out "$res/sitting"

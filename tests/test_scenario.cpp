@@ -131,6 +131,12 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
   expectScenarioError("bad_noise.yaml", replaced(s, "force_noise_N: 1.0", "force_noise_N: -1.0"), {"sensors.force_noise_N", ">= 0"});
   expectScenarioError("unknown_sensor.yaml", replaced(s, "gyro_bias_radps: 0.002", "gyro_bias_radps: 0.002, magnetometer: 1"),
                       {"sensors.magnetometer", "unknown key"});
+  expectScenarioError("bad_contact.yaml", replaced(s, "contact: analytic", "contact: voxels"), {"plant.contact", "analytic or mesh"});
+  expectScenarioError("bad_armature.yaml", replaced(s, "armature_solve: step", "armature_solve: never"),
+                      {"plant.armature_solve", "step or stage"});
+  expectScenarioError("bad_integrator.yaml", replaced(s, "integrator: rk3", "integrator: rk4"), {"plant.integrator", "rk3"});
+  expectScenarioError("unknown_plant.yaml", replaced(s, "integrator: rk3", "integrator: rk3, solver: cg"),
+                      {"plant.solver", "unknown key"});
 }
 
 // Every boolean key reads the YAML 1.2 core schema's booleans and nothing else: YAML 1.1's yes/no/on/off,

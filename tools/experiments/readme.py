@@ -259,15 +259,56 @@ def dynamics_agreement(s):
 @renderer
 def cosim(s):
     return table(["measured", "value", "target"], [
-        ["`bench/dmc_bench_cosim`, the default scenario: wall time per 0.5 ms mechanical step", bold(s.f("cosim.step_us", "%.0f", "us")), ""],
+        ["`bench/dmc_bench_cosim`, the default scenario (POSITION sitting, with its log): wall time per 0.5 ms "
+         "mechanical step", bold(s.f("cosim.step_us", "%.0f", "us")), ""],
         ["real-time factor, one core", bold(s.f("cosim.real_time_factor", "%.2f", "x")), s.bound("cosim.real_time_factor")],
+        ["the same on the previous path (Simbody's mesh contact, armature per stage), same run: step / speed-up",
+         s.f("cosim.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.speedup", "%.2f", "x")), s.bound("cosim.speedup")],
+        ["torque-controlled sitting (the online system): step / real-time factor",
+         s.f("cosim.torque.step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.real_time_factor", "%.2f", "x")),
+         s.bound("cosim.torque.real_time_factor")],
+        ["the same on the previous path: step / speed-up",
+         s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
+         s.bound("cosim.torque.speedup")],
+        ["heap allocations per step (every one inside Simbody's forward-dynamics operator; test `StepAllocations`)",
+         s.f("cosim.allocations_per_step", "%.2f"), ""],
         ["against an all-40 kHz run (mechanics at 25 µs) of a 1 cm drop onto the table with a 150 N push on the chest "
          "(impacts, load shifting between hands and thighs, position loops): trajectories, largest deviation in % of "
          "their range (taken as at least 0.01 rad / 5 mm)", s.f("cosim.trajectory_max_pct", "%.1f", "%"),
          s.bound("cosim.trajectory_max_pct")],
         ["the same, 10 ms contact impulses", s.f("cosim.impulse_max_pct", "%.1f", "%"), s.bound("cosim.impulse_max_pct")],
         ["the same, single 2 ms samples", s.f("cosim.sample_max_pct", "%.1f", "%"), s.bound("cosim.sample_max_pct")],
+        ["analytic vs mesh contact (`contact_check.py`), sitting: largest difference of a contact's mean f_z, % of the "
+         "body weight, against the 1 cm mesh / a 5 mm mesh",
+         s.f("contact.sitting_diff_pct_bw", "%.2f", "%") + " / " + s.f("contact.sitting_fine_mesh_diff_pct_bw", "%.2f", "%"),
+         s.bound("contact.sitting_diff_pct_bw")],
+        ["the same, torque-controlled sitting (1 cm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
+         s.bound("contact.sitting_torque_diff_pct_bw")],
+        ["experiment B's peak force (torque control, nominal height): analytic / mesh, difference",
+         s.f("contact.impact_peak_N", "%.0f", "N") + " / " + s.f("contact.impact_peak_mesh_N", "%.0f", "N") + ", " +
+         s.f("contact.impact_peak_diff_pct", "%.2f", "%"), s.bound("contact.impact_peak_diff_pct")],
     ])
+
+
+STAGE_NAMES = ["firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics", "armature",
+               "integrator", "truth+metrics", "log", "other"]
+STAGE_WHAT = {"firmware": "40 kHz: encoders, ADCs, firmware ticks, electrical model", "bus+sensors": "state frames, F/T and IMU sampling",
+              "whole-body": "the controller layer (500 Hz)", "kinematics": "Simbody realize Position + Velocity",
+              "contact": "contact forces (inside forces on the mesh path)", "forces": "Simbody's Dynamics stage",
+              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia solve (M + D)",
+              "integrator": "Runge-Kutta, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
+              "log": "log.csv rows", "other": "the loop itself"}
+
+
+@renderer
+def cosim_stages(s):
+    cols = [("sitting", "analytic"), ("sitting", "mesh"), ("sitting_torque", "analytic"), ("sitting_torque", "mesh")]
+    rows = []
+    for st in STAGE_NAMES:
+        rows.append(["%s (%s)" % (st, STAGE_WHAT[st])] +
+                    [s.f("cosim.stage.%s.%s.%s" % (sc, c, st), "%.1f") for sc, c in cols])
+    return table(["µs per 0.5 ms step (bench/dmc_bench_cosim)", "sitting, analytic", "sitting, mesh",
+                  "torque, analytic", "torque, mesh"], rows)
 
 
 @renderer

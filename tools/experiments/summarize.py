@@ -22,6 +22,7 @@ Sources under RESULTS_DIR (each optional):
   dynamics/<robot>.json                                  dmc-model check-dynamics against Simbody
   bench/{dynamics,online,cosim}.json                     google-benchmark JSON (median of the repetitions)
   cosim/convergence.json                                 the co-simulation against an all-40 kHz run
+  contact/contact.json                                   analytic vs mesh contact on the same scenes (contact_check.py)
   ci_wall_s.json                                         the clean-clone CI wall time (scripts/ci_time.sh)
   main_wall_s.json                                       the main job's wall time (scripts/main.sh)
   sideways/nominal/{replay,summary}.json                 the replay page of C's 22 s run (dmc-cosim)
@@ -241,14 +242,32 @@ def bench_online(s, res):
     s.put("online.estimation_alone_us", b.time_us(est) if ok else None, "us", "the contact-wrench estimation alone")
 
 
+STAGES = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics",
+          "armature", "integrator", "truth+metrics", "log"]  # sim/step_profile.hpp's stages, its order
+
+
 def cosim(s, res):
     b = Bench(res, "bench/cosim.json")
-    name = "CosimStep/sitting_dmc_jaxon"
-    ok = b.group([name])
-    s.put("cosim.step_us", b.time_us(name) if ok else None, "us",
-          "co-simulation wall time per 0.5 ms mechanical step, default sitting scenario (bench/dmc_bench_cosim)")
-    s.put("cosim.real_time_factor", b.counter(name, "real_time_factor") if ok else None, "",
-          "simulated seconds per wall second, one core")
+    names = ["CosimStep/%s/%s" % (sc, c) for sc in ("sitting", "sitting_torque") for c in ("analytic", "mesh")]
+    ok = b.group(names)
+    for sc, label in (("sitting", "default sitting scenario"), ("sitting_torque", "torque-controlled sitting")):
+        new, old = "CosimStep/%s/analytic" % sc, "CosimStep/%s/mesh" % sc
+        key = "cosim" if sc == "sitting" else "cosim.torque"
+        s.put(key + ".step_us", b.time_us(new) if ok else None, "us",
+              "co-simulation wall time per 0.5 ms mechanical step, %s (bench/dmc_bench_cosim)" % label)
+        s.put(key + ".real_time_factor", b.counter(new, "real_time_factor") if ok else None, "x",
+              "simulated seconds per wall second, one core, %s" % label)
+        s.put(key + ".mesh_step_us", b.time_us(old) if ok else None, "us",
+              "the same on the previous path (mesh contact, armature per stage), measured in the same run")
+        s.put(key + ".speedup", b.time_us(old) / b.time_us(new) if ok else None, "x",
+              "previous path's step time over the analytic path's, same run, %s" % label)
+        s.put(key + ".allocations_per_step", b.counter(new, "allocations_per_step") if ok else None, "",
+              "heap allocations per mechanical step (all inside Simbody's forward dynamics), %s" % label)
+        for c in ("analytic", "mesh"):
+            for st in STAGES:
+                name = "CosimStep/%s/%s" % (sc, c)
+                s.put("cosim.stage.%s.%s.%s" % (sc, c, st), b.counter(name, "us_" + st) if ok else None, "us",
+                      "per-stage wall time of one step: %s, %s, %s" % (sc, c, st))
     conv = Source(res, "cosim/convergence.json")
     s.put("cosim.trajectory_max_pct", conv.get("trajectory_max_pct"), "%",
           "against an all-40 kHz run: largest trajectory deviation, % of the signal's range")
@@ -481,6 +500,21 @@ def fuzz(s, res):
     s.put("firmware.fuzz.final_corpus", f.get("final_corpus"), "", "frame fuzzer: corpus size at the end of the run")
 
 
+def contact(s, res):
+    """The analytic contact against Simbody's mesh contact on the same scenes (contact_check.py)."""
+    c = Source(res, "contact/contact.json")
+    s.put("contact.sitting_diff_pct_bw", c.get("sitting", "mesh_max_diff_pct_bw"), "%",
+          "sitting (POSITION): largest difference of a contact's mean f_z, analytic vs the 1 cm mesh, % of body weight")
+    s.put("contact.sitting_fine_mesh_diff_pct_bw", c.get("sitting", "mesh_fine_max_diff_pct_bw"), "%",
+          "the same against a 5 mm mesh")
+    s.put("contact.sitting_torque_diff_pct_bw", c.get("sitting_torque", "mesh_max_diff_pct_bw"), "%",
+          "torque-controlled sitting: the same against the 1 cm mesh")
+    s.put("contact.impact_peak_diff_pct", c.get("impact", "peak_diff_pct"), "%",
+          "experiment B (torque control, nominal height): struck sensor's peak force, analytic vs mesh, % of the mesh's")
+    s.put("contact.impact_peak_N", c.get("impact", "peak_force_N", "analytic"), "N", "that peak, analytic contact")
+    s.put("contact.impact_peak_mesh_N", c.get("impact", "peak_force_N", "mesh"), "N", "that peak, mesh contact")
+
+
 def replay(s, res):
     """The replay page dmc-cosim writes beside C's nominal log (the longest run of the main job)."""
     page = Source(res, "sideways/nominal/replay.json")
@@ -522,6 +556,7 @@ def collect(res):
     planner(s, res)
     cosim(s, res)
     replay(s, res)
+    contact(s, res)
     ci(s, res)
     return s
 

@@ -18,6 +18,7 @@
 #   C            sideways/, sideways_planned/   sideways.py (sideways.json), hand-made motion / planner's plan
 #   planner      plan/sideways/best.json        dmc-plan; sideways_planned/sideways.json
 #   co-sim       bench/cosim.json               bench/dmc_bench_cosim; cosim/convergence.json (all-40 kHz run)
+#   contact      contact/contact.json           contact_check.py (analytic vs mesh contact, same scenes)
 #   replay       sideways/nominal/replay.json   dmc-cosim's replay.html of C's 22 s run
 #   CI           ci_wall_s.json                 the clean-clone CI run's wall time
 format: 1
@@ -209,10 +210,45 @@ targets:
 
   # --- co-simulation ---
   - key: cosim.real_time_factor
-    what: the default sitting scenario runs at least in real time on one core (bench/dmc_bench_cosim)
+    what: the default sitting scenario at 5x real time on one core of the developers' machine (issue 17; bench/dmc_bench_cosim)
     comparison: ">="
-    bound: 1.0
+    bound: 5.0
     unit: x
+  - key: cosim.torque.real_time_factor
+    what: the torque-controlled sitting scenario, the same (issue 17)
+    comparison: ">="
+    bound: 5.0
+    unit: x
+  - key: cosim.speedup
+    what: the default sitting scenario 5x faster than the previous path (mesh contact, armature per stage), same run (issue 17)
+    comparison: ">="
+    bound: 5.0
+    unit: x
+  - key: cosim.torque.speedup
+    what: the torque-controlled sitting scenario, the same (issue 17)
+    comparison: ">="
+    bound: 5.0
+    unit: x
+  - key: contact.sitting_diff_pct_bw
+    what: analytic vs mesh contact, sitting, each contact's mean f_z within 2 % of the body weight (issue 17)
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: contact.sitting_fine_mesh_diff_pct_bw
+    what: the same against a mesh of 5 mm faces (the mesh's own discretization halved)
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: contact.sitting_torque_diff_pct_bw
+    what: the same, torque-controlled sitting, against the 1 cm mesh
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: contact.impact_peak_diff_pct
+    what: analytic vs mesh contact, experiment B's peak force within 2 % (issue 17)
+    comparison: "<="
+    bound: 2
+    unit: "%"
   - key: cosim.trajectory_max_pct
     what: 0.5 ms mechanics vs an all-40 kHz run, trajectories within 5 % of their range (the multi-rate coupling is converged)
     comparison: "<="

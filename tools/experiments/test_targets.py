@@ -190,8 +190,19 @@ def write_fake_results(res):
                                                     "allocations_per_step": 0.0}) +
         bench_entries("BM_DistributionQp", "us", 3.6, {"variables": 12.0, "iterations": 3.0}) +
         bench_entries("BM_Estimation", "us", 6.8, {})})
-    write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks":
-        bench_entries("CosimStep/sitting_dmc_jaxon/min_time:3.000", "us", 429.0, {"sim_s_per_step": 0.0005, "real_time_factor": 1.17})})
+    stages = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics",
+              "armature", "integrator", "truth+metrics", "log"]
+    cosim = []
+    for scenario, path, us in (("sitting", "analytic", 90.0), ("sitting", "mesh", 480.0), ("sitting_torque", "analytic", 95.0),
+                               ("sitting_torque", "mesh", 500.0)):
+        counters = {"sim_s_per_step": 0.0005, "real_time_factor": 500.0 / us, "allocations_per_step": 6.5}
+        counters.update({"us_" + st: us / len(stages) for st in stages})
+        cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
+    write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
+    write_json(res + "/contact/contact.json", {
+        "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3},
+        "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
+        "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67}})
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
@@ -237,7 +248,9 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(value(self.s, "perf.dmc_jaxon.contact_frames"), 10)
         self.assertAlmostEqual(value(self.s, "online.step_p99_us"), 41.0)
         self.assertAlmostEqual(value(self.s, "online.qp_us"), 3.6)
-        self.assertAlmostEqual(value(self.s, "cosim.real_time_factor"), 1.17)
+        self.assertAlmostEqual(value(self.s, "cosim.real_time_factor"), 500.0 / 90.0)
+        self.assertAlmostEqual(value(self.s, "cosim.speedup"), 480.0 / 90.0)
+        self.assertAlmostEqual(value(self.s, "cosim.stage.sitting_torque.mesh.log"), 500.0 / 12)
         self.assertEqual(value(self.s, "online.allocations_per_step"), 0)
 
     def test_derived_figures(self):

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""The plant's analytic contact against Simbody's mesh contact on the same scenes (issue 17).
+
+Runs each scene twice with dmc-cosim, `--set plant.contact=analytic` and `--set plant.contact=mesh` (the
+mesh path also factors the armature at every stage, as before; everything else equal, the same seed):
+  sitting         scenarios/sitting.yaml (POSITION posture hold), SITTING_S simulated; also against a mesh of
+                  5 mm faces (mesh_fine; the scenarios' 1 cm faces span only 2 or 3 per patch radius, and the
+                  stiff posture hold's load sharing between the four contacts follows their discretization);
+  sitting_torque  scenarios/sitting_torque.yaml (the online system), SITTING_S simulated;
+  impact          scenarios/impact.yaml (experiment B's torque-controlled run at its nominal height).
+Compares the named contacts' mean f_z (summary.json, from metrics.start_s on) in % of the body weight, and
+the struck sensor's peak force in % of the mesh path's; also the runs' real-time factors. Writes
+OUT/contact.json.
+
+Usage: contact_check.py DMC_COSIM OUT_DIR [--sitting-s 4]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+G = 9.80665
+
+
+FINE_MESH_M = 0.005  # the finer mesh's face edge (the scenarios' is 0.01)
+
+
+def run(cosim, scenario, out, contact, duration=None):
+    mesh = contact != "analytic"
+    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay",
+           "--set", "plant.contact=" + ("mesh" if mesh else "analytic"),
+           "--set", "plant.armature_solve=" + ("stage" if mesh else "step")]
+    if contact == "mesh_fine":
+        cmd += ["--set", "scene.table.mesh_edge_length=%g" % FINE_MESH_M]
+    if duration:
+        cmd += ["--duration", str(duration)]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def sitting(cosim, out, scenario, duration, paths):
+    runs = {c: run(cosim, scenario + ".yaml", os.path.join(out, scenario, c), c, duration) for c in paths}
+    weight = runs["mesh"]["robot"]["mass_kg"] * G
+    res = {"weight_N": weight, "fell": any(r["fell"] for r in runs.values()),
+           "real_time_factor": {c: r["real_time_factor"] for c, r in runs.items()}, "contacts": {}}
+    for name in runs["mesh"]["contacts"]:
+        res["contacts"][name] = {c + "_fz_N": r["contacts"][name]["mean_fz_N"] for c, r in runs.items()}
+    for c in paths[1:]:  # each mesh against the analytic contact
+        res[c + "_max_diff_pct_bw"] = max(100.0 * abs(v["analytic_fz_N"] - v[c + "_fz_N"]) / weight
+                                          for v in res["contacts"].values())
+    return res
+
+
+def impact(cosim, out):
+    runs = {c: run(cosim, "impact.yaml", os.path.join(out, "impact", c), c) for c in ("analytic", "mesh")}
+    peaks = {c: max(p["peak_force_N"] for p in r["force_sensors"].values()) for c, r in runs.items()}
+    return {"peak_force_N": peaks, "peak_diff_pct": 100.0 * abs(peaks["analytic"] - peaks["mesh"]) / peaks["mesh"],
+            "real_time_factor": {c: r["real_time_factor"] for c, r in runs.items()}}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("cosim")
+    ap.add_argument("out")
+    ap.add_argument("--sitting-s", type=float, default=4.0)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    res = {"sitting": sitting(a.cosim, a.out, "sitting", a.sitting_s, ["analytic", "mesh", "mesh_fine"]),
+           "sitting_torque": sitting(a.cosim, a.out, "sitting_torque", a.sitting_s, ["analytic", "mesh"]),
+           "impact": impact(a.cosim, a.out)}
+    with open(os.path.join(a.out, "contact.json"), "w") as f:
+        json.dump(res, f, indent=1)
+    for k in ("sitting", "sitting_torque"):
+        for c in ("mesh", "mesh_fine"):
+            if c + "_max_diff_pct_bw" in res[k]:
+                print("%s: contacts' mean f_z, analytic vs %s, differ by at most %.2f %% of the body weight" % (
+                    k, c, res[k][c + "_max_diff_pct_bw"]))
+    print("impact: peak %.1f N (analytic) vs %.1f N (mesh), %.2f %%" % (
+        res["impact"]["peak_force_N"]["analytic"], res["impact"]["peak_force_N"]["mesh"], res["impact"]["peak_diff_pct"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
