@@ -7,9 +7,11 @@ mesh path also factors the armature at every stage, as before; everything else e
                   5 mm faces (mesh_fine; the scenarios' 1 cm faces span only 2 or 3 per patch radius, and the
                   stiff posture hold's load sharing between the four contacts follows their discretization);
   sitting_torque  scenarios/sitting_torque.yaml (the online system), SITTING_S simulated;
-  impact          scenarios/impact.yaml (experiment B's torque-controlled run at its nominal height).
+  impact          scenarios/impact.yaml (experiment B's torque-controlled run at its nominal height);
+  sideways        experiment C's hand-made motion, nominal case (sideways.py), also on the 5 mm mesh.
 Compares the named contacts' mean f_z (summary.json, from metrics.start_s on) in % of the body weight, and
-the struck sensor's peak force in % of the mesh path's; also the runs' real-time factors. Writes
+the struck sensor's peak force in % of the mesh path's, C's distance and drift; also the runs' real-time
+factors. Writes
 OUT/contact.json.
 
 Usage: contact_check.py DMC_COSIM OUT_DIR [--sitting-s 4]
@@ -55,6 +57,27 @@ def sitting(cosim, out, scenario, duration, paths):
     return res
 
 
+def sideways(cosim, out):
+    """Experiment C's hand-made motion (nominal case) on each contact path: the run that depends most on how the
+    table holds the sliding hands and thighs."""
+    res = {}
+    for c in ("analytic", "mesh", "mesh_fine"):
+        d = os.path.join(out, "sideways", c)
+        edits = ["plant.contact=" + ("mesh" if c != "analytic" else "analytic"),
+                 "plant.armature_solve=" + ("stage" if c != "analytic" else "step")]
+        if c == "mesh_fine":
+            edits.append("scene.table.mesh_edge_length=%g" % FINE_MESH_M)
+        cmd = [sys.executable, os.path.join(HERE, "sideways.py"), cosim, os.path.join(ROOT, "scenarios", "sitting_sideways.yaml"),
+               d, "--cases", "nominal"]
+        for e in edits:
+            cmd += ["--set", e]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        with open(os.path.join(d, "sideways.json")) as f:
+            case = json.load(f)["cases"][0]
+        res[c] = {k: case[k] for k in ("achieved_pct", "drift_x_m", "fell", "thigh_fz_rms_N")}
+    return res
+
+
 def impact(cosim, out):
     runs = {c: run(cosim, "impact.yaml", os.path.join(out, "impact", c), c) for c in ("analytic", "mesh")}
     peaks = {c: max(p["peak_force_N"] for p in r["force_sensors"].values()) for c, r in runs.items()}
@@ -71,7 +94,8 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     res = {"sitting": sitting(a.cosim, a.out, "sitting", a.sitting_s, ["analytic", "mesh", "mesh_fine"]),
            "sitting_torque": sitting(a.cosim, a.out, "sitting_torque", a.sitting_s, ["analytic", "mesh"]),
-           "impact": impact(a.cosim, a.out)}
+           "impact": impact(a.cosim, a.out),
+           "sideways": sideways(a.cosim, a.out)}
     with open(os.path.join(a.out, "contact.json"), "w") as f:
         json.dump(res, f, indent=1)
     for k in ("sitting", "sitting_torque"):
@@ -81,6 +105,9 @@ def main():
                     k, c, res[k][c + "_max_diff_pct_bw"]))
     print("impact: peak %.1f N (analytic) vs %.1f N (mesh), %.2f %%" % (
         res["impact"]["peak_force_N"]["analytic"], res["impact"]["peak_force_N"]["mesh"], res["impact"]["peak_diff_pct"]))
+    for c, v in res["sideways"].items():
+        print("sideways (C, hand-made, nominal), %s: %.1f %% of the plan, x drift %.1f cm%s" % (
+            c, v["achieved_pct"], 100 * v["drift_x_m"], ", FELL" if v["fell"] else ""))
     return 0
 
 

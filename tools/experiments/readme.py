@@ -230,6 +230,7 @@ PERF_COLUMNS = [("rnea_us", "RNEA"), ("crba_us", "CRBA"), ("gravity_us", "gravit
                 ("contact_frame_jacobians_us", "contact/sensor frame Jacobians"), ("com_jacobian_us", "CoM + Jacobian"),
                 ("fk_qva_us", "FK (q, v, a)")]
 MODELS = [("dmc_jaxon", "dmc_jaxon"), ("jaxon_jvrc", "JAXON URDF")]
+DYNAMICS_MODELS = MODELS + [("talos", "TALOS URDF")]  # the Simbody check runs on every robot description
 
 
 @renderer
@@ -248,7 +249,7 @@ def performance(s):
 @renderer
 def dynamics_agreement(s):
     rows = []
-    for robot, label in MODELS:
+    for robot, label in DYNAMICS_MODELS:
         p = "dynamics.%s." % robot
         rows.append([label, s.f(p + "samples", "%,d")] + [s.f(p + k, "%.1e") for k in ("max_rel_error_M", "max_rel_error_g",
                                                                                      "max_rel_error_id")] +
@@ -293,9 +294,9 @@ def cosim(s):
 STAGE_NAMES = ["firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics", "armature",
                "integrator", "truth+metrics", "log", "other"]
 STAGE_WHAT = {"firmware": "40 kHz: encoders, ADCs, firmware ticks, electrical model", "bus+sensors": "state frames, F/T and IMU sampling",
-              "whole-body": "the controller layer (500 Hz)", "kinematics": "Simbody realize Position + Velocity",
-              "contact": "contact forces (inside forces on the mesh path)", "forces": "Simbody's Dynamics stage",
-              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia solve (M + D)",
+              "whole-body": "the controller layer, 500 Hz", "kinematics": "Simbody realize Position + Velocity",
+              "contact": "contact forces; within forces on the mesh path", "forces": "Simbody's Dynamics stage",
+              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia solve, M + D",
               "integrator": "Runge-Kutta, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
               "log": "log.csv rows", "other": "the loop itself"}
 
@@ -305,7 +306,7 @@ def cosim_stages(s):
     cols = [("sitting", "analytic"), ("sitting", "mesh"), ("sitting_torque", "analytic"), ("sitting_torque", "mesh")]
     rows = []
     for st in STAGE_NAMES:
-        rows.append(["%s (%s)" % (st, STAGE_WHAT[st])] +
+        rows.append(["%s: %s" % (st, STAGE_WHAT[st])] +
                     [s.f("cosim.stage.%s.%s.%s" % (sc, c, st), "%.1f") for sc, c in cols])
     return table(["µs per 0.5 ms step (bench/dmc_bench_cosim)", "sitting, analytic", "sitting, mesh",
                   "torque, analytic", "torque, mesh"], rows)

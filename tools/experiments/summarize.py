@@ -38,6 +38,7 @@ from sideways import CASES as SIDEWAYS_CASES  # noqa: E402  (C's conditions, in 
 
 G = 9.81  # m/s^2: the README states estimation errors in % of the body weight, mass_kg * G
 ROBOTS = {"dmc_jaxon": "dmc_jaxon", "jaxon_jvrc": "jaxon"}  # summary name -> bench_dynamics' model name
+DYNAMICS_ROBOTS = list(ROBOTS) + ["talos"]  # dmc-model check-dynamics runs on every robot description
 FIRMWARE_MODES = ["current_torque_fc", "current_torque", "position_fc", "position", "damp", "off"]
 
 
@@ -151,7 +152,7 @@ def firmware(s, res):
 
 
 def dynamics(s, res):
-    for robot in ROBOTS:
+    for robot in DYNAMICS_ROBOTS:
         d = Source(res, "dynamics/%s.json" % robot)
         p = "dynamics.%s." % robot
         s.put(p + "samples", d.get("samples"), "", robot + ": random states compared with Simbody")
@@ -513,6 +514,11 @@ def contact(s, res):
           "experiment B (torque control, nominal height): struck sensor's peak force, analytic vs mesh, % of the mesh's")
     s.put("contact.impact_peak_N", c.get("impact", "peak_force_N", "analytic"), "N", "that peak, analytic contact")
     s.put("contact.impact_peak_mesh_N", c.get("impact", "peak_force_N", "mesh"), "N", "that peak, mesh contact")
+    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh")):
+        s.put("contact.sideways.%s.achieved_pct" % path, c.get("sideways", path, "achieved_pct"), "%",
+              "C's hand-made motion, nominal: distance achieved, %% of the plan, %s" % what)
+        s.put("contact.sideways.%s.drift_x_m" % path, c.get("sideways", path, "drift_x_m"), "m",
+              "C's hand-made motion, nominal: x drift, %s" % what)
 
 
 def replay(s, res):

@@ -64,6 +64,11 @@ targets:
     comparison: "<="
     bound: 1.0e-9
     unit: ""
+  - key: dynamics.talos.max_rel_error
+    what: the shared TALOS URDF, the same check (measured when ../shared/models/talos/ exists)
+    comparison: "<="
+    bound: 1.0e-9
+    unit: ""
 
   # --- the 500 Hz online step ---
   - key: online.step_p50_us

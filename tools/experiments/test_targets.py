@@ -172,7 +172,7 @@ def write_fake_results(res):
         "flash_bytes": 4392, "flash_budget": 8192, "static_ram_bytes": 0, "state_bytes": 144, "config_bytes": 184,
         "ram_budget_per_joint": 256, "tick_stack_bytes": 64, "bit_exact": True, "bit_exact_lines": 32848,
         "profile": {"dmc_fw_tick": 120.5, "current_loop": 80.25, "dmc_fw_receive": 60.0, "crc16": 35.25}})
-    for robot in ("dmc_jaxon", "jaxon_jvrc"):
+    for robot in ("dmc_jaxon", "jaxon_jvrc", "talos"):
         write_json(res + "/dynamics/%s.json" % robot, {"robot": "robots/%s/robot.yaml" % robot, "samples": 1000,
                                                        "max_rel_error": 3e-15, "max_rel_error_M": 1e-15, "max_rel_error_g": 2e-15,
                                                        "max_rel_error_id": 3e-15, "tolerance": 1e-9})
@@ -202,7 +202,9 @@ def write_fake_results(res):
     write_json(res + "/contact/contact.json", {
         "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3},
         "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
-        "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67}})
+        "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
+        "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
+                     for c in ("analytic", "mesh", "mesh_fine")}})
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
