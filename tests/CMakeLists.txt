@@ -24,12 +24,16 @@ if(DMC_BUILD_SIM)
   target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
 
-  # The co-simulation step's heap allocations, under the counting allocator of the benchmarks.
-  add_executable(dmc_step_alloc_tests test_step_allocations.cpp ${PROJECT_SOURCE_DIR}/bench/heap_counter.cpp)
-  target_include_directories(dmc_step_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-  target_link_libraries(dmc_step_alloc_tests PRIVATE dmc_cosim_lib GTest::gtest_main dmc_warnings)
-  target_compile_definitions(dmc_step_alloc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(dmc_step_alloc_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
+  # The co-simulation step's heap allocations, under the counting allocator of the benchmarks. That allocator
+  # replaces malloc, which AddressSanitizer intercepts itself: the test is built without sanitizers only (the
+  # release preset runs it; the sanitize preset leaves it out).
+  if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    add_executable(dmc_step_alloc_tests test_step_allocations.cpp ${PROJECT_SOURCE_DIR}/bench/heap_counter.cpp)
+    target_include_directories(dmc_step_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+    target_link_libraries(dmc_step_alloc_tests PRIVATE dmc_cosim_lib GTest::gtest_main dmc_warnings)
+    target_compile_definitions(dmc_step_alloc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(dmc_step_alloc_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
+  endif()
 
   # The planner: its search engine on analytic problems, and dmc-plan end to end (threads, MPI, resume).
   add_executable(dmc_planner_tests test_search.cpp test_planner.cpp test_planning_file.cpp)
