@@ -11,12 +11,12 @@ namespace dmc::sim {
 namespace {
 
 
-SimTK::ContactMaterial material(const ContactMaterialParams& p) {
-  return SimTK::ContactMaterial(p.stiffness, p.dissipation, p.staticFriction, p.dynamicFriction, p.viscousFriction);
-}
-
 contact::Material lawMaterial(const ContactMaterialParams& p) {
   return {p.stiffness, p.dissipation, p.staticFriction, p.dynamicFriction, p.viscousFriction};
+}
+
+SimTK::ContactMaterial material(const contact::Material& m) {
+  return SimTK::ContactMaterial(m.stiffness, m.dissipation, m.staticFriction, m.dynamicFriction, m.viscousFriction);
 }
 
 ContactSite siteOf(ContactSite::Kind kind, SimTK::MobilizedBodyIndex body, const Vec3& station, double radius,
@@ -72,6 +72,8 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   qd_ = VecX::Zero(model_.nq);
   vd_ = VecX::Zero(model_.nv);
   truth_.assign(model_.contacts.size() + 1, ContactTruth{});
+  for (const auto& c : model_.contacts)  // looked up once: the truth runs at every frame
+    groupBody_.push_back(tree_->linkBody.at(model_.bodyNames[model_.frames[c.frame].body]));
   sensorWrench_.assign(model_.forceSensors.size(), Vec6::Zero());
   imu_.assign(model_.imus.size(), ImuTruth{});
   setState(neutral(model_), VecX::Zero(model_.nv));
@@ -117,10 +119,7 @@ void Plant::addSensorPlates() {
 
 void Plant::addSite(const ContactSite& site, int group) {
   if (scene_.contactModel == ContactModel::SimbodyMesh) {
-    const contact::Material& m = site.material;
-    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(site.radius),
-                               SimTK::ContactMaterial(m.stiffness, m.dissipation, m.staticFriction, m.dynamicFriction,
-                                                      m.viscousFriction));
+    SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(site.radius), material(site.material));
     if (site.kind != ContactSite::Free) surf.joinClique(robotClique_);
     if (site.kind == ContactSite::SensorPlane) surf.joinClique(environmentClique_);
     SimTK::Body& body = tree_->matter.updMobilizedBody(site.body).updBody();
@@ -200,7 +199,7 @@ void Plant::addEnvironment(const SceneParams& scene) {
     SimTK::Force::Custom(tree_->forces, analytic_);  // the force subsystem owns the element
     return;
   }
-  const SimTK::ContactMaterial envMat = material(scene.environmentMaterial);
+  const SimTK::ContactMaterial envMat = material(lawMaterial(scene.environmentMaterial));
   SimTK::Body& ground = tree_->matter.updGround().updBody();
   if (scene.ground) {
     // Simbody's half-space is x >= 0 with outward normal -x; rotate it so the solid is z <= groundHeight.
@@ -427,8 +426,7 @@ void Plant::updateContacts() {
 Vec3 Plant::groupOrigin(int group) const {
   if (group >= static_cast<int>(model_.contacts.size())) return Vec3::Zero();
   const Frame& fr = model_.frames[model_.contacts[group].frame];
-  const SimTK::Transform X =
-      tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body])).getBodyTransform(state_);
+  const SimTK::Transform& X = tree_->matter.getMobilizedBody(groupBody_[static_cast<std::size_t>(group)]).getBodyTransform(state_);
   return fromSim(X * toSim(fr.placement.p));
 }
 

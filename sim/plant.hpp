@@ -246,6 +246,7 @@ class Plant {
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)
   std::vector<int> siteGroup_;      ///< per site: its contact group (-1: not the robot's)
+  std::vector<SimTK::MobilizedBodyIndex> groupBody_;  ///< per named contact: the body of its frame
   std::vector<int> surfaceOrdinal_;  ///< mesh path, per site: its surface on its body
   std::vector<SimTK::ContactSurfaceIndex> surfaceIndex_;  ///< mesh path, per site
   std::vector<SiteContact> pairs_;  ///< analytic path: the truth's scratch

@@ -30,13 +30,17 @@ G = 9.80665
 FINE_MESH_M = 0.005  # the finer mesh's face edge (the scenarios' is 0.01)
 
 
-def run(cosim, scenario, out, contact, duration=None):
+def plant_edits(contact):
+    """--set arguments of one contact path: analytic, mesh (the previous path) or mesh_fine."""
     mesh = contact != "analytic"
-    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay",
-           "--set", "plant.contact=" + ("mesh" if mesh else "analytic"),
-           "--set", "plant.armature_solve=" + ("stage" if mesh else "step")]
+    edits = ["plant.contact=" + ("mesh" if mesh else "analytic"), "plant.armature_solve=" + ("stage" if mesh else "step")]
     if contact == "mesh_fine":
-        cmd += ["--set", "scene.table.mesh_edge_length=%g" % FINE_MESH_M]
+        edits.append("scene.table.mesh_edge_length=%g" % FINE_MESH_M)
+    return [a for e in edits for a in ("--set", e)]
+
+
+def run(cosim, scenario, out, contact, duration=None):
+    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay"] + plant_edits(contact)
     if duration:
         cmd += ["--duration", str(duration)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -63,14 +67,8 @@ def sideways(cosim, out):
     res = {}
     for c in ("analytic", "mesh", "mesh_fine"):
         d = os.path.join(out, "sideways", c)
-        edits = ["plant.contact=" + ("mesh" if c != "analytic" else "analytic"),
-                 "plant.armature_solve=" + ("stage" if c != "analytic" else "step")]
-        if c == "mesh_fine":
-            edits.append("scene.table.mesh_edge_length=%g" % FINE_MESH_M)
         cmd = [sys.executable, os.path.join(HERE, "sideways.py"), cosim, os.path.join(ROOT, "scenarios", "sitting_sideways.yaml"),
-               d, "--cases", "nominal"]
-        for e in edits:
-            cmd += ["--set", e]
+               d, "--cases", "nominal"] + plant_edits(c)
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         with open(os.path.join(d, "sideways.json")) as f:
             case = json.load(f)["cases"][0]
