@@ -10,7 +10,8 @@
 #  3. the paper's experiments: A (figure, settling, the largest survived push: results/push_sweep/), B
 #     (impact at five heights in both arm postures: results/impact/, results/impact_front/), C (the
 #     sideways shuffle in five conditions: results/sideways/), the planner's search for it
-#     (results/plan/sideways/) and C on its plan (results/sideways_planned/);
+#     (results/plan/sideways/) and C on its plan (results/sideways_planned/); A and C under the error
+#     budget (results/robustness/);
 #  4. results/summary.{md,json}, the committed snapshot docs/measured/summary.json and the README's
 #     measured tables regenerated from it (git diff shows what changed), and the target check
 #     (tools/experiments/targets.yaml): the table is printed and the job exits 1 if any target is missed.
@@ -88,6 +89,9 @@ echo "== experiment C on the planner's plan, five conditions"
 "$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways_planned" \
   --set "plan={file: $PWD/$res/plan/sideways/plan.csv}"
 
+echo "== robustness (issue 16): A and C under the error budget, each entry alone and 20 whole-budget draws (~5 min)"
+"$py" tools/experiments/robustness.py build/release/sim/dmc-cosim "$res/robustness"
+
 echo "== results/summary.md, the committed snapshot, the README's measured tables and its figures"
 cp "$res/sitting_push/push.png" docs/figures/push.png
 cp "$res/impact/impact.png" docs/figures/impact.png
@@ -98,6 +102,7 @@ cp "$res/plan/sideways/convergence.png" docs/figures/planner_convergence.png
 cp "$res/sitting_push/push_snapshots.png" docs/figures/push_snapshots.png
 cp "$res/impact/impact_snapshots.png" docs/figures/impact_snapshots.png
 cp "$res/sideways/sideways_snapshots.png" docs/figures/sideways_snapshots.png
+cp "$res/robustness/robustness.png" docs/figures/robustness.png
 echo "{\"main_wall_s\": $(($(date +%s) - start))}" >"$res/main_wall_s.json"
 "$py" tools/experiments/summarize.py "$res"
 mkdir -p docs/measured

@@ -1,9 +1,10 @@
 # The Simbody side: a URDF -> Simbody builder (the plant) and the Simbody cross-check of dmc's dynamics.
-add_library(dmc_sim STATIC urdf_simbody.cpp state_map.cpp dynamics_check.cpp contact_force.cpp plant.cpp posture.cpp cosim.cpp)
+add_library(dmc_sim STATIC urdf_simbody.cpp state_map.cpp dynamics_check.cpp contact_force.cpp plant_errors.cpp plant.cpp posture.cpp
+                            cosim.cpp)
 target_include_directories(dmc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR} PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(dmc_sim PUBLIC dmc dmc_urdf dmc_fw dmc_simbody_abi ${Simbody_LIBRARIES} PRIVATE urdfdom::urdfdom_model dmc_warnings)
 
-add_library(dmc_cosim_lib STATIC scenario.cpp run.cpp plan.cpp keyframes.cpp prepare.cpp simulation.cpp metrics.cpp
+add_library(dmc_cosim_lib STATIC scenario.cpp scenario_plant_errors.cpp run.cpp plan.cpp keyframes.cpp prepare.cpp simulation.cpp metrics.cpp
                                  recorder.cpp)
 target_link_libraries(dmc_cosim_lib PUBLIC dmc_sim dmc_urdf PRIVATE yaml-cpp dmc_warnings)
 

@@ -7,6 +7,7 @@ extern "C" {
 #include <dmc/errors.hpp>
 #include <dmc/crba.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -69,9 +70,9 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
 
 Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, const CosimParams& params)
     : model_(model), p_(params),
-      plant_(model, urdf, scene, params.ticksPerMechanicalStep / params.tickRate),
-      sensors_(model, params.sensors, params.seed) {
-  if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0)
+      plant_(model, urdf, scene, params.ticksPerMechanicalStep / params.tickRate, true, params.errors),
+      sensors_(model, params.sensors, params.seed, params.errors) {
+  if (p_.ticksPerMechanicalStep < 1 || p_.ticksPerFrame < 1 || p_.commandLatencyTicks < 0 || p_.errors.latencyJitterTicks < 0)
     throw ConfigError("Cosim: tick counts must be positive");
   joints_ = model.actuated;
   const int n = static_cast<int>(joints_.size());
@@ -81,15 +82,19 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   stateFrames_.resize(n);
   commands_.resize(n);
   seq_.assign(n, 0);
+  zeroOffset_ = VecX::Zero(n);
   for (int j = 0; j < n; ++j) {
+    const JointError je = p_.errors.jointError(model.jointNames[joints_[j]]);
+    zeroOffset_[j] = je.zeroOffset;
     const dmc_fw_physical_config f = firmwarePhysical(model, joints_[j], j, p_);
     char err[256] = {0};
     if (dmc_fw_config_from_physical(&f, &cfg_[j], err, sizeof err) != 0)
       throw ConfigError("joint '" + model.jointNames[joints_[j]] + "': firmware configuration: " + err);
     ActuatorParams a;
     a.motor = model.motors[joints_[j]];
-    a.coulombFriction = p_.coulombFriction;
-    a.viscousFriction = p_.viscousFriction;
+    // The real gear's friction; the firmware's compensation above keeps the nominal value (what it was told).
+    a.coulombFriction = je.frictionScale * p_.coulombFriction;
+    a.viscousFriction = je.frictionScale * p_.viscousFriction;
     a.adcAmpPerCount = f.adc_amp_per_count;
     a.adcOffsetCounts = f.adc_offset_counts;
     a.vbusVoltPerCount = f.vbus_volt_per_count;
@@ -114,9 +119,10 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   inFlight_.clear();
   inFlightHead_ = 0;
   sensors_.reset(model_, p_.seed);
+  bus_.reseed(p_.errors.seedOr(p_.seed) ^ 0xb05b05b05b05b05bULL);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     act_[j] = Actuator(act_[j].params(), p_.seed * 1000003u + j);
-    const double qj = q[model_.idxQ[joints_[j]]];
+    const double qj = q[model_.idxQ[joints_[j]]] + zeroOffset_[static_cast<Eigen::Index>(j)];  // what it reads
     dmc_fw_init(&fw_[j], &cfg_[j], act_[j].encoder(qj), toQ(qj, 24));
     seq_[j] = 0;
   }
@@ -128,8 +134,10 @@ void Cosim::frame(WholeBodyLayer& wb) {
   uint8_t buf[DMC_FW_STATE_FRAME_SIZE];
   StageScope bus(profile_, StepProfile::BusAndSensors);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
-    // Over the wire and back: the whole-body layer sees only what the state frame carries.
     const size_t n = dmc_fw_write_state(&fw_[j], &cfg_[j], buf, sizeof buf);
+    // A lost state frame leaves the layer with the joint's previous one (never the first frame's).
+    if (tick_ > 0 && lost(p_.errors.stateLoss)) continue;
+    // Over the wire and back: the whole-body layer sees only what the state frame carries.
     if (n == 0 || dmc_fw_decode_state(buf, n, &stateFrames_[j]) != DMC_FW_RX_OK)
       throw std::logic_error("Cosim: a state frame failed to round-trip");
   }
@@ -138,9 +146,19 @@ void Cosim::frame(WholeBodyLayer& wb) {
     StageScope layer(profile_, StepProfile::WholeBody);
     wb.update(plant_.time(), stateFrames_, readings_, commands_);
   }
+  sendCommands();
+}
+
+/// Queues each joint's command frame: sent now, due after the bus latency (plus jitter), or lost. A joint
+/// whose frame is lost keeps its last command (the firmware's watchdog decides how long that may last).
+void Cosim::sendCommands() {
+  const int jitter = p_.errors.latencyJitterTicks;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     commands_[j].seq = ++seq_[j];
-    InFlight f{tick_ + p_.commandLatencyTicks, static_cast<int>(j), {}};
+    if (lost(p_.errors.commandLoss)) continue;
+    long due = tick_ + p_.commandLatencyTicks;
+    if (jitter > 0) due += std::min<long>(jitter, static_cast<long>(bus_.uniform() * (jitter + 1)));
+    InFlight f{due, static_cast<int>(j), {}};
     dmc_fw_encode_command(&commands_[j], cfg_[j].joint_id, f.bytes.data(), f.bytes.size());
     inFlight_.push_back(f);
   }
@@ -164,7 +182,8 @@ void Cosim::step(WholeBodyLayer& wb) {
     for (int j = 0; j < n; ++j) {
       const Index b = joints_[j];
       const double dq = v_[model_.idxV[b]];
-      const double qj = q_[model_.idxQ[b]] + dq * (k * dt);  // within the step: extrapolated motion
+      // Within the step: extrapolated motion; the encoder reads it with its zero offset.
+      const double qj = q_[model_.idxQ[b]] + dq * (k * dt) + zeroOffset_[j];
       const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(qj)};
       dmc_fw_outputs out;
       dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);

@@ -36,6 +36,8 @@ struct CosimParams {
   double frictionCompBand = 0.05;
   double adcNoiseCounts = 0.5;
   SensorNoise sensors;               ///< F/T and IMU noise
+  /// How the plant, its sensors and the bus differ from the model (drawn: see drawPlantErrors); default none.
+  PlantErrors errors;
 };
 
 /// The whole-body layer's side of the loop, called once per frame.
@@ -84,7 +86,10 @@ class Cosim {
  private:
   struct InFlight { long deliverTick; int joint; std::array<uint8_t, DMC_FW_COMMAND_FRAME_SIZE> bytes; };
   void frame(WholeBodyLayer& wb);
+  void sendCommands();
   void deliverCommands();
+  /// The bus loses a frame with probability p (draws nothing when p is 0).
+  bool lost(double p) { return p > 0.0 && bus_.uniform() < p; }
 
   const Model& model_;
   CosimParams p_;
@@ -102,8 +107,10 @@ class Cosim {
   std::vector<uint16_t> seq_;
   long tick_ = 0;
   VecX q_, v_, tauApplied_, tauSum_, friction_;
-  VecX jointInertia_;
-  StepProfile* profile_ = nullptr;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
+  VecX jointInertia_;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
+  VecX zeroOffset_;    ///< per actuated joint: what its encoder reads beyond the link angle (plant error), rad
+  Gaussian bus_;       ///< the bus's frame losses and latency jitter (a generator of their own)
+  StepProfile* profile_ = nullptr;
 };
 
 }  // namespace dmc::sim

@@ -4,6 +4,7 @@
 #include <dmc/configuration.hpp>
 #include <dmc/crba.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -30,13 +31,41 @@ ContactSite siteOf(ContactSite::Kind kind, SimTK::MobilizedBodyIndex body, const
   return s;
 }
 
+/// A link's mass properties as dmc's Inertia (link frame, about its CoM) and back.
+Inertia toInertia(const SimTK::MassProperties& mp) {
+  if (!(mp.getMass() > 0.0)) return Inertia::Zero();
+  const SimTK::Mat33 Ic = mp.getInertia().shiftToMassCenter(mp.getMassCenter(), mp.getMass()).toMat33();
+  Mat3 I;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) I(i, j) = Ic(i, j);
+  return {mp.getMass(), fromSim(mp.getMassCenter()), I};
+}
+
+SimTK::MassProperties toMassProperties(const Inertia& in) {
+  SimTK::Mat33 Ic;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Ic(i, j) = in.Ic(i, j);
+  return {in.mass, toSim(in.com), SimTK::Inertia(Ic).shiftFromMassCenter(toSim(in.com), in.mass)};
+}
+
+/// One link's inertia with its error and its payloads (link frame).
+Inertia editedLink(const Inertia& nominal, const LinkError& e, const std::vector<Payload>& payloads) {
+  Inertia out = nominal;
+  if (nominal.mass > 0.0)  // a massless link stays massless
+    out = Inertia(e.massScale * nominal.mass, nominal.com + e.comOffset, e.massScale * e.inertiaScale * nominal.Ic);
+  for (const Payload& p : payloads) out = out + Inertia(p.mass, p.point, Mat3::Zero());
+  return out;
+}
+
 }  // namespace
 
 Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
-             bool reflectedRotorInertia)
+             bool reflectedRotorInertia, const PlantErrors& errors)
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
+  scene_.table.topCenter += errors.tableOffset;  // the real table; the controller's belief is `scene`
   tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
+  applyMassErrors(errors);
   if (scene.contactModel == ContactModel::SimbodyMesh) {
     tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
     contact_ = std::make_unique<SimTK::CompliantContactSubsystem>(tree_->system, *tracker_);
@@ -51,7 +80,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     disturbanceBody_.push_back(it->second);
     disturbanceStation_.push_back(d.point);
   }
-  attachContactGeometry(scene);
+  attachContactGeometry(scene_);
   tree_->system.realizeTopology();
   map_ = std::make_unique<StateMap>(model_, *tree_);
   state_ = tree_->system.getDefaultState();
@@ -77,6 +106,33 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   sensorWrench_.assign(model_.forceSensors.size(), Vec6::Zero());
   imu_.assign(model_.imus.size(), ImuTruth{});
   setState(neutral(model_), VecX::Zero(model_.nv));
+}
+
+/// Sets every edited link's mass properties on its Simbody body (before the topology is realized) and, if any
+/// changed, builds dyn_: each dmc body whose links changed gets the sum of its links' new inertias (each
+/// link frame's placement in the body is the model's).
+void Plant::applyMassErrors(const PlantErrors& e) {
+  std::vector<bool> changed(static_cast<std::size_t>(model_.nbodies), false);
+  for (const Frame& f : model_.frames) {
+    if (f.type != FrameType::Link) continue;
+    const LinkError le = e.linkError(f.name);
+    std::vector<Payload> loads;
+    for (const Payload& p : e.payloads)
+      if (p.link == f.name) loads.push_back(p);
+    if (le.changesNothing() && loads.empty()) continue;  // an error that changes nothing is not applied
+    SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(tree_->linkBody.at(f.name));
+    mb.setDefaultMassProperties(toMassProperties(editedLink(toInertia(mb.getDefaultMassProperties()), le, loads)));
+    changed[static_cast<std::size_t>(f.body)] = true;
+  }
+  if (std::find(changed.begin(), changed.end(), true) == changed.end()) return;
+  dyn_ = std::make_unique<Model>(model_);
+  for (Index b = 0; b < model_.nbodies; ++b)
+    if (changed[static_cast<std::size_t>(b)]) dyn_->inertia[b] = Inertia::Zero();
+  for (const Frame& f : model_.frames) {
+    if (f.type != FrameType::Link || !changed[static_cast<std::size_t>(f.body)]) continue;
+    const Inertia link = toInertia(tree_->matter.getMobilizedBody(tree_->linkBody.at(f.name)).getDefaultMassProperties());
+    if (link.mass > 0.0) dyn_->inertia[f.body] = dyn_->inertia[f.body] + link.transformed(f.placement);
+  }
 }
 
 void Plant::attachContactGeometry(const SceneParams& scene) {
@@ -269,7 +325,7 @@ void Plant::lockJoints(bool locked) {
 void Plant::factorArmature(const SimTK::State& s) {
   StageScope a(profile_, StepProfile::Armature);
   map_->fromSimbody(s, qd_, vd_);
-  crba(model_, data_, qd_);
+  crba(dynamicsModel(), data_, qd_);
   for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
   llt_.compute(data_.M);
 }

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "contact_force.hpp"
+#include "plant_errors.hpp"
 #include "state_map.hpp"
 #include "step_profile.hpp"
 #include "urdf_simbody.hpp"
@@ -144,13 +145,14 @@ class Plant {
   /// here, i.e. the readings are those of a sensor whose distal-mass offset has been calibrated out.
   /// `urdf` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
   /// With `reflectedRotorInertia`, each joint with motor data gets gear_ratio^2 * rotor_inertia as armature
-  /// (see the top of this file).
+  /// (see the top of this file). `errors`: the plant's links' inertial errors and payloads and the table's
+  /// offset (the rest of PlantErrors is the Cosim's); the default is the nominal plant.
   Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
-        bool reflectedRotorInertia = true);
+        bool reflectedRotorInertia = true, const PlantErrors& errors = {});
   /// The same, reading the URDF file now.
   Plant(const Model& model, const std::string& urdfPath, const SceneParams& scene, double mechanicalStep,
-        bool reflectedRotorInertia = true)
-      : Plant(model, UrdfDocument::read(urdfPath), scene, mechanicalStep, reflectedRotorInertia) {}
+        bool reflectedRotorInertia = true, const PlantErrors& errors = {})
+      : Plant(model, UrdfDocument::read(urdfPath), scene, mechanicalStep, reflectedRotorInertia, errors) {}
 
   /// Set the whole state (dmc conventions); restarts the integrator at time t.
   void setState(const VecX& q, const VecX& v, double t = 0.0);
@@ -193,6 +195,9 @@ class Plant {
   double energy() const;
 
   const Model& model() const { return model_; }
+  /// The model of the plant's own inertias (model() with the plant errors' link edits and payloads merged
+  /// into its bodies): what the armature solve factors. model() itself when there are none.
+  const Model& dynamicsModel() const { return dyn_ ? *dyn_ : model_; }
   const SimbodyTree& tree() const { return *tree_; }
   /// Per-stage timing of advance() and of the truth queries into `p` (kept by the caller; nullptr: off).
   void setProfile(StepProfile* p) {
@@ -202,6 +207,7 @@ class Plant {
   const SimTK::State& state() const;
 
  private:
+  void applyMassErrors(const PlantErrors& e);
   void attachContactGeometry(const SceneParams& scene);
   // attachContactGeometry's steps.
   std::vector<bool> sensorsWithPlanes(const SceneParams& scene) const;
@@ -221,6 +227,7 @@ class Plant {
   void applyDisturbances(double t);
 
   const Model& model_;
+  std::unique_ptr<Model> dyn_;  ///< model_ with the plant's inertias; null: model_'s are the plant's
   std::unique_ptr<SimbodyTree> tree_;
   std::unique_ptr<SimTK::ContactTrackerSubsystem> tracker_;      ///< mesh path only
   std::unique_ptr<SimTK::CompliantContactSubsystem> contact_;    ///< mesh path only

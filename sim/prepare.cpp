@@ -32,6 +32,8 @@ void checkNames(const Model& model, const Scenario& s) {
       throw ConfigError(s.path + ": scene.sensor_planes[" + std::to_string(i) + "].sensor: the robot has no force sensor '" +
                         s.scene.sensorPlanes[i].sensor + "'");
   }
+  const std::vector<std::string> unknown = unknownPlantErrorNames(model, s.cosim.errors);
+  if (!unknown.empty()) throw ConfigError(s.path + ": " + unknown.front());
 }
 
 }  // namespace
@@ -103,6 +105,8 @@ PreparedRun prepareRun(const Robot& robot, const Scenario& s, const PlanTrajecto
   }
   r.q0 = r.planned ? VecX(r.plan.samples.at(0).q) : initialConfiguration(model, s);
   r.scenario = resolvePendulumAims(model, s, r.q0);
+  // The plant errors' budget drawn into explicit values: the run folder's scenario.yaml re-runs this plant.
+  r.scenario.cosim.errors = drawPlantErrors(model, s.cosim.errors, s.seed);
   return r;
 }
 

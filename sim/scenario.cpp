@@ -1,4 +1,5 @@
 #include "scenario.hpp"
+#include "scenario_sections.hpp"
 
 #include "../src/config/yaml_reader.hpp"
 
@@ -464,7 +465,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   config::applyEdits(root, overrides);
   const Yaml top = Yaml::config(root, overrides.empty() ? path : path + " (with --set edits)");
   top.allowOnly({"format", "robot", "duration", "seed", "initial_posture", "initial_joints", "scene", "timing",
-                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan", "plant"});
+                 "actuators", "sensors", "controller", "disturbances", "bodies", "metrics", "plan", "plant", "plant_errors"});
   Scenario s;
   s.path = path;
   readHeader(top, s);
@@ -481,6 +482,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     top.child("bodies").forEachListItem([&](const Yaml& y) { readBody(y, s.scene.environmentMaterial, s); });
   if (top.has("sensors")) readSensors(top.child("sensors"), s.cosim.sensors);
   if (top.has("controller")) readController(top.child("controller"), s.controller);
+  if (top.has("plant_errors")) readPlantErrors(top.child("plant_errors"), s.cosim.errors);
   s.cosim.seed = s.seed;
   return s;
 }
@@ -499,6 +501,7 @@ std::string resolvedScenarioYaml(const Scenario& s) {
   writeActuators(o, s.cosim);
   writeSensors(o, s.cosim.sensors);
   writeController(o, s.controller);
+  writePlantErrors(o, s.cosim.errors);
   writePlan(o, s);
   return o.str();
 }

@@ -23,6 +23,7 @@ Sources under RESULTS_DIR (each optional):
   bench/{dynamics,online,cosim}.json                     google-benchmark JSON (median of the repetitions)
   cosim/convergence.json                                 the co-simulation against an all-40 kHz run
   contact/contact.json                                   analytic vs mesh contact on the same scenes (contact_check.py)
+  robustness/robustness.json                             A and C under the error budget (robustness.py)
   ci_wall_s.json                                         the clean-clone CI wall time (scripts/ci_time.sh)
   main_wall_s.json                                       the main job's wall time (scripts/main.sh)
   sideways/nominal/{replay,summary}.json                 the replay page of C's 22 s run (dmc-cosim)
@@ -521,6 +522,30 @@ def contact(s, res):
               "C's hand-made motion, nominal: x drift, %s" % what)
 
 
+def robustness(s, res):
+    """A and C under the error budget (robustness.py): each entry alone and seeded draws of all of it."""
+    r = Source(res, "robustness/robustness.json")
+    g = lambda k: r.get("summary", k)  # noqa: E731
+    n = g("draws")
+    s.put("robustness.draws", n, "", "whole-budget draws (scenarios/fragments/error_budget.yaml)")
+    s.put("robustness.C.median_pct", g("C_median_pct"), "%", "C hand-made, over the draws: median achieved / planned")
+    s.put("robustness.C.worst_pct", g("C_worst_pct"), "%", "C hand-made, over the draws: worst achieved / planned")
+    s.put("robustness.C.drift_abs_median_m", g("C_drift_abs_median_m"), "m", "C hand-made, over the draws: median |x drift|")
+    s.put("robustness.C.falls", g("C_falls"), "", "C hand-made: draws that fell")
+    s.put("robustness.C.faults", g("C_faults"), "", "C hand-made: draws with a firmware fault")
+    s.put("robustness.C.single_min_pct", g("C_single_min_pct"), "%", "C hand-made: worst budget entry alone, achieved / planned")
+    s.put("robustness.C.single_worst", g("C_single_worst"), "", "C hand-made: that entry")
+    s.put("robustness.A.falls", g("A_falls"), "", "A: draws and single entries that fell")
+    s.put("robustness.A.thigh_fz_rms_median_pct_bw", g("A_thigh_fz_rms_median_pct_bw"), "%",
+          "A: thigh f_z estimation error RMS (whole run, pushes included), median over the draws, % of body weight")
+    for c in (r.get("conditions") or []):
+        if c["kind"] == "single":
+            k = "robustness.C.single.%s." % c["name"]
+            s.put(k + "case", c.get("what", c["name"]), "", "a budget entry alone")
+            s.put(k + "achieved_pct", c["C"]["achieved_pct"], "%", "C hand-made with %s alone: achieved / planned" % c["name"])
+            s.put(k + "drift_x_m", c["C"]["drift_x_m"], "m", "C hand-made with %s alone: x drift" % c["name"])
+
+
 def replay(s, res):
     """The replay page dmc-cosim writes beside C's nominal log (the longest run of the main job)."""
     page = Source(res, "sideways/nominal/replay.json")
@@ -563,6 +588,7 @@ def collect(res):
     cosim(s, res)
     replay(s, res)
     contact(s, res)
+    robustness(s, res)
     ci(s, res)
     return s
 

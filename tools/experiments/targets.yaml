@@ -19,6 +19,7 @@
 #   planner      plan/sideways/best.json        dmc-plan; sideways_planned/sideways.json
 #   co-sim       bench/cosim.json               bench/dmc_bench_cosim; cosim/convergence.json (all-40 kHz run)
 #   contact      contact/contact.json           contact_check.py (analytic vs mesh contact, same scenes)
+#   robustness   robustness/robustness.json     robustness.py (A and C under scenarios/fragments/error_budget.yaml)
 #   replay       sideways/nominal/replay.json   dmc-cosim's replay.html of C's 22 s run
 #   CI           ci_wall_s.json                 the clean-clone CI run's wall time
 format: 1
@@ -266,6 +267,48 @@ targets:
     unit: "%"
   - key: cosim.sample_max_pct
     what: the same for single 2 ms samples (noisier than the impulses, so a wider bound)
+    comparison: "<="
+    bound: 10
+    unit: "%"
+
+  # --- robustness under the error budget (issue 16; robustness.py, scenarios/fragments/error_budget.yaml) ---
+  - key: robustness.C.median_pct
+    what: C hand-made over 20 whole-budget draws, median achieved / planned
+    comparison: ">="
+    bound: 95
+    unit: "%"
+  - key: robustness.C.worst_pct
+    what: C hand-made over the draws, worst achieved / planned
+    comparison: ">="
+    bound: 85
+    unit: "%"
+  - key: robustness.C.drift_abs_median_m
+    what: C hand-made over the draws, median |x drift|
+    comparison: "<="
+    bound: 0.03
+    unit: m
+  - key: robustness.C.falls
+    what: C hand-made, no draw falls
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robustness.C.faults
+    what: C hand-made, no draw faults
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robustness.C.single_min_pct
+    what: C hand-made, every budget entry alone achieves 90 % of the plan
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: robustness.A.falls
+    what: A, no draw or single entry falls
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robustness.A.thigh_fz_rms_median_pct_bw
+    what: A, thigh f_z estimation error RMS, median over the draws (the pushed bound; issue 16 asks 5 % static)
     comparison: "<="
     bound: 10
     unit: "%"

@@ -205,6 +205,12 @@ def write_fake_results(res):
         "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
         "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
                      for c in ("analytic", "mesh", "mesh_fine")}})
+    single = lambda n: {"name": n, "what": n, "kind": "single", "C": {"achieved_pct": 93.0, "drift_x_m": -0.01}}  # noqa: E731
+    write_json(res + "/robustness/robustness.json", {
+        "conditions": [single("mass_scale"), single("bus")],
+        "summary": {"draws": 20, "C_median_pct": 97.0, "C_worst_pct": 88.0, "C_drift_abs_median_m": 0.02, "C_falls": 0,
+                    "C_faults": 0, "C_single_min_pct": 93.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
+                    "A_thigh_fz_rms_median_pct_bw": 2.0}})
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})

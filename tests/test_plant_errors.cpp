@@ -1,0 +1,333 @@
+// Plant errors (sim/plant_errors.hpp): zero errors are the nominal run bit for bit; each error changes the
+// plant, its sensors or its bus as specified; bad values name the file and the key; a budget's draws are
+// seeded, bounded and written out.
+#include "test_support.hpp"
+
+#include "cosim.hpp"
+#include "posture.hpp"
+#include "posture_hold.hpp"
+#include "run.hpp"
+
+#include <dmc/center_of_mass.hpp>
+#include <dmc/configuration.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+using namespace dmc;
+
+namespace {
+
+const double kG = 9.80665;
+
+/// The locked sitting robot's mean contact force over its last second of three.
+Vec3 sittingContactForce(const sim::PlantErrors& e) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4, true, e);
+  p.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+  p.lockJoints(true);
+  Vec3 f = Vec3::Zero();
+  int n = 0;
+  for (int k = 0; k < 6000; ++k) {
+    p.advance();
+    if (k >= 4000) { f += p.totalContactForce(); ++n; }
+  }
+  return f / n;
+}
+
+/// A 0.3 s torque-controlled sitting run's log.csv rows without the online system's wall-clock timings
+/// (the time_* columns: the only ones a rerun changes).
+std::vector<std::string> runLog(const std::vector<std::string>& overrides, const std::string& name) {
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"), overrides);
+  s.duration = 0.3;
+  const std::string dir = test::scratchDir(name);
+  sim::runScenario(s, dir);
+  std::istringstream in(test::readAll(dir + "/log.csv"));
+  std::vector<std::string> rows;
+  std::vector<bool> timing;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream cells(line);
+    std::string row, cell;
+    for (std::size_t c = 0; std::getline(cells, cell, ','); ++c) {
+      if (rows.empty()) timing.push_back(cell.rfind("time_", 0) == 0);  // the header row
+      if (c >= timing.size() || !timing[c]) row += cell + ",";
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// The first row where two logs differ (-1: none).
+long firstDifference(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i)
+    if (i >= a.size() || i >= b.size() || a[i] != b[i]) return static_cast<long>(i);
+  return -1;
+}
+
+/// The first actuated joint's angle as its state frame reports it, and as the plant has it.
+std::pair<double, double> reportedAndTrue(const sim::Cosim& cs, const Model& m) {
+  VecX q, v;
+  cs.plant().getState(q, v);
+  return {cs.stateFrames()[0].q_q24 / 16777216.0, q[m.idxQ[m.actuated[0]]]};
+}
+
+void expectErrorsKey(const std::string& yaml, const std::vector<std::string>& parts) {
+  static const std::string dir = test::scratchDir("plant_error_files");
+  std::string t = test::readAll(test::sourcePath("scenarios/sitting.yaml"));
+  t.replace(t.find("robot: ../robots/"), 17, "robot: " + test::sourcePath("robots/"));
+  const std::string p = dir + "/bad.yaml";
+  std::ofstream(p) << t << yaml;
+  try {
+    const sim::Scenario s = sim::loadScenario(p);
+    const auto robot = sim::Robot::load(s.robot);
+    sim::prepareRun(*robot, s);
+    ADD_FAILURE() << yaml << " was accepted";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("bad.yaml"), std::string::npos) << msg;
+    for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
+}
+
+}  // namespace
+
+// Entries that change nothing (scale 1, offsets 0, probabilities 0) are not applied: the log is the nominal
+// one to the last digit. A 1 mrad offset on one joint does change it (the comparison can fail).
+TEST(PlantErrors, ZeroErrorsGiveTheNominalRunBitForBit) {
+  const Model& m = test::dmcJaxon();
+  const std::string link = m.bodyNames[1], joint = m.jointNames[m.actuated[0]];
+  const std::string sensor = m.forceSensors[0].name, imu = m.imus[0].name;
+  const std::vector<std::string> nominal = runLog({}, "pe_nominal");
+  ASSERT_GT(nominal.size(), 100u);
+  const std::vector<std::string> zero = runLog({"plant_errors.mass_scale=1", "plant_errors.links." + link + ".mass_scale=1",
+                                   "plant_errors.joints." + joint + ".zero_offset_rad=0",
+                                   "plant_errors.joints." + joint + ".friction_scale=1",
+                                   "plant_errors.force_sensors." + sensor + ".gain=1",
+                                   "plant_errors.imus." + imu + ".tilt_rad=[0, 0, 0]", "plant_errors.bus.command_loss=0",
+                                   "plant_errors.bus.state_loss=0", "plant_errors.drift.ft_force_N_per_sqrt_s=0"},
+                                  "pe_zero");
+  EXPECT_EQ(firstDifference(zero, nominal), -1);
+  const auto offset = runLog({"plant_errors.joints." + joint + ".zero_offset_rad=0.001"}, "pe_offset");
+  EXPECT_NE(firstDifference(offset, nominal), -1);
+}
+
+// A mass scale s makes the plant s times heavier: the sitting contacts carry s times the weight; a payload
+// adds its own weight. The armature solve's model is the plant's (its mass and CoM are Simbody's).
+TEST(PlantErrors, AMassScaleAndAPayloadChangeTheWeightTheContactsCarry) {
+  const Model& m = test::dmcJaxon();
+  const double weight = m.totalMass() * kG;
+  const Vec3 nominal = sittingContactForce({});
+  sim::PlantErrors heavy;
+  heavy.massScale = 1.1;
+  EXPECT_NEAR(sittingContactForce(heavy).z() / nominal.z(), 1.1, 0.002);
+  sim::PlantErrors loaded;
+  loaded.payloads.push_back({m.bodyNames[0], 10.0, Vec3(0.05, 0.0, 0.1)});
+  EXPECT_NEAR(sittingContactForce(loaded).z() - nominal.z(), 10.0 * kG, 0.002 * weight);
+}
+
+TEST(PlantErrors, ThePlantsDynamicsModelIsSimbodysBody) {
+  const Model& m = test::dmcJaxon();
+  sim::PlantErrors e;
+  e.massScale = 0.95;
+  for (Index b = 1; b < m.nbodies; b += 3) e.links.push_back({m.bodyNames[b], 1.2, Vec3(0.01, -0.02, 0.03), 1.5});
+  e.payloads.push_back({m.bodyNames[2], 3.0, Vec3(0.1, 0.0, 0.0)});
+  sim::Plant p(m, test::dmcJaxonUrdf(), sim::SceneParams{}, 5e-4, true, e);
+  const Model& dyn = p.dynamicsModel();
+  ASSERT_NE(&dyn, &m);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 5; ++k) {
+    const VecX q = randomConfiguration(m, rng);
+    p.setState(q, VecX::Zero(m.nv));
+    const SimTK::State& s = p.state();
+    p.tree().system.realize(s, SimTK::Stage::Position);
+    const double mass = p.tree().matter.calcSystemMass(s);
+    const SimTK::Vec3 com = p.tree().matter.calcSystemMassCenterLocationInGround(s);
+    Data d(dyn);
+    const Vec3 c = centerOfMass(dyn, d, q);
+    EXPECT_NEAR(dyn.totalMass(), mass, 1e-12 * mass);
+    EXPECT_LT((c - sim::fromSim(com)).norm(), 1e-12);
+  }
+  EXPECT_NE(dyn.totalMass(), m.totalMass());
+}
+
+// The encoder (and the firmware's start-up angle) reads link angle + offset; POSITION mode then holds the
+// reading at the target, so the link ends the offset away from where the nominal plant holds it.
+TEST(PlantErrors, AJointZeroOffsetMakesTheEncoderReadBesideTheLink) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  double held[2];
+  for (int k = 0; k < 2; ++k) {
+    sim::CosimParams c;
+    const double offset = k ? 0.02 : 0.0;
+    if (k) c.errors.joints.push_back({m.jointNames[m.actuated[0]], offset, 1.0});
+    sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, c);
+    cs.reset(q0, VecX::Zero(m.nv));
+    sim::PostureHold wb(m, q0, sim::ControllerSettings{});
+    cs.step(wb);
+    const auto [reported, truth] = reportedAndTrue(cs, m);
+    EXPECT_NEAR(reported - truth, offset, 1e-4);
+    while (cs.time() < 1.0) cs.step(wb);
+    held[k] = reportedAndTrue(cs, m).second;
+  }
+  EXPECT_NEAR(held[1] - held[0], -0.02, 0.002);
+}
+
+TEST(PlantErrors, AFrictionScaleScalesTheGearFriction) {
+  const Model& m = test::dmcJaxon();
+  sim::CosimParams c;
+  c.errors.frictionScale = 2.0;
+  c.errors.joints.push_back({m.jointNames[m.actuated[1]], 0.0, 1.5});
+  sim::Cosim cs(m, test::dmcJaxonUrdf(), sim::SceneParams{}, c);
+  const sim::Actuator& a0 = cs.actuators()[0];
+  const sim::Actuator& a1 = cs.actuators()[1];
+  EXPECT_DOUBLE_EQ(a0.frictionTorque(0.5), 2.0 * (c.coulombFriction * std::tanh(0.5 / 0.02) + c.viscousFriction * 0.5));
+  EXPECT_DOUBLE_EQ(a1.frictionTorque(0.5), 3.0 * (c.coulombFriction * std::tanh(0.5 / 0.02) + c.viscousFriction * 0.5));
+}
+
+// The real table 1 cm higher than believed: the robot, placed for the believed table, comes to rest 1 cm up.
+TEST(PlantErrors, ATableOffsetMovesTheRealTable) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  double z[2];
+  for (int k = 0; k < 2; ++k) {
+    sim::PlantErrors e;
+    if (k) e.tableOffset = Vec3(0.0, 0.0, 0.01);
+    sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4, true, e);
+    p.setState(q0, VecX::Zero(m.nv));
+    p.lockJoints(true);
+    for (int i = 0; i < 4000; ++i) p.advance();
+    VecX q, v;
+    p.getState(q, v);
+    z[k] = q[2];
+  }
+  EXPECT_NEAR(z[1] - z[0], 0.01, 5e-4);
+}
+
+// F/T gains scale the truth per axis; an IMU tilt rotates what it senses; the drifts are random walks of
+// the given intensity (increments' SD = sigma sqrt(dt)), with the noise off.
+TEST(PlantErrors, SensorGainsTiltsAndDriftsActAsSpecified) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  p.setState(q0, VecX::Zero(m.nv));
+  sim::SensorNoise quiet{0, 0, 0, 0, 0, 0, 0, 0};
+  sim::PlantErrors e;
+  Vec6 gain;
+  gain << 1.1, 0.9, 1.05, 1.0, 0.8, 1.2;
+  e.forceSensors.push_back({m.forceSensors[0].name, gain});
+  e.imus.push_back({m.imus[0].name, Vec3(0.0, 0.05, 0.0)});
+  sim::SensorModel nominal(m, quiet, 1), erred(m, quiet, 1, e);
+  sim::SensorReadings a, b;
+  nominal.sample(p, a);
+  erred.sample(p, b);
+  EXPECT_LT((b.forceSensors[0] - gain.cwiseProduct(a.forceSensors[0])).norm(), 1e-12);
+  EXPECT_LT((b.imus[0].accel - exp3(Vec3(0.0, 0.05, 0.0)).transpose() * a.imus[0].accel).norm(), 1e-12);
+  EXPECT_NEAR(b.imus[0].accel.norm(), a.imus[0].accel.norm(), 1e-12);
+
+  sim::PlantErrors walk;
+  walk.ftForceWalk = 0.5;
+  walk.gyroBiasWalk = 1e-3;
+  sim::SensorModel drifting(m, quiet, 1, walk);
+  const double dt = 0.002;
+  double sf = 0, sg = 0;
+  int nf = 0, ng = 0;
+  sim::SensorReadings prev, now;
+  for (int k = 0; k < 3000; ++k) {
+    p.setState(q0, VecX::Zero(m.nv), k * dt);
+    drifting.sample(p, now);
+    if (k > 0) {
+      for (std::size_t s = 0; s < now.forceSensors.size(); ++s)
+        for (int i = 0; i < 3; ++i, ++nf) sf += std::pow(now.forceSensors[s][i] - prev.forceSensors[s][i], 2);
+      for (int i = 0; i < 3; ++i, ++ng) sg += std::pow(now.imus[0].gyro[i] - prev.imus[0].gyro[i], 2);
+    }
+    prev = now;
+  }
+  EXPECT_NEAR(std::sqrt(sf / nf), 0.5 * std::sqrt(dt), 0.03 * 0.5 * std::sqrt(dt));
+  EXPECT_NEAR(std::sqrt(sg / ng), 1e-3 * std::sqrt(dt), 0.05 * 1e-3 * std::sqrt(dt));
+}
+
+// Lost command frames never reach the firmware (about the given share); lost state frames leave the layer
+// with the joint's previous frame.
+TEST(PlantErrors, TheBusLosesFramesAtTheGivenRate) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  sim::CosimParams c;
+  c.errors.commandLoss = 0.3;
+  c.errors.stateLoss = 1.0;
+  c.errors.latencyJitterTicks = 10;
+  sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, c);
+  cs.reset(q0, VecX::Zero(m.nv));
+  sim::PostureHold wb(m, q0, sim::ControllerSettings{});
+  cs.step(wb);
+  const std::uint32_t firstTick = cs.stateFrames()[0].tick;
+  while (cs.time() < 1.0) cs.step(wb);
+  EXPECT_EQ(cs.stateFrames()[0].tick, firstTick);  // every later state frame was lost
+  long accepted = 0, frames = 0;
+  for (const auto& s : cs.firmware()) accepted += s.rx.accepted;
+  frames = 500L * static_cast<long>(cs.firmware().size());  // 1 s of 500 Hz frames, every joint
+  EXPECT_NEAR(static_cast<double>(accepted) / frames, 0.7, 0.02);
+  EXPECT_EQ(cs.framesRejected(), 0);  // in order despite the jitter: none stale
+}
+
+TEST(PlantErrors, BadValuesNameTheFileAndTheKey) {
+  expectErrorsKey("plant_errors: {mass_scale: 0}\n", {"plant_errors.mass_scale", "> 0"});
+  expectErrorsKey("plant_errors: {links: {NO_SUCH_LINK: {mass_scale: 1.1}}}\n", {"plant_errors.links.NO_SUCH_LINK", "no link"});
+  expectErrorsKey("plant_errors: {joints: {NO_SUCH_JOINT: {friction_scale: 1.1}}}\n", {"plant_errors.joints.NO_SUCH_JOINT"});
+  expectErrorsKey("plant_errors: {friction_scale: -1}\n", {"plant_errors.friction_scale", ">= 0"});
+  expectErrorsKey("plant_errors: {bus: {command_loss: 1.5}}\n", {"plant_errors.bus.command_loss", "[0, 1]"});
+  expectErrorsKey("plant_errors: {bus: {latency_jitter_ticks: -2}}\n", {"plant_errors.bus.latency_jitter_ticks"});
+  expectErrorsKey("plant_errors: {drift: {gyro_bias_radps_per_sqrt_s: -1e-3}}\n", {"plant_errors.drift.gyro_bias_radps_per_sqrt_s"});
+  expectErrorsKey("plant_errors: {payloads: [{link: NO_SUCH_LINK, mass_kg: 2}]}\n", {"plant_errors.payloads[0].link"});
+  expectErrorsKey("plant_errors: {payloads: [{link: x, mass_kg: 0}]}\n", {"plant_errors.payloads[0].mass_kg"});
+  expectErrorsKey("plant_errors: {budget: {mass_scale: 1.5}}\n", {"plant_errors.budget.mass_scale", "< 1"});
+  expectErrorsKey("plant_errors: {stiffness: 3}\n", {"plant_errors.stiffness", "unknown key"});
+}
+
+// A budget is drawn from the seed into explicit entries within its bounds; the run folder's scenario.yaml
+// holds them (no budget), and reading it back gives the same plant errors.
+TEST(PlantErrors, ABudgetIsDrawnFromTheSeedWithinItsBoundsAndWrittenOut) {
+  const Model& m = test::dmcJaxon();
+  sim::PlantErrors e;
+  e.budget.massScale = 0.05;
+  e.budget.jointOffset = 0.01;
+  e.budget.ftGain = 0.02;
+  e.budget.tableOffset = Vec3(0, 0, 0.01);
+  const sim::PlantErrors a = sim::drawPlantErrors(m, e, 7), b = sim::drawPlantErrors(m, e, 7);
+  const sim::PlantErrors c = sim::drawPlantErrors(m, e, 8);
+  ASSERT_FALSE(a.links.empty());
+  EXPECT_TRUE(a.budget.empty());
+  EXPECT_EQ(a.joints.size(), m.actuated.size());
+  EXPECT_EQ(a.forceSensors.size(), m.forceSensors.size());
+  double maxScale = 0, maxOffset = 0;
+  bool differs = false;
+  for (std::size_t i = 0; i < a.links.size(); ++i) {
+    EXPECT_EQ(a.links[i].massScale, b.links[i].massScale);
+    differs = differs || a.links[i].massScale != c.links[i].massScale;
+    maxScale = std::max(maxScale, std::abs(a.links[i].massScale - 1.0));
+  }
+  for (const auto& j : a.joints) maxOffset = std::max(maxOffset, std::abs(j.zeroOffset));
+  EXPECT_TRUE(differs);
+  EXPECT_LE(maxScale, 0.05);
+  EXPECT_GT(maxScale, 0.03);  // uniform: the largest of many draws is near the bound
+  EXPECT_LE(maxOffset, 0.01);
+  EXPECT_LE(std::abs(a.tableOffset.z()), 0.01);
+
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"),
+                                      {"plant_errors.budget.mass_scale=0.05", "plant_errors.budget.joint_offset_rad=0.01"});
+  const auto robot = sim::Robot::load(s.robot);
+  const sim::PreparedRun r = sim::prepareRun(*robot, s);
+  const std::string once = sim::resolvedScenarioYaml(r.scenario);
+  EXPECT_EQ(once.find("budget: {mass_scale: 0.05"), std::string::npos);
+  EXPECT_NE(once.find("zero_offset_rad"), std::string::npos);
+  const std::string p = test::scratchDir("pe_resolved") + "/resolved.yaml";
+  std::ofstream(p) << once;
+  const sim::Scenario again = sim::loadScenario(p);
+  const std::string twice = sim::resolvedScenarioYaml(sim::prepareRun(*robot, again).scenario);
+  EXPECT_EQ(twice.substr(twice.find('\n')), once.substr(once.find('\n')));
+}

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""The robustness suite (issue 16): experiments A and C under a realistic error budget.
+
+The budget is a scenario fragment (scenarios/fragments/error_budget.yaml: plant_errors bounds and drifts, the
+bus, the sensors' bias deviations). Each condition runs experiment C's hand-made sideways motion and
+experiment A's pushes:
+  * nominal: the scenario as it is (the ideal world: the plant is the controller's model);
+  * each budget entry alone (a group for the drifts, the bus and the biases), drawn from seed 1;
+  * DRAWS seeded draws of the whole budget at once (plant-error seed and scenario seed k).
+Writes OUT/robustness.json (per condition: C's distance planned and achieved, x drift, fall, faults, thigh
+estimation error; A's fall, faults, static thigh estimation error and ZMP tracking) and OUT/robustness.png.
+
+Usage: robustness.py DMC_COSIM OUT_DIR [--draws N] [--jobs J] [--budget FILE] [--sideways SCENARIO] [--push SCENARIO]
+Uses Debian's python3-matplotlib and python3-yaml (run with /usr/bin/python3).
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+import yaml
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+BODY_WEIGHT_KEY = ("robot", "mass_kg")
+
+
+def flatten(prefix, node):
+    """A fragment as dmc-cosim --set edits (lists as YAML flow sequences)."""
+    if isinstance(node, dict):
+        out = []
+        for k, v in node.items():
+            out += flatten(prefix + "." + k if prefix else k, v)
+        return out
+    if isinstance(node, list):
+        return ["%s=[%s]" % (prefix, ", ".join(repr(x) for x in node))]
+    return ["%s=%r" % (prefix, node)]
+
+
+# What each single condition is, in the README's words.
+LABELS = {"mass_scale": "link masses", "com_offset_m": "link CoMs", "inertia_scale": "link inertias",
+          "joint_offset_rad": "encoder zeros", "friction_scale": "gear friction", "ft_gain": "F/T gains",
+          "imu_tilt_rad": "IMU mounting tilt", "table_offset_m": "table position", "ft_drift": "F/T bias drift",
+          "imu_drift": "IMU bias drift", "bus": "bus losses and jitter", "imu_bias": "IMU turn-on bias",
+          "ft_bias": "F/T residual offset"}
+
+
+def single_conditions(budget):
+    """Each budget entry alone: the plant_errors bounds one by one, the drifts, the bus and the sensor biases
+    as groups (their parts act together on one sensor or one bus)."""
+    pe = budget.get("plant_errors", {})
+    out = []
+    for k, v in pe.get("budget", {}).items():
+        out.append((k, flatten("plant_errors.budget." + k, v) + ["plant_errors.seed=1"]))
+    drift = pe.get("drift", {})
+    ft = {k: v for k, v in drift.items() if k.startswith("ft_")}
+    imu = {k: v for k, v in drift.items() if not k.startswith("ft_")}
+    if ft:
+        out.append(("ft_drift", flatten("plant_errors.drift", ft) + ["plant_errors.seed=1"]))
+    if imu:
+        out.append(("imu_drift", flatten("plant_errors.drift", imu) + ["plant_errors.seed=1"]))
+    if pe.get("bus"):
+        out.append(("bus", flatten("plant_errors.bus", pe["bus"]) + ["plant_errors.seed=1"]))
+    sensors = budget.get("sensors", {})
+    imu_bias = {k: v for k, v in sensors.items() if k.startswith(("accel", "gyro"))}
+    ft_bias = {k: v for k, v in sensors.items() if k not in imu_bias}
+    if imu_bias:
+        out.append(("imu_bias", flatten("sensors", imu_bias)))
+    if ft_bias:
+        out.append(("ft_bias", flatten("sensors", ft_bias)))
+    return out
+
+
+def run(cosim, scenario, out, edits):
+    cmd = [cosim, scenario, "--out", out]
+    for e in edits:
+        cmd += ["--set", e]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def c_row(s):
+    p = s["plan"]
+    planned, achieved = -p["planned_root_dy_m"], -p["achieved_root_dy_m"]
+    return {"planned_m": planned, "achieved_m": achieved, "achieved_pct": 100 * achieved / planned,
+            "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"], "faults": s["firmware_faults"],
+            "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / (s["robot"]["mass_kg"] * 9.80665)}
+
+
+def a_row(s):
+    return {"fell": s["fell"], "faults": s["firmware_faults"], "zmp_tracking_rms_m": s["zmp"]["tracking_rms_m"],
+            "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / (s["robot"]["mass_kg"] * 9.80665)}
+
+
+def plot(out, result):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    conds = result["conditions"]
+    names = [c["name"] for c in conds]
+    fig, ax = plt.subplots(3, 1, figsize=(13, 10), sharex=True)
+    x = range(len(conds))
+    colors = ["tab:gray" if c["kind"] == "nominal" else "tab:blue" if c["kind"] == "single" else "tab:orange"
+              for c in conds]
+    ax[0].bar(x, [c["C"]["achieved_pct"] for c in conds], color=colors)
+    for i, c in enumerate(conds):
+        if c["C"]["fell"] or c["A"]["fell"]:
+            ax[0].text(i, 5, "fell", rotation=90, ha="center", color="red")
+    ax[0].axhline(95, color="k", ls="--", lw=0.8)
+    ax[0].axhline(85, color="k", ls=":", lw=0.8)
+    ax[0].set_ylabel("C: achieved [% of planned]")
+    ax[0].set_title("Robustness (blue: one budget entry alone; orange: whole-budget draws; gray: nominal)")
+    ax[1].bar(x, [100 * c["C"]["drift_x_m"] for c in conds], color=colors)
+    ax[1].axhline(3, color="k", ls="--", lw=0.8)
+    ax[1].axhline(-3, color="k", ls="--", lw=0.8)
+    ax[1].set_ylabel("C: x drift [cm]")
+    ax[2].bar([i - 0.2 for i in x], [c["C"]["thigh_fz_rms_pct_bw"] for c in conds], width=0.4, color=colors,
+              label="C thighs, whole run")
+    ax[2].bar([i + 0.2 for i in x], [c["A"]["thigh_fz_rms_pct_bw"] for c in conds], width=0.4, color="tab:green",
+              label="A thighs")
+    ax[2].axhline(5, color="k", ls="--", lw=0.8)
+    ax[2].set_ylabel("thigh f_z error RMS [% BW]")
+    ax[2].legend(fontsize=8)
+    ax[2].set_xticks(list(x))
+    ax[2].set_xticklabels(names, rotation=70, fontsize=7)
+    for a in ax:
+        a.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "robustness.png"), dpi=85)
+
+
+def summarize(conds):
+    draws = [c for c in conds if c["kind"] == "draw"]
+    singles = [c for c in conds if c["kind"] == "single"]
+    pct = [c["C"]["achieved_pct"] for c in draws]
+    return {
+        "draws": len(draws),
+        "C_median_pct": statistics.median(pct), "C_worst_pct": min(pct),
+        "C_drift_abs_median_m": statistics.median(abs(c["C"]["drift_x_m"]) for c in draws),
+        "C_falls": sum(c["C"]["fell"] for c in draws), "C_faults": sum(c["C"]["faults"] != 0 for c in draws),
+        "C_single_min_pct": min(c["C"]["achieved_pct"] for c in singles),
+        "C_single_worst": min(singles, key=lambda c: c["C"]["achieved_pct"])["name"],
+        "C_single_falls": sum(c["C"]["fell"] for c in singles),
+        "A_falls": sum(c["A"]["fell"] for c in draws + singles),
+        "A_thigh_fz_rms_median_pct_bw": statistics.median(c["A"]["thigh_fz_rms_pct_bw"] for c in draws),
+    }
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cosim")
+    ap.add_argument("out")
+    ap.add_argument("--draws", type=int, default=20)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--budget", default=os.path.join(ROOT, "scenarios", "fragments", "error_budget.yaml"))
+    ap.add_argument("--sideways", default=os.path.join(ROOT, "scenarios", "sitting_sideways.yaml"))
+    ap.add_argument("--push", default=os.path.join(ROOT, "scenarios", "sitting_push.yaml"))
+    a = ap.parse_args(argv)
+    with open(a.budget) as f:
+        budget = yaml.safe_load(f)
+    whole = flatten("", budget)
+    conds = [("nominal", "nominal", [])]
+    conds += [(name, "single", edits) for name, edits in single_conditions(budget)]
+    conds += [("draw%02d" % k, "draw", whole + ["plant_errors.seed=%d" % (1000 + k), "seed=%d" % k])
+              for k in range(1, a.draws + 1)]
+    os.makedirs(a.out, exist_ok=True)
+    jobs = []
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        for name, kind, edits in conds:
+            for exp, scen in (("C", a.sideways), ("A", a.push)):
+                d = os.path.join(a.out, exp, name)
+                jobs.append((name, kind, exp, pool.submit(run, a.cosim, scen, d, edits)))
+        rows = {}
+        for name, kind, exp, fut in jobs:
+            s = fut.result()
+            row = rows.setdefault(name, {"name": name, "what": LABELS.get(name, name), "kind": kind})
+            row[exp] = c_row(s) if exp == "C" else a_row(s)
+    out = [rows[n] for n, _, _ in conds]
+    for r in out:
+        print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  A%s thighs %.1f %% BW" % (
+            r["name"], r["C"]["achieved_pct"], 100 * r["C"]["drift_x_m"], " FELL" if r["C"]["fell"] else "",
+            " FELL" if r["A"]["fell"] else "", r["A"]["thigh_fz_rms_pct_bw"]), flush=True)
+    result = {"budget": os.path.relpath(a.budget, ROOT), "conditions": out, "summary": summarize(out)}
+    with open(os.path.join(a.out, "robustness.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    print(json.dumps(result["summary"], indent=2))
+    plot(a.out, result)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
