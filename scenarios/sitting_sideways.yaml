@@ -3,7 +3,9 @@
 # motions/sideways.yaml (4 cycles of 3 cm rightward: the thighs lift, move and land on the table -- the
 # unsensed contacts take the impacts -- and the hands step after them), until the planner's plan replaces it.
 # tools/experiments/sideways.py runs it at the planning friction, at +-40 % friction and with the contacts
-# 50 ms early and late (controller.contact_timing_offset_s).
+# 50 ms early and late (controller.contact_timing_offset_s). The cycle feedback (sim/cycle_feedback.hpp)
+# corrects each cycle's pelvis shift and hand steps by the pelvis error the robot measures before it
+# (gain 1: the whole measured error; 0 is the paper's open-loop motion, robustness.py's baseline).
 format: 1
 robot: ../robots/dmc_jaxon/robot.yaml
 duration: 22.0
@@ -21,4 +23,4 @@ actuators: {coulomb_friction: 2.0, viscous_friction: 1.0, adc_noise_counts: 0.5}
 sensors: {force_noise_N: 1.0, moment_noise_Nm: 0.05, force_bias_N: 0.0, moment_bias_Nm: 0.0,
           accel_noise_mps2: 0.02, accel_bias_mps2: 0.05, gyro_noise_radps: 0.002, gyro_bias_radps: 0.002}
 controller: {mode: torque, bandwidth_hz: 3.0, damping_ratio: 1.0, kp_max: 4000.0, kd_max: 200.0,
-             stabilizer: true, friction: 0.5, fz_min: 5.0, zmp_height_contacts: []}
+             stabilizer: true, friction: 0.5, fz_min: 5.0, zmp_height_contacts: [], cycle_feedback_gain: 1.0}

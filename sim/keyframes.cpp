@@ -127,6 +127,7 @@ void flatten(const RawMotion& raw, KeyframeMotion& mo) {
     for (const auto& r : raw.cycle) {
       if (!(r.t > 0)) throw ConfigError(mo.path + ": " + r.where + ".t: cycle times are after the cycle's start (> 0)");
       f.push(r, base.t + r.t, base, basePlaced);
+      mo.keyframes.back().cycle = c;
     }
   }
   if (raw.endHold > 0) {

@@ -37,6 +37,7 @@ struct Keyframe {
   std::vector<std::pair<std::string, double>> joints; ///< joint name, angle offset
   std::vector<std::pair<std::string, double>> tau;    ///< joint name, torque offset
   std::vector<std::string> contacts;                  ///< in contact until the next keyframe
+  int cycle = -1;  ///< the cycle it belongs to (0 ..), -1 for the setup
 };
 
 struct KeyframeMotion {

@@ -99,7 +99,8 @@ PreparedRun prepareRun(const Robot& robot, const Scenario& s, const PlanTrajecto
     r.plan = *plan;
     r.planReport = planReport;
   } else if (!s.planKeyframes.empty()) {
-    r.plan = planFromKeyframes(model, loadKeyframeMotion(s.planKeyframes), initialConfiguration(model, s), &r.planReport);
+    r.motion = loadKeyframeMotion(s.planKeyframes);
+    r.plan = planFromKeyframes(model, *r.motion, initialConfiguration(model, s), &r.planReport);
   } else if (!s.planFile.empty()) {
     r.plan = readPlanCsv(model, s.planFile);
   }

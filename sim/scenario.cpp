@@ -422,7 +422,12 @@ const char* modeName(const ControllerSettings& c) {
 
 void readController(const Yaml& c, ControllerSettings& s) {
   c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
-               "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s"});
+               "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s",
+               "cycle_feedback_gain"});
+  if (c.has("cycle_feedback_gain")) {
+    s.cycleFeedbackGain = c.child("cycle_feedback_gain").num();
+    if (!(s.cycleFeedbackGain >= 0.0 && s.cycleFeedbackGain <= 2.0)) c.child("cycle_feedback_gain").fail("must be in [0, 2]");
+  }
   if (c.has("free_contacts")) s.freeContacts = readNames(c.child("free_contacts"));
   if (c.has("friction_compensation")) s.frictionCompensation = c.child("friction_compensation").boolean();
   if (c.has("contact_timing_offset_s")) {
@@ -455,7 +460,7 @@ void writeController(std::ostream& o, const ControllerSettings& c) {
   o << ", free_contacts: ";
   writeNames(o, c.freeContacts);
   o << ", friction_compensation: " << boolText(c.frictionCompensation)
-    << ", contact_timing_offset_s: " << c.contactTimingOffset << "}\n";
+    << ", contact_timing_offset_s: " << c.contactTimingOffset << ", cycle_feedback_gain: " << c.cycleFeedbackGain << "}\n";
 }
 
 }  // namespace

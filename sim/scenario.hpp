@@ -36,6 +36,10 @@ struct ControllerSettings {
   /// s: the controller learns of every planned contact change this much later (> 0: the robot's contacts
   /// come early for it; < 0: late) -- the contact-timing error of experiment C.
   double contactTimingOffset = 0.0;
+  /// A keyframe plan's task-level feedback (sim/cycle_feedback.hpp): before each cycle, this fraction of
+  /// the pelvis' error (x, y; from the robot's own sensing) is corrected by the cycle's pelvis shift and
+  /// hand steps. 0: off.
+  double cycleFeedbackGain = 0.0;
 };
 
 struct Scenario {

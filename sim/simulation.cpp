@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include "cycle_feedback.hpp"
 #include "online_layer.hpp"
 #include "posture_hold.hpp"
 
@@ -15,6 +16,11 @@ std::unique_ptr<WholeBodyLayer> controllerLayer(const PreparedRun& run, const On
   const Model& model = run.robot->model;
   const ControllerSettings& c = run.scenario.controller;
   online = nullptr;
+  if (run.motion && c.cycleFeedbackGain > 0.0) {
+    auto f = std::make_unique<CycleFeedbackLayer>(model, c, *run.motion, run.q0, run.plan, c.cycleFeedbackGain);
+    online = &f->online();
+    return f;
+  }
   if (run.planned || c.mode == DMC_FW_MODE_CURRENT_TORQUE) {
     auto o = run.planned ? std::make_unique<OnlineLayer>(model, c, run.plan, c.stabilizer)
                          : std::make_unique<OnlineLayer>(model, run.q0, c, c.contacts, c.stabilizer);

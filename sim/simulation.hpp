@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,8 @@ struct PreparedRun {
   VecX q0;               ///< the initial configuration (a plan's first sample)
   bool planned = false;  ///< follows a time-varying plan under the online system
   PlanTrajectory plan;   ///< planned runs
+  /// The keyframe motion `plan` came from (scenario plan.keyframes), for the cycle feedback; else empty.
+  std::optional<KeyframeMotion> motion;
   PlanReport planReport;  ///< what is known of `plan` (its torque ratio)
 };
 

@@ -3,7 +3,9 @@
 // smoothly -- and a plan run in the co-simulation.
 #include "test_support.hpp"
 
+#include "cycle_feedback.hpp"
 #include "keyframes.hpp"
+#include "posture.hpp"
 #include "plan.hpp"
 #include "run.hpp"
 
@@ -262,4 +264,51 @@ TEST(Keyframes, TheSidewaysPlanRunsInTheCoSimulationAndTheRootFollowsIt) {
   const std::string summary = test::readAll(out + "/summary.json");
   EXPECT_NE(summary.find("\"achieved_root_dy_m\""), std::string::npos);
   RecordProperty("achieved_root_dy_m", std::to_string(r.achievedRootDy));
+}
+
+// The cycle feedback (sim/cycle_feedback.hpp): a cycle's shift moves its pelvis from the keyframe that first
+// moves it and each hand from its own step on, and everything after; re-planning keeps the plan up to the
+// last unchanged keyframe.
+TEST(CycleFeedback, AShiftMovesTheCycleFromItsFirstMovesOnAndKeepsThePlanSoFar) {
+  const Model& m = test::dmcJaxon();
+  const sim::KeyframeMotion mo = sim::loadKeyframeMotion(test::sourcePath("motions/sideways.yaml"));
+  const sim::MotionCycles cycles(mo);
+  ASSERT_EQ(cycles.first.size(), 4u);
+  sim::KeyframeMotion shifted = mo;
+  const Vec3 d(0.01, -0.005, 0.0);
+  sim::shiftCycle(shifted, cycles, 1, d);
+  const std::size_t k0 = cycles.first[1];
+  std::size_t firstChanged = mo.keyframes.size();
+  for (std::size_t k = 0; k < mo.keyframes.size(); ++k) {
+    const sim::Keyframe &a = mo.keyframes[k], &b = shifted.keyframes[k];
+    const bool rootMoved = !(b.root - a.root).isZero(0.0);
+    if (k < k0) {
+      EXPECT_FALSE(rootMoved) << k;
+    }
+    if (rootMoved) {
+      EXPECT_LT((b.root - a.root - d).norm(), 1e-15) << k;
+      firstChanged = std::min(firstChanged, k);
+    }
+    for (std::size_t h = 0; h < a.placed.size(); ++h) {
+      const Vec3 delta = b.placed[h].second - a.placed[h].second;
+      if (k < k0) {
+        EXPECT_TRUE(delta.isZero(0.0)) << k;
+      }
+      if (!delta.isZero(0.0)) {
+        EXPECT_LT((delta - d).norm(), 1e-15);
+        firstChanged = std::min(firstChanged, k);
+      }
+    }
+  }
+  ASSERT_LT(firstChanged, mo.keyframes.size());
+  EXPECT_GT(firstChanged, k0);  // the cycle's first keyframe (weight onto the hands) moves nothing
+  EXPECT_LT((shifted.keyframes.back().root - mo.keyframes.back().root - d).norm(), 1e-15);  // and it carries on
+  const VecX q0 = sim::sittingConfiguration(m, sim::TableParams{});
+  const sim::PlanTrajectory a = sim::planFromKeyframes(m, mo, q0), b = sim::planFromKeyframes(m, shifted, q0);
+  const double keep = mo.keyframes[firstChanged - 1].t;
+  double before = 0.0, after = 0.0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i)
+    (i * a.dt <= keep ? before : after) = std::max(i * a.dt <= keep ? before : after, (a.samples[i].q - b.samples[i].q).norm());
+  EXPECT_EQ(before, 0.0);
+  EXPECT_GT(after, 0.009);
 }

@@ -163,6 +163,9 @@ class OnlineSystem {
   }
 
   const OnlineSystemLog& log() const { return log_; }
+  /// The configuration estimated at the last step (joints from the measurement, the root from the IMU
+  /// and the planted contacts; see estimateRoot).
+  const VecX& estimatedConfiguration() const { return q_; }
   ContactWrenchEstimator& estimator() { return est_; }
   const OnlineSystemConfig& config() const { return c_; }
 

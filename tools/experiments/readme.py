@@ -385,15 +385,18 @@ RENDERERS["sideways_planned"] = lambda s: sideways_table(s, "sideways_planned")
 def robustness(s):
     """C and A per condition: nominal, each budget entry alone, then the draws' summary."""
     singles = [k[len("robustness.C.single."):-len(".case")] for k in s.keys("robustness.C.single.", ".case")]
-    rows = [["nominal (the ideal world)", s.f("sideways.nominal.achieved_pct", "%.0f", "%"),
-             s.f("sideways.nominal.drift_x_m", "%+.1f", "cm", 100)]]
+    rows = []
     for n in singles:
         k = "robustness.C.single.%s." % n
-        rows.append([s.v(k + "case") + " alone", s.f(k + "achieved_pct", "%.0f", "%"), s.f(k + "drift_x_m", "%+.1f", "cm", 100)])
+        label = "nominal (the ideal world)" if n == "nominal" else s.v(k + "case") + " alone"
+        rows.append([label, s.f(k + "baseline_achieved_pct", "%.0f", "%"), s.f(k + "baseline_drift_x_m", "%+.1f", "cm", 100),
+                     s.f(k + "achieved_pct", "%.0f", "%"), s.f(k + "drift_x_m", "%+.1f", "cm", 100)])
     rows.append([bold("%s draws of the whole budget" % s.f("robustness.draws", "%d")),
+                 bold("median %s, worst %s" % (s.f("robustness.baseline.C.median_pct", "%.0f", "%"), s.f("robustness.baseline.C.worst_pct", "%.0f", "%"))),
+                 "median %s (absolute)" % s.f("robustness.baseline.C.drift_abs_median_m", "%.1f", "cm", 100),
                  bold("median %s, worst %s" % (s.f("robustness.C.median_pct", "%.0f", "%"), s.f("robustness.C.worst_pct", "%.0f", "%"))),
                  "median %s (absolute)" % s.f("robustness.C.drift_abs_median_m", "%.1f", "cm", 100)])
-    out = table(["condition", "C achieved / planned", "C x drift"], rows)
+    out = table(["condition", "open loop: achieved", "open loop: x drift", "cycle feedback: achieved", "cycle feedback: x drift"], rows)
     return out + "\n\nOver the draws: C falls %s times, faults %s times; A falls %s times (draws and single entries), its thigh estimate is off by %s of the weight (RMS, median)." % (
         s.f("robustness.C.falls", "%d"), s.f("robustness.C.faults", "%d"), s.f("robustness.A.falls", "%d"),
         s.f("robustness.A.thigh_fz_rms_median_pct_bw", "%.1f", "%"))

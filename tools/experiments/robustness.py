@@ -7,8 +7,10 @@ experiment A's pushes:
   * nominal: the scenario as it is (the ideal world: the plant is the controller's model);
   * each budget entry alone (a group for the drifts, the bus and the biases), drawn from seed 1;
   * DRAWS seeded draws of the whole budget at once (plant-error seed and scenario seed k).
-Writes OUT/robustness.json (per condition: C's distance planned and achieved, x drift, fall, faults, thigh
-estimation error; A's fall, faults, static thigh estimation error and ZMP tracking) and OUT/robustness.png.
+C runs twice: as the scenario is (with its cycle feedback) and as the baseline, today's open-loop motion of
+the paper (--baseline-set, default controller.cycle_feedback_gain=0). Writes OUT/robustness.json (per
+condition: C's distance planned and achieved, x drift, fall, faults, thigh estimation error, for both; A's
+fall, faults, thigh estimation error and ZMP tracking) and OUT/robustness.png.
 
 Usage: robustness.py DMC_COSIM OUT_DIR [--draws N] [--jobs J] [--budget FILE] [--sideways SCENARIO] [--push SCENARIO]
 Uses Debian's python3-matplotlib and python3-yaml (run with /usr/bin/python3).
@@ -106,15 +108,21 @@ def plot(out, result):
     x = range(len(conds))
     colors = ["tab:gray" if c["kind"] == "nominal" else "tab:blue" if c["kind"] == "single" else "tab:orange"
               for c in conds]
-    ax[0].bar(x, [c["C"]["achieved_pct"] for c in conds], color=colors)
+    ax[0].bar([i - 0.2 for i in x], [c["C_baseline"]["achieved_pct"] for c in conds], width=0.4, color="lightgray",
+              label="baseline (open loop)")
+    ax[0].bar([i + 0.2 for i in x], [c["C"]["achieved_pct"] for c in conds], width=0.4, color=colors,
+              label="with the cycle feedback")
+    ax[0].legend(fontsize=8, loc="lower right")
     for i, c in enumerate(conds):
-        if c["C"]["fell"] or c["A"]["fell"]:
+        if c["C"]["fell"] or c["C_baseline"]["fell"] or c["A"]["fell"]:
             ax[0].text(i, 5, "fell", rotation=90, ha="center", color="red")
     ax[0].axhline(95, color="k", ls="--", lw=0.8)
     ax[0].axhline(85, color="k", ls=":", lw=0.8)
     ax[0].set_ylabel("C: achieved [% of planned]")
-    ax[0].set_title("Robustness (blue: one budget entry alone; orange: whole-budget draws; gray: nominal)")
-    ax[1].bar(x, [100 * c["C"]["drift_x_m"] for c in conds], color=colors)
+    ax[0].set_title("Robustness of C (blue: one budget entry alone; orange: whole-budget draws; dark gray: nominal;"
+                    " light gray: the open-loop baseline)")
+    ax[1].bar([i - 0.2 for i in x], [100 * c["C_baseline"]["drift_x_m"] for c in conds], width=0.4, color="lightgray")
+    ax[1].bar([i + 0.2 for i in x], [100 * c["C"]["drift_x_m"] for c in conds], width=0.4, color=colors)
     ax[1].axhline(3, color="k", ls="--", lw=0.8)
     ax[1].axhline(-3, color="k", ls="--", lw=0.8)
     ax[1].set_ylabel("C: x drift [cm]")
@@ -133,18 +141,19 @@ def plot(out, result):
     fig.savefig(os.path.join(out, "robustness.png"), dpi=85)
 
 
-def summarize(conds):
+def summarize(conds, c_key):
+    """The draws' and single entries' figures of C (c_key: "C" or "C_baseline") and of A."""
     draws = [c for c in conds if c["kind"] == "draw"]
     singles = [c for c in conds if c["kind"] == "single"]
-    pct = [c["C"]["achieved_pct"] for c in draws]
+    pct = [c[c_key]["achieved_pct"] for c in draws]
     return {
         "draws": len(draws),
         "C_median_pct": statistics.median(pct), "C_worst_pct": min(pct),
-        "C_drift_abs_median_m": statistics.median(abs(c["C"]["drift_x_m"]) for c in draws),
-        "C_falls": sum(c["C"]["fell"] for c in draws), "C_faults": sum(c["C"]["faults"] != 0 for c in draws),
-        "C_single_min_pct": min(c["C"]["achieved_pct"] for c in singles),
-        "C_single_worst": min(singles, key=lambda c: c["C"]["achieved_pct"])["name"],
-        "C_single_falls": sum(c["C"]["fell"] for c in singles),
+        "C_drift_abs_median_m": statistics.median(abs(c[c_key]["drift_x_m"]) for c in draws),
+        "C_falls": sum(c[c_key]["fell"] for c in draws), "C_faults": sum(c[c_key]["faults"] != 0 for c in draws),
+        "C_single_min_pct": min(c[c_key]["achieved_pct"] for c in singles),
+        "C_single_worst": min(singles, key=lambda c: c[c_key]["achieved_pct"])["name"],
+        "C_single_falls": sum(c[c_key]["fell"] for c in singles),
         "A_falls": sum(c["A"]["fell"] for c in draws + singles),
         "A_thigh_fz_rms_median_pct_bw": statistics.median(c["A"]["thigh_fz_rms_pct_bw"] for c in draws),
     }
@@ -159,6 +168,8 @@ def main(argv):
     ap.add_argument("--budget", default=os.path.join(ROOT, "scenarios", "fragments", "error_budget.yaml"))
     ap.add_argument("--sideways", default=os.path.join(ROOT, "scenarios", "sitting_sideways.yaml"))
     ap.add_argument("--push", default=os.path.join(ROOT, "scenarios", "sitting_push.yaml"))
+    ap.add_argument("--baseline-set", action="append", default=None, metavar="KEY=VALUE",
+                    help="C's baseline edits (default: controller.cycle_feedback_gain=0)")
     a = ap.parse_args(argv)
     with open(a.budget) as f:
         budget = yaml.safe_load(f)
@@ -168,23 +179,26 @@ def main(argv):
     conds += [("draw%02d" % k, "draw", whole + ["plant_errors.seed=%d" % (1000 + k), "seed=%d" % k])
               for k in range(1, a.draws + 1)]
     os.makedirs(a.out, exist_ok=True)
+    baseline = a.baseline_set if a.baseline_set is not None else ["controller.cycle_feedback_gain=0"]
     jobs = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
         for name, kind, edits in conds:
-            for exp, scen in (("C", a.sideways), ("A", a.push)):
+            for exp, scen, extra in (("C", a.sideways, []), ("C_baseline", a.sideways, baseline), ("A", a.push, [])):
                 d = os.path.join(a.out, exp, name)
-                jobs.append((name, kind, exp, pool.submit(run, a.cosim, scen, d, edits)))
+                jobs.append((name, kind, exp, pool.submit(run, a.cosim, scen, d, edits + extra)))
         rows = {}
         for name, kind, exp, fut in jobs:
             s = fut.result()
             row = rows.setdefault(name, {"name": name, "what": LABELS.get(name, name), "kind": kind})
-            row[exp] = c_row(s) if exp == "C" else a_row(s)
+            row[exp] = a_row(s) if exp == "A" else c_row(s)
     out = [rows[n] for n, _, _ in conds]
     for r in out:
-        print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  A%s thighs %.1f %% BW" % (
+        print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  baseline %5.1f %% (%+5.1f cm)%s  A%s thighs %.1f %% BW" % (
             r["name"], r["C"]["achieved_pct"], 100 * r["C"]["drift_x_m"], " FELL" if r["C"]["fell"] else "",
+            r["C_baseline"]["achieved_pct"], 100 * r["C_baseline"]["drift_x_m"], " FELL" if r["C_baseline"]["fell"] else "",
             " FELL" if r["A"]["fell"] else "", r["A"]["thigh_fz_rms_pct_bw"]), flush=True)
-    result = {"budget": os.path.relpath(a.budget, ROOT), "conditions": out, "summary": summarize(out)}
+    result = {"budget": os.path.relpath(a.budget, ROOT), "baseline_edits": baseline, "conditions": out,
+              "summary": summarize(out, "C"), "baseline": summarize(out, "C_baseline")}
     with open(os.path.join(a.out, "robustness.json"), "w") as f:
         json.dump(result, f, indent=2)
     print(json.dumps(result["summary"], indent=2))

@@ -538,12 +538,20 @@ def robustness(s, res):
     s.put("robustness.A.falls", g("A_falls"), "", "A: draws and single entries that fell")
     s.put("robustness.A.thigh_fz_rms_median_pct_bw", g("A_thigh_fz_rms_median_pct_bw"), "%",
           "A: thigh f_z estimation error RMS (whole run, pushes included), median over the draws, % of body weight")
+    b = lambda k: r.get("baseline", k)  # noqa: E731
+    s.put("robustness.baseline.C.median_pct", b("C_median_pct"), "%", "the same, C's open-loop baseline (no cycle feedback): median")
+    s.put("robustness.baseline.C.worst_pct", b("C_worst_pct"), "%", "C's open-loop baseline: worst")
+    s.put("robustness.baseline.C.drift_abs_median_m", b("C_drift_abs_median_m"), "m", "C's open-loop baseline: median |x drift|")
+    s.put("robustness.baseline.C.falls", b("C_falls"), "", "C's open-loop baseline: draws that fell")
+    s.put("robustness.baseline.C.single_min_pct", b("C_single_min_pct"), "%", "C's open-loop baseline: worst entry alone")
     for c in (r.get("conditions") or []):
-        if c["kind"] == "single":
+        if c["kind"] in ("single", "nominal"):
             k = "robustness.C.single.%s." % c["name"]
-            s.put(k + "case", c.get("what", c["name"]), "", "a budget entry alone")
-            s.put(k + "achieved_pct", c["C"]["achieved_pct"], "%", "C hand-made with %s alone: achieved / planned" % c["name"])
-            s.put(k + "drift_x_m", c["C"]["drift_x_m"], "m", "C hand-made with %s alone: x drift" % c["name"])
+            s.put(k + "case", c.get("what", c["name"]), "", "a budget entry alone (nominal: none)")
+            for arm, key in (("C", ""), ("C_baseline", "baseline_")):
+                if arm in c:
+                    s.put(k + key + "achieved_pct", c[arm]["achieved_pct"], "%", "C hand-made (%s), %s: achieved / planned" % (arm, c["name"]))
+                    s.put(k + key + "drift_x_m", c[arm]["drift_x_m"], "m", "C hand-made (%s), %s: x drift" % (arm, c["name"]))
 
 
 def replay(s, res):

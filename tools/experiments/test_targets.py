@@ -128,6 +128,30 @@ def terms(fitness, fall=0.0, dx=-0.006, dy=-0.113):
     return v
 
 
+def write_fake_contact(res):
+    """contact_check.py's output: the analytic contact within its bounds of the mesh."""
+    write_json(res + "/contact/contact.json", {
+        "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3},
+        "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
+        "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
+        "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
+                     for c in ("analytic", "mesh", "mesh_fine")}})
+
+
+def write_fake_robustness(res):
+    """robustness.py's output: every C target met with the feedback, the open-loop baseline below."""
+    arm = {"achieved_pct": 93.0, "drift_x_m": -0.01}
+    single = lambda n: {"name": n, "what": n, "kind": "single", "C": arm, "C_baseline": arm}  # noqa: E731
+    write_json(res + "/robustness/robustness.json", {
+        "conditions": [single("mass_scale"), single("bus")],
+        "summary": {"draws": 20, "C_median_pct": 97.0, "C_worst_pct": 88.0, "C_drift_abs_median_m": 0.02, "C_falls": 0,
+                    "C_faults": 0, "C_single_min_pct": 93.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
+                    "A_thigh_fz_rms_median_pct_bw": 2.0},
+        "baseline": {"draws": 20, "C_median_pct": 76.0, "C_worst_pct": 3.0, "C_drift_abs_median_m": 0.13, "C_falls": 0,
+                     "C_faults": 0, "C_single_min_pct": 60.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
+                     "A_thigh_fz_rms_median_pct_bw": 2.0}})
+
+
 def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
@@ -199,18 +223,8 @@ def write_fake_results(res):
         counters.update({"us_" + st: us / len(stages) for st in stages})
         cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
     write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
-    write_json(res + "/contact/contact.json", {
-        "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3},
-        "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
-        "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
-        "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
-                     for c in ("analytic", "mesh", "mesh_fine")}})
-    single = lambda n: {"name": n, "what": n, "kind": "single", "C": {"achieved_pct": 93.0, "drift_x_m": -0.01}}  # noqa: E731
-    write_json(res + "/robustness/robustness.json", {
-        "conditions": [single("mass_scale"), single("bus")],
-        "summary": {"draws": 20, "C_median_pct": 97.0, "C_worst_pct": 88.0, "C_drift_abs_median_m": 0.02, "C_falls": 0,
-                    "C_faults": 0, "C_single_min_pct": 93.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
-                    "A_thigh_fz_rms_median_pct_bw": 2.0}})
+    write_fake_contact(res)
+    write_fake_robustness(res)
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
