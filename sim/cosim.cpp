@@ -82,6 +82,7 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   stateFrames_.resize(n);
   commands_.resize(n);
   seq_.assign(n, 0);
+  lastDue_.assign(n, 0);
   zeroOffset_ = VecX::Zero(n);
   for (int j = 0; j < n; ++j) {
     const JointError je = p_.errors.jointError(model.jointNames[joints_[j]]);
@@ -108,8 +109,9 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
 void Cosim::reset(const VecX& q, const VecX& v) {
   plant_.setState(q, v);
   {
-    Data d(model_);
-    crba(model_, d, q);
+    const Model& dyn = plant_.dynamicsModel();  // the plant's inertias (plant errors), for its own friction bound
+    Data d(dyn);
+    crba(dyn, d, q);
     jointInertia_.resize(static_cast<Eigen::Index>(joints_.size()));
     for (std::size_t j = 0; j < joints_.size(); ++j)
       jointInertia_[static_cast<Eigen::Index>(j)] =
@@ -117,7 +119,7 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   }
   tick_ = 0;
   inFlight_.clear();
-  inFlightHead_ = 0;
+  lastDue_.assign(joints_.size(), 0);
   sensors_.reset(model_, p_.seed);
   bus_.reseed(p_.errors.seedOr(p_.seed) ^ 0xb05b05b05b05b05bULL);
   for (std::size_t j = 0; j < joints_.size(); ++j) {
@@ -158,6 +160,8 @@ void Cosim::sendCommands() {
     if (lost(p_.errors.commandLoss)) continue;
     long due = tick_ + p_.commandLatencyTicks;
     if (jitter > 0) due += std::min<long>(jitter, static_cast<long>(bus_.uniform() * (jitter + 1)));
+    due = std::max(due, lastDue_[j]);  // a joint's frames arrive in the order they were sent
+    lastDue_[j] = due;
     InFlight f{due, static_cast<int>(j), {}};
     dmc_fw_encode_command(&commands_[j], cfg_[j].joint_id, f.bytes.data(), f.bytes.size());
     inFlight_.push_back(f);
@@ -197,20 +201,21 @@ void Cosim::step(WholeBodyLayer& wb) {
   plant_.advance();
 }
 
-/// Hands every command frame due by now to its joint. The queue is a vector read from a head index and
-/// compacted in place, so that it allocates only while it first grows (a std::deque allocates as it moves).
+/// Hands every command frame due by now to its joint, wherever it is in the queue (each frame has its own
+/// latency; one joint's frames are due in send order), and keeps the rest in order. The queue is compacted
+/// in place: it allocates only while it first grows.
 void Cosim::deliverCommands() {
-  while (inFlightHead_ < inFlight_.size() && inFlight_[inFlightHead_].deliverTick <= tick_) {
-    const InFlight& f = inFlight_[inFlightHead_++];
-    dmc_fw_receive(&fw_[f.joint], &cfg_[f.joint], f.bytes.data(), f.bytes.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < inFlight_.size(); ++i) {
+    const InFlight& f = inFlight_[i];
+    if (f.deliverTick <= tick_) {
+      dmc_fw_receive(&fw_[f.joint], &cfg_[f.joint], f.bytes.data(), f.bytes.size());
+    } else {
+      if (kept != i) inFlight_[kept] = f;
+      ++kept;
+    }
   }
-  if (inFlightHead_ == inFlight_.size()) {
-    inFlight_.clear();
-    inFlightHead_ = 0;
-  } else if (inFlightHead_ > inFlight_.size() / 2) {
-    inFlight_.erase(inFlight_.begin(), inFlight_.begin() + static_cast<std::ptrdiff_t>(inFlightHead_));
-    inFlightHead_ = 0;
-  }
+  inFlight_.resize(kept);
 }
 
 long Cosim::framesRejected() const {

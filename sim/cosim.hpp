@@ -102,8 +102,8 @@ class Cosim {
   std::vector<dmc_fw_command> commands_;
   SensorModel sensors_;
   SensorReadings readings_;
-  std::vector<InFlight> inFlight_;  ///< sent, not yet delivered: [inFlightHead_, end), in send order
-  std::size_t inFlightHead_ = 0;
+  std::vector<InFlight> inFlight_;  ///< sent, not yet delivered, in send order
+  std::vector<long> lastDue_;        ///< per joint: the due tick of its last frame sent (frames stay in order)
   std::vector<uint16_t> seq_;
   long tick_ = 0;
   VecX q_, v_, tauApplied_, tauSum_, friction_;

@@ -11,6 +11,8 @@
 #pragma once
 
 #include "keyframes.hpp"
+
+#include <dmc/errors.hpp>
 #include "online_layer.hpp"
 
 #include <algorithm>
@@ -76,20 +78,33 @@ class CycleFeedbackLayer : public WholeBodyLayer {
     }
   }
 
+  static constexpr double kMaxCorrection = 0.1;
   const OnlineLayer& online() const { return online_; }
+  /// Corrections not made (too large, or a plan the robot cannot follow).
+  int rejected() const { return rejected_; }
   /// The corrections made so far (world, m), one per cycle started.
   const std::vector<Vec3>& corrections() const { return corrections_; }
 
  private:
+  /// A correction beyond kMaxCorrection (m) means the estimate, not the robot, is off: it is not made. A
+  /// re-plan the robot cannot follow (ConfigError: a joint out of range, no contact carrying it) keeps the
+  /// plan in force. Either way the correction is recorded as zero and counted in rejected().
   void correct() {
     Vec3 d = Vec3::Zero();
     if (samples_ > 0) d = -gain_ * error_ / samples_;
     d.z() = 0.0;
-    corrections_.push_back(d);
+    if (d.norm() > kMaxCorrection) reject(d);
     if (!d.isZero(0.0)) {
-      shiftCycle(motion_, cycles_, next_, d);
-      plan_ = planFromKeyframes(m_, motion_, q0_);  // the layer follows plan_ (same object)
+      KeyframeMotion shifted = motion_;
+      shiftCycle(shifted, cycles_, next_, d);
+      try {
+        plan_ = planFromKeyframes(m_, shifted, q0_);  // the layer follows plan_ (same object)
+        motion_ = std::move(shifted);
+      } catch (const ConfigError&) {
+        reject(d);
+      }
     }
+    corrections_.push_back(d);
     error_.setZero();
     samples_ = 0;
     ++next_;
@@ -106,6 +121,11 @@ class CycleFeedbackLayer : public WholeBodyLayer {
   Vec3 error_ = Vec3::Zero();
   int samples_ = 0;
   std::vector<Vec3> corrections_;
+  int rejected_ = 0;
+  void reject(Vec3& d) {
+    d.setZero();
+    ++rejected_;
+  }
 };
 
 }  // namespace dmc::sim

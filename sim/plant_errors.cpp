@@ -1,5 +1,8 @@
 #include "plant_errors.hpp"
 
+#include <dmc/errors.hpp>
+
+#include <cmath>
 #include <random>
 
 namespace dmc::sim {
@@ -96,7 +99,19 @@ Vec3 PlantErrors::imuTilt(const std::string& imu) const {
   return own ? own->tilt : Vec3::Zero();
 }
 
-PlantErrors drawPlantErrors(const Model& model, const PlantErrors& e, std::uint64_t scenarioSeed) {
+/// The drawn values the scenario reader would refuse (a resolved scenario.yaml must load again).
+static void checkDrawn(const PlantErrors& e, const std::string& where) {
+  for (const JointError& j : e.joints)
+    if (std::abs(j.zeroOffset) > kMaxZeroOffset)
+      throw ConfigError(where + ": plant_errors.budget.joint_offset_rad: joint '" + j.joint + "' draws a zero offset of " +
+                        std::to_string(j.zeroOffset) + " rad (at most +-" + std::to_string(kMaxZeroOffset) + ")");
+  for (const ImuError& u : e.imus)
+    if (u.tilt.norm() > kMaxImuTilt)
+      throw ConfigError(where + ": plant_errors.budget.imu_tilt_rad: IMU '" + u.imu + "' draws a tilt of " +
+                        std::to_string(u.tilt.norm()) + " rad (at most " + std::to_string(kMaxImuTilt) + ")");
+}
+
+PlantErrors drawPlantErrors(const Model& model, const PlantErrors& e, std::uint64_t scenarioSeed, const std::string& where) {
   if (e.budget.empty()) return e;
   PlantErrors out = e;
   out.seed = e.seedOr(scenarioSeed);
@@ -107,6 +122,7 @@ PlantErrors drawPlantErrors(const Model& model, const PlantErrors& e, std::uint6
   drawSensors(model, e.budget, draw, out);
   for (int i = 0; i < 3; ++i) out.tableOffset[i] += draw(e.budget.tableOffset[i]);
   out.budget = ErrorBudget{};
+  checkDrawn(out, where);
   return out;
 }
 

@@ -19,6 +19,11 @@
 
 namespace dmc::sim {
 
+/// The largest encoder zero offset (rad) and IMU mounting tilt (rad, rotation angle) a plant error may
+/// have: calibration and mounting errors, not a different robot. The scenario reader and the budget's
+/// draws (drawPlantErrors) both hold to them.
+constexpr double kMaxZeroOffset = 0.5, kMaxImuTilt = 0.2;
+
 /// One URDF link's inertial error. A link without mass stays massless (only a payload adds mass).
 struct LinkError {
   std::string link;
@@ -106,8 +111,10 @@ struct PlantErrors {
 
 /// A copy with the budget drawn (from seedOr(scenarioSeed)) into explicit entries for every link frame,
 /// actuated joint, force sensor and IMU of `model`, multiplying (scales) or adding to (offsets) the explicit
-/// ones; the budget of the copy is empty. Without a budget: `e` itself.
-PlantErrors drawPlantErrors(const Model& model, const PlantErrors& e, std::uint64_t scenarioSeed);
+/// ones; the budget of the copy is empty. Without a budget: `e` itself. A draw beyond kMaxZeroOffset or
+/// kMaxImuTilt (explicit value + bound) is a ConfigError naming the entry (`where`: the scenario file).
+PlantErrors drawPlantErrors(const Model& model, const PlantErrors& e, std::uint64_t scenarioSeed,
+                            const std::string& where = "plant_errors");
 
 /// Names every entry uses that `model` does not have: "plant_errors.links.X: the robot has no link 'X'"
 /// (empty: all known). Links are model frames of type Link (every URDF link).

@@ -100,14 +100,15 @@ PreparedRun prepareRun(const Robot& robot, const Scenario& s, const PlanTrajecto
     r.planReport = planReport;
   } else if (!s.planKeyframes.empty()) {
     r.motion = loadKeyframeMotion(s.planKeyframes);
-    r.plan = planFromKeyframes(model, *r.motion, initialConfiguration(model, s), &r.planReport);
+    r.motionQ0 = initialConfiguration(model, s);
+    r.plan = planFromKeyframes(model, *r.motion, r.motionQ0, &r.planReport);
   } else if (!s.planFile.empty()) {
     r.plan = readPlanCsv(model, s.planFile);
   }
   r.q0 = r.planned ? VecX(r.plan.samples.at(0).q) : initialConfiguration(model, s);
   r.scenario = resolvePendulumAims(model, s, r.q0);
   // The plant errors' budget drawn into explicit values: the run folder's scenario.yaml re-runs this plant.
-  r.scenario.cosim.errors = drawPlantErrors(model, s.cosim.errors, s.seed);
+  r.scenario.cosim.errors = drawPlantErrors(model, s.cosim.errors, s.seed, s.path);
   return r;
 }
 

@@ -38,7 +38,7 @@ struct ControllerSettings {
   double contactTimingOffset = 0.0;
   /// A keyframe plan's task-level feedback (sim/cycle_feedback.hpp): before each cycle, this fraction of
   /// the pelvis' error (x, y; from the robot's own sensing) is corrected by the cycle's pelvis shift and
-  /// hand steps. 0: off.
+  /// hand steps. 0: off. Ignored by plans without cycles (a plan file, the planner's plan).
   double cycleFeedbackGain = 0.0;
 };
 

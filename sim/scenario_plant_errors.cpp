@@ -65,7 +65,7 @@ void readJoints(const Yaml& y, PlantErrors& e) {
     j.allowOnly({"zero_offset_rad", "friction_scale"});
     JointError je{name};
     if (j.has("zero_offset_rad")) je.zeroOffset = j.child("zero_offset_rad").num();
-    if (std::abs(je.zeroOffset) > 0.5) j.child("zero_offset_rad").fail("must be within +-0.5 rad (a calibration error)");
+    if (std::abs(je.zeroOffset) > kMaxZeroOffset) j.child("zero_offset_rad").fail("must be within +-0.5 rad (a calibration error)");
     if (j.has("friction_scale")) je.frictionScale = nonNegative(j.child("friction_scale"), "a friction scale");
     e.joints.push_back(je);
   });
@@ -92,7 +92,7 @@ void readImus(const Yaml& y, PlantErrors& e) {
     u.allowOnly({"tilt_rad"});
     ImuError ie{name};
     ie.tilt = u.child("tilt_rad").vec3();
-    if (ie.tilt.norm() > 0.2) u.child("tilt_rad").fail("must be under 0.2 rad (a mounting error)");
+    if (ie.tilt.norm() > kMaxImuTilt) u.child("tilt_rad").fail("must be under 0.2 rad (a mounting error)");
     e.imus.push_back(ie);
   });
 }

@@ -36,6 +36,7 @@ struct PreparedRun {
   PlanTrajectory plan;   ///< planned runs
   /// The keyframe motion `plan` came from (scenario plan.keyframes), for the cycle feedback; else empty.
   std::optional<KeyframeMotion> motion;
+  VecX motionQ0;  ///< the configuration `motion` was planned from (the initial posture)
   PlanReport planReport;  ///< what is known of `plan` (its torque ratio)
 };
 

@@ -4,6 +4,7 @@
 #include "test_support.hpp"
 
 #include "cosim.hpp"
+#include "online_layer.hpp"
 #include "posture.hpp"
 #include "posture_hold.hpp"
 #include "run.hpp"
@@ -12,6 +13,7 @@
 #include <dmc/configuration.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -109,6 +111,29 @@ TEST(PlantErrors, ZeroErrorsGiveTheNominalRunBitForBit) {
                                    "plant_errors.bus.state_loss=0", "plant_errors.drift.ft_force_N_per_sqrt_s=0"},
                                   "pe_zero");
   EXPECT_EQ(firstDifference(zero, nominal), -1);
+  // The state itself, to the last bit (the log rounds to 9 digits), under the online system.
+  const sim::SceneParams scene;
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  std::vector<VecX> end;
+  for (int k = 0; k < 2; ++k) {
+    sim::CosimParams c;
+    if (k) {
+      c.errors.links.push_back({link});
+      c.errors.joints.push_back({joint});
+      c.errors.forceSensors.push_back({sensor});
+      c.errors.imus.push_back({imu});
+    }
+    sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, c);
+    cs.reset(q0, VecX::Zero(m.nv));
+    sim::ControllerSettings settings;
+    settings.mode = DMC_FW_MODE_CURRENT_TORQUE;
+    sim::OnlineLayer wb(m, q0, settings, settings.contacts);
+    for (int i = 0; i < 400; ++i) cs.step(wb);
+    VecX q, v;
+    cs.plant().getState(q, v);
+    end.push_back((VecX(q.size() + v.size()) << q, v).finished());
+  }
+  EXPECT_EQ(std::memcmp(end[0].data(), end[1].data(), sizeof(double) * static_cast<std::size_t>(end[0].size())), 0);
   const auto offset = runLog({"plant_errors.joints." + joint + ".zero_offset_rad=0.001"}, "pe_offset");
   EXPECT_NE(firstDifference(offset, nominal), -1);
 }
@@ -317,6 +342,20 @@ TEST(PlantErrors, ABudgetIsDrawnFromTheSeedWithinItsBoundsAndWrittenOut) {
   EXPECT_GT(maxScale, 0.03);  // uniform: the largest of many draws is near the bound
   EXPECT_LE(maxOffset, 0.01);
   EXPECT_LE(std::abs(a.tableOffset.z()), 0.01);
+  // A draw the reader would refuse (explicit 0.45 rad + up to 0.1) is an error, not a file that cannot load.
+  sim::PlantErrors far;
+  far.joints.push_back({m.jointNames[m.actuated[0]], 0.45, 1.0});
+  far.budget.jointOffset = 0.1;
+  std::uint64_t seed = 1;
+  bool refused = false;
+  for (; seed < 40 && !refused; ++seed) {
+    try {
+      sim::drawPlantErrors(m, far, seed, "far.yaml");
+    } catch (const ConfigError& err) {
+      refused = std::string(err.what()).find("far.yaml: plant_errors.budget.joint_offset_rad") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(refused);
 
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"),
                                       {"plant_errors.budget.mass_scale=0.05", "plant_errors.budget.joint_offset_rad=0.01"});

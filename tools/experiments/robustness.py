@@ -76,12 +76,20 @@ def single_conditions(budget):
 
 
 def run(cosim, scenario, out, edits):
+    """The run's summary.json; None when dmc-cosim failed (its error is printed; the run counts as a fall)."""
     cmd = [cosim, scenario, "--out", out]
     for e in edits:
         cmd += ["--set", e]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        print("robustness.py: %s failed (%d): %s" % (out, p.returncode, p.stderr.strip()), file=sys.stderr, flush=True)
+        return None
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)
+
+
+FAILED_RUN = {"achieved_pct": 0.0, "drift_x_m": 0.0, "fell": True, "faults": 1, "thigh_fz_rms_pct_bw": float("nan"),
+              "zmp_tracking_rms_m": float("nan"), "failed": True}
 
 
 def c_row(s):
@@ -171,6 +179,8 @@ def main(argv):
     ap.add_argument("--baseline-set", action="append", default=None, metavar="KEY=VALUE",
                     help="C's baseline edits (default: controller.cycle_feedback_gain=0)")
     a = ap.parse_args(argv)
+    if a.draws < 1:
+        ap.error("--draws must be at least 1")
     with open(a.budget) as f:
         budget = yaml.safe_load(f)
     whole = flatten("", budget)
@@ -190,7 +200,7 @@ def main(argv):
         for name, kind, exp, fut in jobs:
             s = fut.result()
             row = rows.setdefault(name, {"name": name, "what": LABELS.get(name, name), "kind": kind})
-            row[exp] = a_row(s) if exp == "A" else c_row(s)
+            row[exp] = dict(FAILED_RUN) if s is None else a_row(s) if exp == "A" else c_row(s)
     out = [rows[n] for n, _, _ in conds]
     for r in out:
         print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  baseline %5.1f %% (%+5.1f cm)%s  A%s thighs %.1f %% BW" % (
