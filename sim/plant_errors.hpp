@@ -99,6 +99,13 @@ struct PlantErrors {
   int latencyJitterTicks = 0;
   ErrorBudget budget;
 
+  /// No error at all (and no budget): the nominal plant.
+  bool nominal() const {
+    return massScale == 1.0 && links.empty() && payloads.empty() && frictionScale == 1.0 && joints.empty() &&
+           forceSensors.empty() && imus.empty() && ftForceWalk == 0 && ftMomentWalk == 0 && accelBiasWalk == 0 &&
+           gyroBiasWalk == 0 && tableOffset.isZero(0.0) && commandLoss == 0 && stateLoss == 0 &&
+           latencyJitterTicks == 0 && budget.empty();
+  }
   /// The seed the draws use (the scenario's when 0).
   std::uint64_t seedOr(std::uint64_t scenarioSeed) const { return seed ? seed : scenarioSeed; }
   /// The explicit per-link error of `link` with the global scale applied (massScale x its own).

@@ -180,13 +180,6 @@ void writeEntries(std::ostream& o, const PlantErrors& e) {
   o << "}\n";
 }
 
-bool nominal(const PlantErrors& e) {
-  return e.massScale == 1.0 && e.links.empty() && e.payloads.empty() && e.frictionScale == 1.0 && e.joints.empty() &&
-         e.forceSensors.empty() && e.imus.empty() && e.ftForceWalk == 0 && e.ftMomentWalk == 0 &&
-         e.accelBiasWalk == 0 && e.gyroBiasWalk == 0 && e.tableOffset.isZero(0.0) && e.commandLoss == 0 &&
-         e.stateLoss == 0 && e.latencyJitterTicks == 0 && e.budget.empty();
-}
-
 }  // namespace
 
 void readPlantErrors(const Yaml& y, PlantErrors& e) {
@@ -211,7 +204,7 @@ void readPlantErrors(const Yaml& y, PlantErrors& e) {
 }
 
 void writePlantErrors(std::ostream& o, const PlantErrors& e) {
-  if (nominal(e)) return;
+  if (e.nominal()) return;
   o << "plant_errors:\n  seed: " << e.seed << "\n  mass_scale: " << e.massScale << "\n  friction_scale: " << e.frictionScale
     << "\n";
   writeEntries(o, e);
