@@ -3,6 +3,7 @@
 #include <dmc/errors.hpp>
 #include <dmc/configuration.hpp>
 #include <dmc/crba.hpp>
+#include <dmc/jacobian.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +106,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     groupBody_.push_back(tree_->linkBody.at(model_.bodyNames[model_.frames[c.frame].body]));
   sensorWrench_.assign(model_.forceSensors.size(), Vec6::Zero());
   imu_.assign(model_.imus.size(), ImuTruth{});
+  imuJacobian_ = Mat6X::Zero(6, model_.nv);
   setState(neutral(model_), VecX::Zero(model_.nv));
 }
 
@@ -292,6 +294,7 @@ void Plant::setState(const VecX& q, const VecX& v, double t) {
   }
   torques_->setAllMobilityForces(state_, mobilityForces_);
   tree_->system.realize(state_, SimTK::Stage::Position);
+  armatureFactored_ = false;  // a factorization of another configuration
   state_.autoUpdateDiscreteVariables();  // the contact tracker starts from this configuration
   truthTime_ = accelTime_ = -1.0;
 }
@@ -328,6 +331,7 @@ void Plant::factorArmature(const SimTK::State& s) {
   crba(dynamicsModel(), data_, qd_);
   for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
   llt_.compute(data_.M);
+  armatureFactored_ = true;
 }
 
 void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor) {
@@ -347,15 +351,23 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
   udot = s.getUDot();
   if (actuatedU_.empty() || locked_) return;
   if (factor || scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s);
+  addArmatureCorrection(s, udot);
+}
+
+void Plant::solveArmatureCorrection(const SimTK::Vector& udot) {
   StageScope a(profile_, StepProfile::Armature);
   // (M + D) udot = M udot_s  <=>  udot = udot_s + x,  (M + D) x = -D udot_s. D acts on joint rates only,
-  // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates and maps back through
-  // the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root frame, rotated by
-  // the root's orientation at s itself).
+  // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates.
   rhs_.setZero();
   for (std::size_t j = 0; j < actuatedV_.size(); ++j)
     rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
   llt_.solveInPlace(rhs_);
+}
+
+void Plant::addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot) {
+  solveArmatureCorrection(udot);
+  // Back through the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root
+  // frame, rotated by the root's orientation at s itself).
   for (Index b = 0; b < model_.nbodies; ++b) {
     const int iu = map_->uIndex(b, s), iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
@@ -540,6 +552,18 @@ void Plant::realizeAccelerations() {
     const Mat3 R = fromSim(plate.getBodyRotation(s));
     sensorWrench_[k] << -(R.transpose() * fromSim(r[1])), -(R.transpose() * fromSim(r[0]));
   }
+  // The IMUs feel the accelerations the plant integrates: Simbody's corrected for the rotor inertias it
+  // does not model (derivatives()). Simbody's own realized accelerations leave the rotors out, and are
+  // several times larger wherever the joints accelerate (a 0.7 m/s^2 lift read as 3.8 m/s^2). The
+  // correction x (dmc coordinates) moves a point's acceleration by its Jacobian times x: the velocity
+  // terms are the same.
+  const bool rotors = !actuatedU_.empty() && !locked_;
+  if (rotors) {
+    if (scene_.armatureSolve == ArmatureSolve::PerStage || !armatureFactored_) factorArmature(s);
+    solveArmatureCorrection(s.getUDot());
+    map_->fromSimbody(s, qd_, vd_);
+    computeJointJacobians(dynamicsModel(), data_, qd_);
+  }
   for (std::size_t k = 0; k < model_.imus.size(); ++k) {
     const Frame& fr = model_.frames[model_.imus[k].frame];
     const SimTK::MobilizedBody& mb = tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
@@ -548,7 +572,11 @@ void Plant::realizeAccelerations() {
     t.rotation = fromSim(mb.getBodyRotation(s)) * fr.placement.R;
     t.position = fromSim(mb.findStationLocationInGround(s, station));
     t.velocity = fromSim(mb.findStationVelocityInGround(s, station));
-    const Vec3 a = fromSim(mb.findStationAccelerationInGround(s, station));
+    Vec3 a = fromSim(mb.findStationAccelerationInGround(s, station));
+    if (rotors) {
+      getFrameJacobian(dynamicsModel(), data_, model_.imus[k].frame, ReferenceFrame::WorldAligned, imuJacobian_);
+      a += imuJacobian_.topRows<3>() * rhs_;
+    }
     t.specificForce = t.rotation.transpose() * (a - model_.gravity);
     t.angularVelocity = t.rotation.transpose() * fromSim(mb.getBodyAngularVelocity(s));
   }

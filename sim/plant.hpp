@@ -237,6 +237,10 @@ class Plant {
   std::unique_ptr<StateMap> map_;
   /// The derivatives at s; `factor`: (re)factor M + D at s first (else the last factorization is used).
   void derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor);
+  /// udot (Simbody's, without the rotors) += the rotor inertias' correction, with the current factorization.
+  void addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot);
+  /// rhs_ = the correction x of Simbody's udot (dmc coordinates), with the current factorization.
+  void solveArmatureCorrection(const SimTK::Vector& udot);
   void factorArmature(const SimTK::State& s);
   void advanceKutta3(double h);
   void advanceSemiImplicit(double h);
@@ -249,6 +253,7 @@ class Plant {
   std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
   Data data_;  ///< dmc mass matrix for the armature solve (verified against Simbody's to 1e-15)
   Eigen::LLT<MatX, Eigen::Upper> llt_;  ///< sized by its first compute() (Eigen's sized constructor leaves its status unset)
+  bool armatureFactored_ = false;       ///< llt_ holds a factorization of this run's configuration
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)
@@ -262,6 +267,7 @@ class Plant {
   std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor
   std::vector<Vec6> sensorWrench_;
   std::vector<ImuTruth> imu_;
+  Mat6X imuJacobian_;  ///< an IMU frame's Jacobian (world axes), for the rotors' share of its acceleration
   double accelTime_ = -1.0;
   SceneParams scene_;
   std::vector<SimTK::MobilizedBodyIndex> disturbanceBody_;
