@@ -87,6 +87,9 @@ class OnlineLayer : public WholeBodyLayer {
     o.stabilize = stabilize;
     o.friction = c.friction;
     o.fzMin = c.fzMin;
+    o.estimator = c.estimator;
+    o.usePlanAsPrior = c.estimatorPlanPrior;
+    o.detection = c.detection;
     for (const auto& n : c.zmpHeightContacts) o.zmpHeightContacts.push_back(static_cast<int>(m.contactId(n)));
     postureGains(m, q0, c, o.kp, o.kd);
     return o;

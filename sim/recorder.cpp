@@ -158,6 +158,9 @@ void onlineColumns(Table& t, const Model& m, const std::vector<Index>& bodies) {
   for (std::size_t k = 0; k < m.contacts.size(); ++k)
     for (int i = 0; i < 2; ++i)
       t.add(m.contacts[k].name + "_f" + "xy"[i] + "_est", "N", [k, i](const LogSample& s) { return logOf(s).measured[k][i]; });
+  // Appended too: the contact states the online system used (the detection's, or the plan's without it).
+  for (std::size_t k = 0; k < m.contacts.size(); ++k)
+    t.add(m.contacts[k].name + "_detected", "", [k](const LogSample& s) { return static_cast<double>(logOf(s).detected[k]); });
 }
 
 }  // namespace

@@ -420,10 +420,60 @@ const char* modeName(const ControllerSettings& c) {
   return "off";
 }
 
+/// controller.estimator: the weights of dmc::ContactWrenchEstimatorConfig (its check() names the rule broken).
+void readEstimator(const Yaml& e, ControllerSettings& s) {
+  e.allowOnly({"root_force_weight", "root_moment_weight", "joint_weight", "force_regularization", "moment_regularization",
+               "coriolis", "plan_prior"});
+  ContactWrenchEstimatorConfig& c = s.estimator;
+  const std::pair<const char*, double*> numbers[] = {
+      {"root_force_weight", &c.rootForceWeight}, {"root_moment_weight", &c.rootMomentWeight}, {"joint_weight", &c.jointWeight},
+      {"force_regularization", &c.forceRegularization}, {"moment_regularization", &c.momentRegularization}};
+  for (const auto& [key, value] : numbers)
+    if (e.has(key)) *value = e.child(key).num();
+  if (e.has("coriolis")) c.coriolis = e.child("coriolis").boolean();
+  if (e.has("plan_prior")) s.estimatorPlanPrior = e.child("plan_prior").boolean();
+  try {
+    c.check();
+  } catch (const ConfigError& err) {
+    e.fail(err.what());
+  }
+}
+
+void writeEstimator(std::ostream& o, const ControllerSettings& s) {
+  const ContactWrenchEstimatorConfig& c = s.estimator;
+  o << "{root_force_weight: " << c.rootForceWeight << ", root_moment_weight: " << c.rootMomentWeight
+    << ", joint_weight: " << c.jointWeight << ", force_regularization: " << c.forceRegularization
+    << ", moment_regularization: " << c.momentRegularization << ", coriolis: " << boolText(c.coriolis)
+    << ", plan_prior: " << boolText(s.estimatorPlanPrior) << "}";
+}
+
+/// controller.contact_detection: dmc::ContactDetectionConfig (its check() names the rule broken).
+void readDetection(const Yaml& y, ControllerSettings& s) {
+  y.allowOnly({"enabled", "on_force_N", "off_force_N", "on_samples", "off_samples"});
+  ContactDetectionConfig& d = s.detection;
+  if (y.has("enabled")) d.enabled = y.child("enabled").boolean();
+  if (y.has("on_force_N")) d.onForce = y.child("on_force_N").num();
+  if (y.has("off_force_N")) d.offForce = y.child("off_force_N").num();
+  if (y.has("on_samples")) d.onSamples = positiveInt(y.child("on_samples"));
+  if (y.has("off_samples")) d.offSamples = positiveInt(y.child("off_samples"));
+  try {
+    d.check();
+  } catch (const ConfigError& err) {
+    y.fail(err.what());
+  }
+}
+
+void writeDetection(std::ostream& o, const ContactDetectionConfig& d) {
+  o << "{enabled: " << boolText(d.enabled) << ", on_force_N: " << d.onForce << ", off_force_N: " << d.offForce
+    << ", on_samples: " << d.onSamples << ", off_samples: " << d.offSamples << "}";
+}
+
 void readController(const Yaml& c, ControllerSettings& s) {
   c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
                "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s",
-               "cycle_feedback_gain"});
+               "cycle_feedback_gain", "estimator", "contact_detection"});
+  if (c.has("estimator")) readEstimator(c.child("estimator"), s);
+  if (c.has("contact_detection")) readDetection(c.child("contact_detection"), s);
   if (c.has("cycle_feedback_gain")) {
     s.cycleFeedbackGain = c.child("cycle_feedback_gain").num();
     if (!(s.cycleFeedbackGain >= 0.0 && s.cycleFeedbackGain <= 2.0)) c.child("cycle_feedback_gain").fail("must be in [0, 2]");
@@ -460,7 +510,12 @@ void writeController(std::ostream& o, const ControllerSettings& c) {
   o << ", free_contacts: ";
   writeNames(o, c.freeContacts);
   o << ", friction_compensation: " << boolText(c.frictionCompensation)
-    << ", contact_timing_offset_s: " << c.contactTimingOffset << ", cycle_feedback_gain: " << c.cycleFeedbackGain << "}\n";
+    << ", contact_timing_offset_s: " << c.contactTimingOffset << ", cycle_feedback_gain: " << c.cycleFeedbackGain
+    << ", estimator: ";
+  writeEstimator(o, c);
+  o << ", contact_detection: ";
+  writeDetection(o, c.detection);
+  o << "}\n";
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include "cosim.hpp"
 
+#include <dmc/online_system.hpp>
+
 #include <string>
 #include <vector>
 
@@ -40,6 +42,14 @@ struct ControllerSettings {
   /// the pelvis' error (x, y; from the robot's own sensing) is corrected by the cycle's pelvis shift and
   /// hand steps. 0: off. Ignored by plans without cycles (a plan file, the planner's plan).
   double cycleFeedbackGain = 0.0;
+  /// CURRENT_TORQUE: the unsensed contacts' estimator (scenario key controller.estimator: root_force_weight,
+  /// root_moment_weight, joint_weight, force_regularization, moment_regularization, coriolis) and whether its
+  /// regularization pulls towards the plan's wrench (plan_prior) rather than towards zero.
+  ContactWrenchEstimatorConfig estimator;
+  bool estimatorPlanPrior = true;
+  /// CURRENT_TORQUE: dmc::ContactDetectionConfig (scenario key controller.contact_detection: enabled,
+  /// on_force_N, off_force_N, on_samples, off_samples).
+  ContactDetectionConfig detection;
 };
 
 struct Scenario {

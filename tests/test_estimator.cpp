@@ -316,6 +316,50 @@ TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
   EXPECT_THROW(sys.step(plan, shortMeas), std::invalid_argument);
 }
 
+// Contact detection on exact static data: the world has the left thigh loaded, the plan has it open.
+// Without detection the online system believes the plan (no load there); with it, the thigh is detected
+// after onSamples periods (6 ms <= 20 ms) and its load estimated; when the load goes, it is released after
+// offSamples.
+TEST(OnlineSystem, ContactDetectionFindsALoadedContactThePlanLeavesOpenAndReleasesIt) {
+  const Model& m = test::dmcJaxon();
+  const VecX q = test::sittingLikeConfiguration(m);
+  const PlanSample world = staticPlan(m, q, test::sittingContacts());
+  const std::vector<std::string> threeNames{"rarm_palm", "larm_palm", "rleg_thigh_back"};
+  const PlanSample plan = staticPlan(m, q, threeNames);  // the plan (and the world after the load goes)
+  const Measurement loaded = test::perfectMeasurement(m, world), unloaded = test::perfectMeasurement(m, plan);
+  const Index left = m.contactId("lleg_thigh_back");
+  const double trueFz = world.contacts[left].wrench[2], weight = m.totalMass() * 9.80665;
+  ASSERT_GT(trueFz, 0.1 * weight);
+  for (bool detect : {false, true}) {
+    OnlineSystemConfig c;
+    c.detection.enabled = detect;
+    OnlineSystem sys(m, c);
+    sys.reset(q);
+    int firstDetected = -1;
+    for (int k = 0; k < 20; ++k) {
+      sys.step(plan, loaded);
+      if (firstDetected < 0 && sys.log().detected[left]) firstDetected = k;
+    }
+    if (!detect) {
+      EXPECT_EQ(firstDetected, -1);
+      EXPECT_EQ(sys.log().measured[left][2], 0.0);
+      continue;
+    }
+    // Step 0 seeds the states from the plan; each later step is one sample.
+    EXPECT_EQ(firstDetected, c.detection.onSamples);
+    EXPECT_LE(firstDetected * c.dt, 0.020);
+    EXPECT_NEAR(sys.log().measured[left][2], trueFz, 0.01 * weight);
+    int released = -1;
+    for (int k = 0; k < 20; ++k) {
+      sys.step(plan, unloaded);
+      if (released < 0 && !sys.log().detected[left]) released = k + 1;
+    }
+    EXPECT_EQ(released, c.detection.offSamples);
+    EXPECT_TRUE(sys.log().detected[m.contactId("rleg_thigh_back")]);  // the planned, loaded one stays
+    EXPECT_NEAR(sys.log().measured[left][2], 0.0, 1e-9);
+  }
+}
+
 namespace {
 /// Runs f, which must throw ConfigError whose message holds every part.
 template <class F>

@@ -37,6 +37,15 @@ void expectScenarioError(const std::string& name, const std::string& text, const
     for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
   }
 }
+/// Loading `path` with one --set edit must throw ConfigError whose message holds every part.
+void expectEditError(const std::string& path, const std::string& edit, const std::vector<std::string>& parts) {
+  try {
+    sim::loadScenario(path, {edit});
+    ADD_FAILURE() << edit << " loaded";
+  } catch (const ConfigError& e) {
+    for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
 std::string replaced(std::string s, const std::string& a, const std::string& b) {
   const auto p = s.find(a);
   EXPECT_NE(p, std::string::npos) << a;
@@ -328,14 +337,7 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
   const sim::Scenario plain = sim::loadScenario(impact);
   EXPECT_DOUBLE_EQ(plain.scene.pendulums[0].releaseAngle, 0.6);  // the file itself is untouched
   EXPECT_FALSE(plain.controller.frictionCompensation);
-  auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) {
-    try {
-      sim::loadScenario(impact, {edit});
-      ADD_FAILURE() << edit << " loaded";
-    } catch (const ConfigError& e) {
-      for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
-  };
+  auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) { expectEditError(impact, edit, parts); };
   expectError("bodies.3.mass=1", {"--set bodies.3.mass=1", "not an item", "has 1"});
   expectError("controller.mode.x=1", {"below a plain value"});
   expectError("duration", {"KEY.PATH=VALUE"});
@@ -344,6 +346,40 @@ TEST(Scenario, SetEditsTheFileBeforeItIsReadAndBadEditsNameThemselves) {
   expectError("duration=-2", {"impact.yaml", "duration", "> 0"});       // then read like the file
   expectError("controller.colour=red", {"controller.colour", "unknown key"});
   expectError("bodies.0.material.stiffness=[1", {"not YAML"});
+}
+
+// controller.estimator reaches dmc::ContactWrenchEstimatorConfig; a value its check() refuses, or an unknown
+// key, is an error naming the file and the key path.
+TEST(Scenario, EstimatorWeightsAreReadAndBadOnesNameTheKey) {
+  const std::string torque = test::sourcePath("scenarios/sitting_torque.yaml");
+  const sim::Scenario s = sim::loadScenario(torque, {"controller.estimator.joint_weight=0.2", "controller.estimator.coriolis=true",
+                                                     "controller.estimator.plan_prior=false"});
+  EXPECT_DOUBLE_EQ(s.controller.estimator.jointWeight, 0.2);
+  EXPECT_TRUE(s.controller.estimator.coriolis);
+  EXPECT_FALSE(s.controller.estimatorPlanPrior);
+  EXPECT_DOUBLE_EQ(s.controller.estimator.rootForceWeight, ContactWrenchEstimatorConfig{}.rootForceWeight);
+  const sim::Scenario plain = sim::loadScenario(torque);
+  EXPECT_TRUE(plain.controller.estimatorPlanPrior);
+  EXPECT_DOUBLE_EQ(plain.controller.estimator.jointWeight, ContactWrenchEstimatorConfig{}.jointWeight);
+  auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) { expectEditError(torque, edit, parts); };
+  expectError("controller.estimator.joint_weight=-1", {"sitting_torque.yaml", "controller.estimator", "jointWeight"});
+  expectError("controller.estimator.force_regularization=0", {"controller.estimator", "forceRegularization"});
+  expectError("controller.estimator.gain=1", {"controller.estimator.gain", "unknown key"});
+  expectError("controller.estimator.coriolis=1", {"controller.estimator.coriolis", "true or false"});
+}
+
+// controller.contact_detection reaches dmc::ContactDetectionConfig, checked the same way.
+TEST(Scenario, ContactDetectionSettingsAreReadAndBadOnesNameTheKey) {
+  const std::string sideways = test::sourcePath("scenarios/sitting_sideways.yaml");
+  expectEditError(sideways, "controller.contact_detection.off_force_N=50", {"sitting_sideways.yaml", "controller.contact_detection", "offForce"});
+  expectEditError(sideways, "controller.contact_detection.on_force_N=-1", {"controller.contact_detection", "onForce"});
+  expectEditError(sideways, "controller.contact_detection.on_samples=0", {"controller.contact_detection.on_samples"});
+  expectEditError(sideways, "controller.contact_detection.latency=1", {"controller.contact_detection.latency", "unknown key"});
+  const sim::Scenario s = sim::loadScenario(sideways, {"controller.contact_detection.enabled=true",
+                                                       "controller.contact_detection.on_samples=4"});
+  EXPECT_TRUE(s.controller.detection.enabled);
+  EXPECT_EQ(s.controller.detection.onSamples, 4);
+  EXPECT_FALSE(sim::loadScenario(sideways).controller.detection.enabled);
 }
 
 TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {

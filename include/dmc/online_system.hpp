@@ -5,7 +5,8 @@
 //      (tilt; yaw from the plan), root position anchored so that the planned contacts sit where planned,
 //      joint and root accelerations by filtered differentiation (root linear: from the IMU);
 //   2. contact-wrench estimation at the planned unsensed contacts (ContactWrenchEstimator, eqs. 9-12);
-//   3. measured ZMP from sensed + estimated wrenches (eq. 1) at the paper's height rule;
+//   3. measured ZMP from sensed + estimated wrenches (eq. 1) at the paper's height rule; optionally the
+//      contact detection (ContactDetectionConfig): which contacts carry load, whatever the plan says;
 //   4. LIPM stabilizer: modified ZMP from CoM, CoM-velocity and ZMP errors;
 //   5. distribution of the planned wrenches over every planned contact to realize it (eqs. 2-5);
 //   6. torques tau = ID(q_ref, v_ref, a_ref) - J(q_ref)^T w_com (eq. 6), sent with q_ref, v_ref and the
@@ -58,6 +59,34 @@ struct JointCommand {
   double qRef = 0, dqRef = 0, tauRef = 0, kp = 0, kd = 0;
 };
 
+/// Contact detection (beyond the paper): which contacts carry load, decided from the measurements whatever the
+/// plan says. The estimator then treats every unsensed contact as free to carry load (the QP's f_z >= 0
+/// leaves the unloaded ones at about zero); a contact is detected when its normal force (sensed, or
+/// estimated) stays above onForce for onSamples whole-body periods, and released when it stays below
+/// offForce for offSamples. The measured ZMP counts an unsensed contact's estimate when the plan or the
+/// detection has it in contact, and the stabilizer's support region is the detected contacts'. The
+/// distribution keeps the plan's contacts (what the motion was planned to load). Off: the plan decides (the
+/// paper).
+struct ContactDetectionConfig {
+  bool enabled = false;
+  double onForce = 40.0;   ///< N
+  double offForce = 15.0;  ///< N, below onForce (hysteresis)
+  int onSamples = 3;       ///< whole-body periods (6 ms at 500 Hz)
+  int offSamples = 5;
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    const config_check::Fields f("ContactDetectionConfig");
+    f.positive({{"onForce", onForce, "N"}}).nonNegative({{"offForce", offForce, "N"}});
+    if (!(offForce < onForce))
+      throw ConfigError("ContactDetectionConfig.offForce: must be below onForce (" + std::to_string(onForce) +
+                        " N), is " + std::to_string(offForce) + " N");
+    if (onSamples < 1 || offSamples < 1)
+      throw ConfigError("ContactDetectionConfig.onSamples/offSamples: must be >= 1 whole-body periods, are " +
+                        std::to_string(onSamples) + " and " + std::to_string(offSamples));
+  }
+};
+
 struct OnlineSystemConfig {
   double dt = 0.002;            ///< s, the whole-body period; the one owner (stabilizer.dt is set from it)
   LipmStabilizerConfig stabilizer;  ///< its dt is ignored: OnlineSystem sets it to dt
@@ -65,6 +94,7 @@ struct OnlineSystemConfig {
   ContactWrenchEstimatorConfig estimator;
   bool stabilize = true;        ///< false: the planned ZMP goes to the distributor unmodified
   bool usePlanAsPrior = true;   ///< estimator regularization towards the planned wrench (see estimator)
+  ContactDetectionConfig detection;
   double friction = 0.5;        ///< the distribution's friction pyramid, dimensionless
   double estimationFriction = 0.8;  ///< the estimator's (what the environment can at most do), dimensionless
   double estimationFzMax = 5000.0;  ///< N
@@ -89,6 +119,7 @@ struct OnlineSystemConfig {
     withOneDt().stabilizer.check();
     distribution.check();
     estimator.check();
+    detection.check();
     f.nonNegative({{"friction", friction, ""}, {"estimationFriction", estimationFriction, ""},
                    {"estimationFzMax", estimationFzMax, "N"}, {"fzMin", fzMin, "N"}, {"attitudeGain", attitudeGain, "1/s"}})
         .positiveEach("distributionWeight", distributionWeight, "per N^2 / per (N m)^2")
@@ -119,6 +150,8 @@ struct OnlineSystemLog {
   int heldJointSamples = 0;
   bool imuSkipped = false;
   int nonFiniteForceSensors = 0;
+  /// Per contact: carries load by the contact detection (ContactDetectionConfig; without it: the plan's).
+  std::vector<int> detected;
   double tEstimate = 0, tEstimation = 0, tStabilizer = 0, tDistribution = 0, tTorque = 0, tTotal = 0;  ///< s
   VecX qEstimate;                 ///< the estimated configuration (nq)
 };
@@ -138,6 +171,8 @@ class OnlineSystem {
     cmd_.resize(m.actuated.size());
     log_.measured.assign(nc, Vec6::Zero());
     log_.distributed.assign(nc, Vec6::Zero());
+    log_.detected.assign(nc, 0);
+    detectCount_.assign(nc, 0);
     dc_.resize(nc);
     dcOut_.resize(nc);
     dcIndex_.resize(nc);
@@ -160,6 +195,7 @@ class OnlineSystem {
     started_ = false;
     stab_.reset();
     comPrevValid_ = false;
+    detectionStarted_ = false;
   }
 
   const OnlineSystemLog& log() const { return log_; }
@@ -334,7 +370,8 @@ class OnlineSystem {
   /// and the log's estimation status.
   void estimateContacts(const PlanSample& plan, const Measurement& meas) {
     for (std::size_t i = 0; i < unsensed_.size(); ++i) {
-      estActive_[i] = plan.contacts[unsensed_[i]].inContact;
+      // With contact detection every unsensed contact may carry load: the residuals decide.
+      estActive_[i] = plan.contacts[unsensed_[i]].inContact || c_.detection.enabled;
       if (c_.usePlanAsPrior) est_.setPrior(static_cast<int>(i), plan.contacts[unsensed_[i]].wrench);
     }
     log_.estimation = est_.estimate(q_, v_, qdd_, tau_, meas.forceSensors.data(), estActive_.get(), estOut_.data());
@@ -342,17 +379,24 @@ class OnlineSystem {
   }
 
   /// Stage 3. Reads q_ (contact placements: d_ is recomputed at it), the sensed and estimated wrenches, the
-  /// plan's contacts and dref_; writes log_.measured, the reference ZMP log_.zmpRef and the measured one
-  /// log_.zmpMeas / zmpValid, on the plane zmpPlaneHeight gives (the paper's rule) at the planned contacts.
+  /// plan's contacts and dref_; writes log_.measured, the contact states (detectContacts), the reference ZMP
+  /// log_.zmpRef and the measured one log_.zmpMeas / zmpValid, on the plane zmpPlaneHeight gives (the
+  /// paper's rule) at the planned contacts. An unsensed contact counts when the plan or the detection has it
+  /// in contact.
   void measureZmp(const PlanSample& plan, const Measurement& meas) {
     forwardKinematics(m_, d_, q_);
     updateFramePlacements(m_, d_);
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      const ContactSurface& cs = m_.contacts[k];
+      log_.measured[k] = cs.sensed() ? sensedWrench(cs, d_.oMf[cs.frame], meas) : estimatedWrench(static_cast<int>(k));
+    }
+    detectContacts(plan);
     ZmpAccumulator measured, reference;
     for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
       const ContactSurface& cs = m_.contacts[k];
+      if (!cs.sensed() && !plan.contacts[k].inContact && !log_.detected[k]) log_.measured[k].setZero();
       const SE3& X = d_.oMf[cs.frame];
-      const Vec6 w = cs.sensed() ? sensedWrench(cs, X, meas) : estimatedWrench(static_cast<int>(k));
-      log_.measured[k] = w;
+      const Vec6& w = log_.measured[k];
       measured.add(X.p, X.R * w.head<3>(), X.R * w.tail<3>());
       const SE3& Xr = dref_.oMf[cs.frame];
       if (plan.contacts[k].inContact)
@@ -364,6 +408,29 @@ class OnlineSystem {
     reference.zmp(h, c_.minZmpForce, zref);
     log_.zmpRef = zref;
     log_.zmpValid = measured.zmp(h, c_.minZmpForce, log_.zmpMeas);
+  }
+
+  /// Stage 3a. Reads each contact's normal force in log_.measured and the plan's contacts; writes
+  /// log_.detected and the detectors' counters. Without detection (and at the first step) the plan's states.
+  void detectContacts(const PlanSample& plan) {
+    const ContactDetectionConfig& dc = c_.detection;
+    for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
+      if (!dc.enabled || !detectionStarted_) {
+        log_.detected[k] = plan.contacts[k].inContact ? 1 : 0;
+        detectCount_[k] = 0;
+        continue;
+      }
+      const double fz = log_.measured[k][2];
+      const bool on = log_.detected[k] != 0;
+      // The consecutive samples that argue for a change (a NaN force argues for none).
+      const bool change = on ? fz < dc.offForce : fz > dc.onForce;
+      detectCount_[k] = change ? detectCount_[k] + 1 : 0;
+      if (detectCount_[k] >= (on ? dc.offSamples : dc.onSamples)) {
+        log_.detected[k] = on ? 0 : 1;
+        detectCount_[k] = 0;
+      }
+    }
+    detectionStarted_ = true;
   }
 
   /// The reading of contact cs's sensor moved to the contact frame X (same body), [f; n].
@@ -394,10 +461,15 @@ class OnlineSystem {
     comPrevValid_ = true;
     centerOfMass(m_, dref_, plan.q, plan.v);
     const Vec3 comRef = dref_.com, comVelRef = dref_.vcom;
+    // The support region: the detected contacts (the plan's without detection, or when none is detected).
     support_.clear();
     for (std::size_t k = 0; k < m_.contacts.size(); ++k)
-      if (plan.contacts[k].inContact)
+      if (log_.detected[k])
         support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
+    if (support_.empty())
+      for (std::size_t k = 0; k < m_.contacts.size(); ++k)
+        if (plan.contacts[k].inContact)
+          support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
     Vec3 target = log_.zmpRef;
     if (c_.stabilize) {
       const auto& so =
@@ -474,9 +546,10 @@ class OnlineSystem {
   std::vector<FrameWrench> fext_;
   OnlineSystemLog log_;
   VecX q_, v_, qdd_, tau_, dqPrev_;
+  std::vector<int> detectCount_;  ///< per contact: consecutive samples arguing for a change of state
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
   int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
-  bool started_ = false, comPrevValid_ = false;
+  bool started_ = false, comPrevValid_ = false, detectionStarted_ = false;
 };
 
 }  // namespace dmc
