@@ -397,9 +397,14 @@ def robustness(s):
                  bold("median %s, worst %s" % (s.f("robustness.C.median_pct", "%.0f", "%"), s.f("robustness.C.worst_pct", "%.0f", "%"))),
                  "median %s (absolute)" % s.f("robustness.C.drift_abs_median_m", "%.1f", "cm", 100)])
     out = table(["condition", "open loop: achieved", "open loop: x drift", "cycle feedback: achieved", "cycle feedback: x drift"], rows)
-    return out + "\n\nOver the draws: C falls %s times, faults %s times; A falls %s times (draws and single entries), its thigh estimate is off by %s of the weight (RMS, median)." % (
-        s.f("robustness.C.falls", "%d"), s.f("robustness.C.faults", "%d"), s.f("robustness.A.falls", "%d"),
-        s.f("robustness.A.thigh_fz_rms_median_pct_bw", "%.1f", "%"))
+    return out + ("\n\nOver the draws: C falls %s times, faults %s times, tips back onto its buttocks %s times (open loop %s);"
+                  " while its thighs are loaded their summed f_z estimate is off by %s of the weight (median; 90th"
+                  " percentile %s; medians over the draws). A falls %s times (draws and single entries), its thigh"
+                  " estimate is off by %s of the weight (RMS, median)." % (
+                      s.f("robustness.C.falls", "%d"), s.f("robustness.C.faults", "%d"), s.f("robustness.C.tipped", "%d"),
+                      s.f("robustness.baseline.C.tipped", "%d"), s.f("robustness.C.thigh_loaded_err_median_pct_bw", "%.1f", "%"),
+                      s.f("robustness.C.thigh_loaded_err_p90_pct_bw", "%.1f", "%"), s.f("robustness.A.falls", "%d"),
+                      s.f("robustness.A.thigh_fz_rms_median_pct_bw", "%.1f", "%")))
 
 
 ALGORITHMS = {"isres": "ISRES", "esch": "ESCH", "crs2": "CRS2", "bobyqa": "BOBYQA", "sbplx": "Sbplx",

@@ -9,15 +9,19 @@ experiment A's pushes:
   * DRAWS seeded draws of the whole budget at once (plant-error seed and scenario seed k).
 C runs twice: as the scenario is (with its cycle feedback) and as the baseline, today's open-loop motion of
 the paper (--baseline-set, default controller.cycle_feedback_gain=0). Writes OUT/robustness.json (per
-condition: C's distance planned and achieved, x drift, fall, faults, thigh estimation error, for both; A's
-fall, faults, thigh estimation error and ZMP tracking) and OUT/robustness.png.
+condition: C's distance planned and achieved, x drift, fall, faults, thigh estimation error (RMS over the
+run; median and 90th percentile while the thighs are loaded, from the run's log.csv), its largest root pitch
+and whether it tipped back onto the buttocks, for both; A's fall, faults, thigh estimation error and ZMP
+tracking) and OUT/robustness.png.
 
 Usage: robustness.py DMC_COSIM OUT_DIR [--draws N] [--jobs J] [--budget FILE] [--sideways SCENARIO] [--push SCENARIO]
 Uses Debian's python3-matplotlib and python3-yaml (run with /usr/bin/python3).
 """
 import argparse
 import concurrent.futures
+import csv
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -89,15 +93,59 @@ def run(cosim, scenario, out, edits):
 
 
 FAILED_RUN = {"achieved_pct": 0.0, "drift_x_m": 0.0, "fell": True, "faults": 1, "thigh_fz_rms_pct_bw": float("nan"),
-              "zmp_tracking_rms_m": float("nan"), "failed": True}
+              "zmp_tracking_rms_m": float("nan"), "thigh_loaded_err_median_pct_bw": float("nan"),
+              "thigh_loaded_err_p90_pct_bw": float("nan"), "max_pitch_rad": float("nan"), "tipped": False, "failed": True}
 
 
-def c_row(s):
+# Loaded thighs: their true summed f_z above this share of the body weight (the issue's estimation phases,
+# decided from the truth, so a thigh loaded while the plan has it open counts with its estimate of 0).
+LOADED_SHARE = 0.02
+# Tipped back: the root pitched more than this (rad); the robot then rests on its buttocks (sim: "other").
+TIP_RAD = 0.06
+LOG_COLUMNS = ("t_s", "root_qx", "root_qy", "root_qz", "root_qw", "rleg_thigh_back_fz_true_N", "lleg_thigh_back_fz_true_N",
+               "rleg_thigh_back_fz_est_N", "lleg_thigh_back_fz_est_N")
+
+
+def percentile(xs, q):
+    """The q-quantile (0..1) of xs by linear interpolation; NaN for no samples."""
+    if not xs:
+        return float("nan")
+    xs = sorted(xs)
+    i = q * (len(xs) - 1)
+    lo = int(i)
+    hi = min(lo + 1, len(xs) - 1)
+    return xs[lo] + (i - lo) * (xs[hi] - xs[lo])
+
+
+def c_log_figures(log_path, weight_N, start_s=1.0):
+    """From C's log.csv (after start_s): the thighs' summed f_z estimation error while they are loaded (median
+    and 90th percentile, % of body weight) and the largest root pitch (rad, + forward)."""
+    errs, max_pitch = [], 0.0
+    with open(log_path) as f:
+        r = csv.reader(f)
+        head = next(r)
+        idx = [head.index(c) for c in LOG_COLUMNS]
+        for row in r:
+            t, qx, qy, qz, qw, rt, lt, re, le = (float(row[i]) for i in idx)
+            if t < start_s:
+                continue
+            sin_pitch = max(-1.0, min(1.0, 2 * (qw * qy - qz * qx)))
+            max_pitch = max(max_pitch, abs(math.asin(sin_pitch)))
+            if rt + lt > LOADED_SHARE * weight_N:
+                errs.append(100 * abs(re + le - rt - lt) / weight_N)
+    return {"thigh_loaded_err_median_pct_bw": percentile(errs, 0.5), "thigh_loaded_err_p90_pct_bw": percentile(errs, 0.9),
+            "max_pitch_rad": max_pitch, "tipped": max_pitch > TIP_RAD}
+
+
+def c_row(s, run_dir):
     p = s["plan"]
     planned, achieved = -p["planned_root_dy_m"], -p["achieved_root_dy_m"]
-    return {"planned_m": planned, "achieved_m": achieved, "achieved_pct": 100 * achieved / planned,
-            "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"], "faults": s["firmware_faults"],
-            "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / (s["robot"]["mass_kg"] * 9.80665)}
+    weight = s["robot"]["mass_kg"] * 9.80665
+    row = {"planned_m": planned, "achieved_m": achieved, "achieved_pct": 100 * achieved / planned,
+           "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"], "faults": s["firmware_faults"],
+           "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / weight}
+    row.update(c_log_figures(os.path.join(run_dir, "log.csv"), weight))
+    return row
 
 
 def a_row(s):
@@ -124,6 +172,8 @@ def plot(out, result):
     for i, c in enumerate(conds):
         if c["C"]["fell"] or c["C_baseline"]["fell"] or c["A"]["fell"]:
             ax[0].text(i, 5, "fell", rotation=90, ha="center", color="red")
+        elif c["C"]["tipped"]:
+            ax[0].text(i + 0.2, 5, "tipped", rotation=90, ha="center", color="red", fontsize=7)
     ax[0].axhline(95, color="k", ls="--", lw=0.8)
     ax[0].axhline(85, color="k", ls=":", lw=0.8)
     ax[0].set_ylabel("C: achieved [% of planned]")
@@ -134,12 +184,14 @@ def plot(out, result):
     ax[1].axhline(3, color="k", ls="--", lw=0.8)
     ax[1].axhline(-3, color="k", ls="--", lw=0.8)
     ax[1].set_ylabel("C: x drift [cm]")
-    ax[2].bar([i - 0.2 for i in x], [c["C"]["thigh_fz_rms_pct_bw"] for c in conds], width=0.4, color=colors,
-              label="C thighs, whole run")
+    ax[2].bar([i - 0.2 for i in x], [c["C"]["thigh_loaded_err_median_pct_bw"] for c in conds], width=0.4, color=colors,
+              label="C, thighs loaded: median |error| (bar), 90th percentile (dash)")
+    ax[2].plot([i - 0.2 for i in x], [c["C"]["thigh_loaded_err_p90_pct_bw"] for c in conds], "k_", ms=10)
     ax[2].bar([i + 0.2 for i in x], [c["A"]["thigh_fz_rms_pct_bw"] for c in conds], width=0.4, color="tab:green",
-              label="A thighs")
-    ax[2].axhline(5, color="k", ls="--", lw=0.8)
-    ax[2].set_ylabel("thigh f_z error RMS [% BW]")
+              label="A, thighs: RMS error, whole run")
+    ax[2].axhline(3, color="k", ls="--", lw=0.8)
+    ax[2].axhline(8, color="k", ls=":", lw=0.8)
+    ax[2].set_ylabel("thighs' summed f_z error [% BW]")
     ax[2].legend(fontsize=8)
     ax[2].set_xticks(list(x))
     ax[2].set_xticklabels(names, rotation=70, fontsize=7)
@@ -147,6 +199,12 @@ def plot(out, result):
         a.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "robustness.png"), dpi=85)
+
+
+def finite_median(xs):
+    """The median of the finite values of xs; NaN when there are none."""
+    xs = [x for x in xs if math.isfinite(x)]
+    return statistics.median(xs) if xs else float("nan")
 
 
 def summarize(conds, c_key):
@@ -162,6 +220,10 @@ def summarize(conds, c_key):
         "C_single_min_pct": min(c[c_key]["achieved_pct"] for c in singles),
         "C_single_worst": min(singles, key=lambda c: c[c_key]["achieved_pct"])["name"],
         "C_single_falls": sum(c[c_key]["fell"] for c in singles),
+        "C_tipped": sum(c[c_key]["tipped"] for c in draws),
+        # Over the draws that ran (a failed run has no log and counts as a fall instead).
+        "C_thigh_loaded_err_median_pct_bw": finite_median(c[c_key]["thigh_loaded_err_median_pct_bw"] for c in draws),
+        "C_thigh_loaded_err_p90_pct_bw": finite_median(c[c_key]["thigh_loaded_err_p90_pct_bw"] for c in draws),
         "A_falls": sum(c["A"]["fell"] for c in draws + singles),
         "A_thigh_fz_rms_median_pct_bw": statistics.median(c["A"]["thigh_fz_rms_pct_bw"] for c in draws),
     }
@@ -200,7 +262,8 @@ def main(argv):
         for name, kind, exp, fut in jobs:
             s = fut.result()
             row = rows.setdefault(name, {"name": name, "what": LABELS.get(name, name), "kind": kind})
-            row[exp] = dict(FAILED_RUN) if s is None else a_row(s) if exp == "A" else c_row(s)
+            d = os.path.join(a.out, exp, name)
+            row[exp] = dict(FAILED_RUN) if s is None else a_row(s) if exp == "A" else c_row(s, d)
     out = [rows[n] for n, _, _ in conds]
     for r in out:
         print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  baseline %5.1f %% (%+5.1f cm)%s  A%s thighs %.1f %% BW" % (

@@ -302,6 +302,16 @@ targets:
     comparison: ">="
     bound: 90
     unit: "%"
+  - key: robustness.C.thigh_loaded_err_median_pct_bw
+    what: C hand-made, thighs loaded, median |error| of their summed f_z estimate (median over the draws)
+    comparison: "<="
+    bound: 3
+    unit: "%"
+  - key: robustness.C.thigh_loaded_err_p90_pct_bw
+    what: C hand-made, thighs loaded, 90th percentile of that error (median over the draws)
+    comparison: "<="
+    bound: 8
+    unit: "%"
   - key: robustness.A.falls
     what: A, no draw or single entry falls
     comparison: "<="
