@@ -349,7 +349,7 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
   }
   qdot = s.getQDot();
   udot = s.getUDot();
-  if (actuatedU_.empty() || locked_) return;
+  if (!rotorsMove()) return;
   if (factor || scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s);
   addArmatureCorrection(s, udot);
 }
@@ -557,7 +557,7 @@ void Plant::realizeAccelerations() {
   // several times larger wherever the joints accelerate (a 0.7 m/s^2 lift read as 3.8 m/s^2). The
   // correction x (dmc coordinates) moves a point's acceleration by its Jacobian times x: the velocity
   // terms are the same.
-  const bool rotors = !actuatedU_.empty() && !locked_;
+  const bool rotors = rotorsMove();
   if (rotors) {
     if (scene_.armatureSolve == ArmatureSolve::PerStage || !armatureFactored_) factorArmature(s);
     solveArmatureCorrection(s.getUDot());

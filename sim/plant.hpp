@@ -242,6 +242,8 @@ class Plant {
   /// rhs_ = the correction x of Simbody's udot (dmc coordinates), with the current factorization.
   void solveArmatureCorrection(const SimTK::Vector& udot);
   void factorArmature(const SimTK::State& s);
+  /// Armature joints that are free to move: only then do the rotors change Simbody's accelerations.
+  bool rotorsMove() const { return !actuatedU_.empty() && !locked_; }
   void advanceKutta3(double h);
   void advanceSemiImplicit(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;

@@ -420,6 +420,16 @@ const char* modeName(const ControllerSettings& c) {
   return "off";
 }
 
+/// A dmc config read from `y` must pass its own check(); its message then names `y`'s file and key too.
+template <class Config>
+void checkAt(const Yaml& y, const Config& c) {
+  try {
+    c.check();
+  } catch (const ConfigError& err) {
+    y.fail(err.what());
+  }
+}
+
 /// controller.estimator: the weights of dmc::ContactWrenchEstimatorConfig (its check() names the rule broken).
 void readEstimator(const Yaml& e, ControllerSettings& s) {
   e.allowOnly({"root_force_weight", "root_moment_weight", "joint_weight", "force_regularization", "moment_regularization",
@@ -432,11 +442,7 @@ void readEstimator(const Yaml& e, ControllerSettings& s) {
     if (e.has(key)) *value = e.child(key).num();
   if (e.has("coriolis")) c.coriolis = e.child("coriolis").boolean();
   if (e.has("plan_prior")) s.estimatorPlanPrior = e.child("plan_prior").boolean();
-  try {
-    c.check();
-  } catch (const ConfigError& err) {
-    e.fail(err.what());
-  }
+  checkAt(e, c);
 }
 
 void writeEstimator(std::ostream& o, const ControllerSettings& s) {
@@ -456,11 +462,7 @@ void readDetection(const Yaml& y, ControllerSettings& s) {
   if (y.has("off_force_N")) d.offForce = y.child("off_force_N").num();
   if (y.has("on_samples")) d.onSamples = positiveInt(y.child("on_samples"));
   if (y.has("off_samples")) d.offSamples = positiveInt(y.child("off_samples"));
-  try {
-    d.check();
-  } catch (const ConfigError& err) {
-    y.fail(err.what());
-  }
+  checkAt(y, d);
 }
 
 void writeDetection(std::ostream& o, const ContactDetectionConfig& d) {

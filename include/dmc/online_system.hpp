@@ -76,14 +76,11 @@ struct ContactDetectionConfig {
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
   void check() const {
-    const config_check::Fields f("ContactDetectionConfig");
-    f.positive({{"onForce", onForce, "N"}}).nonNegative({{"offForce", offForce, "N"}});
-    if (!(offForce < onForce))
-      throw ConfigError("ContactDetectionConfig.offForce: must be below onForce (" + std::to_string(onForce) +
-                        " N), is " + std::to_string(offForce) + " N");
-    if (onSamples < 1 || offSamples < 1)
-      throw ConfigError("ContactDetectionConfig.onSamples/offSamples: must be >= 1 whole-body periods, are " +
-                        std::to_string(onSamples) + " and " + std::to_string(offSamples));
+    config_check::Fields("ContactDetectionConfig")
+        .positive({{"onForce", onForce, "N"}, {"onSamples", static_cast<double>(onSamples), "periods"},
+                   {"offSamples", static_cast<double>(offSamples), "periods"}})
+        .nonNegative({{"offForce", offForce, "N"}});
+    if (!(offForce < onForce)) config_check::fail("ContactDetectionConfig.offForce", "below onForce", "N", offForce);
   }
 };
 
@@ -462,14 +459,13 @@ class OnlineSystem {
     centerOfMass(m_, dref_, plan.q, plan.v);
     const Vec3 comRef = dref_.com, comVelRef = dref_.vcom;
     // The support region: the detected contacts (the plan's without detection, or when none is detected).
-    support_.clear();
-    for (std::size_t k = 0; k < m_.contacts.size(); ++k)
-      if (log_.detected[k])
-        support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
-    if (support_.empty())
+    auto addSupport = [&](auto inSupport) {
       for (std::size_t k = 0; k < m_.contacts.size(); ++k)
-        if (plan.contacts[k].inContact)
-          support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
+        if (inSupport(k)) support_.addRectangle(dref_.oMf[m_.contacts[k].frame], m_.contacts[k].size_x, m_.contacts[k].size_y);
+    };
+    support_.clear();
+    addSupport([&](std::size_t k) { return log_.detected[k] != 0; });
+    if (support_.empty()) addSupport([&](std::size_t k) { return plan.contacts[k].inContact; });
     Vec3 target = log_.zmpRef;
     if (c_.stabilize) {
       const auto& so =
