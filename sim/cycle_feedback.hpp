@@ -1,13 +1,18 @@
 // Task-level feedback for a cyclic keyframe motion (issue 16, "tolerate and correct"): before each cycle
-// the layer measures how far the robot really moved, from its own sensing -- the online system's estimate
-// of the pelvis (joint encoders and IMU, the root anchored so that the planted contacts sit where planned)
-// against the plan's -- and re-plans the rest of the motion so that this cycle's pelvis shift and hand steps make
-// up `gain` times the difference in x and y (world). Only keyframes after the correction instant change,
-// so the plan in force so far is not touched: the samples up to the cycle's first keyframe are the old
-// plan's.
+// the layer measures how far the robot really moved, from its own sensing, against the plan's pelvis, and
+// re-plans the rest of the motion so that this cycle's pelvis shift and hand steps make up `gain` times the
+// difference in x and y (world). Only keyframes after the correction instant change, so the plan in force
+// so far is not touched: the samples up to the cycle's first keyframe are the old plan's.
 //
-// What it cannot see: a contact that slides (the anchoring assumes planted contacts stay put), and errors
-// that move the body and its kinematics alike.
+// The pelvis is measured by contact odometry (dmc::ContactOdometry: joint encoders and IMU, the root placed
+// so that the closed contacts sit where they touched down), or, with `odometry` false, by the online
+// system's own estimate (the root placed so that the closed contacts sit where the plan put them). The
+// latter cannot see a hand that lands off its plan: it anchors the estimate on the plan itself, so the
+// feedback chases its own plan (session 11: C's pelvis 3.5 cm ahead of the plan while the estimate said
+// 1 cm behind it).
+//
+// What neither can see: a planted contact that slides (it stays anchored where it touched down), and
+// errors that move the body and its kinematics alike (a joint zero offset, an IMU tilt).
 #pragma once
 
 #include "keyframes.hpp"
@@ -37,14 +42,27 @@ struct MotionCycles {
   }
 };
 
-/// Moves cycle `c`'s pelvis shift and its hand steps by d (world, m), and everything after them: the root
-/// from the cycle's first keyframe that moves it on, each placed contact from the first keyframe that
-/// moves it on (so a planted hand stays where it is until it steps).
+/// The keyframe of cycle `c` from which its pelvis correction applies: the cycle's last keyframe that moves
+/// the root (sideways.yaml: the landing). Before it the robot hangs on its planted hands (the lift and the
+/// shift), and the pelvis keeps its planned place relative to them; a correction made there moves the centre
+/// of mass over the hands' support and rocked the robot by up to 0.14 rad (session 12: 9 of 20 draws above
+/// 0.06 rad with the correction from the lift, 3 with it from the landing). kf.size() if the cycle moves no root.
+inline std::size_t rootCorrectionKeyframe(const KeyframeMotion& mo, const MotionCycles& cycles, std::size_t c) {
+  const auto& kf = mo.keyframes;
+  const std::size_t end = c + 1 < cycles.first.size() ? cycles.first[c + 1] : kf.size();
+  std::size_t kr = kf.size();
+  for (std::size_t k = cycles.first.at(c); k < end; ++k)
+    if (!(kf[k].root == kf[k - 1].root)) kr = k;
+  return kr;
+}
+
+/// Moves cycle `c`'s pelvis and its hand steps by d (world, m), and everything after them: the root from
+/// rootCorrectionKeyframe on, each placed contact from the first keyframe of the cycle that moves it (so a
+/// planted hand stays where it is until it steps).
 inline void shiftCycle(KeyframeMotion& mo, const MotionCycles& cycles, std::size_t c, const Vec3& d) {
   auto& kf = mo.keyframes;
   const std::size_t k0 = cycles.first.at(c);
-  std::size_t kr = k0;
-  while (kr < kf.size() && kf[kr].root == kf[kr - 1].root) ++kr;
+  const std::size_t kr = rootCorrectionKeyframe(mo, cycles, c);
   for (std::size_t k = kr; k < kf.size(); ++k) kf[k].root += d;
   for (const std::string& n : mo.placedContacts) {
     auto at = [&](std::size_t k) -> Vec3* {
@@ -61,19 +79,22 @@ inline void shiftCycle(KeyframeMotion& mo, const MotionCycles& cycles, std::size
 
 class CycleFeedbackLayer : public WholeBodyLayer {
  public:
-  /// `plan` is planFromKeyframes(m, motion, q0); `window` (s): the pelvis error is averaged over this long
-  /// before each cycle starts.
+  /// `plan` is planFromKeyframes(m, motion, q0); `odometry`: measure the pelvis by contact odometry (else by
+  /// the estimate anchored on the plan); `window` (s): the pelvis error is averaged over this long before
+  /// each cycle starts.
   CycleFeedbackLayer(const Model& m, const ControllerSettings& c, KeyframeMotion motion, VecX q0, PlanTrajectory plan,
-                     double gain, double window = 0.2)
+                     double gain, bool odometry, double window = 0.2)
       : m_(m), motion_(std::move(motion)), q0_(std::move(q0)), cycles_(motion_), plan_(std::move(plan)),
-        online_(m, c, plan_, c.stabilizer), gain_(gain), window_(window) {}
+        online_(m, c, plan_, c.stabilizer), gain_(gain), odometry_(odometry), window_(window) {}
 
   void update(double t, const std::vector<dmc_fw_state_frame>& joints, const SensorReadings& s,
               std::vector<dmc_fw_command>& cmd) override {
     if (next_ < cycles_.start.size() && t >= cycles_.start[next_]) correct();
     online_.update(t, joints, s, cmd);
     if (next_ < cycles_.start.size() && t >= cycles_.start[next_] - window_) {
-      error_ += online_.system().estimatedConfiguration().head<3>() - online_.plan().q.head<3>();
+      const OnlineSystem& sys = online_.system();
+      const Vec3 root = odometry_ ? sys.odometryRootPosition() : Vec3(sys.estimatedConfiguration().head<3>());
+      error_ += root - online_.plan().q.head<3>();
       ++samples_;
     }
   }
@@ -116,7 +137,9 @@ class CycleFeedbackLayer : public WholeBodyLayer {
   MotionCycles cycles_;
   PlanTrajectory plan_;
   OnlineLayer online_;
-  double gain_, window_;
+  double gain_;
+  bool odometry_;
+  double window_;
   std::size_t next_ = 0;
   Vec3 error_ = Vec3::Zero();
   int samples_ = 0;

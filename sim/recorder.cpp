@@ -161,6 +161,12 @@ void onlineColumns(Table& t, const Model& m, const std::vector<Index>& bodies) {
   // Appended too: the contact states the online system used (the detection's, or the plan's without it).
   for (std::size_t k = 0; k < m.contacts.size(); ++k)
     t.add(m.contacts[k].name + "_detected", "", [k](const LogSample& s) { return static_cast<double>(logOf(s).detected[k]); });
+  // Appended too: the root position the controller estimated (anchored on the plan's contacts) and the
+  // contact odometry's (anchored where the contacts touched down), against root_*_plan and the truth.
+  for (int i = 0; i < 3; ++i) {
+    t.add(std::string("root_") + "xyz"[i] + "_est", "m", [i](const LogSample& s) { return logOf(s).qEstimate[i]; });
+    t.add(std::string("root_") + "xyz"[i] + "_odom", "m", [i](const LogSample& s) { return logOf(s).rootOdometry[i]; });
+  }
 }
 
 }  // namespace

@@ -473,13 +473,14 @@ void writeDetection(std::ostream& o, const ContactDetectionConfig& d) {
 void readController(const Yaml& c, ControllerSettings& s) {
   c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
                "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s",
-               "cycle_feedback_gain", "estimator", "contact_detection"});
+               "cycle_feedback_gain", "cycle_feedback_odometry", "estimator", "contact_detection"});
   if (c.has("estimator")) readEstimator(c.child("estimator"), s);
   if (c.has("contact_detection")) readDetection(c.child("contact_detection"), s);
   if (c.has("cycle_feedback_gain")) {
     s.cycleFeedbackGain = c.child("cycle_feedback_gain").num();
     if (!(s.cycleFeedbackGain >= 0.0 && s.cycleFeedbackGain <= 2.0)) c.child("cycle_feedback_gain").fail("must be in [0, 2]");
   }
+  if (c.has("cycle_feedback_odometry")) s.cycleFeedbackOdometry = c.child("cycle_feedback_odometry").boolean();
   if (c.has("free_contacts")) s.freeContacts = readNames(c.child("free_contacts"));
   if (c.has("friction_compensation")) s.frictionCompensation = c.child("friction_compensation").boolean();
   if (c.has("contact_timing_offset_s")) {
@@ -513,7 +514,7 @@ void writeController(std::ostream& o, const ControllerSettings& c) {
   writeNames(o, c.freeContacts);
   o << ", friction_compensation: " << boolText(c.frictionCompensation)
     << ", contact_timing_offset_s: " << c.contactTimingOffset << ", cycle_feedback_gain: " << c.cycleFeedbackGain
-    << ", estimator: ";
+    << ", cycle_feedback_odometry: " << boolText(c.cycleFeedbackOdometry) << ", estimator: ";
   writeEstimator(o, c);
   o << ", contact_detection: ";
   writeDetection(o, c.detection);

@@ -42,6 +42,9 @@ struct ControllerSettings {
   /// the pelvis' error (x, y; from the robot's own sensing) is corrected by the cycle's pelvis shift and
   /// hand steps. 0: off. Ignored by plans without cycles (a plan file, the planner's plan).
   double cycleFeedbackGain = 0.0;
+  /// The pelvis the cycle feedback measures: true, by contact odometry (contacts anchored where they touched
+  /// down); false, the online system's estimate (anchored where the plan put them; sessions 10-11).
+  bool cycleFeedbackOdometry = true;
   /// CURRENT_TORQUE: the unsensed contacts' estimator (scenario key controller.estimator: root_force_weight,
   /// root_moment_weight, joint_weight, force_regularization, moment_regularization, coriolis) and whether its
   /// regularization pulls towards the plan's wrench (plan_prior) rather than towards zero.

@@ -17,7 +17,8 @@ std::unique_ptr<WholeBodyLayer> controllerLayer(const PreparedRun& run, const On
   const ControllerSettings& c = run.scenario.controller;
   online = nullptr;
   if (run.motion && c.cycleFeedbackGain > 0.0) {
-    auto f = std::make_unique<CycleFeedbackLayer>(model, c, *run.motion, run.motionQ0, run.plan, c.cycleFeedbackGain);
+    auto f = std::make_unique<CycleFeedbackLayer>(model, c, *run.motion, run.motionQ0, run.plan, c.cycleFeedbackGain,
+                                                  c.cycleFeedbackOdometry);
     online = &f->online();
     return f;
   }

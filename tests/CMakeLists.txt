@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Host unit tests of the header library and the loader.
 add_executable(dmc_tests test_spatial.cpp test_model_loading.cpp test_dynamics_properties.cpp test_wholebody.cpp
-                         test_estimator.cpp test_qp.cpp test_loader_tolerance.cpp)
+                         test_estimator.cpp test_qp.cpp test_loader_tolerance.cpp test_contact_odometry.cpp)
 target_link_libraries(dmc_tests PRIVATE dmc dmc_urdf GTest::gtest_main dmc_warnings)
 target_compile_definitions(dmc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(dmc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)

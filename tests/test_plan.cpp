@@ -266,10 +266,10 @@ TEST(Keyframes, TheSidewaysPlanRunsInTheCoSimulationAndTheRootFollowsIt) {
   RecordProperty("achieved_root_dy_m", std::to_string(r.achievedRootDy));
 }
 
-// The cycle feedback (sim/cycle_feedback.hpp): a cycle's shift moves its pelvis from the keyframe that first
-// moves it and each hand from its own step on, and everything after; re-planning keeps the plan up to the
-// last unchanged keyframe.
-TEST(CycleFeedback, AShiftMovesTheCycleFromItsFirstMovesOnAndKeepsThePlanSoFar) {
+// The cycle feedback (sim/cycle_feedback.hpp): a cycle's shift moves its pelvis from the cycle's last root
+// keyframe (the landing) and each hand from its own step on, and everything after; re-planning keeps the plan
+// up to the last unchanged keyframe.
+TEST(CycleFeedback, AShiftMovesThePelvisFromItsLandingAndTheHandsFromTheirStepsAndKeepsThePlanSoFar) {
   const Model& m = test::dmcJaxon();
   const sim::KeyframeMotion mo = sim::loadKeyframeMotion(test::sourcePath("motions/sideways.yaml"));
   const sim::MotionCycles cycles(mo);
@@ -277,14 +277,14 @@ TEST(CycleFeedback, AShiftMovesTheCycleFromItsFirstMovesOnAndKeepsThePlanSoFar) 
   sim::KeyframeMotion shifted = mo;
   const Vec3 d(0.01, -0.005, 0.0);
   sim::shiftCycle(shifted, cycles, 1, d);
-  const std::size_t k0 = cycles.first[1];
+  const std::size_t k0 = cycles.first[1], kr = sim::rootCorrectionKeyframe(mo, cycles, 1);
+  EXPECT_EQ(kr, k0 + 3);  // weight onto the hands, lift, shift, land
+  EXPECT_EQ(mo.keyframes[kr].root.z(), mo.keyframes[0].root.z());  // the landing: the pelvis back down
   std::size_t firstChanged = mo.keyframes.size();
   for (std::size_t k = 0; k < mo.keyframes.size(); ++k) {
     const sim::Keyframe &a = mo.keyframes[k], &b = shifted.keyframes[k];
     const bool rootMoved = !(b.root - a.root).isZero(0.0);
-    if (k < k0) {
-      EXPECT_FALSE(rootMoved) << k;
-    }
+    EXPECT_EQ(rootMoved, k >= kr) << k;
     if (rootMoved) {
       EXPECT_LT((b.root - a.root - d).norm(), 1e-15) << k;
       firstChanged = std::min(firstChanged, k);

@@ -382,6 +382,16 @@ TEST(Scenario, ContactDetectionSettingsAreReadAndBadOnesNameTheKey) {
   EXPECT_FALSE(sim::loadScenario(sideways).controller.detection.enabled);
 }
 
+// controller.cycle_feedback_odometry: which pelvis the cycle feedback measures; written out resolved.
+TEST(Scenario, CycleFeedbackOdometryIsReadWrittenAndABadValueNamesTheKey) {
+  const std::string sideways = test::sourcePath("scenarios/sitting_sideways.yaml");
+  EXPECT_TRUE(sim::loadScenario(sideways).controller.cycleFeedbackOdometry);
+  const sim::Scenario s = sim::loadScenario(sideways, {"controller.cycle_feedback_odometry=false"});
+  EXPECT_FALSE(s.controller.cycleFeedbackOdometry);
+  EXPECT_NE(sim::resolvedScenarioYaml(s).find("cycle_feedback_odometry: false"), std::string::npos);
+  expectEditError(sideways, "controller.cycle_feedback_odometry=2", {"controller.cycle_feedback_odometry", "true or false"});
+}
+
 TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
   const std::string text = test::readAll(test::sourcePath("scenarios/impact.yaml"));
   auto runError = [&](const std::string& name, const std::string& edited, const std::vector<std::string>& parts) {

@@ -6,7 +6,8 @@
 //      joint and root accelerations by filtered differentiation (root linear: from the IMU);
 //   2. contact-wrench estimation at the planned unsensed contacts (ContactWrenchEstimator, eqs. 9-12);
 //   3. measured ZMP from sensed + estimated wrenches (eq. 1) at the paper's height rule; optionally the
-//      contact detection (ContactDetectionConfig): which contacts carry load, whatever the plan says;
+//      contact detection (ContactDetectionConfig): which contacts carry load, whatever the plan says; the
+//      contact odometry (ContactOdometry): the root in a frame anchored where the contacts touched down;
 //   4. LIPM stabilizer: modified ZMP from CoM, CoM-velocity and ZMP errors;
 //   5. distribution of the planned wrenches over every planned contact to realize it (eqs. 2-5);
 //   6. torques tau = ID(q_ref, v_ref, a_ref) - J(q_ref)^T w_com (eq. 6), sent with q_ref, v_ref and the
@@ -20,6 +21,7 @@
 
 #include "attitude_estimator.hpp"
 #include "center_of_mass.hpp"
+#include "contact_odometry.hpp"
 #include "contact_wrench_estimator.hpp"
 #include "forward_kinematics.hpp"
 #include "lipm_stabilizer.hpp"
@@ -151,6 +153,8 @@ struct OnlineSystemLog {
   std::vector<int> detected;
   double tEstimate = 0, tEstimation = 0, tStabilizer = 0, tDistribution = 0, tTorque = 0, tTotal = 0;  ///< s
   VecX qEstimate;                 ///< the estimated configuration (nq)
+  /// The root position by contact odometry (m; the plan's world at reset(); see ContactOdometry).
+  Vec3 rootOdometry = Vec3::Zero();
 };
 
 class OnlineSystem {
@@ -160,7 +164,7 @@ class OnlineSystem {
   OnlineSystem(const Model& m, const OnlineSystemConfig& c)
       : m_(m), c_(checked(m, c).withOneDt()), d_(m), dref_(m), stab_(c_.stabilizer), att_(c.attitudeGain),
         dist_(static_cast<int>(m.contacts.size()), c.distribution),
-        est_(m, estimatedContacts(m, c), sensorFrames(m), c.estimator) {
+        est_(m, estimatedContacts(m, c), sensorFrames(m), c.estimator), odom_(m.contacts.size()) {
     const int na = m.numActuated();
     const std::size_t nc = m.contacts.size();
     for (std::size_t k = 0; k < nc; ++k)
@@ -193,12 +197,18 @@ class OnlineSystem {
     stab_.reset();
     comPrevValid_ = false;
     detectionStarted_ = false;
+    odom_.reset();
   }
 
   const OnlineSystemLog& log() const { return log_; }
   /// The configuration estimated at the last step (joints from the measurement, the root from the IMU
   /// and the planted contacts; see estimateRoot).
   const VecX& estimatedConfiguration() const { return q_; }
+  /// The root position by contact odometry at the last step (m): estimatedConfiguration()'s, moved so that
+  /// the contacts sit where they touched down rather than where the plan put them. What a task-level
+  /// feedback should measure the distance travelled with (sim/cycle_feedback.hpp).
+  Vec3 odometryRootPosition() const { return q_.head<3>() + odom_.offset(); }
+  const ContactOdometry& odometry() const { return odom_; }
   ContactWrenchEstimator& estimator() { return est_; }
   const OnlineSystemConfig& config() const { return c_; }
 
@@ -376,7 +386,8 @@ class OnlineSystem {
   }
 
   /// Stage 3. Reads q_ (contact placements: d_ is recomputed at it), the sensed and estimated wrenches, the
-  /// plan's contacts and dref_; writes log_.measured, the contact states (detectContacts), the reference ZMP
+  /// plan's contacts and dref_; writes log_.measured, the contact states (detectContacts), the odometry (from
+  /// the contact states) and log_.rootOdometry, the reference ZMP
   /// log_.zmpRef and the measured one log_.zmpMeas / zmpValid, on the plane zmpPlaneHeight gives (the
   /// paper's rule) at the planned contacts. An unsensed contact counts when the plan or the detection has it
   /// in contact.
@@ -388,6 +399,9 @@ class OnlineSystem {
       log_.measured[k] = cs.sensed() ? sensedWrench(cs, d_.oMf[cs.frame], meas) : estimatedWrench(static_cast<int>(k));
     }
     detectContacts(plan);
+    odom_.update([&](std::size_t k) -> const Vec3& { return d_.oMf[m_.contacts[k].frame].p; },
+                 [&](std::size_t k) { return log_.detected[k] != 0; });
+    log_.rootOdometry = odometryRootPosition();
     ZmpAccumulator measured, reference;
     for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
       const ContactSurface& cs = m_.contacts[k];
@@ -533,6 +547,7 @@ class OnlineSystem {
   AttitudeEstimator att_;
   WrenchDistributor dist_;
   ContactWrenchEstimator est_;
+  ContactOdometry odom_;
   SupportPolygon<64> support_;
   std::vector<int> unsensed_, dcIndex_;
   std::vector<JointCommand> cmd_;

@@ -397,7 +397,7 @@ def robustness(s):
                  bold("median %s, worst %s" % (s.f("robustness.C.median_pct", "%.0f", "%"), s.f("robustness.C.worst_pct", "%.0f", "%"))),
                  "median %s (absolute)" % s.f("robustness.C.drift_abs_median_m", "%.1f", "cm", 100)])
     out = table(["condition", "open loop: achieved", "open loop: x drift", "cycle feedback: achieved", "cycle feedback: x drift"], rows)
-    return out + ("\n\nOver the draws: C falls %s times, faults %s times, tips back onto its buttocks %s times (open loop %s);"
+    return out + ("\n\nOver the draws: C falls %s times, faults %s times, rocks past 0.06 rad of root pitch %s times (forward over its hands or back onto its buttocks; open loop %s);"
                   " while its thighs are loaded their summed f_z estimate is off by %s of the weight (median; 90th"
                   " percentile %s; medians over the draws). A falls %s times (draws and single entries), its thigh"
                   " estimate is off by %s of the weight (RMS, median)." % (

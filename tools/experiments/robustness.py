@@ -11,7 +11,7 @@ C runs twice: as the scenario is (with its cycle feedback) and as the baseline, 
 the paper (--baseline-set, default controller.cycle_feedback_gain=0). Writes OUT/robustness.json (per
 condition: C's distance planned and achieved, x drift, fall, faults, thigh estimation error (RMS over the
 run; median and 90th percentile while the thighs are loaded, from the run's log.csv), its largest root pitch
-and whether it tipped back onto the buttocks, for both; A's fall, faults, thigh estimation error and ZMP
+and whether it rocked past TIP_RAD (forward onto its hands or back onto its buttocks), for both; A's fall, faults, thigh estimation error and ZMP
 tracking) and OUT/robustness.png.
 
 Usage: robustness.py DMC_COSIM OUT_DIR [--draws N] [--jobs J] [--budget FILE] [--sideways SCENARIO] [--push SCENARIO]
@@ -100,7 +100,8 @@ FAILED_RUN = {"achieved_pct": 0.0, "drift_x_m": 0.0, "fell": True, "faults": 1, 
 # Loaded thighs: their true summed f_z above this share of the body weight (the issue's estimation phases,
 # decided from the truth, so a thigh loaded while the plan has it open counts with its estimate of 0).
 LOADED_SHARE = 0.02
-# Tipped back: the root pitched more than this (rad); the robot then rests on its buttocks (sim: "other").
+# Tipped: the root pitched more than this either way (rad): forward, the robot hangs over its hands' front
+# edge; back, it rests on its buttocks and slides (session 11's stalls, sim: "other").
 TIP_RAD = 0.06
 LOG_COLUMNS = ("t_s", "root_qx", "root_qy", "root_qz", "root_qw", "rleg_thigh_back_fz_true_N", "lleg_thigh_back_fz_true_N",
                "rleg_thigh_back_fz_est_N", "lleg_thigh_back_fz_est_N")

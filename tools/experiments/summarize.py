@@ -535,7 +535,7 @@ def robustness(s, res):
     s.put("robustness.C.faults", g("C_faults"), "", "C hand-made: draws with a firmware fault")
     s.put("robustness.C.single_min_pct", g("C_single_min_pct"), "%", "C hand-made: worst budget entry alone, achieved / planned")
     s.put("robustness.C.single_worst", g("C_single_worst"), "", "C hand-made: that entry")
-    s.put("robustness.C.tipped", g("C_tipped"), "", "C hand-made: draws whose root pitched over 0.06 rad (tipped back onto the buttocks)")
+    s.put("robustness.C.tipped", g("C_tipped"), "", "C hand-made: draws whose root pitched over 0.06 rad either way (forward over the hands, back onto the buttocks)")
     s.put("robustness.C.thigh_loaded_err_median_pct_bw", g("C_thigh_loaded_err_median_pct_bw"), "%",
           "C hand-made, thighs loaded (true sum > 2 % BW): median |error| of their summed f_z estimate, median over the draws, % BW")
     s.put("robustness.C.thigh_loaded_err_p90_pct_bw", g("C_thigh_loaded_err_p90_pct_bw"), "%",
@@ -549,7 +549,7 @@ def robustness(s, res):
     s.put("robustness.baseline.C.drift_abs_median_m", b("C_drift_abs_median_m"), "m", "C's open-loop baseline: median |x drift|")
     s.put("robustness.baseline.C.falls", b("C_falls"), "", "C's open-loop baseline: draws that fell")
     s.put("robustness.baseline.C.single_min_pct", b("C_single_min_pct"), "%", "C's open-loop baseline: worst entry alone")
-    s.put("robustness.baseline.C.tipped", b("C_tipped"), "", "C's open-loop baseline: draws that tipped back")
+    s.put("robustness.baseline.C.tipped", b("C_tipped"), "", "C's open-loop baseline: draws whose root pitched over 0.06 rad")
     nominal = next((c.get("C_baseline") for c in (r.get("conditions") or []) if c["kind"] == "nominal"), None) or {}
     s.put("robustness.baseline.C.nominal_pct", nominal.get("achieved_pct"), "%", "C's open-loop baseline, nominal: achieved / planned")
     s.put("robustness.baseline.C.nominal_drift_x_m", nominal.get("drift_x_m"), "m", "C's open-loop baseline, nominal: x drift")
