@@ -92,6 +92,9 @@ echo "== experiment C on the planner's plan, five conditions"
 echo "== robustness (issue 16): A and C under the error budget, each entry alone and 20 whole-budget draws (~5 min)"
 "$py" tools/experiments/robustness.py build/release/sim/dmc-cosim "$res/robustness"
 
+echo "== contact detection (issue 16): C with the detection on, three timing cases (~1 min)"
+"$py" tools/experiments/detection.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/detection"
+
 echo "== results/summary.md, the committed snapshot, the README's measured tables and its figures"
 cp "$res/sitting_push/push.png" docs/figures/push.png
 cp "$res/impact/impact.png" docs/figures/impact.png

@@ -455,19 +455,20 @@ void writeEstimator(std::ostream& o, const ControllerSettings& s) {
 
 /// controller.contact_detection: dmc::ContactDetectionConfig (its check() names the rule broken).
 void readDetection(const Yaml& y, ControllerSettings& s) {
-  y.allowOnly({"enabled", "on_force_N", "off_force_N", "on_samples", "off_samples"});
+  y.allowOnly({"enabled", "on_force_N", "off_force_N", "on_samples", "off_samples", "max_gap_m"});
   ContactDetectionConfig& d = s.detection;
   if (y.has("enabled")) d.enabled = y.child("enabled").boolean();
   if (y.has("on_force_N")) d.onForce = y.child("on_force_N").num();
   if (y.has("off_force_N")) d.offForce = y.child("off_force_N").num();
   if (y.has("on_samples")) d.onSamples = positiveInt(y.child("on_samples"));
   if (y.has("off_samples")) d.offSamples = positiveInt(y.child("off_samples"));
+  if (y.has("max_gap_m")) d.maxGap = y.child("max_gap_m").num();
   checkAt(y, d);
 }
 
 void writeDetection(std::ostream& o, const ContactDetectionConfig& d) {
   o << "{enabled: " << boolText(d.enabled) << ", on_force_N: " << d.onForce << ", off_force_N: " << d.offForce
-    << ", on_samples: " << d.onSamples << ", off_samples: " << d.offSamples << "}";
+    << ", on_samples: " << d.onSamples << ", off_samples: " << d.offSamples << ", max_gap_m: " << d.maxGap << "}";
 }
 
 void readController(const Yaml& c, ControllerSettings& s) {

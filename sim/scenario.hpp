@@ -51,7 +51,7 @@ struct ControllerSettings {
   ContactWrenchEstimatorConfig estimator;
   bool estimatorPlanPrior = true;
   /// CURRENT_TORQUE: dmc::ContactDetectionConfig (scenario key controller.contact_detection: enabled,
-  /// on_force_N, off_force_N, on_samples, off_samples).
+  /// on_force_N, off_force_N, on_samples, off_samples, max_gap_m).
   ContactDetectionConfig detection;
 };
 

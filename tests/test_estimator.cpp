@@ -360,6 +360,49 @@ TEST(OnlineSystem, ContactDetectionFindsALoadedContactThePlanLeavesOpenAndReleas
   }
 }
 
+// The detection's kinematic gate: a thigh that touched down and was then lifted 2 cm (by the measured hip
+// angle) is not detected however much load the estimator puts on it -- the phantom load of C's fast phases,
+// made here by leaving the joint torques of the loaded world in the measurement. Without the gate (maxGap
+// 0) the same phantom keeps it detected.
+TEST(OnlineSystem, ContactDetectionIgnoresTheLoadOfAContactLiftedClearOfWhereItTouchedDown) {
+  const Model& m = test::dmcJaxon();
+  const VecX q = test::sittingLikeConfiguration(m);
+  const PlanSample four = staticPlan(m, q, test::sittingContacts());
+  const PlanSample three = staticPlan(m, q, {"rarm_palm", "larm_palm", "rleg_thigh_back"});
+  const Measurement loaded = test::perfectMeasurement(m, four);
+  const Index left = m.contactId("lleg_thigh_back");
+  // The left hip pitched so that the thigh's contact frame rises 2 cm (the side that lifts it).
+  auto thighZ = [&](double dHip) {
+    VecX qq = q;
+    qq[m.idxQ[m.jointId("LLEG_JOINT2")]] += dHip;
+    Data d(m);
+    forwardKinematics(m, d, qq);
+    updateFramePlacements(m, d);
+    return d.oMf[m.contacts[left].frame].p.z();
+  };
+  const double z0 = thighZ(0.0), lever = (thighZ(1e-4) - z0) / 1e-4, dHip = 0.02 / lever;
+  ASSERT_NEAR(thighZ(dHip) - z0, 0.02, 0.002);
+  Measurement lifted = loaded;
+  lifted.q[m.idxQ[m.jointId("LLEG_JOINT2")] - 7] += dHip;
+  for (double gap : {0.01, 0.0}) {
+    OnlineSystemConfig c;
+    c.detection.enabled = true;
+    c.detection.maxGap = gap;
+    OnlineSystem sys(m, c);
+    sys.reset(q);
+    for (int k = 0; k < 10; ++k) sys.step(four, loaded);
+    ASSERT_TRUE(sys.log().detected[left]);
+    ASSERT_TRUE(sys.odometry().touched(static_cast<std::size_t>(left)));
+    for (int k = 0; k < 20; ++k) sys.step(three, lifted);
+    if (gap > 0) {
+      EXPECT_EQ(sys.log().detected[left], 0);  // released after offSamples, and not found again
+    } else {
+      EXPECT_GT(sys.log().measured[left][2], c.detection.onForce);  // the phantom the gate ignores
+      EXPECT_EQ(sys.log().detected[left], 1);
+    }
+  }
+}
+
 namespace {
 /// Runs f, which must throw ConfigError whose message holds every part.
 template <class F>

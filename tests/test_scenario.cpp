@@ -375,6 +375,7 @@ TEST(Scenario, ContactDetectionSettingsAreReadAndBadOnesNameTheKey) {
   expectEditError(sideways, "controller.contact_detection.on_force_N=-1", {"controller.contact_detection", "onForce"});
   expectEditError(sideways, "controller.contact_detection.on_samples=0", {"controller.contact_detection.on_samples"});
   expectEditError(sideways, "controller.contact_detection.latency=1", {"controller.contact_detection.latency", "unknown key"});
+  expectEditError(sideways, "controller.contact_detection.max_gap_m=-0.01", {"controller.contact_detection", "maxGap"});
   const sim::Scenario s = sim::loadScenario(sideways, {"controller.contact_detection.enabled=true",
                                                        "controller.contact_detection.on_samples=4"});
   EXPECT_TRUE(s.controller.detection.enabled);

@@ -24,13 +24,15 @@ namespace dmc {
 
 class ContactOdometry {
  public:
-  explicit ContactOdometry(std::size_t contacts) : anchor_(contacts, Vec3::Zero()), anchored_(contacts, 0) {}
+  explicit ContactOdometry(std::size_t contacts)
+      : anchor_(contacts, Vec3::Zero()), anchored_(contacts, 0), touched_(contacts, 0) {}
 
   std::size_t size() const { return anchored_.size(); }
 
   /// Forgets every anchor; the odometry frame becomes the estimate's again.
   void reset() {
     std::fill(anchored_.begin(), anchored_.end(), 0);
+    std::fill(touched_.begin(), touched_.end(), 0);
     offset_.setZero();
   }
 
@@ -52,19 +54,22 @@ class ContactOdometry {
     for (std::size_t k = 0; k < anchored_.size(); ++k)
       if (closed(k) && !anchored_[k]) {
         anchor_[k] = position(k) + offset_;
-        anchored_[k] = 1;
+        anchored_[k] = touched_[k] = 1;
       }
   }
 
   /// Add to the estimated root position (plan frame) for the odometry's (m).
   const Vec3& offset() const { return offset_; }
   bool anchored(std::size_t k) const { return anchored_.at(k) != 0; }
-  /// Contact k's remembered touchdown position (odometry frame, m); meaningful while anchored(k).
+  /// Contact k has touched down since reset() (its anchor is its last touchdown, kept after it opens).
+  bool touched(std::size_t k) const { return touched_.at(k) != 0; }
+  /// Contact k's last touchdown position (odometry frame, m): where it is while anchored(k), where the
+  /// surface it left is after it opened; meaningful once touched(k).
   const Vec3& anchor(std::size_t k) const { return anchor_.at(k); }
 
  private:
   std::vector<Vec3> anchor_;
-  std::vector<char> anchored_;
+  std::vector<char> anchored_, touched_;
   Vec3 offset_ = Vec3::Zero();
 };
 

@@ -68,20 +68,23 @@ struct JointCommand {
 /// offForce for offSamples. The measured ZMP counts an unsensed contact's estimate when the plan or the
 /// detection has it in contact, and the stabilizer's support region is the detected contacts'. The
 /// distribution keeps the plan's contacts (what the motion was planned to load). Off: the plan decides (the
-/// paper).
+/// paper). An unsensed contact that the kinematics hold more than maxGap above where it last touched down
+/// (ContactOdometry's anchor) is not detected, whatever its estimate: the estimator's dynamic residual lands
+/// on the free contacts, and a lifted thigh cannot carry load.
 struct ContactDetectionConfig {
   bool enabled = false;
   double onForce = 40.0;   ///< N
   double offForce = 15.0;  ///< N, below onForce (hysteresis)
   int onSamples = 3;       ///< whole-body periods (6 ms at 500 Hz)
   int offSamples = 5;
+  double maxGap = 0.01;    ///< m, an unsensed contact's height above its last touchdown; 0: no gating
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
   void check() const {
     config_check::Fields("ContactDetectionConfig")
         .positive({{"onForce", onForce, "N"}, {"onSamples", static_cast<double>(onSamples), "periods"},
                    {"offSamples", static_cast<double>(offSamples), "periods"}})
-        .nonNegative({{"offForce", offForce, "N"}});
+        .nonNegative({{"offForce", offForce, "N"}, {"maxGap", maxGap, "m"}});
     if (!(offForce < onForce)) config_check::fail("ContactDetectionConfig.offForce", "below onForce", "N", offForce);
   }
 };
@@ -421,7 +424,8 @@ class OnlineSystem {
     log_.zmpValid = measured.zmp(h, c_.minZmpForce, log_.zmpMeas);
   }
 
-  /// Stage 3a. Reads each contact's normal force in log_.measured and the plan's contacts; writes
+  /// Stage 3a. Reads each contact's normal force in log_.measured, its height above its last touchdown
+  /// (liftedClear) and the plan's contacts; writes
   /// log_.detected and the detectors' counters. Without detection (and at the first step) the plan's states.
   void detectContacts(const PlanSample& plan) {
     const ContactDetectionConfig& dc = c_.detection;
@@ -431,7 +435,7 @@ class OnlineSystem {
         detectCount_[k] = 0;
         continue;
       }
-      const double fz = log_.measured[k][2];
+      const double fz = liftedClear(k) ? 0.0 : log_.measured[k][2];
       const bool on = log_.detected[k] != 0;
       // The consecutive samples that argue for a change (a NaN force argues for none).
       const bool change = on ? fz < dc.offForce : fz > dc.onForce;
@@ -442,6 +446,14 @@ class OnlineSystem {
       }
     }
     detectionStarted_ = true;
+  }
+
+  /// Unsensed contact k stands more than detection.maxGap above where it last touched down: by the
+  /// odometry's anchor, at the current estimate (d_) with the previous step's offset.
+  bool liftedClear(std::size_t k) const {
+    const double gap = c_.detection.maxGap;
+    if (gap <= 0.0 || m_.contacts[k].sensed() || !odom_.touched(k)) return false;
+    return d_.oMf[m_.contacts[k].frame].p.z() + odom_.offset().z() - odom_.anchor(k).z() > gap;
   }
 
   /// The reading of contact cs's sensor moved to the contact frame X (same body), [f; n].

@@ -382,6 +382,19 @@ RENDERERS["sideways_planned"] = lambda s: sideways_table(s, "sideways_planned")
 
 
 @renderer
+def detection(s):
+    """C with the contact detection on, per timing case."""
+    names = [k[len("detection.case."):-len(".what")] for k in s.keys("detection.case.", ".what")]
+    rows = []
+    for n in names:
+        k = "detection.case.%s." % n
+        rows.append([typeset(s.v(k + "what")), "%s (%s before the plan)" % (s.f(k + "touchdowns", "%d"), s.f(k + "touchdowns_before_plan", "%d")),
+                     "%s / %s" % (s.f(k + "latency_median_ms", "%.0f", "ms"), s.f(k + "latency_max_ms", "%.0f", "ms")),
+                     s.f(k + "phantom_s", "%.2f", "s"), s.f(k + "achieved_pct", "%.0f", "%"), s.f(k + "drift_x_m", "%+.1f", "cm", 100)])
+    return table(["case", "touchdowns", "latency: median / max", "detected while unloaded", "achieved", "x drift"], rows)
+
+
+@renderer
 def robustness(s):
     """C and A per condition: nominal, each budget entry alone, then the draws' summary."""
     singles = [k[len("robustness.C.single."):-len(".case")] for k in s.keys("robustness.C.single.", ".case")]

@@ -24,6 +24,7 @@ Sources under RESULTS_DIR (each optional):
   cosim/convergence.json                                 the co-simulation against an all-40 kHz run
   contact/contact.json                                   analytic vs mesh contact on the same scenes (contact_check.py)
   robustness/robustness.json                             A and C under the error budget (robustness.py)
+  detection/detection.json                               C with the contact detection on (detection.py)
   ci_wall_s.json                                         the clean-clone CI wall time (scripts/ci_time.sh)
   main_wall_s.json                                       the main job's wall time (scripts/main.sh)
   sideways/nominal/{replay,summary}.json                 the replay page of C's 22 s run (dmc-cosim)
@@ -522,6 +523,30 @@ def contact(s, res):
               "C's hand-made motion, nominal: x drift, %s" % what)
 
 
+def detection(s, res):
+    """C with the contact detection on (detection.py): touchdown latency, phantom time, the motion."""
+    d = Source(res, "detection/detection.json")
+    s.put("detection.latency_max_ms", d.get("latency_max_ms"), "ms",
+          "C with contact detection: the longest time from a contact's true load crossing 40 N to its detection, over every touchdown of three timing cases")
+    s.put("detection.phantom_s_max", d.get("phantom_s_max"), "s",
+          "C with contact detection: the most time a run had contacts detected while their true load stayed below 15 N (stretches >= 20 ms)")
+    s.put("detection.phantom_fz_max_N", d.get("phantom_fz_max_N"), "N",
+          "C with contact detection: the largest estimated f_z in those stretches")
+    s.put("detection.achieved_min_pct", d.get("achieved_min_pct"), "%", "C with contact detection: the worst case's distance achieved / planned")
+    s.put("detection.any_fall", d.get("any_fall"), "", "C with contact detection: a case fell")
+    for i, c in enumerate(d.get("cases") or []):
+        k = "detection.case.%s." % c["case"]
+        g = lambda f: d.get("cases", i, f)  # noqa: E731
+        s.put(k + "what", g("what"), "", "the case")
+        s.put(k + "touchdowns", g("touchdowns"), "", "touchdowns (true load above 40 N after >= 50 ms below 15 N)")
+        s.put(k + "touchdowns_before_plan", g("touchdowns_before_plan"), "", "of them, before the plan had the contact closed")
+        s.put(k + "latency_median_ms", g("latency_median_ms"), "ms", "median detection latency")
+        s.put(k + "latency_max_ms", g("latency_max_ms"), "ms", "longest detection latency")
+        s.put(k + "phantom_s", g("phantom_s"), "s", "time detected while unloaded")
+        s.put(k + "achieved_pct", g("achieved_pct"), "%", "distance achieved / planned")
+        s.put(k + "drift_x_m", g("drift_x_m"), "m", "x drift")
+
+
 def robustness(s, res):
     """A and C under the error budget (robustness.py): each entry alone and seeded draws of all of it."""
     r = Source(res, "robustness/robustness.json")
@@ -606,6 +631,7 @@ def collect(res):
     replay(s, res)
     contact(s, res)
     robustness(s, res)
+    detection(s, res)
     ci(s, res)
     return s
 

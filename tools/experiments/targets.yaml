@@ -20,6 +20,7 @@
 #   co-sim       bench/cosim.json               bench/dmc_bench_cosim; cosim/convergence.json (all-40 kHz run)
 #   contact      contact/contact.json           contact_check.py (analytic vs mesh contact, same scenes)
 #   robustness   robustness/robustness.json     robustness.py (A and C under scenarios/fragments/error_budget.yaml)
+#   detection    detection/detection.json       detection.py (C with the contact detection on, three timing cases)
 #   replay       sideways/nominal/replay.json   dmc-cosim's replay.html of C's 22 s run
 #   CI           ci_wall_s.json                 the clean-clone CI run's wall time
 format: 1
@@ -270,6 +271,16 @@ targets:
     comparison: "<="
     bound: 10
     unit: "%"
+
+  # --- contact detection in C (issue 16; detection.py) ---
+  - key: detection.latency_max_ms
+    what: C with contact detection, every touchdown of three timing cases; issue 16's "detected within 20 ms whatever the plan says"
+    comparison: "<="
+    bound: 20
+    unit: ms
+  - key: detection.any_fall
+    what: C with contact detection, no case falls
+    comparison: false
 
   # --- robustness under the error budget (issue 16; robustness.py, scenarios/fragments/error_budget.yaml) ---
   - key: robustness.C.median_pct

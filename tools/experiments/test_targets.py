@@ -154,6 +154,15 @@ def write_fake_robustness(res):
                      "C_thigh_loaded_err_p90_pct_bw": 19.0}})
 
 
+def write_fake_detection(res):
+    """detection.py's output: every touchdown detected within the target."""
+    case_ = lambda n, lat: {"case": n, "what": n, "touchdowns": 19, "touchdowns_before_plan": 16, "latency_median_ms": 4.0,  # noqa: E731
+                            "latency_max_ms": lat, "phantom_s": 1.0, "achieved_pct": 104.0, "drift_x_m": 0.017}
+    write_json(res + "/detection/detection.json", {"cases": [case_("nominal", 14.0), case_("contacts-50ms-late", 18.0)],
+                                                  "latency_max_ms": 18.0, "phantom_s_max": 1.0, "phantom_fz_max_N": 330.0,
+                                                  "achieved_min_pct": 104.0, "any_fall": False})
+
+
 def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
@@ -227,6 +236,7 @@ def write_fake_results(res):
     write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
     write_fake_contact(res)
     write_fake_robustness(res)
+    write_fake_detection(res)
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
@@ -351,6 +361,23 @@ class SummarizeTest(unittest.TestCase):
             self.assertIn(expected, text)
         rc, out = run("readme.py", os.path.join(self.res, "summary.json"), readme, "--check")
         self.assertEqual(rc, 0, out)
+
+
+class FeedbackSweepTest(unittest.TestCase):
+    """feedback_sweep.py's per-variant figures from known rows (a failed run counts as a fall at 0 %)."""
+
+    def test_a_variant_row_and_its_table_line(self):
+        import feedback_sweep
+        import robustness
+        rows = [{"achieved_pct": p, "drift_x_m": dx, "tipped": t, "fell": False, "faults": 0}
+                for p, dx, t in ((100.0, 0.01, False), (90.0, -0.03, True), (110.0, 0.02, False))]
+        rows.append(dict(robustness.FAILED_RUN))
+        v = feedback_sweep.variant_row("x", rows)
+        self.assertEqual((v["median_pct"], v["worst_pct"], v["rocked"], v["falls"], v["faults"]), (95.0, 0.0, 1, 1, 1))
+        self.assertAlmostEqual(v["drift_abs_median_m"], 0.015)
+        md = feedback_sweep.markdown({"first": 21, "draws": 4, "budget": "b.yaml", "variants": [v]})
+        self.assertIn("Draws 21-24 of b.yaml", md)
+        self.assertIn("| x | 95 % | 0 % | 1.5 cm | 1 | 1 |", md)
 
 
 class TargetsTest(unittest.TestCase):
