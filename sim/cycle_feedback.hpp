@@ -46,12 +46,15 @@ struct MotionCycles {
 /// the root (sideways.yaml: the landing). Before it the robot hangs on its planted hands (the lift and the
 /// shift), and the pelvis keeps its planned place relative to them; a correction made there moves the centre
 /// of mass over the hands' support and rocked the robot by up to 0.14 rad (session 12: 9 of 20 draws above
-/// 0.06 rad with the correction from the lift, 3 with it from the landing). kf.size() if the cycle moves no root.
+/// 0.06 rad with the correction from the lift, 3 with it from the landing). A cycle that moves no root: the
+/// first later keyframe that does (kf.size() if none), so the pelvis still follows the hands.
 inline std::size_t rootCorrectionKeyframe(const KeyframeMotion& mo, const MotionCycles& cycles, std::size_t c) {
   const auto& kf = mo.keyframes;
   const std::size_t end = c + 1 < cycles.first.size() ? cycles.first[c + 1] : kf.size();
   std::size_t kr = kf.size();
   for (std::size_t k = cycles.first.at(c); k < end; ++k)
+    if (!(kf[k].root == kf[k - 1].root)) kr = k;
+  for (std::size_t k = end; kr == kf.size() && k < kf.size(); ++k)
     if (!(kf[k].root == kf[k - 1].root)) kr = k;
   return kr;
 }

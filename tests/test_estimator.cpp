@@ -360,10 +360,11 @@ TEST(OnlineSystem, ContactDetectionFindsALoadedContactThePlanLeavesOpenAndReleas
   }
 }
 
-// The detection's kinematic gate: a thigh that touched down and was then lifted 2 cm (by the measured hip
-// angle) is not detected however much load the estimator puts on it -- the phantom load of C's fast phases,
-// made here by leaving the joint torques of the loaded world in the measurement. Without the gate (maxGap
-// 0) the same phantom keeps it detected.
+// The detection's kinematic gate: a thigh that touched down, is open in the plan and was then lifted 2 cm
+// (by the measured hip angle) is not detected however much load the estimator puts on it -- the phantom load
+// of C's fast phases, made here by leaving the joint torques of the loaded world in the measurement. Both
+// thighs are lifted: the other, still anchored, must not hide the lift (judged by its own anchor among four,
+// the left thigh would see only 1 of its 2 cm). Without the gate (maxGap 0) the same phantom keeps it detected.
 TEST(OnlineSystem, ContactDetectionIgnoresTheLoadOfAContactLiftedClearOfWhereItTouchedDown) {
   const Model& m = test::dmcJaxon();
   const VecX q = test::sittingLikeConfiguration(m);
@@ -371,19 +372,23 @@ TEST(OnlineSystem, ContactDetectionIgnoresTheLoadOfAContactLiftedClearOfWhereItT
   const PlanSample three = staticPlan(m, q, {"rarm_palm", "larm_palm", "rleg_thigh_back"});
   const Measurement loaded = test::perfectMeasurement(m, four);
   const Index left = m.contactId("lleg_thigh_back");
-  // The left hip pitched so that the thigh's contact frame rises 2 cm (the side that lifts it).
-  auto thighZ = [&](double dHip) {
-    VecX qq = q;
-    qq[m.idxQ[m.jointId("LLEG_JOINT2")]] += dHip;
-    Data d(m);
-    forwardKinematics(m, d, qq);
-    updateFramePlacements(m, d);
-    return d.oMf[m.contacts[left].frame].p.z();
-  };
-  const double z0 = thighZ(0.0), lever = (thighZ(1e-4) - z0) / 1e-4, dHip = 0.02 / lever;
-  ASSERT_NEAR(thighZ(dHip) - z0, 0.02, 0.002);
+  // Each hip pitched so that its thigh's contact frame rises 2 cm (the side that lifts it).
   Measurement lifted = loaded;
-  lifted.q[m.idxQ[m.jointId("LLEG_JOINT2")] - 7] += dHip;
+  for (const auto& [hip, thigh] : {std::pair<const char*, const char*>{"LLEG_JOINT2", "lleg_thigh_back"},
+                                   std::pair<const char*, const char*>{"RLEG_JOINT2", "rleg_thigh_back"}}) {
+    const Index iq = m.idxQ[m.jointId(hip)], frame = m.contacts[m.contactId(thigh)].frame;
+    auto thighZ = [&](double dHip) {
+      VecX qq = q;
+      qq[iq] += dHip;
+      Data d(m);
+      forwardKinematics(m, d, qq);
+      updateFramePlacements(m, d);
+      return d.oMf[frame].p.z();
+    };
+    const double z0 = thighZ(0.0), dHip = 0.02 / ((thighZ(1e-4) - z0) / 1e-4);
+    ASSERT_NEAR(thighZ(dHip) - z0, 0.02, 0.002) << thigh;
+    lifted.q[iq - 7] += dHip;
+  }
   for (double gap : {0.01, 0.0}) {
     OnlineSystemConfig c;
     c.detection.enabled = true;

@@ -238,26 +238,29 @@ bool finite(const std::vector<JointCommand>& cmd) {
 }
 }  // namespace
 
+// With and without the contact detection (its gate reads the odometry).
 TEST(NoAllocation, OnlineSystemStep) {
   const Model m = urdf::loadRobot(test::dmcJaxonSide());
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
-  Measurement meas = test::perfectMeasurement(m, plan);
-  OnlineSystemConfig c;
-  c.kp.assign(m.numActuated(), 10.0);
-  c.kd.assign(m.numActuated(), 1.0);
-  OnlineSystem sys(m, c);
-  sys.reset(plan.q);
-  sys.step(plan, meas);  // first call: nothing left to size
-  std::mt19937_64 rng(3);
-  NoMalloc guard;
-  for (int k = 0; k < 200; ++k) {
-    meas.q[k % meas.q.size()] += 1e-4;  // something changes each cycle
-    meas.tau[(k * 7) % meas.tau.size()] += 0.5;
-    sys.step(plan, meas);
+  for (bool detect : {false, true}) {
+    Measurement meas = test::perfectMeasurement(m, plan);
+    OnlineSystemConfig c;
+    c.kp.assign(m.numActuated(), 10.0);
+    c.kd.assign(m.numActuated(), 1.0);
+    c.detection.enabled = detect;
+    OnlineSystem sys(m, c);
+    sys.reset(plan.q);
+    sys.step(plan, meas);  // first call: nothing left to size
+    NoMalloc guard;
+    for (int k = 0; k < 200; ++k) {
+      meas.q[k % meas.q.size()] += 1e-4;  // something changes each cycle
+      meas.tau[(k * 7) % meas.tau.size()] += 0.5;
+      sys.step(plan, meas);
+    }
+    EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step, detection " << detect;
+    EXPECT_EQ(sys.log().distribution, DistributionStatus::Optimal);
+    EXPECT_EQ(sys.log().estimation, QpStatus::Optimal);
   }
-  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step";
-  EXPECT_EQ(sys.log().distribution, DistributionStatus::Optimal);
-  EXPECT_EQ(sys.log().estimation, QpStatus::Optimal);
 }
 
 // A NaN in a force sensor, in one joint's angle, rate and torque, and in the IMU, every other cycle: the

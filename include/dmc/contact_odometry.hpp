@@ -60,6 +60,21 @@ class ContactOdometry {
 
   /// Add to the estimated root position (plan frame) for the odometry's (m).
   const Vec3& offset() const { return offset_; }
+
+  /// The offset the anchored contacts other than k give at the current positions (position(j), as in
+  /// update(); the anchors of the last update), offset() when there are none. What to judge contact k by:
+  /// k's own anchor pulls the mean towards k, so a lifted k would see only part of its lift.
+  template <class Position>
+  Vec3 offsetWithout(std::size_t k, Position position) const {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (std::size_t j = 0; j < anchored_.size(); ++j)
+      if (j != k && anchored_[j]) {
+        sum += anchor_[j] - position(j);
+        ++n;
+      }
+    return n ? Vec3(sum / n) : offset_;
+  }
   bool anchored(std::size_t k) const { return anchored_.at(k) != 0; }
   /// Contact k has touched down since reset() (its anchor is its last touchdown, kept after it opens).
   bool touched(std::size_t k) const { return touched_.at(k) != 0; }

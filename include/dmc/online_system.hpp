@@ -68,9 +68,11 @@ struct JointCommand {
 /// offForce for offSamples. The measured ZMP counts an unsensed contact's estimate when the plan or the
 /// detection has it in contact, and the stabilizer's support region is the detected contacts'. The
 /// distribution keeps the plan's contacts (what the motion was planned to load). Off: the plan decides (the
-/// paper). An unsensed contact that the kinematics hold more than maxGap above where it last touched down
-/// (ContactOdometry's anchor) is not detected, whatever its estimate: the estimator's dynamic residual lands
-/// on the free contacts, and a lifted thigh cannot carry load.
+/// paper). An unsensed contact that the plan has open and that the kinematics hold more than maxGap above
+/// where it last touched down (ContactOdometry's anchor, judged by the other contacts' anchors) is not
+/// detected, whatever its estimate: the estimator's dynamic residual lands on the free contacts, and a lifted
+/// thigh cannot carry load. A planned contact is never gated, so one that lands on a higher surface is
+/// detected (and re-anchored) once the plan closes it.
 struct ContactDetectionConfig {
   bool enabled = false;
   double onForce = 40.0;   ///< N
@@ -435,7 +437,7 @@ class OnlineSystem {
         detectCount_[k] = 0;
         continue;
       }
-      const double fz = liftedClear(k) ? 0.0 : log_.measured[k][2];
+      const double fz = liftedClear(k, plan) ? 0.0 : log_.measured[k][2];
       const bool on = log_.detected[k] != 0;
       // The consecutive samples that argue for a change (a NaN force argues for none).
       const bool change = on ? fz < dc.offForce : fz > dc.onForce;
@@ -448,12 +450,14 @@ class OnlineSystem {
     detectionStarted_ = true;
   }
 
-  /// Unsensed contact k stands more than detection.maxGap above where it last touched down: by the
-  /// odometry's anchor, at the current estimate (d_) with the previous step's offset.
-  bool liftedClear(std::size_t k) const {
+  /// Unsensed contact k, open in the plan, stands more than detection.maxGap above where it last touched
+  /// down: its odometry anchor against its position at the current estimate (d_), placed by the other
+  /// contacts' anchors.
+  bool liftedClear(std::size_t k, const PlanSample& plan) const {
     const double gap = c_.detection.maxGap;
-    if (gap <= 0.0 || m_.contacts[k].sensed() || !odom_.touched(k)) return false;
-    return d_.oMf[m_.contacts[k].frame].p.z() + odom_.offset().z() - odom_.anchor(k).z() > gap;
+    if (gap <= 0.0 || m_.contacts[k].sensed() || plan.contacts[k].inContact || !odom_.touched(k)) return false;
+    auto position = [&](std::size_t j) -> const Vec3& { return d_.oMf[m_.contacts[j].frame].p; };
+    return position(k).z() + odom_.offsetWithout(k, position).z() - odom_.anchor(k).z() > gap;
   }
 
   /// The reading of contact cs's sensor moved to the contact frame X (same body), [f; n].

@@ -6,7 +6,8 @@ in three cases -- the planning timing, and every contact change 50 ms early and 
 the plan's contact states are wrong by design -- and from each run's log.csv (after START_S):
   * touchdowns: a contact's true f_z rises above ON_N after staying below OFF_N for at least QUIET_S. The
     latency is the time from that crossing until the online system has the contact detected (0 when it already
-    had it); the plan's lag is the time until the plan has it in contact (negative: the plan was earlier);
+    had it, by its load or a phantom's); the plan's lag is the time until the plan has it in contact (negative:
+    since when the plan had it closed); None when it never comes (JSON has no infinity);
   * phantom time: stretches of at least PHANTOM_MIN_S in which a contact is detected while its true f_z stays
     below OFF_N (load the estimator puts on a free contact; the release hysteresis alone is shorter), and the
     largest such estimate;
@@ -34,6 +35,19 @@ def contacts_of(log):
     return [c[:-len("_detected")] for c in log if c.endswith("_detected")]
 
 
+def ahead(t, flags, i):
+    """Time from t[i] until flags is first set (s); None if never."""
+    return next((t[j] - t[i] for j in range(i, len(t)) if flags[j] > 0.5), None)
+
+
+def behind(t, flags, i):
+    """flags is set at i: minus the time since it has been set without a break (s); None if since the start."""
+    j = i
+    while j > 0 and flags[j - 1] > 0.5:
+        j -= 1
+    return None if j == 0 else t[j] - t[i]
+
+
 def touchdowns(t, fz, det, plan):
     """(time, latency s, plan lag s) of each touchdown of one contact (see the module's text)."""
     out, quiet_since, armed = [], None, False
@@ -47,9 +61,7 @@ def touchdowns(t, fz, det, plan):
             armed = False
             if t[i] < START_S:
                 continue
-            lag = lambda flags: next((t[j] - t[i] for j in range(i, len(t)) if flags[j] > 0.5), float("inf"))  # noqa: E731
-            back = next((t[j] - t[i] for j in range(i, -1, -1) if plan[j] < 0.5), -float("inf")) if plan[i] > 0.5 else None
-            out.append((t[i], 0.0 if det[i] > 0.5 else lag(det), back if back is not None else lag(plan)))
+            out.append((t[i], 0.0 if det[i] > 0.5 else ahead(t, det, i), ahead(t, plan, i) if plan[i] < 0.5 else behind(t, plan, i)))
     return out
 
 
@@ -74,12 +86,16 @@ def analyse(log):
     for c in contacts_of(log):
         fz, det, plan = log[c + "_fz_true_N"], log[c + "_detected"], log[c + "_in_contact_plan"]
         ph_s, ph_n = phantom(t, fz, det, log[c + "_fz_est_N"])
-        per[c] = {"touchdowns": [{"t_s": a, "latency_ms": 1e3 * b, "plan_lag_ms": 1e3 * p} for a, b, p in touchdowns(t, fz, det, plan)],
+        ms = lambda x: None if x is None else 1e3 * x  # noqa: E731
+        per[c] = {"touchdowns": [{"t_s": a, "latency_ms": ms(b), "plan_lag_ms": ms(p)} for a, b, p in touchdowns(t, fz, det, plan)],
                   "phantom_s": ph_s, "phantom_fz_max_N": ph_n}
-    lat = [e["latency_ms"] for c in per.values() for e in c["touchdowns"]]
-    return {"contacts": per, "touchdowns": len(lat), "latency_median_ms": statistics.median(lat) if lat else None,
-            "latency_max_ms": max(lat) if lat else None,
-            "touchdowns_before_plan": sum(e["plan_lag_ms"] > 0 for c in per.values() for e in c["touchdowns"]),
+    events = [e for c in per.values() for e in c["touchdowns"]]
+    lat = [e["latency_ms"] for e in events if e["latency_ms"] is not None]
+    return {"contacts": per, "touchdowns": len(events), "never_detected": len(events) - len(lat),
+            "latency_median_ms": statistics.median(lat) if lat else None,
+            # a touchdown never detected has no latency: the longest is then unbounded, reported as None
+            "latency_max_ms": max(lat) if lat and len(lat) == len(events) else None,
+            "touchdowns_before_plan": sum(e["plan_lag_ms"] is None or e["plan_lag_ms"] > 0 for e in events),
             "phantom_s": sum(c["phantom_s"] for c in per.values()),
             "phantom_fz_max_N": max(c["phantom_fz_max_N"] for c in per.values())}
 
@@ -113,12 +129,14 @@ def main(argv):
             row = {"case": name, "what": what, "contact_timing_offset_s": offset}
             row.update(f.result())
             cases.append(row)
-            print("%-22s %2d touchdowns (%d before the plan), latency median %.0f ms, max %.0f ms; phantom %.2f s; "
-                  "%.0f %%, x drift %+.3f m%s" % (what, row["touchdowns"], row["touchdowns_before_plan"], row["latency_median_ms"],
-                                                 row["latency_max_ms"], row["phantom_s"], row["achieved_pct"], row["drift_x_m"],
-                                                 " FELL" if row["fell"] else ""), flush=True)
-    lat = [c["latency_max_ms"] for c in cases if c["latency_max_ms"] is not None]
-    result = {"cases": cases, "on_N": ON_N, "off_N": OFF_N, "latency_max_ms": max(lat) if lat else None,
+            ms = lambda x: "-" if x is None else "%.0f ms" % x  # noqa: E731
+            print("%-22s %2d touchdowns (%d before the plan, %d never detected), latency median %s, max %s; phantom %.2f s; "
+                  "%.0f %%, x drift %+.3f m%s" % (what, row["touchdowns"], row["touchdowns_before_plan"], row["never_detected"],
+                                                 ms(row["latency_median_ms"]), ms(row["latency_max_ms"]), row["phantom_s"],
+                                                 row["achieved_pct"], row["drift_x_m"], " FELL" if row["fell"] else ""), flush=True)
+    lat = [c["latency_max_ms"] for c in cases]
+    result = {"cases": cases, "on_N": ON_N, "off_N": OFF_N,
+              "latency_max_ms": None if None in lat else max(lat),  # a case never detecting one: unbounded
               "phantom_s_max": max(c["phantom_s"] for c in cases),
               "phantom_fz_max_N": max(c["phantom_fz_max_N"] for c in cases), "achieved_min_pct": min(c["achieved_pct"] for c in cases),
               "any_fall": any(c["fell"] for c in cases)}

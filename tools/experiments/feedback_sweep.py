@@ -38,7 +38,7 @@ def variant_row(label, rows):
     return {"variant": label, "draws": len(rows),
             "median_pct": statistics.median(r["achieved_pct"] for r in rows),
             "worst_pct": min(r["achieved_pct"] for r in rows),
-            "drift_abs_median_m": statistics.median(abs(r["drift_x_m"]) for r in rows),
+            "drift_abs_median_m": statistics.median(abs(r["drift_x_m"]) for r in ok) if ok else None,  # a failed run has none
             "rocked": sum(r["tipped"] for r in ok), "falls": sum(r["fell"] for r in rows),
             "faults": sum(r["faults"] for r in rows)}
 
@@ -48,8 +48,9 @@ def markdown(result):
            "| cycle feedback | achieved: median | worst | median abs. x drift | rocked past %.2f rad | falls |" % rb.TIP_RAD,
            "|---|---|---|---|---|---|"]
     for v in result["variants"]:
-        out.append("| %s | %.0f %% | %.0f %% | %.1f cm | %d | %d |" % (
-            v["variant"], v["median_pct"], v["worst_pct"], 100 * v["drift_abs_median_m"], v["rocked"], v["falls"]))
+        drift = "—" if v["drift_abs_median_m"] is None else "%.1f cm" % (100 * v["drift_abs_median_m"])
+        out.append("| %s | %.0f %% | %.0f %% | %s | %d | %d |" % (
+            v["variant"], v["median_pct"], v["worst_pct"], drift, v["rocked"], v["falls"]))
     return "\n".join(out) + "\n"
 
 

@@ -374,10 +374,40 @@ class FeedbackSweepTest(unittest.TestCase):
         rows.append(dict(robustness.FAILED_RUN))
         v = feedback_sweep.variant_row("x", rows)
         self.assertEqual((v["median_pct"], v["worst_pct"], v["rocked"], v["falls"], v["faults"]), (95.0, 0.0, 1, 1, 1))
-        self.assertAlmostEqual(v["drift_abs_median_m"], 0.015)
+        self.assertAlmostEqual(v["drift_abs_median_m"], 0.02)  # over the runs that ran
         md = feedback_sweep.markdown({"first": 21, "draws": 4, "budget": "b.yaml", "variants": [v]})
         self.assertIn("Draws 21-24 of b.yaml", md)
-        self.assertIn("| x | 95 % | 0 % | 1.5 cm | 1 | 1 |", md)
+        self.assertIn("| x | 95 % | 0 % | 2.0 cm | 1 | 1 |", md)
+
+
+class DetectionTest(unittest.TestCase):
+    """detection.py's touchdowns and phantom time on hand-made 10 ms logs."""
+
+    def setUp(self):
+        import detection
+        self.d = detection
+        self.t = [0.01 * i for i in range(100)]
+
+    def test_a_touchdown_its_latency_and_the_plans_lag(self):
+        fz = [0.0] * 60 + [100.0] * 40      # true load from 0.60 s
+        det = [0.0] * 62 + [1.0] * 38       # detected at 0.62 s
+        plan = [0.0] * 55 + [1.0] * 45      # the plan closed it at 0.55 s
+        (t0, lat, lag), = self.d.touchdowns(self.t, fz, det, plan)
+        self.assertAlmostEqual(t0, 0.60)
+        self.assertAlmostEqual(lat, 0.02)
+        self.assertAlmostEqual(lag, -0.05)  # since the first closed sample, not the last open one
+        late = [0.0] * 70 + [1.0] * 30
+        self.assertAlmostEqual(self.d.touchdowns(self.t, fz, det, late)[0][2], 0.10)
+        self.assertIsNone(self.d.touchdowns(self.t, fz, [0.0] * 100, plan)[0][1])  # never detected
+        self.assertEqual(self.d.touchdowns(self.t, [100.0] * 100, det, plan), [])  # never quiet: no touchdown
+
+    def test_phantom_time_counts_only_long_unloaded_detections(self):
+        fz = [0.0] * 100
+        det = [0.0] * 60 + [1.0] * 5 + [0.0] * 15 + [1.0] * 1 + [0.0] * 19   # 50 ms and 10 ms detected
+        est = [0.0] * 60 + [300.0] * 5 + [0.0] * 15 + [900.0] + [0.0] * 19
+        total, top = self.d.phantom(self.t, fz, det, est)
+        self.assertAlmostEqual(total, 0.04)  # from the first to the last sample of the 5-sample stretch
+        self.assertEqual(top, 300.0)         # the 1-sample stretch is below PHANTOM_MIN_S
 
 
 class TargetsTest(unittest.TestCase):
