@@ -42,15 +42,9 @@ class ContactOdometry {
   /// position + offset. No allocation.
   template <class Position, class Closed>
   void update(Position position, Closed closed) {
-    Vec3 sum = Vec3::Zero();
-    int n = 0;
-    for (std::size_t k = 0; k < anchored_.size(); ++k) {
+    for (std::size_t k = 0; k < anchored_.size(); ++k)
       if (!closed(k)) anchored_[k] = 0;
-      if (!anchored_[k]) continue;
-      sum += anchor_[k] - position(k);
-      ++n;
-    }
-    if (n) offset_ = sum / n;
+    offset_ = meanOffset(position, anchored_.size());
     for (std::size_t k = 0; k < anchored_.size(); ++k)
       if (closed(k) && !anchored_[k]) {
         anchor_[k] = position(k) + offset_;
@@ -66,14 +60,7 @@ class ContactOdometry {
   /// k's own anchor pulls the mean towards k, so a lifted k would see only part of its lift.
   template <class Position>
   Vec3 offsetWithout(std::size_t k, Position position) const {
-    Vec3 sum = Vec3::Zero();
-    int n = 0;
-    for (std::size_t j = 0; j < anchored_.size(); ++j)
-      if (j != k && anchored_[j]) {
-        sum += anchor_[j] - position(j);
-        ++n;
-      }
-    return n ? Vec3(sum / n) : offset_;
+    return meanOffset(position, k);
   }
   bool anchored(std::size_t k) const { return anchored_.at(k) != 0; }
   /// Contact k has touched down since reset() (its anchor is its last touchdown, kept after it opens).
@@ -83,6 +70,20 @@ class ContactOdometry {
   const Vec3& anchor(std::size_t k) const { return anchor_.at(k); }
 
  private:
+  /// The mean of (anchor - position) over the anchored contacts but `skip` (size(): none skipped);
+  /// offset_ when there are none.
+  template <class Position>
+  Vec3 meanOffset(Position position, std::size_t skip) const {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (std::size_t j = 0; j < anchored_.size(); ++j)
+      if (j != skip && anchored_[j]) {
+        sum += anchor_[j] - position(j);
+        ++n;
+      }
+    return n ? Vec3(sum / n) : offset_;
+  }
+
   std::vector<Vec3> anchor_;
   std::vector<char> anchored_, touched_;
   Vec3 offset_ = Vec3::Zero();

@@ -404,8 +404,7 @@ class OnlineSystem {
       log_.measured[k] = cs.sensed() ? sensedWrench(cs, d_.oMf[cs.frame], meas) : estimatedWrench(static_cast<int>(k));
     }
     detectContacts(plan);
-    odom_.update([&](std::size_t k) -> const Vec3& { return d_.oMf[m_.contacts[k].frame].p; },
-                 [&](std::size_t k) { return log_.detected[k] != 0; });
+    odom_.update(estimatedContactPosition(), [&](std::size_t k) { return log_.detected[k] != 0; });
     log_.rootOdometry = odometryRootPosition();
     ZmpAccumulator measured, reference;
     for (std::size_t k = 0; k < m_.contacts.size(); ++k) {
@@ -456,9 +455,17 @@ class OnlineSystem {
   bool liftedClear(std::size_t k, const PlanSample& plan) const {
     const double gap = c_.detection.maxGap;
     if (gap <= 0.0 || m_.contacts[k].sensed() || plan.contacts[k].inContact || !odom_.touched(k)) return false;
-    auto position = [&](std::size_t j) -> const Vec3& { return d_.oMf[m_.contacts[j].frame].p; };
+    const auto position = estimatedContactPosition();
     return position(k).z() + odom_.offsetWithout(k, position).z() - odom_.anchor(k).z() > gap;
   }
+  /// Contact k's position (world) in the placements of a Data: what the odometry is fed.
+  struct ContactPosition {
+    const Model& m;
+    const Data& d;
+    const Vec3& operator()(std::size_t k) const { return d.oMf[m.contacts[k].frame].p; }
+  };
+  /// At the estimate d_ holds.
+  ContactPosition estimatedContactPosition() const { return {m_, d_}; }
 
   /// The reading of contact cs's sensor moved to the contact frame X (same body), [f; n].
   Vec6 sensedWrench(const ContactSurface& cs, const SE3& X, const Measurement& meas) const {

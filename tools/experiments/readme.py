@@ -82,6 +82,10 @@ class View:
     def keys(self, prefix, suffix=""):
         return [k for k in self.rows if k.startswith(prefix) and k.endswith(suffix)]
 
+    def names(self, prefix, suffix):
+        """What stands between prefix and suffix in those keys: "robustness.C.single.bus.case" -> "bus"."""
+        return [k[len(prefix):-len(suffix)] for k in self.keys(prefix, suffix)]
+
     def f(self, key, fmt, unit="", scale=1.0):
         """The figure with its unit; "—" when not measured."""
         v = self.v(key)
@@ -364,7 +368,7 @@ RENDERERS["impact_front"] = lambda s: impact_table(s, "front")
 
 
 def sideways_table(s, run):
-    cases = [k[len(run) + 1:-len(".case")] for k in s.keys(run + ".", ".case")]
+    cases = s.names(run + ".", ".case")
     rows = []
     for c in cases:
         k = "%s.%s." % (run, c)
@@ -384,9 +388,8 @@ RENDERERS["sideways_planned"] = lambda s: sideways_table(s, "sideways_planned")
 @renderer
 def detection(s):
     """C with the contact detection on, per timing case."""
-    names = [k[len("detection.case."):-len(".what")] for k in s.keys("detection.case.", ".what")]
     rows = []
-    for n in names:
+    for n in s.names("detection.case.", ".what"):
         k = "detection.case.%s." % n
         rows.append([typeset(s.v(k + "what")), "%s (%s before the plan)" % (s.f(k + "touchdowns", "%d"), s.f(k + "touchdowns_before_plan", "%d")),
                      "%s / %s" % (s.f(k + "latency_median_ms", "%.0f", "ms"), s.f(k + "latency_max_ms", "%.0f", "ms")),
@@ -397,9 +400,8 @@ def detection(s):
 @renderer
 def robustness(s):
     """C and A per condition: nominal, each budget entry alone, then the draws' summary."""
-    singles = [k[len("robustness.C.single."):-len(".case")] for k in s.keys("robustness.C.single.", ".case")]
     rows = []
-    for n in singles:
+    for n in s.names("robustness.C.single.", ".case"):
         k = "robustness.C.single.%s." % n
         label = "nominal (the ideal world)" if n == "nominal" else s.v(k + "case") + " alone"
         rows.append([label, s.f(k + "baseline_achieved_pct", "%.0f", "%"), s.f(k + "baseline_drift_x_m", "%+.1f", "cm", 100),
