@@ -426,7 +426,7 @@ std::vector<double> contactStates(const Model& m, const KeyframeMotion& mo, cons
     for (std::size_t c = 0; c < nc; ++c) {
       shares[s * nc + c] = tl.loadShare(t, c);
       ps.contacts[c].inContact = tl.inKeyframe(i, c);
-      ps.contacts[c].fzMax = 20.0 + 5000.0 * shares[s * nc + c];
+      ps.contacts[c].fzMax = m.contacts[c].limitFz(20.0 + 5000.0 * shares[s * nc + c]);
     }
   }
   return shares;
@@ -491,7 +491,7 @@ class WrenchPlanner {
       const double w = share[static_cast<std::size_t>(c)] / wsum;
       e.reference.head<3>() = X.R.transpose() * (w * F);
       e.fzMin = 0.0;
-      e.fzMax = 20.0 + 5000.0 * share[static_cast<std::size_t>(c)];
+      e.fzMax = contact.limitFz(20.0 + 5000.0 * share[static_cast<std::size_t>(c)]);
     }
     return k;
   }

@@ -288,6 +288,34 @@ TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
   for (std::size_t j = 0; j < cmd->size(); ++j) EXPECT_NEAR((*cmd)[j].tauRef, meas.tau[static_cast<Eigen::Index>(j)], 1e-6);
 }
 
+// A contact's max_normal_force caps every distribution of its load: the static plan gives the capped palms
+// no more than the cap and still balances the weight on the others, and OnlineSystem's distribution keeps
+// the cap even against a plan (here the uncapped one) that asks for more.
+TEST(OnlineSystem, AContactsMaxNormalForceCapsThePlanAndTheDistribution) {
+  Model m = test::dmcJaxon();
+  const VecX q = test::sittingLikeConfiguration(m);
+  const PlanSample uncapped = staticPlan(m, q, test::sittingContacts());
+  const double weight = m.totalMass() * 9.80665, cap = 0.05 * weight;
+  const Index r = m.contactId("rarm_palm"), l = m.contactId("larm_palm");
+  ASSERT_GT(uncapped.contacts[r].wrench[2], 2 * cap);  // the cap binds
+  m.contacts[r].maxNormalForce = m.contacts[l].maxNormalForce = cap;
+  const PlanSample plan = staticPlan(m, q, test::sittingContacts());
+  double sum = 0.0;
+  for (const auto& name : test::sittingContacts()) sum += plan.contacts[m.contactId(name)].wrench[2];
+  EXPECT_LE(plan.contacts[r].wrench[2], cap * (1 + 1e-9));
+  EXPECT_LE(plan.contacts[l].wrench[2], cap * (1 + 1e-9));
+  EXPECT_NEAR(sum, weight, 1e-6 * weight);  // the level palms' f_z is world z
+  OnlineSystem sys(m, OnlineSystemConfig{});
+  sys.reset(uncapped.q);
+  const Measurement meas = test::perfectMeasurement(m, uncapped);
+  for (int k = 0; k < 5; ++k) sys.step(uncapped, meas);
+  EXPECT_LE(sys.log().distributed[r][2], cap * (1 + 1e-9));
+  EXPECT_LE(sys.log().distributed[l][2], cap * (1 + 1e-9));
+  EXPECT_GT(sys.log().distributed[r][2], 0.5 * cap);  // capped, not dropped
+  for (auto& c : m.contacts) c.maxNormalForce = cap;  // four contacts cannot carry the weight: a clear error
+  EXPECT_THROW(staticPlan(m, q, test::sittingContacts()), ConfigError);
+}
+
 TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
   const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());

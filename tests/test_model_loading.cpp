@@ -3,6 +3,7 @@
 #include "test_support.hpp"
 
 #include <fstream>
+#include <limits>
 
 using namespace dmc;
 
@@ -133,6 +134,17 @@ TEST(SideFile, TheValidOneLoads) {
   EXPECT_DOUBLE_EQ(m.motors[m.jointId("joint2")].gear_ratio, 120.0);
 }
 
+// A contact's max_normal_force: unlimited when absent, the side file's value in N when given.
+TEST(SideFile, AContactsMaxNormalForceIsUnlimitedUnlessGiven) {
+  const std::string s = sideFile();
+  EXPECT_EQ(urdf::loadRobot(writeTemp("ok.yaml", s)).contacts[0].maxNormalForce, std::numeric_limits<double>::infinity());
+  const Model m = urdf::loadRobot(
+      writeTemp("capped.yaml", replaced(s, "size: [0.05, 0.05]", "size: [0.05, 0.05], max_normal_force: 80")));
+  EXPECT_DOUBLE_EQ(m.contacts[0].maxNormalForce, 80.0);
+  EXPECT_DOUBLE_EQ(m.contacts[0].limitFz(5000.0), 80.0);
+  EXPECT_DOUBLE_EQ(m.contacts[0].limitFz(20.0), 20.0);
+}
+
 TEST(SideFile, EveryMistakeNamesFileAndKey) {
   const std::string s = sideFile();
   expectError(writeTemp("unknown_top.yaml", s + "colour: red\n"), {"colour", "unknown key"});
@@ -155,6 +167,10 @@ TEST(SideFile, EveryMistakeNamesFileAndKey) {
               {"contacts.tool_tip.sensor", "ankle_fs"});
   expectError(writeTemp("bad_xyz.yaml", replaced(s, "xyz: [0, 0, 0.02]", "xyz: [0, 0]")), {"imus.base_imu.xyz", "3 numbers"});
   expectError(writeTemp("bad_size.yaml", replaced(s, "size: [0.05, 0.05]", "size: [0.05, -1]")), {"contacts.tool_tip.size"});
+  expectError(writeTemp("bad_max_fz.yaml", replaced(s, "size: [0.05, 0.05]", "size: [0.05, 0.05], max_normal_force: 0")),
+              {"contacts.tool_tip.max_normal_force", "> 0"});
+  expectError(writeTemp("nan_max_fz.yaml", replaced(s, "size: [0.05, 0.05]", "size: [0.05, 0.05], max_normal_force: .nan")),
+              {"contacts.tool_tip.max_normal_force"});
   expectError(writeTemp("format.yaml", replaced(s, "format: 1", "format: 2")), {"format", "unsupported"});
   expectError(writeTemp("syntax.yaml", s + "joints: [unclosed\n"), {"YAML"});
   expectError(writeTemp("no_urdf.yaml", replaced(s, "urdf: tiny_arm.urdf", "urdf: nowhere.urdf")), {"nowhere.urdf", "does not exist"});

@@ -250,20 +250,37 @@ double bodyWeight() {
 // Issue 15: the shared JAXON under torque control: no fall, no fault, and the contacts physically
 // plausible: the named contacts' mean normal forces add up to its weight within 2 % (the feet hang free).
 // (Its thigh estimate is not yet within dmc_jaxon's 5 % bound: issue 15's note.)
-TEST(Scenario, SharedJaxonSitsUnderTorqueControlOnItsWeight) {
-  DMC_REQUIRE_JAXON();
+namespace {
+// A third-party robot sitting under torque control (sitting_torque.yaml with its side file): no fall, no
+// fault, no rejected frame; its contacts' true normal forces sum to its weight within 2 % (nothing but the
+// planned contacts carries it) and the thighs' estimate is within issue 5's static bound (5 % of the weight).
+void expectSitsOnItsWeightUnderTorqueControl(const std::string& side, const std::string& name) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
-  s.robot = test::jaxonSide();
-  const sim::RunSummary r = sim::runScenario(s, test::scratchDir("sit_torque_jaxon"));
+  s.robot = side;
+  const sim::RunSummary r = sim::runScenario(s, test::scratchDir(name));
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_EQ(r.framesRejected, 0);
   double sum = 0.0;
-  for (const auto& [name, fz] : r.meanFz) sum += fz;
-  const double weight = urdf::loadRobot(test::jaxonSide()).totalMass() * 9.80665;
+  for (const auto& [contact, fz] : r.meanFz) sum += fz;
+  const double weight = urdf::loadRobot(side).totalMass() * 9.80665;
   EXPECT_NEAR(sum, weight, 0.02 * weight);
-  RecordProperty("contact_fz_sum_N", std::to_string(sum));
-  RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
+  EXPECT_LT(r.estimationThighFzRms, 0.05 * weight);
+  ::testing::Test::RecordProperty("contact_fz_sum_N", std::to_string(sum));
+  ::testing::Test::RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
+}
+}  // namespace
+
+TEST(Scenario, SharedJaxonSitsUnderTorqueControlOnItsWeight) {
+  DMC_REQUIRE_JAXON();
+  expectSitsOnItsWeightUnderTorqueControl(test::jaxonSide(), "sit_torque_jaxon");
+}
+
+// TALOS's arms hold about 170 N each in this posture: its palms' max_normal_force (80 N) keeps the
+// distribution within that; without it the shoulders trip on overcurrent at touchdown.
+TEST(Scenario, TalosSitsUnderTorqueControlOnItsWeight) {
+  DMC_REQUIRE_TALOS();
+  expectSitsOnItsWeightUnderTorqueControl(test::talosSide(), "sit_torque_talos");
 }
 
 // Issue 5 acceptance in co-simulation: CURRENT_TORQUE joints + OnlineSystem hold the sitting posture for

@@ -12,6 +12,7 @@
 
 #include "../src/config/json.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -85,8 +86,10 @@ void printInfo(const dmc::Model& m) {
   std::printf("contacts: name body size(m) sensor\n");
   for (const auto& c : m.contacts) {
     const auto& f = m.frames[c.frame];
-    std::printf("  %-16s on %-14s %.3f x %.3f  %s\n", c.name.c_str(), m.bodyNames[f.body].c_str(), c.size_x, c.size_y,
+    std::printf("  %-16s on %-14s %.3f x %.3f  %s", c.name.c_str(), m.bodyNames[f.body].c_str(), c.size_x, c.size_y,
                 c.sensed() ? m.forceSensors[c.sensor].name.c_str() : "(unsensed: estimated)");
+    if (std::isfinite(c.maxNormalForce)) std::printf("  f_z <= %.0f N", c.maxNormalForce);
+    std::printf("\n");
   }
   std::printf("contact spheres: %zu\n", m.contactSpheres.size());
 }

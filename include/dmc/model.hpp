@@ -69,7 +69,14 @@ struct ContactSurface {
   Index frame = kInvalidIndex;
   double size_x = 0.0, size_y = 0.0;  ///< m, full side lengths
   Index sensor = kInvalidIndex;       ///< force sensor that measures this contact, or kInvalidIndex
+  /// N: the most normal force the limb behind this contact may be asked to carry (side file
+  /// `max_normal_force`; unlimited by default). Every distribution of the contact's force -- the static
+  /// plan, the keyframe planner and OnlineSystem -- caps its f_z bound with it (limitFz), so a weak limb
+  /// (a small robot's arm) is not given an equal share of the weight that its joints cannot hold.
+  double maxNormalForce = std::numeric_limits<double>::infinity();
   bool sensed() const { return sensor != kInvalidIndex; }
+  /// A distribution's f_z upper bound for this contact: `planned`, capped by maxNormalForce.
+  double limitFz(double planned) const { return planned < maxNormalForce ? planned : maxNormalForce; }
 };
 
 /// Simulator contact geometry: a sphere fixed to a body.

@@ -531,7 +531,7 @@ class OnlineSystem {
       dc.sizeY = m_.contacts[k].size_y;
       dc.friction = c_.friction;
       dc.weight = c_.distributionWeight;
-      dc.fzMax = plan.contacts[k].fzMax;
+      dc.fzMax = m_.contacts[k].limitFz(plan.contacts[k].fzMax);
       dc.fzMin = std::min(c_.fzMin, dc.fzMax);
       dcIndex_[n++] = static_cast<int>(k);
     }

@@ -99,12 +99,20 @@ contacts:
   rleg_sole: {link: right_sole_link, xyz: [-0.0055, 0, 0], rpy: [0, 0, 0], size: [0.22, 0.13], sensor: rleg_ft}
   lleg_sole: {link: left_sole_link, xyz: [-0.0055, 0, 0], rpy: [0, 0, 0], size: [0.22, 0.13], sensor: lleg_ft}
   # bottom of the closed gripper (what presses on a seat / table top with the arm straight down)
-  rarm_palm: {link: gripper_right_base_link, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: wrist_right_ft}
-  larm_palm: {link: gripper_left_base_link, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: wrist_left_ft}
-  # back of the thigh, mid-thigh; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh.
-  # Its width is what the thigh's line of contact spheres can carry: a centre of pressure 1 cm either side.
-  rleg_thigh_back: {link: leg_right_3_link, xyz: [-0.064, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.02]}
-  lleg_thigh_back: {link: leg_left_3_link, xyz: [-0.064, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.02]}
+  # max_normal_force: what the distribution may ask of an arm. In the sitting posture the shoulder roll
+  # (arm_*_2, 22.3 Nm in the URDF) and the elbow (17.9 Nm) hold about 170 N of palm force against their
+  # own arm's gravity (dmc's Jacobian and gravity torques at that posture); 80 N leaves half of it for the
+  # touchdown, the friction forces and the arm's own motion. Without a cap the static plan gives each palm
+  # a quarter of the weight (221 N), the shoulders trip on overcurrent and the wrists on encoder jumps at
+  # touchdown.
+  rarm_palm: {link: gripper_right_base_link, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: wrist_right_ft, max_normal_force: 80}
+  larm_palm: {link: gripper_left_base_link, xyz: [0, 0, -0.15], rpy: [0, 0, 0], size: [0.06, 0.06], sensor: wrist_left_ft, max_normal_force: 80}
+  # back of the thigh, from near the hip to near the knee; rpy pitch +pi/2: contact z = +x of the thigh link,
+  # contact x = down the thigh. Its length spans the centres of the thigh's four spheres (0.04 .. 0.31 below
+  # the hip axis: the mesh's flat back runs from the hip axis to the knee); its width is what a line of
+  # spheres can carry: a centre of pressure 1 cm either side.
+  rleg_thigh_back: {link: leg_right_3_link, xyz: [-0.064, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
+  lleg_thigh_back: {link: leg_left_3_link, xyz: [-0.064, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
 contact_geometry:
   # right sole: 4 corner spheres touching the sole plane (z = 0 of the sole link)
   - {link: right_sole_link, radius: 0.02, xyz: [0.0845, 0.045, 0.02]}
@@ -128,31 +136,41 @@ contact_geometry:
   - {link: gripper_left_base_link, radius: 0.03, xyz: [0.03, -0.03, -0.12]}
   - {link: gripper_left_base_link, radius: 0.03, xyz: [-0.03, 0.03, -0.12]}
   - {link: gripper_left_base_link, radius: 0.03, xyz: [-0.03, -0.03, -0.12]}
-  # right thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = -0.064)
-  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.09]}
-  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.19]}
-  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.29]}
+  # right thigh back: 4 spheres whose surfaces lie on the back of the thigh (x = -0.064)
+  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.04]}
+  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.13]}
+  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.22]}
+  - {link: leg_right_3_link, radius: 0.05, xyz: [-0.014, 0, -0.31]}
   # left thigh back
-  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.09]}
-  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.19]}
-  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.29]}
+  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.04]}
+  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.13]}
+  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.22]}
+  - {link: leg_left_3_link, radius: 0.05, xyz: [-0.014, 0, -0.31]}
   # buttocks on base_link: behind the hip joints; sphere bottoms 1.5 cm above the thigh backs when the thighs
   # are horizontal (hip axis z -0.271, thigh back 0.064 below it: z -0.335): the robot sits on the backs of
   # its thighs, as in the paper, and the buttocks catch it only if it rolls backwards
   - {link: base_link, radius: 0.06, xyz: [-0.09, -0.085, -0.26]}
   - {link: base_link, radius: 0.06, xyz: [-0.09, 0.085, -0.26]}
 # Named postures (docs/robot-description.md). `sitting`: on a table's front edge, thighs horizontal (hip
-# pitch leg_*_3 -pi/2), shanks hanging (knee leg_*_4 +pi/2), torso upright, the knee 3 cm beyond the edge.
-# TALOS has no shoulder pitch at its zero posture (arm_*_1 turns about the vertical), so the hands reach
-# the top beside the thighs by the elbow alone: the forearm pitched forward by s (arm_*_4 = -s), the wrist
-# pitched back by s (arm_*_7 = +s, within its +-0.70 rad) to keep the gripper level.
+# pitch leg_*_3 -pi/2), shanks hanging (knee leg_*_4 +pi/2), the knee 3 cm beyond the edge, and:
+# * the torso leaned 0.35 rad forward (torso_2, pitch): upright, TALOS's heavy pelvis (its CoM 8 cm behind
+#   the base origin) puts the robot's CoM 1 cm behind the thighs' rear spheres, so it rolled back onto its
+#   buttocks; leaned, the CoM is 6 cm inside the thighs' contact;
+# * the hands on the top beside the thighs. TALOS has no shoulder pitch at its zero posture (arm_*_1 turns
+#   about the vertical) and its arm hanging straight ends 9 cm below the top, so the hands reach it by
+#   abducting the arm (arm_*_2, roll, outward), bending the elbow (arm_*_4 = -1.05 s) and levelling the
+#   gripper with the wrist's roll and pitch (arm_*_6, arm_*_7, within their limits); s by bisection. The
+#   coefficients were solved so that the gripper's bottom is level (normal within 0.02 of vertical) at the
+#   top: the grippers land 0.5 m to either side of the pelvis, 25 cm ahead of it.
 postures:
   sitting:
-    joints: {leg_right_3_joint: -1.5707963267948966, leg_right_4_joint: 1.5707963267948966,
+    joints: {torso_2_joint: 0.35,
+             leg_right_3_joint: -1.5707963267948966, leg_right_4_joint: 1.5707963267948966,
              leg_left_3_joint: -1.5707963267948966, leg_left_4_joint: 1.5707963267948966}
     seat: [leg_right_3_link, leg_left_3_link]
     overhang_link: leg_right_4_link
     hands:
       links: [gripper_right_base_link, gripper_left_base_link]
-      joints: {arm_right_4_joint: -1, arm_right_7_joint: 1, arm_left_4_joint: -1, arm_left_7_joint: 1}
-      range: [0, 0.7]
+      joints: {arm_right_2_joint: -0.5, arm_right_4_joint: -1.05, arm_right_6_joint: 0.58, arm_right_7_joint: 0.58,
+               arm_left_2_joint: 0.5, arm_left_4_joint: -1.05, arm_left_6_joint: -0.58, arm_left_7_joint: 0.58}
+      range: [0, 1.3]

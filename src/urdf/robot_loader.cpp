@@ -10,6 +10,7 @@
 #include "../config/yaml_reader.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -328,7 +329,7 @@ void readSensorFrames(Model& m, const Yaml& top, const char* key, FrameType type
 void readContacts(Model& m, const Yaml& top) {
   if (!top.has("contacts")) return;
   top.child("contacts").forEachMapItem([&](const std::string& n, const Yaml& y) {
-    y.allowOnly({"link", "xyz", "rpy", "size", "sensor"});
+    y.allowOnly({"link", "xyz", "rpy", "size", "sensor", "max_normal_force"});
     const Frame copy = linkFrame(m, y.child("link"), y.child("link").str());
     addFrame(m, y, n, FrameType::Contact, placementOf(y), copy);
     ContactSurface c;
@@ -339,6 +340,11 @@ void readContacts(Model& m, const Yaml& top) {
     c.size_x = Yaml(size.node()[0], "", "").num();
     c.size_y = Yaml(size.node()[1], "", "").num();
     if (!(c.size_x > 0.0) || !(c.size_y > 0.0)) size.fail("sides must be > 0");
+    if (y.has("max_normal_force")) {
+      c.maxNormalForce = y.child("max_normal_force").num();
+      if (!(c.maxNormalForce > 0.0) || !std::isfinite(c.maxNormalForce))
+        y.child("max_normal_force").fail("must be a finite force > 0 (N)");
+    }
     if (y.has("sensor")) {
       const std::string s = y.child("sensor").str();
       c.sensor = m.find(Model::NameKind::ForceSensor, s);

@@ -397,6 +397,49 @@ def detection(s):
     return table(["case", "touchdowns", "latency: median / max", "detected while unloaded", "achieved", "x drift"], rows)
 
 
+def robot_state(s, k):
+    """A run's outcome: held, fell, or the faults it latched."""
+    fell, faults = s.v(k + "fell"), s.v(k + "faults")
+    if fell is None:
+        return "—"
+    return "fell" if fell else ("held" if not faults else "faults 0x%x" % faults)
+
+
+@renderer
+def robots(s):
+    """The sitting runs and A on every robot, side by side; B and C where they run, else why not."""
+    names = s.names("robots.", ".mass_kg")
+    if not names:
+        return "Not measured: robots.py has not run."
+    r = lambda n, key: "robots.%s.%s" % (n, key)  # noqa: E731
+    not_run = lambda n, e: "not run (%s)" % e if s.v(r(n, "not_run." + e)) else None  # noqa: E731
+    rows = [["mass"] + [s.f(r(n, "mass_kg"), "%.1f", "kg") for n in names],
+            ["dynamics vs Simbody, largest relative error (%s)" % s.bound("dynamics.dmc_jaxon.max_rel_error")] +
+            [s.f("dynamics.%s.max_rel_error" % n, "%.1e") for n in names],
+            ["default sitting (POSITION), 10 s"] + [robot_state(s, r(n, "sitting.")) for n in names],
+            ["torque-controlled sitting, 10 s"] + [robot_state(s, r(n, "torque.")) for n in names],
+            ["torque: thighs' f_z estimate, RMS (%s of the weight)" % s.bound("robots.dmc_jaxon.torque.thigh_fz_rms_pct_bw")] +
+            [bold(s.f(r(n, "torque.thigh_fz_rms_pct_bw"), "%.1f", "%")) for n in names],
+            ["torque: contacts' summed f_z − weight (%s)" % s.bound("robots.dmc_jaxon.torque.fz_sum_abs_error_pct")] +
+            [s.f(r(n, "torque.fz_sum_error_pct"), "%+.2f", "%") for n in names],
+            ["torque: ZMP tracking, RMS"] + [s.f(r(n, "torque.zmp_tracking_rms_m"), "%.1f", "mm", 1000) for n in names],
+            ["A: two pushes on the chest, scaled by weight"] +
+            ["%s (×%s)" % (robot_state(s, r(n, "push.")), s.f(r(n, "push_scale"), "%.2f")) for n in names],
+            ["A: thighs' f_z estimate, RMS (%s of the weight)" % s.bound("robots.dmc_jaxon.push.thigh_fz_rms_pct_bw")] +
+            [bold(s.f(r(n, "push.thigh_fz_rms_pct_bw"), "%.1f", "%")) for n in names],
+            ["A: slowest push's settling (ZMP within 5 mm)"] +
+            [s.f(r(n, "push.settling_max_s"), "%.2f", "s") if s.v(r(n, "push.settling_max_s")) is not None else "did not settle"
+             for n in names],
+            ["B: pendulum strike"] + [not_run(n, "B") or "see experiment B" for n in names],
+            ["C: sideways shuffle"] + [not_run(n, "C") or s.f("sideways.nominal.achieved_pct", "%.0f", "%") + " of the plan"
+                                       for n in names]]
+    out = table(["figure"] + names, rows)
+    why = ["* %s, %s: %s" % (n, e, s.v(r(n, "not_run." + e))) for n in names for e in ("B", "C") if s.v(r(n, "not_run." + e))]
+    skipped = s.v("robots.skipped")
+    return out + ("\n\nNot run, and why:\n\n" + "\n".join(why) if why else "") + \
+        ("\n\nSkipped here (description absent): %s." % skipped if skipped else "")
+
+
 @renderer
 def robustness(s):
     """C and A per condition: nominal, each budget entry alone, then the draws' summary."""

@@ -25,6 +25,7 @@ Sources under RESULTS_DIR (each optional):
   contact/contact.json                                   analytic vs mesh contact on the same scenes (contact_check.py)
   robustness/robustness.json                             A and C under the error budget (robustness.py)
   detection/detection.json                               C with the contact detection on (detection.py)
+  robots/robots.json                                     the sitting runs and A on every robot (robots.py)
   ci_wall_s.json                                         the clean-clone CI wall time (scripts/ci_time.sh)
   main_wall_s.json                                       the main job's wall time (scripts/main.sh)
   sideways/nominal/{replay,summary}.json                 the replay page of C's 22 s run (dmc-cosim)
@@ -547,6 +548,41 @@ def detection(s, res):
         s.put(k + "drift_x_m", g("drift_x_m"), "m", "x drift")
 
 
+ROBOT_RUNS = [("sitting", "default sitting (POSITION)"), ("torque", "torque-controlled sitting"),
+              ("push", "experiment A (pushes scaled to the weight)")]
+
+
+def robot_run(s, k, fig, what):
+    """One robot's run figures under k (robots.py's figures)."""
+    s.put(k + "fell", fig.get("fell"), "", what + ": fell (or did not finish)")
+    s.put(k + "faults", fig.get("faults"), "", what + ": firmware faults latched (bit mask)")
+    s.put(k + "fz_sum_error_pct", fig.get("fz_sum_error_pct"), "%",
+          what + ": planned contacts' summed mean true f_z minus the weight, % of the weight")
+    s.put(k + "fz_sum_abs_error_pct", fig.get("fz_sum_abs_error_pct"), "%", what + ": the same, absolute")
+    s.put(k + "thigh_fz_rms_pct_bw", fig.get("thigh_fz_rms_pct_bw"), "%", what + ": thighs' estimate vs truth, RMS, % of the weight")
+    s.put(k + "zmp_tracking_rms_m", fig.get("zmp_tracking_rms_m"), "m", what + ": measured vs modified ZMP, RMS")
+    s.put(k + "torque_limited_fraction", fig.get("torque_limited_fraction"), "", what + ": fraction of frames with a torque or current limit acting")
+    s.put(k + "hand_slip_m", fig.get("hand_slip_m"), "m", what + ": largest sensed-contact slip")
+
+
+def robots(s, res):
+    """The sitting runs and A on every robot (robots.py), keyed by robot."""
+    r = Source(res, "robots/robots.json")
+    for i, x in enumerate(r.get("robots") or []):
+        base = "robots.%s." % x["name"]
+        s.put(base + "mass_kg", r.get("robots", i, "mass_kg"), "kg", "total mass (the loader's)")
+        s.put(base + "push_scale", r.get("robots", i, "push_scale"), "", "A's push forces, times the reference robot's")
+        for run, what in ROBOT_RUNS:
+            robot_run(s, base + run + ".", r.get("robots", i, run), "%s, %s" % (x["name"], what))
+        settle = r.get("robots", i, "push", "settling_s")
+        s.put(base + "push.settling_max_s", None if settle is None or None in settle else max(settle), "s",
+              "%s, A: the slowest push's settling time (measured ZMP within 5 mm of the modified one; null: one did not settle)" % x["name"])
+        s.put(base + "push.settled_within_1s", r.get("robots", i, "push", "settled_within_1s"), "", "%s, A: every push settled within 1 s" % x["name"])
+        for e in ("B", "C"):
+            s.put(base + "not_run." + e, (x.get("not_run") or {}).get(e), "", "%s: why experiment %s is not run on it" % (x["name"], e))
+    s.put("robots.skipped", ", ".join(r.get("skipped") or []) if r else None, "", "robots whose description is absent here")
+
+
 def robustness(s, res):
     """A and C under the error budget (robustness.py): each entry alone and seeded draws of all of it."""
     r = Source(res, "robustness/robustness.json")
@@ -632,6 +668,7 @@ def collect(res):
     contact(s, res)
     robustness(s, res)
     detection(s, res)
+    robots(s, res)
     ci(s, res)
     return s
 

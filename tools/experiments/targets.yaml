@@ -21,6 +21,7 @@
 #   contact      contact/contact.json           contact_check.py (analytic vs mesh contact, same scenes)
 #   robustness   robustness/robustness.json     robustness.py (A and C under scenarios/fragments/error_budget.yaml)
 #   detection    detection/detection.json       detection.py (C with the contact detection on, three timing cases)
+#   robots       robots/robots.json             robots.py (the sitting runs and A on every robot)
 #   replay       sideways/nominal/replay.json   dmc-cosim's replay.html of C's 22 s run
 #   CI           ci_wall_s.json                 the clean-clone CI run's wall time
 format: 1
@@ -281,6 +282,125 @@ targets:
   - key: detection.any_fall
     what: C with contact detection, no case falls
     comparison: false
+
+  # --- every robot (issue 15; robots.py, tools/experiments/robots.yaml): the sitting runs and A ---
+  - key: robots.dmc_jaxon.sitting.fell
+    what: "dmc_jaxon, default sitting (POSITION): no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.dmc_jaxon.sitting.faults
+    what: "dmc_jaxon, default sitting (POSITION): no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.torque.fell
+    what: "dmc_jaxon, torque-controlled sitting: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.dmc_jaxon.torque.faults
+    what: "dmc_jaxon, torque-controlled sitting: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.push.fell
+    what: "dmc_jaxon, A, pushes scaled to the weight: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.dmc_jaxon.push.faults
+    what: "dmc_jaxon, A, pushes scaled to the weight: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.torque.thigh_fz_rms_pct_bw
+    what: "dmc_jaxon, torque-controlled sitting, thighs' estimate RMS; issue 15: dmc_jaxon's bound (issue 5), 5 % static"
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: robots.dmc_jaxon.push.thigh_fz_rms_pct_bw
+    what: "dmc_jaxon, A, thighs' estimate RMS from the first push; issue 15: 10 % pushed"
+    comparison: "<="
+    bound: 10
+    unit: "%"
+  - key: robots.dmc_jaxon.torque.fz_sum_abs_error_pct
+    what: "dmc_jaxon, torque-controlled sitting, summed contact f_z vs the weight; issue 15: within 2 %"
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: robots.jaxon_jvrc.sitting.fell
+    what: "jaxon_jvrc, default sitting (POSITION): no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.jaxon_jvrc.sitting.faults
+    what: "jaxon_jvrc, default sitting (POSITION): no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.torque.fell
+    what: "jaxon_jvrc, torque-controlled sitting: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.jaxon_jvrc.torque.faults
+    what: "jaxon_jvrc, torque-controlled sitting: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.push.fell
+    what: "jaxon_jvrc, A, pushes scaled to the weight: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.jaxon_jvrc.push.faults
+    what: "jaxon_jvrc, A, pushes scaled to the weight: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.torque.thigh_fz_rms_pct_bw
+    what: "jaxon_jvrc, torque-controlled sitting, thighs' estimate RMS; issue 15: dmc_jaxon's bound (issue 5), 5 % static"
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: robots.jaxon_jvrc.push.thigh_fz_rms_pct_bw
+    what: "jaxon_jvrc, A, thighs' estimate RMS from the first push; issue 15: 10 % pushed"
+    comparison: "<="
+    bound: 10
+    unit: "%"
+  - key: robots.jaxon_jvrc.torque.fz_sum_abs_error_pct
+    what: "jaxon_jvrc, torque-controlled sitting, summed contact f_z vs the weight; issue 15: within 2 %"
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: robots.talos.sitting.fell
+    what: "talos, default sitting (POSITION): no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.talos.sitting.faults
+    what: "talos, default sitting (POSITION): no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.torque.fell
+    what: "talos, torque-controlled sitting: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.talos.torque.faults
+    what: "talos, torque-controlled sitting: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.push.fell
+    what: "talos, A, pushes scaled to the weight: no fall (issue 15: sitting_torque and A hold)"
+    comparison: false
+  - key: robots.talos.push.faults
+    what: "talos, A, pushes scaled to the weight: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.torque.thigh_fz_rms_pct_bw
+    what: "talos, torque-controlled sitting, thighs' estimate RMS; issue 15: dmc_jaxon's bound (issue 5), 5 % static"
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: robots.talos.push.thigh_fz_rms_pct_bw
+    what: "talos, A, thighs' estimate RMS from the first push; issue 15: 10 % pushed"
+    comparison: "<="
+    bound: 10
+    unit: "%"
+  - key: robots.talos.torque.fz_sum_abs_error_pct
+    what: "talos, torque-controlled sitting, summed contact f_z vs the weight; issue 15: within 2 %"
+    comparison: "<="
+    bound: 2
+    unit: "%"
 
   # --- robustness under the error budget (issue 16; robustness.py, scenarios/fragments/error_budget.yaml) ---
   - key: robustness.C.median_pct

@@ -163,6 +163,20 @@ def write_fake_detection(res):
                                                   "achieved_min_pct": 104.0, "any_fall": False})
 
 
+def write_fake_robots(res):
+    """robots.py's output: three robots holding every run within the targets; B and C not run on two."""
+    run = lambda thigh: {"fell": False, "faults": 0, "faulted_joints": {}, "frames_rejected": 0, "contact_fz_N": {},  # noqa: E731
+                         "fz_sum_error_pct": -0.5, "fz_sum_abs_error_pct": 0.5, "thigh_fz_rms_pct_bw": thigh,
+                         "zmp_tracking_rms_m": 0.004, "torque_limited_fraction": 0.0, "hand_slip_m": 0.005}
+    rows = []
+    for name, mass in (("dmc_jaxon", 119.9), ("jaxon_jvrc", 131.7), ("talos", 90.3)):
+        push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True)
+        not_run = {} if name == "dmc_jaxon" else {"B": "its own arm posture", "C": "its own motion"}
+        rows.append({"name": name, "side_file": "robots/%s/robot.yaml" % name, "mass_kg": mass, "push_scale": mass / 119.9,
+                     "not_run": not_run, "sitting": run(None), "torque": run(1.5), "push": push})
+    write_json(res + "/robots/robots.json", {"reference_robot": "dmc_jaxon", "robots": rows, "skipped": []})
+
+
 def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
@@ -237,6 +251,7 @@ def write_fake_results(res):
     write_fake_contact(res)
     write_fake_robustness(res)
     write_fake_detection(res)
+    write_fake_robots(res)
     write_json(res + "/cosim/convergence.json", {"trajectory_max_pct": 2.9, "impulse_max_pct": 4.5, "sample_max_pct": 6.3})
     write_json(res + "/ci_wall_s.json", {"ci_wall_s": 1900.0})
     write_json(res + "/main_wall_s.json", {"main_wall_s": 2700.0})
@@ -408,6 +423,56 @@ class DetectionTest(unittest.TestCase):
         total, top = self.d.phantom(self.t, fz, det, est)
         self.assertAlmostEqual(total, 0.04)  # from the first to the last sample of the 5-sample stretch
         self.assertEqual(top, 300.0)         # the 1-sample stretch is below PHANTOM_MIN_S
+
+
+class RobotsTest(unittest.TestCase):
+    """robots.py's robots file checks, push scaling and run figures."""
+
+    def setUp(self):
+        import robots
+        self.r = robots
+        self.dir = scratch("robots_" + self._testMethodName)
+
+    def write(self, text):
+        p = os.path.join(self.dir, "robots.yaml")
+        with open(p, "w") as f:
+            f.write(text)
+        return p
+
+    def test_the_committed_file_loads_and_a_mistake_names_the_key(self):
+        ref, robots = self.r.load_robots(os.path.join(HERE, "robots.yaml"))
+        self.assertIn(ref, [x["name"] for x in robots])
+        self.assertTrue(all(os.path.isabs(x["side_file"]) for x in robots))
+        ok = "format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]}}\n"
+        self.assertEqual(self.r.load_robots(self.write(ok))[0], "a")
+        for bad, part in [(ok.replace("push:", "colour: red, push:"), "colour"), (ok.replace("reference_robot: a", "reference_robot: b"), "reference_robot"),
+                          (ok.replace("point: [0, 0, 0]", "point: [0, 0]"), "push"), (ok.replace("side_file: x.yaml, ", ""), "side_file")]:
+            with self.assertRaises(self.r.BadInput) as e:
+                self.r.load_robots(self.write(bad))
+            self.assertIn(part, str(e.exception))
+
+    def test_pushes_move_to_the_robots_link_and_scale_with_its_mass(self):
+        pushes = self.r.scaled_pushes({"link": "chest", "point": [0.1, 0, 0.2]}, 0.5)
+        with open(os.path.join(ROOT, "scenarios", "sitting_push.yaml")) as f:
+            import yaml
+            orig = yaml.safe_load(f)["disturbances"]
+        self.assertEqual(len(pushes), len(orig))
+        for p, o in zip(pushes, orig):
+            self.assertEqual((p["link"], p["point"], p["start"], p["duration"]), ("chest", [0.1, 0, 0.2], o["start"], o["duration"]))
+            self.assertEqual(p["force"], [0.5 * x for x in o["force"]])
+
+    def test_figures_of_a_run_and_of_a_failed_one(self):
+        summary = {"fell": False, "firmware_faults": 0, "faulted_joints": {}, "frames_rejected": 0,
+                   "contacts": {"a": {"mean_fz_N": 600.0}, "b": {"mean_fz_N": 390.0}},
+                   "estimation": {"thigh_fz_rms_N": 20.0}, "zmp": {"tracking_rms_m": 0.003},
+                   "motion": {"torque_limited_fraction": 0.0, "hand_slip_m": 0.001}}
+        f = self.r.figures(summary, 1000.0)
+        self.assertAlmostEqual(f["fz_sum_error_pct"], -1.0)
+        self.assertAlmostEqual(f["fz_sum_abs_error_pct"], 1.0)
+        self.assertAlmostEqual(f["thigh_fz_rms_pct_bw"], 2.0)
+        failed = self.r.figures({"failed": "boom"}, 1000.0)
+        self.assertTrue(failed["fell"])  # a run that did not finish counts as a fall
+        self.assertIsNone(failed["faults"])
 
 
 class TargetsTest(unittest.TestCase):

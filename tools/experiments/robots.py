@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""The sitting experiments on every robot (issue 15): dmc_jaxon, the shared JAXON and TALOS, side by side.
+
+For each robot of ROBOTS_FILE (tools/experiments/robots.yaml) whose description is present, runs with its side
+file as `robot:`
+  * sitting.yaml        the default POSITION-mode sitting;
+  * sitting_torque.yaml every joint in CURRENT_TORQUE under the online system, thighs estimated;
+  * sitting_push.yaml   experiment A: the same, pushed on the chest, the pushes scaled to the robot's weight
+                        (force x its mass / the reference robot's mass) on the link and point the file names;
+and from each run's summary.json (statistics from the scenario's metrics.start_s on) and push.py:
+  * fell, firmware faults, rejected frames;
+  * the summed mean true f_z of the planned contacts against the weight (%; nothing else should carry it);
+  * the thighs' estimated f_z against the truth, RMS as % of the weight (issue 5's bounds: 5 % static,
+    10 % pushed), the ZMP tracking RMS, the torque-limited fraction and the hand slip;
+  * A: each push's settling time (push.py: the measured ZMP back within 5 mm of the modified one).
+Experiments a robot does not run are listed with the file's reason (`not_run`). Writes OUT/robots.json and
+each run under OUT/<robot>/<run>/.
+
+Usage: robots.py DMC_COSIM DMC_MODEL OUT_DIR [--robots ROBOTS_FILE] [--jobs J]
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+G = 9.80665
+RUNS = [("sitting", "sitting.yaml"), ("torque", "sitting_torque.yaml"), ("push", "sitting_push.yaml")]
+ROBOT_KEYS = {"name", "side_file", "requires", "push", "not_run"}
+
+
+class BadInput(Exception):
+    pass
+
+
+def load_robots(path):
+    """The robots file, checked: every key known, the paths resolved against the file's folder."""
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    if not isinstance(doc, dict) or doc.get("format") != 1 or not isinstance(doc.get("robots"), list):
+        raise BadInput("%s: needs format: 1 and a robots: list" % path)
+    base, robots = os.path.dirname(os.path.abspath(path)), []
+    for i, r in enumerate(doc["robots"]):
+        where = "%s: robots[%d]" % (path, i)
+        unknown = set(r) - ROBOT_KEYS if isinstance(r, dict) else {"(not a map)"}
+        if unknown:
+            raise BadInput("%s: unknown key(s) %s" % (where, ", ".join(sorted(unknown))))
+        for k in ("name", "side_file", "push"):
+            if k not in r:
+                raise BadInput("%s: missing key '%s'" % (where, k))
+        push = r["push"]
+        if set(push) != {"link", "point"} or len(push["point"]) != 3:
+            raise BadInput("%s.push: needs link and point [x, y, z]" % where)
+        robots.append({"name": r["name"], "side_file": os.path.normpath(os.path.join(base, r["side_file"])),
+                       "requires": os.path.normpath(os.path.join(base, r["requires"])) if "requires" in r else None,
+                       "push": push, "not_run": r.get("not_run", {})})
+    names = [r["name"] for r in robots]
+    if doc.get("reference_robot") not in names:
+        raise BadInput("%s: reference_robot must name one of the robots (%s)" % (path, ", ".join(names)))
+    return doc["reference_robot"], robots
+
+
+def mass_kg(model_tool, side_file):
+    """The robot's total mass from `dmc-model info` (the loader's own sum)."""
+    out = subprocess.run([model_tool, "info", side_file], capture_output=True, text=True, check=True).stdout
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("total mass"))
+    return float(line.split()[2])
+
+
+def flow(v):
+    """A value as YAML flow text for dmc-cosim --set."""
+    return yaml.safe_dump(v, default_flow_style=True, width=10000).strip()
+
+
+def scaled_pushes(push, scale):
+    """sitting_push.yaml's disturbances on the robot's link and point, the forces times scale."""
+    with open(os.path.join(ROOT, "scenarios", "sitting_push.yaml")) as f:
+        pushes = yaml.safe_load(f)["disturbances"]
+    return [dict(d, link=push["link"], point=list(push["point"]), force=[scale * x for x in d["force"]]) for d in pushes]
+
+
+def run(cosim, scenario, out, edits):
+    """One dmc-cosim run; its summary.json, or {"failed": the error's last line} when it does not finish."""
+    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay"]
+    for e in edits:
+        cmd += ["--set", e]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        return {"failed": (p.stderr.strip().splitlines() or ["exit %d" % p.returncode])[-1]}
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def figures(summary, weight):
+    """A run's figures (see the module's text); percentages of the weight."""
+    if "failed" in summary:
+        return {"failed": summary["failed"], "fell": True, "faults": None}
+    fz = {k: v["mean_fz_N"] for k, v in summary["contacts"].items()}
+    est = summary.get("estimation") or {}
+    pct = lambda x: None if x is None else 100.0 * x / weight  # noqa: E731
+    return {"fell": summary["fell"], "faults": summary["firmware_faults"], "faulted_joints": summary["faulted_joints"],
+            "frames_rejected": summary["frames_rejected"], "contact_fz_N": fz,
+            "fz_sum_error_pct": pct(sum(fz.values()) - weight), "fz_sum_abs_error_pct": pct(abs(sum(fz.values()) - weight)),
+            "thigh_fz_rms_pct_bw": pct(est.get("thigh_fz_rms_N")), "zmp_tracking_rms_m": (summary.get("zmp") or {}).get("tracking_rms_m"),
+            "torque_limited_fraction": summary["motion"]["torque_limited_fraction"],
+            "hand_slip_m": summary["motion"]["hand_slip_m"]}
+
+
+def settling(run_dir):
+    """push.py's settling times of A's pushes (s; None: did not settle), or None when the run failed."""
+    if not os.path.exists(os.path.join(run_dir, "log.csv")):
+        return None
+    subprocess.run([sys.executable, os.path.join(HERE, "push.py"), run_dir], capture_output=True, check=True)
+    with open(os.path.join(run_dir, "push.json")) as f:
+        return [p["settling_time_s"] for p in json.load(f)["pushes"]]
+
+
+def robot_runs(a, pool, r, scale):
+    """The robot's three runs submitted to pool: {run name: future of (figures, settling or None)}."""
+    edits = ["robot=" + r["side_file"]]
+    push = ["disturbances=" + flow(scaled_pushes(r["push"], scale))]
+    weight = r["mass_kg"] * G
+
+    def one(name, scenario):
+        out = os.path.join(a.out, r["name"], name)
+        s = run(a.cosim, scenario, out, edits + (push if name == "push" else []))
+        return figures(s, weight), (settling(out) if name == "push" and "failed" not in s else None)
+    return {name: pool.submit(one, name, scenario) for name, scenario in RUNS}
+
+
+def row(r, scale, futures):
+    out = {"name": r["name"], "side_file": os.path.relpath(r["side_file"], ROOT), "mass_kg": r["mass_kg"],
+           "push_scale": scale, "not_run": r["not_run"]}
+    for name, f in futures.items():
+        fig, settle = f.result()
+        out[name] = fig
+        if name == "push":
+            fig["settling_s"] = settle
+            fig["settled_within_1s"] = settle is not None and all(s is not None and s <= 1.0 for s in settle)
+    return out
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cosim")
+    ap.add_argument("model_tool")
+    ap.add_argument("out")
+    ap.add_argument("--robots", default=os.path.join(HERE, "robots.yaml"))
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args(argv)
+    try:
+        reference, robots = load_robots(a.robots)
+    except (BadInput, OSError, yaml.YAMLError) as e:
+        sys.exit("robots.py: %s" % e)
+    present = [r for r in robots if r["requires"] is None or os.path.exists(r["requires"])]
+    skipped = [r["name"] for r in robots if r not in present]
+    for r in present:
+        r["mass_kg"] = mass_kg(a.model_tool, r["side_file"])
+    ref_mass = next((r["mass_kg"] for r in present if r["name"] == reference), None)
+    if ref_mass is None:
+        sys.exit("robots.py: the reference robot %s is not present" % reference)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        jobs = [(r, r["mass_kg"] / ref_mass) for r in present]
+        futures = [robot_runs(a, pool, r, scale) for r, scale in jobs]
+        rows = [row(r, scale, f) for (r, scale), f in zip(jobs, futures)]
+    for x in rows:
+        t, p = x["torque"], x["push"]
+        print("%-11s %6.1f kg  torque: %s, thighs %s %% BW, sum %s %%;  A (x%.2f): %s, thighs %s %% BW, settling %s"
+              % (x["name"], x["mass_kg"], state(t), num(t.get("thigh_fz_rms_pct_bw")), num(t.get("fz_sum_error_pct")),
+                 x["push_scale"], state(p), num(p.get("thigh_fz_rms_pct_bw")), p.get("settling_s")), flush=True)
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "robots.json"), "w") as f:
+        json.dump({"reference_robot": reference, "robots": rows, "skipped": skipped}, f, indent=2)
+
+
+def state(fig):
+    if "failed" in fig:
+        return "FAILED (%s)" % fig["failed"]
+    return "fell" if fig["fell"] else ("faults 0x%x" % fig["faults"] if fig["faults"] else "held")
+
+
+def num(x):
+    return "-" if x is None else "%.1f" % x
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
