@@ -21,8 +21,13 @@ robots:
         10), and the arm postures that level it move the CoM behind the thighs (static plan infeasible with
         the thighs alone); it needs its own arm posture
       C: >-
-        motions/sideways.yaml's keyframes are dmc_jaxon's joint angles: at t = 4 ms LARM_JOINT2 leaves this
-        robot's range; it needs its own keyframe motion (or a planner run with its own planning file)
+        motions/sideways.yaml is made for dmc_jaxon. On this robot the sitting posture holds the shoulder
+        roll at its lower limit (LARM_JOINT2 0.2762 rad: the URDF's zero is outside the range), so the first
+        hand placement leaves the range at t = 4 ms. With the roll moved off the limit (0.35 rad, tried) the
+        motion runs but the robot rocks back onto its buttocks in the setup and falls off the table at 4 s:
+        its centre of mass sits 7 cm behind its thighs' first sphere and the hands carry 62 % of the weight
+        (800 of 1292 N), so lifting a hand tips it. It needs its own seat (further back on the thighs) and
+        motion
   - name: talos
     side_file: ../../robots/talos/robot.yaml
     requires: ../../../shared/models/talos/robots/talos_reduced.urdf
@@ -30,7 +35,10 @@ robots:
     push: {link: torso_2_link, point: [0.15, 0, 0.25]}
     not_run:
       B: >-
-        impact.yaml's arm posture and struck sensor are JAXON's (LARM_JOINT*, lhsensor); TALOS needs its own
+        impact.yaml's arm posture and struck sensor are JAXON's (LARM_JOINT*, lhsensor). Tried: TALOS's left
+        arm straight and abducted 90 degrees with wrist_left_ft struck (its plane faces within 10 degrees of
+        the pendulum): the shoulder roll (arm_left_2, 22.3 Nm) trips on overcurrent holding the straight arm
+        (14 Nm mean, 17 Nm peak at the start) before the strike. It needs an arm posture its shoulder holds
       C: >-
         the shuffle lifts the thighs and carries the robot on its hands: 443 N per palm, where TALOS's
         shoulder roll and elbow (22.3 and 17.9 Nm) hold about 170 N in this posture (its palms'
