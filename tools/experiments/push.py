@@ -79,6 +79,17 @@ def settling_time(t, err, t_from, t_to):
     return last_out - t_from
 
 
+def settling_times(log, pushes):
+    """Each push's settling time (settling_time: from the push's end until the next push's start or the end of
+    the log) from a run's log (zmp_meas_*, zmp_mod_*); the pushes as read_pushes gives them, inside the log."""
+    t = log["t_s"]
+    ends = [p["start"] + p["duration"] for p in pushes]
+    nexts = [p["start"] for p in pushes[1:]] + [t[-1]]
+    err = [math.hypot(mx - dx, my - dy) for mx, dx, my, dy in
+           zip(log["zmp_meas_x_m"], log["zmp_mod_x_m"], log["zmp_meas_y_m"], log["zmp_mod_y_m"])]
+    return [settling_time(t, err, e, n) for e, n in zip(ends, nexts)]
+
+
 def snapshot_instants(t, zmp_x, pushes, settle):
     """Per push: before, the true ZMP's largest excursion within 1 s of the start, settled (see the top)."""
     out = []
@@ -109,11 +120,7 @@ def main(argv):
         sys.exit("push.py: %s/log.csv lacks %s (not a torque-mode run?)" % (a.run_dir, ", ".join(missing)))
     t = log["t_s"]
     pushes = [p for p in read_pushes(a.run_dir) if p["start"] < t[-1]]  # a shortened run may end before some
-    ends = [p["start"] + p["duration"] for p in pushes]
-    nexts = [p["start"] for p in pushes[1:]] + [t[-1]]
-    err = [math.hypot(mx - dx, my - dy) for mx, dx, my, dy in
-           zip(log["zmp_meas_x_m"], log["zmp_mod_x_m"], log["zmp_meas_y_m"], log["zmp_mod_y_m"])]
-    settle = [settling_time(t, err, e, n) for e, n in zip(ends, nexts)]
+    settle = settling_times(log, pushes)
     impulses = [math.hypot(*p["force"]) * p["duration"] for p in pushes]
     result = {"settling_band_m": SETTLING_BAND_M,
               "pushes": [{"start_s": p["start"], "impulse_Ns": i, "settling_time_s": s, "settling_band_m": SETTLING_BAND_M}

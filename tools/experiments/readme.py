@@ -458,11 +458,14 @@ def robustness(s):
     return out + ("\n\nOver the draws: C falls %s times, faults %s times, rocks past 0.06 rad of root pitch %s times (forward over its hands or back onto its buttocks; open loop %s);"
                   " while its thighs are loaded their summed f_z estimate is off by %s of the weight (median; 90th"
                   " percentile %s; medians over the draws). A falls %s times (draws and single entries), its thigh"
-                  " estimate is off by %s of the weight (RMS, median)." % (
+                  " estimate is off by %s of the weight (RMS, median; %s before the first push), and %s of them have a push"
+                  " after which the measured ZMP is not back within 5 mm of the modified one within 1 s (target %s)." % (
                       s.f("robustness.C.falls", "%d"), s.f("robustness.C.faults", "%d"), s.f("robustness.C.tipped", "%d"),
                       s.f("robustness.baseline.C.tipped", "%d"), s.f("robustness.C.thigh_loaded_err_median_pct_bw", "%.1f", "%"),
                       s.f("robustness.C.thigh_loaded_err_p90_pct_bw", "%.1f", "%"), s.f("robustness.A.falls", "%d"),
-                      s.f("robustness.A.thigh_fz_rms_median_pct_bw", "%.1f", "%")))
+                      s.f("robustness.A.thigh_fz_rms_median_pct_bw", "%.1f", "%"),
+                      s.f("robustness.A.static_thigh_fz_rms_median_pct_bw", "%.1f", "%"), s.f("robustness.A.unsettled", "%d"),
+                      s.bound("robustness.A.unsettled")))
 
 
 ALGORITHMS = {"isres": "ISRES", "esch": "ESCH", "crs2": "CRS2", "bobyqa": "BOBYQA", "sbplx": "Sbplx",

@@ -11,8 +11,8 @@ C runs twice: as the scenario is (with its cycle feedback) and as the baseline, 
 the paper (--baseline-set, default controller.cycle_feedback_gain=0). Writes OUT/robustness.json (per
 condition: C's distance planned and achieved, x drift, fall, faults, thigh estimation error (RMS over the
 run; median and 90th percentile while the thighs are loaded, from the run's log.csv), its largest root pitch
-and whether it rocked past TIP_RAD (forward onto its hands or back onto its buttocks), for both; A's fall, faults, thigh estimation error and ZMP
-tracking) and OUT/robustness.png.
+and whether it rocked past TIP_RAD (forward onto its hands or back onto its buttocks), for both; A's fall, faults, thigh estimation error (from the first push, and static before it), ZMP
+tracking and each push's settling time by push.py's rule) and OUT/robustness.png.
 
 Usage: robustness.py DMC_COSIM OUT_DIR [--draws N] [--jobs J] [--budget FILE] [--sideways SCENARIO] [--push SCENARIO]
 Uses Debian's python3-matplotlib and python3-yaml (run with /usr/bin/python3).
@@ -28,6 +28,9 @@ import subprocess
 import sys
 
 import yaml
+
+import push
+from runlog import read_log
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 BODY_WEIGHT_KEY = ("robot", "mass_kg")
@@ -149,9 +152,30 @@ def c_row(s, run_dir):
     return row
 
 
-def a_row(s):
-    return {"fell": s["fell"], "faults": s["firmware_faults"], "zmp_tracking_rms_m": s["zmp"]["tracking_rms_m"],
-            "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / (s["robot"]["mass_kg"] * 9.80665)}
+THIGHS = ("rleg_thigh_back", "lleg_thigh_back")
+STATIC_FROM_S = 1.0  # A's static window: from the landing transient's end to the first push
+
+
+def a_log_figures(run_dir, weight_N):
+    """From A's log.csv: each push's settling time (push.py's rule; None: not settled) and the thighs' f_z
+    estimate error before the first push (RMS over both thighs, % of body weight: the static figure)."""
+    log = read_log(os.path.join(run_dir, "log.csv"), ["t_s", "zmp_meas_x_m", "zmp_mod_x_m", "zmp_meas_y_m", "zmp_mod_y_m"] +
+                   ["%s_fz_%s_N" % (c, k) for c in THIGHS for k in ("est", "true")])
+    pushes = [p for p in push.read_pushes(run_dir) if p["start"] < log["t_s"][-1]]
+    settle = push.settling_times(log, pushes)
+    first = pushes[0]["start"] if pushes else log["t_s"][-1]
+    sq = [(log[c + "_fz_est_N"][i] - log[c + "_fz_true_N"][i]) ** 2 for i, t in enumerate(log["t_s"])
+          if STATIC_FROM_S <= t < first for c in THIGHS]
+    return {"settling_s": settle, "settled_within_1s": all(x is not None and x <= 1.0 for x in settle),
+            "static_thigh_fz_rms_pct_bw": 100 * math.sqrt(sum(sq) / len(sq)) / weight_N if sq else float("nan")}
+
+
+def a_row(s, run_dir):
+    weight = s["robot"]["mass_kg"] * 9.80665
+    row = {"fell": s["fell"], "faults": s["firmware_faults"], "zmp_tracking_rms_m": s["zmp"]["tracking_rms_m"],
+           "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / weight}
+    row.update(a_log_figures(run_dir, weight))
+    return row
 
 
 def plot(out, result):
@@ -227,6 +251,10 @@ def summarize(conds, c_key):
         "C_thigh_loaded_err_p90_pct_bw": finite_median(c[c_key]["thigh_loaded_err_p90_pct_bw"] for c in draws),
         "A_falls": sum(c["A"]["fell"] for c in draws + singles),
         "A_thigh_fz_rms_median_pct_bw": statistics.median(c["A"]["thigh_fz_rms_pct_bw"] for c in draws),
+        "A_static_thigh_fz_rms_median_pct_bw": finite_median(c["A"].get("static_thigh_fz_rms_pct_bw", float("nan")) for c in draws),
+        # Draws (and single entries) where a push was not followed by the ZMP's return within 1 s (a failed run too).
+        "A_unsettled": sum(not c["A"].get("settled_within_1s", False) for c in draws + singles),
+        "A_settling_max_s": max((x for c in draws + singles for x in c["A"].get("settling_s") or [] if x is not None), default=None),
     }
 
 
@@ -264,7 +292,7 @@ def main(argv):
             s = fut.result()
             row = rows.setdefault(name, {"name": name, "what": LABELS.get(name, name), "kind": kind})
             d = os.path.join(a.out, exp, name)
-            row[exp] = dict(FAILED_RUN) if s is None else a_row(s) if exp == "A" else c_row(s, d)
+            row[exp] = dict(FAILED_RUN) if s is None else a_row(s, d) if exp == "A" else c_row(s, d)
     out = [rows[n] for n, _, _ in conds]
     for r in out:
         print("%-18s C %5.1f %% (x drift %+5.1f cm)%s  baseline %5.1f %% (%+5.1f cm)%s  A%s thighs %.1f %% BW" % (

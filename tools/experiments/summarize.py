@@ -604,6 +604,11 @@ def robustness(s, res):
     s.put("robustness.A.falls", g("A_falls"), "", "A: draws and single entries that fell")
     s.put("robustness.A.thigh_fz_rms_median_pct_bw", g("A_thigh_fz_rms_median_pct_bw"), "%",
           "A: thigh f_z estimation error RMS (whole run, pushes included), median over the draws, % of body weight")
+    s.put("robustness.A.static_thigh_fz_rms_median_pct_bw", g("A_static_thigh_fz_rms_median_pct_bw"), "%",
+          "A: thigh f_z estimation error RMS before the first push (static), median over the draws, % of body weight")
+    s.put("robustness.A.unsettled", g("A_unsettled"), "",
+          "A: draws and single entries with a push after which the measured ZMP was not back within 5 mm of the modified one within 1 s")
+    s.put("robustness.A.settling_max_s", g("A_settling_max_s"), "s", "A: the slowest settling that did come, over draws and single entries")
     b = lambda k: r.get("baseline", k)  # noqa: E731
     s.put("robustness.baseline.C.median_pct", b("C_median_pct"), "%", "the same, C's open-loop baseline (no cycle feedback): median")
     s.put("robustness.baseline.C.worst_pct", b("C_worst_pct"), "%", "C's open-loop baseline: worst")

@@ -453,6 +453,16 @@ targets:
     comparison: "<="
     bound: 10
     unit: "%"
+  - key: robustness.A.static_thigh_fz_rms_median_pct_bw
+    what: A, thigh f_z estimation error RMS before the first push, median over the draws; issue 16's 5 % static
+    comparison: "<="
+    bound: 5
+    unit: "%"
+  - key: robustness.A.unsettled
+    what: A, every push of every draw and single entry followed by the ZMP's return within 1 s (issue 16)
+    comparison: "<="
+    bound: 0
+    unit: ""
 
   # --- the replay page (issue 18) ---
   - key: replay.page_MB

@@ -146,11 +146,11 @@ def write_fake_robustness(res):
         "conditions": [single("mass_scale"), single("bus")],
         "summary": {"draws": 20, "C_median_pct": 97.0, "C_worst_pct": 88.0, "C_drift_abs_median_m": 0.02, "C_falls": 0,
                     "C_faults": 0, "C_single_min_pct": 93.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
-                    "A_thigh_fz_rms_median_pct_bw": 2.0, "C_tipped": 0, "C_thigh_loaded_err_median_pct_bw": 2.5,
+                    "A_thigh_fz_rms_median_pct_bw": 2.0, "A_static_thigh_fz_rms_median_pct_bw": 1.5, "A_unsettled": 0, "A_settling_max_s": 0.4, "C_tipped": 0, "C_thigh_loaded_err_median_pct_bw": 2.5,
                     "C_thigh_loaded_err_p90_pct_bw": 7.0},
         "baseline": {"draws": 20, "C_median_pct": 76.0, "C_worst_pct": 3.0, "C_drift_abs_median_m": 0.13, "C_falls": 0,
                      "C_faults": 0, "C_single_min_pct": 60.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
-                     "A_thigh_fz_rms_median_pct_bw": 2.0, "C_tipped": 6, "C_thigh_loaded_err_median_pct_bw": 6.0,
+                     "A_thigh_fz_rms_median_pct_bw": 2.0, "A_static_thigh_fz_rms_median_pct_bw": 1.5, "A_unsettled": 0, "A_settling_max_s": 0.4, "C_tipped": 6, "C_thigh_loaded_err_median_pct_bw": 6.0,
                      "C_thigh_loaded_err_p90_pct_bw": 19.0}})
 
 
