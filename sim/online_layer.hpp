@@ -90,6 +90,7 @@ class OnlineLayer : public WholeBodyLayer {
     o.estimator = c.estimator;
     o.usePlanAsPrior = c.estimatorPlanPrior;
     o.detection = c.detection;
+    o.comOffset = c.comOffset;
     for (const auto& n : c.zmpHeightContacts) o.zmpHeightContacts.push_back(static_cast<int>(m.contactId(n)));
     postureGains(m, q0, c, o.kp, o.kd);
     return o;

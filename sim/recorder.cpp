@@ -167,6 +167,9 @@ void onlineColumns(Table& t, const Model& m, const std::vector<Index>& bodies) {
     t.add(std::string("root_") + "xyz"[i] + "_est", "m", [i](const LogSample& s) { return logOf(s).qEstimate[i]; });
     t.add(std::string("root_") + "xyz"[i] + "_odom", "m", [i](const LogSample& s) { return logOf(s).rootOdometry[i]; });
   }
+  // Appended too: the model-error estimate (controller.com_offset; zero when off).
+  for (int i = 0; i < 2; ++i)
+    t.add(std::string("com_offset_") + "xy"[i], "m", [i](const LogSample& s) { return logOf(s).comOffset[i]; });
 }
 
 }  // namespace

@@ -471,11 +471,24 @@ void writeDetection(std::ostream& o, const ContactDetectionConfig& d) {
     << ", on_samples: " << d.onSamples << ", off_samples: " << d.offSamples << ", max_gap_m: " << d.maxGap << "}";
 }
 
+/// controller.com_offset: dmc::ComOffsetConfig, the model-error estimate (its check() names the rule broken).
+void readComOffset(const Yaml& y, ControllerSettings& s) {
+  y.allowOnly({"rate_per_s", "max_m"});
+  if (y.has("rate_per_s")) s.comOffset.rate = y.child("rate_per_s").num();
+  if (y.has("max_m")) s.comOffset.max = y.child("max_m").num();
+  checkAt(y, s.comOffset);
+}
+
+void writeComOffset(std::ostream& o, const ComOffsetConfig& c) {
+  o << "{rate_per_s: " << c.rate << ", max_m: " << c.max << "}";
+}
+
 void readController(const Yaml& c, ControllerSettings& s) {
   c.allowOnly({"mode", "bandwidth_hz", "damping_ratio", "kp_max", "kd_max", "contacts", "stabilizer", "friction",
                "fz_min", "zmp_height_contacts", "free_contacts", "friction_compensation", "contact_timing_offset_s",
-               "cycle_feedback_gain", "cycle_feedback_odometry", "estimator", "contact_detection"});
+               "cycle_feedback_gain", "cycle_feedback_odometry", "estimator", "contact_detection", "com_offset"});
   if (c.has("estimator")) readEstimator(c.child("estimator"), s);
+  if (c.has("com_offset")) readComOffset(c.child("com_offset"), s);
   if (c.has("contact_detection")) readDetection(c.child("contact_detection"), s);
   if (c.has("cycle_feedback_gain")) {
     s.cycleFeedbackGain = c.child("cycle_feedback_gain").num();
@@ -519,6 +532,8 @@ void writeController(std::ostream& o, const ControllerSettings& c) {
   writeEstimator(o, c);
   o << ", contact_detection: ";
   writeDetection(o, c.detection);
+  o << ", com_offset: ";
+  writeComOffset(o, c.comOffset);
   o << "}\n";
 }
 

@@ -53,6 +53,9 @@ struct ControllerSettings {
   /// CURRENT_TORQUE: dmc::ContactDetectionConfig (scenario key controller.contact_detection: enabled,
   /// on_force_N, off_force_N, on_samples, off_samples, max_gap_m).
   ContactDetectionConfig detection;
+  /// CURRENT_TORQUE: the model-error estimate, dmc::ComOffsetConfig (scenario key controller.com_offset:
+  /// rate_per_s, max_m; rate 0, the default: off).
+  ComOffsetConfig comOffset;
 };
 
 struct Scenario {

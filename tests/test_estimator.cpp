@@ -316,6 +316,36 @@ TEST(OnlineSystem, AContactsMaxNormalForceCapsThePlanAndTheDistribution) {
   EXPECT_THROW(staticPlan(m, q, test::sittingContacts()), ConfigError);
 }
 
+// The model-error estimate (ComOffsetConfig): a robot resting 0.05 rad off its plan at the chest (what
+// encoder offsets or mass errors leave) cannot move its CoM to where the plan has it. Without the estimate
+// the stabilizer holds the modified ZMP about (1 + k1 + k3) times the CoM error away from the measured ZMP
+// for good; with it the two meet within a few time constants, and the estimate is the CoM error.
+TEST(OnlineSystem, TheComOffsetEstimateBringsTheModifiedZmpOntoTheMeasuredOneAtRest) {
+  const Model& m = test::dmcJaxon();
+  const VecX q = test::sittingLikeConfiguration(m);
+  VecX qWorld = q;
+  qWorld[m.idxQ[m.jointId("CHEST_JOINT1")]] += 0.05;
+  const PlanSample plan = staticPlan(m, q, test::sittingContacts());
+  const Measurement meas = test::perfectMeasurement(m, staticPlan(m, qWorld, test::sittingContacts()));
+  auto rest = [&](double rate, double seconds) {
+    OnlineSystemConfig c;
+    c.comOffset.rate = rate;
+    OnlineSystem sys(m, c);
+    sys.reset(plan.q);
+    for (int k = 0; k < static_cast<int>(seconds / c.dt); ++k) sys.step(plan, meas);
+    return sys.log();
+  };
+  const OnlineSystemLog off = rest(0.0, 4.0), on = rest(0.5, 10.0);
+  ASSERT_TRUE(off.zmpValid && on.zmpValid);
+  const Eigen::Vector2d comError = (off.com - off.comRef).head<2>();
+  const double gapOff = (off.zmpModified - off.zmpMeas).head<2>().norm(), gapOn = (on.zmpModified - on.zmpMeas).head<2>().norm();
+  EXPECT_GT(comError.norm(), 0.004);     // the chest's 0.05 rad moves the CoM by millimetres
+  EXPECT_GT(gapOff, 0.3 * comError.norm());  // held off without the estimate
+  EXPECT_LT(gapOn, 0.05 * gapOff);           // brought together with it (10 s = 5 time constants)
+  EXPECT_LT((on.comOffset.head<2>() - (on.com - on.comRef).head<2>()).norm(), 0.05 * comError.norm());
+  EXPECT_EQ(off.comOffset, Vec3::Zero());    // off: nothing estimated
+}
+
 TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
   const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());

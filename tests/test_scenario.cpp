@@ -400,6 +400,19 @@ TEST(Scenario, ContactDetectionSettingsAreReadAndBadOnesNameTheKey) {
   EXPECT_FALSE(sim::loadScenario(sideways).controller.detection.enabled);
 }
 
+// controller.com_offset reaches dmc::ComOffsetConfig (the model-error estimate): the library's default when
+// absent, read, written out resolved, and a bad value names the key and the rule.
+TEST(Scenario, ComOffsetSettingsAreReadWrittenAndBadOnesNameTheKey) {
+  const std::string torque = test::sourcePath("scenarios/sitting_torque.yaml");
+  EXPECT_EQ(sim::loadScenario(torque).controller.comOffset.rate, ComOffsetConfig{}.rate);
+  const sim::Scenario s = sim::loadScenario(torque, {"controller.com_offset.rate_per_s=2", "controller.com_offset.max_m=0.01"});
+  EXPECT_DOUBLE_EQ(s.controller.comOffset.rate, 2.0);
+  EXPECT_DOUBLE_EQ(s.controller.comOffset.max, 0.01);
+  EXPECT_NE(sim::resolvedScenarioYaml(s).find("com_offset: {rate_per_s: 2, max_m: 0.01}"), std::string::npos);
+  expectEditError(torque, "controller.com_offset.rate_per_s=-1", {"sitting_torque.yaml", "controller.com_offset", "rate"});
+  expectEditError(torque, "controller.com_offset.gain=1", {"controller.com_offset.gain", "unknown key"});
+}
+
 // controller.cycle_feedback_odometry: which pelvis the cycle feedback measures; written out resolved.
 TEST(Scenario, CycleFeedbackOdometryIsReadWrittenAndABadValueNamesTheKey) {
   const std::string sideways = test::sourcePath("scenarios/sitting_sideways.yaml");

@@ -91,6 +91,25 @@ struct ContactDetectionConfig {
   }
 };
 
+/// The model-error estimate (issue 16): the steady offset of the estimated CoM from its reference. Encoder
+/// offsets, a tilted IMU and mass errors leave the robot's own CoM estimate millimetres off the plan at
+/// rest even when the body is where the plan put it, and a robot planted on its contacts cannot move its
+/// CoM to cancel a belief: the stabilizer's CoM term would hold the modified ZMP (1 + k1 + k3) times that
+/// error away from the measured one for good. The estimate is the CoM error low-passed with time constant
+/// 1/rate (horizontal, each component bounded by +-max); the stabilizer runs on the reference CoM and ZMP
+/// shifted by it, so it corrects what changes faster than 1/rate and accepts the steady rest. 0: off.
+struct ComOffsetConfig {
+  /// 1/s; 0: off. 0.5: a 2 s time constant, ten times a push's 0.2 s, so a push is still corrected as a
+  /// push (chosen on the robustness suite's A draws and checked on C: README, robustness).
+  double rate = 0.5;
+  double max = 0.02;  ///< m, each horizontal component's bound
+
+  /// Throws ConfigError naming the first bad field, its rule, unit and value.
+  void check() const {
+    config_check::Fields("ComOffsetConfig").nonNegative({{"rate", rate, "1/s"}, {"max", max, "m"}});
+  }
+};
+
 struct OnlineSystemConfig {
   double dt = 0.002;            ///< s, the whole-body period; the one owner (stabilizer.dt is set from it)
   LipmStabilizerConfig stabilizer;  ///< its dt is ignored: OnlineSystem sets it to dt
@@ -99,6 +118,7 @@ struct OnlineSystemConfig {
   bool stabilize = true;        ///< false: the planned ZMP goes to the distributor unmodified
   bool usePlanAsPrior = true;   ///< estimator regularization towards the planned wrench (see estimator)
   ContactDetectionConfig detection;
+  ComOffsetConfig comOffset;
   double friction = 0.5;        ///< the distribution's friction pyramid, dimensionless
   double estimationFriction = 0.8;  ///< the estimator's (what the environment can at most do), dimensionless
   double estimationFzMax = 5000.0;  ///< N
@@ -124,6 +144,7 @@ struct OnlineSystemConfig {
     distribution.check();
     estimator.check();
     detection.check();
+    comOffset.check();
     f.nonNegative({{"friction", friction, ""}, {"estimationFriction", estimationFriction, ""},
                    {"estimationFzMax", estimationFzMax, "N"}, {"fzMin", fzMin, "N"}, {"attitudeGain", attitudeGain, "1/s"}})
         .positiveEach("distributionWeight", distributionWeight, "per N^2 / per (N m)^2")
@@ -140,6 +161,7 @@ struct OnlineSystemConfig {
 /// Everything an engineer wants to plot, updated by every step().
 struct OnlineSystemLog {
   Vec3 zmpRef = Vec3::Zero(), zmpMeas = Vec3::Zero(), zmpModified = Vec3::Zero();
+  Vec3 comOffset = Vec3::Zero();  ///< the model-error estimate (ComOffsetConfig; x, y; z 0)
   bool zmpValid = false;
   Vec3 com = Vec3::Zero(), comRef = Vec3::Zero(), comVel = Vec3::Zero();
   std::vector<Vec6> measured;     ///< per contact: sensed (from its sensor) or estimated, contact frame
@@ -203,6 +225,7 @@ class OnlineSystem {
     comPrevValid_ = false;
     detectionStarted_ = false;
     odom_.reset();
+    comOffset_.setZero();
   }
 
   const OnlineSystemLog& log() const { return log_; }
@@ -486,7 +509,7 @@ class OnlineSystem {
 
   /// Stage 4. Reads q_ (CoM), the plan (reference CoM and its velocity, support region) and the ZMPs of
   /// stage 3; writes the CoM memory, the stabilizer's state and log_.zmpModified (the distribution's
-  /// target), com, comRef, comVel.
+  /// target), com, comRef, comVel, and the model-error estimate (updateComOffset).
   void stabilize(const PlanSample& plan) {
     const Vec3 com = centerOfMass(m_, d_, q_);
     if (!comPrevValid_) comPrev_ = com;
@@ -505,8 +528,9 @@ class OnlineSystem {
     if (support_.empty()) addSupport([&](std::size_t k) { return plan.contacts[k].inContact; });
     Vec3 target = log_.zmpRef;
     if (c_.stabilize) {
-      const auto& so =
-          stab_.update(comRef, comVelRef, log_.zmpRef, com, comVel, log_.zmpValid ? &log_.zmpMeas : nullptr, support_);
+      updateComOffset(com - comRef);
+      const auto& so = stab_.update(comRef + comOffset_, comVelRef, log_.zmpRef + comOffset_, com, comVel,
+                                    log_.zmpValid ? &log_.zmpMeas : nullptr, support_);
       target = so.modifiedZmp;
       log_.comVel = so.filteredComVelocity;
     } else {
@@ -563,6 +587,17 @@ class OnlineSystem {
     }
   }
 
+  /// The model-error estimate (ComOffsetConfig) from this step's CoM error (estimated - reference, m):
+  /// updates comOffset_ and log_.comOffset.
+  void updateComOffset(const Vec3& error) {
+    const ComOffsetConfig& o = c_.comOffset;
+    if (o.rate > 0.0) {
+      const double a = std::min(1.0, o.rate * c_.dt);
+      for (int i = 0; i < 2; ++i) comOffset_[i] = std::min(o.max, std::max(-o.max, comOffset_[i] + a * (error[i] - comOffset_[i])));
+    }
+    log_.comOffset = comOffset_;
+  }
+
   const Model& m_;
   OnlineSystemConfig c_;
   Data d_, dref_;
@@ -582,6 +617,7 @@ class OnlineSystem {
   VecX q_, v_, qdd_, tau_, dqPrev_;
   std::vector<int> detectCount_;  ///< per contact: consecutive samples arguing for a change of state
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
+  Vec3 comOffset_ = Vec3::Zero();  ///< the model-error estimate (ComOffsetConfig)
   int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
   bool started_ = false, comPrevValid_ = false, detectionStarted_ = false;
 };
