@@ -54,7 +54,7 @@ struct ControllerSettings {
   /// on_force_N, off_force_N, on_samples, off_samples, max_gap_m).
   ContactDetectionConfig detection;
   /// CURRENT_TORQUE: the model-error estimate, dmc::ComOffsetConfig (scenario key controller.com_offset:
-  /// rate_per_s, max_m; rate 0, the default: off).
+  /// rate_per_s, max_m; absent: the library's default, on at 0.5 /s; rate 0: off).
   ComOffsetConfig comOffset;
 };
 

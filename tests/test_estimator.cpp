@@ -288,6 +288,23 @@ TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
   for (std::size_t j = 0; j < cmd->size(); ++j) EXPECT_NEAR((*cmd)[j].tauRef, meas.tau[static_cast<Eigen::Index>(j)], 1e-6);
 }
 
+// shareTheWeight: equal shares, a capped contact at its cap, the rest shared by the others -- also when a
+// contact is only found over its share once another's cap has raised it -- and the caps when all bind.
+TEST(StaticPlan, ShareTheWeightCapsAndSharesTheRest) {
+  auto shares = [](double weight, std::vector<double> caps) {
+    std::vector<DistributionContact> dc(caps.size());
+    for (std::size_t i = 0; i < caps.size(); ++i) dc[i].fzMax = caps[i];
+    shareTheWeight(weight, dc);
+    std::vector<double> out;
+    for (const auto& c : dc) out.push_back(c.reference[2]);
+    return out;
+  };
+  EXPECT_EQ(shares(90.0, {1e9, 1e9, 1e9}), (std::vector<double>{30.0, 30.0, 30.0}));
+  EXPECT_EQ(shares(100.0, {34.0, 30.0, 1e9}), (std::vector<double>{34.0, 30.0, 36.0}));
+  EXPECT_EQ(shares(100.0, {26.0, 1e9, 20.0, 1e9}), (std::vector<double>{26.0, 27.0, 20.0, 27.0}));  // 26 binds only once 20 has
+  EXPECT_EQ(shares(100.0, {10.0, 20.0}), (std::vector<double>{10.0, 20.0}));  // all capped: the caps (staticPlan throws)
+}
+
 // A contact's max_normal_force caps every distribution of its load: the static plan gives the capped palms
 // no more than the cap and still balances the weight on the others, and OnlineSystem's distribution keeps
 // the cap even against a plan (here the uncapped one) that asks for more.

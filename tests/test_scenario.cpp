@@ -247,9 +247,7 @@ double bodyWeight() {
 }
 }  // namespace
 
-// Issue 15: the shared JAXON under torque control: no fall, no fault, and the contacts physically
-// plausible: the named contacts' mean normal forces add up to its weight within 2 % (the feet hang free).
-// (Its thigh estimate is not yet within dmc_jaxon's 5 % bound: issue 15's note.)
+// Issue 15: the third-party robots under torque control (the feet hang free).
 namespace {
 // A third-party robot sitting under torque control (sitting_torque.yaml with its side file): no fall, no
 // fault, no rejected frame; its contacts' true normal forces sum to its weight within 2 % (nothing but the

@@ -591,7 +591,7 @@ class OnlineSystem {
   /// updates comOffset_ and log_.comOffset.
   void updateComOffset(const Vec3& error) {
     const ComOffsetConfig& o = c_.comOffset;
-    if (o.rate > 0.0) {
+    if (o.rate > 0.0 && error.head<2>().allFinite()) {  // a non-finite CoM (never expected) leaves it held
       const double a = std::min(1.0, o.rate * c_.dt);
       for (int i = 0; i < 2; ++i) comOffset_[i] = std::min(o.max, std::max(-o.max, comOffset_[i] + a * (error[i] - comOffset_[i])));
     }

@@ -66,6 +66,7 @@ inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<s
     ids.push_back(k);
     p.contacts[k].inContact = true;
   }
+  if (dc.empty()) throw ConfigError("static plan: no contact to hold the posture");
   double capacity = 0.0;
   for (const auto& c : dc) capacity += c.fzMax;
   if (!(capacity >= weight))

@@ -411,6 +411,7 @@ def robots(s):
     names = s.names("robots.", ".mass_kg")
     if not names:
         return "Not measured: robots.py has not run."
+    ref = s.v("robots.reference")  # the main job's B and C run on it
     r = lambda n, key: "robots.%s.%s" % (n, key)  # noqa: E731
     not_run = lambda n, e: "not run (%s)" % e if s.v(r(n, "not_run." + e)) else None  # noqa: E731
     rows = [["mass"] + [s.f(r(n, "mass_kg"), "%.1f", "kg") for n in names],
@@ -430,9 +431,9 @@ def robots(s):
             ["A: slowest push's settling (ZMP within 5 mm)"] +
             [s.f(r(n, "push.settling_max_s"), "%.2f", "s") if s.v(r(n, "push.settling_max_s")) is not None else "did not settle"
              for n in names],
-            ["B: pendulum strike"] + [not_run(n, "B") or "see experiment B" for n in names],
-            ["C: sideways shuffle"] + [not_run(n, "C") or s.f("sideways.nominal.achieved_pct", "%.0f", "%") + " of the plan"
-                                       for n in names]]
+            ["B: pendulum strike"] + ["see experiment B" if n == ref else not_run(n, "B") or "not run" for n in names],
+            ["C: sideways shuffle"] + [s.f("sideways.nominal.achieved_pct", "%.0f", "%") + " of the plan" if n == ref
+                                       else not_run(n, "C") or "not run" for n in names]]
     out = table(["figure"] + names, rows)
     why = ["* %s, %s: %s" % (n, e, s.v(r(n, "not_run." + e))) for n in names for e in ("B", "C") if s.v(r(n, "not_run." + e))]
     skipped = s.v("robots.skipped")

@@ -60,6 +60,8 @@ def load_robots(path):
                        "requires": os.path.normpath(os.path.join(base, r["requires"])) if "requires" in r else None,
                        "push": push, "not_run": r.get("not_run", {})})
     names = [r["name"] for r in robots]
+    if len(set(names)) != len(names):
+        raise BadInput("%s: a robot name appears twice" % path)
     if doc.get("reference_robot") not in names:
         raise BadInput("%s: reference_robot must name one of the robots (%s)" % (path, ", ".join(names)))
     return doc["reference_robot"], robots
@@ -115,7 +117,10 @@ def settling(run_dir):
     """push.py's settling times of A's pushes (s; None: did not settle), or None when the run failed."""
     if not os.path.exists(os.path.join(run_dir, "log.csv")):
         return None
-    subprocess.run([sys.executable, os.path.join(HERE, "push.py"), run_dir], capture_output=True, check=True)
+    p = subprocess.run([sys.executable, os.path.join(HERE, "push.py"), run_dir], capture_output=True, text=True)
+    if p.returncode != 0:  # the push run's figures stay; its settling is not measured
+        print("robots.py: push.py failed on %s: %s" % (run_dir, (p.stderr.strip().splitlines() or ["?"])[-1]), file=sys.stderr)
+        return None
     with open(os.path.join(run_dir, "push.json")) as f:
         return [p["settling_time_s"] for p in json.load(f)["pushes"]]
 
@@ -141,7 +146,7 @@ def row(r, scale, futures):
         out[name] = fig
         if name == "push":
             fig["settling_s"] = settle
-            fig["settled_within_1s"] = settle is not None and all(s is not None and s <= 1.0 for s in settle)
+            fig["settled_within_1s"] = bool(settle) and all(s is not None and s <= 1.0 for s in settle)  # no push seen: not settled
     return out
 
 

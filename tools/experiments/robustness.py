@@ -166,7 +166,7 @@ def a_log_figures(run_dir, weight_N):
     first = pushes[0]["start"] if pushes else log["t_s"][-1]
     sq = [(log[c + "_fz_est_N"][i] - log[c + "_fz_true_N"][i]) ** 2 for i, t in enumerate(log["t_s"])
           if STATIC_FROM_S <= t < first for c in THIGHS]
-    return {"settling_s": settle, "settled_within_1s": all(x is not None and x <= 1.0 for x in settle),
+    return {"settling_s": settle, "settled_within_1s": bool(settle) and all(x is not None and x <= 1.0 for x in settle),
             "static_thigh_fz_rms_pct_bw": 100 * math.sqrt(sum(sq) / len(sq)) / weight_N if sq else float("nan")}
 
 

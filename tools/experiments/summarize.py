@@ -575,12 +575,13 @@ def robots(s, res):
         for run, what in ROBOT_RUNS:
             robot_run(s, base + run + ".", r.get("robots", i, run), "%s, %s" % (x["name"], what))
         settle = r.get("robots", i, "push", "settling_s")
-        s.put(base + "push.settling_max_s", None if settle is None or None in settle else max(settle), "s",
+        s.put(base + "push.settling_max_s", None if not settle or None in settle else max(settle), "s",
               "%s, A: the slowest push's settling time (measured ZMP within 5 mm of the modified one; null: one did not settle)" % x["name"])
         s.put(base + "push.settled_within_1s", r.get("robots", i, "push", "settled_within_1s"), "", "%s, A: every push settled within 1 s" % x["name"])
         for e in ("B", "C"):
             s.put(base + "not_run." + e, (x.get("not_run") or {}).get(e), "", "%s: why experiment %s is not run on it" % (x["name"], e))
     s.put("robots.skipped", ", ".join(r.get("skipped") or []) if r else None, "", "robots whose description is absent here")
+    s.put("robots.reference", r.get("reference_robot"), "", "the robot the scenarios are written for (the main job's B and C run on it)")
 
 
 def robustness(s, res):

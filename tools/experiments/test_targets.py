@@ -446,7 +446,8 @@ class RobotsTest(unittest.TestCase):
         ok = "format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]}}\n"
         self.assertEqual(self.r.load_robots(self.write(ok))[0], "a")
         for bad, part in [(ok.replace("push:", "colour: red, push:"), "colour"), (ok.replace("reference_robot: a", "reference_robot: b"), "reference_robot"),
-                          (ok.replace("point: [0, 0, 0]", "point: [0, 0]"), "push"), (ok.replace("side_file: x.yaml, ", ""), "side_file")]:
+                          (ok.replace("point: [0, 0, 0]", "point: [0, 0]"), "push"), (ok.replace("side_file: x.yaml, ", ""), "side_file"),
+                          (ok + "  - {name: a, side_file: y.yaml, push: {link: L, point: [0, 0, 0]}}\n", "twice")]:
             with self.assertRaises(self.r.BadInput) as e:
                 self.r.load_robots(self.write(bad))
             self.assertIn(part, str(e.exception))
