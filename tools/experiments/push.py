@@ -90,6 +90,12 @@ def settling_times(log, pushes):
     return [settling_time(t, err, e, n) for e, n in zip(ends, nexts)]
 
 
+def run_settling_times(run_dir):
+    """settling_times of a run folder (its log.csv and its resolved scenario's pushes inside the log)."""
+    log = read_log(os.path.join(run_dir, "log.csv"), ["t_s", "zmp_meas_x_m", "zmp_mod_x_m", "zmp_meas_y_m", "zmp_mod_y_m"])
+    return settling_times(log, [p for p in read_pushes(run_dir) if p["start"] < log["t_s"][-1]])
+
+
 def snapshot_instants(t, zmp_x, pushes, settle):
     """Per push: before, the true ZMP's largest excursion within 1 s of the start, settled (see the top)."""
     out = []

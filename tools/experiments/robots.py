@@ -27,6 +27,8 @@ import sys
 
 import yaml
 
+import push
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 G = 9.80665
@@ -114,15 +116,14 @@ def figures(summary, weight):
 
 
 def settling(run_dir):
-    """push.py's settling times of A's pushes (s; None: did not settle), or None when the run failed."""
+    """push.py's settling times of A's pushes (s; None: did not settle), or None when the run left no log."""
     if not os.path.exists(os.path.join(run_dir, "log.csv")):
         return None
-    p = subprocess.run([sys.executable, os.path.join(HERE, "push.py"), run_dir], capture_output=True, text=True)
-    if p.returncode != 0:  # the push run's figures stay; its settling is not measured
-        print("robots.py: push.py failed on %s: %s" % (run_dir, (p.stderr.strip().splitlines() or ["?"])[-1]), file=sys.stderr)
+    try:
+        return push.run_settling_times(run_dir)
+    except (KeyError, ValueError, OSError) as e:  # the push run's figures stay; its settling is not measured
+        print("robots.py: no settling for %s: %s" % (run_dir, e), file=sys.stderr)
         return None
-    with open(os.path.join(run_dir, "push.json")) as f:
-        return [p["settling_time_s"] for p in json.load(f)["pushes"]]
 
 
 def robot_runs(a, pool, r, scale):
