@@ -6,11 +6,13 @@
 //   sitting         scenarios/sitting.yaml (POSITION posture hold, the default scenario);
 //   sitting_torque  scenarios/sitting_torque.yaml (CURRENT_TORQUE under the online system).
 // Each in both contact paths, in the same run (absolute times differ between machines, ratios do not):
-//   analytic  the plant's analytic sphere contact (sim/contact_force.hpp) and the armature factored once
-//             per step: the defaults;
-//   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, and the
-//             armature factored at every Runge-Kutta stage. What is not selectable (the log's formatter, the
-//             actuator's cached constants) speeds both paths, so the ratio understates the gain.
+//   analytic  the plant's analytic sphere contact (sim/contact_force.hpp), the armature factored once
+//             per step (along the tree), and each frame step started from the sensors' evaluation: the
+//             defaults;
+//   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, the
+//             armature factored at every Runge-Kutta stage, a fresh evaluation at every frame step. What
+//             is not selectable (the log's formatter, the actuator's cached constants, the tree factor)
+//             speeds both paths, so the ratio understates the gain.
 // Counters: real_time_factor (simulated s per wall s), us_<stage> (exclusive wall time per step of each
 // stage of sim/step_profile.hpp), allocations_per_step (every heap allocation inside the timed steps). The
 // per-stage table is printed after the benchmarks.
@@ -39,7 +41,7 @@ std::map<std::string, StepProfile>& profiles() {
 }
 
 void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& contact) {
-  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "duration=60"});
+  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "plant.reuse_sensed_dynamics=false", "duration=60"});
   const std::shared_ptr<const dmc::sim::Robot> robot = dmc::sim::Robot::load(s.robot);
   const dmc::sim::PreparedRun run = dmc::sim::prepareRun(*robot, s);
   dmc::sim::Simulation sim(run, dmc::sim::MetricsOptions{}, false);

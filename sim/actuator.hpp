@@ -31,20 +31,21 @@ class Actuator {
   /// One tick of the electrical dynamics under the bridge output, at joint velocity dq (held over the
   /// tick). Exact solution of L di/dt = v - R i - Ke r dq for constant v and dq.
   void tick(bool enabled, double duty, double dq, double dt) {
-    const double ke = p_.motor.torque_constant * p_.motor.gear_ratio;  // V per joint rad/s
-    const double R = p_.motor.resistance;
-    if (dt != decayDt_) {  // the tick is constant: exp once
-      decay_ = std::exp(-R * dt / p_.motor.inductance);
+    if (dt != decayDt_) {  // the tick is constant: exp and 1 / R once (a division per tick was a tenth
+      decay_ = std::exp(-p_.motor.resistance * dt / p_.motor.inductance);  // of the 40 kHz loop)
+      invR_ = 1.0 / p_.motor.resistance;
       decayDt_ = dt;
     }
+    const double ke = p_.motor.torque_constant * p_.motor.gear_ratio;  // V per joint rad/s
+    const double invR = invR_;  // steady-state current (v - ke dq) / R
     if (enabled) {
       const double v = duty * p_.motor.bus_voltage;
-      const double iss = (v - ke * dq) / R;
+      const double iss = (v - ke * dq) * invR;
       i_ = iss + (i_ - iss) * decay_;
     } else {
       // Bridge off: the current freewheels through the diodes against the bus and stops at zero.
       const double v = i_ > 0 ? -p_.motor.bus_voltage : p_.motor.bus_voltage;
-      const double iss = (v - ke * dq) / R;
+      const double iss = (v - ke * dq) * invR;
       const double next = iss + (i_ - iss) * decay_;
       i_ = (next > 0) == (i_ > 0) ? next : 0.0;
     }
@@ -82,6 +83,7 @@ class Actuator {
   ActuatorParams p_;
   double i_ = 0.0;
   double decay_ = 1.0, decayDt_ = -1.0;  ///< exp(-R dt / L) for the last tick length
+  double invR_ = 0.0;                    ///< 1 / R, set with decay_
   Gaussian noise_;
 };
 

@@ -119,6 +119,9 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   }
   tick_ = 0;
   inFlight_.clear();
+  lastRead_.resize(static_cast<Eigen::Index>(joints_.size()));
+  for (std::size_t j = 0; j < joints_.size(); ++j) lastRead_[static_cast<Eigen::Index>(j)] = q[model_.idxQ[joints_[j]]];
+  readGap_ = VecX::Zero(static_cast<Eigen::Index>(joints_.size()));
   lastDue_.assign(joints_.size(), 0);
   sensors_.reset(model_, p_.seed);
   bus_.reseed(p_.errors.seedOr(p_.seed) ^ 0xb05b05b05b05b05bULL);
@@ -175,9 +178,11 @@ void Cosim::step(WholeBodyLayer& wb) {
   tauSum_.setZero(n);
   // The joint rates are held over the step: so is the gear friction.
   friction_.resize(n);
+  readGap_.resize(n);
   for (int j = 0; j < n; ++j) {
     const double dq = v_[model_.idxV[joints_[j]]];
     friction_[j] = act_[j].frictionTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
+    readGap_[j] = lastRead_[j] + dq * dt - q_[model_.idxQ[joints_[j]]];
   }
   for (int k = 0; k < p_.ticksPerMechanicalStep; ++k) {
     if (tick_ % p_.ticksPerFrame == 0) frame(wb);
@@ -186,8 +191,15 @@ void Cosim::step(WholeBodyLayer& wb) {
     for (int j = 0; j < n; ++j) {
       const Index b = joints_[j];
       const double dq = v_[model_.idxV[b]];
-      // Within the step: extrapolated motion; the encoder reads it with its zero offset.
-      const double qj = q_[model_.idxQ[b]] + dq * (k * dt) + zeroOffset_[j];
+      // Within the step: the motion extrapolated from the step's start, plus what is left of the gap to
+      // the last reading's continuation. Without the blend the reading jumps at every step boundary by
+      // the step's velocity change times h -- on a light link at an impact more than the firmware's
+      // encoder-jump limit (2.5x the joint's rated speed per tick), a fault no real encoder would cause.
+      // The gap is O(a h^2) and gone by the step's last tick; with one tick per step there is none.
+      const double w = static_cast<double>(p_.ticksPerMechanicalStep - 1 - k) / p_.ticksPerMechanicalStep;
+      const double read = q_[model_.idxQ[b]] + dq * (k * dt) + w * readGap_[j];
+      lastRead_[j] = read;
+      const double qj = read + zeroOffset_[j];  // the encoder reads the link angle with its zero offset
       const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(qj)};
       dmc_fw_outputs out;
       dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);

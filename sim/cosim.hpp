@@ -109,6 +109,9 @@ class Cosim {
   VecX q_, v_, tauApplied_, tauSum_, friction_;
   VecX jointInertia_;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
   VecX zeroOffset_;    ///< per actuated joint: what its encoder reads beyond the link angle (plant error), rad
+  /// Per actuated joint: the link angle its encoder read at the last tick, and the gap between that reading
+  /// continued by one tick and this step's start (blended out over the step, Cosim::step), rad.
+  VecX lastRead_, readGap_;
   Gaussian bus_;       ///< the bus's frame losses and latency jitter (a generator of their own)
   StepProfile* profile_ = nullptr;
 };

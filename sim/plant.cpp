@@ -4,6 +4,7 @@
 #include <dmc/configuration.hpp>
 #include <dmc/crba.hpp>
 #include <dmc/jacobian.hpp>
+#include <dmc/tree_cholesky.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -294,7 +295,7 @@ void Plant::setState(const VecX& q, const VecX& v, double t) {
   }
   torques_->setAllMobilityForces(state_, mobilityForces_);
   tree_->system.realize(state_, SimTK::Stage::Position);
-  armatureFactored_ = false;  // a factorization of another configuration
+  ++serial_;  // a factorization or a sensed evaluation of another configuration
   state_.autoUpdateDiscreteVariables();  // the contact tracker starts from this configuration
   truthTime_ = accelTime_ = -1.0;
 }
@@ -321,17 +322,20 @@ void Plant::lockJoints(bool locked) {
     else map_->mobod(b).unlock(state_);
   }
   locked_ = locked;
+  ++serial_;
   tree_->system.realize(state_, SimTK::Stage::Position);
   accelTime_ = truthTime_ = -1.0;
 }
 
-void Plant::factorArmature(const SimTK::State& s) {
+void Plant::factorArmature(const SimTK::State& s, bool stepState) {
   StageScope a(profile_, StepProfile::Armature);
   map_->fromSimbody(s, qd_, vd_);
   crba(dynamicsModel(), data_, qd_);
   for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
-  llt_.compute(data_.M);
-  armatureFactored_ = true;
+  // The tree's sparsity (no fill-in): a tenth of a dense Cholesky's cost on a humanoid.
+  if (!treeFactor(dynamicsModel(), data_, data_.M))
+    throw RuntimeError("Plant: the mass matrix with the rotor inertias is not positive definite");
+  factoredSerial_ = stepState ? serial_ : -1;  // a Runge-Kutta stage's factor is no step state's
 }
 
 void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor) {
@@ -350,7 +354,8 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
   qdot = s.getQDot();
   udot = s.getUDot();
   if (!rotorsMove()) return;
-  if (factor || scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s);
+  if (scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s, false);
+  else if (factor && factoredSerial_ != serial_) factorArmature(s, true);
   addArmatureCorrection(s, udot);
 }
 
@@ -361,11 +366,15 @@ void Plant::solveArmatureCorrection(const SimTK::Vector& udot) {
   rhs_.setZero();
   for (std::size_t j = 0; j < actuatedV_.size(); ++j)
     rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
-  llt_.solveInPlace(rhs_);
+  treeSolveInPlace(dynamicsModel(), data_, rhs_);
 }
 
 void Plant::addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot) {
   solveArmatureCorrection(udot);
+  addCorrection(s, udot);
+}
+
+void Plant::addCorrection(const SimTK::State& s, SimTK::Vector& udot) const {
   // Back through the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root
   // frame, rotated by the root's orientation at s itself).
   for (Index b = 0; b < model_.nbodies; ++b) {
@@ -400,9 +409,11 @@ void Plant::applyDisturbances(double t) {
   f.setToZero();
   tree_->system.realize(state_, SimTK::Stage::Position);
   disturbanceNow_.setZero();
+  bodyForcesActive_ = false;
   for (std::size_t k = 0; k < disturbanceBody_.size(); ++k) {
     const Disturbance& d = scene_.disturbances[k];
     if (!(t >= d.start && t < d.start + d.duration)) continue;
+    bodyForcesActive_ = true;
     tree_->matter.getMobilizedBody(disturbanceBody_[k]).applyForceToBodyPoint(state_, toSim(disturbanceStation_[k]),
                                                                               toSim(d.force), f);
     disturbanceNow_ += d.force;
@@ -422,6 +433,36 @@ Vec3 Plant::pendulumVelocity(std::size_t k) const {
   return fromSim(b.findStationVelocityInGround(state_, b.getBodyMassCenterStation(state_)));
 }
 
+/// The frame's sensors realized this very state's forward dynamics, with the previous step's joint torques
+/// and no disturbance force then or now (a lock change or a new state drops the realized stages).
+bool Plant::canStartFromSensed() const {
+  return scene_.reuseSensedDynamics && rotorsMove() && sensedSerial_ == serial_ && !sensedBodyForces_ &&
+         !bodyForcesActive_ && state_.getSystemStage() >= SimTK::Stage::Velocity;
+}
+
+/// The step's first derivatives from the sensed evaluation: the dynamics are linear in the joint torques,
+/// so (M + D) udot = M udot_s + dtau, i.e. udot = udot_s + (M + D)^-1 (dtau - D udot_s) -- the same result
+/// as a fresh evaluation (to rounding: test Plant.AStepStartedFromTheSensedDynamicsEqualsAFreshOne)
+/// without Simbody's second Dynamics and Acceleration realization of the instant.
+void Plant::startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot) {
+  const SimTK::State& s = state_;
+  if (factoredSerial_ != serial_) factorArmature(s, true);
+  StageScope a(profile_, StepProfile::Armature);
+  qdot = s.getQDot();
+  udot = sensedUdot_;
+  rhs_.setZero();
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j)
+    rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
+  for (Index b = 1; b < model_.nbodies; ++b)
+    if (model_.isActuated(b)) {
+      const int iu = map_->uIndex(b, s);
+      rhs_[model_.idxV[b]] += mobilityForces_[iu] - sensedMobility_[iu];
+    }
+  treeSolveInPlace(dynamicsModel(), data_, rhs_);
+  addCorrection(s, udot);
+  ++startsFromSensed_;
+}
+
 void Plant::advance() {
   StageScope scope(profile_, StepProfile::Integrator);
   SimTK::State& s = state_;
@@ -429,13 +470,15 @@ void Plant::advance() {
   applyDisturbances(t0 + 0.5 * h);
   q0_ = s.getQ();
   u0_ = s.getU();
-  derivatives(s, k1q_, k1u_, true);
+  if (canStartFromSensed()) startFromSensed(k1q_, k1u_);
+  else derivatives(s, k1q_, k1u_, true);
   if (scene_.integrator == Integrator::SemiImplicitEuler) advanceSemiImplicit(h);
   else advanceKutta3(h);
   for (int i = 0; i < s.getNQ(); ++i)
     if (!std::isfinite(s.getQ()[i])) throw RuntimeError("Plant::advance: the state is not finite");
   for (int i = 0; i < s.getNU(); ++i)
     if (!std::isfinite(s.getU()[i])) throw RuntimeError("Plant::advance: the state is not finite");
+  ++serial_;
   if (tracker_) {  // accept the step: the contact tracker's "previous contacts" (mesh path)
     tree_->system.realize(s, SimTK::Stage::Position);
     s.autoUpdateDiscreteVariables();
@@ -545,6 +588,10 @@ void Plant::realizeAccelerations() {
   if (accelTime_ == s.getTime()) return;
   StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
+  sensedUdot_ = s.getUDot();  // for the step that starts here (startFromSensed)
+  sensedMobility_ = mobilityForces_;
+  sensedSerial_ = serial_;
+  sensedBodyForces_ = bodyForcesActive_;
   for (std::size_t k = 0; k < plates_.size(); ++k) {
     const SimTK::MobilizedBody& plate = tree_->matter.getMobilizedBody(plates_[k]);
     // Reaction of the link on the (massless) plate, at the plate origin, ground axes: [moment, force].
@@ -559,7 +606,8 @@ void Plant::realizeAccelerations() {
   // terms are the same.
   const bool rotors = rotorsMove();
   if (rotors) {
-    if (scene_.armatureSolve == ArmatureSolve::PerStage || !armatureFactored_) factorArmature(s);
+    if (scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s, false);
+    else if (factoredSerial_ != serial_) factorArmature(s, true);  // this configuration's, not the last step's
     solveArmatureCorrection(s.getUDot());
     map_->fromSimbody(s, qd_, vd_);
     computeJointJacobians(dynamicsModel(), data_, qd_);

@@ -110,6 +110,11 @@ struct SceneParams {
   Integrator integrator = Integrator::Kutta3;
   ContactModel contactModel = ContactModel::Analytic;
   ArmatureSolve armatureSolve = ArmatureSolve::PerStep;
+  /// A step that starts where the frame's sensors realized the forward dynamics takes its first
+  /// derivatives from that evaluation, corrected for the new joint torques (the dynamics are linear in
+  /// them): one Simbody evaluation less per frame, the same result to rounding (scenario
+  /// plant.reuse_sensed_dynamics; false: the previous path).
+  bool reuseSensedDynamics = true;
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;
@@ -159,6 +164,8 @@ class Plant {
   void getState(VecX& q, VecX& v) const;
   double time() const;
   double step() const { return h_; }
+  /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed).
+  long startsFromSensed() const { return startsFromSensed_; }
 
   /// Joint torques (size model.numActuated(), actuated-joint order), held until changed.
   void setJointTorques(const VecX& tau);
@@ -241,7 +248,12 @@ class Plant {
   void addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot);
   /// rhs_ = the correction x of Simbody's udot (dmc coordinates), with the current factorization.
   void solveArmatureCorrection(const SimTK::Vector& udot);
-  void factorArmature(const SimTK::State& s);
+  /// `stepState`: s is state_ at a step boundary (the factor is reused there), not a Runge-Kutta stage.
+  void factorArmature(const SimTK::State& s, bool stepState);
+  /// udot += rhs_ (dmc coordinates), mapped into Simbody's u (the root block rotated).
+  void addCorrection(const SimTK::State& s, SimTK::Vector& udot) const;
+  bool canStartFromSensed() const;
+  void startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot);
   /// Armature joints that are free to move: only then do the rotors change Simbody's accelerations.
   bool rotorsMove() const { return !actuatedU_.empty() && !locked_; }
   void advanceKutta3(double h);
@@ -253,9 +265,15 @@ class Plant {
   bool locked_ = false;
   SimTK::Vector armatureU_;  ///< per u
   std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
-  Data data_;  ///< dmc mass matrix for the armature solve (verified against Simbody's to 1e-15)
-  Eigen::LLT<MatX, Eigen::Upper> llt_;  ///< sized by its first compute() (Eigen's sized constructor leaves its status unset)
-  bool armatureFactored_ = false;       ///< llt_ holds a factorization of this run's configuration
+  Data data_;  ///< dmc mass matrix and its tree factor for the armature solve (M verified against Simbody's to 1e-15)
+  long serial_ = 0;           ///< the step state's identity: counts steps, new states and lock changes
+  long factoredSerial_ = -1;  ///< data_.Mfactor holds (M + D) of the step state with this serial
+  // The frame's sensed forward dynamics (realizeAccelerations), reused by the step that starts at that
+  // state (startFromSensed): Simbody's udot, the mobility forces then, and whether a body force acted.
+  SimTK::Vector sensedUdot_, sensedMobility_;
+  long sensedSerial_ = -1;
+  bool sensedBodyForces_ = false, bodyForcesActive_ = false;
+  long startsFromSensed_ = 0;
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)

@@ -188,10 +188,12 @@ void writeScene(std::ostream& o, const SceneParams& scene) {
   o << "]\n";
 }
 
-// --- plant: the plant's numerics {contact: analytic | mesh, armature_solve: step | stage}
+// --- plant: the plant's numerics {contact: analytic | mesh, armature_solve: step | stage,
+//     integrator: semi_implicit_euler | rk3, reuse_sensed_dynamics: bool}
 
 void readPlantNumerics(const Yaml& y, SceneParams& scene) {
-  y.allowOnly({"contact", "armature_solve", "integrator"});
+  y.allowOnly({"contact", "armature_solve", "integrator", "reuse_sensed_dynamics"});
+  if (y.has("reuse_sensed_dynamics")) scene.reuseSensedDynamics = y.child("reuse_sensed_dynamics").boolean();
   if (y.has("integrator")) {
     const std::string m = y.child("integrator").str();
     if (m == "rk3") scene.integrator = Integrator::Kutta3;
@@ -215,7 +217,8 @@ void readPlantNumerics(const Yaml& y, SceneParams& scene) {
 void writePlantNumerics(std::ostream& o, const SceneParams& scene) {
   o << "plant: {contact: " << (scene.contactModel == ContactModel::Analytic ? "analytic" : "mesh")
     << ", armature_solve: " << (scene.armatureSolve == ArmatureSolve::PerStep ? "step" : "stage")
-    << ", integrator: " << (scene.integrator == Integrator::Kutta3 ? "rk3" : "semi_implicit_euler") << "}\n";
+    << ", integrator: " << (scene.integrator == Integrator::Kutta3 ? "rk3" : "semi_implicit_euler")
+    << ", reuse_sensed_dynamics: " << (scene.reuseSensedDynamics ? "true" : "false") << "}\n";
 }
 
 // --- metrics: {start_s}

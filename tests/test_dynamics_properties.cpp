@@ -134,6 +134,50 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAndConsistentWithRnea) {
   }
 }
 
+TEST(TreeCholesky, FactorsWithoutFillInAndSolvesLikeADenseCholesky) {
+  // M = L^T D L with L only along each coordinate's ancestors (reassembled entry by entry, the zero
+  // cross-branch entries included), and M x = b solved as Eigen's dense LLT solves it.
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(13);
+    for (int k = 0; k < 10; ++k) {
+      MatX M = crba(m, d, randomConfiguration(m, rng));
+      for (int i = 0; i < m.nv; ++i) M(i, i) += 0.05 * (i % 3);  // a rotor-inertia-like diagonal
+      ASSERT_TRUE(treeFactor(m, d, M)) << name;
+      MatX L = MatX::Identity(m.nv, m.nv);
+      VecX D(m.nv);
+      for (int r = 0; r < m.nv; ++r) {
+        D[r] = d.Mfactor(r, r);
+        for (int a = d.parentV[r]; a >= 0; a = d.parentV[a]) L(r, a) = d.Mfactor(r, a);
+      }
+      EXPECT_LT((L.transpose() * D.asDiagonal() * L - M).cwiseAbs().maxCoeff(), 1e-12 * M.cwiseAbs().maxCoeff())
+          << name;
+      const VecX b = test::randomVector(m.nv, rng);
+      VecX x = b;
+      treeSolveInPlace(m, d, x);
+      const VecX ref = M.llt().solve(b);
+      EXPECT_LT((x - ref).norm(), 1e-10 * ref.norm()) << name;
+      EXPECT_LT((M * x - b).norm(), 1e-10 * b.norm()) << name;
+    }
+  }
+}
+
+TEST(TreeCholesky, RefusesAMatrixThatIsNotPositiveDefiniteAndAWrongSize) {
+  const Model& m = Models::all().front().second;
+  Data d(m);
+  MatX M = crba(m, d, neutral(m));
+  MatX bad = M;
+  bad(m.nv - 1, m.nv - 1) = -1.0;  // a leaf's pivot
+  EXPECT_FALSE(treeFactor(m, d, bad));
+  bad = M;
+  bad(0, 0) = std::numeric_limits<double>::quiet_NaN();  // the root's pivot, reached last
+  EXPECT_FALSE(treeFactor(m, d, bad));
+  EXPECT_TRUE(treeFactor(m, d, M));
+  EXPECT_THROW(treeFactor(m, d, MatX::Identity(m.nv - 1, m.nv - 1)), std::invalid_argument);
+  VecX shortX = VecX::Zero(m.nv - 1);
+  EXPECT_THROW(treeSolveInPlace(m, d, shortX), std::invalid_argument);
+}
+
 TEST(Dynamics, KineticEnergyRateEqualsPowerOfGeneralizedForces) {
   // Along q(t) = q (+) (v t + a t^2 / 2), v(t) = v + a t: dT/dt = v . (ID(q, v, a) - g(q)).
   for (const auto& [name, m] : Models::all()) {

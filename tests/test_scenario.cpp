@@ -281,6 +281,24 @@ TEST(Scenario, TalosSitsUnderTorqueControlOnItsWeight) {
   expectSitsOnItsWeightUnderTorqueControl(test::talosSide(), "sit_torque_talos");
 }
 
+// The touchdown of TALOS's palms kicks its light wrists. The multi-rate coupling used to read each
+// encoder as the motion extrapolated from the step's start, so the reading jumped at every step
+// boundary by the step's velocity change times h: more than the firmware's encoder-jump limit on the
+// wrist, which latched an encoder fault at about 30 ms on seeds 1 and 5 (1 and 2 runs of 10 faulted,
+// depending on rounding). With the gap blended out over the step, no touchdown trips it.
+TEST(Scenario, TalosWristsTouchDownWithoutAnEncoderJump) {
+  DMC_REQUIRE_TALOS();
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
+  s.robot = test::talosSide();
+  s.duration = 0.15;
+  for (std::uint64_t seed : {1u, 5u}) {
+    s.seed = seed;
+    const sim::RunSummary r = sim::runScenario(s, sim::RunOptions{});
+    EXPECT_EQ(r.faults, 0u) << "seed " << seed;
+    for (const auto& [joint, f] : r.faultedJoints) ADD_FAILURE() << joint << " fault " << f << " seed " << seed;
+  }
+}
+
 // Issue 5 acceptance in co-simulation: CURRENT_TORQUE joints + OnlineSystem hold the sitting posture for
 // 10 s; the estimated thigh normal forces are within 5 % of the body weight (RMS) of the truth while static
 // and within 10 % from the first push on.

@@ -6,7 +6,8 @@
 // while Simbody integrates it. Everything else of a step -- the firmware, the actuators, the analytic
 // contact, the armature solve, the integrator, the controller, the metrics and the log -- must allocate
 // nothing after the first steps. So the step's count must be exactly what its Simbody realizations cost:
-// three Runge-Kutta stages per step, and one more at each 500 Hz frame for the sensors' accelerations.
+// three Runge-Kutta stages per step, and one more at each 500 Hz frame for the sensors' accelerations,
+// less one for each step that starts from the frame's sensed evaluation (reuse_sensed_dynamics).
 #include "heap_counter.hpp"
 #include "recorder.hpp"
 #include "run.hpp"
@@ -48,14 +49,16 @@ void expectOnlySimbodysAllocations(const std::string& scenario) {
   simulation.setFrameObserver(&recorder);
   for (int k = 0; k < 200; ++k) simulation.step();  // 0.1 s: every buffer has its size
   const long steps = 400;                          // 0.2 s, 100 frames
-  const long a0 = bench::heapAllocations();
+  const long a0 = bench::heapAllocations(), reused0 = simulation.cosim().plant().startsFromSensed();
   for (long k = 0; k < steps; ++k) simulation.step();
   const double perStep = static_cast<double>(bench::heapAllocations() - a0) / steps;
+  const double reusedPerStep = static_cast<double>(simulation.cosim().plant().startsFromSensed() - reused0) / steps;
   const double perRealization = simbodyAllocationsPerRealization(simulation.cosim().plant());
   const double framesPerStep = 1.0 / 4.0;  // 500 Hz frames, 2 kHz steps
-  const double simbody = (3.0 + framesPerStep) * perRealization;
-  std::printf("%s: %.2f allocations per step; Simbody's realizations %.2f each, %.2f per step\n", scenario.c_str(),
-              perStep, perRealization, simbody);
+  EXPECT_EQ(reusedPerStep, framesPerStep);  // every frame's step starts from the sensed evaluation
+  const double simbody = (3.0 + framesPerStep - reusedPerStep) * perRealization;
+  std::printf("%s: %.2f allocations per step; Simbody's realizations %.2f each, %.2f per step (%.2f reused)\n",
+              scenario.c_str(), perStep, perRealization, simbody, reusedPerStep);
   EXPECT_NEAR(perStep, simbody, 0.01) << "an allocation per step outside Simbody's forward dynamics";
   std::filesystem::remove_all(dir);
 }

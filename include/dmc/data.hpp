@@ -4,9 +4,28 @@
 
 #include <dmc/model.hpp>
 
+#include <stdexcept>
 #include <vector>
 
 namespace dmc {
+
+namespace detail {
+/// The velocity coordinate that precedes k on the path to the root (-1 at the root): inside a multi-DoF
+/// joint the previous coordinate, else the last coordinate of the parent body's joint.
+inline void fillParentCoordinates(const Model& m, std::vector<int>& parent) {
+  parent.assign(static_cast<std::size_t>(m.nv), -1);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    const int i = m.idxV[b], n = m.jointNv[b];
+    if (n == 0) continue;
+    Index p = m.parent[b];
+    while (p >= 0 && m.jointNv[p] == 0) p = m.parent[p];  // a fixed joint adds no coordinate
+    parent[static_cast<std::size_t>(i)] = p >= 0 ? m.idxV[p] + m.jointNv[p] - 1 : -1;
+    // The tree factorization walks ancestors towards lower indices (ModelBuilder orders depth first).
+    if (parent[static_cast<std::size_t>(i)] >= i) throw std::logic_error("Data: a joint's coordinates precede its parent's");
+    for (int k = 1; k < n; ++k) parent[static_cast<std::size_t>(i + k)] = i + k - 1;
+  }
+}
+}  // namespace detail
 
 struct Data {
   explicit Data(const Model& m)
@@ -14,7 +33,9 @@ struct Data {
         oYcrb(m.nbodies), subtreeMass(m.nbodies, 0.0), subtreeFirstMoment(m.nbodies, Vec3::Zero()),
         oMf(m.frames.size()),
         J(Mat6X::Zero(6, m.nv)), Fcrb(Mat6X::Zero(6, m.nv)), M(MatX::Zero(m.nv, m.nv)),
-        tau(VecX::Zero(m.nv)), g(VecX::Zero(m.nv)), Jcom(Mat3X::Zero(3, m.nv)) {}
+        tau(VecX::Zero(m.nv)), g(VecX::Zero(m.nv)), Jcom(Mat3X::Zero(3, m.nv)), Mfactor(MatX::Zero(m.nv, m.nv)) {
+    detail::fillParentCoordinates(m, parentV);
+  }
 
   // Per body (body frame unless noted).
   std::vector<SE3> liMi;      ///< body in parent body
@@ -34,6 +55,8 @@ struct Data {
   VecX g;      ///< generalized gravity
   Vec3 com = Vec3::Zero(), vcom = Vec3::Zero();
   Mat3X Jcom;  ///< CoM Jacobian (world)
+  MatX Mfactor;  ///< treeFactor: L (strictly lower, along the ancestors) and D (diagonal) of M = L^T D L
+  std::vector<int> parentV;  ///< each velocity coordinate's parent coordinate in the tree, -1 at the root
 };
 
 }  // namespace dmc

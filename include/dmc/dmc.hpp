@@ -11,6 +11,7 @@
 #include <dmc/inverse_kinematics.hpp>
 #include <dmc/center_of_mass.hpp>
 #include <dmc/crba.hpp>
+#include <dmc/tree_cholesky.hpp>
 #include <dmc/generalized_gravity.hpp>
 #include <dmc/rnea.hpp>
 #include <dmc/energy.hpp>

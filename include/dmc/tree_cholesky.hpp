@@ -1,0 +1,57 @@
+// Sparse factorization of a joint-space mass matrix that exploits the kinematic tree (Featherstone's
+// LTDL, "Rigid Body Dynamics Algorithms", sec. 6.5): M = L^T D L with L unit lower triangular whose only
+// off-diagonal entries L(k, i) are at velocity coordinates i that are ancestors of k. Entries between two
+// branches are zero in M and stay zero in L, so no fill-in occurs and the factorization costs the sum of
+// the squared depths instead of n^3 / 3 -- for a 39-coordinate humanoid about a tenth of a dense Cholesky.
+//
+// Why L^T D L (not L D L^T): eliminating from the leaves towards the root keeps the tree's sparsity.
+// The coordinate order must put every parent before its children (the Model's order does: depth first).
+#pragma once
+
+#include <dmc/data.hpp>
+#include <dmc/argument_checks.hpp>
+
+#include <cmath>
+
+namespace dmc {
+
+/// Factors M (symmetric, nv x nv: data.M after crba, plus whatever the caller added, e.g. rotor
+/// inertias on the diagonal; only the tree's entries are read) into data.Mfactor. Returns false, leaving a
+/// factor that must not be used, when a pivot is not positive and finite (M not positive definite).
+inline bool treeFactor(const Model& m, Data& d, const Eigen::Ref<const MatX>& M) {
+  DMC_CHECK_ARGUMENT_SIZE(M.rows(), m.nv, "treeFactor: M rows");
+  DMC_CHECK_ARGUMENT_SIZE(M.cols(), m.nv, "treeFactor: M cols");
+  const std::vector<int>& lambda = d.parentV;
+  MatX& H = d.Mfactor;
+  for (int k = 0; k < m.nv; ++k) {  // copy the lower triangle along each coordinate's ancestors
+    H(k, k) = M(k, k);
+    for (int i = lambda[k]; i >= 0; i = lambda[i]) H(k, i) = M(k, i);
+  }
+  for (int k = m.nv - 1; k >= 0; --k) {
+    const double pivot = H(k, k);
+    if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
+    for (int i = lambda[k]; i >= 0; i = lambda[i]) {
+      const double a = H(k, i) / pivot;
+      for (int j = i; j >= 0; j = lambda[j]) H(i, j) -= a * H(k, j);
+      H(k, i) = a;
+    }
+  }
+  return true;
+}
+
+/// x <- M^-1 x with the factor of the last successful treeFactor.
+template <class Vec>
+inline void treeSolveInPlace(const Model& m, const Data& d, Vec& x) {
+  DMC_CHECK_ARGUMENT_SIZE(x.size(), m.nv, "treeSolveInPlace: x");
+  const std::vector<int>& lambda = d.parentV;
+  const MatX& H = d.Mfactor;
+  // L^T y = x: leaves first, each finished coordinate scattered onto its ancestors.
+  for (int k = m.nv - 1; k >= 0; --k)
+    for (int i = lambda[k]; i >= 0; i = lambda[i]) x[i] -= H(k, i) * x[k];
+  for (int k = 0; k < m.nv; ++k) x[k] /= H(k, k);  // D z = y
+  // L x = z: root first, each coordinate gathering from its ancestors.
+  for (int k = 0; k < m.nv; ++k)
+    for (int i = lambda[k]; i >= 0; i = lambda[i]) x[k] -= H(k, i) * x[i];
+}
+
+}  // namespace dmc
