@@ -66,6 +66,22 @@ dmc_fw_physical_config firmwarePhysical(const Model& m, Index b, int jointId, co
   return f;
 }
 
+/// Joint b's elastic drive from its plant error (k = 0: rigid). Its rotor needs an inertia, and the tick's
+/// semi-implicit Euler needs k dt^2 / J < 1 and d dt / J < 1 (far inside its stability bound).
+Cosim::ElasticDrive elasticDrive(const Model& m, Index b, const JointError& je, double dt) {
+  Cosim::ElasticDrive e;
+  if (!je.elastic()) return e;
+  e.k = je.stiffness;
+  e.d = je.damping;
+  e.inertia = m.motors[b].present ? m.motors[b].reflectedInertia() : 0.0;
+  const std::string where = "plant_errors: joint '" + m.jointNames[b] + "': ";
+  if (!(e.inertia > 0.0)) throw ConfigError(where + "elasticity needs a rotor inertia (motor data in the side file)");
+  if (!(e.k * dt * dt < e.inertia) || !(e.d * dt < e.inertia))
+    throw ConfigError(where + "stiffness or damping too high for the 40 kHz rotor integration (k dt^2 and d dt must be below " +
+                      std::to_string(e.inertia) + " kg m^2)");
+  return e;
+}
+
 }  // namespace
 
 Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, const CosimParams& params)
@@ -84,9 +100,11 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   seq_.assign(n, 0);
   lastDue_.assign(n, 0);
   zeroOffset_ = VecX::Zero(n);
+  drive_.assign(static_cast<std::size_t>(n), ElasticDrive{});
   for (int j = 0; j < n; ++j) {
     const JointError je = p_.errors.jointError(model.jointNames[joints_[j]]);
     zeroOffset_[j] = je.zeroOffset;
+    drive_[static_cast<std::size_t>(j)] = elasticDrive(model, joints_[j], je, 1.0 / p_.tickRate);
     const dmc_fw_physical_config f = firmwarePhysical(model, joints_[j], j, p_);
     char err[256] = {0};
     if (dmc_fw_config_from_physical(&f, &cfg_[j], err, sizeof err) != 0)
@@ -113,15 +131,21 @@ void Cosim::reset(const VecX& q, const VecX& v) {
     Data d(dyn);
     crba(dyn, d, q);
     jointInertia_.resize(static_cast<Eigen::Index>(joints_.size()));
-    for (std::size_t j = 0; j < joints_.size(); ++j)
-      jointInertia_[static_cast<Eigen::Index>(j)] =
-          d.M(model_.idxV[joints_[j]], model_.idxV[joints_[j]]) + model_.motors[joints_[j]].reflectedInertia();
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const double link = d.M(model_.idxV[joints_[j]], model_.idxV[joints_[j]]);
+      jointInertia_[static_cast<Eigen::Index>(j)] = link + model_.motors[joints_[j]].reflectedInertia();
+      checkElasticLinkMode(j, link);
+    }
   }
   tick_ = 0;
   inFlight_.clear();
   lastRead_.resize(static_cast<Eigen::Index>(joints_.size()));
   for (std::size_t j = 0; j < joints_.size(); ++j) lastRead_[static_cast<Eigen::Index>(j)] = q[model_.idxQ[joints_[j]]];
   readGap_ = VecX::Zero(static_cast<Eigen::Index>(joints_.size()));
+  for (std::size_t j = 0; j < joints_.size(); ++j) {  // an elastic rotor starts with its link, unloaded
+    drive_[j].angle = q[model_.idxQ[joints_[j]]];
+    drive_[j].rate = v[model_.idxV[joints_[j]]];
+  }
   lastDue_.assign(joints_.size(), 0);
   sensors_.reset(model_, p_.seed);
   bus_.reseed(p_.errors.seedOr(p_.seed) ^ 0xb05b05b05b05b05bULL);
@@ -191,26 +215,60 @@ void Cosim::step(WholeBodyLayer& wb) {
     for (int j = 0; j < n; ++j) {
       const Index b = joints_[j];
       const double dq = v_[model_.idxV[b]];
-      // Within the step: the motion extrapolated from the step's start, plus what is left of the gap to
-      // the last reading's continuation. Without the blend the reading jumps at every step boundary by
-      // the step's velocity change times h -- on a light link at an impact more than the firmware's
-      // encoder-jump limit (2.5x the joint's rated speed per tick), a fault no real encoder would cause.
-      // The gap is O(a h^2) and gone by the step's last tick; with one tick per step there is none.
-      const double w = static_cast<double>(p_.ticksPerMechanicalStep - 1 - k) / p_.ticksPerMechanicalStep;
-      const double read = q_[model_.idxQ[b]] + dq * (k * dt) + w * readGap_[j];
-      lastRead_[j] = read;
-      const double qj = read + zeroOffset_[j];  // the encoder reads the link angle with its zero offset
-      const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(qj)};
-      dmc_fw_outputs out;
-      dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
-      act_[j].tick(out.pwm_enable != 0, dmc_fw_duty_to_si(out.duty_q15), dq, dt);
-      tauSum_[j] += act_[j].motorTorque() - friction_[j];
+      tauSum_[j] += tickJoint(j, k, dt, q_[model_.idxQ[b]] + dq * (k * dt), dq);  // the link extrapolated
     }
     ++tick_;
   }
   tauApplied_ = tauSum_ / p_.ticksPerMechanicalStep;
   plant_.setJointTorques(tauApplied_);
   plant_.advance();
+}
+
+double Cosim::tickJoint(int j, int k, double dt, double qLink, double dq) {
+  ElasticDrive& e = drive_[static_cast<std::size_t>(j)];
+  double read = e.angle, rate = e.rate;  // elastic: the encoder sits on the rotor
+  if (e.k == 0.0) {
+    // Rigid: the link's motion, plus what is left of the gap to the last reading's continuation. Without
+    // the blend the reading jumps at every step boundary by the step's velocity change times h -- on a
+    // light link at an impact more than the firmware's encoder-jump limit (2.5x the joint's rated speed
+    // per tick), a fault no real encoder would cause. The gap is O(a h^2) and gone by the step's last
+    // tick; with one tick per step there is none.
+    const double w = static_cast<double>(p_.ticksPerMechanicalStep - 1 - k) / p_.ticksPerMechanicalStep;
+    read = lastRead_[j] = qLink + w * readGap_[j];
+    rate = dq;
+  }
+  const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zeroOffset_[j])};
+  dmc_fw_outputs out;
+  dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
+  act_[j].tick(out.pwm_enable != 0, dmc_fw_duty_to_si(out.duty_q15), rate, dt);
+  if (e.k == 0.0) return act_[j].motorTorque() - friction_[j];
+  // The rotor under the motor, the gear's friction (bounded by what stops it within the tick) and the
+  // spring to the link; semi-implicit Euler at the tick (stable: checked at construction).
+  const double spring = e.k * (e.angle - qLink) + e.d * (e.rate - dq);
+  const double friction = act_[j].frictionTorque(e.rate, e.inertia * std::abs(e.rate) / dt);
+  e.rate += dt * (act_[j].motorTorque() - friction - spring) / e.inertia;
+  e.angle += dt * e.rate;
+  return spring;
+}
+
+/// The spring's torque reaches the link as the step's average, from the link's motion extrapolated over the
+/// step: explicit in the link, so the link-side mode sqrt(k / I_link) must stay well inside the step's
+/// rate (omega h <= 0.5; I_link: the mass-matrix diagonal at the reset posture, without the rotor). A
+/// harmonic drive under a light distal link (a wrist: 1e-3 kg m^2) rings far faster than 0.5 ms resolves.
+void Cosim::checkElasticLinkMode(std::size_t j, double linkInertia) const {
+  const ElasticDrive& e = drive_[j];
+  if (e.k == 0.0) return;
+  const double h = plant_.step(), kMax = 0.25 * linkInertia / (h * h);
+  if (e.k > kMax)
+    throw ConfigError("plant_errors: joint '" + model_.jointNames[joints_[j]] + "': a stiffness of " + std::to_string(e.k) +
+                      " N m/rad rings at " + std::to_string(std::sqrt(e.k / linkInertia) / (2 * M_PI)) +
+                      " Hz against its link's " + std::to_string(linkInertia) + " kg m^2: the " + std::to_string(1e3 * h) +
+                      " ms mechanical step holds at most " + std::to_string(kMax) + " N m/rad");
+}
+
+double Cosim::encoderAngle(std::size_t j) const {
+  const ElasticDrive& e = drive_.at(j);
+  return e.k > 0.0 ? e.angle : lastRead_[static_cast<Eigen::Index>(j)];
 }
 
 /// Hands every command frame due by now to its joint, wherever it is in the queue (each frame has its own

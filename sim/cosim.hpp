@@ -76,12 +76,22 @@ class Cosim {
   const SensorReadings& sensorReadings() const { return readings_; }
   const std::vector<dmc_fw_state_frame>& stateFrames() const { return stateFrames_; }
   long framesRejected() const;
+  /// The angle actuated joint j's encoder read at the last tick, without its zero offset (rad, joint
+  /// units): the rotor's for an elastic joint, else the link's.
+  double encoderAngle(std::size_t j) const;
   /// Per-stage timing of every step into `p` (kept by the caller; nullptr: off). See step_profile.hpp.
   void setProfile(StepProfile* p) {
     profile_ = p;
     plant_.setProfile(p);
   }
   StepProfile* profile() const { return profile_; }
+
+  /// An elastic joint's drive (plant error: a harmonic drive's flexspline): its rotor is a state of its own,
+  /// in joint units (angle, rate; inertia r^2 J_rotor), tied to the link by the spring k and damper d.
+  struct ElasticDrive {
+    double k = 0.0, d = 0.0, inertia = 0.0;  ///< N m/rad, N m s/rad, kg m^2 (k = 0: a rigid joint)
+    double angle = 0.0, rate = 0.0;          ///< rad, rad/s
+  };
 
  private:
   struct InFlight { long deliverTick; int joint; std::array<uint8_t, DMC_FW_COMMAND_FRAME_SIZE> bytes; };
@@ -112,6 +122,11 @@ class Cosim {
   /// Per actuated joint: the link angle its encoder read at the last tick, and the gap between that reading
   /// continued by one tick and this step's start (blended out over the step, Cosim::step), rad.
   VecX lastRead_, readGap_;
+  std::vector<ElasticDrive> drive_;
+  /// One tick of actuated joint j at its link angle qLink and rate dq: encoder, firmware, winding and (if
+  /// elastic) rotor; returns the torque on the link.
+  double tickJoint(int j, int k, double dt, double qLink, double dq);
+  void checkElasticLinkMode(std::size_t j, double linkInertia) const;
   Gaussian bus_;       ///< the bus's frame losses and latency jitter (a generator of their own)
   StepProfile* profile_ = nullptr;
 };

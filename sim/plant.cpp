@@ -93,8 +93,9 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   mobilityForces_ = SimTK::Vector(state_.getNU(), 0.0);
   armatureU_ = SimTK::Vector(state_.getNU(), 0.0);
   for (Index b = 1; b < model_.nbodies; ++b)
+    // An elastic joint's rotor is the co-simulation's own state (Cosim), not inertia on the link.
     if (reflectedRotorInertia && model_.isActuated(b) && model_.motors[b].present &&
-        model_.motors[b].reflectedInertia() > 0.0) {
+        model_.motors[b].reflectedInertia() > 0.0 && !errors.jointError(model_.jointNames[b]).elastic()) {
       actuatedU_.push_back(map_->uIndex(b, state_));
       actuatedV_.push_back(model_.idxV[b]);
       armatureU_[actuatedU_.back()] = model_.motors[b].reflectedInertia();

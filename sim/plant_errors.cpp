@@ -86,6 +86,10 @@ JointError PlantErrors::jointError(const std::string& joint) const {
   const JointError* own = entryOf(joints, &JointError::joint, joint);
   JointError j = own ? *own : JointError{joint};
   j.frictionScale *= frictionScale;
+  if (!j.elastic()) {
+    j.stiffness = jointStiffness;
+    j.damping = jointDamping;
+  }
   return j;
 }
 

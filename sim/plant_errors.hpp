@@ -7,8 +7,9 @@
 // plant-error seed (uniform within +-bound), and the run's resolved scenario.yaml writes the drawn values out
 // explicitly (and no budget), so that the file re-runs the same plant.
 //
-// Not modelled yet: joint elasticity between motor and link (the encoder sits on the motor shaft and reads
-// the link angle exactly, but for a zero offset).
+// Joint elasticity (a harmonic drive's flexspline): an elastic joint's rotor is a state of its own, tied to
+// the link by a torsional spring and damper; the encoder sits on the motor shaft and reads the rotor's angle
+// (joint units), which differs from the link's by the spring's deflection tau / k.
 #pragma once
 
 #include <dmc/model.hpp>
@@ -46,6 +47,10 @@ struct JointError {
   /// rad: the encoder (and the firmware's start-up angle) reads link angle + this -- a calibration error.
   double zeroOffset = 0.0;
   double frictionScale = 1.0;   ///< the gear's Coulomb and viscous friction scaled by this
+  /// N m/rad at the joint: the stiffness between rotor and link; 0: rigid (the rotor inertia is the link's).
+  double stiffness = 0.0;
+  double damping = 0.0;         ///< N m s/rad at the joint, across the spring (only with a stiffness)
+  bool elastic() const { return stiffness > 0.0; }
 };
 
 /// One force/torque sensor's gain error: reading = gain .* true (per axis, [fx fy fz nx ny nz]) + bias.
@@ -84,6 +89,8 @@ struct PlantErrors {
   std::vector<LinkError> links;
   std::vector<Payload> payloads;
   double frictionScale = 1.0;        ///< every joint (before its own entry)
+  /// Every joint's elasticity (N m/rad, N m s/rad) where its own entry gives no stiffness; 0: rigid.
+  double jointStiffness = 0.0, jointDamping = 0.0;
   std::vector<JointError> joints;
   std::vector<ForceSensorError> forceSensors;
   /// F/T bias drift after the start-up calibration: a random walk, N/sqrt(s) and N m/sqrt(s) per axis.
@@ -101,7 +108,8 @@ struct PlantErrors {
 
   /// No error at all (and no budget): the nominal plant.
   bool nominal() const {
-    return massScale == 1.0 && links.empty() && payloads.empty() && frictionScale == 1.0 && joints.empty() &&
+    return massScale == 1.0 && links.empty() && payloads.empty() && frictionScale == 1.0 && jointStiffness == 0 &&
+           jointDamping == 0 && joints.empty() &&
            forceSensors.empty() && imus.empty() && ftForceWalk == 0 && ftMomentWalk == 0 && accelBiasWalk == 0 &&
            gyroBiasWalk == 0 && tableOffset.isZero(0.0) && commandLoss == 0 && stateLoss == 0 &&
            latencyJitterTicks == 0 && budget.empty();
@@ -110,7 +118,7 @@ struct PlantErrors {
   std::uint64_t seedOr(std::uint64_t scenarioSeed) const { return seed ? seed : scenarioSeed; }
   /// The explicit per-link error of `link` with the global scale applied (massScale x its own).
   LinkError linkError(const std::string& link) const;
-  /// The same for a joint (frictionScale x its own).
+  /// The same for a joint (frictionScale x its own; the global elasticity unless it has a stiffness).
   JointError jointError(const std::string& joint) const;
   Vec6 ftGain(const std::string& sensor) const;
   Vec3 imuTilt(const std::string& imu) const;

@@ -62,11 +62,13 @@ void readPayloads(const Yaml& y, PlantErrors& e) {
 
 void readJoints(const Yaml& y, PlantErrors& e) {
   y.forEachMapItem([&](const std::string& name, const Yaml& j) {
-    j.allowOnly({"zero_offset_rad", "friction_scale"});
+    j.allowOnly({"zero_offset_rad", "friction_scale", "stiffness_Nm_per_rad", "damping_Nms_per_rad"});
     JointError je{name};
     if (j.has("zero_offset_rad")) je.zeroOffset = j.child("zero_offset_rad").num();
     if (std::abs(je.zeroOffset) > kMaxZeroOffset) j.child("zero_offset_rad").fail("must be within +-0.5 rad (a calibration error)");
     if (j.has("friction_scale")) je.frictionScale = nonNegative(j.child("friction_scale"), "a friction scale");
+    if (j.has("stiffness_Nm_per_rad")) je.stiffness = nonNegative(j.child("stiffness_Nm_per_rad"), "a stiffness");
+    if (j.has("damping_Nms_per_rad")) je.damping = nonNegative(j.child("damping_Nms_per_rad"), "a damping");
     e.joints.push_back(je);
   });
 }
@@ -164,7 +166,8 @@ void writeEntries(std::ostream& o, const PlantErrors& e) {
   o << "]\n  joints: {";
   for (std::size_t i = 0; i < e.joints.size(); ++i)
     o << (i ? ", " : "") << e.joints[i].joint << ": {zero_offset_rad: " << e.joints[i].zeroOffset
-      << ", friction_scale: " << e.joints[i].frictionScale << "}";
+      << ", friction_scale: " << e.joints[i].frictionScale << ", stiffness_Nm_per_rad: " << e.joints[i].stiffness
+      << ", damping_Nms_per_rad: " << e.joints[i].damping << "}";
   o << "}\n  force_sensors: {";
   for (std::size_t i = 0; i < e.forceSensors.size(); ++i) {
     o << (i ? ", " : "") << e.forceSensors[i].sensor << ": {gain: ";
@@ -183,7 +186,8 @@ void writeEntries(std::ostream& o, const PlantErrors& e) {
 }  // namespace
 
 void readPlantErrors(const Yaml& y, PlantErrors& e) {
-  y.allowOnly({"seed", "mass_scale", "links", "payloads", "friction_scale", "joints", "force_sensors", "imus",
+  y.allowOnly({"seed", "mass_scale", "links", "payloads", "friction_scale", "joint_stiffness_Nm_per_rad",
+               "joint_damping_Nms_per_rad", "joints", "force_sensors", "imus",
                "drift", "table_offset_m", "bus", "budget"});
   if (y.has("seed")) {
     const double v = y.child("seed").num();
@@ -194,6 +198,9 @@ void readPlantErrors(const Yaml& y, PlantErrors& e) {
   if (y.has("links")) readLinks(y.child("links"), e);
   if (y.has("payloads")) readPayloads(y.child("payloads"), e);
   if (y.has("friction_scale")) e.frictionScale = nonNegative(y.child("friction_scale"), "a friction scale");
+  if (y.has("joint_stiffness_Nm_per_rad"))
+    e.jointStiffness = nonNegative(y.child("joint_stiffness_Nm_per_rad"), "a stiffness");
+  if (y.has("joint_damping_Nms_per_rad")) e.jointDamping = nonNegative(y.child("joint_damping_Nms_per_rad"), "a damping");
   if (y.has("joints")) readJoints(y.child("joints"), e);
   if (y.has("force_sensors")) readForceSensors(y.child("force_sensors"), e);
   if (y.has("imus")) readImus(y.child("imus"), e);
@@ -206,7 +213,7 @@ void readPlantErrors(const Yaml& y, PlantErrors& e) {
 void writePlantErrors(std::ostream& o, const PlantErrors& e) {
   if (e.nominal()) return;
   o << "plant_errors:\n  seed: " << e.seed << "\n  mass_scale: " << e.massScale << "\n  friction_scale: " << e.frictionScale
-    << "\n";
+    << "\n  joint_stiffness_Nm_per_rad: " << e.jointStiffness << "\n  joint_damping_Nms_per_rad: " << e.jointDamping << "\n";
   writeEntries(o, e);
   o << "  drift: {ft_force_N_per_sqrt_s: " << e.ftForceWalk << ", ft_moment_Nm_per_sqrt_s: " << e.ftMomentWalk
     << ", accel_bias_mps2_per_sqrt_s: " << e.accelBiasWalk << ", gyro_bias_radps_per_sqrt_s: " << e.gyroBiasWalk

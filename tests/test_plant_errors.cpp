@@ -106,6 +106,8 @@ TEST(PlantErrors, ZeroErrorsGiveTheNominalRunBitForBit) {
   const std::vector<std::string> zero = runLog({"plant_errors.mass_scale=1", "plant_errors.links." + link + ".mass_scale=1",
                                    "plant_errors.joints." + joint + ".zero_offset_rad=0",
                                    "plant_errors.joints." + joint + ".friction_scale=1",
+                                   "plant_errors.joints." + joint + ".stiffness_Nm_per_rad=0",
+                                   "plant_errors.joint_stiffness_Nm_per_rad=0", "plant_errors.joint_damping_Nms_per_rad=0",
                                    "plant_errors.force_sensors." + sensor + ".gain=1",
                                    "plant_errors.imus." + imu + ".tilt_rad=[0, 0, 0]", "plant_errors.bus.command_loss=0",
                                    "plant_errors.bus.state_loss=0", "plant_errors.drift.ft_force_N_per_sqrt_s=0"},
@@ -198,6 +200,46 @@ TEST(PlantErrors, AJointZeroOffsetMakesTheEncoderReadBesideTheLink) {
     held[k] = reportedAndTrue(cs, m).second;
   }
   EXPECT_NEAR(held[1] - held[0], -0.02, 0.002);
+}
+
+// A joint spring (a harmonic drive's flexspline) puts the rotor, and the encoder on it, tau / k away from
+// the link; a rigid joint's encoder reads its link. A spring too stiff for its link's inertia at the
+// mechanical step is refused, naming the joint and the stiffness it could hold.
+TEST(PlantErrors, AJointSpringMakesTheEncoderReadTauOverKFromTheLink) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;
+  const VecX q0 = sim::sittingConfiguration(m, scene.table);
+  const double k = 2e4;
+  sim::CosimParams c;
+  for (const char* j : {"RLEG_JOINT2", "RLEG_JOINT3", "LLEG_JOINT2", "LLEG_JOINT3", "CHEST_JOINT1"})
+    c.errors.joints.push_back({j, 0.0, 1.0, k, 20.0});
+  sim::Cosim cs(m, test::dmcJaxonUrdf(), scene, c);
+  cs.reset(q0, VecX::Zero(m.nv));
+  sim::PostureHold wb(m, q0, sim::ControllerSettings{});
+  while (cs.time() < 1.5) cs.step(wb);
+  VecX q, v;
+  cs.plant().getState(q, v);
+  double largest = 0.0;
+  for (std::size_t j = 0; j < cs.jointBodies().size(); ++j) {
+    const Index b = cs.jointBodies()[j];
+    const double deflection = cs.encoderAngle(j) - q[m.idxQ[b]], tau = cs.appliedTorques()[static_cast<Eigen::Index>(j)];
+    if (c.errors.jointError(m.jointNames[b]).elastic()) {
+      EXPECT_NEAR(deflection, tau / k, 0.03 * std::abs(tau / k) + 2e-6) << m.jointNames[b];
+      largest = std::max(largest, std::abs(tau / k));
+    } else {
+      EXPECT_LT(std::abs(deflection), 2e-5) << m.jointNames[b];  // the blended link reading
+    }
+  }
+  EXPECT_GT(largest, 3e-4);  // the springs carry load: a deflection the encoders resolve 60 times over
+  sim::CosimParams stiff;
+  stiff.errors.jointStiffness = k;  // every joint, the ankles' and wrists' too
+  try {
+    sim::Cosim bad(m, test::dmcJaxonUrdf(), scene, stiff);
+    bad.reset(q0, VecX::Zero(m.nv));
+    ADD_FAILURE() << "a 2e4 N m/rad spring on every joint was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mechanical step holds at most"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PlantErrors, AFrictionScaleScalesTheGearFriction) {
@@ -312,6 +354,9 @@ TEST(PlantErrors, BadValuesNameTheFileAndTheKey) {
   expectErrorsKey("plant_errors: {payloads: [{link: x, mass_kg: 0}]}\n", {"plant_errors.payloads[0].mass_kg"});
   expectErrorsKey("plant_errors: {budget: {mass_scale: 1.5}}\n", {"plant_errors.budget.mass_scale", "< 1"});
   expectErrorsKey("plant_errors: {stiffness: 3}\n", {"plant_errors.stiffness", "unknown key"});
+  expectErrorsKey("plant_errors: {joint_stiffness_Nm_per_rad: -1}\n", {"plant_errors.joint_stiffness_Nm_per_rad", ">= 0"});
+  expectErrorsKey("plant_errors: {joints: {RLEG_JOINT3: {damping_Nms_per_rad: -2}}}\n",
+                  {"plant_errors.joints.RLEG_JOINT3.damping_Nms_per_rad", ">= 0"});
 }
 
 // A budget is drawn from the seed into explicit entries within its bounds; the run folder's scenario.yaml
