@@ -15,6 +15,31 @@ plant_errors:
     ft_gain: 0.02             # F/T calibration matrices: 1-2 % of full scale per axis
     imu_tilt_rad: 0.01        # the IMU board's mounting on the pelvis, about 0.6 degrees
     table_offset_m: [0.01, 0.01, 0.01]  # the table located by hand or by vision, +-1 cm
+  # Harmonic drives are springs between rotor and link: a size 25-32 gear's catalogue stiffness in its
+  # low-torque region (K1) is about 3e4-7e4 N m/rad; 3e4, the soft end, with little damping (a damping
+  # ratio of about 0.04 against the reflected rotor). On the hips, knees, waist, shoulders and elbows; the
+  # ankles, wrists and neck stay rigid: their light distal links would ring above what the 0.5 ms
+  # mechanical step resolves (the co-simulation refuses them, see README "Plant errors").
+  joints:
+    RLEG_JOINT0: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RLEG_JOINT1: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RLEG_JOINT2: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RLEG_JOINT3: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LLEG_JOINT0: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LLEG_JOINT1: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LLEG_JOINT2: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LLEG_JOINT3: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    CHEST_JOINT0: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    CHEST_JOINT1: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    CHEST_JOINT2: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RARM_JOINT0: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RARM_JOINT1: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RARM_JOINT2: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    RARM_JOINT3: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LARM_JOINT0: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LARM_JOINT1: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LARM_JOINT2: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
+    LARM_JOINT3: {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}
   drift:
     ft_force_N_per_sqrt_s: 0.15     # strain-gauge thermal drift: about 1 N per minute after the start-up calibration
     ft_moment_Nm_per_sqrt_s: 0.01   # the same for the moments (0.1 N m per minute)

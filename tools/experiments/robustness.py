@@ -53,7 +53,7 @@ LABELS = {"mass_scale": "link masses", "com_offset_m": "link CoMs", "inertia_sca
           "joint_offset_rad": "encoder zeros", "friction_scale": "gear friction", "ft_gain": "F/T gains",
           "imu_tilt_rad": "IMU mounting tilt", "table_offset_m": "table position", "ft_drift": "F/T bias drift",
           "imu_drift": "IMU bias drift", "bus": "bus losses and jitter", "imu_bias": "IMU turn-on bias",
-          "ft_bias": "F/T residual offset"}
+          "ft_bias": "F/T residual offset", "joint_elasticity": "joint elasticity (harmonic drives)"}
 
 
 def single_conditions(budget):
@@ -72,6 +72,8 @@ def single_conditions(budget):
         out.append(("imu_drift", flatten("plant_errors.drift", imu) + ["plant_errors.seed=1"]))
     if pe.get("bus"):
         out.append(("bus", flatten("plant_errors.bus", pe["bus"]) + ["plant_errors.seed=1"]))
+    if pe.get("joints"):
+        out.append(("joint_elasticity", flatten("plant_errors.joints", pe["joints"])))
     sensors = budget.get("sensors", {})
     imu_bias = {k: v for k, v in sensors.items() if k.startswith(("accel", "gyro"))}
     ft_bias = {k: v for k, v in sensors.items() if k not in imu_bias}
