@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -45,6 +46,61 @@ TEST(PlanningFile, MistakesAreConfigErrorsNamingTheFileAndTheKey) {
                       {"search.stages[0].algorithm", "global"});
   expectPlanningError("planning_bad_weight.yaml", good + "weights: {goal: -1}\n", {"weights.goal", ">= 0"});
   expectPlanningError("planning_bad_key.yaml", replaced(good, "cycle.1.root.1: 1", "cycle..root.1: 1"), {"empty key"});
+}
+
+namespace {
+/// The tiny planning with a robust section, in a scratch folder (absolute paths).
+std::string robustPlanning(const std::string& name, const std::string& robust) {
+  static const std::string dir = dmc::test::scratchDir("planning_robust");
+  std::string t = dmc::test::readAll(kTiny);
+  t = replaced(t, "scenario: ../../scenarios/", "scenario: " + dmc::test::sourcePath("scenarios/"));
+  t = replaced(t, "motion: motion_tiny.yaml", "motion: " + dmc::test::sourcePath("tests/data/motion_tiny.yaml"));
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << t << "robust: " << robust << "\n";
+  return path;
+}
+const std::string kBudget = dmc::test::sourcePath("scenarios/fragments/error_budget.yaml");
+}  // namespace
+
+TEST(PlanningFile, RobustMistakesNameTheirKey) {
+  const std::string good = dmc::test::readAll(kTiny);
+  expectPlanningError("planning_robust_zero.yaml", good + "robust: {conditions: 0, budget: " + kBudget + "}\n",
+                      {"robust.conditions"});
+  expectPlanningError("planning_robust_file.yaml", good + "robust: {conditions: 2, budget: no_such_budget.yaml}\n",
+                      {"robust.budget", "no such file"});
+  expectPlanningError("planning_robust_fitness.yaml", good + "robust: {conditions: 2, budget: " + kBudget + ", fitness: median}\n",
+                      {"robust.fitness", "worst or mean"});
+}
+
+// Robust evaluation: each candidate under K plants drawn from the budget (seeds seed + 1 .. seed + K); the
+// fitness is the worst condition's values, or each value's mean; the verification stays nominal.
+TEST(PlanningFile, ARobustEvaluationIsTheWorstOrTheMeanOfItsConditions) {
+  for (const char* fitness : {"worst", "mean"}) {
+    const dmc::plan::Planning p = dmc::plan::loadPlanning(
+        robustPlanning(std::string("robust_") + fitness + ".yaml", "{conditions: 2, budget: " + kBudget + ", fitness: " + fitness + ", seed: 40}"));
+    ASSERT_EQ(p.robust.conditions, 2);
+    const std::vector<std::string> e = dmc::plan::conditionEdits(p, 2);
+    EXPECT_NE(std::find(e.begin(), e.end(), "plant_errors.seed=42"), e.end());
+    EXPECT_NE(std::find(e.begin(), e.end(), "plant_errors.budget.mass_scale=0.05"), e.end());
+    const dmc::plan::EvaluationInputs in = dmc::plan::loadEvaluationInputs(p);
+    ASSERT_EQ(in.conditions.size(), 2u);
+    const std::vector<double> robust = dmc::plan::evaluateCandidate(p, in, p.search.x0, false);
+    std::vector<std::vector<double>> each;
+    for (const auto& s : in.conditions) {
+      dmc::plan::EvaluationInputs one{s, {}, in.robot};
+      each.push_back(dmc::plan::evaluateCandidate(p, one, p.search.x0, false));
+    }
+    const dmc::plan::EvaluationInputs nominal{in.scenario, {}, in.robot};
+    const std::vector<double> v0 = dmc::plan::evaluateCandidate(p, nominal, p.search.x0, false);
+    EXPECT_NE(each[0][dmc::plan::kDy], v0[dmc::plan::kDy]) << "a perturbed plant moves differently";
+    EXPECT_NE(each[0][dmc::plan::kDy], each[1][dmc::plan::kDy]) << "two draws, two plants";
+    for (int t = 0; t < dmc::plan::kTerms; ++t) {
+      const double expect = std::string(fitness) == "mean" ? 0.5 * (each[0][t] + each[1][t])
+                            : each[0][0] >= each[1][0]     ? each[0][t]
+                                                           : each[1][t];
+      EXPECT_DOUBLE_EQ(robust[static_cast<std::size_t>(t)], expect) << fitness << " " << dmc::plan::kTermNames[t];
+    }
+  }
 }
 
 TEST(PlanningFile, TheCandidatesEditTheTemplateReadOnce) {

@@ -157,6 +157,34 @@ Stage readStage(const Yaml& y, bool first, std::size_t variables) {
   return st;
 }
 
+void readRobust(const Yaml& r, Planning& p) {
+  r.allowOnly({"conditions", "budget", "fitness", "seed"});
+  p.robust.conditions = wholeNumber<int>(r.child("conditions"), 1000, "1 .. 1000");
+  if (p.robust.conditions < 1) r.child("conditions").fail("must be a whole number 1 .. 1000");
+  p.robust.budgetAsGiven = r.child("budget").str();
+  p.robust.budget = absolute(p.path, p.robust.budgetAsGiven);
+  if (!std::filesystem::is_regular_file(p.robust.budget)) r.child("budget").fail("no such file: " + p.robust.budget);
+  if (r.has("fitness")) {
+    const std::string f = r.child("fitness").str();
+    if (f != "worst" && f != "mean") r.child("fitness").fail("must be worst or mean");
+    p.robust.worst = f == "worst";
+  }
+  if (r.has("seed")) p.robust.seed = wholeNumber<std::uint64_t>(r.child("seed"), 4e9, "0 .. 4e9");
+}
+
+/// A scenario fragment as --set edits: one per scalar, sequences of scalars as flow lists.
+void fragmentEdits(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) fragmentEdits(kv.second, (prefix.empty() ? "" : prefix + ".") + kv.first.as<std::string>(), out);
+  } else if (n.IsSequence()) {
+    std::string list;
+    for (const auto& item : n) list += (list.empty() ? "" : ", ") + item.as<std::string>();
+    out.push_back(prefix + "=[" + list + "]");
+  } else if (n.IsScalar()) {
+    out.push_back(prefix + "=" + n.as<std::string>());
+  }
+}
+
 void readSearch(const Yaml& s, Planning& p) {
   s.allowOnly({"seed", "batch", "stages"});
   if (s.has("seed")) p.search.seed = wholeNumber<std::uint64_t>(s.child("seed"), 4e9, "0 .. 4e9");
@@ -175,7 +203,7 @@ void readSearch(const Yaml& s, Planning& p) {
 
 Planning loadPlanning(const std::string& path) {
   const Yaml top = Yaml::config(config::parseConfigFile(path), path);
-  top.allowOnly({"format", "scenario", "motion", "goal", "evaluation", "limits", "weights", "variables", "search"});
+  top.allowOnly({"format", "scenario", "motion", "goal", "evaluation", "limits", "weights", "variables", "search", "robust"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Planning p;
   p.path = path;
@@ -189,9 +217,11 @@ Planning loadPlanning(const std::string& path) {
   top.child("variables").forEachListItem([&](const Yaml& y) { p.variables.push_back(readVariable(y, p)); });
   if (p.variables.empty()) top.child("variables").fail("needs at least one variable");
   readSearch(top.child("search"), p);
+  if (top.has("robust")) readRobust(top.child("robust"), p);
   // Every key must exist where the motion reader expects it: read the starting candidate now, so a typo
   // fails here, naming the key, and not as an invalid candidate in every evaluation.
   sim::loadScenario(p.scenario, p.scenarioEdits);
+  if (p.robust.conditions > 0) sim::loadScenario(p.scenario, conditionEdits(p, 1));  // the fragment's keys too
   for (bool full : {false, true}) p.motionTemplate.withEdits(candidateEdits(p, p.search.x0, full));
   return p;
 }
@@ -211,12 +241,30 @@ std::vector<std::string> candidateEdits(const Planning& p, const std::vector<dou
   return e;
 }
 
-std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs& in, const std::vector<double>& x,
-                                      bool full, const std::string& outDir, std::string* failure) {
+std::vector<std::string> conditionEdits(const Planning& p, int k) {
+  std::vector<std::string> e = p.scenarioEdits;
+  fragmentEdits(config::parseConfigFile(p.robust.budget), "", e);
+  const std::string seed = std::to_string(p.robust.seed + static_cast<std::uint64_t>(k));
+  e.push_back("plant_errors.seed=" + seed);
+  e.push_back("seed=" + seed);
+  return e;
+}
+
+EvaluationInputs loadEvaluationInputs(const Planning& p) {
+  EvaluationInputs in{sim::loadScenario(p.scenario, p.scenarioEdits), {}, nullptr};
+  for (int k = 1; k <= p.robust.conditions; ++k) in.conditions.push_back(sim::loadScenario(p.scenario, conditionEdits(p, k)));
+  in.robot = sim::Robot::load(in.scenario.robot);
+  return in;
+}
+
+namespace {
+/// One run of candidate x in scenario `scenario` (evaluateCandidate's values).
+std::vector<double> evaluateIn(const Planning& p, const sim::Robot& robot, const sim::Scenario& scenario,
+                               const std::vector<double>& x, bool full, const std::string& outDir, std::string* failure) {
   std::vector<double> v(kTerms, 0.0);
   try {
-    const Model& model = in.robot->model;
-    sim::Scenario s = in.scenario;
+    const Model& model = robot.model;
+    sim::Scenario s = scenario;
     const sim::KeyframeMotion mo = p.motionTemplate.withEdits(candidateEdits(p, x, full));
     sim::RunOptions o;
     const sim::PlanTrajectory traj = sim::planFromKeyframes(model, mo, sim::initialConfiguration(model, s), &o.planReport);
@@ -225,7 +273,7 @@ std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs&
     o.plan = &traj;
     o.slipLoadN = p.slipLoadN;
     o.stopOnFall = outDir.empty();  // a fall ends an evaluation; a verification run is kept whole
-    const sim::RunSummary r = sim::runScenario(*in.robot, s, o);
+    const sim::RunSummary r = sim::runScenario(robot, s, o);
     const double scale = full ? 1.0 : static_cast<double>(p.evalCycles) / p.motionCycles;
     const double gx = p.goalX * scale, gy = p.goalY * scale;
     v[kGoal] = std::hypot(r.achievedRootDx - gx, r.achievedRootDy - gy) / std::hypot(gx, gy);
@@ -250,6 +298,21 @@ std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs&
   v[kFitness] = w.goal * v[kGoal] + w.tracking * v[kTracking] + w.fall * v[kFall] + w.slip * v[kSlip] + w.torque * v[kTorque] +
                 w.velocity * v[kVelocity] + w.force * v[kForce] + w.effort * v[kEffort] + w.invalid * v[kInvalid];
   return v;
+}
+}  // namespace
+
+std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs& in, const std::vector<double>& x,
+                                      bool full, const std::string& outDir, std::string* failure) {
+  if (full || in.conditions.empty()) return evaluateIn(p, *in.robot, in.scenario, x, full, outDir, failure);
+  std::vector<double> worst, mean(kTerms, 0.0);
+  for (const sim::Scenario& s : in.conditions) {
+    std::string why;
+    const std::vector<double> v = evaluateIn(p, *in.robot, s, x, false, "", &why);
+    if (failure && !why.empty() && failure->empty()) *failure = why;
+    if (worst.empty() || v[kFitness] > worst[kFitness]) worst = v;
+    for (int t = 0; t < kTerms; ++t) mean[t] += v[t] / static_cast<double>(in.conditions.size());
+  }
+  return p.robust.worst ? worst : mean;
 }
 
 std::string candidateMotionYaml(const Planning& p, const std::vector<double>& x) {

@@ -44,6 +44,18 @@ enum Term : int {
 };
 extern const char* const kTermNames[kTerms];
 
+/// Robust evaluation (planning file `robust:`): each candidate under `conditions` perturbed plants, plant k
+/// (1 .. conditions) the scenario with the budget fragment (plant errors, sensor biases; a scenario
+/// fragment such as scenarios/fragments/error_budget.yaml) drawn from plant-error and scenario seed
+/// seed + k. The fitness is the worst condition's values (fitness = worst) or the mean of each value.
+struct Robust {
+  int conditions = 0;       ///< 0: the nominal evaluation only
+  std::string budget;       ///< absolute path of the fragment
+  std::string budgetAsGiven;  ///< as the planning file names it (relative to it), for reports
+  bool worst = true;        ///< else the mean
+  std::uint64_t seed = 1000;
+};
+
 struct Planning {
   std::string path;
   std::string scenario, motion;            ///< absolute
@@ -61,6 +73,7 @@ struct Planning {
   std::vector<Variable> variables;
   SearchProblem search;
   std::size_t batch = 0;  ///< evaluations per parallel batch; 0: the worker count
+  Robust robust;
 };
 
 /// Reads a planning file (and its motion template); errors (dmc::ConfigError) name the file and the key.
@@ -71,20 +84,24 @@ Planning loadPlanning(const std::string& path);
 std::vector<std::string> candidateEdits(const Planning& p, const std::vector<double>& x, bool full);
 
 /// What every evaluation of a planning shares, loaded once by loadPlanning's caller: the scenario (with
-/// the evaluation's scenario edits) and its robot. Read-only: the evaluations' threads share it.
+/// the evaluation's scenario edits), the robust conditions' scenarios, and the robot. Read-only: the
+/// evaluations' threads share it.
 struct EvaluationInputs {
   sim::Scenario scenario;
+  std::vector<sim::Scenario> conditions;  ///< robust evaluation: one per perturbed plant (empty: nominal)
   std::shared_ptr<const sim::Robot> robot;
 };
-inline EvaluationInputs loadEvaluationInputs(const Planning& p) {
-  EvaluationInputs in{sim::loadScenario(p.scenario, p.scenarioEdits), nullptr};
-  in.robot = sim::Robot::load(in.scenario.robot);
-  return in;
-}
+EvaluationInputs loadEvaluationInputs(const Planning& p);
+
+/// Robust condition k's scenario edits (k = 1 .. conditions): the evaluation's, the budget fragment's as
+/// --set edits, and its seeds.
+std::vector<std::string> conditionEdits(const Planning& p, int k);
 
 /// The candidate's values (kTerms of them). Any failure of the candidate (its motion is not feasible, the
 /// plan cannot be made) is the kInvalid term, not an exception; `outDir` non-empty: a run folder as
-/// dmc-cosim writes. Thread-safe.
+/// dmc-cosim writes. A search evaluation (not `full`) with robust conditions runs each of them and
+/// returns the worst condition's values or the mean of each (Robust); the verification (`full`) runs the
+/// nominal scenario. Thread-safe.
 std::vector<double> evaluateCandidate(const Planning& p, const EvaluationInputs& in, const std::vector<double>& x,
                                       bool full, const std::string& outDir = "", std::string* failure = nullptr);
 

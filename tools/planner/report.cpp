@@ -31,6 +31,11 @@ void writeBestJson(const std::string& path, const BestReport& r) {
   w.end().member("evaluations", res.evaluations).member("resumed_after", r.resumedAfter);
   w.member("discarded_speculative", res.discarded).member("batches", res.rounds).member("search_wall_s", r.searchWall);
   w.member("workers", r.workers).member("processes", r.processes);
+  // The search's evaluations: nominal, or each candidate under robust.conditions perturbed plants.
+  w.key("robust").beginObject().member("conditions", p.robust.conditions);
+  if (p.robust.conditions > 0)
+    w.member("budget", p.robust.budgetAsGiven).member("fitness", std::string(p.robust.worst ? "worst" : "mean"));
+  w.end();
   w.key("variables").beginObject();
   for (std::size_t i = 0; i < p.variables.size(); ++i) w.member(p.variables[i].name, res.x[i]);
   w.end().key("search_evaluation");
