@@ -41,7 +41,7 @@ std::map<std::string, StepProfile>& profiles() {
 }
 
 void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& contact) {
-  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "plant.reuse_sensed_dynamics=false", "duration=60"});
+  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "plant.reuse_sensed_dynamics=" + std::string(contact == "mesh" ? "false" : "true"), "duration=60"});
   const std::shared_ptr<const dmc::sim::Robot> robot = dmc::sim::Robot::load(s.robot);
   const dmc::sim::PreparedRun run = dmc::sim::prepareRun(*robot, s);
   dmc::sim::Simulation sim(run, dmc::sim::MetricsOptions{}, false);

@@ -196,6 +196,8 @@ void Cosim::sendCommands() {
 }
 
 void Cosim::step(WholeBodyLayer& wb) {
+  if (lastRead_.size() != static_cast<Eigen::Index>(joints_.size()))
+    throw std::logic_error("Cosim::step: reset() first (it sets the encoders' and rotors' start)");
   plant_.getState(q_, v_);
   const int n = static_cast<int>(joints_.size());
   const double dt = 1.0 / p_.tickRate;
