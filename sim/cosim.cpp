@@ -140,11 +140,10 @@ void Cosim::reset(const VecX& q, const VecX& v) {
   tick_ = 0;
   inFlight_.clear();
   lastRead_.resize(static_cast<Eigen::Index>(joints_.size()));
-  for (std::size_t j = 0; j < joints_.size(); ++j) lastRead_[static_cast<Eigen::Index>(j)] = q[model_.idxQ[joints_[j]]];
   readGap_ = VecX::Zero(static_cast<Eigen::Index>(joints_.size()));
-  for (std::size_t j = 0; j < joints_.size(); ++j) {  // an elastic rotor starts with its link, unloaded
-    drive_[j].angle = q[model_.idxQ[joints_[j]]];
-    drive_[j].rate = v[model_.idxV[joints_[j]]];
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    lastRead_[static_cast<Eigen::Index>(j)] = drive_[j].angle = q[model_.idxQ[joints_[j]]];  // an elastic rotor
+    drive_[j].rate = v[model_.idxV[joints_[j]]];  // starts with its link, unloaded
   }
   lastDue_.assign(joints_.size(), 0);
   sensors_.reset(model_, p_.seed);

@@ -364,10 +364,15 @@ void Plant::solveArmatureCorrection(const SimTK::Vector& udot) {
   StageScope a(profile_, StepProfile::Armature);
   // (M + D) udot = M udot_s  <=>  udot = udot_s + x,  (M + D) x = -D udot_s. D acts on joint rates only,
   // where Simbody's u and dmc's v coincide, so the solve runs in dmc coordinates.
+  setArmatureRhs(udot);
+  treeSolveInPlace(dynamicsModel(), data_, rhs_);
+}
+
+/// rhs_ = -D udot (dmc coordinates): the rotor inertias' share of the joint forces at Simbody's udot.
+void Plant::setArmatureRhs(const SimTK::Vector& udot) {
   rhs_.setZero();
   for (std::size_t j = 0; j < actuatedV_.size(); ++j)
     rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
-  treeSolveInPlace(dynamicsModel(), data_, rhs_);
 }
 
 void Plant::addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot) {
@@ -451,9 +456,7 @@ void Plant::startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot) {
   StageScope a(profile_, StepProfile::Armature);
   qdot = s.getQDot();
   udot = sensedUdot_;
-  rhs_.setZero();
-  for (std::size_t j = 0; j < actuatedV_.size(); ++j)
-    rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
+  setArmatureRhs(udot);
   for (Index b = 1; b < model_.nbodies; ++b)
     if (model_.isActuated(b)) {
       const int iu = map_->uIndex(b, s);

@@ -248,6 +248,7 @@ class Plant {
   void addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot);
   /// rhs_ = the correction x of Simbody's udot (dmc coordinates), with the current factorization.
   void solveArmatureCorrection(const SimTK::Vector& udot);
+  void setArmatureRhs(const SimTK::Vector& udot);
   /// `stepState`: s is state_ at a step boundary (the factor is reused there), not a Runge-Kutta stage.
   void factorArmature(const SimTK::State& s, bool stepState);
   /// udot += rhs_ (dmc coordinates), mapped into Simbody's u (the root block rotated).
