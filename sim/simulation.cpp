@@ -38,6 +38,16 @@ MetricsOptions withPeaks(MetricsOptions o, const Scenario& s) {
   return o;
 }
 
+/// Every initial posture rests on the table (sim/posture.cpp places it on the believed top). The robot is
+/// set down on the real one: the plant starts raised by the table's height error (plant_errors
+/// table_offset_m), the controller from the believed pose. Starting inside (or above) the real top would
+/// be an impact at t = 0 that no robot meets -- 12 kN at 8 mm -- not the belief error being tested.
+VecX plantStart(const Model& m, const Scenario& s, const VecX& q0) {
+  VecX q = q0;
+  if (m.hasFreeFlyer() && s.scene.table.enabled) q[2] += s.cosim.errors.tableOffset.z();
+  return q;
+}
+
 }  // namespace
 
 Simulation::Simulation(const PreparedRun& run, const MetricsOptions& metrics, bool stopOnFall)
@@ -45,8 +55,8 @@ Simulation::Simulation(const PreparedRun& run, const MetricsOptions& metrics, bo
       layer_(controllerLayer(run, online_)),
       metrics_(m_, cs_.jointBodies(), online_ != nullptr, withPeaks(metrics, run.scenario)), tap_(*this), d_(m_),
       stopOnFall_(stopOnFall) {
-  cs_.reset(run.q0, VecX::Zero(m_.nv));
   const Scenario& s = run.scenario;
+  cs_.reset(plantStart(m_, s, run.q0), VecX::Zero(m_.nv));
   steps_ = static_cast<long>(std::llround(s.duration * s.cosim.tickRate / s.cosim.ticksPerMechanicalStep));
 }
 

@@ -274,6 +274,25 @@ TEST(PlantErrors, ATableOffsetMovesTheRealTable) {
   EXPECT_NEAR(z[1] - z[0], 0.01, 5e-4);
 }
 
+// A run on a table 8 mm higher than believed starts with the robot resting on the real top: the contact
+// force at the first step is about the weight (placed for the believed table it was 12 kN, an impact at
+// t = 0), and the controller still starts from the believed pose.
+TEST(PlantErrors, ARunStartsOnTheRealTable) {
+  for (const double dz : {0.008, -0.008}) {
+    sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"),
+                                        {"plant_errors.table_offset_m=[0,0," + std::to_string(dz) + "]"});
+    const auto robot = sim::Robot::load(s.robot);
+    const sim::PreparedRun r = sim::prepareRun(*robot, s);
+    sim::Simulation simulation(r, sim::MetricsOptions{}, false);
+    VecX q, v;
+    simulation.cosim().plant().getState(q, v);
+    EXPECT_NEAR(q[2] - r.q0[2], dz, 1e-12);
+    simulation.step();
+    const double weight = robot->model.totalMass() * 9.81;
+    EXPECT_LT(simulation.cosim().plant().totalContactForce().z(), 1.5 * weight) << dz;
+  }
+}
+
 // F/T gains scale the truth per axis; an IMU tilt rotates what it senses; the drifts are random walks of
 // the given intensity (increments' SD = sigma sqrt(dt)), with the noise off.
 TEST(PlantErrors, SensorGainsTiltsAndDriftsActAsSpecified) {
