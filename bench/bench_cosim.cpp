@@ -7,12 +7,14 @@
 //   sitting_torque  scenarios/sitting_torque.yaml (CURRENT_TORQUE under the online system).
 // Each in both contact paths, in the same run (absolute times differ between machines, ratios do not):
 //   analytic  the plant's analytic sphere contact (sim/contact_force.hpp), the armature factored once
-//             per step (along the tree), and each frame step started from the sensors' evaluation: the
-//             defaults;
+//             per step (along the tree), each frame step started from the sensors' evaluation, and the
+//             contact-implicit Euler (one evaluation a step, sim/plant_implicit.cpp): the defaults;
 //   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, the
 //             armature factored at every Runge-Kutta stage, a fresh evaluation at every frame step. What
 //             is not selectable (the log's formatter, the actuator's cached constants, the tree factor)
-//             speeds both paths, so the ratio understates the gain.
+//             speeds both paths, so the ratio understates the gain;
+//   ros2, rk3 the defaults with the second-order Rosenbrock method (implicit in the same terms, two
+//             evaluations a step) and with Kutta's explicit third-order method (three; session 14's default).
 // Counters: real_time_factor (simulated s per wall s), us_<stage> (exclusive wall time per step of each
 // stage of sim/step_profile.hpp), allocations_per_step (every heap allocation inside the timed steps). The
 // per-stage table is printed after the benchmarks.
@@ -30,6 +32,7 @@
 #include <memory>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -40,8 +43,19 @@ std::map<std::string, StepProfile>& profiles() {
   return p;
 }
 
-void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& contact) {
-  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, {"plant.contact=" + contact, "plant.armature_solve=" + std::string(contact == "mesh" ? "stage" : "step"), "plant.reuse_sensed_dynamics=" + std::string(contact == "mesh" ? "false" : "true"), "duration=60"});
+/// The plant's numerics of each path (scenario `plant:` edits).
+std::vector<std::string> pathEdits(const std::string& path) {
+  if (path == "mesh")
+    return {"plant.contact=mesh", "plant.armature_solve=stage", "plant.reuse_sensed_dynamics=false", "plant.integrator=rk3"};
+  std::vector<std::string> e = {"plant.contact=analytic", "plant.armature_solve=step", "plant.reuse_sensed_dynamics=true"};
+  if (path != "analytic") e.push_back("plant.integrator=" + path);
+  return e;
+}
+
+void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& path) {
+  std::vector<std::string> edits = pathEdits(path);
+  edits.push_back("duration=60");
+  const dmc::sim::Scenario s = dmc::sim::loadScenario(scenario, edits);
   const std::shared_ptr<const dmc::sim::Robot> robot = dmc::sim::Robot::load(s.robot);
   const dmc::sim::PreparedRun run = dmc::sim::prepareRun(*robot, s);
   dmc::sim::Simulation sim(run, dmc::sim::MetricsOptions{}, false);
@@ -100,7 +114,7 @@ void printTable() {
 int main(int argc, char** argv) {
   const std::string dir = std::string(DMC_SOURCE_DIR) + "/scenarios/";
   for (const char* scenario : {"sitting", "sitting_torque"})
-    for (const char* contact : {"analytic", "mesh"})
+    for (const char* contact : {"analytic", "mesh", "ros2", "rk3"})
       benchmark::RegisterBenchmark((std::string("CosimStep/") + scenario + "/" + contact).c_str(), BM_CosimStep,
                                    std::string(scenario) + "/" + contact, dir + scenario + ".yaml", std::string(contact))
           ->Unit(benchmark::kMicrosecond)

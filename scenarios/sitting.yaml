@@ -14,8 +14,11 @@ scene:
 timing: {tick_rate: 40000, ticks_per_mechanical_step: 20, ticks_per_frame: 80, command_latency_ticks: 1}
 # The plant's numerics: contact analytic (closed-form, sim/contact_force.hpp) or mesh (Simbody's tracker on a
 # triangle mesh of the table, the previous path); the rotor-inertia factorization once per step or at every
-# Runge-Kutta stage; integrator rk3 (Kutta, three evaluations a step) or semi_implicit_euler (one).
-plant: {contact: analytic, armature_solve: step, integrator: rk3}
+# Runge-Kutta stage; integrator implicit_euler (semi-implicit Euler with the contact damping implicit, one
+# evaluation a step: the default, sim/plant_implicit.cpp), ros2 (second-order Rosenbrock, implicit in the same
+# terms, two), rk3 (Kutta's explicit third order, three: chatters on stiff friction behind light links) or
+# semi_implicit_euler (explicit in the contact, one).
+plant: {contact: analytic, armature_solve: step, integrator: implicit_euler}
 actuators: {coulomb_friction: 2.0, viscous_friction: 1.0, adc_noise_counts: 0.5}
 # Standard deviations: white noise per 500 Hz sample; biases drawn once per run from the seed.
 sensors: {force_noise_N: 1.0, moment_noise_Nm: 0.05, force_bias_N: 0.0, moment_bias_Nm: 0.0,

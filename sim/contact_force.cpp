@@ -50,11 +50,22 @@ void AnalyticContact::kinematics(const SimTK::State& s) const {
   }
 }
 
-Vec3 AnalyticContact::withFriction(const contact::PairLaw& l, double fn, const Vec3& n, const Vec3& slip) const {
+Vec3 AnalyticContact::withFriction(const contact::PairLaw& l, double fn, double fnRate, const Vec3& n, const Vec3& slip,
+                                   Mat3& damping) const {
   const Vec3 vt = slip - slip.dot(n) * n;
   const double speed = vt.norm();
   Vec3 f = fn * n;
-  if (fn > 0.0 && speed > kNoSlip) f -= contact::stribeck(l, speed, env_.transitionVelocity) * fn / speed * vt;
+  damping = fnRate * n * n.transpose();
+  if (fn > 0.0 && speed > kNoSlip) {
+    const double mu = contact::stribeck(l, speed, env_.transitionVelocity);
+    f -= mu * fn / speed * vt;
+    // Along the slip: the slope of mu (its rise; the fall to mu_d feeds energy and is left out). Across
+    // it: mu fn / |vt|, the rate at which a sideways velocity turns the friction force.
+    const Vec3 t = vt / speed;
+    const Mat3 across = Mat3::Identity() - n * n.transpose() - t * t.transpose();
+    const double along = std::max(0.0, contact::stribeckSlope(l, speed, env_.transitionVelocity));
+    damping += fn * (along * t * t.transpose() + mu / speed * across);
+  }
   return f;
 }
 
@@ -67,7 +78,7 @@ bool AnalyticContact::ground(const ContactSite& a, const Kinematics& k, SiteCont
   c.point = Vec3(k.centre.x(), k.centre.y(), env_.groundHeight - l.share1 * d);
   const Vec3 slip = k.velocity + k.omega.cross(c.point - k.centre);
   const double fn = contact::hertzNormal(l, a.radius, d, -slip.dot(n));
-  c.force = withFriction(l, fn, n, slip);
+  c.force = withFriction(l, fn, contact::hertzNormalRate(l, a.radius, d, -slip.dot(n)), n, slip, c.damping);
   if (energy) *energy += contact::hertzEnergy(l, a.radius, d);
   return fn > 0.0;
 }
@@ -96,7 +107,7 @@ bool AnalyticContact::table(const ContactSite& a, const Kinematics& k, SiteConta
   c.point = k.centre - (e + (1.0 - l.share1) * d) * n;
   const Vec3 slip = k.velocity + k.omega.cross(c.point - k.centre);
   const double fn = contact::foundationNormal(l, a.radius, d, -k.velocity.dot(n));
-  c.force = withFriction(l, fn, n, slip);
+  c.force = withFriction(l, fn, contact::foundationNormalRate(l, a.radius, d, -k.velocity.dot(n)), n, slip, c.damping);
   if (energy) *energy += contact::foundationEnergy(l, a.radius, d);
   return fn > 0.0;
 }
@@ -114,7 +125,8 @@ bool AnalyticContact::sphere(const ContactSite& a, const Kinematics& ka, const C
   c.point = ka.centre + (a.radius - l.share1 * d) * n;
   const Vec3 slip = (kb.velocity + kb.omega.cross(c.point - kb.centre)) - (ka.velocity + ka.omega.cross(c.point - ka.centre));
   const double fn = contact::hertzNormal(l, R, d, -slip.dot(n));
-  c.force = -withFriction(l, fn, n, slip);
+  // The force on a is minus that of the slip of b against a: its damping in a's velocity is the same.
+  c.force = -withFriction(l, fn, contact::hertzNormalRate(l, R, d, -slip.dot(n)), n, slip, c.damping);
   if (energy) *energy += contact::hertzEnergy(l, R, d);
   return fn > 0.0;
 }

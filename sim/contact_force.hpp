@@ -51,6 +51,11 @@ struct SiteContact {
   int other = -1;  ///< the other sphere, or -1 (ground), -2 (table)
   Vec3 point = Vec3::Zero();  ///< where it acts, world
   Vec3 force = Vec3::Zero();  ///< on `site` (the opposite on `other`), world
+  /// The force's damping: -d force / d (the site's point velocity relative to the other), world axes, its
+  /// dissipative part only -- the normal damping's rate along n, friction's rise and its turning across the
+  /// slip, not the Stribeck fall nor the friction's change with the normal force. Symmetric, positive
+  /// semidefinite: what an integrator implicit in the contact velocities needs (Plant).
+  Mat3 damping = Mat3::Zero();
 };
 
 class AnalyticContact : public SimTK::Force::Custom::Implementation {
@@ -82,8 +87,10 @@ class AnalyticContact : public SimTK::Force::Custom::Implementation {
   bool table(const ContactSite& a, const Kinematics& ka, SiteContact& c, double* energy) const;
   bool sphere(const ContactSite& a, const Kinematics& ka, const ContactSite& b, const Kinematics& kb, SiteContact& c,
               double* energy) const;
-  /// The normal force plus friction from the slip velocity of the sphere's point at the contact.
-  Vec3 withFriction(const contact::PairLaw& l, double fn, const Vec3& n, const Vec3& slip) const;
+  /// The normal force plus friction from the slip velocity of the sphere's point at the contact, and into
+  /// c.damping their dissipative velocity derivative (fnRate: d fn / d approach speed).
+  Vec3 withFriction(const contact::PairLaw& l, double fn, double fnRate, const Vec3& n, const Vec3& slip,
+                    Mat3& damping) const;
   /// Every pair; `energy` (optional) sums the elastic energy.
   void pairs(const SimTK::State& s, std::vector<SiteContact>& out, double* energy) const;
 

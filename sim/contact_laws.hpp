@@ -95,6 +95,20 @@ inline double foundationEnergy(const PairLaw& l, double r, double d) {
   return d > 0.0 ? M_PI * l.stiffness * (r * d * d * d / 3.0 - d * d * d * d / 4.0) : 0.0;
 }
 
+/// d f / d ddot of hertzNormal (N s/m): the Hunt-Crossley damping's rate, zero where the force is zero.
+inline double hertzNormalRate(const PairLaw& l, double R, double d, double ddot) {
+  if (!(hertzNormal(l, R, d, ddot) > 0.0)) return 0.0;
+  return 4.0 / 3.0 * l.stiffness * std::sqrt(R) * d * std::sqrt(d) * 1.5 * l.dissipation;
+}
+
+/// d f / d v of foundationNormal (N s/m), zero where the force is zero.
+inline double foundationNormalRate(const PairLaw& l, double r, double d, double v) {
+  if (!(foundationNormal(l, r, d, v) > 0.0)) return 0.0;
+  const double e = std::max(r - d, 1e-9 * r);
+  const double g = -r * std::log1p(-std::min(d, r * (1.0 - 1e-9)) / r) - d;
+  return 2.0 * M_PI * l.stiffness * l.dissipation * e * e * g;
+}
+
 /// Stribeck friction coefficient at slip speed vt (m/s), transition velocity vtr.
 inline double stribeck(const PairLaw& l, double vt, double vtr) {
   const auto step5 = [](double x) { return x * x * x * (10.0 + x * (-15.0 + 6.0 * x)); };
@@ -103,6 +117,16 @@ inline double stribeck(const PairLaw& l, double vt, double vtr) {
   if (v < 1.0) mu = l.mus * step5(v);
   else if (v < 3.0) mu = l.mus - (l.mus - l.mud) * step5(0.5 * (v - 1.0));
   return mu + l.muv * vt;
+}
+
+/// d mu / d vt of stribeck (s/m): positive while it rises to mu_s, negative on the fall to mu_d.
+inline double stribeckSlope(const PairLaw& l, double vt, double vtr) {
+  const auto dstep5 = [](double x) { return 30.0 * x * x * (1.0 - x) * (1.0 - x); };
+  const double v = vt / vtr;
+  double slope = 0.0;
+  if (v < 1.0) slope = l.mus * dstep5(v) / vtr;
+  else if (v < 3.0) slope = -(l.mus - l.mud) * dstep5(0.5 * (v - 1.0)) * 0.5 / vtr;
+  return slope + l.muv;
 }
 
 }  // namespace dmc::sim::contact

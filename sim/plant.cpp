@@ -65,6 +65,8 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
              bool reflectedRotorInertia, const PlantErrors& errors)
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
+  if (implicitIntegrator() && scene.contactModel != ContactModel::Analytic)
+    throw ConfigError("Plant: the contact-implicit integrators need the analytic contact (the mesh contact gives no damping)");
   scene_.table.topCenter += errors.tableOffset;  // the real table; the controller's belief is `scene`
   tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
   applyMassErrors(errors);
@@ -109,6 +111,13 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   sensorWrench_.assign(model_.forceSensors.size(), Vec6::Zero());
   imu_.assign(model_.imus.size(), ImuTruth{});
   imuJacobian_ = Mat6X::Zero(6, model_.nv);
+  // The contact-implicit step's scratch, sized once (no allocation in the step).
+  dampingPairs_.reserve(3 * sites_.size() + sites_.size() * sites_.size() / 2 + 4);
+  bodyDamping_.assign(static_cast<std::size_t>(model_.nbodies), Mat6::Zero());
+  dampedBodies_.reserve(static_cast<std::size_t>(model_.nbodies));
+  supportColumns_.reserve(static_cast<std::size_t>(model_.nv));
+  implicitMatrix_ = implicitFactor_ = MatX::Zero(model_.nv, model_.nv);
+  implicitV_ = VecX::Zero(model_.nv);
   setState(neutral(model_), VecX::Zero(model_.nv));
 }
 
@@ -177,7 +186,7 @@ void Plant::addSensorPlates() {
   }
 }
 
-void Plant::addSite(const ContactSite& site, int group) {
+void Plant::addSite(const ContactSite& site, int group, Index dmcBody) {
   if (scene_.contactModel == ContactModel::SimbodyMesh) {
     SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(site.radius), material(site.material));
     if (site.kind != ContactSite::Free) surf.joinClique(robotClique_);
@@ -187,6 +196,7 @@ void Plant::addSite(const ContactSite& site, int group) {
   }
   sites_.push_back(site);
   siteGroup_.push_back(group);
+  siteDmcBody_.push_back(dmcBody);
 }
 
 /// The model's contact spheres; those of a sensed contact sit on its sensor's plate (they load the sensor).
@@ -203,7 +213,7 @@ void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
       site.body = plates_[s];
       site.station = model_.frames[model_.forceSensors[s].frame].placement.inverse().act(sp.center);
     }
-    addSite(site, group);
+    addSite(site, group, sp.body);
   }
 }
 
@@ -476,8 +486,12 @@ void Plant::advance() {
   u0_ = s.getU();
   if (canStartFromSensed()) startFromSensed(k1q_, k1u_);
   else derivatives(s, k1q_, k1u_, true);
-  if (scene_.integrator == Integrator::SemiImplicitEuler) advanceSemiImplicit(h);
-  else advanceKutta3(h);
+  switch (scene_.integrator) {
+    case Integrator::SemiImplicitEuler: advanceSemiImplicit(h); break;
+    case Integrator::LinearlyImplicitEuler: advanceLinearlyImplicit(h); break;
+    case Integrator::Rosenbrock2: advanceRosenbrock2(h); break;
+    case Integrator::Kutta3: advanceKutta3(h); break;
+  }
   for (int i = 0; i < s.getNQ(); ++i)
     if (!std::isfinite(s.getQ()[i])) throw RuntimeError("Plant::advance: the state is not finite");
   for (int i = 0; i < s.getNU(); ++i)

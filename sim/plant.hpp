@@ -101,13 +101,18 @@ enum class ContactModel {
 /// every Runge-Kutta stage (the previous path, exact to the integrator's order).
 enum class ArmatureSolve { PerStep, PerStage };
 
-/// The plant's fixed-step integrator: Kutta's third-order Runge-Kutta (three evaluations per step), or
-/// semi-implicit (symplectic) Euler (one: u from the start's accelerations, then q from the new u).
-enum class Integrator { Kutta3, SemiImplicitEuler };
+/// The plant's fixed-step integrator: Kutta's third-order Runge-Kutta (three evaluations per step),
+/// semi-implicit (symplectic) Euler (one: u from the start's accelerations, then q from the new u), or one
+/// of two implicit in the contact velocities (sim/plant_implicit.cpp; the analytic contact only): that
+/// Euler with the contact damping implicit (one evaluation), and Verwer's second-order Rosenbrock method
+/// ROS2 (two).
+enum class Integrator { Kutta3, SemiImplicitEuler, LinearlyImplicitEuler, Rosenbrock2 };
 
 struct SceneParams {
   // The plant's numerics (scenario section `plant:`).
-  Integrator integrator = Integrator::Kutta3;
+  /// The contact-implicit Euler: one evaluation a step, and stable on the stiff friction behind light links
+  /// where the explicit methods chatter (test Cosim.KickedElasticArmsDoNotChatterUnderTheContactImplicitIntegrator).
+  Integrator integrator = Integrator::LinearlyImplicitEuler;
   ContactModel contactModel = ContactModel::Analytic;
   ArmatureSolve armatureSolve = ArmatureSolve::PerStep;
   /// A step that starts where the frame's sensors realized the forward dynamics takes its first
@@ -166,6 +171,8 @@ class Plant {
   double step() const { return h_; }
   /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed).
   long startsFromSensed() const { return startsFromSensed_; }
+  /// Simbody evaluations a step takes when it does not start from the sensed ones: its integrator's stages.
+  int evaluationsPerStep() const;
 
   /// Joint torques (size model.numActuated(), actuated-joint order), held until changed.
   void setJointTorques(const VecX& tau);
@@ -206,6 +213,8 @@ class Plant {
   /// into its bodies): what the armature solve factors. model() itself when there are none.
   const Model& dynamicsModel() const { return dyn_ ? *dyn_ : model_; }
   const SimbodyTree& tree() const { return *tree_; }
+  /// The analytic contact element (nullptr on the mesh path).
+  const AnalyticContact* analyticContact() const { return analytic_; }
   /// Per-stage timing of advance() and of the truth queries into `p` (kept by the caller; nullptr: off).
   void setProfile(StepProfile* p) {
     profile_ = p;
@@ -224,7 +233,7 @@ class Plant {
   void addPendulums(const SceneParams& scene);
   void addEnvironment(const SceneParams& scene);
   /// One contact sphere: a site of the analytic element, or a Simbody contact surface (mesh path).
-  void addSite(const ContactSite& site, int group);
+  void addSite(const ContactSite& site, int group, Index dmcBody = kInvalidIndex);
   void updateContactsSimbody();
   void updateContactsAnalytic();
   Vec3 groupOrigin(int group) const;
@@ -259,6 +268,16 @@ class Plant {
   bool rotorsMove() const { return !actuatedU_.empty() && !locked_; }
   void advanceKutta3(double h);
   void advanceSemiImplicit(double h);
+  // The contact-implicit integrators (sim/plant_implicit.cpp).
+  bool implicitIntegrator() const;
+  void collectContactDamping(const SimTK::State& s);
+  void assembleImplicitMatrix(double gammaH);
+  /// W = I + gammaH A^-1 K at the step state s (no touching robot pair: W = I; locked joints: the root's
+  /// block, the robot one rigid body).
+  void factorContactImplicit(const SimTK::State& s, double gammaH);
+  void solveContactImplicit(SimTK::Vector& x);
+  void advanceLinearlyImplicit(double h);
+  void advanceRosenbrock2(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
   SimTK::State state_;
@@ -283,6 +302,19 @@ class Plant {
   std::vector<int> surfaceOrdinal_;  ///< mesh path, per site: its surface on its body
   std::vector<SimTK::ContactSurfaceIndex> surfaceIndex_;  ///< mesh path, per site
   std::vector<SiteContact> pairs_;  ///< analytic path: the truth's scratch
+  // The contact-implicit step's scratch (plant_implicit.cpp), sized once: the touching pairs, each dmc
+  // body's 6 x 6 damping on its world-origin twist, the bodies damped now, one body's coordinates, and
+  // A + gamma h K with its tree factor.
+  std::vector<SiteContact> dampingPairs_;
+  std::vector<Mat6, Eigen::aligned_allocator<Mat6>> bodyDamping_;
+  std::vector<Index> dampedBodies_;
+  std::vector<int> supportColumns_;
+  std::vector<Index> siteDmcBody_;  ///< per site: the dmc body of a robot sphere, kInvalidIndex otherwise
+  MatX implicitMatrix_, implicitFactor_;
+  Eigen::LLT<Mat6> rootFactor_;  ///< locked joints: the root block's
+  VecX implicitV_;
+  Mat3 rootRotation_ = Mat3::Identity();
+  bool implicitActive_ = false;
   std::vector<ContactTruth> truth_;
   double truthTime_ = -1.0;
   std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor

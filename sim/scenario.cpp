@@ -3,6 +3,7 @@
 
 #include "../src/config/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <iterator>
 #include <ostream>
@@ -189,16 +190,19 @@ void writeScene(std::ostream& o, const SceneParams& scene) {
 }
 
 // --- plant: the plant's numerics {contact: analytic | mesh, armature_solve: step | stage,
-//     integrator: semi_implicit_euler | rk3, reuse_sensed_dynamics: bool}
+//     integrator: rk3 | semi_implicit_euler | implicit_euler | ros2, reuse_sensed_dynamics: bool}
+
+/// Integrator's names in its enumerators' order.
+constexpr const char* kIntegratorNames[] = {"rk3", "semi_implicit_euler", "implicit_euler", "ros2"};
 
 void readPlantNumerics(const Yaml& y, SceneParams& scene) {
   y.allowOnly({"contact", "armature_solve", "integrator", "reuse_sensed_dynamics"});
   if (y.has("reuse_sensed_dynamics")) scene.reuseSensedDynamics = y.child("reuse_sensed_dynamics").boolean();
   if (y.has("integrator")) {
     const std::string m = y.child("integrator").str();
-    if (m == "rk3") scene.integrator = Integrator::Kutta3;
-    else if (m == "semi_implicit_euler") scene.integrator = Integrator::SemiImplicitEuler;
-    else y.child("integrator").fail("must be rk3 or semi_implicit_euler");
+    const auto it = std::find(std::begin(kIntegratorNames), std::end(kIntegratorNames), m);
+    if (it == std::end(kIntegratorNames)) y.child("integrator").fail("must be rk3, semi_implicit_euler, implicit_euler or ros2");
+    scene.integrator = static_cast<Integrator>(it - std::begin(kIntegratorNames));
   }
   if (y.has("contact")) {
     const std::string m = y.child("contact").str();
@@ -212,12 +216,16 @@ void readPlantNumerics(const Yaml& y, SceneParams& scene) {
     else if (m == "stage") scene.armatureSolve = ArmatureSolve::PerStage;
     else y.child("armature_solve").fail("must be step or stage");
   }
+  const bool implicit = scene.integrator == Integrator::LinearlyImplicitEuler || scene.integrator == Integrator::Rosenbrock2;
+  if (implicit && scene.contactModel != ContactModel::Analytic)
+    y.fail("integrator " + std::string(kIntegratorNames[static_cast<int>(scene.integrator)]) +
+           " needs contact: analytic (the mesh contact gives no damping to be implicit in)");
 }
 
 void writePlantNumerics(std::ostream& o, const SceneParams& scene) {
   o << "plant: {contact: " << (scene.contactModel == ContactModel::Analytic ? "analytic" : "mesh")
     << ", armature_solve: " << (scene.armatureSolve == ArmatureSolve::PerStep ? "step" : "stage")
-    << ", integrator: " << (scene.integrator == Integrator::Kutta3 ? "rk3" : "semi_implicit_euler")
+    << ", integrator: " << kIntegratorNames[static_cast<int>(scene.integrator)]
     << ", reuse_sensed_dynamics: " << (scene.reuseSensedDynamics ? "true" : "false") << "}\n";
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <Simbody.h>
 
 #include <cmath>
@@ -204,4 +206,58 @@ TEST(AnalyticContact, TheLawsEnergiesAreTheirForcesIntegrals) {
   // No force out of contact, none pulling when leaving fast.
   EXPECT_EQ(contact::hertzNormal(hz, r, -1e-3, 0.0), 0.0);
   EXPECT_EQ(contact::foundationNormal(ef, r, 1e-3, -10.0), 0.0);
+}
+
+// The damping the element reports (SiteContact::damping, what the contact-implicit integrators use) is
+// minus the force's derivative in the sphere's velocity, by central differences: along the normal (the
+// dissipation's rate) and on every tangential velocity (friction's rise and its turning), on every kind of
+// pair, sticking, sliding, spinning -- except the Stribeck fall's negative slope along the slip, which it
+// leaves out by design (it feeds energy). Friction's change with the normal force, also left out, acts
+// only through the normal velocity's column.
+TEST(AnalyticContact, ItsDampingIsTheForcesVelocityDerivative) {
+  for (const Scene::Ground g : {Scene::HalfSpace, Scene::Brick, Scene::Sphere}) {
+    Scene s(g);
+    if (g == Scene::Sphere) s.matter.getMobilizedBody(s.other).setQToFitTransform(s.state, SimTK::Transform());
+    const contact::PairLaw law = g == Scene::Brick ? contact::foundationPair(kRobot, kEnvironment, 0.02)
+                                                   : contact::hertzPair(kEnvironment, kRobot);
+    const Vec3 dir = Vec3(1, 2, -2).normalized();
+    int falls = 0;
+    for (const Case& c : kCases) {
+      const Vec3 p = g == Scene::Sphere ? Vec3(dir * (0.08 + s.r - c.depth)) : Vec3(0.003, -0.004, s.r - c.depth);
+      const Vec3 n = g == Scene::Sphere ? Vec3(-dir) : Vec3::UnitZ();  // the pair's normal (either sign)
+      s.place(p, c.velocity, c.omega);
+      std::vector<SiteContact> out;
+      s.analytic->evaluate(s.state, out);
+      ASSERT_EQ(out.size(), 1u);
+      const Mat3 D = out[0].damping;
+      EXPECT_LT((D - D.transpose()).norm(), 1e-12 * D.norm());
+      EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat3>(D).eigenvalues().minCoeff(), -1e-9 * D.norm());
+      Mat3 J;  // d force / d velocity
+      const double h = 1e-7;
+      for (int i = 0; i < 3; ++i) {
+        Vec3 f[2], point;
+        for (int k = 0; k < 2; ++k) {
+          s.place(p, c.velocity + (k ? h : -h) * Vec3::Unit(i), c.omega);
+          ASSERT_TRUE(s.analyticForce(f[k], point));
+        }
+        J.col(i) = (f[1] - f[0]) / (2 * h);
+      }
+      // The fall's slope along the slip, which D leaves out.
+      const Mat3 P = Mat3::Identity() - n * n.transpose();
+      const Vec3 slip = P * (c.velocity + c.omega.cross(out[0].point - p));
+      Mat3 fall = Mat3::Zero();
+      if (slip.norm() > 0.0) {
+        const double slope = contact::stribeckSlope(law, slip.norm(), 0.01);
+        const Vec3 t = slip.normalized();
+        if (slope < 0.0) ++falls;
+        fall = std::abs(out[0].force.dot(n)) * std::min(0.0, slope) * t * t.transpose();
+      }
+      const double scale = D.norm() + fall.norm();
+      EXPECT_LT(((-J - D - fall) * P).norm(), 1e-5 * scale) << "ground " << g << " depth " << c.depth << "\n" << -J << "\n" << D;
+      EXPECT_NEAR(n.dot(-J * n), n.dot(D * n), 1e-5 * scale) << "ground " << g << " depth " << c.depth;
+    }
+    if (g == Scene::Sphere) {
+      EXPECT_EQ(falls, 1);  // the slanted normal puts one case on the fall
+    }
+  }
 }

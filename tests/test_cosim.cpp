@@ -5,6 +5,7 @@
 #include "posture.hpp"
 #include "posture_hold.hpp"
 #include "run.hpp"
+#include "simulation.hpp"
 
 #include "../src/config/json.hpp"
 
@@ -94,7 +95,7 @@ struct Recorder : sim::WholeBodyLayer {
 };
 
 std::unique_ptr<Recorder> runDrop(int ticksPerStep, double duration,
-                                  sim::Integrator integrator = sim::Integrator::Kutta3) {
+                                  sim::Integrator integrator = sim::SceneParams{}.integrator) {
   const Model& m = test::dmcJaxon();
   sim::SceneParams scene;
   scene.integrator = integrator;
@@ -193,12 +194,72 @@ void expectMultiRateConverges(sim::Integrator integrator) {
 }
 }  // namespace
 
-TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) { expectMultiRateConverges(sim::Integrator::Kutta3); }
+// The default (the contact-implicit Euler, first order) and the other integrators, each against itself at
+// 40 kHz. Kutta's explicit third order is the closest on the impulses but not on the trajectories: its worst
+// is an arm joint, where the palm's friction chatters at 0.5 ms (see KickedElasticArms... below).
+TEST(Cosim, MultiRateMechanicsConvergesToTheAll40kHzReference) {
+  expectMultiRateConverges(sim::Integrator::LinearlyImplicitEuler);
+}
+TEST(Cosim, MultiRateMechanicsConvergesWithKutta3) { expectMultiRateConverges(sim::Integrator::Kutta3); }
 
-// The one-evaluation integrator (plant.integrator: semi_implicit_euler) is first order: within the same
-// bounds, but about five times further from the reference than Kutta's third-order default.
+// The explicit one-evaluation integrator (plant.integrator: semi_implicit_euler) is first order too.
 TEST(Cosim, MultiRateMechanicsConvergesWithSemiImplicitEulerToo) {
   expectMultiRateConverges(sim::Integrator::SemiImplicitEuler);
+}
+
+// The second-order Rosenbrock method, implicit in the same terms as the default.
+TEST(Cosim, MultiRateMechanicsConvergesWithRosenbrock2) { expectMultiRateConverges(sim::Integrator::Rosenbrock2); }
+
+namespace {
+/// Experiment A's scene with the shoulders and elbows elastic (harmonic drives, 3e4 N m/rad) and both palms
+/// kicked sideways (400 N for 50 ms at 0.5 s): the standard deviation of the right palm's true lateral
+/// force over [1.5, 2.5] s, N.
+double palmChatterAfterAKick(const std::string& integrator, int ticksPerStep) {
+  std::string joints;
+  for (const char* arm : {"RARM", "LARM"})
+    for (int k = 0; k < 4; ++k)
+      joints += std::string(joints.empty() ? "" : ", ") + arm + "_JOINT" + std::to_string(k) +
+                ": {stiffness_Nm_per_rad: 3.0e+4, damping_Nms_per_rad: 10}";
+  const sim::Scenario s = sim::loadScenario(
+      test::sourcePath("scenarios/sitting_push.yaml"),
+      {"plant_errors.joints={" + joints + "}", "duration=2.5", "plant.integrator=" + integrator,
+       "timing.ticks_per_mechanical_step=" + std::to_string(ticksPerStep),
+       "disturbances=[{link: RARM_LINK7, point: [0, 0, -0.1], force: [0, 400, 0], start: 0.5, duration: 0.05}, "
+       "{link: LARM_LINK7, point: [0, 0, -0.1], force: [0, -400, 0], start: 0.5, duration: 0.05}]"});
+  const auto robot = sim::Robot::load(s.robot);
+  const sim::PreparedRun run = sim::prepareRun(*robot, s);
+  sim::Simulation simulation(run, sim::MetricsOptions{}, true);
+  const auto palm = static_cast<std::size_t>(robot->model.find(Model::NameKind::Contact, "rarm_palm"));
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  while (!simulation.finished()) {
+    simulation.step();
+    const double t = simulation.cosim().plant().time();
+    if (t < 1.5) continue;
+    const double fy = simulation.cosim().plant().contacts()[palm].force.y();
+    sum += fy;
+    sum2 += fy * fy;
+    ++n;
+  }
+  EXPECT_GT(n, 1000);
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+}  // namespace
+
+// Why the default integrator is implicit in the contact velocities: with elastic arms only the forearm's
+// mass is behind a palm, so the friction's viscous stick (3e4 N s/m under a loaded palm) is too stiff for
+// an explicit step of 0.5 ms. Kicked, the palms chatter between +-mu f_n under Kutta's explicit method and
+// do not come back; at a quarter of the step they settle, and so do they under the contact-implicit Euler.
+TEST(Cosim, KickedElasticArmsDoNotChatterUnderTheContactImplicitIntegrator) {
+  const double implicitEuler = palmChatterAfterAKick("implicit_euler", 20);
+  const double reference = palmChatterAfterAKick("rk3", 5);
+  const double explicitRk3 = palmChatterAfterAKick("rk3", 20);
+  std::printf("right palm's lateral force SD after the kick: implicit Euler %.1f N, rk3 at a quarter step %.1f N, "
+              "rk3 %.1f N\n", implicitEuler, reference, explicitRk3);
+  EXPECT_LT(reference, 20.0);
+  EXPECT_LT(implicitEuler, 20.0);
+  EXPECT_GT(explicitRk3, 60.0);
 }
 
 TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {

@@ -9,27 +9,37 @@
 
 using namespace dmc;
 
+// Kutta's third-order method integrates the parabola exactly; the (contact-implicit) semi-implicit Euler
+// step -- nothing touches, so it is the symplectic Euler -- falls by exactly g (t^2 + h t) / 2.
 TEST(Plant, FreeFallIsExactlyBallistic) {
   const Model& m = test::dmcJaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 5e-4);
-  VecX q = neutral(m), v = VecX::Zero(m.nv);
-  q[2] = 10.0;
-  v[0] = 0.3;  // sideways drift (root frame = world at identity orientation)
-  p.setState(q, v);
-  for (int k = 0; k < 1000; ++k) p.advance();  // 0.5 s
-  VecX q1, v1;
-  p.getState(q1, v1);
-  const double t = 0.5, g = 9.80665;
-  EXPECT_NEAR(p.time(), t, 1e-12);
-  EXPECT_NEAR(q1[2], 10.0 - 0.5 * g * t * t, 1e-9);
-  EXPECT_NEAR(q1[0], 0.3 * t, 1e-9);
-  EXPECT_NEAR(v1[2], -g * t, 1e-9);
-  EXPECT_LT((q1.tail(m.numActuated())).norm(), 1e-9);  // no internal motion under uniform gravity
+  for (const sim::Integrator integrator : {sim::Integrator::Kutta3, sim::Integrator::LinearlyImplicitEuler}) {
+    sim::SceneParams scene = test::emptyScene();
+    scene.integrator = integrator;
+    const double h = 5e-4;
+    sim::Plant p(m, test::dmcJaxonUrdf(), scene, h);
+    VecX q = neutral(m), v = VecX::Zero(m.nv);
+    q[2] = 10.0;
+    v[0] = 0.3;  // sideways drift (root frame = world at identity orientation)
+    p.setState(q, v);
+    for (int k = 0; k < 1000; ++k) p.advance();  // 0.5 s
+    VecX q1, v1;
+    p.getState(q1, v1);
+    const double t = 0.5, g = 9.80665, lag = integrator == sim::Integrator::Kutta3 ? 0.0 : h * t;
+    EXPECT_NEAR(p.time(), t, 1e-12);
+    EXPECT_NEAR(q1[2], 10.0 - 0.5 * g * (t * t + lag), 1e-9);
+    EXPECT_NEAR(q1[0], 0.3 * t, 1e-9);
+    EXPECT_NEAR(v1[2], -g * t, 1e-9);
+    EXPECT_LT((q1.tail(m.numActuated())).norm(), 1e-9);  // no internal motion under uniform gravity
+  }
 }
 
+// The multibody dynamics conserve energy (Kutta's third-order method at 0.25 ms: to 1e-6).
 TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
   const Model& m = test::dmcJaxon();
-  sim::Plant p(m, test::dmcJaxonUrdf(), test::emptyScene(), 2.5e-4);
+  sim::SceneParams scene = test::emptyScene();
+  scene.integrator = sim::Integrator::Kutta3;
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 2.5e-4);
   std::mt19937_64 rng(3);
   VecX q = neutral(m), v = test::randomVector(m.nv, rng, 0.5);
   q[2] = 5.0;
@@ -111,7 +121,8 @@ namespace {
 void expectSensedStartEqualsFresh(const sim::Robot& robot) {
   const Model& m = robot.model;
   std::mt19937_64 rng(5);
-  for (sim::Integrator integrator : {sim::Integrator::SemiImplicitEuler, sim::Integrator::Kutta3}) {
+  for (sim::Integrator integrator : {sim::Integrator::SemiImplicitEuler, sim::Integrator::Kutta3,
+                                     sim::Integrator::LinearlyImplicitEuler, sim::Integrator::Rosenbrock2}) {
     sim::SceneParams reuse, fresh;
     reuse.integrator = fresh.integrator = integrator;
     reuse.reuseSensedDynamics = true;
@@ -150,9 +161,74 @@ TEST(Plant, AStepStartedFromTheSensedDynamicsEqualsAFreshOneOnTalos) {
   expectSensedStartEqualsFresh(*sim::Robot::load(test::talosSide()));
 }
 
+// The contact-implicit Euler step (sim/plant_implicit.cpp) against its definition built here from
+// Simbody alone: u1 = u0 + h (A + h K)^-1 A udot, with A = Simbody's mass matrix plus the rotor
+// inertias, K = sum over touching pairs of J^T D J from Simbody's station Jacobians in its own u, and
+// udot the explicit accelerations -- on the table, sliding and sticking, with random rates and torques.
+TEST(Plant, TheContactImplicitEulerStepIsItsDefinition) {
+  const auto loaded = sim::Robot::load(test::dmcJaxonSide());
+  const sim::Robot& robot = *loaded;
+  const Model& m = robot.model;
+  std::mt19937_64 rng(11);
+  sim::SceneParams scene;
+  scene.integrator = sim::Integrator::LinearlyImplicitEuler;
+  const double h = 5e-4;
+  sim::Plant p(m, robot.urdf, scene, h, true);
+  const SimTK::SimbodyMatterSubsystem& matter = p.tree().matter;
+  double implicitEffect = 0.0;
+  // Settled on the table first (joints locked), then random rates and torques from there.
+  p.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+  p.lockJoints(true);
+  for (int i = 0; i < 400; ++i) p.advance();
+  p.lockJoints(false);
+  VecX qSettled, vSettled;
+  p.getState(qSettled, vSettled);
+  for (int k = 0; k < 5; ++k) {
+    p.setState(qSettled, test::randomVector(m.nv, rng, 0.05 * (k + 1)));
+    p.setJointTorques(test::randomVector(m.numActuated(), rng, 30.0));
+    const SimTK::Vector udot = p.udot();
+    const SimTK::State& s = p.state();
+    const int nu = s.getNU();
+    std::vector<sim::SiteContact> pairs;
+    p.analyticContact()->evaluate(s, pairs);
+    MatX K = MatX::Zero(nu, nu), A = MatX::Zero(nu, nu);
+    int touching = 0;
+    for (const sim::SiteContact& c : pairs) {
+      const sim::ContactSite& site = p.analyticContact()->sites()[static_cast<std::size_t>(c.site)];
+      if (c.other >= 0 || site.kind != sim::ContactSite::Robot) continue;
+      const SimTK::MobilizedBody& b = matter.getMobilizedBody(site.body);
+      SimTK::Matrix JS;
+      matter.calcStationJacobian(s, site.body, b.findStationAtGroundPoint(s, sim::toSim(c.point)), JS);
+      MatX J(3, nu);
+      for (int r = 0; r < 3; ++r)
+        for (int i = 0; i < nu; ++i) J(r, i) = JS(r, i);
+      K += J.transpose() * c.damping * J;
+      ++touching;
+    }
+    ASSERT_GT(touching, 4);
+    SimTK::Matrix M;
+    matter.calcM(s, M);
+    for (int r = 0; r < nu; ++r)
+      for (int i = 0; i < nu; ++i) A(r, i) = M(r, i) + (r == i ? p.armature()[r] : 0.0);
+    VecX ud(nu), u0(nu);
+    for (int i = 0; i < nu; ++i) { ud[i] = udot[i]; u0[i] = s.getU()[i]; }
+    const VecX x = (A + h * K).lu().solve(A * ud);
+    implicitEffect = std::max(implicitEffect, (x - ud).norm() / ud.norm());
+    p.advance();
+    VecX u1(nu);
+    for (int i = 0; i < nu; ++i) u1[i] = p.state().getU()[i];
+    const VecX expected = u0 + h * x;
+    EXPECT_LT((u1 - expected).norm(), 1e-9 * (u1 - u0).norm()) << "case " << k;
+  }
+  EXPECT_GT(implicitEffect, 0.05);  // the contacts' damping matters at this step
+}
+
+// The push's impulse, exactly (Kutta's third-order method: the locked body's rotation enters the centre
+// of mass's velocity at first order under Euler's).
 TEST(Plant, APushChangesTheMomentumByItsImpulse) {
   const Model& m = test::dmcJaxon();
   sim::SceneParams scene = test::emptyScene();
+  scene.integrator = sim::Integrator::Kutta3;
   sim::Disturbance d;
   d.link = "CHEST_LINK2";
   d.point = Vec3(0.1, 0.05, 0.2);

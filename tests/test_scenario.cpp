@@ -143,9 +143,13 @@ TEST(Scenario, MistakesNameTheFileAndTheKey) {
   expectScenarioError("bad_contact.yaml", replaced(s, "contact: analytic", "contact: voxels"), {"plant.contact", "analytic or mesh"});
   expectScenarioError("bad_armature.yaml", replaced(s, "armature_solve: step", "armature_solve: never"),
                       {"plant.armature_solve", "step or stage"});
-  expectScenarioError("bad_integrator.yaml", replaced(s, "integrator: rk3", "integrator: rk4"), {"plant.integrator", "rk3"});
-  expectScenarioError("unknown_plant.yaml", replaced(s, "integrator: rk3", "integrator: rk3, solver: cg"),
+  expectScenarioError("bad_integrator.yaml", replaced(s, "integrator: implicit_euler", "integrator: rk4"),
+                      {"plant.integrator", "rk3, semi_implicit_euler, implicit_euler or ros2"});
+  expectScenarioError("unknown_plant.yaml", replaced(s, "integrator: implicit_euler", "integrator: rk3, solver: cg"),
                       {"plant.solver", "unknown key"});
+  // The contact-implicit integrators need the analytic contact's damping.
+  expectScenarioError("implicit_mesh.yaml", replaced(s, "contact: analytic", "contact: mesh"),
+                      {"plant", "implicit_euler needs contact: analytic"});
 }
 
 // Every boolean key reads the YAML 1.2 core schema's booleans and nothing else: YAML 1.1's yes/no/on/off,

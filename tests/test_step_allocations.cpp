@@ -56,7 +56,10 @@ void expectOnlySimbodysAllocations(const std::string& scenario) {
   const double perRealization = simbodyAllocationsPerRealization(simulation.cosim().plant());
   const double framesPerStep = 1.0 / 4.0;  // 500 Hz frames, 2 kHz steps
   EXPECT_EQ(reusedPerStep, framesPerStep);  // every frame's step starts from the sensed evaluation
-  const double simbody = (3.0 + framesPerStep - reusedPerStep) * perRealization;
+  // Simbody evaluations per step: the default contact-implicit Euler's one, plus the frames' sensed ones,
+  // less those the frame steps reuse.
+  const double evaluations = simulation.cosim().plant().evaluationsPerStep();
+  const double simbody = (evaluations + framesPerStep - reusedPerStep) * perRealization;
   std::printf("%s: %.2f allocations per step; Simbody's realizations %.2f each, %.2f per step (%.2f reused)\n",
               scenario.c_str(), perStep, perRealization, simbody, reusedPerStep);
   EXPECT_NEAR(perStep, simbody, 0.01) << "an allocation per step outside Simbody's forward dynamics";

@@ -12,17 +12,20 @@
 #include <dmc/argument_checks.hpp>
 
 #include <cmath>
+#include <vector>
 
 namespace dmc {
 
-/// Factors M (symmetric, nv x nv: data.M after crba, plus whatever the caller added, e.g. rotor
-/// inertias on the diagonal; only the tree's entries are read) into data.Mfactor. Returns false, leaving a
-/// factor that must not be used, when a pivot is not positive and finite (M not positive definite).
-inline bool treeFactor(const Model& m, Data& d, const Eigen::Ref<const MatX>& M) {
+/// Factors M (symmetric, nv x nv; only the tree's entries are read) into H (nv x nv) along the tree whose
+/// coordinate parents are `parentV` (Data::parentV). Returns false, leaving a factor that must not be used,
+/// when a pivot is not positive and finite (M not positive definite).
+inline bool treeFactor(const Model& m, const std::vector<int>& parentV, const Eigen::Ref<const MatX>& M, MatX& H) {
   DMC_CHECK_ARGUMENT_SIZE(M.rows(), m.nv, "treeFactor: M rows");
   DMC_CHECK_ARGUMENT_SIZE(M.cols(), m.nv, "treeFactor: M cols");
-  const std::vector<int>& lambda = d.parentV;
-  MatX& H = d.Mfactor;
+  DMC_CHECK_ARGUMENT_SIZE(H.rows(), m.nv, "treeFactor: H rows");
+  DMC_CHECK_ARGUMENT_SIZE(H.cols(), m.nv, "treeFactor: H cols");
+  DMC_CHECK_ARGUMENT_SIZE(static_cast<int>(parentV.size()), m.nv, "treeFactor: parentV");
+  const std::vector<int>& lambda = parentV;
   for (int k = 0; k < m.nv; ++k) {  // copy the lower triangle along each coordinate's ancestors
     H(k, k) = M(k, k);
     for (int i = lambda[k]; i >= 0; i = lambda[i]) H(k, i) = M(k, i);
@@ -39,12 +42,17 @@ inline bool treeFactor(const Model& m, Data& d, const Eigen::Ref<const MatX>& M)
   return true;
 }
 
-/// x <- M^-1 x with the factor of the last successful treeFactor.
+/// Factors M (data.M after crba, plus whatever the caller added, e.g. rotor inertias on the diagonal)
+/// into data.Mfactor.
+inline bool treeFactor(const Model& m, Data& d, const Eigen::Ref<const MatX>& M) {
+  return treeFactor(m, d.parentV, M, d.Mfactor);
+}
+
+/// x <- M^-1 x with the factor H of the last successful treeFactor on the tree `parentV`.
 template <class Vec>
-inline void treeSolveInPlace(const Model& m, const Data& d, Vec& x) {
+inline void treeSolveInPlace(const Model& m, const std::vector<int>& parentV, const MatX& H, Vec& x) {
   DMC_CHECK_ARGUMENT_SIZE(x.size(), m.nv, "treeSolveInPlace: x");
-  const std::vector<int>& lambda = d.parentV;
-  const MatX& H = d.Mfactor;
+  const std::vector<int>& lambda = parentV;
   // L^T y = x: leaves first, each finished coordinate scattered onto its ancestors.
   for (int k = m.nv - 1; k >= 0; --k)
     for (int i = lambda[k]; i >= 0; i = lambda[i]) x[i] -= H(k, i) * x[k];
@@ -52,6 +60,12 @@ inline void treeSolveInPlace(const Model& m, const Data& d, Vec& x) {
   // L x = z: root first, each coordinate gathering from its ancestors.
   for (int k = 0; k < m.nv; ++k)
     for (int i = lambda[k]; i >= 0; i = lambda[i]) x[k] -= H(k, i) * x[i];
+}
+
+/// x <- M^-1 x with data.Mfactor.
+template <class Vec>
+inline void treeSolveInPlace(const Model& m, const Data& d, Vec& x) {
+  treeSolveInPlace(m, d.parentV, d.Mfactor, x);
 }
 
 }  // namespace dmc

@@ -1,0 +1,163 @@
+// The plant's integrators implicit in the contact velocities (plant.hpp: Integrator::LinearlyImplicitEuler
+// and Integrator::Rosenbrock2).
+//
+// Why: the compliant contact's Stribeck friction is a steep viscous law below its transition velocity
+// (mu_s f_n / v_t: about 3e4 N s/m under a loaded palm at 0.01 m/s) and an arm whose harmonic drives are
+// springs leaves only the forearm's mass behind it, so h * damping / mass reaches about 5 at the 0.5 ms
+// step -- outside every explicit method's stability region (Kutta's third order method's ends at 2.5). The
+// result is a numerical chatter of the palms' friction between +-mu f_n that walks the robot across the
+// table (found in experiment A with joint elasticity; at a quarter of the step it is gone).
+//
+// How: a W-method (Rosenbrock type) with the Jacobian of the accelerations in the contact velocities,
+//   W = I + gamma h A^-1 K,   K = sum over touching pairs of J_k^T D_k J_k,   A = M + D_rotors,
+// D_k the pair's damping (SiteContact::damping, 3 x 3) and J_k its point's Jacobian. W is formed at the
+// step's start state and kept for its stages (a W-method keeps its order for any approximation of the
+// Jacobian, so the neglected terms -- contact stiffness, the Stribeck fall, friction's change with the
+// normal force -- cost stability margin, not accuracy). In dmc's coordinates W^-1 x = (A + gamma h K)^-1 A x.
+// K of a body couples only the coordinates that move it -- the root's and its chain's, each an ancestor
+// of the other -- so A + gamma h K keeps the tree's sparsity and factors along the tree without fill-in
+// (tree_cholesky.hpp), like A itself: a few microseconds a step, no heap.
+// Only the robot's pairs against the ground and the table enter K; a robot sphere against a free body
+// (the impact's pendulum) stays explicit: the pendulum's own coordinates are not the controller model's.
+#include "plant.hpp"
+
+#include <dmc/errors.hpp>
+#include <dmc/tree_cholesky.hpp>
+
+#include <algorithm>
+
+namespace dmc::sim {
+
+int Plant::evaluationsPerStep() const {
+  switch (scene_.integrator) {
+    case Integrator::Kutta3: return 3;
+    case Integrator::Rosenbrock2: return 2;
+    case Integrator::SemiImplicitEuler:
+    case Integrator::LinearlyImplicitEuler: return 1;
+  }
+  return 3;
+}
+
+bool Plant::implicitIntegrator() const {
+  return scene_.integrator == Integrator::LinearlyImplicitEuler || scene_.integrator == Integrator::Rosenbrock2;
+}
+
+/// Which dmc bodies carry a touching robot sphere now (against the ground or the table), and their damping
+/// on the body's twist at the world origin [v_O; w] (data.J's columns): v_point = v_O - [p]x w.
+void Plant::collectContactDamping(const SimTK::State& s) {
+  analytic_->evaluate(s, dampingPairs_);
+  for (const Index b : dampedBodies_) bodyDamping_[static_cast<std::size_t>(b)].setZero();
+  dampedBodies_.clear();
+  for (const SiteContact& c : dampingPairs_) {
+    const Index b = siteDmcBody_[static_cast<std::size_t>(c.site)];
+    if (c.other >= 0 || b == kInvalidIndex) continue;
+    Mat6& D = bodyDamping_[static_cast<std::size_t>(b)];
+    if (std::find(dampedBodies_.begin(), dampedBodies_.end(), b) == dampedBodies_.end()) dampedBodies_.push_back(b);
+    Eigen::Matrix<double, 3, 6> phi;
+    phi.leftCols<3>() = Mat3::Identity();
+    phi.rightCols<3>() = -skew(c.point);
+    D.noalias() += phi.transpose() * c.damping * phi;
+  }
+}
+
+/// implicitMatrix_ = A + gammaH K, K = sum over damped bodies of J^T D J on the coordinates that move the
+/// body (data_.J: the step state's joint columns, from factorArmature's crba).
+void Plant::assembleImplicitMatrix(double gammaH) {
+  implicitMatrix_ = data_.M;
+  for (const Index b : dampedBodies_) {
+    supportColumns_.clear();
+    for (Index a = b; a >= 0; a = model_.parent[a])
+      for (int k = 0; k < model_.jointNv[a]; ++k) supportColumns_.push_back(model_.idxV[a] + k);
+    const Mat6& D = bodyDamping_[static_cast<std::size_t>(b)];
+    for (const int i : supportColumns_) {
+      const Vec6 f = D * data_.J.col(i);
+      for (const int j : supportColumns_) implicitMatrix_(j, i) += gammaH * data_.J.col(j).dot(f);
+    }
+  }
+}
+
+void Plant::factorContactImplicit(const SimTK::State& s, double gammaH) {
+  implicitActive_ = false;
+  if (!analytic_ || !model_.hasFreeFlyer()) return;
+  StageScope a(profile_, StepProfile::Armature);
+  if (factoredSerial_ != serial_) factorArmature(s, true);  // data_.M = M + D and data_.J at the step's start
+  collectContactDamping(s);
+  if (dampedBodies_.empty()) return;
+  assembleImplicitMatrix(gammaH);
+  // Locked joints leave one rigid body: its root block alone (the joints do not accelerate).
+  const bool pd = locked_ ? (rootFactor_.compute(implicitMatrix_.topLeftCorner<6, 6>()), rootFactor_.info() == Eigen::Success)
+                          : treeFactor(dynamicsModel(), data_.parentV, implicitMatrix_, implicitFactor_);
+  if (!pd) throw RuntimeError("Plant: M + D + gamma h K (the contact-implicit step's matrix) is not positive definite");
+  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
+  implicitActive_ = true;
+}
+
+/// x <- W^-1 x = (A + gamma h K)^-1 A x on the robot's coordinates (Simbody u order in and out). W is one
+/// matrix in Simbody's u for the whole step: the root block's rotation T is the step start's in every
+/// stage (Simbody's root u is [w; v] in ground, dmc's v is [v; w] in the root frame: u = T v).
+void Plant::solveContactImplicit(SimTK::Vector& x) {
+  if (!implicitActive_) return;
+  StageScope a(profile_, StepProfile::Armature);
+  const Mat3& R = rootRotation_;
+  for (Index b = 0; b < model_.nbodies; ++b) {  // v = T^T x
+    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
+    if (model_.jointType[b] == JointType::FreeFlyer) {
+      const Vec3 w(x[iu], x[iu + 1], x[iu + 2]), v(x[iu + 3], x[iu + 4], x[iu + 5]);
+      implicitV_.segment<3>(iv) = R.transpose() * v;
+      implicitV_.segment<3>(iv + 3) = R.transpose() * w;
+    } else if (model_.isActuated(b)) {
+      implicitV_[iv] = x[iu];
+    }
+  }
+  if (locked_) {
+    rhs_.head<6>().noalias() = data_.M.topLeftCorner<6, 6>() * implicitV_.head<6>();
+    rootFactor_.solveInPlace(rhs_.head<6>());
+  } else {
+    rhs_.noalias() = data_.M * implicitV_;
+    treeSolveInPlace(dynamicsModel(), data_.parentV, implicitFactor_, rhs_);
+  }
+  for (Index b = 0; b < (locked_ ? 1 : model_.nbodies); ++b) {  // x = T v
+    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
+    if (model_.jointType[b] == JointType::FreeFlyer) {
+      const Vec3 w = R * rhs_.segment<3>(iv + 3), v = R * rhs_.segment<3>(iv);
+      for (int i = 0; i < 3; ++i) { x[iu + i] = w[i]; x[iu + 3 + i] = v[i]; }
+    } else if (model_.isActuated(b)) {
+      x[iu] = rhs_[iv];
+    }
+  }
+}
+
+/// u1 = u0 + h W^-1 udot(q0, u0) (gamma = 1), then q1 = q0 + h N(q0) u1: semi-implicit Euler with the
+/// contact damping implicit (k1 is the start's derivatives).
+void Plant::advanceLinearlyImplicit(double h) {
+  SimTK::State& s = state_;
+  factorContactImplicit(s, h);
+  solveContactImplicit(k1u_);
+  advanceSemiImplicit(h);
+}
+
+/// Verwer et al.'s ROS2 (1999; second order, L-stable, gamma = 1 + 1/sqrt 2):
+///   W k1 = f(y0),  W k2 = f(y0 + h k1) - 2 k1,  y1 = y0 + h (3/2 k1 + 1/2 k2),
+/// W acting on u only (q's rows of the Jacobian are left out), so q advances by Heun's rule.
+void Plant::advanceRosenbrock2(double h) {
+  SimTK::State& s = state_;
+  const double t0 = s.getTime(), gamma = 1.0 + 1.0 / std::sqrt(2.0);
+  factorContactImplicit(s, gamma * h);
+  solveContactImplicit(k1u_);
+  const int nq = q0_.size(), nu = u0_.size();
+  s.setTime(t0 + h);
+  for (int i = 0; i < nq; ++i) s.updQ()[i] = q0_[i] + h * k1q_[i];
+  for (int i = 0; i < nu; ++i) s.updU()[i] = u0_[i] + h * k1u_[i];
+  normalizeRootQuaternion(s);
+  derivatives(s, k2q_, k2u_, false);
+  for (int i = 0; i < nq; ++i) k2q_[i] -= 2.0 * k1q_[i];
+  for (int i = 0; i < nu; ++i) k2u_[i] -= 2.0 * k1u_[i];
+  solveContactImplicit(k2u_);  // the same W as k1's
+  SimTK::Vector& q = s.updQ();
+  for (int i = 0; i < nq; ++i) q[i] = q0_[i] + h * (1.5 * k1q_[i] + 0.5 * k2q_[i]);
+  SimTK::Vector& u = s.updU();
+  for (int i = 0; i < nu; ++i) u[i] = u0_[i] + h * (1.5 * k1u_[i] + 0.5 * k2u_[i]);
+  normalizeRootQuaternion(s);
+}
+
+}  // namespace dmc::sim
