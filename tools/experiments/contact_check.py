@@ -2,7 +2,9 @@
 """The plant's analytic contact against Simbody's mesh contact on the same scenes (issue 17).
 
 Runs each scene twice with dmc-cosim, `--set plant.contact=analytic` and `--set plant.contact=mesh` (the
-mesh path also factors the armature at every stage, as before; everything else equal, the same seed):
+mesh path also factors the armature at every stage, as before; both run Kutta's explicit third-order
+integrator, since the mesh contact gives no damping for the default contact-implicit one to be implicit in,
+so the contact model is what differs; everything else equal, the same seed):
   sitting         scenarios/sitting.yaml (POSITION posture hold), SITTING_S simulated; also against a mesh of
                   5 mm faces (mesh_fine; the scenarios' 1 cm faces span only 2 or 3 per patch radius, and the
                   stiff posture hold's load sharing between the four contacts follows their discretization);
@@ -33,7 +35,8 @@ FINE_MESH_M = 0.005  # the finer mesh's face edge (the scenarios' is 0.01)
 def plant_edits(contact):
     """--set arguments of one contact path: analytic, mesh (the previous path) or mesh_fine."""
     mesh = contact != "analytic"
-    edits = ["plant.contact=" + ("mesh" if mesh else "analytic"), "plant.armature_solve=" + ("stage" if mesh else "step")]
+    edits = ["plant.contact=" + ("mesh" if mesh else "analytic"), "plant.armature_solve=" + ("stage" if mesh else "step"),
+             "plant.integrator=rk3"]
     if contact == "mesh_fine":
         edits.append("scene.table.mesh_edge_length=%g" % FINE_MESH_M)
     return [a for e in edits for a in ("--set", e)]
