@@ -119,3 +119,21 @@ TEST(PlanningFile, TheCandidatesEditTheTemplateReadOnce) {
     EXPECT_EQ(a.keyframes[i].tau, b.keyframes[i].tau);
   }
 }
+
+// dmc-plan --set: edits of the planning file before it is read (a robust section added to a nominal
+// planning, a value changed); a bad edit is an error naming the file, the edits and the key.
+TEST(PlanningFile, EditsApplyBeforeTheFileIsRead) {
+  const std::string path = robustPlanning("edited.yaml", "{conditions: 2, budget: " + kBudget + "}");
+  const dmc::plan::Planning nominal =
+      dmc::plan::loadPlanning(path, {"robust={conditions: 3, budget: " + kBudget + ", fitness: mean}"});
+  EXPECT_EQ(nominal.robust.conditions, 3);
+  EXPECT_EQ(dmc::plan::loadPlanning(path).robust.conditions, 2);
+  try {
+    dmc::plan::loadPlanning(path, {"search.seeed=4"});
+    ADD_FAILURE() << "a misspelt edit loaded";
+  } catch (const dmc::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("edited.yaml (with --set edits)"), std::string::npos) << what;
+    EXPECT_NE(what.find("search.seeed"), std::string::npos) << what;
+  }
+}

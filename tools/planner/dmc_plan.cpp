@@ -40,7 +40,7 @@ namespace {
 
 int usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: dmc-plan PLANNING_FILE [--out DIR] [--workers N] [--rank-check N] [--no-verify]\n"
+               "usage: dmc-plan PLANNING_FILE [--set KEY=VALUE ...] [--out DIR] [--workers N] [--rank-check N] [--no-verify]\n"
                "       dmc-plan --resume DIR [--workers N]\n"
                "Searches the planning file's variables (NLopt: isres, esch, crs2, then optionally a local\n"
                "method) with every candidate run in the co-simulation, then runs the best with all of the\n"
@@ -49,7 +49,10 @@ int usage(std::FILE* out) {
                "motion as keyframes), plan.csv (its plan: dmc-cosim runs it with --set 'plan={file: DIR/plan.csv}')\n"
                "and verify/ (the full run). --workers: threads per process (default: all cores; under mpirun 1).\n"
                "--rank-check N: instead of searching, run N candidates (the start and N-1 random ones) both\n"
-               "as the search evaluates them and in full, and report how alike they rank (rank_check.csv).\n");
+               "as the search evaluates them and in full, and report how alike they rank (rank_check.csv).\n"
+               "--set KEY=VALUE: an edit of the planning file (YAML value), e.g. --set 'robust={conditions: 4,\n"
+               "budget: ../scenarios/fragments/error_budget.yaml}'; recorded in DIR/planning_edits.txt, which\n"
+               "--resume applies again.\n");
   return out == stdout ? 0 : 2;
 }
 
@@ -197,6 +200,7 @@ class Stopwatch {
 
 struct Arguments {
   std::string planningPath, out, resume;
+  std::vector<std::string> edits;  ///< --set: edits of the planning file
   long workers = -1, rankCheck = 0;
   bool verify = true, help = false;
 };
@@ -222,6 +226,7 @@ Arguments parseArguments(int argc, char** argv) {
     else if (a == "--workers") r.workers = count(1);
     else if (a == "--rank-check") r.rankCheck = count(2);
     else if (a == "--no-verify") r.verify = false;
+    else if (a == "--set") r.edits.push_back(value());
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "'");
     else if (r.planningPath.empty()) r.planningPath = a;
     else throw std::invalid_argument("more than one planning file");
@@ -234,8 +239,14 @@ Arguments parseArguments(int argc, char** argv) {
 /// the search started with.
 void takeResumedSearch(Arguments& a) {
   if (a.resume.empty()) return;
-  if (!a.planningPath.empty() || !a.out.empty()) throw std::invalid_argument("--resume DIR takes the planning file and folder from DIR");
+  if (!a.planningPath.empty() || !a.out.empty() || !a.edits.empty())
+    throw std::invalid_argument("--resume DIR takes the planning file, its edits and the folder from DIR");
   a.out = a.resume;
+  if (fs::exists(a.out + "/planning_edits.txt")) {  // one edit per line (a folder from before --set has none)
+    std::istringstream lines(text(a.out + "/planning_edits.txt"));
+    for (std::string line; std::getline(lines, line);)
+      if (!line.empty()) a.edits.push_back(line);
+  }
   const std::string src = a.out + "/planning_source.txt";
   if (!fs::exists(src)) throw dmc::ConfigError(a.out + ": not a dmc-plan folder (no planning_source.txt)");
   a.planningPath = text(src);
@@ -257,6 +268,11 @@ void prepareSearchFolder(const Arguments& a, const Planning& p, const std::strin
       throw dmc::ConfigError(a.out + ": holds a search already (continue it with --resume " + a.out + ", or choose another --out)");
     fs::copy_file(a.planningPath, a.out + "/planning.yaml", fs::copy_options::overwrite_existing);
     std::ofstream(a.out + "/planning_source.txt") << fs::absolute(a.planningPath).lexically_normal().string() << "\n";
+    std::ofstream edits(a.out + "/planning_edits.txt");
+    for (const std::string& e : a.edits) {
+      if (e.find('\n') != std::string::npos) throw std::invalid_argument("--set " + e + ": an edit must be one line");
+      edits << e << "\n";
+    }
     std::ofstream(a.out + "/inputs.txt") << inputs.str();
   } else if (text(a.out + "/inputs.txt") != inputs.str()) {
     throw dmc::ConfigError(a.out + "/inputs.txt: the scenario or motion template changed since the search started (was:\n" +
@@ -382,7 +398,7 @@ int run(int argc, char** argv, int rank, int size, bool mpi) {
   if (a.help) return rank == 0 ? usage(stdout) : 0;
   takeResumedSearch(a);
   if (a.planningPath.empty()) throw std::invalid_argument("no planning file");
-  const Planning p = dmc::plan::loadPlanning(a.planningPath);
+  const Planning p = dmc::plan::loadPlanning(a.planningPath, a.edits);
   const dmc::plan::EvaluationInputs in = dmc::plan::loadEvaluationInputs(p);  // once per process
   const unsigned workers = a.workers > 0 ? static_cast<unsigned>(a.workers) : mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
   const Evaluator evaluate(p, in, workers, rank, size, mpi);

@@ -201,8 +201,10 @@ void readSearch(const Yaml& s, Planning& p) {
 
 }  // namespace
 
-Planning loadPlanning(const std::string& path) {
-  const Yaml top = Yaml::config(config::parseConfigFile(path), path);
+Planning loadPlanning(const std::string& path, const std::vector<std::string>& edits) {
+  YAML::Node root = config::parseConfigFile(path);
+  config::applyEdits(root, edits);
+  const Yaml top = Yaml::config(root, edits.empty() ? path : path + " (with --set edits)");
   top.allowOnly({"format", "scenario", "motion", "goal", "evaluation", "limits", "weights", "variables", "search", "robust"});
   if (top.child("format").num() != 1.0) top.child("format").fail("unsupported format (this dmc reads format 1)");
   Planning p;

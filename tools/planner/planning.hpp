@@ -76,8 +76,9 @@ struct Planning {
   Robust robust;
 };
 
-/// Reads a planning file (and its motion template); errors (dmc::ConfigError) name the file and the key.
-Planning loadPlanning(const std::string& path);
+/// Reads a planning file (and its motion template) with `edits` applied first ("key.path=VALUE", as
+/// dmc-cosim's --set); errors (dmc::ConfigError) name the file and the key.
+Planning loadPlanning(const std::string& path, const std::vector<std::string>& edits = {});
 
 /// The template edits for candidate x: the fixed ones, then the variables'; `full`: with the motion's own
 /// cycles, else the evaluation's cycles and end hold.
