@@ -4,7 +4,8 @@
 #     Cortex-M4 (results/firmware/: instructions per joint tick and their profile, sizes, bit-exactness)
 #     and a bounded fuzz run, the benchmarks (results/bench/: dynamics, the 500 Hz online step, the
 #     co-simulation's real-time factor and per-stage table), the co-simulation's multi-rate convergence
-#     (results/cosim/) and its analytic contact against Simbody's mesh contact (results/contact/);
+#     (results/cosim/), its analytic contact against Simbody's mesh contact (results/contact/) and its
+#     integrators against a quarter step on C and B (results/integrators/);
 #  2. runs: the default co-simulation (10 s sitting, firmware in the loop) into results/sitting/, the
 #     torque-controlled sitting and push scenarios (results/sitting_torque/, results/sitting_push/);
 #  3. the paper's experiments: A (figure, settling, the largest survived push: results/push_sweep/), B
@@ -58,6 +59,8 @@ build/release/tests/dmc_simbody_tests --gtest_filter='Cosim.MultiRateMechanicsCo
 "$py" tools/experiments/convergence.py "$res/cosim/convergence_gtest.json" "$res/cosim/convergence.json"
 echo "== the plant's analytic contact against Simbody's mesh contact on the same scenes"
 "$py" tools/experiments/contact_check.py build/release/sim/dmc-cosim "$res/contact"
+echo "== the plant's integrators against a quarter step on C and B (~2 min)"
+"$py" tools/experiments/integrator_check.py build/release/sim/dmc-cosim "$res/integrators"
 
 echo "== default co-simulation"
 build/release/sim/dmc-cosim scenarios/sitting.yaml --out "$res/sitting"
@@ -79,9 +82,15 @@ echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque co
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
 "$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways"
 echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~20 min on 2 cores)"
-if [ -f "$res/plan/sideways/journal.txt" ]; then  # an earlier (or interrupted) search: continue it
+# An earlier (or interrupted) search is continued only from the same sources: its journal's fitness values
+# came from the co-simulation that was built then.
+source_state() { { git rev-parse HEAD; git diff HEAD -- . ':(exclude)docs' ':(exclude)README.md'; } 2>/dev/null | sha1sum | cut -c1-16; }
+if [ -f "$res/plan/sideways/journal.txt" ] && [ "$(cat "$res/plan/sideways/source_state.txt" 2>/dev/null)" = "$(source_state)" ]; then
   build/release/tools/dmc-plan --resume "$res/plan/sideways"
 else
+  rm -rf "$res/plan/sideways"
+  mkdir -p "$res/plan/sideways"
+  source_state >"$res/plan/sideways/source_state.txt"
   build/release/tools/dmc-plan planning/sideways.yaml --out "$res/plan/sideways"
 fi
 "$py" tools/planner/methods.py convergence "$res/plan/sideways" "$res/plan/sideways/convergence.png"

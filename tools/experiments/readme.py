@@ -300,8 +300,8 @@ STAGE_NAMES = ["firmware", "bus+sensors", "whole-body", "kinematics", "contact",
 STAGE_WHAT = {"firmware": "40 kHz: encoders, ADCs, firmware ticks, electrical model", "bus+sensors": "state frames, F/T and IMU sampling",
               "whole-body": "the controller layer, 500 Hz", "kinematics": "Simbody realize Position + Velocity",
               "contact": "contact forces; within forces on the mesh path", "forces": "Simbody's Dynamics stage",
-              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia solve, M + D",
-              "integrator": "Runge-Kutta, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
+              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia and contact-implicit solves, M + D (+ h K)",
+              "integrator": "the integrator's updates, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
               "log": "log.csv rows", "other": "the loop itself"}
 
 
@@ -314,6 +314,29 @@ def cosim_stages(s):
                     [s.f("cosim.stage.%s.%s.%s" % (sc, c, st), "%.1f") for sc, c in cols])
     return table(["µs per 0.5 ms step (bench/dmc_bench_cosim)", "sitting, analytic", "sitting, mesh",
                   "torque, analytic", "torque, mesh"], rows)
+
+
+INTEGRATORS = [("implicit_euler", "implicit_euler (default)"), ("ros2", "ros2"), ("rk3", "rk3")]
+
+
+@renderer
+def integrators(s):
+    def cell(v, key, value_key=None, fmt="%.0f", unit="N"):
+        d = s.f("integrator.%s.%s_diff_pct" % (v, key), "%.1f", "%")
+        if value_key is None:
+            return d
+        return "%s (%s)" % (s.f("integrator.%s.%s" % (v, value_key), fmt, unit), d)
+    rows = []
+    for key, value_key, what in (("C_landing", "C_landing_N", "C: thighs' estimation error at landings, RMS"),
+                                 ("C_zmp", None, "C: ZMP tracking, RMS"),
+                                 ("C_distance", None, "C: distance"),
+                                 ("C_peak", "C_peak_N", "C: largest true contact force"),
+                                 ("B_peak", "B_peak_N", "B: largest true contact force")):
+        ref = s.f("integrator.reference.%s" % value_key, "%.0f", "N") if value_key else "—"
+        rows.append([what] + [cell(v, key, value_key) for v, _ in INTEGRATORS] + [ref] +
+                    [s.bound("integrator.implicit_euler.%s_diff_pct" % key)])
+    return table(["at 0.5 ms: value (difference from the reference)"] + [name for _, name in INTEGRATORS] +
+                 ["reference: rk3 at 0.125 ms", "target (default)"], rows)
 
 
 @renderer

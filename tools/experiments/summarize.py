@@ -23,6 +23,7 @@ Sources under RESULTS_DIR (each optional):
   bench/{dynamics,online,cosim}.json                     google-benchmark JSON (median of the repetitions)
   cosim/convergence.json                                 the co-simulation against an all-40 kHz run
   contact/contact.json                                   analytic vs mesh contact on the same scenes (contact_check.py)
+  integrators/integrators.json                           the integrators against a quarter step on C and B (integrator_check.py)
   robustness/robustness.json                             A and C under the error budget (robustness.py)
   detection/detection.json                               C with the contact detection on (detection.py)
   robots/robots.json                                     the sitting runs and A on every robot (robots.py)
@@ -524,6 +525,27 @@ def contact(s, res):
               "C's hand-made motion, nominal: x drift, %s" % what)
 
 
+INTEGRATOR_FIGURES = (("C.landing_thigh_fz_rms_N", "C_landing", "C's thighs' estimation error at landings (RMS)"),
+                      ("C.zmp_tracking_rms_m", "C_zmp", "C's ZMP tracking (RMS)"),
+                      ("C.achieved_dy_m", "C_distance", "C's distance"),
+                      ("C.peak_contact_force_N", "C_peak", "C's largest true contact force"),
+                      ("B.peak_contact_force_N", "B_peak", "B's largest true contact force"))
+
+
+def integrators(s, res):
+    """The plant's integrators against rk3 at a quarter step on C and B (integrator_check.py)."""
+    c = Source(res, "integrators/integrators.json")
+    for v in ("implicit_euler", "ros2", "rk3"):
+        for path, key, what in INTEGRATOR_FIGURES:
+            s.put("integrator.%s.%s_diff_pct" % (v, key), c.get("diff_pct_of_reference", v, path), "%",
+                  "%s under %s at 0.5 ms: difference from rk3 at 0.125 ms, %% of it" % (what, v))
+    for v in ("implicit_euler", "ros2", "rk3", "reference"):
+        s.put("integrator.%s.C_landing_N" % v, c.get("C", v, "landing_thigh_fz_rms_N"), "N",
+              "C's thighs' estimation error at landings (RMS), %s" % v)
+        s.put("integrator.%s.C_peak_N" % v, c.get("C", v, "peak_contact_force_N"), "N", "C's largest true contact force, %s" % v)
+        s.put("integrator.%s.B_peak_N" % v, c.get("B", v, "peak_contact_force_N"), "N", "B's largest true contact force, %s" % v)
+
+
 def detection(s, res):
     """C with the contact detection on (detection.py): touchdown latency, phantom time, the motion."""
     d = Source(res, "detection/detection.json")
@@ -672,6 +694,7 @@ def collect(res):
     cosim(s, res)
     replay(s, res)
     contact(s, res)
+    integrators(s, res)
     robustness(s, res)
     detection(s, res)
     robots(s, res)

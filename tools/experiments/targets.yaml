@@ -19,6 +19,7 @@
 #   planner      plan/sideways/best.json        dmc-plan; sideways_planned/sideways.json
 #   co-sim       bench/cosim.json               bench/dmc_bench_cosim; cosim/convergence.json (all-40 kHz run)
 #   contact      contact/contact.json           contact_check.py (analytic vs mesh contact, same scenes)
+#   integrator   integrators/integrators.json   integrator_check.py (each integrator vs rk3 at a quarter step)
 #   robustness   robustness/robustness.json     robustness.py (A and C under scenarios/fragments/error_budget.yaml)
 #   detection    detection/detection.json       detection.py (C with the contact detection on, three timing cases)
 #   robots       robots/robots.json             robots.py (the sitting runs and A on every robot)
@@ -254,6 +255,26 @@ targets:
     unit: "%"
   - key: contact.impact_peak_diff_pct
     what: analytic vs mesh contact, experiment B's peak force within 2 % (issue 17)
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: integrator.implicit_euler.C_landing_diff_pct
+    what: the default integrator at 0.5 ms vs rk3 at 0.125 ms, C's landing estimation error within 2 % (the contact check's bound)
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: integrator.implicit_euler.C_zmp_diff_pct
+    what: the same, C's ZMP tracking within 2 %
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: integrator.implicit_euler.C_distance_diff_pct
+    what: the same, C's distance within 2 %
+    comparison: "<="
+    bound: 2
+    unit: "%"
+  - key: integrator.implicit_euler.B_peak_diff_pct
+    what: the same, B's largest true contact force within 2 %
     comparison: "<="
     bound: 2
     unit: "%"

@@ -138,6 +138,18 @@ def write_fake_contact(res):
                      for c in ("analytic", "mesh", "mesh_fine")}})
 
 
+def write_fake_integrators(res):
+    """integrator_check.py's output: the default within 2 % of the quarter-step reference on every figure."""
+    c = {"landing_thigh_fz_rms_N": 24.1, "zmp_tracking_rms_m": 0.0104, "peak_contact_force_N": 1100.0,
+         "achieved_dy_m": -0.123, "drift_x_m": -0.001, "real_time_factor": 3.0}
+    write_json(res + "/integrators/integrators.json", {
+        "C": {v: c for v in ("implicit_euler", "ros2", "rk3", "reference")},
+        "B": {v: {"peak_contact_force_N": 1930.0} for v in ("implicit_euler", "ros2", "rk3", "reference")},
+        "diff_pct_of_reference": {v: {"C.landing_thigh_fz_rms_N": 0.5, "C.zmp_tracking_rms_m": 0.2, "C.achieved_dy_m": 0.1,
+                                      "C.peak_contact_force_N": 0.8, "B.peak_contact_force_N": 0.5}
+                                  for v in ("implicit_euler", "ros2", "rk3")}})
+
+
 def write_fake_robustness(res):
     """robustness.py's output: every C target met with the feedback, the open-loop baseline below."""
     arm = {"achieved_pct": 93.0, "drift_x_m": -0.01}
@@ -249,6 +261,7 @@ def write_fake_results(res):
         cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
     write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
     write_fake_contact(res)
+    write_fake_integrators(res)
     write_fake_robustness(res)
     write_fake_detection(res)
     write_fake_robots(res)
