@@ -17,6 +17,7 @@ Sources under RESULTS_DIR (each optional):
   impact/impact.json, impact_front/impact.json           experiment B, arm out to the side / forearm in front
   sideways/sideways.json, sideways_planned/sideways.json experiment C, hand-made motion / the planner's plan
   plan/sideways/{best.json,journal.txt,planning.yaml}    the planner's search (dmc-plan)
+  plan/sideways_robust/best.json                         the same search with robust evaluation (dmc-plan --set robust=...)
   firmware/fw_cost.json                                  Cortex-M cost (firmware/target/check_target.sh)
   firmware/fuzz.json                                     the frame fuzzer's run (firmware/tests/run_fuzz.sh)
   dynamics/<robot>.json                                  dmc-model check-dynamics against Simbody
@@ -273,6 +274,12 @@ def cosim(s, res):
                 name = "CosimStep/%s/%s" % (sc, c)
                 s.put("cosim.stage.%s.%s.%s" % (sc, c, st), b.counter(name, "us_" + st) if ok else None, "us",
                       "per-stage wall time of one step: %s, %s, %s" % (sc, c, st))
+    # The other integrators on the analytic path, the same run (optional: a bench from before session 15 has none).
+    for path, what in (("ros2", "second-order Rosenbrock, two evaluations"), ("rk3", "Kutta's explicit third order, three")):
+        for sc in ("sitting", "sitting_torque"):
+            name = "CosimStep/%s/%s" % (sc, path)
+            s.put("cosim.integrator.%s.%s_step_us" % (path, sc), b.time_us(name) if name in b.runs else None, "us",
+                  "wall time per 0.5 ms step, %s, the defaults but the integrator: %s" % (sc, what))
     conv = Source(res, "cosim/convergence.json")
     s.put("cosim.trajectory_max_pct", conv.get("trajectory_max_pct"), "%",
           "against an all-40 kHz run: largest trajectory deviation, % of the signal's range")
@@ -434,7 +441,20 @@ def planning_populations(path):
     return [st.get("population") if isinstance(st, dict) else None for st in stages]
 
 
+def robust_planner(s, res):
+    """The same search with robust evaluation (not in the main job: README, Motion generation, gives the command)."""
+    best = Source(res, "plan/sideways_robust/best.json")
+    s.put("planner.robust.search_wall_s", best.get("search_wall_s"), "s",
+          "robust planner: wall time of the search, each candidate under the robust conditions (issue 17: within 30 min)")
+    s.put("planner.robust.conditions", best.get("robust", "conditions"), "", "robust planner: perturbed conditions per candidate")
+    s.put("planner.robust.fitness", best.get("search_evaluation", "fitness"), "", "robust planner: the best candidate's fitness")
+    neg = lambda x: None if x is None else -x  # noqa: E731
+    s.put("planner.robust.verify.achieved_m", neg(best.get("verification", "dy_m", optional=True)), "m",
+          "robust planner: the verification's achieved distance (nominal plant)")
+
+
 def planner(s, res):
+    robust_planner(s, res)
     d = "plan/sideways/"
     best = Source(res, d + "best.json")
     s.put("planner.search_wall_s", best.get("search_wall_s"), "s", "planner: wall time of the search (issue 7: within 30 min on 2 cores)")
