@@ -65,7 +65,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
              bool reflectedRotorInertia, const PlantErrors& errors)
     : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
-  if (implicitIntegrator() && scene.contactModel != ContactModel::Analytic)
+  if (contactImplicit(scene.integrator) && scene.contactModel != ContactModel::Analytic)
     throw ConfigError("Plant: the contact-implicit integrators need the analytic contact (the mesh contact gives no damping)");
   scene_.table.topCenter += errors.tableOffset;  // the real table; the controller's belief is `scene`
   tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
@@ -391,16 +391,35 @@ void Plant::addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot) {
 }
 
 void Plant::addCorrection(const SimTK::State& s, SimTK::Vector& udot) const {
-  // Back through the root block only (Simbody's root u = [w; v] in ground, dmc's [v; w] in the root
-  // frame, rotated by the root's orientation at s itself).
+  // The root block rotated by the root's orientation at s itself.
+  const Mat3 R = model_.hasFreeFlyer() ? fromSim(map_->mobod(0).getBodyRotation(s)) : Mat3::Identity();
+  toSimbodyU(R, rhs_, udot, true);
+}
+
+void Plant::toDmcV(const Mat3& R, const SimTK::Vector& u, VecX& v) const {
   for (Index b = 0; b < model_.nbodies; ++b) {
-    const int iu = map_->uIndex(b, s), iv = model_.idxV[b];
+    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
-      const Mat3 R = fromSim(map_->mobod(b).getBodyRotation(s));
-      const Vec3 w = R * rhs_.segment<3>(iv + 3), lin = R * rhs_.segment<3>(iv);
-      for (int i = 0; i < 3; ++i) { udot[iu + i] += w[i]; udot[iu + 3 + i] += lin[i]; }
+      const Vec3 w(u[iu], u[iu + 1], u[iu + 2]), lin(u[iu + 3], u[iu + 4], u[iu + 5]);
+      v.segment<3>(iv) = R.transpose() * lin;
+      v.segment<3>(iv + 3) = R.transpose() * w;
     } else if (model_.isActuated(b)) {
-      udot[iu] += rhs_[iv];
+      v[iv] = u[iu];
+    }
+  }
+}
+
+void Plant::toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& u, bool add) const {
+  for (Index b = 0; b < model_.nbodies; ++b) {
+    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
+    if (model_.jointType[b] == JointType::FreeFlyer) {
+      const Vec3 w = R * v.segment<3>(iv + 3), lin = R * v.segment<3>(iv);
+      for (int i = 0; i < 3; ++i) {
+        u[iu + i] = (add ? u[iu + i] : 0.0) + w[i];
+        u[iu + 3 + i] = (add ? u[iu + 3 + i] : 0.0) + lin[i];
+      }
+    } else if (model_.isActuated(b)) {
+      u[iu] = (add ? u[iu] : 0.0) + v[iv];
     }
   }
 }

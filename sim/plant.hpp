@@ -107,6 +107,8 @@ enum class ArmatureSolve { PerStep, PerStage };
 /// Euler with the contact damping implicit (one evaluation), and Verwer's second-order Rosenbrock method
 /// ROS2 (two).
 enum class Integrator { Kutta3, SemiImplicitEuler, LinearlyImplicitEuler, Rosenbrock2 };
+/// The integrators implicit in the contact velocities: they need the analytic contact's damping.
+inline bool contactImplicit(Integrator i) { return i == Integrator::LinearlyImplicitEuler || i == Integrator::Rosenbrock2; }
 
 struct SceneParams {
   // The plant's numerics (scenario section `plant:`).
@@ -262,6 +264,12 @@ class Plant {
   void factorArmature(const SimTK::State& s, bool stepState);
   /// udot += rhs_ (dmc coordinates), mapped into Simbody's u (the root block rotated).
   void addCorrection(const SimTK::State& s, SimTK::Vector& udot) const;
+  // Simbody's u against dmc's v on the robot: u = T v, T the root block's rotation R (Simbody's root u is
+  // [w; v] in ground, dmc's v is [v; w] in the root frame) and the identity on the joints.
+  /// v = T^T u.
+  void toDmcV(const Mat3& R, const SimTK::Vector& u, VecX& v) const;
+  /// u = T v, or u += T v with `add`.
+  void toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& u, bool add) const;
   bool canStartFromSensed() const;
   void startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot);
   /// Armature joints that are free to move: only then do the rotors change Simbody's accelerations.
@@ -269,7 +277,6 @@ class Plant {
   void advanceKutta3(double h);
   void advanceSemiImplicit(double h);
   // The contact-implicit integrators (sim/plant_implicit.cpp).
-  bool implicitIntegrator() const;
   void collectContactDamping(const SimTK::State& s);
   void assembleImplicitMatrix(double gammaH);
   /// W = I + gammaH A^-1 K at the step state s (no touching robot pair: W = I; locked joints: the root's

@@ -38,10 +38,6 @@ int Plant::evaluationsPerStep() const {
   return 3;
 }
 
-bool Plant::implicitIntegrator() const {
-  return scene_.integrator == Integrator::LinearlyImplicitEuler || scene_.integrator == Integrator::Rosenbrock2;
-}
-
 /// Which dmc bodies carry a touching robot sphere now (against the ground or the table), and their damping
 /// on the body's twist at the world origin [v_O; w] (data.J's columns): v_point = v_O - [p]x w.
 void Plant::collectContactDamping(const SimTK::State& s) {
@@ -93,38 +89,21 @@ void Plant::factorContactImplicit(const SimTK::State& s, double gammaH) {
 }
 
 /// x <- W^-1 x = (A + gamma h K)^-1 A x on the robot's coordinates (Simbody u order in and out). W is one
-/// matrix in Simbody's u for the whole step: the root block's rotation T is the step start's in every
-/// stage (Simbody's root u is [w; v] in ground, dmc's v is [v; w] in the root frame: u = T v).
+/// matrix in Simbody's u for the whole step: the root block's rotation in T is the step start's in every
+/// stage (toDmcV / toSimbodyU).
 void Plant::solveContactImplicit(SimTK::Vector& x) {
   if (!implicitActive_) return;
   StageScope a(profile_, StepProfile::Armature);
-  const Mat3& R = rootRotation_;
-  for (Index b = 0; b < model_.nbodies; ++b) {  // v = T^T x
-    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
-    if (model_.jointType[b] == JointType::FreeFlyer) {
-      const Vec3 w(x[iu], x[iu + 1], x[iu + 2]), v(x[iu + 3], x[iu + 4], x[iu + 5]);
-      implicitV_.segment<3>(iv) = R.transpose() * v;
-      implicitV_.segment<3>(iv + 3) = R.transpose() * w;
-    } else if (model_.isActuated(b)) {
-      implicitV_[iv] = x[iu];
-    }
-  }
-  if (locked_) {
+  toDmcV(rootRotation_, x, implicitV_);
+  if (locked_) {  // the joints do not accelerate: only the root block changes
+    rhs_ = implicitV_;
     rhs_.head<6>().noalias() = data_.M.topLeftCorner<6, 6>() * implicitV_.head<6>();
     rootFactor_.solveInPlace(rhs_.head<6>());
   } else {
     rhs_.noalias() = data_.M * implicitV_;
     treeSolveInPlace(dynamicsModel(), data_.parentV, implicitFactor_, rhs_);
   }
-  for (Index b = 0; b < (locked_ ? 1 : model_.nbodies); ++b) {  // x = T v
-    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
-    if (model_.jointType[b] == JointType::FreeFlyer) {
-      const Vec3 w = R * rhs_.segment<3>(iv + 3), v = R * rhs_.segment<3>(iv);
-      for (int i = 0; i < 3; ++i) { x[iu + i] = w[i]; x[iu + 3 + i] = v[i]; }
-    } else if (model_.isActuated(b)) {
-      x[iu] = rhs_[iv];
-    }
-  }
+  toSimbodyU(rootRotation_, rhs_, x, false);
 }
 
 /// u1 = u0 + h W^-1 udot(q0, u0) (gamma = 1), then q1 = q0 + h N(q0) u1: semi-implicit Euler with the

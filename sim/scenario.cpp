@@ -216,8 +216,7 @@ void readPlantNumerics(const Yaml& y, SceneParams& scene) {
     else if (m == "stage") scene.armatureSolve = ArmatureSolve::PerStage;
     else y.child("armature_solve").fail("must be step or stage");
   }
-  const bool implicit = scene.integrator == Integrator::LinearlyImplicitEuler || scene.integrator == Integrator::Rosenbrock2;
-  if (implicit && scene.contactModel != ContactModel::Analytic)
+  if (contactImplicit(scene.integrator) && scene.contactModel != ContactModel::Analytic)
     y.fail("integrator " + std::string(kIntegratorNames[static_cast<int>(scene.integrator)]) +
            " needs contact: analytic (the mesh contact gives no damping to be implicit in)");
 }
