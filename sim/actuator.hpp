@@ -26,17 +26,23 @@ struct ActuatorParams {
 class Actuator {
  public:
   Actuator() = default;
-  explicit Actuator(const ActuatorParams& p, std::uint64_t seed) : p_(p), noise_(seed) {}
+  explicit Actuator(const ActuatorParams& p, std::uint64_t seed) : p_(p), noise_(seed) {
+    // The 40 kHz loop's constants, once: a division per tick was a tenth of that loop's time.
+    invR_ = 1.0 / p.motor.resistance;
+    ke_ = p.motor.torque_constant * p.motor.gear_ratio;
+    countsPerRad_ = p.motor.gear_ratio / (2.0 * M_PI) * p.encoderCountsPerRev;
+    countsPerAmp_ = 1.0 / p.adcAmpPerCount;
+    vbusCounts_ = static_cast<std::uint16_t>(std::lround(p.motor.bus_voltage / p.vbusVoltPerCount));
+  }
 
   /// One tick of the electrical dynamics under the bridge output, at joint velocity dq (held over the
   /// tick). Exact solution of L di/dt = v - R i - Ke r dq for constant v and dq.
   void tick(bool enabled, double duty, double dq, double dt) {
-    if (dt != decayDt_) {  // the tick is constant: exp and 1 / R once (a division per tick was a tenth
-      decay_ = std::exp(-p_.motor.resistance * dt / p_.motor.inductance);  // of the 40 kHz loop)
-      invR_ = 1.0 / p_.motor.resistance;
+    if (dt != decayDt_) {  // the tick is constant: exp once
+      decay_ = std::exp(-p_.motor.resistance * dt / p_.motor.inductance);
       decayDt_ = dt;
     }
-    const double ke = p_.motor.torque_constant * p_.motor.gear_ratio;  // V per joint rad/s
+    const double ke = ke_;      // V per joint rad/s
     const double invR = invR_;  // steady-state current (v - ke dq) / R
     if (enabled) {
       const double v = duty * p_.motor.bus_voltage;
@@ -58,7 +64,7 @@ class Actuator {
   double jointTorque(double dq, double stopLimit = INFINITY) const { return motorTorque() - frictionTorque(dq, stopLimit); }
   /// The two parts of jointTorque: Kt r i, and the gear friction (a function of dq alone, so a caller that
   /// holds dq over many ticks evaluates it once).
-  double motorTorque() const { return p_.motor.torque_constant * p_.motor.gear_ratio * i_; }
+  double motorTorque() const { return ke_ * i_; }
   double frictionTorque(double dq, double stopLimit = INFINITY) const {
     double friction = p_.coulombFriction * std::tanh(dq / p_.frictionSmoothing) + p_.viscousFriction * dq;
     if (std::abs(friction) > stopLimit) friction = std::copysign(stopLimit, friction);
@@ -67,23 +73,24 @@ class Actuator {
 
   /// Sensor samples at joint angle q (the encoder is on the motor shaft).
   std::uint16_t encoder(double q) const {
-    const double counts = std::floor(q * p_.motor.gear_ratio / (2.0 * M_PI) * p_.encoderCountsPerRev);
+    const double counts = std::floor(q * countsPerRad_);
     return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
   }
   std::uint16_t currentAdc() {
-    const double adc = std::round(p_.adcOffsetCounts + i_ / p_.adcAmpPerCount + p_.adcNoiseCounts * noise_());
+    const double adc = std::round(p_.adcOffsetCounts + i_ * countsPerAmp_ + p_.adcNoiseCounts * noise_());
     return static_cast<std::uint16_t>(std::min(p_.adcMaxCounts, std::max(0.0, adc)));
   }
-  std::uint16_t vbusAdc() const {
-    return static_cast<std::uint16_t>(std::lround(p_.motor.bus_voltage / p_.vbusVoltPerCount));
-  }
+  std::uint16_t vbusAdc() const { return vbusCounts_; }
   const ActuatorParams& params() const { return p_; }
 
  private:
   ActuatorParams p_;
   double i_ = 0.0;
   double decay_ = 1.0, decayDt_ = -1.0;  ///< exp(-R dt / L) for the last tick length
-  double invR_ = 0.0;                    ///< 1 / R, set with decay_
+  // Derived once from p_ (the constructor).
+  double invR_ = 0.0, ke_ = 0.0;            ///< 1 / R; Kt r (V per joint rad/s, N m per A)
+  double countsPerRad_ = 0.0, countsPerAmp_ = 0.0;
+  std::uint16_t vbusCounts_ = 0;
   Gaussian noise_;
 };
 

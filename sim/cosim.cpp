@@ -204,20 +204,22 @@ void Cosim::step(WholeBodyLayer& wb) {
   // The joint rates are held over the step: so is the gear friction.
   friction_.resize(n);
   readGap_.resize(n);
+  qLink_.resize(n);
+  dqLink_.resize(n);
   for (int j = 0; j < n; ++j) {
-    const double dq = v_[model_.idxV[joints_[j]]];
+    const double dq = dqLink_[j] = v_[model_.idxV[joints_[j]]];
+    qLink_[j] = q_[model_.idxQ[joints_[j]]];
     friction_[j] = act_[j].frictionTorque(dq, jointInertia_[j] * std::abs(dq) / plant_.step());
-    readGap_[j] = lastRead_[j] + dq * dt - q_[model_.idxQ[joints_[j]]];
+    readGap_[j] = lastRead_[j] + dq * dt - qLink_[j];
   }
-  for (int k = 0; k < p_.ticksPerMechanicalStep; ++k) {
+  const int ticks = p_.ticksPerMechanicalStep;
+  for (int k = 0; k < ticks; ++k) {
     if (tick_ % p_.ticksPerFrame == 0) frame(wb);
     deliverCommands();
     StageScope firmware(profile_, StepProfile::Firmware);
-    for (int j = 0; j < n; ++j) {
-      const Index b = joints_[j];
-      const double dq = v_[model_.idxV[b]];
-      tauSum_[j] += tickJoint(j, k, dt, q_[model_.idxQ[b]] + dq * (k * dt), dq);  // the link extrapolated
-    }
+    const double blend = static_cast<double>(ticks - 1 - k) / ticks, elapsed = k * dt;
+    for (int j = 0; j < n; ++j)
+      tauSum_[j] += tickJoint(j, blend, dt, qLink_[j] + dqLink_[j] * elapsed, dqLink_[j]);  // the link extrapolated
     ++tick_;
   }
   tauApplied_ = tauSum_ / p_.ticksPerMechanicalStep;
@@ -225,7 +227,7 @@ void Cosim::step(WholeBodyLayer& wb) {
   plant_.advance();
 }
 
-double Cosim::tickJoint(int j, int k, double dt, double qLink, double dq) {
+double Cosim::tickJoint(int j, double blend, double dt, double qLink, double dq) {
   ElasticDrive& e = drive_[static_cast<std::size_t>(j)];
   double read = e.angle, rate = e.rate;  // elastic: the encoder sits on the rotor
   if (e.k == 0.0) {
@@ -233,9 +235,8 @@ double Cosim::tickJoint(int j, int k, double dt, double qLink, double dq) {
     // the blend the reading jumps at every step boundary by the step's velocity change times h -- on a
     // light link at an impact more than the firmware's encoder-jump limit (2.5x the joint's rated speed
     // per tick), a fault no real encoder would cause. The gap is O(a h^2) and gone by the step's last
-    // tick; with one tick per step there is none.
-    const double w = static_cast<double>(p_.ticksPerMechanicalStep - 1 - k) / p_.ticksPerMechanicalStep;
-    read = lastRead_[j] = qLink + w * readGap_[j];
+    // tick; with one tick per step there is none (`blend` falls from (n-1)/n to 0 over the step's n ticks).
+    read = lastRead_[j] = qLink + blend * readGap_[j];
     rate = dq;
   }
   const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zeroOffset_[j])};

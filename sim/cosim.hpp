@@ -117,6 +117,7 @@ class Cosim {
   std::vector<uint16_t> seq_;
   long tick_ = 0;
   VecX q_, v_, tauApplied_, tauSum_, friction_;
+  VecX qLink_, dqLink_;  ///< per actuated joint: the link's angle and rate at the step's start
   VecX jointInertia_;  ///< per actuated joint: mass-matrix diagonal at the reset posture + armature
   VecX zeroOffset_;    ///< per actuated joint: what its encoder reads beyond the link angle (plant error), rad
   /// Per actuated joint: the link angle its encoder read at the last tick, and the gap between that reading
@@ -125,7 +126,8 @@ class Cosim {
   std::vector<ElasticDrive> drive_;
   /// One tick of actuated joint j at its link angle qLink and rate dq: encoder, firmware, winding and (if
   /// elastic) rotor; returns the torque on the link.
-  double tickJoint(int j, int k, double dt, double qLink, double dq);
+  /// `blend`: the weight of the read gap left at this tick (rigid joints).
+  double tickJoint(int j, double blend, double dt, double qLink, double dq);
   void checkElasticLinkMode(std::size_t j, double linkInertia) const;
   Gaussian bus_;       ///< the bus's frame losses and latency jitter (a generator of their own)
   StepProfile* profile_ = nullptr;

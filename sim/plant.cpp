@@ -320,8 +320,9 @@ void Plant::getState(VecX& q, VecX& v) const {
 
 void Plant::setJointTorques(const VecX& tau) {
   if (tau.size() != model_.numActuated()) throw std::invalid_argument("Plant::setJointTorques: wrong size");
+  Eigen::Map<VecX> f = view(mobilityForces_);
   for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.isActuated(b)) mobilityForces_[map_->uIndex(b, state_)] = tau[model_.idxV[b] - model_.actuatedOffset()];
+    if (model_.isActuated(b)) f[map_->uIndex(b)] = tau[model_.idxV[b] - model_.actuatedOffset()];
   torques_->setAllMobilityForces(state_, mobilityForces_);
   accelTime_ = -1.0;  // the accelerations (and the reactions) change with the torques
 }
@@ -338,18 +339,25 @@ void Plant::lockJoints(bool locked) {
   accelTime_ = truthTime_ = -1.0;
 }
 
-void Plant::factorArmature(const SimTK::State& s, bool stepState) {
+void Plant::updateMassMatrix(const SimTK::State& s, bool stepState) {
   StageScope a(profile_, StepProfile::Armature);
   map_->fromSimbody(s, qd_, vd_);
   crba(dynamicsModel(), data_, qd_);
-  for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armatureU_[actuatedU_[j]];
+  const auto armature = view(static_cast<const SimTK::Vector&>(armatureU_));
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armature[actuatedU_[j]];
+  massSerial_ = stepState ? serial_ : -1;  // a Runge-Kutta stage's matrix is no step state's
+}
+
+void Plant::factorArmature(const SimTK::State& s, bool stepState) {
+  if (!stepState || massSerial_ != serial_) updateMassMatrix(s, stepState);
+  StageScope a(profile_, StepProfile::Armature);
   // The tree's sparsity (no fill-in): a tenth of a dense Cholesky's cost on a humanoid.
   if (!treeFactor(dynamicsModel(), data_, data_.M))
     throw RuntimeError("Plant: the mass matrix with the rotor inertias is not positive definite");
-  factoredSerial_ = stepState ? serial_ : -1;  // a Runge-Kutta stage's factor is no step state's
+  factoredSerial_ = stepState ? serial_ : -1;
 }
 
-void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor) {
+void Plant::realizeDerivatives(SimTK::State& s) {
   {
     StageScope k(profile_, StepProfile::Kinematics);
     tree_->system.realize(s, SimTK::Stage::Velocity);
@@ -362,8 +370,12 @@ void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udo
     StageScope a(profile_, StepProfile::ForwardDynamics);
     tree_->system.realize(s, SimTK::Stage::Acceleration);
   }
-  qdot = s.getQDot();
-  udot = s.getUDot();
+}
+
+void Plant::derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor) {
+  realizeDerivatives(s);
+  assign(qdot, s.getQDot());
+  assign(udot, s.getUDot());
   if (!rotorsMove()) return;
   if (scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s, false);
   else if (factor && factoredSerial_ != serial_) factorArmature(s, true);
@@ -380,9 +392,9 @@ void Plant::solveArmatureCorrection(const SimTK::Vector& udot) {
 
 /// rhs_ = -D udot (dmc coordinates): the rotor inertias' share of the joint forces at Simbody's udot.
 void Plant::setArmatureRhs(const SimTK::Vector& udot) {
+  const Eigen::Map<const VecX> a = view(static_cast<const SimTK::Vector&>(armatureU_)), ud = view(udot);
   rhs_.setZero();
-  for (std::size_t j = 0; j < actuatedV_.size(); ++j)
-    rhs_[actuatedV_[j]] = -armatureU_[actuatedU_[j]] * udot[actuatedU_[j]];
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j) rhs_[actuatedV_[j]] = -a[actuatedU_[j]] * ud[actuatedU_[j]];
 }
 
 void Plant::addArmatureCorrection(const SimTK::State& s, SimTK::Vector& udot) {
@@ -396,9 +408,10 @@ void Plant::addCorrection(const SimTK::State& s, SimTK::Vector& udot) const {
   toSimbodyU(R, rhs_, udot, true);
 }
 
-void Plant::toDmcV(const Mat3& R, const SimTK::Vector& u, VecX& v) const {
+void Plant::toDmcV(const Mat3& R, const SimTK::Vector& us, VecX& v) const {
+  const Eigen::Map<const VecX> u = view(us);
   for (Index b = 0; b < model_.nbodies; ++b) {
-    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
+    const int iu = map_->uIndex(b), iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
       const Vec3 w(u[iu], u[iu + 1], u[iu + 2]), lin(u[iu + 3], u[iu + 4], u[iu + 5]);
       v.segment<3>(iv) = R.transpose() * lin;
@@ -409,9 +422,10 @@ void Plant::toDmcV(const Mat3& R, const SimTK::Vector& u, VecX& v) const {
   }
 }
 
-void Plant::toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& u, bool add) const {
+void Plant::toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& us, bool add) const {
+  Eigen::Map<VecX> u = view(us);
   for (Index b = 0; b < model_.nbodies; ++b) {
-    const int iu = map_->uIndex(b, state_), iv = model_.idxV[b];
+    const int iu = map_->uIndex(b), iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
       const Vec3 w = R * v.segment<3>(iv + 3), lin = R * v.segment<3>(iv);
       for (int i = 0; i < 3; ++i) {
@@ -427,10 +441,9 @@ void Plant::toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& u, bool add)
 void Plant::normalizeRootQuaternion(SimTK::State& s) const {
   if (!model_.hasFreeFlyer()) return;
   // Simbody's Free mobilizer with quaternions: q = [quaternion (w, x, y, z), position].
-  const int iq = map_->mobod(0).getFirstQIndex(s);
-  SimTK::Vector& q = s.updQ();
-  const double n = std::sqrt(q[iq] * q[iq] + q[iq + 1] * q[iq + 1] + q[iq + 2] * q[iq + 2] + q[iq + 3] * q[iq + 3]);
-  for (int i = 0; i < 4; ++i) q[iq + i] /= n;
+  Eigen::Map<VecX> q = view(s.updQ());
+  const int iq = map_->qIndex(0);
+  q.segment<4>(iq) /= q.segment<4>(iq).norm();
 }
 
 void Plant::applyDisturbances(double t) {
@@ -483,14 +496,12 @@ void Plant::startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot) {
   const SimTK::State& s = state_;
   if (factoredSerial_ != serial_) factorArmature(s, true);
   StageScope a(profile_, StepProfile::Armature);
-  qdot = s.getQDot();
-  udot = sensedUdot_;
+  assign(qdot, s.getQDot());
+  assign(udot, sensedUdot_);
   setArmatureRhs(udot);
+  const auto now = view(mobilityForces_), then = view(sensedMobility_);
   for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.isActuated(b)) {
-      const int iu = map_->uIndex(b, s);
-      rhs_[model_.idxV[b]] += mobilityForces_[iu] - sensedMobility_[iu];
-    }
+    if (model_.isActuated(b)) rhs_[model_.idxV[b]] += now[map_->uIndex(b)] - then[map_->uIndex(b)];
   treeSolveInPlace(dynamicsModel(), data_, rhs_);
   addCorrection(s, udot);
   ++startsFromSensed_;
@@ -501,13 +512,21 @@ void Plant::advance() {
   SimTK::State& s = state_;
   const double t0 = s.getTime(), h = h_;
   applyDisturbances(t0 + 0.5 * h);
-  q0_ = s.getQ();
-  u0_ = s.getU();
-  if (canStartFromSensed()) startFromSensed(k1q_, k1u_);
-  else derivatives(s, k1q_, k1u_, true);
+  assign(q0_, s.getQ());
+  assign(u0_, s.getU());
+  if (fusedImplicitEuler()) {
+    startLinearlyImplicit(h);
+  } else if (canStartFromSensed()) {
+    startFromSensed(k1q_, k1u_);
+  } else {
+    derivatives(s, k1q_, k1u_, true);
+  }
   switch (scene_.integrator) {
     case Integrator::SemiImplicitEuler: advanceSemiImplicit(h); break;
-    case Integrator::LinearlyImplicitEuler: advanceLinearlyImplicit(h); break;
+    case Integrator::LinearlyImplicitEuler:
+      if (fusedImplicitEuler()) advanceSemiImplicit(h);  // k1 is already W^-1 f
+      else advanceLinearlyImplicit(h);
+      break;
     case Integrator::Rosenbrock2: advanceRosenbrock2(h); break;
     case Integrator::Kutta3: advanceKutta3(h); break;
   }
@@ -525,11 +544,9 @@ void Plant::advance() {
 /// u1 = u0 + h udot(q0, u0), then q1 = q0 + h N(q0) u1 (k1 is the start's derivatives).
 void Plant::advanceSemiImplicit(double h) {
   SimTK::State& s = state_;
-  SimTK::Vector& u = s.updU();  // invalidates Velocity only: q0's Position stage stays realized
-  for (int i = 0; i < u.size(); ++i) u[i] = u0_[i] + h * k1u_[i];
+  view(s.updU()) = view(u0_) + h * view(k1u_);  // invalidates Velocity only: q0's Position stage stays realized
   tree_->matter.multiplyByN(s, false, s.getU(), k2q_);
-  SimTK::Vector& q = s.updQ();
-  for (int i = 0; i < q.size(); ++i) q[i] = q0_[i] + h * k2q_[i];
+  view(s.updQ()) = view(q0_) + h * view(k2q_);
   normalizeRootQuaternion(s);
   s.setTime(s.getTime() + h);
 }
@@ -538,22 +555,19 @@ void Plant::advanceSemiImplicit(double h) {
 void Plant::advanceKutta3(double h) {
   SimTK::State& s = state_;
   const double t0 = s.getTime();
-  const int nq = q0_.size(), nu = u0_.size();
-  auto set = [&](double t, auto&& q, auto&& u) {
+  const auto q0 = view(q0_), u0 = view(u0_), k1q = view(k1q_), k1u = view(k1u_);
+  auto set = [&](double t, const auto& q, const auto& u) {
     s.setTime(t);
-    SimTK::Vector& sq = s.updQ();
-    for (int i = 0; i < nq; ++i) sq[i] = q(i);
-    SimTK::Vector& su = s.updU();
-    for (int i = 0; i < nu; ++i) su[i] = u(i);
+    view(s.updQ()) = q;
+    view(s.updU()) = u;
     normalizeRootQuaternion(s);
   };
-  set(t0 + 0.5 * h, [&](int i) { return q0_[i] + 0.5 * h * k1q_[i]; }, [&](int i) { return u0_[i] + 0.5 * h * k1u_[i]; });
+  set(t0 + 0.5 * h, q0 + 0.5 * h * k1q, u0 + 0.5 * h * k1u);
   derivatives(s, k2q_, k2u_, false);
-  set(t0 + h, [&](int i) { return q0_[i] + h * (2 * k2q_[i] - k1q_[i]); },
-      [&](int i) { return u0_[i] + h * (2 * k2u_[i] - k1u_[i]); });
+  const auto k2q = view(k2q_), k2u = view(k2u_);
+  set(t0 + h, q0 + h * (2 * k2q - k1q), u0 + h * (2 * k2u - k1u));
   derivatives(s, k3q_, k3u_, false);
-  set(t0 + h, [&](int i) { return q0_[i] + h / 6 * (k1q_[i] + 4 * k2q_[i] + k3q_[i]); },
-      [&](int i) { return u0_[i] + h / 6 * (k1u_[i] + 4 * k2u_[i] + k3u_[i]); });
+  set(t0 + h, q0 + h / 6 * (k1q + 4 * k2q + view(k3q_)), u0 + h / 6 * (k1u + 4 * k2u + view(k3u_)));
 }
 
 const SimTK::Vector& Plant::udot() {
@@ -625,8 +639,8 @@ void Plant::realizeAccelerations() {
   if (accelTime_ == s.getTime()) return;
   StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
-  sensedUdot_ = s.getUDot();  // for the step that starts here (startFromSensed)
-  sensedMobility_ = mobilityForces_;
+  assign(sensedUdot_, s.getUDot());  // for the step that starts here (startFromSensed)
+  assign(sensedMobility_, mobilityForces_);
   sensedSerial_ = serial_;
   sensedBodyForces_ = bodyForcesActive_;
   for (std::size_t k = 0; k < plates_.size(); ++k) {

@@ -253,6 +253,8 @@ class Plant {
   SimTK::ContactCliqueId robotClique_, environmentClique_;  ///< mesh path
   std::unique_ptr<SimTK::Force::DiscreteForces> torques_;
   std::unique_ptr<StateMap> map_;
+  /// Simbody's evaluation at s: Velocity, Dynamics and Acceleration, each timed as its stage.
+  void realizeDerivatives(SimTK::State& s);
   /// The derivatives at s; `factor`: (re)factor M + D at s first (else the last factorization is used).
   void derivatives(SimTK::State& s, SimTK::Vector& qdot, SimTK::Vector& udot, bool factor);
   /// udot (Simbody's, without the rotors) += the rotor inertias' correction, with the current factorization.
@@ -260,7 +262,10 @@ class Plant {
   /// rhs_ = the correction x of Simbody's udot (dmc coordinates), with the current factorization.
   void solveArmatureCorrection(const SimTK::Vector& udot);
   void setArmatureRhs(const SimTK::Vector& udot);
-  /// `stepState`: s is state_ at a step boundary (the factor is reused there), not a Runge-Kutta stage.
+  /// data_.M = M + D and data_.J at s (crba). `stepState`: s is state_ at a step boundary (reused there),
+  /// not a Runge-Kutta stage.
+  void updateMassMatrix(const SimTK::State& s, bool stepState);
+  /// data_.Mfactor = the tree factor of M + D at s (the matrix itself reused at a step state).
   void factorArmature(const SimTK::State& s, bool stepState);
   /// udot += rhs_ (dmc coordinates), mapped into Simbody's u (the root block rotated).
   void addCorrection(const SimTK::State& s, SimTK::Vector& udot) const;
@@ -284,6 +289,14 @@ class Plant {
   void factorContactImplicit(const SimTK::State& s, double gammaH);
   void solveContactImplicit(SimTK::Vector& x);
   void advanceLinearlyImplicit(double h);
+  /// The contact-implicit Euler on a robot whose rotors move: its k1 = W^-1 f in one tree solve
+  /// (startLinearlyImplicit), with no factor of M + D itself.
+  bool fusedImplicitEuler() const;
+  void startLinearlyImplicit(double h);
+  /// rhs_ = (M + D) T^T udot, udot Simbody's u-dot with the rotors (dmc coordinates), from Simbody's
+  /// udot_s without them: (M + D) T^T udot = M T^T udot_s + dtau (dtau: the joint torques since the
+  /// sensed evaluation, `sensed`).
+  void setImplicitRhs(const SimTK::Vector& udotS, bool sensed);
   void advanceRosenbrock2(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
@@ -294,6 +307,7 @@ class Plant {
   std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
   Data data_;  ///< dmc mass matrix and its tree factor for the armature solve (M verified against Simbody's to 1e-15)
   long serial_ = 0;           ///< the step state's identity: counts steps, new states and lock changes
+  long massSerial_ = -1;      ///< data_.M holds (M + D), data_.J the Jacobians, of the step state with this serial
   long factoredSerial_ = -1;  ///< data_.Mfactor holds (M + D) of the step state with this serial
   // The frame's sensed forward dynamics (realizeAccelerations), reused by the step that starts at that
   // state (startFromSensed): Simbody's udot, the mobility forces then, and whether a body force acted.

@@ -76,7 +76,7 @@ void Plant::factorContactImplicit(const SimTK::State& s, double gammaH) {
   implicitActive_ = false;
   if (!analytic_ || !model_.hasFreeFlyer()) return;
   StageScope a(profile_, StepProfile::Armature);
-  if (factoredSerial_ != serial_) factorArmature(s, true);  // data_.M = M + D and data_.J at the step's start
+  if (massSerial_ != serial_) updateMassMatrix(s, true);  // data_.M = M + D and data_.J at the step's start
   collectContactDamping(s);
   if (dampedBodies_.empty()) return;
   assembleImplicitMatrix(gammaH);
@@ -106,6 +106,52 @@ void Plant::solveContactImplicit(SimTK::Vector& x) {
   toSimbodyU(rootRotation_, rhs_, x, false);
 }
 
+bool Plant::fusedImplicitEuler() const {
+  return scene_.integrator == Integrator::LinearlyImplicitEuler && rotorsMove() && !locked_ && analytic_ &&
+         model_.hasFreeFlyer();
+}
+
+void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
+  toDmcV(rootRotation_, udotS, implicitV_);
+  rhs_.noalias() = data_.M * implicitV_;  // (M + D) T^T udot_s ...
+  const auto armature = view(static_cast<const SimTK::Vector&>(armatureU_));
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j)  // ... - D T^T udot_s
+    rhs_[actuatedV_[j]] -= armature[actuatedU_[j]] * implicitV_[actuatedV_[j]];
+  if (!sensed) return;
+  const auto now = view(mobilityForces_), then = view(sensedMobility_);
+  for (Index b = 1; b < model_.nbodies; ++b)
+    if (model_.isActuated(b)) rhs_[model_.idxV[b]] += now[map_->uIndex(b)] - then[map_->uIndex(b)];
+}
+
+/// k1 = W^-1 f(q0, u0) = T (A + h K)^-1 (A T^T udot) with A T^T udot from Simbody's udot_s (setImplicitRhs):
+/// the same k1 as derivatives() then solveContactImplicit(), to rounding, without factoring A itself
+/// (nothing touching: K = 0 and the solve is A's). The start takes the frame's sensed evaluation where it
+/// can, as startFromSensed does.
+void Plant::startLinearlyImplicit(double h) {
+  SimTK::State& s = state_;
+  const bool sensed = canStartFromSensed();
+  if (!sensed) realizeDerivatives(s);
+  assign(k1q_, s.getQDot());
+  assign(k1u_, sensed ? sensedUdot_ : s.getUDot());  // the pendulums' entries stay explicit
+  if (massSerial_ != serial_) updateMassMatrix(s, true);
+  StageScope a(profile_, StepProfile::Armature);
+  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
+  setImplicitRhs(k1u_, sensed);
+  collectContactDamping(s);
+  implicitActive_ = false;  // k1 needs no later solve
+  if (dampedBodies_.empty()) {
+    if (factoredSerial_ != serial_) factorArmature(s, true);
+    treeSolveInPlace(dynamicsModel(), data_, rhs_);
+  } else {
+    assembleImplicitMatrix(h);
+    if (!treeFactor(dynamicsModel(), data_.parentV, implicitMatrix_, implicitFactor_))
+      throw RuntimeError("Plant: M + D + gamma h K (the contact-implicit step's matrix) is not positive definite");
+    treeSolveInPlace(dynamicsModel(), data_.parentV, implicitFactor_, rhs_);
+  }
+  toSimbodyU(rootRotation_, rhs_, k1u_, false);
+  if (sensed) ++startsFromSensed_;
+}
+
 /// u1 = u0 + h W^-1 udot(q0, u0) (gamma = 1), then q1 = q0 + h N(q0) u1: semi-implicit Euler with the
 /// contact damping implicit (k1 is the start's derivatives).
 void Plant::advanceLinearlyImplicit(double h) {
@@ -123,19 +169,17 @@ void Plant::advanceRosenbrock2(double h) {
   const double t0 = s.getTime(), gamma = 1.0 + 1.0 / std::sqrt(2.0);
   factorContactImplicit(s, gamma * h);
   solveContactImplicit(k1u_);
-  const int nq = q0_.size(), nu = u0_.size();
+  const auto q0 = view(q0_), u0 = view(u0_), k1q = view(k1q_), k1u = view(k1u_);
   s.setTime(t0 + h);
-  for (int i = 0; i < nq; ++i) s.updQ()[i] = q0_[i] + h * k1q_[i];
-  for (int i = 0; i < nu; ++i) s.updU()[i] = u0_[i] + h * k1u_[i];
+  view(s.updQ()) = q0 + h * k1q;
+  view(s.updU()) = u0 + h * k1u;
   normalizeRootQuaternion(s);
   derivatives(s, k2q_, k2u_, false);
-  for (int i = 0; i < nq; ++i) k2q_[i] -= 2.0 * k1q_[i];
-  for (int i = 0; i < nu; ++i) k2u_[i] -= 2.0 * k1u_[i];
+  view(k2q_) -= 2.0 * k1q;
+  view(k2u_) -= 2.0 * k1u;
   solveContactImplicit(k2u_);  // the same W as k1's
-  SimTK::Vector& q = s.updQ();
-  for (int i = 0; i < nq; ++i) q[i] = q0_[i] + h * (1.5 * k1q_[i] + 0.5 * k2q_[i]);
-  SimTK::Vector& u = s.updU();
-  for (int i = 0; i < nu; ++i) u[i] = u0_[i] + h * (1.5 * k1u_[i] + 0.5 * k2u_[i]);
+  view(s.updQ()) = q0 + h * (1.5 * k1q + 0.5 * view(k2q_));
+  view(s.updU()) = u0 + h * (1.5 * k1u + 0.5 * view(k2u_));
   normalizeRootQuaternion(s);
 }
 

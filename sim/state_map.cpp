@@ -17,9 +17,12 @@ StateMap::StateMap(const Model& model, const SimbodyTree& tree) : model_(model),
       throw DescriptionError("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
     mob_[b] = it->second;
   }
+  const SimTK::State& s = tree.system.getDefaultState();
+  for (Index b = 0; b < model.nbodies; ++b) {
+    qIndex_.push_back(mobod(b).getFirstQIndex(s));
+    uIndex_.push_back(mobod(b).getFirstUIndex(s));
+  }
 }
-
-int StateMap::uIndex(Index b, const SimTK::State& s) const { return mobod(b).getFirstUIndex(s); }
 
 void StateMap::toSimbody(const VecX& q, const VecX& v, SimTK::State& s) const {
   for (Index b = 0; b < model_.nbodies; ++b) {
@@ -33,13 +36,14 @@ void StateMap::toSimbody(const VecX& q, const VecX& v, SimTK::State& s) const {
       const Vec3 w = R * v.segment<3>(iv + 3), lin = R * v.segment<3>(iv);
       mb.setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(w.x(), w.y(), w.z()), SimTK::Vec3(lin.x(), lin.y(), lin.z())));
     } else if (model_.isActuated(b)) {
-      mb.setOneQ(s, 0, q[iq]);
-      mb.setOneU(s, 0, v[iv]);
+      s.updQ()[qIndex(b)] = q[iq];
+      s.updU()[uIndex(b)] = v[iv];
     }
   }
 }
 
 void StateMap::fromSimbody(const SimTK::State& s, VecX& q, VecX& v) const {
+  const Eigen::Map<const VecX> sq = view(s.getQ()), su = view(s.getU());
   for (Index b = 0; b < model_.nbodies; ++b) {
     const SimTK::MobilizedBody& mb = mobod(b);
     const int iq = model_.idxQ[b], iv = model_.idxV[b];
@@ -54,8 +58,8 @@ void StateMap::fromSimbody(const SimTK::State& s, VecX& q, VecX& v) const {
       v.segment<3>(iv + 3) = R.transpose() * Vec3(V[0][0], V[0][1], V[0][2]);
       v.segment<3>(iv) = R.transpose() * Vec3(V[1][0], V[1][1], V[1][2]);
     } else if (model_.isActuated(b)) {
-      q[iq] = mb.getOneQ(s, 0);
-      v[iv] = mb.getOneU(s, 0);
+      q[iq] = sq[qIndex(b)];
+      v[iv] = su[uIndex(b)];
     }
   }
 }
@@ -63,7 +67,7 @@ void StateMap::fromSimbody(const SimTK::State& s, VecX& q, VecX& v) const {
 MatX StateMap::velocityMap(const VecX& q, const SimTK::State& s) const {
   MatX T = MatX::Zero(s.getNU(), model_.nv);
   for (Index b = 0; b < model_.nbodies; ++b) {
-    const int iu = uIndex(b, s), iv = model_.idxV[b], iq = model_.idxQ[b];
+    const int iu = uIndex(b), iv = model_.idxV[b], iq = model_.idxQ[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
       const Mat3 R = Quat(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]).normalized().toRotationMatrix();
       T.block<3, 3>(iu, iv + 3) = R;

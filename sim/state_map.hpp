@@ -8,6 +8,7 @@
 
 #include <dmc/model.hpp>
 
+#include <stdexcept>
 #include <vector>
 
 namespace dmc::sim {
@@ -27,8 +28,28 @@ inline SimTK::Transform toSim(const SE3& X) {
   return SimTK::Transform(SimTK::Rotation(R, true), toSim(Vec3(X.p)));
 }
 
+/// Eigen views of a Simbody vector's storage. Simbody's element access (Vector::operator[]) is an
+/// out-of-line call per element; the plant's per-step loops read and write whole vectors through these.
+/// The state's q, u and their derivatives, and every Vector the plant owns, are contiguous.
+inline Eigen::Map<VecX> view(SimTK::Vector& v) {
+  if (!v.hasContiguousData()) throw std::logic_error("view: a Simbody vector without contiguous storage");
+  return {v.updContiguousScalarData(), v.size()};
+}
+inline Eigen::Map<const VecX> view(const SimTK::Vector& v) {
+  if (!v.hasContiguousData()) throw std::logic_error("view: a Simbody vector without contiguous storage");
+  return {v.getContiguousScalarData(), v.size()};
+}
+
+/// dst = src, resizing dst if needed (Simbody's own assignment copies element by element).
+inline void assign(SimTK::Vector& dst, const SimTK::Vector& src) {
+  if (dst.size() != src.size()) dst.resize(src.size());
+  view(dst) = view(src);
+}
+
 class StateMap {
  public:
+  /// The q and u indices are read once from the tree's default state (fixed from the Model stage on:
+  /// Simbody's quaternion root, no Euler angles).
   StateMap(const Model& model, const SimbodyTree& tree);
 
   /// Write q, v (dmc) into the Simbody state's q and u.
@@ -38,13 +59,17 @@ class StateMap {
   /// T such that u = T v at configuration q (dmc velocity -> Simbody u); generalized forces map as T^T.
   MatX velocityMap(const VecX& q, const SimTK::State& s) const;
   /// Simbody u index of dmc velocity coordinate of body b's joint (free flyer: first of its 6).
-  int uIndex(Index b, const SimTK::State& s) const;
+  int uIndex(Index b) const { return uIndex_[static_cast<std::size_t>(b)]; }
+  int uIndex(Index b, const SimTK::State&) const { return uIndex(b); }
+  /// Simbody q index of body b's joint (free flyer: the first of its quaternion's 4, then the position's 3).
+  int qIndex(Index b) const { return qIndex_[static_cast<std::size_t>(b)]; }
   const SimTK::MobilizedBody& mobod(Index b) const { return tree_.matter.getMobilizedBody(mob_[b]); }
 
  private:
   const Model& model_;
   const SimbodyTree& tree_;
   std::vector<SimTK::MobilizedBodyIndex> mob_;
+  std::vector<int> qIndex_, uIndex_;  ///< per dmc body
 };
 
 }  // namespace dmc::sim

@@ -28,7 +28,8 @@ typedef struct {
 static inline double dmc_fw_q24_to_si(int32_t v) { return (double)v / DMC_FW_Q24_ONE; }
 static inline double dmc_fw_q16_to_si(int32_t v) { return (double)v / DMC_FW_Q16_ONE; }
 /* Signed PWM duty as a fraction of the bus voltage (Q1.15). */
-static inline double dmc_fw_duty_to_si(int16_t duty_q15) { return (double)duty_q15 / DMC_FW_Q15_ONE; }
+/* The co-simulation calls this at 40 kHz per joint: a multiplication by the (exact) power of two, not a division. */
+static inline double dmc_fw_duty_to_si(int16_t duty_q15) { return (double)duty_q15 * (1.0 / DMC_FW_Q15_ONE); }
 
 static inline dmc_fw_state_si dmc_fw_state_to_si(const dmc_fw_state_frame* st) {
   dmc_fw_state_si s;
