@@ -173,6 +173,10 @@ class Plant {
   double step() const { return h_; }
   /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed).
   long startsFromSensed() const { return startsFromSensed_; }
+  /// Steps whose first derivatives came from Simbody's inverse dynamics at zero acceleration (f - c) and
+  /// the plant's own solve, without Simbody's forward dynamics (the contact-implicit Euler on a robot
+  /// alone: Plant::setImplicitRhsFromForces).
+  long startsFromForces() const { return startsFromForces_; }
   /// Simbody evaluations a step takes when it does not start from the sensed ones: its integrator's stages.
   int evaluationsPerStep() const;
 
@@ -297,6 +301,7 @@ class Plant {
   /// udot_s without them: (M + D) T^T udot = M T^T udot_s + dtau (dtau: the joint torques since the
   /// sensed evaluation, `sensed`).
   void setImplicitRhs(const SimTK::Vector& udotS, bool sensed);
+  void setImplicitRhsFromForces(SimTK::State& s);
   void advanceRosenbrock2(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
@@ -314,9 +319,11 @@ class Plant {
   SimTK::Vector sensedUdot_, sensedMobility_;
   long sensedSerial_ = -1;
   bool sensedBodyForces_ = false, bodyForcesActive_ = false;
-  long startsFromSensed_ = 0;
+  long startsFromSensed_ = 0, startsFromForces_ = 0;
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
+  SimTK::Vector residual_;  ///< Simbody's inverse dynamics at zero acceleration, c - f (setImplicitRhsFromForces)
+  SimTK::Vector noUdot_;    ///< empty: that inverse dynamics' zero acceleration
   std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)
   std::vector<int> siteGroup_;      ///< per site: its contact group (-1: not the robot's)
   std::vector<SimTK::MobilizedBodyIndex> groupBody_;  ///< per named contact: the body of its frame

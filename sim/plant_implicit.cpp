@@ -111,6 +111,24 @@ bool Plant::fusedImplicitEuler() const {
          model_.hasFreeFlyer();
 }
 
+/// rhs_ = T^T (f - c) from Simbody's inverse dynamics at zero acceleration: the applied forces (joint
+/// torques, contact, gravity, pushes: the Dynamics stage's sums) less the velocity terms, in dmc
+/// coordinates. With no pendulum, Simbody's tree is the robot's, and T^T (f - c) = T^T M udot_s = (M + D)
+/// T^T udot: the right side of the step's solve without Simbody's articulated-body forward dynamics.
+void Plant::setImplicitRhsFromForces(SimTK::State& s) {
+  {
+    StageScope f(profile_, StepProfile::Forces);
+    tree_->system.realize(s, SimTK::Stage::Dynamics);
+  }
+  StageScope a(profile_, StepProfile::ForwardDynamics);
+  tree_->matter.calcResidualForceIgnoringConstraints(s, tree_->system.getMobilityForces(s, SimTK::Stage::Dynamics),
+                                                     tree_->system.getRigidBodyForces(s, SimTK::Stage::Dynamics),
+                                                     noUdot_, residual_);  // c - f (an empty udot: zero)
+  toDmcV(rootRotation_, residual_, rhs_);
+  rhs_ = -rhs_;
+  ++startsFromForces_;
+}
+
 void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
   toDmcV(rootRotation_, udotS, implicitV_);
   rhs_.noalias() = data_.M * implicitV_;  // (M + D) T^T udot_s ...
@@ -129,14 +147,23 @@ void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
 /// can, as startFromSensed does.
 void Plant::startLinearlyImplicit(double h) {
   SimTK::State& s = state_;
-  const bool sensed = canStartFromSensed();
-  if (!sensed) realizeDerivatives(s);
+  const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty();
+  if (!sensed) {
+    StageScope k(profile_, StepProfile::Kinematics);
+    tree_->system.realize(s, SimTK::Stage::Velocity);
+  }
+  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
+  if (fromForces) {
+    setImplicitRhsFromForces(s);
+    k1u_.resize(s.getNU());  // every entry is the robot's: all written below
+  } else {
+    if (!sensed) realizeDerivatives(s);
+    assign(k1u_, sensed ? sensedUdot_ : s.getUDot());  // the pendulums' entries stay explicit
+  }
   assign(k1q_, s.getQDot());
-  assign(k1u_, sensed ? sensedUdot_ : s.getUDot());  // the pendulums' entries stay explicit
   if (massSerial_ != serial_) updateMassMatrix(s, true);
   StageScope a(profile_, StepProfile::Armature);
-  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
-  setImplicitRhs(k1u_, sensed);
+  if (!fromForces) setImplicitRhs(k1u_, sensed);
   collectContactDamping(s);
   implicitActive_ = false;  // k1 needs no later solve
   if (dampedBodies_.empty()) {

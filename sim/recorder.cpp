@@ -1,5 +1,7 @@
 #include "recorder.hpp"
 
+#include "number_format.hpp"
+
 #include "online_layer.hpp"
 #include "run.hpp"
 
@@ -206,14 +208,15 @@ void Recorder::frame(const Frame& f) {
     sample_.pendulumX[k] = plant_.pendulumPosition(k);
     sample_.pendulumV[k] = plant_.pendulumVelocity(k);
   }
-  // One row in one write; std::to_chars gives what printf's %.6f and %.9g give, without the locale.
+  // One row in one write, what printf's %.6f and %.9g give without the locale: std::to_chars for the
+  // time, formatG9 (a twentieth of a step faster, number_format.hpp) for the rest.
   row_.resize(columns_.size() * 32 + 2);
   char* p = row_.data();
   char* const end = row_.data() + row_.size();
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (i) *p++ = ',';
     const double v = columns_[i].get(sample_);
-    p = i ? std::to_chars(p, end, v, std::chars_format::general, 9).ptr : std::to_chars(p, end, v, std::chars_format::fixed, 6).ptr;
+    p = i ? formatG9(p, end, v) : std::to_chars(p, end, v, std::chars_format::fixed, 6).ptr;
   }
   *p++ = '\n';
   std::fwrite(row_.data(), 1, static_cast<std::size_t>(p - row_.data()), file_.get());

@@ -2,12 +2,13 @@
 // (bench/heap_counter.cpp replaces malloc, calloc and realloc in this executable).
 //
 // Simbody 3.7's forward-dynamics operator allocates temporaries inside every realize(Acceleration)
-// (calcTreeForwardDynamicsOperator's work vectors; seen in gdb backtraces): the plant cannot avoid that
-// while Simbody integrates it. Everything else of a step -- the firmware, the actuators, the analytic
-// contact, the armature solve, the integrator, the controller, the metrics and the log -- must allocate
-// nothing after the first steps. So the step's count must be exactly what its Simbody realizations cost:
-// three Runge-Kutta stages per step, and one more at each 500 Hz frame for the sensors' accelerations,
-// less one for each step that starts from the frame's sensed evaluation (reuse_sensed_dynamics).
+// (calcTreeForwardDynamicsOperator's work vectors; seen in gdb backtraces), and its inverse dynamics
+// (calcResidualForceIgnoringConstraints) inside every call: the plant cannot avoid that while Simbody
+// computes its dynamics. Everything else of a step -- the firmware, the actuators, the analytic contact,
+// the armature solve, the integrator, the controller, the metrics and the log -- must allocate nothing
+// after the first steps. So the step's count must be exactly what its Simbody evaluations cost: the
+// sensors' realization at each 500 Hz frame (reused by the step that starts there), and the inverse
+// dynamics of every other step (the default contact-implicit Euler, Plant::startsFromForces).
 #include "heap_counter.hpp"
 #include "recorder.hpp"
 #include "run.hpp"
@@ -38,6 +39,20 @@ double simbodyAllocationsPerRealization(sim::Plant& p) {
   return static_cast<double>(bench::heapAllocations() - a0) / n;
 }
 
+/// Allocations of one call of Simbody's inverse dynamics at the plant's state, as the plant calls it.
+double simbodyAllocationsPerInverseDynamics(const sim::Plant& p) {
+  const SimTK::State& s = p.state();
+  const sim::SimbodyTree& t = p.tree();
+  t.system.realize(s, SimTK::Stage::Dynamics);
+  SimTK::Vector residual(s.getNU()), none;
+  const long a0 = bench::heapAllocations();
+  const int n = 50;
+  for (int k = 0; k < n; ++k)
+    t.matter.calcResidualForceIgnoringConstraints(s, t.system.getMobilityForces(s, SimTK::Stage::Dynamics),
+                                                  t.system.getRigidBodyForces(s, SimTK::Stage::Dynamics), none, residual);
+  return static_cast<double>(bench::heapAllocations() - a0) / n;
+}
+
 void expectOnlySimbodysAllocations(const std::string& scenario) {
   const sim::Scenario s = sim::loadScenario(std::string(DMC_SOURCE_DIR) + "/scenarios/" + scenario);
   const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(s.robot);
@@ -49,19 +64,25 @@ void expectOnlySimbodysAllocations(const std::string& scenario) {
   simulation.setFrameObserver(&recorder);
   for (int k = 0; k < 200; ++k) simulation.step();  // 0.1 s: every buffer has its size
   const long steps = 400;                          // 0.2 s, 100 frames
-  const long a0 = bench::heapAllocations(), reused0 = simulation.cosim().plant().startsFromSensed();
+  sim::Plant& plant = simulation.cosim().plant();
+  const long a0 = bench::heapAllocations(), reused0 = plant.startsFromSensed(), forces0 = plant.startsFromForces();
   for (long k = 0; k < steps; ++k) simulation.step();
   const double perStep = static_cast<double>(bench::heapAllocations() - a0) / steps;
-  const double reusedPerStep = static_cast<double>(simulation.cosim().plant().startsFromSensed() - reused0) / steps;
-  const double perRealization = simbodyAllocationsPerRealization(simulation.cosim().plant());
+  const double reusedPerStep = static_cast<double>(plant.startsFromSensed() - reused0) / steps;
+  const double forcesPerStep = static_cast<double>(plant.startsFromForces() - forces0) / steps;
+  const double perRealization = simbodyAllocationsPerRealization(plant);
+  const double perInverse = simbodyAllocationsPerInverseDynamics(plant);
   const double framesPerStep = 1.0 / 4.0;  // 500 Hz frames, 2 kHz steps
   EXPECT_EQ(reusedPerStep, framesPerStep);  // every frame's step starts from the sensed evaluation
-  // Simbody evaluations per step: the default contact-implicit Euler's one, plus the frames' sensed ones,
-  // less those the frame steps reuse.
-  const double evaluations = simulation.cosim().plant().evaluationsPerStep();
-  const double simbody = (evaluations + framesPerStep - reusedPerStep) * perRealization;
-  std::printf("%s: %.2f allocations per step; Simbody's realizations %.2f each, %.2f per step (%.2f reused)\n",
-              scenario.c_str(), perStep, perRealization, simbody, reusedPerStep);
+  EXPECT_EQ(forcesPerStep, 1.0 - framesPerStep);  // and every other step from Simbody's inverse dynamics
+  // Simbody's evaluations per step: the frames' sensed realizations, the inverse dynamics of the steps
+  // that do not start from them, and a realization for each step that does neither.
+  const double evaluations = plant.evaluationsPerStep();
+  const double realizations = evaluations + framesPerStep - reusedPerStep - forcesPerStep;
+  const double simbody = realizations * perRealization + forcesPerStep * perInverse;
+  std::printf("%s: %.2f allocations per step; Simbody's realizations %.2f each, inverse dynamics %.2f each: "
+              "%.2f per step (%.2f reused, %.2f from forces)\n",
+              scenario.c_str(), perStep, perRealization, perInverse, simbody, reusedPerStep, forcesPerStep);
   EXPECT_NEAR(perStep, simbody, 0.01) << "an allocation per step outside Simbody's forward dynamics";
   std::filesystem::remove_all(dir);
 }
