@@ -51,7 +51,9 @@ bench_json() { # bench_json BINARY OUT [args...]
 }
 bench_json build/release/bench/dmc_bench_dynamics "$res/bench/dynamics.json"
 bench_json build/release/bench/dmc_bench_online "$res/bench/online.json"
-bench_json build/release/bench/dmc_bench_cosim "$res/bench/cosim.json"
+# The speed-ups are ratios of two paths measured in one run; their five repetitions interleaved at random,
+# so that this shared VM's drift over the minutes of the run (often 20-40 %) falls on both paths alike.
+bench_json build/release/bench/dmc_bench_cosim "$res/bench/cosim.json" --benchmark_enable_random_interleaving=true
 
 echo "== co-simulation: multi-rate mechanics against the all-40 kHz reference"
 build/release/tests/dmc_simbody_tests --gtest_filter='Cosim.MultiRateMechanicsConvergesToTheAll40kHzReference' \

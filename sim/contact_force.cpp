@@ -158,10 +158,19 @@ void AnalyticContact::pairs(const SimTK::State& s, std::vector<SiteContact>& out
 
 void AnalyticContact::evaluate(const SimTK::State& s, std::vector<SiteContact>& out) const { pairs(s, out, nullptr); }
 
+const std::vector<SiteContact>& AnalyticContact::pairsAt(const SimTK::State& s, std::vector<SiteContact>& out) const {
+  if (scratchState_ == &s && scratchQ_ == s.getQValueVersion() && scratchU_ == s.getUValueVersion()) return scratch_;
+  pairs(s, out, nullptr);
+  return out;
+}
+
 void AnalyticContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
   StageScope scope(profile_, StepProfile::Contact);
   pairs(s, scratch_, nullptr);
+  scratchState_ = &s;
+  scratchQ_ = s.getQValueVersion();
+  scratchU_ = s.getUValueVersion();
   auto apply = [&](int site, const Vec3& point, const Vec3& f) {
     const int b = siteBody_[static_cast<std::size_t>(site)];
     const Vec3& origin = motion_[static_cast<std::size_t>(b)].origin;
@@ -176,6 +185,9 @@ void AnalyticContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spa
 SimTK::Real AnalyticContact::calcPotentialEnergy(const SimTK::State& s) const {
   double energy = 0.0;
   pairs(s, scratch_, &energy);
+  scratchState_ = &s;
+  scratchQ_ = s.getQValueVersion();
+  scratchU_ = s.getUValueVersion();
   return energy;
 }
 

@@ -65,6 +65,10 @@ class AnalyticContact : public SimTK::Force::Custom::Implementation {
 
   /// Every touching pair at the state (realized to Velocity), appended to `out` after clearing it.
   void evaluate(const SimTK::State& s, std::vector<SiteContact>& out) const;
+  /// The touching pairs at s: those of the force evaluation of s's Dynamics stage when that ran at s's very
+  /// q and u (the same State object, the same q and u value versions: the pairs depend on nothing else),
+  /// else evaluated now into `out`. The plant's damping and truth read the step's pairs this way.
+  const std::vector<SiteContact>& pairsAt(const SimTK::State& s, std::vector<SiteContact>& out) const;
   const std::vector<ContactSite>& sites() const { return sites_; }
   void setProfile(StepProfile* p) { profile_ = p; }
 
@@ -97,7 +101,9 @@ class AnalyticContact : public SimTK::Force::Custom::Implementation {
   const SimTK::SimbodyMatterSubsystem& matter_;
   std::vector<ContactSite> sites_;
   ContactEnvironment env_;
-  mutable std::vector<SiteContact> scratch_;
+  mutable std::vector<SiteContact> scratch_;  ///< calcForce's pairs, of the state stamped here:
+  mutable const SimTK::State* scratchState_ = nullptr;
+  mutable SimTK::ValueVersion scratchQ_ = -1, scratchU_ = -1;
   std::vector<SimTK::MobilizedBodyIndex> bodies_;  ///< the bodies that carry sites, once each
   std::vector<int> siteBody_;                      ///< per site: its entry in bodies_
   mutable std::vector<Kinematics> kin_;

@@ -601,8 +601,7 @@ void Plant::addToTruth(int group, const Vec3& point, const Vec3& force, const Ve
 
 void Plant::updateContactsAnalytic() {
   tree_->system.realize(state_, SimTK::Stage::Velocity);
-  analytic_->evaluate(state_, pairs_);
-  for (const SiteContact& c : pairs_) {
+  for (const SiteContact& c : analytic_->pairsAt(state_, pairs_)) {
     const int group = siteGroup_[static_cast<std::size_t>(c.site)];
     if (group >= 0) addToTruth(group, c.point, c.force, Vec3::Zero());  // the robot's side is always `site`
   }

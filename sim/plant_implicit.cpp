@@ -41,10 +41,10 @@ int Plant::evaluationsPerStep() const {
 /// Which dmc bodies carry a touching robot sphere now (against the ground or the table), and their damping
 /// on the body's twist at the world origin [v_O; w] (data.J's columns): v_point = v_O - [p]x w.
 void Plant::collectContactDamping(const SimTK::State& s) {
-  analytic_->evaluate(s, dampingPairs_);
+  const std::vector<SiteContact>& pairs = analytic_->pairsAt(s, dampingPairs_);  // the Dynamics stage's, mostly
   for (const Index b : dampedBodies_) bodyDamping_[static_cast<std::size_t>(b)].setZero();
   dampedBodies_.clear();
-  for (const SiteContact& c : dampingPairs_) {
+  for (const SiteContact& c : pairs) {
     const Index b = siteDmcBody_[static_cast<std::size_t>(c.site)];
     if (c.other >= 0 || b == kInvalidIndex) continue;
     Mat6& D = bodyDamping_[static_cast<std::size_t>(b)];

@@ -16,6 +16,24 @@
 
 namespace dmc {
 
+namespace detail {
+/// f(j) for coordinate `from` and each of its ancestors, leaf to root (lambda: the coordinate parents).
+/// The ancestors are walked as runs of consecutive coordinates (a limb's joints, the root's six): inside a
+/// run the next coordinate is j - 1 and the test of lambda[j] is a predicted branch, so the walk does not
+/// wait on a chain of dependent loads of lambda; only a run's end reads its parent to jump.
+template <class F>
+inline void forEachAncestorInclusive(const std::vector<int>& lambda, int from, F&& f) {
+  for (int j = from; j >= 0;) {
+    int t = j;
+    for (;; --t) {
+      f(t);
+      if (t == 0 || lambda[t] != t - 1) break;  // the root coordinate ends every walk
+    }
+    j = lambda[t];
+  }
+}
+}  // namespace detail
+
 /// Factors M (symmetric, nv x nv; only the tree's entries are read) into H (nv x nv) along the tree whose
 /// coordinate parents are `parentV` (Data::parentV). Returns false, leaving a factor that must not be used,
 /// when a pivot is not positive and finite (M not positive definite).
@@ -28,16 +46,18 @@ inline bool treeFactor(const Model& m, const std::vector<int>& parentV, const Ei
   const std::vector<int>& lambda = parentV;
   for (int k = 0; k < m.nv; ++k) {  // copy the lower triangle along each coordinate's ancestors
     H(k, k) = M(k, k);
-    for (int i = lambda[k]; i >= 0; i = lambda[i]) H(k, i) = M(k, i);
+    if (lambda[k] >= 0) detail::forEachAncestorInclusive(lambda, lambda[k], [&](int i) { H(k, i) = M(k, i); });
   }
   for (int k = m.nv - 1; k >= 0; --k) {
     const double pivot = H(k, k);
     if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
-    for (int i = lambda[k]; i >= 0; i = lambda[i]) {
-      const double a = H(k, i) / pivot;
-      for (int j = i; j >= 0; j = lambda[j]) H(i, j) -= a * H(k, j);
+    if (lambda[k] < 0) continue;
+    const double inverse = 1.0 / pivot;  // one division per coordinate, not one per ancestor
+    detail::forEachAncestorInclusive(lambda, lambda[k], [&](int i) {
+      const double a = H(k, i) * inverse;
+      detail::forEachAncestorInclusive(lambda, i, [&](int j) { H(i, j) -= a * H(k, j); });
       H(k, i) = a;
-    }
+    });
   }
   return true;
 }
@@ -55,11 +75,11 @@ inline void treeSolveInPlace(const Model& m, const std::vector<int>& parentV, co
   const std::vector<int>& lambda = parentV;
   // L^T y = x: leaves first, each finished coordinate scattered onto its ancestors.
   for (int k = m.nv - 1; k >= 0; --k)
-    for (int i = lambda[k]; i >= 0; i = lambda[i]) x[i] -= H(k, i) * x[k];
+    if (lambda[k] >= 0) detail::forEachAncestorInclusive(lambda, lambda[k], [&](int i) { x[i] -= H(k, i) * x[k]; });
   for (int k = 0; k < m.nv; ++k) x[k] /= H(k, k);  // D z = y
   // L x = z: root first, each coordinate gathering from its ancestors.
   for (int k = 0; k < m.nv; ++k)
-    for (int i = lambda[k]; i >= 0; i = lambda[i]) x[k] -= H(k, i) * x[i];
+    if (lambda[k] >= 0) detail::forEachAncestorInclusive(lambda, lambda[k], [&](int i) { x[k] -= H(k, i) * x[i]; });
 }
 
 /// x <- M^-1 x with data.Mfactor.
