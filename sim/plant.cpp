@@ -658,9 +658,7 @@ void Plant::realizeAccelerations() {
   if (rotors) {
     if (scene_.armatureSolve == ArmatureSolve::PerStage) factorArmature(s, false);
     else if (factoredSerial_ != serial_) factorArmature(s, true);  // this configuration's, not the last step's
-    solveArmatureCorrection(s.getUDot());
-    map_->fromSimbody(s, qd_, vd_);
-    computeJointJacobians(dynamicsModel(), data_, qd_);
+    solveArmatureCorrection(s.getUDot());  // data_.J and its placements are s's: the factor's crba made them
   }
   for (std::size_t k = 0; k < model_.imus.size(); ++k) {
     const Frame& fr = model_.frames[model_.imus[k].frame];
