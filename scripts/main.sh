@@ -83,7 +83,7 @@ echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque co
   --set "initial_joints={LARM_JOINT1: -0.6, LARM_JOINT4: -0.9708, LARM_JOINT7: 0.0, RARM_JOINT1: -0.6, RARM_JOINT4: -0.9708, RARM_JOINT7: 0.0}"
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
 "$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways"
-echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~9 min on 2 cores)"
+echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~7 min on 2 cores)"
 # An earlier (or interrupted) search is continued only from the same sources: its journal's fitness values
 # came from the co-simulation that was built then.
 source_state() { { git rev-parse HEAD; git diff HEAD -- . ':(exclude)docs' ':(exclude)README.md'; } 2>/dev/null | sha1sum | cut -c1-16; }

@@ -6,11 +6,13 @@
 // Reflected rotor inertia (armature): Simbody has no armature element, and a rotor-shaped disk on the
 // child body is wrong by several times on the joints it hangs from (it turns with the parent at the link's
 // rate, the real rotor at r times the joint's). The plant therefore integrates the equations of motion
-// itself (fixed-step third-order Runge-Kutta on Simbody's state) with the accelerations of
+// itself (a fixed step on Simbody's state, Integrator below) with the accelerations of
 //   (M + D) udot = f,   D = diag(r^2 J_rotor) on the actuated joints,
-// obtained from Simbody's own udot_s = M^-1 f as udot = udot_s - (M + D)^-1 D udot_s. Everything else --
-// kinematics, contact, forces, udot_s -- is Simbody's. The neglected rotor terms are the gyroscopic and
-// parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01 to 10).
+// obtained from Simbody's own udot_s = M^-1 f as udot = udot_s - (M + D)^-1 D udot_s, or -- the default
+// contact-implicit Euler between frames -- by solving (M + D + h K) with the right side f - c from
+// Simbody's inverse dynamics (plant_implicit.cpp), M the plant's own CRBA of its inertias. Kinematics,
+// contact, forces, velocity terms and udot_s are Simbody's. The neglected rotor terms are the gyroscopic
+// and parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01 to 10).
 //
 // Frames: world z up, ground at z = scene.groundHeight. All wrenches are forces applied BY the environment
 // ON the robot, in world axes.
@@ -122,6 +124,10 @@ struct SceneParams {
   /// them): one Simbody evaluation less per frame, the same result to rounding (scenario
   /// plant.reuse_sensed_dynamics; false: the previous path).
   bool reuseSensedDynamics = true;
+  /// The contact-implicit Euler's steps between frames take their right side f - c from Simbody's inverse
+  /// dynamics (no articulated-body forward dynamics; plant_implicit.cpp) on a robot alone (scenario
+  /// plant.inverse_dynamics; false: Simbody's forward dynamics, the session-15 path).
+  bool inverseDynamicsStart = true;
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;

@@ -147,7 +147,7 @@ void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
 /// can, as startFromSensed does.
 void Plant::startLinearlyImplicit(double h) {
   SimTK::State& s = state_;
-  const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty();
+  const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty() && scene_.inverseDynamicsStart;
   if (!sensed) {
     StageScope k(profile_, StepProfile::Kinematics);
     tree_->system.realize(s, SimTK::Stage::Velocity);

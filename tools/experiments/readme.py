@@ -275,7 +275,7 @@ def cosim(s):
         ["the same on the previous path: step / speed-up",
          s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
          s.bound("cosim.torque.speedup")],
-        ["heap allocations per step (every one inside Simbody's forward-dynamics operator; test `StepAllocations`)",
+        ["heap allocations per step (every one inside Simbody: its forward dynamics at frames, its inverse dynamics between them; test `StepAllocations`)",
          s.f("cosim.allocations_per_step", "%.2f"), ""],
         ["against an all-40 kHz run (mechanics at 25 µs) of a 1 cm drop onto the table with a 150 N push on the chest "
          "(impacts, load shifting between hands and thighs, position loops): trajectories, largest deviation in % of "
@@ -300,7 +300,8 @@ STAGE_NAMES = ["firmware", "bus+sensors", "whole-body", "kinematics", "contact",
 STAGE_WHAT = {"firmware": "40 kHz: encoders, ADCs, firmware ticks, electrical model", "bus+sensors": "state frames, F/T and IMU sampling",
               "whole-body": "the controller layer, 500 Hz", "kinematics": "Simbody realize Position + Velocity",
               "contact": "contact forces; within forces on the mesh path", "forces": "Simbody's Dynamics stage",
-              "fwd dynamics": "Simbody realize Acceleration", "armature": "rotor-inertia and contact-implicit solves, M + D (+ h K)",
+              "fwd dynamics": "Simbody realize Acceleration, or its inverse dynamics (the default between frames)",
+              "armature": "rotor-inertia and contact-implicit factors and solves, M + D (+ h K)",
               "integrator": "the integrator's updates, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
               "log": "log.csv rows", "other": "the loop itself"}
 

@@ -268,7 +268,7 @@ def cosim(s, res):
         s.put(key + ".speedup", b.time_us(old) / b.time_us(new) if ok else None, "x",
               "previous path's step time over the analytic path's, same run, %s" % label)
         s.put(key + ".allocations_per_step", b.counter(new, "allocations_per_step") if ok else None, "",
-              "heap allocations per mechanical step (all inside Simbody's forward dynamics), %s" % label)
+              "heap allocations per mechanical step (all inside Simbody's forward and inverse dynamics), %s" % label)
         for c in ("analytic", "mesh"):
             for st in STAGES:
                 name = "CosimStep/%s/%s" % (sc, c)
