@@ -144,7 +144,8 @@ void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
 /// k1 = W^-1 f(q0, u0) = T (A + h K)^-1 (A T^T udot) with A T^T udot from Simbody's udot_s (setImplicitRhs):
 /// the same k1 as derivatives() then solveContactImplicit(), to rounding, without factoring A itself
 /// (nothing touching: K = 0 and the solve is A's). The start takes the frame's sensed evaluation where it
-/// can, as startFromSensed does.
+/// can, as startFromSensed does; elsewhere, on a robot alone, A T^T udot = T^T (f - c) straight from
+/// Simbody's inverse dynamics (setImplicitRhsFromForces: no forward dynamics at all).
 void Plant::startLinearlyImplicit(double h) {
   SimTK::State& s = state_;
   const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty() && scene_.inverseDynamicsStart;
