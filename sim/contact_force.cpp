@@ -133,6 +133,11 @@ bool AnalyticContact::sphere(const ContactSite& a, const Kinematics& ka, const C
 
 void AnalyticContact::pairs(const SimTK::State& s, std::vector<SiteContact>& out, double* energy) const {
   out.clear();
+  if (&out == &scratch_) {  // the stamp pairsAt checks: scratch_ now holds s's pairs
+    scratchState_ = &s;
+    scratchQ_ = s.getQValueVersion();
+    scratchU_ = s.getUValueVersion();
+  }
   const int n = static_cast<int>(sites_.size());
   kinematics(s);
   for (int i = 0; i < n; ++i) {
@@ -168,9 +173,6 @@ void AnalyticContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spa
                                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
   StageScope scope(profile_, StepProfile::Contact);
   pairs(s, scratch_, nullptr);
-  scratchState_ = &s;
-  scratchQ_ = s.getQValueVersion();
-  scratchU_ = s.getUValueVersion();
   auto apply = [&](int site, const Vec3& point, const Vec3& f) {
     const int b = siteBody_[static_cast<std::size_t>(site)];
     const Vec3& origin = motion_[static_cast<std::size_t>(b)].origin;
@@ -185,9 +187,6 @@ void AnalyticContact::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spa
 SimTK::Real AnalyticContact::calcPotentialEnergy(const SimTK::State& s) const {
   double energy = 0.0;
   pairs(s, scratch_, &energy);
-  scratchState_ = &s;
-  scratchQ_ = s.getQValueVersion();
-  scratchU_ = s.getUValueVersion();
   return energy;
 }
 

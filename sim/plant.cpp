@@ -343,8 +343,8 @@ void Plant::updateMassMatrix(const SimTK::State& s, bool stepState) {
   StageScope a(profile_, StepProfile::Armature);
   map_->fromSimbody(s, qd_, vd_);
   crba(dynamicsModel(), data_, qd_);
-  const auto armature = view(static_cast<const SimTK::Vector&>(armatureU_));
-  for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += armature[actuatedU_[j]];
+  const auto rotor = view(armature());
+  for (std::size_t j = 0; j < actuatedV_.size(); ++j) data_.M(actuatedV_[j], actuatedV_[j]) += rotor[actuatedU_[j]];
   massSerial_ = stepState ? serial_ : -1;  // a Runge-Kutta stage's matrix is no step state's
 }
 
@@ -392,7 +392,7 @@ void Plant::solveArmatureCorrection(const SimTK::Vector& udot) {
 
 /// rhs_ = -D udot (dmc coordinates): the rotor inertias' share of the joint forces at Simbody's udot.
 void Plant::setArmatureRhs(const SimTK::Vector& udot) {
-  const Eigen::Map<const VecX> a = view(static_cast<const SimTK::Vector&>(armatureU_)), ud = view(udot);
+  const Eigen::Map<const VecX> a = view(armature()), ud = view(udot);
   rhs_.setZero();
   for (std::size_t j = 0; j < actuatedV_.size(); ++j) rhs_[actuatedV_[j]] = -a[actuatedU_[j]] * ud[actuatedU_[j]];
 }
@@ -499,12 +499,16 @@ void Plant::startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot) {
   assign(qdot, s.getQDot());
   assign(udot, sensedUdot_);
   setArmatureRhs(udot);
-  const auto now = view(mobilityForces_), then = view(sensedMobility_);
-  for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.isActuated(b)) rhs_[model_.idxV[b]] += now[map_->uIndex(b)] - then[map_->uIndex(b)];
+  addTorqueChangeSinceSensed(rhs_);
   treeSolveInPlace(dynamicsModel(), data_, rhs_);
   addCorrection(s, udot);
   ++startsFromSensed_;
+}
+
+void Plant::addTorqueChangeSinceSensed(VecX& rhs) const {
+  const auto now = view(mobilityForces_), then = view(sensedMobility_);
+  for (Index b = 1; b < model_.nbodies; ++b)
+    if (model_.isActuated(b)) rhs[model_.idxV[b]] += now[map_->uIndex(b)] - then[map_->uIndex(b)];
 }
 
 void Plant::advance() {

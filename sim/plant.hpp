@@ -287,6 +287,9 @@ class Plant {
   void toSimbodyU(const Mat3& R, const VecX& v, SimTK::Vector& u, bool add) const;
   bool canStartFromSensed() const;
   void startFromSensed(SimTK::Vector& qdot, SimTK::Vector& udot);
+  /// rhs (dmc coordinates) += the joint torques' change since the sensed evaluation (the dynamics are
+  /// linear in them).
+  void addTorqueChangeSinceSensed(VecX& rhs) const;
   /// Armature joints that are free to move: only then do the rotors change Simbody's accelerations.
   bool rotorsMove() const { return !actuatedU_.empty() && !locked_; }
   void advanceKutta3(double h);

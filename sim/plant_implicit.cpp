@@ -132,13 +132,10 @@ void Plant::setImplicitRhsFromForces(SimTK::State& s) {
 void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
   toDmcV(rootRotation_, udotS, implicitV_);
   rhs_.noalias() = data_.M * implicitV_;  // (M + D) T^T udot_s ...
-  const auto armature = view(static_cast<const SimTK::Vector&>(armatureU_));
+  const auto rotor = view(armature());
   for (std::size_t j = 0; j < actuatedV_.size(); ++j)  // ... - D T^T udot_s
-    rhs_[actuatedV_[j]] -= armature[actuatedU_[j]] * implicitV_[actuatedV_[j]];
-  if (!sensed) return;
-  const auto now = view(mobilityForces_), then = view(sensedMobility_);
-  for (Index b = 1; b < model_.nbodies; ++b)
-    if (model_.isActuated(b)) rhs_[model_.idxV[b]] += now[map_->uIndex(b)] - then[map_->uIndex(b)];
+    rhs_[actuatedV_[j]] -= rotor[actuatedU_[j]] * implicitV_[actuatedV_[j]];
+  if (sensed) addTorqueChangeSinceSensed(rhs_);
 }
 
 /// k1 = W^-1 f(q0, u0) = T (A + h K)^-1 (A T^T udot) with A T^T udot from Simbody's udot_s (setImplicitRhs):
