@@ -10,7 +10,8 @@
 //             per step (along the tree), each frame step started from the sensors' evaluation, and the
 //             contact-implicit Euler (one evaluation a step, sim/plant_implicit.cpp): the defaults;
 //   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, the
-//             armature factored at every Runge-Kutta stage, a fresh evaluation at every frame step. What
+//             armature factored at every Runge-Kutta stage, a fresh evaluation at every frame step, the
+//             force sensors read from Simbody's reactions of massless plates welded at them. What
 //             is not selectable (the log's formatter, the actuator's cached constants, the tree factor)
 //             speeds both paths, so the ratio understates the gain;
 //   ros2, rk3 the defaults with the second-order Rosenbrock method (implicit in the same terms, two
@@ -46,7 +47,8 @@ std::map<std::string, StepProfile>& profiles() {
 /// The plant's numerics of each path (scenario `plant:` edits).
 std::vector<std::string> pathEdits(const std::string& path) {
   if (path == "mesh")
-    return {"plant.contact=mesh", "plant.armature_solve=stage", "plant.reuse_sensed_dynamics=false", "plant.integrator=rk3"};
+    return {"plant.contact=mesh", "plant.armature_solve=stage", "plant.reuse_sensed_dynamics=false", "plant.integrator=rk3",
+            "plant.sensor_plates=true"};
   std::vector<std::string> e = {"plant.contact=analytic", "plant.armature_solve=step", "plant.reuse_sensed_dynamics=true"};
   if (path != "analytic") e.push_back("plant.integrator=" + path);
   return e;

@@ -77,8 +77,10 @@ class Actuator {
     return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
   }
   std::uint16_t currentAdc() {
-    const double adc = std::round(p_.adcOffsetCounts + i_ * countsPerAmp_ + p_.adcNoiseCounts * noise_());
-    return static_cast<std::uint16_t>(std::min(p_.adcMaxCounts, std::max(0.0, adc)));
+    // Clamped, then rounded half up: the same as rounding first for a clamped value (>= 0), without the
+    // libm call std::round costs on baseline x86-64 at every 40 kHz tick. A NaN current reads 0.
+    const double adc = p_.adcOffsetCounts + i_ * countsPerAmp_ + p_.adcNoiseCounts * noise_();
+    return static_cast<std::uint16_t>(std::min(p_.adcMaxCounts, std::max(0.0, adc)) + 0.5);
   }
   std::uint16_t vbusAdc() const { return vbusCounts_; }
   const ActuatorParams& params() const { return p_; }

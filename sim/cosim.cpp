@@ -96,6 +96,8 @@ Cosim::Cosim(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   fw_.resize(n);
   act_.resize(n);
   stateFrames_.resize(n);
+  fwIn_.resize(n);
+  fwOut_.resize(n);
   commands_.resize(n);
   seq_.assign(n, 0);
   lastDue_.assign(n, 0);
@@ -217,9 +219,7 @@ void Cosim::step(WholeBodyLayer& wb) {
     if (tick_ % p_.ticksPerFrame == 0) frame(wb);
     deliverCommands();
     StageScope firmware(profile_, StepProfile::Firmware);
-    const double blend = static_cast<double>(ticks - 1 - k) / ticks, elapsed = k * dt;
-    for (int j = 0; j < n; ++j)
-      tauSum_[j] += tickJoint(j, blend, dt, qLink_[j] + dqLink_[j] * elapsed, dqLink_[j]);  // the link extrapolated
+    tickJoints(static_cast<double>(ticks - 1 - k) / ticks, dt, k * dt);
     ++tick_;
   }
   tauApplied_ = tauSum_ / p_.ticksPerMechanicalStep;
@@ -227,25 +227,43 @@ void Cosim::step(WholeBodyLayer& wb) {
   plant_.advance();
 }
 
-double Cosim::tickJoint(int j, double blend, double dt, double qLink, double dq) {
-  ElasticDrive& e = drive_[static_cast<std::size_t>(j)];
-  double read = e.angle, rate = e.rate;  // elastic: the encoder sits on the rotor
-  if (e.k == 0.0) {
-    // Rigid: the link's motion, plus what is left of the gap to the last reading's continuation. Without
-    // the blend the reading jumps at every step boundary by the step's velocity change times h -- on a
-    // light link at an impact more than the firmware's encoder-jump limit (2.5x the joint's rated speed
-    // per tick), a fault no real encoder would cause. The gap is O(a h^2) and gone by the step's last
-    // tick; with one tick per step there is none (`blend` falls from (n-1)/n to 0 over the step's n ticks).
-    read = lastRead_[j] = qLink + blend * readGap_[j];
-    rate = dq;
+/// One tick of every actuated joint in three passes over the joints: sensors, firmware, windings. Each
+/// joint's tick is one long dependent chain (current -> ADC -> firmware -> duty -> current); run joint
+/// after joint it leaves the CPU waiting on it, while a pass's joints are independent and overlap. Every
+/// joint draws from its own noise generator, so the passes change no number.
+/// `blend`: the weight of the read gap left at this tick (rigid joints); `elapsed`: since the step's start.
+void Cosim::tickJoints(double blend, double dt, double elapsed) {
+  const std::size_t n = joints_.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    ElasticDrive& e = drive_[j];
+    double read = e.angle;  // elastic: the encoder sits on the rotor
+    if (e.k == 0.0) {
+      // Rigid: the link's motion (extrapolated over the step), plus what is left of the gap to the last
+      // reading's continuation. Without the blend the reading jumps at every step boundary by the step's
+      // velocity change times h -- on a light link at an impact more than the firmware's encoder-jump
+      // limit (2.5x the joint's rated speed per tick), a fault no real encoder would cause. The gap is
+      // O(a h^2) and gone by the step's last tick; with one tick per step there is none (`blend` falls
+      // from (n-1)/n to 0 over the step's n ticks).
+      read = lastRead_[i] = qLink_[i] + dqLink_[i] * elapsed + blend * readGap_[i];
+    }
+    fwIn_[j] = dmc_fw_inputs{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zeroOffset_[i])};
   }
-  const dmc_fw_inputs in{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zeroOffset_[j])};
-  dmc_fw_outputs out;
-  dmc_fw_tick(&fw_[j], &cfg_[j], &in, &out);
-  act_[j].tick(out.pwm_enable != 0, dmc_fw_duty_to_si(out.duty_q15), rate, dt);
-  if (e.k == 0.0) return act_[j].motorTorque() - friction_[j];
-  // The rotor under the motor, the gear's friction (bounded by what stops it within the tick) and the
-  // spring to the link; semi-implicit Euler at the tick (stable: checked at construction).
+  for (std::size_t j = 0; j < n; ++j) dmc_fw_tick(&fw_[j], &cfg_[j], &fwIn_[j], &fwOut_[j]);
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    const ElasticDrive& e = drive_[j];
+    act_[j].tick(fwOut_[j].pwm_enable != 0, dmc_fw_duty_to_si(fwOut_[j].duty_q15), e.k == 0.0 ? dqLink_[i] : e.rate, dt);
+    tauSum_[i] += e.k == 0.0 ? act_[j].motorTorque() - friction_[i] : rotorTick(j, dt, qLink_[i] + dqLink_[i] * elapsed);
+  }
+}
+
+/// The rotor of elastic joint j under its motor, the gear's friction (bounded by what stops it within the
+/// tick) and the spring to the link at angle qLink; semi-implicit Euler at the tick (stable: checked at
+/// construction). Returns the spring's torque on the link.
+double Cosim::rotorTick(std::size_t j, double dt, double qLink) {
+  ElasticDrive& e = drive_[j];
+  const double dq = dqLink_[static_cast<Eigen::Index>(j)];
   const double spring = e.k * (e.angle - qLink) + e.d * (e.rate - dq);
   const double friction = act_[j].frictionTorque(e.rate, e.inertia * std::abs(e.rate) / dt);
   e.rate += dt * (act_[j].motorTorque() - friction - spring) / e.inertia;

@@ -124,10 +124,10 @@ class Cosim {
   /// continued by one tick and this step's start (blended out over the step, Cosim::step), rad.
   VecX lastRead_, readGap_;
   std::vector<ElasticDrive> drive_;
-  /// One tick of actuated joint j at its link angle qLink and rate dq: encoder, firmware, winding and (if
-  /// elastic) rotor; returns the torque on the link.
-  /// `blend`: the weight of the read gap left at this tick (rigid joints).
-  double tickJoint(int j, double blend, double dt, double qLink, double dq);
+  std::vector<dmc_fw_inputs> fwIn_;    ///< per joint: this tick's sensor samples
+  std::vector<dmc_fw_outputs> fwOut_;  ///< per joint: this tick's bridge command
+  void tickJoints(double blend, double dt, double elapsed);
+  double rotorTick(std::size_t j, double dt, double qLink);
   void checkElasticLinkMode(std::size_t j, double linkInertia) const;
   Gaussian bus_;       ///< the bus's frame losses and latency jitter (a generator of their own)
   StepProfile* profile_ = nullptr;

@@ -155,7 +155,7 @@ void Plant::attachContactGeometry(const SceneParams& scene) {
     environmentClique_ = SimTK::ContactSurface::createNewContactClique();
   }
   const std::vector<bool> planeOnSensor = sensorsWithPlanes(scene);
-  addSensorPlates();
+  addSensorFrames();
   addRobotSpheres(planeOnSensor);
   addSensorPlanes(scene);
   addPendulums(scene);
@@ -175,18 +175,21 @@ std::vector<bool> Plant::sensorsWithPlanes(const SceneParams& scene) const {
   return planeOnSensor;
 }
 
-/// Massless sensor plates on welds (a weld adds no degree of freedom, so a massless body is allowed).
-void Plant::addSensorPlates() {
+/// Each force sensor's body: its link, or (SceneParams::sensorPlates) a massless plate welded to the link
+/// at the sensor frame (a weld adds no degree of freedom, so a massless body is allowed).
+void Plant::addSensorFrames() {
   for (const ForceSensor& fs : model_.forceSensors) {
     const Frame& fr = model_.frames[fs.frame];
     SimTK::MobilizedBody& parent = tree_->matter.updMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
+    sensorBody_.push_back(parent.getMobilizedBodyIndex());
+    if (!scene_.sensorPlates) continue;
     SimTK::Body::Rigid plate(SimTK::MassProperties(0.0, SimTK::Vec3(0), SimTK::Inertia(0)));
     SimTK::MobilizedBody::Weld weld(parent, toSim(fr.placement), plate, SimTK::Transform());
-    plates_.push_back(weld.getMobilizedBodyIndex());
+    plates_.push_back(sensorBody_.back() = weld.getMobilizedBodyIndex());
   }
 }
 
-void Plant::addSite(const ContactSite& site, int group, Index dmcBody) {
+void Plant::addSite(const ContactSite& site, int group, Index dmcBody, int sensor) {
   if (scene_.contactModel == ContactModel::SimbodyMesh) {
     SimTK::ContactSurface surf(SimTK::ContactGeometry::Sphere(site.radius), material(site.material));
     if (site.kind != ContactSite::Free) surf.joinClique(robotClique_);
@@ -196,6 +199,7 @@ void Plant::addSite(const ContactSite& site, int group, Index dmcBody) {
   }
   sites_.push_back(site);
   siteGroup_.push_back(group);
+  siteSensor_.push_back(sensor);
   siteDmcBody_.push_back(dmcBody);
 }
 
@@ -207,13 +211,17 @@ void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
       if (model_.frames[model_.contacts[c].frame].body == sp.body) group = static_cast<int>(c);
     ContactSite site = siteOf(ContactSite::Robot, tree_->linkBody.at(model_.bodyNames[sp.body]), sp.center, sp.radius,
                               scene_.robotMaterial);
+    int sensor = -1;
     if (group < static_cast<int>(model_.contacts.size()) && model_.contacts[group].sensed()) {
       const Index s = model_.contacts[group].sensor;
       if (planeOnSensor[static_cast<std::size_t>(s)]) continue;  // the hand is removed: its plane only
-      site.body = plates_[s];
-      site.station = model_.frames[model_.forceSensors[s].frame].placement.inverse().act(sp.center);
+      sensor = static_cast<int>(s);
+      if (scene_.sensorPlates) {
+        site.body = plates_[s];
+        site.station = model_.frames[model_.forceSensors[s].frame].placement.inverse().act(sp.center);
+      }
     }
-    addSite(site, group, sp.body);
+    addSite(site, group, sp.body, sensor);
   }
 }
 
@@ -222,13 +230,15 @@ void Plant::addSensorPlanes(const SceneParams& scene) {
   for (const SensorPlane& sp : scene.sensorPlanes) {
     const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked in sensorsWithPlanes
     // Centre on the inward normal, so the surface passes through the sensor origin.
-    const ContactSite site = siteOf(ContactSite::SensorPlane, plates_[s], Vec3(-sp.radius * sp.outward.normalized()),
+    const Vec3 centre = -sp.radius * sp.outward.normalized();  // sensor frame
+    const SE3& X = model_.frames[model_.forceSensors[s].frame].placement;
+    const ContactSite site = siteOf(ContactSite::SensorPlane, sensorBody_[s], scene_.sensorPlates ? centre : X.act(centre),
                                     sp.radius, scene.robotMaterial);
     // Its truth is that of the sensor's contact (or "other" when no contact names the sensor).
     int group = static_cast<int>(model_.contacts.size());
     for (std::size_t c = 0; c < model_.contacts.size(); ++c)
       if (model_.contacts[c].sensor == static_cast<Index>(s)) group = static_cast<int>(c);
-    addSite(site, group);
+    addSite(site, group, kInvalidIndex, static_cast<int>(s));
   }
 }
 
@@ -583,31 +593,52 @@ void Plant::updateContacts() {
   if (truthTime_ == state_.getTime()) return;
   StageScope scope(profile_, StepProfile::Truth);
   for (auto& t : truth_) t = ContactTruth{};
+  if (plates_.empty()) std::fill(sensorWrench_.begin(), sensorWrench_.end(), Vec6::Zero());
   if (analytic_) updateContactsAnalytic();
   else updateContactsSimbody();
+  finishTruth();
   truthTime_ = state_.getTime();
 }
 
-/// The world origin of contact group g's frame (the world origin for "other").
-Vec3 Plant::groupOrigin(int group) const {
-  if (group >= static_cast<int>(model_.contacts.size())) return Vec3::Zero();
-  const Frame& fr = model_.frames[model_.contacts[group].frame];
-  const SimTK::Transform& X = tree_->matter.getMobilizedBody(groupBody_[static_cast<std::size_t>(group)]).getBodyTransform(state_);
-  return fromSim(X * toSim(fr.placement.p));
+void Plant::addSiteForce(int k, const Vec3& point, const Vec3& force, const Vec3& pureMoment) {
+  const Vec3 moment = pureMoment + point.cross(force);  // about the world origin
+  const int group = siteGroup_[static_cast<std::size_t>(k)], sensor = siteSensor_[static_cast<std::size_t>(k)];
+  if (group >= 0) {
+    ContactTruth& t = truth_[static_cast<std::size_t>(group)];
+    t.force += force;
+    t.moment += moment;
+    ++t.activePoints;
+  }
+  if (sensor >= 0 && plates_.empty()) {
+    sensorWrench_[static_cast<std::size_t>(sensor)].head<3>() += force;
+    sensorWrench_[static_cast<std::size_t>(sensor)].tail<3>() += moment;
+  }
 }
 
-void Plant::addToTruth(int group, const Vec3& point, const Vec3& force, const Vec3& pureMoment) {
-  ContactTruth& t = truth_[static_cast<std::size_t>(group)];
-  t.force += force;
-  t.moment += pureMoment + (point - groupOrigin(group)).cross(force);
-  ++t.activePoints;
+/// The sums about the world origin moved to their frames: each named contact's moment about its frame's
+/// origin (world axes); each sensor's wrench about its origin, in its axes.
+void Plant::finishTruth() {
+  for (std::size_t g = 0; g < model_.contacts.size(); ++g) {
+    const Frame& fr = model_.frames[model_.contacts[g].frame];
+    const SimTK::Transform& X = tree_->matter.getMobilizedBody(groupBody_[g]).getBodyTransform(state_);
+    ContactTruth& t = truth_[g];
+    t.moment -= fromSim(X * toSim(fr.placement.p)).cross(t.force);
+  }
+  if (!plates_.empty()) return;
+  for (std::size_t k = 0; k < sensorBody_.size(); ++k) {
+    const SE3& placement = model_.frames[model_.forceSensors[k].frame].placement;
+    const SimTK::Transform X = tree_->matter.getMobilizedBody(sensorBody_[k]).getBodyTransform(state_) * toSim(placement);
+    const Mat3 Rt = fromSim(X.R()).transpose();
+    const Vec3 f = sensorWrench_[k].head<3>(), n = sensorWrench_[k].tail<3>() - fromSim(X.p()).cross(f);
+    sensorWrench_[k] << Rt * f, Rt * n;
+  }
 }
 
 void Plant::updateContactsAnalytic() {
   tree_->system.realize(state_, SimTK::Stage::Velocity);
   for (const SiteContact& c : analytic_->pairsAt(state_, pairs_)) {
-    const int group = siteGroup_[static_cast<std::size_t>(c.site)];
-    if (group >= 0) addToTruth(group, c.point, c.force, Vec3::Zero());  // the robot's side is always `site`
+    addSiteForce(c.site, c.point, c.force, Vec3::Zero());
+    if (c.other >= 0) addSiteForce(c.other, c.point, Vec3(-c.force), Vec3::Zero());
   }
 }
 
@@ -619,16 +650,12 @@ void Plant::updateContactsSimbody() {
   for (int i = 0; i < n; ++i) {
     const SimTK::ContactForce& f = contact_->getContactForce(s, i);
     const SimTK::Contact& c = snap.getContactById(f.getContactId());
-    // Which side is the robot: its spheres are the only surfaces with a group.
-    int group = -1;
-    double sign = 0.0;
-    for (std::size_t k = 0; k < surfaceIndex_.size() && group < 0; ++k) {
-      if (surfaceIndex_[k] == c.getSurface2()) { group = siteGroup_[k]; sign = 1.0; }
-      else if (surfaceIndex_[k] == c.getSurface1()) { group = siteGroup_[k]; sign = -1.0; }
+    // Both sides that are sites (the ground's and the table's surfaces are not).
+    const SimTK::SpatialVec& w = f.getForceOnSurface2();  // [pure moment, force] at the contact point
+    for (std::size_t k = 0; k < surfaceIndex_.size(); ++k) {
+      const double sign = surfaceIndex_[k] == c.getSurface2() ? 1.0 : surfaceIndex_[k] == c.getSurface1() ? -1.0 : 0.0;
+      if (sign != 0.0) addSiteForce(static_cast<int>(k), fromSim(f.getContactPoint()), sign * fromSim(w[1]), sign * fromSim(w[0]));
     }
-    if (group < 0) continue;
-    addToTruth(group, fromSim(f.getContactPoint()), sign * fromSim(f.getForceOnSurface2()[1]),
-               sign * fromSim(f.getForceOnSurface2()[0]));
   }
 }
 
@@ -684,7 +711,8 @@ void Plant::realizeAccelerations() {
 }
 
 const std::vector<Vec6>& Plant::forceSensorWrenches() {
-  realizeAccelerations();
+  if (plates_.empty()) updateContacts();
+  else realizeAccelerations();  // the plates' reactions
   return sensorWrench_;
 }
 

@@ -128,6 +128,10 @@ struct SceneParams {
   /// dynamics (no articulated-body forward dynamics; plant_implicit.cpp) on a robot alone (scenario
   /// plant.inverse_dynamics; false: Simbody's forward dynamics, the session-15 path).
   bool inverseDynamicsStart = true;
+  /// Each force sensor reads Simbody's reaction of a massless plate welded at its frame, the sensor's
+  /// spheres on the plate (scenario plant.sensor_plates; the session-16 path and the reference of the
+  /// default: the contacts' wrench summed about the sensor frame, four bodies fewer).
+  bool sensorPlates = false;
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;
@@ -157,10 +161,13 @@ struct ContactTruth {
 
 class Plant {
  public:
-  /// Force sensors: each gets a massless plate welded to its link at the sensor frame, and the spheres of
-  /// the contacts the sensor measures sit on that plate; the weld's reaction is then exactly the wrench the
-  /// sensor transmits. The mass beyond a real sensor (the hand, the sole plate) is merged into the link
-  /// here, i.e. the readings are those of a sensor whose distal-mass offset has been calibrated out.
+  /// Force sensors read the wrench of the contacts they measure (their contact's spheres and their sensor
+  /// plane), summed about the sensor frame: what a massless plate at the sensor frame, carrying those
+  /// spheres, would transmit. With SceneParams::sensorPlates that plate is built (a massless body welded
+  /// to the link) and the reading is Simbody's weld reaction instead: the independent reference the sums
+  /// are tested against (four bodies more in every realization). The mass beyond a real sensor (the hand,
+  /// the sole plate) is merged into the link here, i.e. the readings are those of a sensor whose
+  /// distal-mass offset has been calibrated out.
   /// `urdf` must be the URDF `model` was loaded from (dmc::urdf::resolveUrdfPath of its side file).
   /// With `reflectedRotorInertia`, each joint with motor data gets gear_ratio^2 * rotor_inertia as armature
   /// (see the top of this file). `errors`: the plant's links' inertial errors and payloads and the table's
@@ -205,8 +212,8 @@ class Plant {
   /// robot sphere against a pendulum counts once (its "active point") like one against the ground.
   const std::vector<ContactTruth>& contacts();
   /// True wrench through each force sensor (model.forceSensors order): what the world beyond the sensor
-  /// applies to the robot, sensor axes, moment about the sensor origin, [f; n]. It is the reaction of the
-  /// weld that holds the sensor's plate (see the constructor), solved by Simbody, not summed from contacts.
+  /// applies to the robot, sensor axes, moment about the sensor origin, [f; n]: its contacts' forces summed
+  /// (with SceneParams::sensorPlates: Simbody's reaction of the weld that holds the sensor's plate).
   const std::vector<Vec6>& forceSensorWrenches();
   /// Perfect IMU readings (model.imus order).
   const std::vector<ImuTruth>& imus();
@@ -239,17 +246,20 @@ class Plant {
   void attachContactGeometry(const SceneParams& scene);
   // attachContactGeometry's steps.
   std::vector<bool> sensorsWithPlanes(const SceneParams& scene) const;
-  void addSensorPlates();
+  void addSensorFrames();
   void addRobotSpheres(const std::vector<bool>& planeOnSensor);
   void addSensorPlanes(const SceneParams& scene);
   void addPendulums(const SceneParams& scene);
   void addEnvironment(const SceneParams& scene);
   /// One contact sphere: a site of the analytic element, or a Simbody contact surface (mesh path).
-  void addSite(const ContactSite& site, int group, Index dmcBody = kInvalidIndex);
+  /// `sensor`: the force sensor whose reading the site's contacts load (-1: none).
+  void addSite(const ContactSite& site, int group, Index dmcBody = kInvalidIndex, int sensor = -1);
   void updateContactsSimbody();
   void updateContactsAnalytic();
-  Vec3 groupOrigin(int group) const;
-  void addToTruth(int group, const Vec3& point, const Vec3& force, const Vec3& pureMoment);
+  /// Site k's contact force (world; acting at `point`, plus a pure moment) into its group's truth and,
+  /// without plates, its sensor's wrench: both summed about the world origin (shifted by finishTruth).
+  void addSiteForce(int k, const Vec3& point, const Vec3& force, const Vec3& pureMoment);
+  void finishTruth();
   void updateContacts();
   void realizeAccelerations();
   void applyDisturbances(double t);
@@ -354,7 +364,9 @@ class Plant {
   bool implicitActive_ = false;
   std::vector<ContactTruth> truth_;
   double truthTime_ = -1.0;
-  std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor
+  std::vector<SimTK::MobilizedBodyIndex> plates_;  ///< per force sensor, with SceneParams::sensorPlates
+  std::vector<SimTK::MobilizedBodyIndex> sensorBody_;  ///< per force sensor: its link's body, or its plate
+  std::vector<int> siteSensor_;  ///< per site: the force sensor it loads (-1: none)
   std::vector<Vec6> sensorWrench_;
   std::vector<ImuTruth> imu_;
   Mat6X imuJacobian_;  ///< an IMU frame's Jacobian (world axes), for the rotors' share of its acceleration

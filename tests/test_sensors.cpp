@@ -1,5 +1,6 @@
-// The co-simulation's sensors: F/T readings from Simbody's weld reactions against the summed contact
-// forces, the IMU against kinematics, and the noise model's statistics and determinism.
+// The co-simulation's sensors: F/T readings (the contact sums and Simbody's weld reactions of massless
+// plates) against the true contact wrench and each other, the IMU against kinematics, and the noise
+// model's statistics and determinism.
 #include "sim_test_support.hpp"
 
 #include "plant.hpp"
@@ -26,9 +27,15 @@ Vec6 contactInSensorFrame(const Model& m, sim::Plant& p, Index contact, Index se
 }
 }  // namespace
 
-TEST(ForceSensor, ReadsTheTrueContactWrenchAtASensedContact) {
+/// Both ways the plant reads a force sensor: Simbody's reaction of a massless plate welded at the sensor
+/// (the reference: it knows nothing of the contact sums) and the default contact sums about the sensor
+/// frame. Each must read the true wrench of the sensed contact, as dmc's kinematics places the sensor.
+class ForceSensorReading : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ForceSensorReading, ReadsTheTrueContactWrenchAtASensedContact) {
   const Model& m = test::dmcJaxon();
-  const sim::SceneParams scene;
+  sim::SceneParams scene;
+  scene.sensorPlates = GetParam();
   sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
   p.setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
   p.lockJoints(true);
@@ -50,6 +57,35 @@ TEST(ForceSensor, ReadsTheTrueContactWrenchAtASensedContact) {
   // The ankle sensors read nothing: the feet hang free.
   EXPECT_LT(p.forceSensorWrenches()[m.contacts[m.contactId("rleg_sole")].sensor].norm(), 1e-9);
   RecordProperty("worst_wrench_error", std::to_string(worst));
+}
+
+INSTANTIATE_TEST_SUITE_P(PlatesAndSums, ForceSensorReading, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "SimbodyPlateReaction" : "ContactSums"; });
+
+/// The two readings at the very same states, every sensor, through the sitting robot's landing on the
+/// table (the hands strike it; the feet hang free) and the rest after it, joints free under gravity.
+TEST(ForceSensor, TheContactSumsEqualTheMasslessPlatesReaction) {
+  const Model& m = test::dmcJaxon();
+  sim::SceneParams scene;
+  sim::Plant sums(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  scene.sensorPlates = true;
+  sim::Plant plates(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  VecX q = sim::sittingConfiguration(m, scene.table), v = VecX::Zero(m.nv);
+  sums.setState(q, v);
+  double worst = 0.0, peak = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    sums.advance();
+    if (k % 5 != 0) continue;
+    sums.getState(q, v);
+    plates.setState(q, v, sums.time());
+    for (std::size_t s = 0; s < m.forceSensors.size(); ++s) {
+      worst = std::max(worst, (sums.forceSensorWrenches()[s] - plates.forceSensorWrenches()[s]).norm());
+      peak = std::max(peak, plates.forceSensorWrenches()[s].head<3>().norm());
+    }
+  }
+  EXPECT_GT(peak, 20.0);
+  EXPECT_LT(worst, 1e-9 * peak);
+  RecordProperty("worst_difference", std::to_string(worst));
 }
 
 TEST(Imu, ReadsZeroInFreeFallAndGravityAtRest) {
