@@ -11,7 +11,8 @@
 //             contact-implicit Euler (one evaluation a step, sim/plant_implicit.cpp): the defaults;
 //   mesh      the previous path: Simbody's contact tracker against a triangle mesh of the table, the
 //             armature factored at every Runge-Kutta stage, a fresh evaluation at every frame step, the
-//             force sensors read from Simbody's reactions of massless plates welded at them. What
+//             force sensors read from Simbody's reactions of massless plates welded at them, a welded
+//             body for each link on a fixed joint. What
 //             is not selectable (the log's formatter, the actuator's cached constants, the tree factor)
 //             speeds both paths, so the ratio understates the gain;
 //   ros2, rk3 the defaults with the second-order Rosenbrock method (implicit in the same terms, two
@@ -48,7 +49,7 @@ std::map<std::string, StepProfile>& profiles() {
 std::vector<std::string> pathEdits(const std::string& path) {
   if (path == "mesh")
     return {"plant.contact=mesh", "plant.armature_solve=stage", "plant.reuse_sensed_dynamics=false", "plant.integrator=rk3",
-            "plant.sensor_plates=true"};
+            "plant.sensor_plates=true", "plant.merge_fixed_links=false"};
   std::vector<std::string> e = {"plant.contact=analytic", "plant.armature_solve=step", "plant.reuse_sensed_dynamics=true"};
   if (path != "analytic") e.push_back("plant.integrator=" + path);
   return e;

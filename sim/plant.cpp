@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace dmc::sim {
@@ -68,7 +69,8 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   if (contactImplicit(scene.integrator) && scene.contactModel != ContactModel::Analytic)
     throw ConfigError("Plant: the contact-implicit integrators need the analytic contact (the mesh contact gives no damping)");
   scene_.table.topCenter += errors.tableOffset;  // the real table; the controller's belief is `scene`
-  tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false);
+  // Fixed links merged into their bodies, as the loader merges them: the tree has dmc's bodies.
+  tree_ = buildSimbodyTree(urdf, model.hasFreeFlyer(), toSim(model.gravity), /*realize=*/false, scene.mergeFixedLinks);
   applyMassErrors(errors);
   if (scene.contactModel == ContactModel::SimbodyMesh) {
     tracker_ = std::make_unique<SimTK::ContactTrackerSubsystem>(tree_->system);
@@ -82,7 +84,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
     if (!(d.duration >= 0.0) || !d.force.allFinite() || !d.point.allFinite())
       throw ConfigError("disturbance on '" + d.link + "': bad force, point or duration");
     disturbanceBody_.push_back(it->second);
-    disturbanceStation_.push_back(d.point);
+    disturbanceStation_.push_back(fromSim(tree_->linkFrame.at(d.link) * toSim(d.point)));
   }
   attachContactGeometry(scene_);
   tree_->system.realizeTopology();
@@ -121,31 +123,34 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   setState(neutral(model_), VecX::Zero(model_.nv));
 }
 
-/// Sets every edited link's mass properties on its Simbody body (before the topology is realized) and, if any
-/// changed, builds dyn_: each dmc body whose links changed gets the sum of its links' new inertias (each
-/// link frame's placement in the body is the model's).
+/// Builds dyn_ if any link's inertia is edited: each dmc body with an edited link gets the sum of its links'
+/// inertias (each its own, edited or not, at its frame's placement in the body: the model's), and so does
+/// each Simbody body with an edited link (the sum of the links it holds: one, or a merged dmc body's).
 void Plant::applyMassErrors(const PlantErrors& e) {
-  std::vector<bool> changed(static_cast<std::size_t>(model_.nbodies), false);
-  for (const Frame& f : model_.frames) {
-    if (f.type != FrameType::Link) continue;
-    const LinkError le = e.linkError(f.name);
+  auto loadsOn = [&](const std::string& link) {
     std::vector<Payload> loads;
     for (const Payload& p : e.payloads)
-      if (p.link == f.name) loads.push_back(p);
-    if (le.changesNothing() && loads.empty()) continue;  // an error that changes nothing is not applied
-    SimTK::MobilizedBody& mb = tree_->matter.updMobilizedBody(tree_->linkBody.at(f.name));
-    mb.setDefaultMassProperties(toMassProperties(editedLink(toInertia(mb.getDefaultMassProperties()), le, loads)));
-    changed[static_cast<std::size_t>(f.body)] = true;
-  }
+      if (p.link == link) loads.push_back(p);
+    return loads;
+  };
+  std::vector<bool> changed(static_cast<std::size_t>(model_.nbodies), false);
+  for (const Frame& f : model_.frames)  // an error that changes nothing is not applied
+    if (f.type == FrameType::Link && (!e.linkError(f.name).changesNothing() || !loadsOn(f.name).empty()))
+      changed[static_cast<std::size_t>(f.body)] = true;
   if (std::find(changed.begin(), changed.end(), true) == changed.end()) return;
   dyn_ = std::make_unique<Model>(model_);
   for (Index b = 0; b < model_.nbodies; ++b)
     if (changed[static_cast<std::size_t>(b)]) dyn_->inertia[b] = Inertia::Zero();
+  std::map<SimTK::MobilizedBodyIndex, SimTK::MassProperties> bodyMass;  // about the body origin, its axes
   for (const Frame& f : model_.frames) {
     if (f.type != FrameType::Link || !changed[static_cast<std::size_t>(f.body)]) continue;
-    const Inertia link = toInertia(tree_->matter.getMobilizedBody(tree_->linkBody.at(f.name)).getDefaultMassProperties());
+    const Inertia link = editedLink(toInertia(tree_->linkMass.at(f.name)), e.linkError(f.name), loadsOn(f.name));
     if (link.mass > 0.0) dyn_->inertia[f.body] = dyn_->inertia[f.body] + link.transformed(f.placement);
+    const auto inBody = bodyMass.emplace(tree_->linkBody.at(f.name), SimTK::MassProperties(0, SimTK::Vec3(0), SimTK::Inertia(0)));
+    inBody.first->second = sumMassProperties(inBody.first->second,
+                                             toMassProperties(link).calcTransformedMassProps(~tree_->linkFrame.at(f.name)));
   }
+  for (const auto& [body, mass] : bodyMass) tree_->matter.updMobilizedBody(body).setDefaultMassProperties(mass);
 }
 
 void Plant::attachContactGeometry(const SceneParams& scene) {

@@ -132,6 +132,9 @@ struct SceneParams {
   /// spheres on the plate (scenario plant.sensor_plates; the session-16 path and the reference of the
   /// default: the contacts' wrench summed about the sensor frame, four bodies fewer).
   bool sensorPlates = false;
+  /// Links on fixed joints are part of their parent's Simbody body, as dmc::Model merges them (scenario
+  /// plant.merge_fixed_links; false: a welded body each, the session-16 path).
+  bool mergeFixedLinks = true;
   bool ground = true;
   double groundHeight = 0.0;
   TableParams table;

@@ -191,16 +191,18 @@ void writeScene(std::ostream& o, const SceneParams& scene) {
 
 // --- plant: the plant's numerics {contact: analytic | mesh, armature_solve: step | stage,
 //     integrator: rk3 | semi_implicit_euler | implicit_euler | ros2, reuse_sensed_dynamics: bool,
-//     inverse_dynamics: bool, sensor_plates: bool}
+//     inverse_dynamics: bool, sensor_plates: bool, merge_fixed_links: bool}
 
 /// Integrator's names in its enumerators' order.
 constexpr const char* kIntegratorNames[] = {"rk3", "semi_implicit_euler", "implicit_euler", "ros2"};
 
 void readPlantNumerics(const Yaml& y, SceneParams& scene) {
-  y.allowOnly({"contact", "armature_solve", "integrator", "reuse_sensed_dynamics", "inverse_dynamics", "sensor_plates"});
+  y.allowOnly({"contact", "armature_solve", "integrator", "reuse_sensed_dynamics", "inverse_dynamics", "sensor_plates",
+               "merge_fixed_links"});
   if (y.has("reuse_sensed_dynamics")) scene.reuseSensedDynamics = y.child("reuse_sensed_dynamics").boolean();
   if (y.has("inverse_dynamics")) scene.inverseDynamicsStart = y.child("inverse_dynamics").boolean();
   if (y.has("sensor_plates")) scene.sensorPlates = y.child("sensor_plates").boolean();
+  if (y.has("merge_fixed_links")) scene.mergeFixedLinks = y.child("merge_fixed_links").boolean();
   if (y.has("integrator")) {
     const std::string m = y.child("integrator").str();
     const auto it = std::find(std::begin(kIntegratorNames), std::end(kIntegratorNames), m);
@@ -230,7 +232,8 @@ void writePlantNumerics(std::ostream& o, const SceneParams& scene) {
     << ", integrator: " << kIntegratorNames[static_cast<int>(scene.integrator)]
     << ", reuse_sensed_dynamics: " << (scene.reuseSensedDynamics ? "true" : "false")
     << ", inverse_dynamics: " << (scene.inverseDynamicsStart ? "true" : "false")
-    << ", sensor_plates: " << (scene.sensorPlates ? "true" : "false") << "}\n";
+    << ", sensor_plates: " << (scene.sensorPlates ? "true" : "false")
+    << ", merge_fixed_links: " << (scene.mergeFixedLinks ? "true" : "false") << "}\n";
 }
 
 // --- metrics: {start_s}

@@ -57,6 +57,13 @@ double subtreeMass(const ::urdf::ModelInterface& u, const ::urdf::Link& l) {
 
 }  // namespace
 
+SimTK::MassProperties sumMassProperties(const SimTK::MassProperties& a, const SimTK::MassProperties& b) {
+  const double m = a.getMass() + b.getMass();
+  if (!(b.getMass() > 0.0)) return a;
+  const SimTK::Vec3 c = (a.getMass() * a.getMassCenter() + b.getMass() * b.getMassCenter()) / m;
+  return SimTK::MassProperties(m, c, a.getInertia() + b.getInertia());
+}
+
 UrdfDocument UrdfDocument::read(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw DescriptionError(path + ": cannot be opened");
@@ -66,7 +73,7 @@ UrdfDocument UrdfDocument::read(const std::string& path) {
 }
 
 std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool freeRoot, const SimTK::Vec3& g,
-                                              bool realize) {
+                                              bool realize, bool mergeFixed) {
   const ::urdf::ModelInterfaceSharedPtr u = ::urdf::parseURDF(dmc::urdf::parsableUrdfText(urdfDoc.xml, "robot"));
   if (!u || !u->getRoot()) throw DescriptionError(urdfDoc.path + ": not a valid URDF");
 
@@ -86,14 +93,28 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
   }
   t->root = rootIdx;
   t->linkBody[root->name] = rootIdx;
+  t->linkFrame[root->name] = SimTK::Transform();
+  t->linkMass[root->name] = bodyOf(*root).getDefaultRigidBodyMassProperties();
 
   std::function<void(const ::urdf::Link&)> visit = [&](const ::urdf::Link& l) {
     SimTK::MobilizedBody& parent = t->matter.updMobilizedBody(t->linkBody.at(l.name));
     for (const auto& j : l.child_joints) {
       const ::urdf::LinkConstSharedPtr child = u->getLink(j->child_link_name);
-      const SimTK::Transform X_PJ = toTransform(j->parent_to_joint_origin_transform);
+      // The joint frame in the parent's body (the parent link's own frame unless it was merged).
+      const SimTK::Transform X_PJ = t->linkFrame.at(l.name) * toTransform(j->parent_to_joint_origin_transform);
+      t->linkMass[child->name] = bodyOf(*child).getDefaultRigidBodyMassProperties();
       SimTK::MobilizedBodyIndex idx;
       const bool heldFixed = j->type != ::urdf::Joint::FIXED && !(subtreeMass(*u, *child) > 0.0);
+      const bool fixed = heldFixed || j->type == ::urdf::Joint::FIXED;
+      t->linkFrame[child->name] = fixed && mergeFixed ? X_PJ : SimTK::Transform();
+      if (fixed && mergeFixed) {
+        // Merged: the child's mass joins the parent's body (measured about its origin, in its axes).
+        parent.setDefaultMassProperties(
+            sumMassProperties(parent.getDefaultMassProperties(), t->linkMass[child->name].calcTransformedMassProps(~X_PJ)));
+        t->linkBody[child->name] = parent.getMobilizedBodyIndex();
+        visit(*child);
+        continue;
+      }
       switch (heldFixed ? ::urdf::Joint::FIXED : j->type) {
         case ::urdf::Joint::FIXED: {
           SimTK::MobilizedBody::Weld m(parent, X_PJ, bodyOf(*child), SimTK::Transform());

@@ -259,6 +259,36 @@ TEST(Plant, APushChangesTheMomentumByItsImpulse) {
   EXPECT_GT(v1.segment<3>(3).norm(), 0.05);  // off the centre of mass: it also spins the body
 }
 
+// A push named by a link the plant's tree merges into its body (a fixed joint's child) acts at its point
+// in that link's frame: the same motion as the push named by the body at the point moved by the link's
+// placement in it (the model's, not the tree's).
+TEST(Plant, APushOnAMergedLinkActsAtItsPointInThatLink) {
+  const Model& m = test::dmcJaxon();
+  const SE3& X = m.frames[m.frameId("RARM_HAND")].placement;
+  ASSERT_GT(X.p.norm(), 0.01);  // the hand's frame is not the wrist body's
+  VecX state[3];
+  for (int k = 0; k < 3; ++k) {  // by the link, by the body, by the link on a tree of welded links
+    sim::SceneParams scene = test::emptyScene();
+    scene.mergeFixedLinks = k < 2;
+    sim::Disturbance d;
+    d.link = k == 1 ? m.bodyNames[m.frames[m.frameId("RARM_HAND")].body] : "RARM_HAND";
+    d.point = k == 1 ? X.act(Vec3(0.03, -0.02, 0.05)) : Vec3(0.03, -0.02, 0.05);
+    d.force = Vec3(20.0, -30.0, 10.0);
+    d.duration = 0.05;
+    scene.disturbances.push_back(d);
+    sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+    VecX q = neutral(m), v;
+    q[2] = 10.0;
+    p.setState(q, VecX::Zero(m.nv));
+    for (int i = 0; i < 100; ++i) p.advance();
+    p.getState(q, v);
+    state[k] = v;
+  }
+  EXPECT_GT(state[0].tail(m.nv - 6).norm(), 0.1);  // the push moves the arm's joints
+  EXPECT_LT((state[0] - state[1]).norm(), 1e-9 * state[0].norm());
+  EXPECT_LT((state[0] - state[2]).norm(), 1e-9 * state[0].norm());
+}
+
 TEST(Plant, APendulumSwingsWithItsAnalyticPeriodAfterItsRelease) {
   const Model& m = test::dmcJaxon();
   sim::SceneParams scene = test::emptyScene();

@@ -8,9 +8,11 @@
 #include "posture.hpp"
 #include "posture_hold.hpp"
 #include "run.hpp"
+#include "state_map.hpp"
 
 #include <dmc/center_of_mass.hpp>
 #include <dmc/configuration.hpp>
+#include <dmc/crba.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -160,23 +162,40 @@ TEST(PlantErrors, ThePlantsDynamicsModelIsSimbodysBody) {
   e.massScale = 0.95;
   for (Index b = 1; b < m.nbodies; b += 3) e.links.push_back({m.bodyNames[b], 1.2, Vec3(0.01, -0.02, 0.03), 1.5});
   e.payloads.push_back({m.bodyNames[2], 3.0, Vec3(0.1, 0.0, 0.0)});
-  sim::Plant p(m, test::dmcJaxonUrdf(), sim::SceneParams{}, 5e-4, true, e);
-  const Model& dyn = p.dynamicsModel();
-  ASSERT_NE(&dyn, &m);
-  std::mt19937_64 rng(3);
-  for (int k = 0; k < 5; ++k) {
-    const VecX q = randomConfiguration(m, rng);
-    p.setState(q, VecX::Zero(m.nv));
-    const SimTK::State& s = p.state();
-    p.tree().system.realize(s, SimTK::Stage::Position);
-    const double mass = p.tree().matter.calcSystemMass(s);
-    const SimTK::Vec3 com = p.tree().matter.calcSystemMassCenterLocationInGround(s);
-    Data d(dyn);
-    const Vec3 c = centerOfMass(dyn, d, q);
-    EXPECT_NEAR(dyn.totalMass(), mass, 1e-12 * mass);
-    EXPECT_LT((c - sim::fromSim(com)).norm(), 1e-12);
+  // Links the plant's tree merges into their bodies (fixed joints, as the loader merges them).
+  e.links.push_back({"RARM_HAND", 1.3, Vec3(0.02, 0.01, -0.03), 0.8});
+  e.payloads.push_back({"HEAD_CAMERA", 1.5, Vec3(0.05, 0.0, 0.02)});
+  for (const bool merged : {true, false}) {  // the default tree, and a welded body for each fixed link
+    sim::SceneParams scene;
+    scene.mergeFixedLinks = merged;
+    sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4, true, e);
+    const Model& dyn = p.dynamicsModel();
+    ASSERT_NE(&dyn, &m);
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 5; ++k) {
+      const VecX q = randomConfiguration(m, rng);
+      p.setState(q, VecX::Zero(m.nv));
+      const SimTK::State& s = p.state();
+      p.tree().system.realize(s, SimTK::Stage::Position);
+      const double mass = p.tree().matter.calcSystemMass(s);
+      const SimTK::Vec3 com = p.tree().matter.calcSystemMassCenterLocationInGround(s);
+      Data d(dyn);
+      const Vec3 c = centerOfMass(dyn, d, q);
+      EXPECT_NEAR(dyn.totalMass(), mass, 1e-12 * mass);
+      EXPECT_LT((c - sim::fromSim(com)).norm(), 1e-12);
+      // The inertias too: Simbody's mass matrix (its u order, its free-joint axes) against dmc's CRBA, both
+      // without the rotors, compared through a StateMap of the plant's tree.
+      SimTK::Matrix Ms;
+      p.tree().matter.calcM(s, Ms);
+      MatX Msd(Ms.nrow(), Ms.ncol());
+      for (int i = 0; i < Ms.nrow(); ++i)
+        for (int j = 0; j < Ms.ncol(); ++j) Msd(i, j) = Ms(i, j);
+      const MatX T = sim::StateMap(dyn, p.tree()).velocityMap(q, s);
+      crba(dyn, d, q);
+      EXPECT_LT((T.transpose() * Msd * T - d.M).norm(), 1e-10 * d.M.norm());
+    }
+    EXPECT_NE(dyn.totalMass(), m.totalMass());
   }
-  EXPECT_NE(dyn.totalMass(), m.totalMass());
 }
 
 // The encoder (and the firmware's start-up angle) reads link angle + offset; POSITION mode then holds the
