@@ -11,7 +11,8 @@
 #  3. the paper's experiments: A (figure, settling, the largest survived push: results/push_sweep/), B
 #     (impact at five heights in both arm postures: results/impact/, results/impact_front/), C (the
 #     sideways shuffle in five conditions: results/sideways/), the planner's search for it
-#     (results/plan/sideways/) and C on its plan (results/sideways_planned/); A and C under the error
+#     (results/plan/sideways/), the same search robust to the error budget (results/plan/sideways_robust/)
+#     and C on its plan (results/sideways_planned/); A and C under the error
 #     budget (results/robustness/);
 #  4. results/summary.{md,json}, the committed snapshot docs/measured/summary.json and the README's
 #     measured tables regenerated from it (git diff shows what changed), and the target check
@@ -87,18 +88,26 @@ echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate
 # An earlier (or interrupted) search is continued only from the same sources: its journal's fitness values
 # came from the co-simulation that was built then.
 source_state() { { git rev-parse HEAD; git diff HEAD -- . ':(exclude)docs' ':(exclude)README.md'; } 2>/dev/null | sha1sum | cut -c1-16; }
-if [ -f "$res/plan/sideways/journal.txt" ] && [ "$(cat "$res/plan/sideways/source_state.txt" 2>/dev/null)" = "$(source_state)" ]; then
-  build/release/tools/dmc-plan --resume "$res/plan/sideways"
-else
-  rm -rf "$res/plan/sideways"
-  mkdir -p "$res/plan/sideways"
-  source_state >"$res/plan/sideways/source_state.txt"
-  build/release/tools/dmc-plan planning/sideways.yaml --out "$res/plan/sideways"
-fi
+plan_search() { # plan_search DIR [dmc-plan args...]: planning/sideways.yaml into DIR, resumed if it can be
+  local dir=$1
+  shift
+  if [ -f "$dir/journal.txt" ] && [ "$(cat "$dir/source_state.txt" 2>/dev/null)" = "$(source_state)" ]; then
+    build/release/tools/dmc-plan --resume "$dir"
+  else
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    source_state >"$dir/source_state.txt"
+    build/release/tools/dmc-plan planning/sideways.yaml --out "$dir" "$@"
+  fi
+}
+plan_search "$res/plan/sideways"
 "$py" tools/planner/methods.py convergence "$res/plan/sideways" "$res/plan/sideways/convergence.png"
 echo "== experiment C on the planner's plan, five conditions"
 "$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways_planned" \
   --set "plan={file: $PWD/$res/plan/sideways/plan.csv}"
+
+echo "== planner, robust (issue 17): the same search, each candidate under 4 perturbed plants, fitness the worst (~25 min)"
+plan_search "$res/plan/sideways_robust" --set "robust={conditions: 4, budget: ../scenarios/fragments/error_budget.yaml, fitness: worst}"
 
 echo "== robustness (issue 16): A and C under the error budget, each entry alone and 20 whole-budget draws (~5 min)"
 "$py" tools/experiments/robustness.py build/release/sim/dmc-cosim "$res/robustness"

@@ -442,7 +442,7 @@ def planning_populations(path):
 
 
 def robust_planner(s, res):
-    """The same search with robust evaluation (not in the main job: README, Motion generation, gives the command)."""
+    """The same search with robust evaluation (the main job's second search: 4 perturbed plants, the worst)."""
     best = Source(res, "plan/sideways_robust/best.json")
     s.put("planner.robust.search_wall_s", best.get("search_wall_s"), "s",
           "robust planner: wall time of the search, each candidate under the robust conditions (issue 17: within 30 min)")

@@ -216,6 +216,11 @@ targets:
     comparison: "<="
     bound: 1800
     unit: s
+  - key: planner.robust.search_wall_s
+    what: the robust search (each candidate under 4 perturbed plants) finishes within 30 min on 2 cores (issue 17)
+    comparison: "<="
+    bound: 1800
+    unit: s
 
   # --- co-simulation ---
   - key: cosim.real_time_factor
