@@ -8,7 +8,7 @@
 // Exactness: 10^k is exact in a double for k <= 22, so the scaled value a * 10^k (or a / 10^-k) carries
 // at most half an ulp of error -- below 1.2e-7 for values under 2^31. Its rounding to an integer is
 // therefore the correct rounding of the exact decimal value unless its fraction lies within 1e-6 of one
-// half; those near-ties, zero, values outside the fixed range and non-finite values take std::to_chars
+// half; those near-ties, values outside the fixed range and non-finite values take std::to_chars
 // (test NumberFormat.MatchesPrintfOnMillionsOfValues holds the result to snprintf's, character for
 // character).
 #pragma once
@@ -43,7 +43,8 @@ inline bool nineDigits(double a, int& x, std::int64_t& digits) {
     const double scaled = k >= 0 ? a * exactPow10(k) : a / exactPow10(-k);
     if (scaled < 1e8) { --x; continue; }
     if (scaled >= 1e9) { ++x; continue; }
-    const double whole = std::floor(scaled), fraction = scaled - whole;
+    // scaled > 0: truncation is the floor, without the libm call std::floor is on baseline x86-64.
+    const double whole = static_cast<double>(static_cast<std::int64_t>(scaled)), fraction = scaled - whole;
     if (std::abs(fraction - 0.5) < 1e-6) return false;  // a near-tie: the exact decimal value decides
     digits = static_cast<std::int64_t>(fraction > 0.5 ? whole + 1.0 : whole);
     if (digits == 1000000000) {  // rounds up to 10^(x+1)
@@ -59,6 +60,11 @@ inline bool nineDigits(double a, int& x, std::int64_t& digits) {
 /// Writes v as printf("%.9g", v) would (the "C" locale) into [p, end) (at least 32 characters); returns
 /// the end of what it wrote.
 inline char* formatG9(char* p, char* end, double v) {
+  if (v == 0.0) {  // the commonest value of a log row (idle joints, contacts off): "0" or "-0"
+    if (std::signbit(v)) *p++ = '-';
+    *p++ = '0';
+    return p;
+  }
   int x = 0;
   std::int64_t digits = 0;
   if (!detail::nineDigits(std::abs(v), x, digits)) return std::to_chars(p, end, v, std::chars_format::general, 9).ptr;

@@ -267,7 +267,7 @@ def cosim(s):
         ["`bench/dmc_bench_cosim`, the default scenario (POSITION sitting, with its log): wall time per 0.5 ms "
          "mechanical step", bold(s.f("cosim.step_us", "%.0f", "us")), ""],
         ["real-time factor, one core", bold(s.f("cosim.real_time_factor", "%.2f", "x")), s.bound("cosim.real_time_factor")],
-        ["the same on the previous path (Simbody's mesh contact, armature per stage), same run: step / speed-up",
+        ["the same on the previous path (Simbody's mesh contact, armature per stage, rk3, F/T plates and fixed links welded), same run: step / speed-up",
          s.f("cosim.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.speedup", "%.2f", "x")), s.bound("cosim.speedup")],
         ["torque-controlled sitting (the online system): step / real-time factor",
          s.f("cosim.torque.step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.real_time_factor", "%.2f", "x")),

@@ -218,6 +218,10 @@ def write_fake_results(res):
         "evaluations": 224, "resumed_after": 0, "discarded_speculative": 7, "batches": 40, "search_wall_s": 1525.0,
         "workers": 2, "processes": 1, "variables": VARIABLES, "search_evaluation": terms(1.83),
         "verification": terms(2.1, dy=-0.113)})
+    write_json(res + "/plan/sideways_robust/best.json", {
+        "planning": "planning/sideways.yaml", "seed": 1, "evaluations": 224, "search_wall_s": 1700.0, "workers": 2,
+        "robust": {"conditions": 4, "budget": "../scenarios/fragments/error_budget.yaml", "fitness": "worst"},
+        "variables": VARIABLES, "search_evaluation": terms(2.4), "verification": terms(2.2, dy=-0.11)})
     records = [(TEMPLATE, list(terms(3.39).values()))] + \
               [([v * 1.01 for v in VARIABLES.values()], list(terms(5.0 + i, fall=1.0 if i < 4 else 0.0).values()))
                for i in range(223)]
@@ -328,6 +332,9 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(value(self.s, "sideways.other_cases_achieved_min_pct"), 69.0)
         self.assertIs(value(self.s, "sideways.any_fall"), False)
         self.assertEqual(value(self.s, "planner.candidates"), 224)
+        self.assertEqual(value(self.s, "planner.robust.conditions"), 4)
+        self.assertAlmostEqual(value(self.s, "planner.robust.search_wall_s"), 1700.0)
+        self.assertAlmostEqual(value(self.s, "planner.robust.verify.achieved_m"), 0.11)
         self.assertEqual(value(self.s, "planner.candidates_fell"), 4)
         self.assertAlmostEqual(value(self.s, "planner.template_fitness"), 3.39)
         self.assertAlmostEqual(value(self.s, "planner.template.lift"), 0.02)
