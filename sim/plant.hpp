@@ -82,7 +82,7 @@ struct PendulumParams {
 };
 
 /// A force sensor's bare plane as the contact surface (the impact experiment removes the hand, as in the
-/// paper): the contact spheres on that sensor's plate are dropped and replaced by one sphere of `radius`
+/// paper): the contact spheres the sensor measures are dropped and replaced by one sphere of `radius`
 /// tangent to the sensor plane at the sensor origin -- flat to 1.25 mm over +-5 cm for the default 1 m.
 /// It touches only bodies that are neither the robot nor the ground/table (the pendulums), so an arm
 /// swinging past the table cannot catch it.
