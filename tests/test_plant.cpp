@@ -4,6 +4,9 @@
 #include "plant.hpp"
 #include "posture.hpp"
 #include "robot.hpp"
+#include "state_map.hpp"
+
+#include <dmc/crba.hpp>
 
 #include <cstdio>
 
@@ -159,6 +162,50 @@ TEST(Plant, AStepStartedFromTheSensedDynamicsEqualsAFreshOne) {
 TEST(Plant, AStepStartedFromTheSensedDynamicsEqualsAFreshOneOnTalos) {
   DMC_REQUIRE_TALOS();
   expectSensedStartEqualsFresh(*sim::Robot::load(test::talosSide()));
+}
+
+/// The plant's tree with its fixed links merged (the default) has dmc's bodies and dmc's dynamics: one
+/// Simbody body per dmc body, its mass matrix T^T M T equal to dmc's CRBA, and at random states the same
+/// accelerations as the tree with a welded body per fixed link. TALOS has 27 fixed joints, rotated and
+/// nested (links on links), which dmc_jaxon's three lack.
+void expectTheMergedTreeHasTheModelsDynamics(const sim::Robot& robot) {
+  const Model& m = robot.model;
+  std::mt19937_64 rng(17);
+  sim::SceneParams merged = test::emptyScene(), welded = test::emptyScene();
+  welded.mergeFixedLinks = false;
+  sim::Plant a(m, robot.urdf, merged, 5e-4, false), b(m, robot.urdf, welded, 5e-4, false);
+  EXPECT_EQ(a.tree().matter.getNumBodies(), m.nbodies + 1);  // with Ground
+  EXPECT_GT(b.tree().matter.getNumBodies(), a.tree().matter.getNumBodies());
+  Data d(m);
+  for (int k = 0; k < 5; ++k) {
+    const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng, 0.5);
+    a.setState(q, v);
+    b.setState(q, v);
+    const SimTK::State& s = a.state();
+    a.tree().system.realize(s, SimTK::Stage::Position);
+    SimTK::Matrix Ms;
+    a.tree().matter.calcM(s, Ms);
+    MatX M(Ms.nrow(), Ms.ncol());
+    for (int i = 0; i < Ms.nrow(); ++i)
+      for (int j = 0; j < Ms.ncol(); ++j) M(i, j) = Ms(i, j);
+    const MatX T = sim::StateMap(m, a.tree()).velocityMap(q, s);
+    crba(m, d, q);
+    EXPECT_LT((T.transpose() * M * T - d.M).norm(), 1e-10 * d.M.norm()) << "sample " << k;
+    const SimTK::Vector& ua = a.udot();
+    const VecX udotA = Eigen::Map<const VecX>(&ua[0], ua.size());
+    const SimTK::Vector& ub = b.udot();
+    const VecX udotB = Eigen::Map<const VecX>(&ub[0], ub.size());
+    EXPECT_LT((udotA - udotB).norm(), 1e-9 * (1.0 + udotB.norm())) << "sample " << k;
+  }
+}
+
+TEST(Plant, TheMergedTreeHasTheModelsDynamics) {
+  expectTheMergedTreeHasTheModelsDynamics(*sim::Robot::load(test::dmcJaxonSide()));
+}
+
+TEST(Plant, TheMergedTreeHasTheModelsDynamicsOnTalos) {
+  DMC_REQUIRE_TALOS();
+  expectTheMergedTreeHasTheModelsDynamics(*sim::Robot::load(test::talosSide()));
 }
 
 // The contact-implicit Euler step (sim/plant_implicit.cpp) against its definition built here from
