@@ -4,7 +4,6 @@
 #include "plant.hpp"
 #include "posture.hpp"
 #include "robot.hpp"
-#include "state_map.hpp"
 
 #include <dmc/crba.hpp>
 
@@ -181,16 +180,8 @@ void expectTheMergedTreeHasTheModelsDynamics(const sim::Robot& robot) {
     const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng, 0.5);
     a.setState(q, v);
     b.setState(q, v);
-    const SimTK::State& s = a.state();
-    a.tree().system.realize(s, SimTK::Stage::Position);
-    SimTK::Matrix Ms;
-    a.tree().matter.calcM(s, Ms);
-    MatX M(Ms.nrow(), Ms.ncol());
-    for (int i = 0; i < Ms.nrow(); ++i)
-      for (int j = 0; j < Ms.ncol(); ++j) M(i, j) = Ms(i, j);
-    const MatX T = sim::StateMap(m, a.tree()).velocityMap(q, s);
     crba(m, d, q);
-    EXPECT_LT((T.transpose() * M * T - d.M).norm(), 1e-10 * d.M.norm()) << "sample " << k;
+    EXPECT_LT((test::simbodyMassMatrixInDmc(a, m, q) - d.M).norm(), 1e-10 * d.M.norm()) << "sample " << k;
     const SimTK::Vector& ua = a.udot();
     const VecX udotA = Eigen::Map<const VecX>(&ua[0], ua.size());
     const SimTK::Vector& ub = b.udot();

@@ -1,14 +1,13 @@
 // Plant errors (sim/plant_errors.hpp): zero errors are the nominal run bit for bit; each error changes the
 // plant, its sensors or its bus as specified; bad values name the file and the key; a budget's draws are
 // seeded, bounded and written out.
-#include "test_support.hpp"
+#include "sim_test_support.hpp"
 
 #include "cosim.hpp"
 #include "online_layer.hpp"
 #include "posture.hpp"
 #include "posture_hold.hpp"
 #include "run.hpp"
-#include "state_map.hpp"
 
 #include <dmc/center_of_mass.hpp>
 #include <dmc/configuration.hpp>
@@ -185,14 +184,8 @@ TEST(PlantErrors, ThePlantsDynamicsModelIsSimbodysBody) {
       EXPECT_LT((c - sim::fromSim(com)).norm(), 1e-12);
       // The inertias too: Simbody's mass matrix (its u order, its free-joint axes) against dmc's CRBA, both
       // without the rotors, compared through a StateMap of the plant's tree.
-      SimTK::Matrix Ms;
-      p.tree().matter.calcM(s, Ms);
-      MatX Msd(Ms.nrow(), Ms.ncol());
-      for (int i = 0; i < Ms.nrow(); ++i)
-        for (int j = 0; j < Ms.ncol(); ++j) Msd(i, j) = Ms(i, j);
-      const MatX T = sim::StateMap(dyn, p.tree()).velocityMap(q, s);
       crba(dyn, d, q);
-      EXPECT_LT((T.transpose() * Msd * T - d.M).norm(), 1e-10 * d.M.norm());
+      EXPECT_LT((test::simbodyMassMatrixInDmc(p, dyn, q) - d.M).norm(), 1e-10 * d.M.norm());
     }
     EXPECT_NE(dyn.totalMass(), m.totalMass());
   }

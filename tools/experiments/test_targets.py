@@ -189,6 +189,14 @@ def write_fake_robots(res):
     write_json(res + "/robots/robots.json", {"reference_robot": "dmc_jaxon", "robots": rows, "skipped": []})
 
 
+def write_fake_robust_plan(res):
+    """The robust planner's best.json (the main job's second search)."""
+    write_json(res + "/plan/sideways_robust/best.json", {
+        "planning": "planning/sideways.yaml", "seed": 1, "evaluations": 224, "search_wall_s": 1700.0, "workers": 2,
+        "robust": {"conditions": 4, "budget": "../scenarios/fragments/error_budget.yaml", "fitness": "worst"},
+        "variables": VARIABLES, "search_evaluation": terms(2.4), "verification": terms(2.2, dy=-0.11)})
+
+
 def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
@@ -218,10 +226,7 @@ def write_fake_results(res):
         "evaluations": 224, "resumed_after": 0, "discarded_speculative": 7, "batches": 40, "search_wall_s": 1525.0,
         "workers": 2, "processes": 1, "variables": VARIABLES, "search_evaluation": terms(1.83),
         "verification": terms(2.1, dy=-0.113)})
-    write_json(res + "/plan/sideways_robust/best.json", {
-        "planning": "planning/sideways.yaml", "seed": 1, "evaluations": 224, "search_wall_s": 1700.0, "workers": 2,
-        "robust": {"conditions": 4, "budget": "../scenarios/fragments/error_budget.yaml", "fitness": "worst"},
-        "variables": VARIABLES, "search_evaluation": terms(2.4), "verification": terms(2.2, dy=-0.11)})
+    write_fake_robust_plan(res)
     records = [(TEMPLATE, list(terms(3.39).values()))] + \
               [([v * 1.01 for v in VARIABLES.values()], list(terms(5.0 + i, fall=1.0 if i < 4 else 0.0).values()))
                for i in range(223)]
