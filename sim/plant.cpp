@@ -208,7 +208,7 @@ void Plant::addSite(const ContactSite& site, int group, Index dmcBody, int senso
   siteDmcBody_.push_back(dmcBody);
 }
 
-/// The model's contact spheres; those of a sensed contact sit on its sensor's plate (they load the sensor).
+/// The model's contact spheres; those of a sensed contact load its sensor (and sit on its plate, if built).
 void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
   for (const ContactSphere& sp : model_.contactSpheres) {
     int group = static_cast<int>(model_.contacts.size());  // "other" unless the body carries a named contact
@@ -230,7 +230,7 @@ void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
   }
 }
 
-/// Each sensor plane as one large sphere on its sensor's plate, touching only the pendulums.
+/// Each sensor plane as one large sphere on its sensor's body (link or plate), touching only the pendulums.
 void Plant::addSensorPlanes(const SceneParams& scene) {
   for (const SensorPlane& sp : scene.sensorPlanes) {
     const auto s = static_cast<std::size_t>(model_.findForceSensor(sp.sensor));  // checked in sensorsWithPlanes

@@ -84,17 +84,18 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
   t->rootLink = root->name;
   SimTK::MobilizedBody& ground = t->matter.Ground();
   SimTK::MobilizedBodyIndex rootIdx;
+  const SimTK::Body::Rigid rootBody = bodyOf(*root);
   if (freeRoot) {
-    SimTK::MobilizedBody::Free m(ground, SimTK::Transform(), bodyOf(*root), SimTK::Transform());
+    SimTK::MobilizedBody::Free m(ground, SimTK::Transform(), rootBody, SimTK::Transform());
     rootIdx = m.getMobilizedBodyIndex();
   } else {
-    SimTK::MobilizedBody::Weld m(ground, SimTK::Transform(), bodyOf(*root), SimTK::Transform());
+    SimTK::MobilizedBody::Weld m(ground, SimTK::Transform(), rootBody, SimTK::Transform());
     rootIdx = m.getMobilizedBodyIndex();
   }
   t->root = rootIdx;
   t->linkBody[root->name] = rootIdx;
   t->linkFrame[root->name] = SimTK::Transform();
-  t->linkMass[root->name] = bodyOf(*root).getDefaultRigidBodyMassProperties();
+  t->linkMass[root->name] = rootBody.getDefaultRigidBodyMassProperties();
 
   std::function<void(const ::urdf::Link&)> visit = [&](const ::urdf::Link& l) {
     SimTK::MobilizedBody& parent = t->matter.updMobilizedBody(t->linkBody.at(l.name));
@@ -102,7 +103,8 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
       const ::urdf::LinkConstSharedPtr child = u->getLink(j->child_link_name);
       // The joint frame in the parent's body (the parent link's own frame unless it was merged).
       const SimTK::Transform X_PJ = t->linkFrame.at(l.name) * toTransform(j->parent_to_joint_origin_transform);
-      t->linkMass[child->name] = bodyOf(*child).getDefaultRigidBodyMassProperties();
+      const SimTK::Body::Rigid body = bodyOf(*child);
+      t->linkMass[child->name] = body.getDefaultRigidBodyMassProperties();
       SimTK::MobilizedBodyIndex idx;
       const bool heldFixed = j->type != ::urdf::Joint::FIXED && !(subtreeMass(*u, *child) > 0.0);
       const bool fixed = heldFixed || j->type == ::urdf::Joint::FIXED;
@@ -117,14 +119,13 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
       }
       switch (heldFixed ? ::urdf::Joint::FIXED : j->type) {
         case ::urdf::Joint::FIXED: {
-          SimTK::MobilizedBody::Weld m(parent, X_PJ, bodyOf(*child), SimTK::Transform());
+          SimTK::MobilizedBody::Weld m(parent, X_PJ, body, SimTK::Transform());
           idx = m.getMobilizedBodyIndex();
           break;
         }
         case ::urdf::Joint::REVOLUTE:
         case ::urdf::Joint::CONTINUOUS: {
           const SimTK::Rotation Ra = alignAxis(j->axis, SimTK::ZAxis);
-          const SimTK::Body::Rigid body = bodyOf(*child);
           SimTK::MobilizedBody::Pin m(parent, X_PJ * SimTK::Transform(Ra), body, SimTK::Transform(Ra));
           idx = m.getMobilizedBodyIndex();
           t->jointBody[j->name] = idx;
@@ -132,7 +133,7 @@ std::unique_ptr<SimbodyTree> buildSimbodyTree(const UrdfDocument& urdfDoc, bool 
         }
         case ::urdf::Joint::PRISMATIC: {
           const SimTK::Rotation Ra = alignAxis(j->axis, SimTK::XAxis);
-          SimTK::MobilizedBody::Slider m(parent, X_PJ * SimTK::Transform(Ra), bodyOf(*child), SimTK::Transform(Ra));
+          SimTK::MobilizedBody::Slider m(parent, X_PJ * SimTK::Transform(Ra), body, SimTK::Transform(Ra));
           idx = m.getMobilizedBodyIndex();
           t->jointBody[j->name] = idx;
           break;
