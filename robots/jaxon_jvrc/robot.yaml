@@ -88,10 +88,17 @@ contacts:
   # bottom of the hand (what presses on a seat / table top with the arm straight down)
   rarm_palm: {link: RARM_LINK7, xyz: [0, 0, -0.3], rpy: [0, 0, 0], size: [0.08, 0.08], sensor: rhsensor}
   larm_palm: {link: LARM_LINK7, xyz: [0, 0, -0.3], rpy: [0, 0, 0], size: [0.08, 0.08], sensor: lhsensor}
-  # back of the thigh, mid-thigh; rpy pitch +pi/2: contact z = +x of the thigh link, contact x = down the thigh.
-  # Its width is what the thigh's line of contact spheres can carry: a centre of pressure 1 cm either side.
-  rleg_thigh_back: {link: RLEG_LINK2, xyz: [-0.08, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.02]}
-  lleg_thigh_back: {link: LLEG_LINK2, xyz: [-0.08, 0, -0.19], rpy: [0, 1.5707963267948966, 0], size: [0.2, 0.02]}
+  # back of the thigh, from 4 cm past the hip axis to 7 cm before the knee (estimated, as on dmc_jaxon: the
+  # meshes are absent; until session 18 it began 9 cm past the hip); rpy pitch +pi/2: contact z = +x of the thigh link, contact x =
+  # down the thigh. Its width is what the thigh's line of contact spheres can carry: a centre of pressure
+  # 1 cm either side.
+  rleg_thigh_back: {link: RLEG_LINK2, xyz: [-0.08, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
+  lleg_thigh_back: {link: LLEG_LINK2, xyz: [-0.08, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
+  # the buttocks: the line between BODY's two seat spheres (below), on the table top when the thighs are
+  # horizontal; z up (the top pushes up). Its x width is what two spheres in a line can carry (1 cm).
+  # Only motions that plan it (motions/sideways_jaxon_jvrc.yaml) use it; the sitting scenarios plan the
+  # thighs and palms, and their contacts' summed f_z then shows any load the buttocks take.
+  pelvis_seat: {link: BODY, xyz: [-0.07, 0, -0.2025], rpy: [0, 0, 0], size: [0.02, 0.2]}
 contact_geometry:
   # right sole: 4 corner spheres touching the sole plane
   - {link: RLEG_LINK5, radius: 0.02, xyz: [0.09, 0.045, -0.08]}
@@ -115,27 +122,33 @@ contact_geometry:
   - {link: LARM_LINK7, radius: 0.04, xyz: [0.04, -0.04, -0.26]}
   - {link: LARM_LINK7, radius: 0.04, xyz: [-0.04, 0.04, -0.26]}
   - {link: LARM_LINK7, radius: 0.04, xyz: [-0.04, -0.04, -0.26]}
-  # right thigh back: 3 spheres whose surfaces lie on the back of the thigh (x = -0.08)
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.09]}
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
-  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.29]}
+  # right thigh back: 4 spheres whose surfaces lie on the back of the thigh (x = -0.08)
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.04]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.13]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.22]}
+  - {link: RLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.31]}
   # left thigh back
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.09]}
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.19]}
-  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.29]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.04]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.13]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.22]}
+  - {link: LLEG_LINK2, radius: 0.05, xyz: [-0.03, 0, -0.31]}
   # buttocks on BODY: behind and below the hip pitch axes (z = -0.1225 in BODY); the sphere bottoms are at
-  # the level of the thigh back surface when the thighs are horizontal (z = -0.2025)
-  - {link: BODY, radius: 0.06, xyz: [-0.07, -0.1, -0.1275]}
-  - {link: BODY, radius: 0.06, xyz: [-0.07, 0.1, -0.1275]}
+  # the level of the thigh back surface when the thighs are horizontal (z = -0.2025; until session 18 the
+  # centres were at -0.1275, which left the buttocks 1.5 cm above the top: the robot had to roll back
+  # 0.15 rad to sit on them)
+  - {link: BODY, radius: 0.06, xyz: [-0.07, -0.1, -0.1425]}
+  - {link: BODY, radius: 0.06, xyz: [-0.07, 0.1, -0.1425]}
 # Named postures (docs/robot-description.md). `sitting`: as on dmc_jaxon (the same joint names and chains):
 # thighs horizontal, shanks hanging, the knee 3 cm beyond the table's front edge, the hands on the top, but
 # the chest pitched 0.4 rad forward: upright, this model's centre of mass lies 2.7 cm behind the hip axes
 # (dmc_jaxon's: 4.6 cm ahead), at the back of its seat, and the wrench distribution then puts 96 % of the
 # weight on the hands; under torque control the thighs lift and the robot tips backwards off the table.
-# The wrists pitch back by the same 0.4 rad so the palms stay level.
+# The wrists pitch back by the same 0.4 rad so the palms stay level. The shoulder rolls abduct 0.45 rad:
+# this URDF's roll range ends at 0.276 rad (its zero is outside it), so at 0 the roll sat on its limit and
+# the first hand placement of a motion left the range.
 postures:
   sitting:
-    joints: {CHEST_JOINT1: 0.4, RLEG_JOINT2: -1.5707963267948966, RLEG_JOINT3: 1.5707963267948966,
+    joints: {CHEST_JOINT1: 0.4, RARM_JOINT2: -0.45, LARM_JOINT2: 0.45, RLEG_JOINT2: -1.5707963267948966, RLEG_JOINT3: 1.5707963267948966,
              LLEG_JOINT2: -1.5707963267948966, LLEG_JOINT3: 1.5707963267948966}
     seat: [RLEG_LINK2, LLEG_LINK2]
     overhang_link: RLEG_LINK3

@@ -429,6 +429,14 @@ def robot_state(s, k):
     return "fell" if fell else ("held" if not faults else "faults 0x%x" % faults)
 
 
+def sideways_cell(s, k):
+    """C's outcome on a robot: the achieved share of the plan, or the fall; None when C did not run."""
+    if s.v(k + "fell") is None:
+        return None
+    pct = bold(s.f(k + "achieved_pct", "%.0f", "%"))
+    return ("fell (%s)" % pct) if s.v(k + "fell") else pct
+
+
 @renderer
 def robots(s):
     """The sitting runs and A on every robot, side by side; B and C where they run, else why not."""
@@ -456,8 +464,9 @@ def robots(s):
             [s.f(r(n, "push.settling_max_s"), "%.2f", "s") if s.v(r(n, "push.settling_max_s")) is not None else "did not settle"
              for n in names],
             ["B: pendulum strike"] + ["see experiment B" if n == ref else not_run(n, "B") or "not run" for n in names],
-            ["C: sideways shuffle"] + [s.f("sideways.nominal.achieved_pct", "%.0f", "%") + " of the plan" if n == ref
-                                       else not_run(n, "C") or "not run" for n in names]]
+            ["C: sideways shuffle, its own motion (%s of the plan)" % s.bound("robots.dmc_jaxon.sideways.achieved_pct")] +
+            [sideways_cell(s, r(n, "sideways.")) or not_run(n, "C") or "not run" for n in names],
+            ["C: the root's x drift"] + [s.f(r(n, "sideways.drift_x_m"), "%+.1f", "cm", 100) for n in names]]
     out = table(["figure"] + names, rows)
     why = ["* %s, %s: %s" % (n, e, s.v(r(n, "not_run." + e))) for n in names for e in ("B", "C") if s.v(r(n, "not_run." + e))]
     skipped = s.v("robots.skipped")

@@ -4,15 +4,19 @@
 For each robot of ROBOTS_FILE (tools/experiments/robots.yaml) whose description is present, runs with its side
 file as `robot:`
   * sitting.yaml        the default POSITION-mode sitting;
-  * sitting_torque.yaml every joint in CURRENT_TORQUE under the online system, thighs estimated;
+  * sitting_torque.yaml every joint in CURRENT_TORQUE under the online system, thighs estimated (the
+                        planned contacts are the scenario's, or the robot's `contacts` when it gives them);
   * sitting_push.yaml   experiment A: the same, pushed on the chest, the pushes scaled to the robot's weight
                         (force x its mass / the reference robot's mass) on the link and point the file names;
+  * sitting_sideways.yaml experiment C, with the robot's own motion file (`sideways.motion`) as the plan's
+                        keyframes, when the file gives one;
 and from each run's summary.json (statistics from the scenario's metrics.start_s on) and push.py:
   * fell, firmware faults, rejected frames;
   * the summed mean true f_z of the planned contacts against the weight (%; nothing else should carry it);
   * the thighs' estimated f_z against the truth, RMS as % of the weight (issue 5's bounds: 5 % static,
     10 % pushed), the ZMP tracking RMS, the torque-limited fraction and the hand slip;
-  * A: each push's settling time (push.py: the measured ZMP back within 5 mm of the modified one).
+  * A: each push's settling time (push.py: the measured ZMP back within 5 mm of the modified one);
+  * C: the planned and the achieved sideways distance (the root's y, truth) and the root's x drift.
 Experiments a robot does not run are listed with the file's reason (`not_run`). Writes OUT/robots.json and
 each run under OUT/<robot>/<run>/.
 
@@ -33,7 +37,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 G = 9.80665
 RUNS = [("sitting", "sitting.yaml"), ("torque", "sitting_torque.yaml"), ("push", "sitting_push.yaml")]
-ROBOT_KEYS = {"name", "side_file", "requires", "push", "not_run"}
+SIDEWAYS = ("sideways", "sitting_sideways.yaml")
+ROBOT_KEYS = {"name", "side_file", "requires", "push", "contacts", "sideways", "not_run"}
 
 
 class BadInput(Exception):
@@ -60,13 +65,37 @@ def load_robots(path):
             raise BadInput("%s.push: needs link and point [x, y, z]" % where)
         robots.append({"name": r["name"], "side_file": os.path.normpath(os.path.join(base, r["side_file"])),
                        "requires": os.path.normpath(os.path.join(base, r["requires"])) if "requires" in r else None,
-                       "push": push, "not_run": r.get("not_run", {})})
+                       "push": push, "contacts": planned_contacts(r, where), "motion": sideways_motion(r, base, where),
+                       "not_run": r.get("not_run", {})})
+        if robots[-1]["motion"] and "C" in robots[-1]["not_run"]:
+            raise BadInput("%s: gives a sideways motion and a reason not to run C" % where)
     names = [r["name"] for r in robots]
     if len(set(names)) != len(names):
         raise BadInput("%s: a robot name appears twice" % path)
     if doc.get("reference_robot") not in names:
         raise BadInput("%s: reference_robot must name one of the robots (%s)" % (path, ", ".join(names)))
     return doc["reference_robot"], robots
+
+
+def planned_contacts(r, where):
+    """The contacts the torque-controlled sitting runs plan instead of the scenarios' (names), or None."""
+    c = r.get("contacts")
+    if c is not None and (not isinstance(c, list) or not c or not all(isinstance(n, str) for n in c)):
+        raise BadInput("%s.contacts: needs a list of contact names" % where)
+    return c
+
+
+def sideways_motion(r, base, where):
+    """The robot's motion file for C (resolved), None when it has none; it must exist."""
+    if "sideways" not in r:
+        return None
+    sw = r["sideways"]
+    if not isinstance(sw, dict) or set(sw) != {"motion"}:
+        raise BadInput("%s.sideways: needs exactly motion: FILE" % where)
+    path = os.path.normpath(os.path.join(base, sw["motion"]))
+    if not os.path.isfile(path):
+        raise BadInput("%s.sideways.motion: %s does not exist" % (where, path))
+    return path
 
 
 def mass_kg(model_tool, side_file):
@@ -112,7 +141,16 @@ def figures(summary, weight):
             "fz_sum_error_pct": pct(sum(fz.values()) - weight), "fz_sum_abs_error_pct": pct(abs(sum(fz.values()) - weight)),
             "thigh_fz_rms_pct_bw": pct(est.get("thigh_fz_rms_N")), "zmp_tracking_rms_m": (summary.get("zmp") or {}).get("tracking_rms_m"),
             "torque_limited_fraction": summary["motion"]["torque_limited_fraction"],
-            "hand_slip_m": summary["motion"]["hand_slip_m"]}
+            "hand_slip_m": summary["motion"]["hand_slip_m"], **sideways_figures(summary.get("plan"))}
+
+
+def sideways_figures(plan):
+    """C's distance figures from a time-varying plan's summary (rightward positive), {} for a static plan."""
+    if not plan or "planned_root_dy_m" not in plan:
+        return {}
+    planned, achieved = -plan["planned_root_dy_m"], -plan["achieved_root_dy_m"]
+    return {"planned_m": planned, "achieved_m": achieved, "drift_x_m": plan["achieved_root_dx_m"],
+            "achieved_pct": 100.0 * achieved / planned if planned else None}
 
 
 def settling(run_dir):
@@ -127,21 +165,33 @@ def settling(run_dir):
 
 
 def robot_runs(a, pool, r, scale):
-    """The robot's three runs submitted to pool: {run name: future of (figures, settling or None)}."""
+    """The robot's runs submitted to pool (C only with a motion): {run name: future of (figures, settling or None)}."""
     edits = ["robot=" + r["side_file"]]
     push = ["disturbances=" + flow(scaled_pushes(r["push"], scale))]
+    planned = ["controller.contacts=" + flow(r["contacts"])] if r["contacts"] else []
     weight = r["mass_kg"] * G
 
     def one(name, scenario):
         out = os.path.join(a.out, r["name"], name)
-        s = run(a.cosim, scenario, out, edits + (push if name == "push" else []))
+        s = run(a.cosim, scenario, out, edits + (push if name == "push" else []) + (planned if name != "sitting" else []))
         return figures(s, weight), (settling(out) if name == "push" and "failed" not in s else None)
-    return {name: pool.submit(one, name, scenario) for name, scenario in RUNS}
+    futures = {name: pool.submit(one, name, scenario) for name, scenario in RUNS}
+    if r["motion"]:
+        futures[SIDEWAYS[0]] = pool.submit(sideways_run, a, r, weight, edits)
+    return futures
+
+
+def sideways_run(a, r, weight, edits):
+    """C with the robot's motion file as the plan: (figures, None)."""
+    s = run(a.cosim, SIDEWAYS[1], os.path.join(a.out, r["name"], SIDEWAYS[0]),
+            edits + ["plan=" + flow({"keyframes": r["motion"]})])
+    return figures(s, weight), None
 
 
 def row(r, scale, futures):
     out = {"name": r["name"], "side_file": os.path.relpath(r["side_file"], ROOT), "mass_kg": r["mass_kg"],
-           "push_scale": scale, "not_run": r["not_run"]}
+           "push_scale": scale, "not_run": r["not_run"],
+           "sideways_motion": os.path.relpath(r["motion"], ROOT) if r["motion"] else None}
     for name, f in futures.items():
         fig, settle = f.result()
         out[name] = fig
@@ -179,6 +229,10 @@ def main(argv):
         print("%-11s %6.1f kg  torque: %s, thighs %s %% BW, sum %s %%;  A (x%.2f): %s, thighs %s %% BW, settling %s"
               % (x["name"], x["mass_kg"], state(t), num(t.get("thigh_fz_rms_pct_bw")), num(t.get("fz_sum_error_pct")),
                  x["push_scale"], state(p), num(p.get("thigh_fz_rms_pct_bw")), p.get("settling_s")), flush=True)
+        if "sideways" in x:
+            c = x["sideways"]
+            print("%-11s C (%s): %s, %s %% of %s m, x drift %s m" % (x["name"], x["sideways_motion"], state(c),
+                  num(c.get("achieved_pct")), c.get("planned_m"), c.get("drift_x_m")), flush=True)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "robots.json"), "w") as f:
         json.dump({"reference_robot": reference, "robots": rows, "skipped": skipped}, f, indent=2)

@@ -1,7 +1,9 @@
 # The robots the shared sitting experiments run on (issue 15; tools/experiments/robots.py) and what each
 # needs of the scenarios besides its side file. The scenarios (sitting.yaml, sitting_torque.yaml,
 # sitting_push.yaml) are written for the reference robot; another robot runs them with `robot:` set to its
-# side file and the differences below, each with its reason -- never with different targets.
+# side file and the differences below, each with its reason -- never with different targets. `contacts`
+# replaces the contacts the torque-controlled runs plan (controller.contacts); `sideways`
+# gives the motion file experiment C runs (sitting_sideways.yaml's plan); without it C is `not_run`.
 # Paths are relative to this file.
 format: 1
 reference_robot: dmc_jaxon  # sitting_push.yaml's pushes are sized for it: each robot's scale by mass ratio
@@ -10,24 +12,26 @@ robots:
     side_file: ../../robots/dmc_jaxon/robot.yaml
     # the pushed link and point of sitting_push.yaml: the front of the upper chest
     push: {link: CHEST_LINK2, point: [0.15, 0, 0.25]}
+    sideways: {motion: ../../motions/sideways.yaml}  # experiment C's motion (sideways.py runs its cases)
   - name: jaxon_jvrc
     side_file: ../../robots/jaxon_jvrc/robot.yaml
     requires: ../../../shared/models/jaxon/jaxon_jvrc.urdf  # skipped (and said so) when absent
     push: {link: CHEST_LINK2, point: [0.15, 0, 0.25]}  # the same chain and link names as dmc_jaxon
+    # the torque-controlled sitting and A plan the buttocks too: this model's centre of mass sits at its
+    # thighs' rearmost support, so its buttocks carry load (about a quarter of the weight) whatever the plan
+    # says; planned on palms and thighs alone, the thighs' estimate took the buttocks' load (5.0 % of the
+    # weight RMS, against 1.3 % with them planned; session 18)
+    contacts: [rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back, pelvis_seat]
+    # its own C (the motion file says why): the buttocks planned as a contact, the hands 5 cm forward.
+    # motions/sideways.yaml as it is leaves the shoulder roll's range at once (this URDF's zero is outside
+    # it), and with the roll off its limit it rolls back onto its buttocks and falls off the table at 4 s.
+    sideways: {motion: ../../motions/sideways_jaxon_jvrc.yaml}
     not_run:
       B: >-
         impact.yaml's arm posture (initial_joints) is dmc_jaxon's: on this robot's sitting posture (chest
         leaned 0.4 rad) the struck wrist sensor faces 23 degrees off the horizontal (the strike needs at most
         10), and the arm postures that level it move the CoM behind the thighs (static plan infeasible with
         the thighs alone); it needs its own arm posture
-      C: >-
-        motions/sideways.yaml is made for dmc_jaxon. On this robot the sitting posture holds the shoulder
-        roll at its lower limit (LARM_JOINT2 0.2762 rad: the URDF's zero is outside the range), so the first
-        hand placement leaves the range at t = 4 ms. With the roll moved off the limit (0.35 rad, tried) the
-        motion runs but the robot rocks back onto its buttocks in the setup and falls off the table at 4 s:
-        its centre of mass sits 7 cm behind its thighs' first sphere and the hands carry 62 % of the weight
-        (800 of 1292 N), so lifting a hand tips it. It needs its own seat (further back on the thighs) and
-        motion
   - name: talos
     side_file: ../../robots/talos/robot.yaml
     requires: ../../../shared/models/talos/robots/talos_reduced.urdf

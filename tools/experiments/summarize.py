@@ -607,6 +607,18 @@ def robot_run(s, k, fig, what):
     s.put(k + "hand_slip_m", fig.get("hand_slip_m"), "m", what + ": largest sensed-contact slip")
 
 
+def robot_sideways(s, k, fig, name):
+    """One robot's experiment C with its own motion file (robots.py); every key null when C is not run."""
+    fig = fig or {}
+    what = "%s, C (its own motion file, nominal plant)" % name
+    s.put(k + "fell", fig.get("fell"), "", what + ": fell (or did not finish)")
+    s.put(k + "faults", fig.get("faults"), "", what + ": firmware faults latched (bit mask)")
+    s.put(k + "planned_m", fig.get("planned_m"), "m", what + ": planned rightward distance")
+    s.put(k + "achieved_pct", fig.get("achieved_pct"), "%", what + ": achieved distance, % of the planned")
+    s.put(k + "drift_x_m", fig.get("drift_x_m"), "m", what + ": the root's x drift")
+    s.put(k + "thigh_fz_rms_pct_bw", fig.get("thigh_fz_rms_pct_bw"), "%", what + ": unsensed contacts' estimate vs truth, RMS, % of the weight")
+
+
 def robots(s, res):
     """The sitting runs and A on every robot (robots.py), keyed by robot."""
     r = Source(res, "robots/robots.json")
@@ -620,6 +632,7 @@ def robots(s, res):
         s.put(base + "push.settling_max_s", None if not settle or None in settle else max(settle), "s",
               "%s, A: the slowest push's settling time (measured ZMP within 5 mm of the modified one; null: one did not settle)" % x["name"])
         s.put(base + "push.settled_within_1s", r.get("robots", i, "push", "settled_within_1s"), "", "%s, A: every push settled within 1 s" % x["name"])
+        robot_sideways(s, base + "sideways.", r.get("robots", i, "sideways", optional=True), x["name"])
         for e in ("B", "C"):
             s.put(base + "not_run." + e, (x.get("not_run") or {}).get(e), "", "%s: why experiment %s is not run on it" % (x["name"], e))
     s.put("robots.skipped", ", ".join(r.get("skipped") or []) if r else None, "", "robots whose description is absent here")

@@ -309,7 +309,7 @@ targets:
     what: C with contact detection, no case falls
     comparison: false
 
-  # --- every robot (issue 15; robots.py, tools/experiments/robots.yaml): the sitting runs and A ---
+  # --- every robot (issue 15; robots.py, tools/experiments/robots.yaml): the sitting runs, A and C ---
   - key: robots.dmc_jaxon.sitting.fell
     what: "dmc_jaxon, default sitting (POSITION): no fall (issue 15: sitting_torque and A hold)"
     comparison: false
@@ -427,6 +427,45 @@ targets:
     comparison: "<="
     bound: 2
     unit: "%"
+  - key: robots.dmc_jaxon.sideways.achieved_pct
+    what: "dmc_jaxon, C with its own motion file (robots.yaml), nominal plant; issue 15: C >= 90 % of its planned distance on each robot (not run: not measured, a miss)"
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: robots.dmc_jaxon.sideways.fell
+    what: "dmc_jaxon, C with its own motion file: no fall"
+    comparison: false
+  - key: robots.dmc_jaxon.sideways.faults
+    what: "dmc_jaxon, C with its own motion file: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.sideways.achieved_pct
+    what: "jaxon_jvrc, C with its own motion file (robots.yaml), nominal plant; issue 15: C >= 90 % of its planned distance on each robot (not run: not measured, a miss)"
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: robots.jaxon_jvrc.sideways.fell
+    what: "jaxon_jvrc, C with its own motion file: no fall"
+    comparison: false
+  - key: robots.jaxon_jvrc.sideways.faults
+    what: "jaxon_jvrc, C with its own motion file: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.sideways.achieved_pct
+    what: "talos, C with its own motion file (robots.yaml), nominal plant; issue 15: C >= 90 % of its planned distance on each robot (not run: not measured, a miss)"
+    comparison: ">="
+    bound: 90
+    unit: "%"
+  - key: robots.talos.sideways.fell
+    what: "talos, C with its own motion file: no fall"
+    comparison: false
+  - key: robots.talos.sideways.faults
+    what: "talos, C with its own motion file: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
 
   # --- robustness under the error budget (issue 16; robustness.py, scenarios/fragments/error_budget.yaml) ---
   - key: robustness.C.median_pct

@@ -176,16 +176,18 @@ def write_fake_detection(res):
 
 
 def write_fake_robots(res):
-    """robots.py's output: three robots holding every run within the targets; B and C not run on two."""
+    """robots.py's output: three robots holding every run (C included) within the targets; B not run on two."""
     run = lambda thigh: {"fell": False, "faults": 0, "faulted_joints": {}, "frames_rejected": 0, "contact_fz_N": {},  # noqa: E731
                          "fz_sum_error_pct": -0.5, "fz_sum_abs_error_pct": 0.5, "thigh_fz_rms_pct_bw": thigh,
                          "zmp_tracking_rms_m": 0.004, "torque_limited_fraction": 0.0, "hand_slip_m": 0.005}
     rows = []
     for name, mass in (("dmc_jaxon", 119.9), ("jaxon_jvrc", 131.7), ("talos", 90.3)):
         push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True)
-        not_run = {} if name == "dmc_jaxon" else {"B": "its own arm posture", "C": "its own motion"}
+        not_run = {} if name == "dmc_jaxon" else {"B": "its own arm posture"}
+        sideways = dict(run(2.5), planned_m=0.12, achieved_m=0.118, achieved_pct=98.3, drift_x_m=0.01)
         rows.append({"name": name, "side_file": "robots/%s/robot.yaml" % name, "mass_kg": mass, "push_scale": mass / 119.9,
-                     "not_run": not_run, "sitting": run(None), "torque": run(1.5), "push": push})
+                     "not_run": not_run, "sideways_motion": "motions/sideways.yaml", "sitting": run(None), "torque": run(1.5),
+                     "push": push, "sideways": sideways})
     write_json(res + "/robots/robots.json", {"reference_robot": "dmc_jaxon", "robots": rows, "skipped": []})
 
 
@@ -467,12 +469,17 @@ class RobotsTest(unittest.TestCase):
     def test_the_committed_file_loads_and_a_mistake_names_the_key(self):
         ref, robots = self.r.load_robots(os.path.join(HERE, "robots.yaml"))
         self.assertIn(ref, [x["name"] for x in robots])
+        for x in robots:  # C runs (its motion exists) or says why not, never both
+            self.assertNotEqual(x["motion"] is None, "C" not in x["not_run"], x["name"])
         self.assertTrue(all(os.path.isabs(x["side_file"]) for x in robots))
         ok = "format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]}}\n"
         self.assertEqual(self.r.load_robots(self.write(ok))[0], "a")
         for bad, part in [(ok.replace("push:", "colour: red, push:"), "colour"), (ok.replace("reference_robot: a", "reference_robot: b"), "reference_robot"),
                           (ok.replace("point: [0, 0, 0]", "point: [0, 0]"), "push"), (ok.replace("side_file: x.yaml, ", ""), "side_file"),
-                          (ok + "  - {name: a, side_file: y.yaml, push: {link: L, point: [0, 0, 0]}}\n", "twice")]:
+                          (ok + "  - {name: a, side_file: y.yaml, push: {link: L, point: [0, 0, 0]}}\n", "twice"),
+                          (ok.replace("push:", "contacts: palm, push:"), "contacts"),
+                          (ok.replace("push:", "sideways: {motion: no_such.yaml}, push:"), "no_such.yaml"),
+                          (ok.replace("push:", "sideways: {file: m.yaml}, push:"), "sideways")]:
             with self.assertRaises(self.r.BadInput) as e:
                 self.r.load_robots(self.write(bad))
             self.assertIn(part, str(e.exception))
@@ -496,6 +503,11 @@ class RobotsTest(unittest.TestCase):
         self.assertAlmostEqual(f["fz_sum_error_pct"], -1.0)
         self.assertAlmostEqual(f["fz_sum_abs_error_pct"], 1.0)
         self.assertAlmostEqual(f["thigh_fz_rms_pct_bw"], 2.0)
+        self.assertNotIn("achieved_pct", f)  # a static plan has no distance
+        summary["plan"] = {"planned_root_dy_m": -0.12, "achieved_root_dy_m": -0.09, "achieved_root_dx_m": 0.02}
+        f = self.r.figures(summary, 1000.0)
+        self.assertAlmostEqual(f["achieved_pct"], 75.0)  # rightward (-y) counts positive
+        self.assertAlmostEqual(f["drift_x_m"], 0.02)
         failed = self.r.figures({"failed": "boom"}, 1000.0)
         self.assertTrue(failed["fell"])  # a run that did not finish counts as a fall
         self.assertIsNone(failed["faults"])
