@@ -89,6 +89,7 @@ class OnlineLayer : public WholeBodyLayer {
     o.fzMin = c.fzMin;
     o.estimator = c.estimator;
     o.usePlanAsPrior = c.estimatorPlanPrior;
+    o.gyroDerivativeStages = c.gyroDerivativeStages;
     o.detection = c.detection;
     o.comOffset = c.comOffset;
     for (const auto& n : c.zmpHeightContacts) o.zmpHeightContacts.push_back(static_cast<int>(m.contactId(n)));

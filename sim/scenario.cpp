@@ -451,7 +451,7 @@ void checkAt(const Yaml& y, const Config& c) {
 /// controller.estimator: the weights of dmc::ContactWrenchEstimatorConfig (its check() names the rule broken).
 void readEstimator(const Yaml& e, ControllerSettings& s) {
   e.allowOnly({"root_force_weight", "root_moment_weight", "joint_weight", "force_regularization", "moment_regularization",
-               "coriolis", "plan_prior"});
+               "coriolis", "plan_prior", "gyro_derivative_stages"});
   ContactWrenchEstimatorConfig& c = s.estimator;
   const std::pair<const char*, double*> numbers[] = {
       {"root_force_weight", &c.rootForceWeight}, {"root_moment_weight", &c.rootMomentWeight}, {"joint_weight", &c.jointWeight},
@@ -460,6 +460,11 @@ void readEstimator(const Yaml& e, ControllerSettings& s) {
     if (e.has(key)) *value = e.child(key).num();
   if (e.has("coriolis")) c.coriolis = e.child("coriolis").boolean();
   if (e.has("plan_prior")) s.estimatorPlanPrior = e.child("plan_prior").boolean();
+  if (e.has("gyro_derivative_stages")) {
+    const double n = e.child("gyro_derivative_stages").num();
+    if (n != 1.0 && n != 2.0) e.child("gyro_derivative_stages").fail("must be 1 or 2");
+    s.gyroDerivativeStages = static_cast<int>(n);
+  }
   checkAt(e, c);
 }
 
@@ -468,7 +473,7 @@ void writeEstimator(std::ostream& o, const ControllerSettings& s) {
   o << "{root_force_weight: " << c.rootForceWeight << ", root_moment_weight: " << c.rootMomentWeight
     << ", joint_weight: " << c.jointWeight << ", force_regularization: " << c.forceRegularization
     << ", moment_regularization: " << c.momentRegularization << ", coriolis: " << boolText(c.coriolis)
-    << ", plan_prior: " << boolText(s.estimatorPlanPrior) << "}";
+    << ", plan_prior: " << boolText(s.estimatorPlanPrior) << ", gyro_derivative_stages: " << s.gyroDerivativeStages << "}";
 }
 
 /// controller.contact_detection: dmc::ContactDetectionConfig (its check() names the rule broken).

@@ -363,6 +363,58 @@ TEST(OnlineSystem, TheComOffsetEstimateBringsTheModifiedZmpOntoTheMeasuredOneAtR
   EXPECT_EQ(off.comOffset, Vec3::Zero());    // off: nothing estimated
 }
 
+// The differentiated gyro behind two first-order stages: on a perfect static robot whose gyro reads white
+// noise, the thighs' estimated f_z scatters less than behind one stage by about the two filters' noise-gain
+// ratio (4.41 at 15 Hz and 500 Hz: the root sum of squares of each filter's impulse response on a first
+// difference, computed independently below), and its mean stays on the plan.
+TEST(OnlineSystem, TwoStagesOnTheGyroDerivativeCutTheEstimatesNoise) {
+  const Model& m = test::dmcJaxon();
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const Index thigh = m.contactId("rleg_thigh_back");
+  auto scatter = [&](int stages, double& mean) {
+    OnlineSystemConfig c;
+    c.gyroDerivativeStages = stages;
+    OnlineSystem sys(m, c);
+    sys.reset(plan.q);
+    Measurement meas = test::perfectMeasurement(m, plan);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.002);  // rad/s, the scenarios' gyro noise
+    double sum = 0, sum2 = 0;
+    const int n = 3000, settle = 500;
+    for (int k = 0; k < n; ++k) {
+      for (int i = 0; i < 3; ++i) meas.gyro[i] = noise(rng);
+      sys.step(plan, meas);
+      if (k < settle) continue;
+      const double fz = sys.log().measured[thigh][2];
+      sum += fz;
+      sum2 += fz * fz;
+    }
+    mean = sum / (n - settle);
+    return std::sqrt(sum2 / (n - settle) - mean * mean);
+  };
+  auto noiseGain = [](int stages) {  // the filters on an impulse: sqrt(sum h_k^2)
+    const double a = 1.0 - std::exp(-2.0 * M_PI * 15.0 * 0.002);
+    double y1 = 0, y2 = 0, prev = 0, s = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const double w = k == 0 ? 1.0 : 0.0, diff = w - prev;
+      prev = w;
+      y1 += a * (diff - y1);
+      y2 += a * (y1 - y2);
+      s += stages == 2 ? y2 * y2 : y1 * y1;
+    }
+    return std::sqrt(s);
+  };
+  double mean1 = 0, mean2 = 0;
+  const double sd1 = scatter(1, mean1), sd2 = scatter(2, mean2);
+  const double expected = noiseGain(1) / noiseGain(2);
+  EXPECT_NEAR(expected, 4.41, 0.01);
+  EXPECT_GT(sd1, 1.0);  // N: the gyro noise reaches the estimate at all
+  EXPECT_NEAR(sd1 / sd2, expected, 0.25 * expected);
+  EXPECT_NEAR(mean2, plan.contacts[thigh].wrench[2], 3.0 * sd2);
+  RecordProperty("thigh_fz_sd_one_stage_N", std::to_string(sd1));
+  RecordProperty("thigh_fz_sd_two_stages_N", std::to_string(sd2));
+}
+
 TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
   const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
@@ -523,6 +575,8 @@ TEST(Configs, CheckNamesTheBadFieldItsUnitAndValue) {
                     {"OnlineSystemConfig.distributionWeight[4]", "> 0"});
   expectConfigError([&] { OnlineSystemConfig c; c.accelCutoffHz = NAN; OnlineSystem s(m, c); },
                     {"OnlineSystemConfig.accelCutoffHz", "> 0 Hz", "nan"});
+  expectConfigError([&] { OnlineSystemConfig c; c.gyroDerivativeStages = 3; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.gyroDerivativeStages", "1 or 2", "3"});
   expectConfigError([&] { OnlineSystemConfig c; c.stabilizer.maxCorrection = -1; OnlineSystem s(m, c); },
                     {"LipmStabilizerConfig.maxCorrection", ">= 0 m"});
   expectConfigError([&] { OnlineSystemConfig c; c.kp.assign(5, 1.0); OnlineSystem s(m, c); },

@@ -87,7 +87,23 @@ TEST(SharedJaxon, LoadsWithItsSideFile) {
   const Model m = urdf::loadRobot(test::jaxonSide());
   EXPECT_EQ(m.nv, 44);
   EXPECT_NEAR(m.totalMass(), 131.7, 0.5);
-  EXPECT_EQ(m.contacts.size(), 6u);
+  EXPECT_EQ(m.contacts.size(), 7u);  // soles, palms, thighs and the buttocks (pelvis_seat)
+  // Thighs horizontal: the buttocks' spheres and the pelvis_seat contact lie on the thighs' back plane, so
+  // the seat is one flat surface (until session 18 the buttocks floated 1.5 cm above it).
+  VecX q = neutral(m);
+  for (const char* j : {"RLEG_JOINT2", "LLEG_JOINT2"}) q[m.idxQ[m.jointId(j)]] = -M_PI / 2;
+  Data d(m);
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  const double seat = d.oMf[m.frameId("rleg_thigh_back")].p.z();
+  EXPECT_NEAR(d.oMf[m.frameId("pelvis_seat")].p.z(), seat, 1e-3);
+  int buttocks = 0;
+  for (const auto& sp : m.contactSpheres)
+    if (sp.body == 0) {
+      EXPECT_NEAR(d.oMi[0].act(sp.center).z() - sp.radius, seat, 1e-3);
+      ++buttocks;
+    }
+  EXPECT_EQ(buttocks, 2);
   const Model bare = urdf::loadUrdf(test::jaxonUrdf());
   EXPECT_EQ(bare.nv, 44);
   EXPECT_FALSE(bare.motors[1].present);

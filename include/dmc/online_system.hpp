@@ -126,6 +126,13 @@ struct OnlineSystemConfig {
   Vec6 distributionWeight = (Vec6() << 1, 1, 1, 100, 100, 100).finished();
   double fzMin = 5.0;           ///< N, a contact in the plan keeps at least this much
   double accelCutoffHz = 15.0;  ///< Hz, low-pass of the differentiated joint and root rates
+  /// First-order stages of that low-pass on the differentiated gyro (the root's angular acceleration), 1
+  /// or 2. Why 2: a difference quotient's white noise grows with frequency, so behind one stage its
+  /// variance is still dominated by the band above the cutoff; a second stage at the same cutoff removes
+  /// most of it. The gyro's is the largest noise in the estimated thigh wrenches and so in the measured ZMP
+  /// (session 18, sitting_push.yaml: without gyro noise the ZMP error's high-frequency part halves).
+  /// 1: the session-17 path.
+  int gyroDerivativeStages = 2;
   double attitudeGain = 1.0;    ///< 1/s
   double minZmpForce = 20.0;    ///< N: below it there is no measured ZMP
   /// The ZMP plane's height: the mean height of these contacts (model.contacts indices) while the plan has
@@ -149,6 +156,8 @@ struct OnlineSystemConfig {
                    {"estimationFzMax", estimationFzMax, "N"}, {"fzMin", fzMin, "N"}, {"attitudeGain", attitudeGain, "1/s"}})
         .positiveEach("distributionWeight", distributionWeight, "per N^2 / per (N m)^2")
         .positive({{"accelCutoffHz", accelCutoffHz, "Hz"}, {"minZmpForce", minZmpForce, "N"}});
+    if (gyroDerivativeStages != 1 && gyroDerivativeStages != 2)
+      config_check::fail("OnlineSystemConfig.gyroDerivativeStages", "1 or 2", "", gyroDerivativeStages);
   }
   /// This config with stabilizer.dt = dt (the stabilizer runs at the whole-body period).
   OnlineSystemConfig withOneDt() const {
@@ -220,6 +229,7 @@ class OnlineSystem {
     q_ = q0;
     att_.reset(Quat(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
     qdd_.setZero();
+    wdotStage_.setZero();
     started_ = false;
     stab_.reset();
     comPrevValid_ = false;
@@ -392,7 +402,8 @@ class OnlineSystem {
     wPrev_ = w;
     v_.segment<3>(3) = w;
     v_.head<3>().setZero();
-    qdd_.segment<3>(3) += alpha * (wdot - qdd_.segment<3>(3));
+    wdotStage_ += alpha * (wdot - wdotStage_);  // the first stage (used when there are two)
+    qdd_.segment<3>(3) += alpha * ((c_.gyroDerivativeStages == 2 ? wdotStage_ : wdot) - qdd_.segment<3>(3));
     // Acceleration of the root origin: the IMU point's minus the rigid-body terms to the origin (root axes).
     const Vec3 r = imu.placement.p;
     const Vec3 aImu = Rimu * meas.accel + R.transpose() * m_.gravity;
@@ -617,6 +628,7 @@ class OnlineSystem {
   VecX q_, v_, qdd_, tau_, dqPrev_;
   std::vector<int> detectCount_;  ///< per contact: consecutive samples arguing for a change of state
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
+  Vec3 wdotStage_ = Vec3::Zero();  // the gyro derivative's first low-pass stage (gyroDerivativeStages 2)
   Vec3 comOffset_ = Vec3::Zero();  ///< the model-error estimate (ComOffsetConfig)
   int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
   bool started_ = false, comPrevValid_ = false, detectionStarted_ = false;
