@@ -46,5 +46,11 @@ robots:
       C: >-
         the shuffle lifts the thighs and carries the robot on its hands: 443 N per palm, where TALOS's
         shoulder roll and elbow (22.3 and 17.9 Nm) hold about 170 N in this posture (its palms'
-        max_normal_force is 80 N). The scene must change for it (e.g. the feet on the ground sharing the
-        load) with a motion of its own
+        max_normal_force is 80 N). The scene must change for it, and the obvious change is not enough
+        (session 18, the sitting posture's kinematics): with the table lowered to put its soles on the
+        ground (top at 0.37 m), lifting the seat leaves the feet (x 0.32 to 0.53 m) and palms (x 0.27 m, at
+        most 160 N together) to carry 886 N, which needs the centre of mass at about x 0.35 m; it sits at
+        0.16 m. The torso pitch's remaining range (0.35 to 0.785 rad) moves it about 4 cm; the rest needs the
+        pelvis pitched forward over flexed hips (a sit-to-stand), and keyframe motions give the root a
+        position, not an orientation. C on TALOS needs that motion (root orientation in the keyframes) or
+        hand supports at its straight arm's height (a second surface; the plant has one table)

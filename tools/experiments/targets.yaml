@@ -542,3 +542,9 @@ targets:
     comparison: "<="
     bound: 3600
     unit: s
+  # --- the main job (issue 17: within 60 minutes on this 2-core machine) ---
+  - key: main.wall_s
+    what: the main job (scripts/main.sh) up to the summary, its build step included (incremental on a checkout that has built before)
+    comparison: "<="
+    bound: 3600
+    unit: s
