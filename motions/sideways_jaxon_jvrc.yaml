@@ -9,7 +9,8 @@
 #   * the setup moves the hands 5 cm forward (dmc_jaxon: 7 cm), which puts the palms' centres 1.4 cm in
 #     front of the planned centre of mass for the phases the hands carry the robot alone. This window is
 #     narrow (session 18, nominal plant, seed 1): 3 cm fell forward, 6 cm and 7 cm fell backward while the
-#     hands carried it; 4, 4.5 and 5 cm held (95, 92 and 94 % of the planned distance).
+#     hands carried it; 4, 4.5 and 5 cm held (95, 92 and 94 % of the planned distance). The same with the
+#     gyro's second filter stage (OnlineSystemConfig::gyroDerivativeStages), re-measured.
 format: 1
 dt: 0.002
 ramp_s: 0.25

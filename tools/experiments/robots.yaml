@@ -20,7 +20,7 @@ robots:
     # the torque-controlled sitting and A plan the buttocks too: this model's centre of mass sits at its
     # thighs' rearmost support, so its buttocks carry load (about a quarter of the weight) whatever the plan
     # says; planned on palms and thighs alone, the thighs' estimate took the buttocks' load (5.0 % of the
-    # weight RMS, against 1.3 % with them planned; session 18)
+    # weight RMS, against 1.3 % with them planned; session 18, before the gyro's second filter stage)
     contacts: [rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back, pelvis_seat]
     # its own C (the motion file says why): the buttocks planned as a contact, the hands 5 cm forward.
     # motions/sideways.yaml as it is leaves the shoulder roll's range at once (this URDF's zero is outside
