@@ -461,9 +461,8 @@ void readEstimator(const Yaml& e, ControllerSettings& s) {
   if (e.has("coriolis")) c.coriolis = e.child("coriolis").boolean();
   if (e.has("plan_prior")) s.estimatorPlanPrior = e.child("plan_prior").boolean();
   if (e.has("gyro_derivative_stages")) {
-    const double n = e.child("gyro_derivative_stages").num();
-    if (n != 1.0 && n != 2.0) e.child("gyro_derivative_stages").fail("must be 1 or 2");
-    s.gyroDerivativeStages = static_cast<int>(n);
+    s.gyroDerivativeStages = positiveInt(e.child("gyro_derivative_stages"));
+    if (s.gyroDerivativeStages > 2) e.child("gyro_derivative_stages").fail("must be 1 or 2");
   }
   checkAt(e, c);
 }

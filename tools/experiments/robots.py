@@ -32,6 +32,7 @@ import sys
 import yaml
 
 import push
+from runlog import sideways_distance
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -146,11 +147,7 @@ def figures(summary, weight):
 
 def sideways_figures(plan):
     """C's distance figures from a time-varying plan's summary (rightward positive), {} for a static plan."""
-    if not plan or "planned_root_dy_m" not in plan:
-        return {}
-    planned, achieved = -plan["planned_root_dy_m"], -plan["achieved_root_dy_m"]
-    return {"planned_m": planned, "achieved_m": achieved, "drift_x_m": plan["achieved_root_dx_m"],
-            "achieved_pct": 100.0 * achieved / planned if planned else None}
+    return sideways_distance(plan) if plan and "planned_root_dy_m" in plan else {}
 
 
 def settling(run_dir):
@@ -170,22 +167,18 @@ def robot_runs(a, pool, r, scale):
     push = ["disturbances=" + flow(scaled_pushes(r["push"], scale))]
     planned = ["controller.contacts=" + flow(r["contacts"])] if r["contacts"] else []
     weight = r["mass_kg"] * G
+    # Each run's edits besides the robot: the torque runs' planned contacts, A's pushes, C's motion (whose
+    # keyframes give its contacts).
+    more = {"sitting": [], "torque": planned, "push": push + planned}
+    runs = RUNS + ([SIDEWAYS] if r["motion"] else [])
+    if r["motion"]:
+        more[SIDEWAYS[0]] = ["plan=" + flow({"keyframes": r["motion"]})]
 
     def one(name, scenario):
         out = os.path.join(a.out, r["name"], name)
-        s = run(a.cosim, scenario, out, edits + (push if name == "push" else []) + (planned if name != "sitting" else []))
+        s = run(a.cosim, scenario, out, edits + more[name])
         return figures(s, weight), (settling(out) if name == "push" and "failed" not in s else None)
-    futures = {name: pool.submit(one, name, scenario) for name, scenario in RUNS}
-    if r["motion"]:
-        futures[SIDEWAYS[0]] = pool.submit(sideways_run, a, r, weight, edits)
-    return futures
-
-
-def sideways_run(a, r, weight, edits):
-    """C with the robot's motion file as the plan: (figures, None)."""
-    s = run(a.cosim, SIDEWAYS[1], os.path.join(a.out, r["name"], SIDEWAYS[0]),
-            edits + ["plan=" + flow({"keyframes": r["motion"]})])
-    return figures(s, weight), None
+    return {name: pool.submit(one, name, scenario) for name, scenario in runs}
 
 
 def row(r, scale, futures):

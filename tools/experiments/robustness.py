@@ -30,7 +30,7 @@ import sys
 import yaml
 
 import push
-from runlog import read_log
+from runlog import read_log, sideways_distance
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 BODY_WEIGHT_KEY = ("robot", "mass_kg")
@@ -144,12 +144,9 @@ def c_log_figures(log_path, weight_N, start_s=1.0):
 
 
 def c_row(s, run_dir):
-    p = s["plan"]
-    planned, achieved = -p["planned_root_dy_m"], -p["achieved_root_dy_m"]
     weight = s["robot"]["mass_kg"] * 9.80665
-    row = {"planned_m": planned, "achieved_m": achieved, "achieved_pct": 100 * achieved / planned,
-           "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"], "faults": s["firmware_faults"],
-           "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / weight}
+    row = dict(sideways_distance(s["plan"]), fell=s["fell"], faults=s["firmware_faults"],
+               thigh_fz_rms_pct_bw=100 * s["estimation"]["thigh_fz_rms_N"] / weight)
     row.update(c_log_figures(os.path.join(run_dir, "log.csv"), weight))
     return row
 

@@ -1,4 +1,5 @@
-"""Shared by the experiment scripts: reading a dmc-cosim run folder's log.csv, and its snapshot strips."""
+"""Shared by the experiment scripts: reading a dmc-cosim run folder's log.csv, its sideways distance, and its
+snapshot strips."""
 import csv
 import os
 import subprocess
@@ -19,6 +20,15 @@ def read_log(path, columns=None):
             for c, i in zip(want, index):
                 cols[c].append(float(row[i]))
     return cols
+
+
+def sideways_distance(plan):
+    """Experiment C's distance from a run's summary.json "plan" (a time-varying plan's): the planned and the
+    achieved rightward (-y) root motion (m, rightward positive), the root's x drift (m) and the achieved
+    share of the plan (%; None for a zero plan)."""
+    planned, achieved = -plan["planned_root_dy_m"], -plan["achieved_root_dy_m"]
+    return {"planned_m": planned, "achieved_m": achieved, "drift_x_m": plan["achieved_root_dx_m"],
+            "achieved_pct": 100 * achieved / planned if planned else None}
 
 
 def replay_tool(cosim=None, given=None):

@@ -23,7 +23,7 @@ import re
 import subprocess
 import sys
 
-from runlog import contact_phases, read_log, replay_tool, snapshot_strip
+from runlog import contact_phases, read_log, replay_tool, sideways_distance, snapshot_strip
 
 CASES = {
     "nominal": ("planning friction", 1.0, 0.0),
@@ -146,14 +146,11 @@ def main(argv):
     for name in names:
         label, scale, offset = CASES[name]
         s = run_case(a, name, scale, offset, mats)
-        p = s["plan"]
         row = {"case": name, "what": label, "friction_scale": scale, "contact_timing_offset_s": offset,
-               "planned_m": -p["planned_root_dy_m"], "achieved_m": -p["achieved_root_dy_m"],
-               "drift_x_m": p["achieved_root_dx_m"], "fell": s["fell"],
+               **sideways_distance(s["plan"]), "fell": s["fell"],
                "thigh_fz_rms_N": s["estimation"]["thigh_fz_rms_N"],
                # the estimation error while the thighs land (0.5 s after each planned make; dmc-cosim)
                "landing_thigh_fz_rms_N": s["estimation"]["landing_thigh_fz_rms_N"]}
-        row["achieved_pct"] = 100 * row["achieved_m"] / row["planned_m"] if row["planned_m"] else None
         rows.append(row)
         print("%-22s planned %.3f m, achieved %.3f m (%.0f %%), x drift %+.3f m, %s" %
               (label, row["planned_m"], row["achieved_m"], row["achieved_pct"], row["drift_x_m"],
