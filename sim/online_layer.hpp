@@ -90,6 +90,7 @@ class OnlineLayer : public WholeBodyLayer {
     o.estimator = c.estimator;
     o.usePlanAsPrior = c.estimatorPlanPrior;
     o.gyroDerivativeStages = c.gyroDerivativeStages;
+    o.gyroDerivativeCutoffHz = c.gyroDerivativeCutoffHz;
     o.detection = c.detection;
     o.comOffset = c.comOffset;
     for (const auto& n : c.zmpHeightContacts) o.zmpHeightContacts.push_back(static_cast<int>(m.contactId(n)));

@@ -451,7 +451,7 @@ void checkAt(const Yaml& y, const Config& c) {
 /// controller.estimator: the weights of dmc::ContactWrenchEstimatorConfig (its check() names the rule broken).
 void readEstimator(const Yaml& e, ControllerSettings& s) {
   e.allowOnly({"root_force_weight", "root_moment_weight", "joint_weight", "force_regularization", "moment_regularization",
-               "coriolis", "plan_prior", "gyro_derivative_stages"});
+               "coriolis", "plan_prior", "gyro_derivative_stages", "gyro_derivative_cutoff_hz"});
   ContactWrenchEstimatorConfig& c = s.estimator;
   const std::pair<const char*, double*> numbers[] = {
       {"root_force_weight", &c.rootForceWeight}, {"root_moment_weight", &c.rootMomentWeight}, {"joint_weight", &c.jointWeight},
@@ -464,6 +464,10 @@ void readEstimator(const Yaml& e, ControllerSettings& s) {
     s.gyroDerivativeStages = positiveInt(e.child("gyro_derivative_stages"));
     if (s.gyroDerivativeStages > 2) e.child("gyro_derivative_stages").fail("must be 1 or 2");
   }
+  if (e.has("gyro_derivative_cutoff_hz")) {
+    s.gyroDerivativeCutoffHz = e.child("gyro_derivative_cutoff_hz").num();
+    if (!(s.gyroDerivativeCutoffHz > 0.0)) e.child("gyro_derivative_cutoff_hz").fail("must be > 0 Hz");
+  }
   checkAt(e, c);
 }
 
@@ -472,7 +476,8 @@ void writeEstimator(std::ostream& o, const ControllerSettings& s) {
   o << "{root_force_weight: " << c.rootForceWeight << ", root_moment_weight: " << c.rootMomentWeight
     << ", joint_weight: " << c.jointWeight << ", force_regularization: " << c.forceRegularization
     << ", moment_regularization: " << c.momentRegularization << ", coriolis: " << boolText(c.coriolis)
-    << ", plan_prior: " << boolText(s.estimatorPlanPrior) << ", gyro_derivative_stages: " << s.gyroDerivativeStages << "}";
+    << ", plan_prior: " << boolText(s.estimatorPlanPrior) << ", gyro_derivative_stages: " << s.gyroDerivativeStages
+    << ", gyro_derivative_cutoff_hz: " << s.gyroDerivativeCutoffHz << "}";
 }
 
 /// controller.contact_detection: dmc::ContactDetectionConfig (its check() names the rule broken).

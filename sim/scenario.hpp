@@ -48,10 +48,12 @@ struct ControllerSettings {
   /// CURRENT_TORQUE: the unsensed contacts' estimator (scenario key controller.estimator: root_force_weight,
   /// root_moment_weight, joint_weight, force_regularization, moment_regularization, coriolis), whether its
   /// regularization pulls towards the plan's wrench (plan_prior) rather than towards zero, and the low-pass
-  /// stages on its differentiated gyro (gyro_derivative_stages: OnlineSystemConfig::gyroDerivativeStages).
+  /// stages on its differentiated gyro and their cutoff (gyro_derivative_stages, gyro_derivative_cutoff_hz:
+  /// OnlineSystemConfig::gyroDerivativeStages, gyroDerivativeCutoffHz).
   ContactWrenchEstimatorConfig estimator;
   bool estimatorPlanPrior = true;
   int gyroDerivativeStages = OnlineSystemConfig{}.gyroDerivativeStages;
+  double gyroDerivativeCutoffHz = OnlineSystemConfig{}.gyroDerivativeCutoffHz;
   /// CURRENT_TORQUE: dmc::ContactDetectionConfig (scenario key controller.contact_detection: enabled,
   /// on_force_N, off_force_N, on_samples, off_samples, max_gap_m).
   ContactDetectionConfig detection;

@@ -365,15 +365,17 @@ TEST(OnlineSystem, TheComOffsetEstimateBringsTheModifiedZmpOntoTheMeasuredOneAtR
 
 // The differentiated gyro behind two first-order stages: on a perfect static robot whose gyro reads white
 // noise, the thighs' estimated f_z scatters less than behind one stage by about the two filters' noise-gain
-// ratio (4.41 at 15 Hz and 500 Hz: the root sum of squares of each filter's impulse response on a first
-// difference, computed independently below), and its mean stays on the plan.
+// ratio (the root sum of squares of each filter's impulse response on a first difference, computed
+// independently below: 4.41 for two 15 Hz stages against one, session 18's; 2.29 for the default two
+// 23.3 Hz stages against one 15 Hz stage, session 17's path), and its mean stays on the plan.
 TEST(OnlineSystem, TwoStagesOnTheGyroDerivativeCutTheEstimatesNoise) {
   const Model& m = test::dmcJaxon();
   const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
   const Index thigh = m.contactId("rleg_thigh_back");
-  auto scatter = [&](int stages, double& mean) {
+  auto scatter = [&](int stages, double cutoffHz, double& mean) {
     OnlineSystemConfig c;
     c.gyroDerivativeStages = stages;
+    c.gyroDerivativeCutoffHz = cutoffHz;
     OnlineSystem sys(m, c);
     sys.reset(plan.q);
     Measurement meas = test::perfectMeasurement(m, plan);
@@ -392,8 +394,8 @@ TEST(OnlineSystem, TwoStagesOnTheGyroDerivativeCutTheEstimatesNoise) {
     mean = sum / (n - settle);
     return std::sqrt(sum2 / (n - settle) - mean * mean);
   };
-  auto noiseGain = [](int stages) {  // the filters on an impulse: sqrt(sum h_k^2)
-    const double a = 1.0 - std::exp(-2.0 * M_PI * 15.0 * 0.002);
+  auto noiseGain = [](int stages, double cutoffHz) {  // the filters on an impulse: sqrt(sum h_k^2)
+    const double a = 1.0 - std::exp(-2.0 * M_PI * cutoffHz * 0.002);
     double y1 = 0, y2 = 0, prev = 0, s = 0;
     for (int k = 0; k < 2000; ++k) {
       const double w = k == 0 ? 1.0 : 0.0, diff = w - prev;
@@ -404,15 +406,20 @@ TEST(OnlineSystem, TwoStagesOnTheGyroDerivativeCutTheEstimatesNoise) {
     }
     return std::sqrt(s);
   };
-  double mean1 = 0, mean2 = 0;
-  const double sd1 = scatter(1, mean1), sd2 = scatter(2, mean2);
-  const double expected = noiseGain(1) / noiseGain(2);
-  EXPECT_NEAR(expected, 4.41, 0.01);
+  const double fc = OnlineSystemConfig{}.gyroDerivativeCutoffHz;
+  ASSERT_EQ(OnlineSystemConfig{}.gyroDerivativeStages, 2);
+  double mean1 = 0, mean2 = 0, mean15 = 0;
+  const double sd1 = scatter(1, 15.0, mean1), sd2 = scatter(2, fc, mean2), sd15 = scatter(2, 15.0, mean15);
+  const double expected = noiseGain(1, 15.0) / noiseGain(2, fc), expected15 = noiseGain(1, 15.0) / noiseGain(2, 15.0);
+  EXPECT_NEAR(expected15, 4.41, 0.01);
+  EXPECT_NEAR(expected, 2.29, 0.01);
   EXPECT_GT(sd1, 1.0);  // N: the gyro noise reaches the estimate at all
   EXPECT_NEAR(sd1 / sd2, expected, 0.25 * expected);
+  EXPECT_NEAR(sd1 / sd15, expected15, 0.25 * expected15);
   EXPECT_NEAR(mean2, plan.contacts[thigh].wrench[2], 3.0 * sd2);
   RecordProperty("thigh_fz_sd_one_stage_N", std::to_string(sd1));
   RecordProperty("thigh_fz_sd_two_stages_N", std::to_string(sd2));
+  RecordProperty("thigh_fz_sd_two_15Hz_stages_N", std::to_string(sd15));
 }
 
 TEST(OnlineSystem, NaNMeasurementsNeverReachTheCommandsAndTheSystemRecovers) {
@@ -577,6 +584,8 @@ TEST(Configs, CheckNamesTheBadFieldItsUnitAndValue) {
                     {"OnlineSystemConfig.accelCutoffHz", "> 0 Hz", "nan"});
   expectConfigError([&] { OnlineSystemConfig c; c.gyroDerivativeStages = 3; OnlineSystem s(m, c); },
                     {"OnlineSystemConfig.gyroDerivativeStages", "1 or 2", "3"});
+  expectConfigError([&] { OnlineSystemConfig c; c.gyroDerivativeCutoffHz = 0; OnlineSystem s(m, c); },
+                    {"OnlineSystemConfig.gyroDerivativeCutoffHz", "> 0 Hz", "0"});
   expectConfigError([&] { OnlineSystemConfig c; c.stabilizer.maxCorrection = -1; OnlineSystem s(m, c); },
                     {"LipmStabilizerConfig.maxCorrection", ">= 0 m"});
   expectConfigError([&] { OnlineSystemConfig c; c.kp.assign(5, 1.0); OnlineSystem s(m, c); },

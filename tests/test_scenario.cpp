@@ -391,15 +391,18 @@ TEST(Scenario, EstimatorWeightsAreReadAndBadOnesNameTheKey) {
   const std::string torque = test::sourcePath("scenarios/sitting_torque.yaml");
   const sim::Scenario s = sim::loadScenario(torque, {"controller.estimator.joint_weight=0.2", "controller.estimator.coriolis=true",
                                                      "controller.estimator.plan_prior=false",
-                                                     "controller.estimator.gyro_derivative_stages=1"});
+                                                     "controller.estimator.gyro_derivative_stages=1",
+                                                     "controller.estimator.gyro_derivative_cutoff_hz=15"});
   EXPECT_DOUBLE_EQ(s.controller.estimator.jointWeight, 0.2);
   EXPECT_EQ(s.controller.gyroDerivativeStages, 1);
+  EXPECT_DOUBLE_EQ(s.controller.gyroDerivativeCutoffHz, 15.0);
   EXPECT_TRUE(s.controller.estimator.coriolis);
   EXPECT_FALSE(s.controller.estimatorPlanPrior);
   EXPECT_DOUBLE_EQ(s.controller.estimator.rootForceWeight, ContactWrenchEstimatorConfig{}.rootForceWeight);
   const sim::Scenario plain = sim::loadScenario(torque);
   EXPECT_TRUE(plain.controller.estimatorPlanPrior);
   EXPECT_EQ(plain.controller.gyroDerivativeStages, OnlineSystemConfig{}.gyroDerivativeStages);
+  EXPECT_DOUBLE_EQ(plain.controller.gyroDerivativeCutoffHz, OnlineSystemConfig{}.gyroDerivativeCutoffHz);
   EXPECT_DOUBLE_EQ(plain.controller.estimator.jointWeight, ContactWrenchEstimatorConfig{}.jointWeight);
   auto expectError = [&](const std::string& edit, const std::vector<std::string>& parts) { expectEditError(torque, edit, parts); };
   expectError("controller.estimator.joint_weight=-1", {"sitting_torque.yaml", "controller.estimator", "jointWeight"});
@@ -407,6 +410,7 @@ TEST(Scenario, EstimatorWeightsAreReadAndBadOnesNameTheKey) {
   expectError("controller.estimator.gain=1", {"controller.estimator.gain", "unknown key"});
   expectError("controller.estimator.coriolis=1", {"controller.estimator.coriolis", "true or false"});
   expectError("controller.estimator.gyro_derivative_stages=3", {"controller.estimator.gyro_derivative_stages", "1 or 2"});
+  expectError("controller.estimator.gyro_derivative_cutoff_hz=0", {"controller.estimator.gyro_derivative_cutoff_hz", "> 0 Hz"});
 }
 
 // controller.contact_detection reaches dmc::ContactDetectionConfig, checked the same way.

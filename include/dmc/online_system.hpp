@@ -128,11 +128,17 @@ struct OnlineSystemConfig {
   double accelCutoffHz = 15.0;  ///< Hz, low-pass of the differentiated joint and root rates
   /// First-order stages of that low-pass on the differentiated gyro (the root's angular acceleration), 1
   /// or 2. Why 2: a difference quotient's white noise grows with frequency, so behind one stage its
-  /// variance is still dominated by the band above the cutoff; a second stage at the same cutoff removes
-  /// most of it. The gyro's is the largest noise in the estimated thigh wrenches and so in the measured ZMP
+  /// variance is still dominated by the band above the cutoff; a second stage removes most of it. The gyro's is the largest noise in the estimated thigh wrenches and so in the measured ZMP
   /// (session 18, sitting_push.yaml: without gyro noise the ZMP error's high-frequency part halves).
-  /// 1: the session-17 path.
+  /// 1 with gyroDerivativeCutoffHz = accelCutoffHz: the session-17 path.
   int gyroDerivativeStages = 2;
+  /// Hz, each of those stages' cutoff. Two equal first-order stages at f_c put the cascade's -3 dB point
+  /// at 0.644 f_c and delay it by 1/(2 pi f_c) per stage, so at the joints' cutoff (accelCutoffHz, 15 Hz;
+  /// session 18) the root's angular acceleration lagged the joints' by a whole stage (10.6 ms) and C's
+  /// landing estimate got worse. 23.3 Hz puts the cascade's -3 dB point at 15 Hz: 13.7 ms against the
+  /// joints' 10.6 ms, and still 2.3 times less gyro noise than one stage (session 19, measured on A and C:
+  /// README, "The gyro's derivative").
+  double gyroDerivativeCutoffHz = 23.3;
   double attitudeGain = 1.0;    ///< 1/s
   double minZmpForce = 20.0;    ///< N: below it there is no measured ZMP
   /// The ZMP plane's height: the mean height of these contacts (model.contacts indices) while the plan has
@@ -155,7 +161,8 @@ struct OnlineSystemConfig {
     f.nonNegative({{"friction", friction, ""}, {"estimationFriction", estimationFriction, ""},
                    {"estimationFzMax", estimationFzMax, "N"}, {"fzMin", fzMin, "N"}, {"attitudeGain", attitudeGain, "1/s"}})
         .positiveEach("distributionWeight", distributionWeight, "per N^2 / per (N m)^2")
-        .positive({{"accelCutoffHz", accelCutoffHz, "Hz"}, {"minZmpForce", minZmpForce, "N"}});
+        .positive({{"accelCutoffHz", accelCutoffHz, "Hz"}, {"gyroDerivativeCutoffHz", gyroDerivativeCutoffHz, "Hz"},
+                   {"minZmpForce", minZmpForce, "N"}});
     if (gyroDerivativeStages != 1 && gyroDerivativeStages != 2)
       config_check::fail("OnlineSystemConfig.gyroDerivativeStages", "1 or 2", "", gyroDerivativeStages);
   }
@@ -402,8 +409,9 @@ class OnlineSystem {
     wPrev_ = w;
     v_.segment<3>(3) = w;
     v_.head<3>().setZero();
-    wdotStage_ += alpha * (wdot - wdotStage_);  // the first stage (used when there are two)
-    qdd_.segment<3>(3) += alpha * ((c_.gyroDerivativeStages == 2 ? wdotStage_ : wdot) - qdd_.segment<3>(3));
+    const double beta = 1.0 - std::exp(-2.0 * M_PI * c_.gyroDerivativeCutoffHz * dt);
+    wdotStage_ += beta * (wdot - wdotStage_);  // the first stage (used when there are two)
+    qdd_.segment<3>(3) += beta * ((c_.gyroDerivativeStages == 2 ? wdotStage_ : wdot) - qdd_.segment<3>(3));
     // Acceleration of the root origin: the IMU point's minus the rigid-body terms to the origin (root axes).
     const Vec3 r = imu.placement.p;
     const Vec3 aImu = Rimu * meas.accel + R.transpose() * m_.gravity;
