@@ -496,7 +496,7 @@ Vec3 Plant::pendulumVelocity(std::size_t k) const {
   return fromSim(b.findStationVelocityInGround(state_, b.getBodyMassCenterStation(state_)));
 }
 
-/// The frame's sensors realized this very state's forward dynamics, with the previous step's joint torques
+/// The frame's sensors evaluated this very state's dynamics, with the previous step's joint torques
 /// and no disturbance force then or now (a lock change or a new state drops the realized stages).
 bool Plant::canStartFromSensed() const {
   return scene_.reuseSensedDynamics && rotorsMove() && sensedSerial_ == serial_ && !sensedBodyForces_ &&
@@ -535,7 +535,7 @@ void Plant::advance() {
   assign(u0_, s.getU());
   if (fusedImplicitEuler()) {
     startLinearlyImplicit(h);
-  } else if (canStartFromSensed()) {
+  } else if (canStartFromSensed() && !sensedFromForces_) {
     startFromSensed(k1q_, k1u_);
   } else {
     derivatives(s, k1q_, k1u_, true);
@@ -669,9 +669,22 @@ const std::vector<ContactTruth>& Plant::contacts() {
   return truth_;
 }
 
+/// The frame's sensed accelerations from Simbody's inverse dynamics rather than its forward dynamics: the
+/// contact-implicit Euler's steps between frames solve the same system (plant_implicit.cpp), and the step
+/// that starts at the frame needs A = M + D factored at this state anyway.
+bool Plant::sensesFromForces() const {
+  return fusedImplicitEuler() && pendulum_.empty() && plates_.empty() && scene_.inverseDynamicsStart;
+}
+
 void Plant::realizeAccelerations() {
   const SimTK::State& s = state_;
   if (accelTime_ == s.getTime()) return;
+  if (sensesFromForces()) {
+    senseFromForces();
+    accelTime_ = s.getTime();
+    return;
+  }
+  sensedFromForces_ = false;
   StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
   assign(sensedUdot_, s.getUDot());  // for the step that starts here (startFromSensed)
@@ -697,22 +710,66 @@ void Plant::realizeAccelerations() {
     solveArmatureCorrection(s.getUDot());  // data_.J and its placements are s's: the factor's crba made them
   }
   for (std::size_t k = 0; k < model_.imus.size(); ++k) {
-    const Frame& fr = model_.frames[model_.imus[k].frame];
-    const SimTK::MobilizedBody& mb = tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
-    const SimTK::Vec3 station = toSim(Vec3(fr.placement.p));
-    ImuTruth& t = imu_[k];
-    t.rotation = fromSim(mb.getBodyRotation(s)) * fr.placement.R;
-    t.position = fromSim(mb.findStationLocationInGround(s, station));
-    t.velocity = fromSim(mb.findStationVelocityInGround(s, station));
-    Vec3 a = fromSim(mb.findStationAccelerationInGround(s, station));
+    const SimTK::MobilizedBody& mb = imuBody(k);
+    Vec3 a = fromSim(mb.findStationAccelerationInGround(s, toSim(Vec3(model_.frames[model_.imus[k].frame].placement.p))));
     if (rotors) {
       getFrameJacobian(dynamicsModel(), data_, model_.imus[k].frame, ReferenceFrame::WorldAligned, imuJacobian_);
       a += imuJacobian_.topRows<3>() * rhs_;
     }
-    t.specificForce = t.rotation.transpose() * (a - model_.gravity);
-    t.angularVelocity = t.rotation.transpose() * fromSim(mb.getBodyAngularVelocity(s));
+    setImu(k, a);
   }
   accelTime_ = s.getTime();
+}
+
+/// A T^T udot = T^T (f - c) (f - c from Simbody's inverse dynamics at zero acceleration, as the steps
+/// between frames take it) solved with A's tree factor: udot, the rotors' share included, in one solve --
+/// Simbody's forward dynamics plus the armature correction, to rounding (test
+/// Plant.TheSensorsReadTheSameFromTheInverseDynamics). T^T (f - c) is kept for the step that starts here.
+void Plant::senseFromForces() {
+  SimTK::State& s = state_;
+  {
+    StageScope k(profile_, StepProfile::Kinematics);
+    tree_->system.realize(s, SimTK::Stage::Velocity);
+  }
+  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
+  setImplicitRhsFromForces(s);
+  StageScope scope(profile_, StepProfile::Truth);
+  sensedRhs_ = rhs_;
+  assign(sensedMobility_, mobilityForces_);
+  sensedSerial_ = serial_;
+  sensedBodyForces_ = bodyForcesActive_;
+  sensedFromForces_ = true;
+  ++framesSensedFromForces_;
+  if (factoredSerial_ != serial_) factorArmature(s, true);
+  treeSolveInPlace(dynamicsModel(), data_, rhs_);
+  if (sensedAccel_.size() != s.getNU()) sensedAccel_.resize(s.getNU());
+  toSimbodyU(rootRotation_, rhs_, sensedAccel_, false);
+  tree_->matter.calcBodyAccelerationFromUDot(s, sensedAccel_, bodyAccel_);
+  for (std::size_t k = 0; k < model_.imus.size(); ++k) {
+    const SimTK::MobilizedBody& mb = imuBody(k);
+    const SimTK::SpatialVec& A = bodyAccel_[mb.getMobilizedBodyIndex()];
+    const SimTK::Vec3 r = mb.getBodyRotation(s) * toSim(Vec3(model_.frames[model_.imus[k].frame].placement.p));
+    const SimTK::Vec3 w = mb.getBodyAngularVelocity(s);
+    setImu(k, fromSim(A[1] + A[0] % r + w % (w % r)));  // the station's: origin's + alpha x r + w x (w x r)
+  }
+}
+
+const SimTK::MobilizedBody& Plant::imuBody(std::size_t k) const {
+  const Frame& fr = model_.frames[model_.imus[k].frame];
+  return tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
+}
+
+/// IMU k's truth at state_ (realized to Velocity) with its station's acceleration `a` (world).
+void Plant::setImu(std::size_t k, const Vec3& a) {
+  const Frame& fr = model_.frames[model_.imus[k].frame];
+  const SimTK::MobilizedBody& mb = imuBody(k);
+  const SimTK::Vec3 station = toSim(Vec3(fr.placement.p));
+  ImuTruth& t = imu_[k];
+  t.rotation = fromSim(mb.getBodyRotation(state_)) * fr.placement.R;
+  t.position = fromSim(mb.findStationLocationInGround(state_, station));
+  t.velocity = fromSim(mb.findStationVelocityInGround(state_, station));
+  t.specificForce = t.rotation.transpose() * (a - model_.gravity);
+  t.angularVelocity = t.rotation.transpose() * fromSim(mb.getBodyAngularVelocity(state_));
 }
 
 const std::vector<Vec6>& Plant::forceSensorWrenches() {

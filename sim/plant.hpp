@@ -119,14 +119,15 @@ struct SceneParams {
   Integrator integrator = Integrator::LinearlyImplicitEuler;
   ContactModel contactModel = ContactModel::Analytic;
   ArmatureSolve armatureSolve = ArmatureSolve::PerStep;
-  /// A step that starts where the frame's sensors realized the forward dynamics takes its first
-  /// derivatives from that evaluation, corrected for the new joint torques (the dynamics are linear in
+  /// A step that starts where the frame's sensors evaluated the dynamics (forward, or inverse: see
+  /// Plant::sensesFromForces) takes its first derivatives from that evaluation, corrected for the new joint torques (the dynamics are linear in
   /// them): one Simbody evaluation less per frame, the same result to rounding (scenario
   /// plant.reuse_sensed_dynamics; false: the previous path).
   bool reuseSensedDynamics = true;
   /// The contact-implicit Euler's steps between frames take their right side f - c from Simbody's inverse
   /// dynamics (no articulated-body forward dynamics; plant_implicit.cpp) on a robot alone (scenario
-  /// plant.inverse_dynamics; false: Simbody's forward dynamics, the session-15 path).
+  /// plant.inverse_dynamics; false: Simbody's forward dynamics, the session-15 path). Since session 19 the
+  /// frames' sensed accelerations too (Plant::sensesFromForces).
   bool inverseDynamicsStart = true;
   /// Each force sensor reads Simbody's reaction of a massless plate welded at its frame, the sensor's
   /// spheres on the plate (scenario plant.sensor_plates; the session-16 path and the reference of the
@@ -193,6 +194,11 @@ class Plant {
   /// the plant's own solve, without Simbody's forward dynamics (the contact-implicit Euler on a robot
   /// alone: Plant::setImplicitRhsFromForces).
   long startsFromForces() const { return startsFromForces_; }
+  /// Whether the frame's sensors take their accelerations from Simbody's inverse dynamics (senseFromForces)
+  /// rather than its forward dynamics: the fused contact-implicit Euler on a robot alone, without plates.
+  bool sensesFromForces() const;
+  /// Frames whose sensors took their accelerations from the inverse dynamics (senseFromForces).
+  long framesSensedFromForces() const { return framesSensedFromForces_; }
   /// Simbody evaluations a step takes when it does not start from the sensed ones: its integrator's stages.
   int evaluationsPerStep() const;
 
@@ -265,6 +271,9 @@ class Plant {
   void finishTruth();
   void updateContacts();
   void realizeAccelerations();
+  void senseFromForces();
+  const SimTK::MobilizedBody& imuBody(std::size_t k) const;
+  void setImu(std::size_t k, const Vec3& a);
   void applyDisturbances(double t);
 
   const Model& model_;
@@ -336,12 +345,19 @@ class Plant {
   long serial_ = 0;           ///< the step state's identity: counts steps, new states and lock changes
   long massSerial_ = -1;      ///< data_.M holds (M + D), data_.J the Jacobians, of the step state with this serial
   long factoredSerial_ = -1;  ///< data_.Mfactor holds (M + D) of the step state with this serial
-  // The frame's sensed forward dynamics (realizeAccelerations), reused by the step that starts at that
-  // state (startFromSensed): Simbody's udot, the mobility forces then, and whether a body force acted.
+  // The frame's sensed forward dynamics (realizeAccelerations, without sensesFromForces), reused by the
+  // step that starts at that state (startFromSensed): Simbody's udot, the mobility forces then, and
+  // whether a body force acted.
   SimTK::Vector sensedUdot_, sensedMobility_;
+  // Or, sensed from the inverse dynamics (senseFromForces): T^T (f - c) in dmc coordinates (sensedRhs_),
+  // the accelerations with the rotors (Simbody's u) and every body's spatial acceleration from them.
+  bool sensedFromForces_ = false;
+  VecX sensedRhs_;
+  SimTK::Vector sensedAccel_;
+  SimTK::Vector_<SimTK::SpatialVec> bodyAccel_;
   long sensedSerial_ = -1;
   bool sensedBodyForces_ = false, bodyForcesActive_ = false;
-  long startsFromSensed_ = 0, startsFromForces_ = 0;
+  long startsFromSensed_ = 0, startsFromForces_ = 0, framesSensedFromForces_ = 0;
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
   SimTK::Vector residual_;  ///< Simbody's inverse dynamics at zero acceleration, c - f (setImplicitRhsFromForces)

@@ -126,7 +126,6 @@ void Plant::setImplicitRhsFromForces(SimTK::State& s) {
                                                      noUdot_, residual_);  // c - f (an empty udot: zero)
   toDmcV(rootRotation_, residual_, rhs_);
   rhs_ = -rhs_;
-  ++startsFromForces_;
 }
 
 void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
@@ -146,13 +145,20 @@ void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
 void Plant::startLinearlyImplicit(double h) {
   SimTK::State& s = state_;
   const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty() && scene_.inverseDynamicsStart;
+  const bool sensedForces = sensed && sensedFromForces_;  // the frame's T^T (f - c), corrected for the torques
   if (!sensed) {
     StageScope k(profile_, StepProfile::Kinematics);
     tree_->system.realize(s, SimTK::Stage::Velocity);
   }
   rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
-  if (fromForces) {
-    setImplicitRhsFromForces(s);
+  if (fromForces || sensedForces) {
+    if (sensedForces) {
+      rhs_ = sensedRhs_;
+      addTorqueChangeSinceSensed(rhs_);
+    } else {
+      setImplicitRhsFromForces(s);
+      ++startsFromForces_;
+    }
     k1u_.resize(s.getNU());  // every entry is the robot's: all written below
   } else {
     if (!sensed) realizeDerivatives(s);
@@ -161,7 +167,7 @@ void Plant::startLinearlyImplicit(double h) {
   assign(k1q_, s.getQDot());
   if (massSerial_ != serial_) updateMassMatrix(s, true);
   StageScope a(profile_, StepProfile::Armature);
-  if (!fromForces) setImplicitRhs(k1u_, sensed);
+  if (!fromForces && !sensedForces) setImplicitRhs(k1u_, sensed);
   collectContactDamping(s);
   implicitActive_ = false;  // k1 needs no later solve
   if (dampedBodies_.empty()) {

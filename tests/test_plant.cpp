@@ -154,6 +154,39 @@ void expectSensedStartEqualsFresh(const sim::Robot& robot) {
 }
 }  // namespace
 
+// The frame's IMU readings from Simbody's inverse dynamics and one tree solve (the default,
+// Plant::sensesFromForces) are the forward dynamics' plus the armature correction (plant.inverse_dynamics
+// false): on the table with random rates and torques, and with the IMU's acceleration well away from g.
+TEST(Plant, TheSensorsReadTheSameFromTheInverseDynamics) {
+  const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(test::dmcJaxonSide());
+  const Model& m = robot->model;
+  std::mt19937_64 rng(23);
+  sim::SceneParams byForces, forward;
+  forward.inverseDynamicsStart = false;
+  sim::Plant a(m, robot->urdf, byForces, 5e-4, true), b(m, robot->urdf, forward, 5e-4, true);
+  ASSERT_TRUE(a.sensesFromForces());
+  ASSERT_FALSE(b.sensesFromForces());
+  const VecX q0 = sim::sittingConfiguration(m, byForces.table);
+  double worst = 0.0, moved = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const VecX v = test::randomVector(m.nv, rng, 0.5), tau = test::randomVector(m.numActuated(), rng, 40.0);
+    for (sim::Plant* p : {&a, &b}) {
+      p->setState(q0, v, 0.01 * k);
+      p->setJointTorques(tau);
+    }
+    const sim::ImuTruth ta = a.imus().at(0), tb = b.imus().at(0);
+    worst = std::max(worst, (ta.specificForce - tb.specificForce).norm() / tb.specificForce.norm());
+    EXPECT_LT((ta.angularVelocity - tb.angularVelocity).norm(), 1e-12 * (1.0 + tb.angularVelocity.norm()));
+    EXPECT_LT((ta.velocity - tb.velocity).norm(), 1e-12 * (1.0 + tb.velocity.norm()));
+    moved = std::max(moved, (tb.specificForce - tb.rotation.transpose() * -m.gravity).norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(moved, 1.0);  // m/s^2: the accelerations are the dynamics', not the gravity alone
+  char rel[32];
+  std::snprintf(rel, sizeof rel, "%.3g", worst);
+  RecordProperty("imu_specific_force_rel", rel);
+}
+
 TEST(Plant, AStepStartedFromTheSensedDynamicsEqualsAFreshOne) {
   expectSensedStartEqualsFresh(*sim::Robot::load(test::dmcJaxonSide()));
 }

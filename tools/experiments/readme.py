@@ -275,7 +275,7 @@ def cosim(s):
         ["the same on the previous path: step / speed-up",
          s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
          s.bound("cosim.torque.speedup")],
-        ["heap allocations per step (every one inside Simbody: its forward dynamics at frames, its inverse dynamics between them; test `StepAllocations`)",
+        ["heap allocations per step (every one inside Simbody: its inverse dynamics at every step and its body accelerations at frames; test `StepAllocations`)",
          s.f("cosim.allocations_per_step", "%.2f"), ""],
         ["against an all-40 kHz run (mechanics at 25 µs) of a 1 cm drop onto the table with a 150 N push on the chest "
          "(impacts, load shifting between hands and thighs, position loops): trajectories, largest deviation in % of "
