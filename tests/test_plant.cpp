@@ -116,40 +116,47 @@ TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
   RecordProperty("armature_residual_rel", std::to_string(worst));
 }
 
-// A step that starts where the frame's sensors realized the forward dynamics reuses that evaluation,
-// corrected for the step's new joint torques (sim/plant.hpp, reuse_sensed_dynamics): the state after the
-// step is a fresh evaluation's to rounding, on the table (contacts, friction) with random rates and torques.
+// A step that starts where the frame's sensors evaluated the dynamics reuses that evaluation, corrected
+// for the step's new joint torques (sim/plant.hpp, reuse_sensed_dynamics): the state after the step is a
+// fresh evaluation's to rounding, on the table (contacts, friction) with random rates and torques. Both
+// sensing paths: the inverse dynamics (the contact-implicit Euler's default, Plant::sensesFromForces) and
+// Simbody's forward dynamics (every other integrator, and plant.inverse_dynamics false).
 namespace {
 void expectSensedStartEqualsFresh(const sim::Robot& robot) {
   const Model& m = robot.model;
   std::mt19937_64 rng(5);
   for (sim::Integrator integrator : {sim::Integrator::SemiImplicitEuler, sim::Integrator::Kutta3,
                                      sim::Integrator::LinearlyImplicitEuler, sim::Integrator::Rosenbrock2}) {
-    sim::SceneParams reuse, fresh;
-    reuse.integrator = fresh.integrator = integrator;
-    reuse.reuseSensedDynamics = true;
-    fresh.reuseSensedDynamics = false;
-    sim::Plant a(m, robot.urdf, reuse, 5e-4, true), b(m, robot.urdf, fresh, 5e-4, true);
-    const VecX q = sim::sittingConfiguration(m, reuse.table), v = test::randomVector(m.nv, rng, 0.3);
-    a.setState(q, v);
-    b.setState(q, v);
-    for (int k = 0; k < 20; ++k) {
-      const VecX before = test::randomVector(m.numActuated(), rng, 30.0), after = test::randomVector(m.numActuated(), rng, 30.0);
-      for (sim::Plant* p : {&a, &b}) {
-        p->setJointTorques(before);
-        p->imus();  // a frame: the sensors realize the forward dynamics with the previous torques
-        p->setJointTorques(after);
-        p->advance();
+    for (bool inverseDynamics : {true, false}) {
+      sim::SceneParams reuse, fresh;
+      reuse.integrator = fresh.integrator = integrator;
+      reuse.inverseDynamicsStart = fresh.inverseDynamicsStart = inverseDynamics;
+      reuse.reuseSensedDynamics = true;
+      fresh.reuseSensedDynamics = false;
+      sim::Plant a(m, robot.urdf, reuse, 5e-4, true), b(m, robot.urdf, fresh, 5e-4, true);
+      EXPECT_EQ(a.sensesFromForces(), inverseDynamics && integrator == sim::Integrator::LinearlyImplicitEuler);
+      const VecX q = sim::sittingConfiguration(m, reuse.table), v = test::randomVector(m.nv, rng, 0.3);
+      a.setState(q, v);
+      b.setState(q, v);
+      for (int k = 0; k < 20; ++k) {
+        const VecX before = test::randomVector(m.numActuated(), rng, 30.0);
+        const VecX after = test::randomVector(m.numActuated(), rng, 30.0);
+        for (sim::Plant* p : {&a, &b}) {
+          p->setJointTorques(before);
+          p->imus();  // a frame: the sensors evaluate the dynamics with the previous torques
+          p->setJointTorques(after);
+          p->advance();
+        }
+        VecX qa, va, qb, vb;
+        a.getState(qa, va);
+        b.getState(qb, vb);
+        EXPECT_LT((va - vb).norm(), 1e-9 * (1.0 + vb.norm())) << robot.sideFile << " step " << k;
+        EXPECT_LT((qa - qb).norm(), 1e-12 * (1.0 + qb.norm())) << robot.sideFile << " step " << k;
+        b.setState(qa, va, a.time());  // compare each step from the same state
       }
-      VecX qa, va, qb, vb;
-      a.getState(qa, va);
-      b.getState(qb, vb);
-      EXPECT_LT((va - vb).norm(), 1e-9 * (1.0 + vb.norm())) << robot.sideFile << " step " << k;
-      EXPECT_LT((qa - qb).norm(), 1e-12 * (1.0 + qb.norm())) << robot.sideFile << " step " << k;
-      b.setState(qa, va, a.time());  // compare each step from the same state
+      EXPECT_EQ(a.startsFromSensed(), 20);
+      EXPECT_EQ(b.startsFromSensed(), 0);
     }
-    EXPECT_EQ(a.startsFromSensed(), 20);
-    EXPECT_EQ(b.startsFromSensed(), 0);
   }
 }
 }  // namespace

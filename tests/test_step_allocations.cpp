@@ -107,7 +107,7 @@ void expectOnlySimbodysAllocations(const std::string& scenario) {
               "body accelerations %.2f each: "
               "%.2f per step (%.2f reused, %.2f from forces, %.2f frames sensed from forces)\n",
               scenario.c_str(), perStep, perRealization, perInverse, perBodyAccelerations, simbody, reusedPerStep, forcesPerStep, sensedPerStep);
-  EXPECT_NEAR(perStep, simbody, 0.01) << "an allocation per step outside Simbody's forward dynamics";
+  EXPECT_NEAR(perStep, simbody, 0.01) << "an allocation per step outside Simbody's dynamics";
   std::filesystem::remove_all(dir);
 }
 
