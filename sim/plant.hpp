@@ -188,7 +188,8 @@ class Plant {
   void getState(VecX& q, VecX& v) const;
   double time() const;
   double step() const { return h_; }
-  /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed).
+  /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed, or the fused
+  /// contact-implicit Euler's start from the frame's evaluation: startLinearlyImplicit).
   long startsFromSensed() const { return startsFromSensed_; }
   /// Steps whose first derivatives came from Simbody's inverse dynamics at zero acceleration (f - c) and
   /// the plant's own solve, without Simbody's forward dynamics (the contact-implicit Euler on a robot
