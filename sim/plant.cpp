@@ -711,7 +711,7 @@ void Plant::realizeAccelerations() {
   }
   for (std::size_t k = 0; k < model_.imus.size(); ++k) {
     const SimTK::MobilizedBody& mb = imuBody(k);
-    Vec3 a = fromSim(mb.findStationAccelerationInGround(s, toSim(Vec3(model_.frames[model_.imus[k].frame].placement.p))));
+    Vec3 a = fromSim(mb.findStationAccelerationInGround(s, imuStation(k)));
     if (rotors) {
       getFrameJacobian(dynamicsModel(), data_, model_.imus[k].frame, ReferenceFrame::WorldAligned, imuJacobian_);
       a += imuJacobian_.topRows<3>() * rhs_;
@@ -748,7 +748,7 @@ void Plant::senseFromForces() {
   for (std::size_t k = 0; k < model_.imus.size(); ++k) {
     const SimTK::MobilizedBody& mb = imuBody(k);
     const SimTK::SpatialVec& A = bodyAccel_[mb.getMobilizedBodyIndex()];
-    const SimTK::Vec3 r = mb.getBodyRotation(s) * toSim(Vec3(model_.frames[model_.imus[k].frame].placement.p));
+    const SimTK::Vec3 r = mb.getBodyRotation(s) * imuStation(k);  // the station from the origin, ground axes
     const SimTK::Vec3 w = mb.getBodyAngularVelocity(s);
     setImu(k, fromSim(A[1] + A[0] % r + w % (w % r)));  // the station's: origin's + alpha x r + w x (w x r)
   }
@@ -759,11 +759,15 @@ const SimTK::MobilizedBody& Plant::imuBody(std::size_t k) const {
   return tree_->matter.getMobilizedBody(tree_->linkBody.at(model_.bodyNames[fr.body]));
 }
 
+SimTK::Vec3 Plant::imuStation(std::size_t k) const {
+  return toSim(Vec3(model_.frames[model_.imus[k].frame].placement.p));
+}
+
 /// IMU k's truth at state_ (realized to Velocity) with its station's acceleration `a` (world).
 void Plant::setImu(std::size_t k, const Vec3& a) {
   const Frame& fr = model_.frames[model_.imus[k].frame];
   const SimTK::MobilizedBody& mb = imuBody(k);
-  const SimTK::Vec3 station = toSim(Vec3(fr.placement.p));
+  const SimTK::Vec3 station = imuStation(k);
   ImuTruth& t = imu_[k];
   t.rotation = fromSim(mb.getBodyRotation(state_)) * fr.placement.R;
   t.position = fromSim(mb.findStationLocationInGround(state_, station));

@@ -274,6 +274,8 @@ class Plant {
   void realizeAccelerations();
   void senseFromForces();
   const SimTK::MobilizedBody& imuBody(std::size_t k) const;
+  /// IMU k's origin in its Simbody body (the station of its frame).
+  SimTK::Vec3 imuStation(std::size_t k) const;
   void setImu(std::size_t k, const Vec3& a);
   void applyDisturbances(double t);
 

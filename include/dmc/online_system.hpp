@@ -128,8 +128,9 @@ struct OnlineSystemConfig {
   double accelCutoffHz = 15.0;  ///< Hz, low-pass of the differentiated joint and root rates
   /// First-order stages of that low-pass on the differentiated gyro (the root's angular acceleration), 1
   /// or 2. Why 2: a difference quotient's white noise grows with frequency, so behind one stage its
-  /// variance is still dominated by the band above the cutoff; a second stage removes most of it. The gyro's is the largest noise in the estimated thigh wrenches and so in the measured ZMP
-  /// (session 18, sitting_push.yaml: without gyro noise the ZMP error's high-frequency part halves).
+  /// variance is still dominated by the band above the cutoff; a second stage removes most of it. The
+  /// gyro's is the largest noise in the estimated thigh wrenches and so in the measured ZMP (session 18,
+  /// sitting_push.yaml: without gyro noise the ZMP error's high-frequency part halves).
   /// 1 with gyroDerivativeCutoffHz = accelCutoffHz: the session-17 path.
   int gyroDerivativeStages = 2;
   /// Hz, each of those stages' cutoff. Two equal first-order stages at f_c put the cascade's -3 dB point
