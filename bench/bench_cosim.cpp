@@ -17,9 +17,10 @@
 //             speeds both paths, so the ratio understates the gain;
 //   ros2, rk3 the defaults with the second-order Rosenbrock method (implicit in the same terms, two
 //             evaluations a step) and with Kutta's explicit third-order method (three; session 14's default).
-// Counters: real_time_factor (simulated s per wall s), us_<stage> (exclusive wall time per step of each
-// stage of sim/step_profile.hpp), allocations_per_step (every heap allocation inside the timed steps). The
-// per-stage table is printed after the benchmarks.
+// Counters: real_time_factor (simulated s per wall s, timed without the profile), us_<stage> (exclusive wall
+// time per step of each stage of sim/step_profile.hpp, over the 2,000 steps that follow the timed ones),
+// allocations_per_step (every heap allocation inside the timed steps). The per-stage table is printed
+// after the benchmarks.
 #include "heap_counter.hpp"
 #include "recorder.hpp"
 #include "run.hpp"
@@ -55,6 +56,8 @@ std::vector<std::string> pathEdits(const std::string& path) {
   return e;
 }
 
+constexpr long kProfiledSteps = 2000;  ///< 1 s of simulated time for the per-stage table
+
 void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& path) {
   std::vector<std::string> edits = pathEdits(path);
   edits.push_back("duration=60");
@@ -68,23 +71,26 @@ void BM_CosimStep(benchmark::State& st, const std::string& label, const std::str
   dmc::sim::Recorder recorder(sim, (dir / "log.csv").string());
   sim.setFrameObserver(&recorder);
   for (int k = 0; k < 1000; ++k) sim.step();  // settle on the table first (0.5 s)
-  StepProfile profile;
-  sim.cosim().setProfile(&profile);
   const long alloc0 = dmc::bench::heapAllocations();
-  profile.start();
-  for (auto _ : st) {
+  for (auto _ : st) {  // the step as dmc-cosim runs it: no profile
     if (sim.finished()) st.SkipWithError("the scenario ended inside the timing");
     sim.step();
-    ++profile.steps;
   }
   const long allocs = dmc::bench::heapAllocations() - alloc0;
+  // Then the per-stage table from the next second of the same run. Its scopes read the clock about 70
+  // times a step, so its column sums to a little more than the unprofiled step above.
+  StepProfile profile;
+  sim.cosim().setProfile(&profile);
+  profile.start();
+  for (; profile.steps < kProfiledSteps && !sim.finished(); ++profile.steps) sim.step();
   sim.cosim().setProfile(nullptr);
   std::filesystem::remove_all(dir);
+  if (profile.steps < kProfiledSteps) st.SkipWithError("the scenario ended inside the profiled steps");
   const double h = s.cosim.ticksPerMechanicalStep / s.cosim.tickRate;
   st.counters["sim_s_per_step"] = h;
   // Simulated seconds per wall second: the real-time factor.
   st.counters["real_time_factor"] = benchmark::Counter(h * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
-  st.counters["allocations_per_step"] = static_cast<double>(allocs) / static_cast<double>(profile.steps);
+  st.counters["allocations_per_step"] = static_cast<double>(allocs) / static_cast<double>(st.iterations());
   for (int i = 0; i < StepProfile::kCount; ++i)
     st.counters[std::string("us_") + StepProfile::name(i)] = 1e6 * profile.seconds()[i] / static_cast<double>(profile.steps);
   profiles()[label] = profile;

@@ -85,6 +85,25 @@ void BM_FrameJdotV(benchmark::State& st, Fixture* f) {
   const Index fr = f->m.contacts.empty() ? 0 : f->m.contacts.front().frame;
   for (auto _ : st) benchmark::DoNotOptimize(frameJdotV(f->m, f->d, f->q, f->v, fr, ReferenceFrame::WorldAligned));
 }
+/// The plant's armature step: the tree factor of M plus a rotor-like diagonal, and one solve with it.
+void BM_TreeFactor(benchmark::State& st, Fixture* f) {
+  MatX M = crba(f->m, f->d, f->q);
+  M.diagonal().array() += 0.05;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(treeFactor(f->m, f->d, M));
+    benchmark::DoNotOptimize(f->d.Mfactor.data());
+  }
+}
+void BM_TreeSolve(benchmark::State& st, Fixture* f) {
+  MatX M = crba(f->m, f->d, f->q);
+  M.diagonal().array() += 0.05;
+  treeFactor(f->m, f->d, M);
+  VecX x = f->a;
+  for (auto _ : st) {
+    treeSolveInPlace(f->m, f->d, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+}
 void BM_CenterOfMassAndJacobian(benchmark::State& st, Fixture* f) {
   for (auto _ : st) benchmark::DoNotOptimize(jacobianCenterOfMass(f->m, f->d, f->q).data());
 }
@@ -101,6 +120,8 @@ void registerAll(const std::string& name, const std::string& path) {
   benchmark::RegisterBenchmark(("EveryFrameJacobian/" + name).c_str(), BM_EveryFrameJacobian, f);
   benchmark::RegisterBenchmark(("FrameJdotV/" + name).c_str(), BM_FrameJdotV, f);
   benchmark::RegisterBenchmark(("CoMAndJacobian/" + name).c_str(), BM_CenterOfMassAndJacobian, f);
+  benchmark::RegisterBenchmark(("TreeFactor/" + name).c_str(), BM_TreeFactor, f);
+  benchmark::RegisterBenchmark(("TreeSolve/" + name).c_str(), BM_TreeSolve, f);
 }
 
 }  // namespace

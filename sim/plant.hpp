@@ -379,7 +379,7 @@ class Plant {
   std::vector<Index> dampedBodies_;
   std::vector<int> supportColumns_;
   std::vector<Index> siteDmcBody_;  ///< per site: the dmc body of a robot sphere, kInvalidIndex otherwise
-  MatX implicitMatrix_, implicitFactor_;
+  MatX implicitMatrix_, implicitFactor_;  ///< A + gamma h K (its lower triangle: what the factors read), its tree factor
   Eigen::LLT<Mat6> rootFactor_;  ///< locked joints: the root block's
   VecX implicitV_;
   Mat3 rootRotation_ = Mat3::Identity();

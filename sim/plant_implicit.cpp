@@ -57,17 +57,24 @@ void Plant::collectContactDamping(const SimTK::State& s) {
 }
 
 /// implicitMatrix_ = A + gammaH K, K = sum over damped bodies of J^T D J on the coordinates that move the
-/// body (data_.J: the step state's joint columns, from factorArmature's crba).
+/// body (data_.J: the step state's joint columns, from factorArmature's crba). Its lower triangle only:
+/// all that the tree factor and the root block's LLT read (the upper one keeps A's entries).
 void Plant::assembleImplicitMatrix(double gammaH) {
   implicitMatrix_ = data_.M;
   for (const Index b : dampedBodies_) {
     supportColumns_.clear();
     for (Index a = b; a >= 0; a = model_.parent[a])
       for (int k = 0; k < model_.jointNv[a]; ++k) supportColumns_.push_back(model_.idxV[a] + k);
+    std::sort(supportColumns_.begin(), supportColumns_.end());
     const Mat6& D = bodyDamping_[static_cast<std::size_t>(b)];
-    for (const int i : supportColumns_) {
+    const std::size_t n = supportColumns_.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      const int i = supportColumns_[c];
       const Vec6 f = D * data_.J.col(i);
-      for (const int j : supportColumns_) implicitMatrix_(j, i) += gammaH * data_.J.col(j).dot(f);
+      for (std::size_t r = c; r < n; ++r) {  // rows j >= i
+        const int j = supportColumns_[r];
+        implicitMatrix_(j, i) += gammaH * data_.J.col(j).dot(f);
+      }
     }
   }
 }
@@ -82,7 +89,7 @@ void Plant::factorContactImplicit(const SimTK::State& s, double gammaH) {
   assembleImplicitMatrix(gammaH);
   // Locked joints leave one rigid body: its root block alone (the joints do not accelerate).
   const bool pd = locked_ ? (rootFactor_.compute(implicitMatrix_.topLeftCorner<6, 6>()), rootFactor_.info() == Eigen::Success)
-                          : treeFactor(dynamicsModel(), data_.parentV, implicitMatrix_, implicitFactor_);
+                          : treeFactor(dynamicsModel(), data_.ancestorsV, implicitMatrix_, implicitFactor_);
   if (!pd) throw RuntimeError("Plant: M + D + gamma h K (the contact-implicit step's matrix) is not positive definite");
   rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(s));
   implicitActive_ = true;
@@ -101,7 +108,7 @@ void Plant::solveContactImplicit(SimTK::Vector& x) {
     rootFactor_.solveInPlace(rhs_.head<6>());
   } else {
     rhs_.noalias() = data_.M * implicitV_;
-    treeSolveInPlace(dynamicsModel(), data_.parentV, implicitFactor_, rhs_);
+    treeSolveInPlace(dynamicsModel(), data_.ancestorsV, implicitFactor_, rhs_);
   }
   toSimbodyU(rootRotation_, rhs_, x, false);
 }
@@ -175,9 +182,9 @@ void Plant::startLinearlyImplicit(double h) {
     treeSolveInPlace(dynamicsModel(), data_, rhs_);
   } else {
     assembleImplicitMatrix(h);
-    if (!treeFactor(dynamicsModel(), data_.parentV, implicitMatrix_, implicitFactor_))
+    if (!treeFactor(dynamicsModel(), data_.ancestorsV, implicitMatrix_, implicitFactor_))
       throw RuntimeError("Plant: M + D + gamma h K (the contact-implicit step's matrix) is not positive definite");
-    treeSolveInPlace(dynamicsModel(), data_.parentV, implicitFactor_, rhs_);
+    treeSolveInPlace(dynamicsModel(), data_.ancestorsV, implicitFactor_, rhs_);
   }
   toSimbodyU(rootRotation_, rhs_, k1u_, false);
   if (sensed) ++startsFromSensed_;

@@ -14,7 +14,9 @@ extern "C" {
 #include <dmc/errors.hpp>
 #include <dmc/zmp.hpp>
 
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -189,8 +191,9 @@ std::vector<LogColumn> logColumns(const PreparedRun& run, const std::vector<Inde
 Recorder::Recorder(Simulation& sim, const std::string& path)
     : m_(sim.run().robot->model), plant_(sim.cosim().plant()),
       columns_(logColumns(sim.run(), sim.cosim().jointBodies(), sim.online() != nullptr)),
-      file_(std::fopen(path.c_str(), "w")), path_(path) {
+      buffer_(std::size_t{1} << 20), file_(std::fopen(path.c_str(), "w")), path_(path) {
   if (!file_) throw RuntimeError(path + ": cannot be written");
+  std::setvbuf(file_.get(), buffer_.data(), _IOFBF, buffer_.size());
   for (std::size_t i = 0; i < columns_.size(); ++i) std::fprintf(file_.get(), "%s%s", i ? "," : "", columns_[i].header().c_str());
   std::fprintf(file_.get(), "\n");
   const std::size_t np = sim.run().scenario.scene.pendulums.size();
@@ -219,13 +222,29 @@ void Recorder::frame(const Frame& f) {
     p = i ? formatG9(p, end, v) : std::to_chars(p, end, v, std::chars_format::fixed, 6).ptr;
   }
   *p++ = '\n';
-  std::fwrite(row_.data(), 1, static_cast<std::size_t>(p - row_.data()), file_.get());
   sample_.frame = nullptr;  // the frame lives for this call only
+  const auto n = static_cast<std::size_t>(p - row_.data());
+  if (!file_) throw std::logic_error("Recorder::frame: the log " + path_ + " is closed");
+  if (std::fwrite(row_.data(), 1, n, file_.get()) != n)
+    throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(errno) + ")");
+}
+
+void Recorder::close() {
+  std::FILE* f = file_.release();
+  if (!f) return;
+  const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
+  const int error = errno;
+  if (std::fclose(f) != 0 || !flushed)
+    throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(flushed ? errno : error) + ")");
 }
 
 void writeRunInputs(const std::string& dir, const PreparedRun& run) {
   std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/scenario.yaml") << resolvedScenarioYaml(run.scenario);
+  const std::string path = dir + "/scenario.yaml";
+  std::ofstream out(path);
+  out << resolvedScenarioYaml(run.scenario);
+  out.close();
+  if (!out) throw RuntimeError(path + ": cannot be written");
   if (run.planned) writePlanCsv(run.robot->model, run.plan, dir + "/plan.csv", "the plan of " + run.scenario.path);
 }
 

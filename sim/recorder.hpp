@@ -42,7 +42,11 @@ class Recorder : public FrameObserver {
   /// Opens `path` and writes the header (RuntimeError if it cannot be written). Reads the plant of `sim`
   /// (kept by the caller) at every frame.
   Recorder(Simulation& sim, const std::string& path);
+  /// One row; RuntimeError (naming the file) when the write fails, e.g. on a full disk.
   void frame(const Frame& f) override;
+  /// Writes what is buffered and closes the file; RuntimeError when that fails (the log would be cut
+  /// short). A recorder destroyed without close() closes its file without checking (an unwinding run).
+  void close();
 
  private:
   struct Closer {
@@ -53,6 +57,7 @@ class Recorder : public FrameObserver {
   const Model& m_;
   Plant& plant_;
   std::vector<LogColumn> columns_;
+  std::vector<char> buffer_;  ///< stdio's buffer: a write call per 1 MiB, not per 4 KiB row (outlives file_)
   std::unique_ptr<std::FILE, Closer> file_;
   LogSample sample_;
   std::string path_;

@@ -36,6 +36,7 @@ RunSummary runScenario(const Robot& robot, const Scenario& s, const RunOptions& 
     sim.setFrameObserver(recorder.get());
   }
   const double wall = simulate(sim, o.progress);
+  if (recorder) recorder->close();  // a log cut short by a full disk is an error, not a shorter run
   RunSummary r;
   static_cast<RunOutcome&>(r) = sim.outcome();
   static_cast<MotionMetrics&>(r) = sim.metrics();

@@ -148,7 +148,7 @@ TEST(TreeCholesky, FactorsWithoutFillInAndSolvesLikeADenseCholesky) {
       VecX D(m.nv);
       for (int r = 0; r < m.nv; ++r) {
         D[r] = d.Mfactor(r, r);
-        for (int a = d.parentV[r]; a >= 0; a = d.parentV[a]) L(r, a) = d.Mfactor(r, a);
+        for (int a = d.parentV[r]; a >= 0; a = d.parentV[a]) L(r, a) = d.Mfactor(a, r);  // stored as L^T
       }
       EXPECT_LT((L.transpose() * D.asDiagonal() * L - M).cwiseAbs().maxCoeff(), 1e-12 * M.cwiseAbs().maxCoeff())
           << name;

@@ -2,7 +2,9 @@
 #include "test_support.hpp"
 
 #include "posture.hpp"
+#include "recorder.hpp"
 #include "run.hpp"
+#include "simulation.hpp"
 
 #include <dmc/static_plan.hpp>
 
@@ -207,6 +209,25 @@ TEST(Scenario, SameSeedGivesIdenticalLogsAndAnotherSeedDifferentNoise) {
   const std::string summary = test::readAll(base + "/a/summary.json");
   for (const char* key : {"\"real_time_factor\"", "\"duration_s\"", "\"fell\": false", "\"rleg_thigh_back\": {\"mean_fz_N\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
+}
+
+TEST(Scenario, AFullDiskIsAnErrorNotAShorterLog) {
+  // /dev/full opens and refuses every write (ENOSPC). The rows sit in the recorder's buffer until it
+  // fills or the run closes the log: close() must report the failure, naming the file.
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"));
+  const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(s.robot);
+  const sim::PreparedRun run = sim::prepareRun(*robot, s);
+  sim::Simulation sim(run, sim::MetricsOptions{}, false);
+  sim::Recorder recorder(sim, "/dev/full");
+  sim.setFrameObserver(&recorder);
+  for (int k = 0; k < 40; ++k) sim.step();  // 10 frames: 10 rows buffered
+  try {
+    recorder.close();
+    ADD_FAILURE() << "closing a log on a full disk did not fail";
+  } catch (const RuntimeError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+  }
+  sim.setFrameObserver(nullptr);
 }
 
 namespace {

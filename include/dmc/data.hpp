@@ -27,6 +27,26 @@ inline void fillParentCoordinates(const Model& m, std::vector<int>& parent) {
 }
 }  // namespace detail
 
+/// Each velocity coordinate's proper ancestors in the tree, leaf to root, flattened: coordinate k's are
+/// index[start[k]] .. index[start[k + 1] - 1]. The tree factor's walks, listed once: a walk reads the list
+/// instead of chasing parents (a chain of dependent loads), and its loops have their bounds up front.
+struct CoordinatePaths {
+  std::vector<int> start, index;
+  int size(int k) const { return start[static_cast<std::size_t>(k) + 1] - start[static_cast<std::size_t>(k)]; }
+  const int* begin(int k) const { return index.data() + start[static_cast<std::size_t>(k)]; }
+};
+
+namespace detail {
+inline void fillCoordinatePaths(const std::vector<int>& parent, CoordinatePaths& paths) {
+  paths.start.assign(parent.size() + 1, 0);
+  paths.index.clear();
+  for (std::size_t k = 0; k < parent.size(); ++k) {
+    for (int i = parent[k]; i >= 0; i = parent[static_cast<std::size_t>(i)]) paths.index.push_back(i);
+    paths.start[k + 1] = static_cast<int>(paths.index.size());
+  }
+}
+}  // namespace detail
+
 struct Data {
   explicit Data(const Model& m)
       : liMi(m.nbodies), oMi(m.nbodies), v(m.nbodies), a(m.nbodies), f(m.nbodies),
@@ -35,6 +55,7 @@ struct Data {
         J(Mat6X::Zero(6, m.nv)), Fcrb(Mat6X::Zero(6, m.nv)), M(MatX::Zero(m.nv, m.nv)),
         tau(VecX::Zero(m.nv)), g(VecX::Zero(m.nv)), Jcom(Mat3X::Zero(3, m.nv)), Mfactor(MatX::Zero(m.nv, m.nv)) {
     detail::fillParentCoordinates(m, parentV);
+    detail::fillCoordinatePaths(parentV, ancestorsV);
   }
 
   // Per body (body frame unless noted).
@@ -55,8 +76,9 @@ struct Data {
   VecX g;      ///< generalized gravity
   Vec3 com = Vec3::Zero(), vcom = Vec3::Zero();
   Mat3X Jcom;  ///< CoM Jacobian (world)
-  MatX Mfactor;  ///< treeFactor: L (strictly lower, along the ancestors) and D (diagonal) of M = L^T D L
+  MatX Mfactor;  ///< treeFactor: D (diagonal) and L^T (L(k, i) at (i, k), along the ancestors) of M = L^T D L
   std::vector<int> parentV;  ///< each velocity coordinate's parent coordinate in the tree, -1 at the root
+  CoordinatePaths ancestorsV;  ///< each velocity coordinate's ancestors (from parentV)
 };
 
 }  // namespace dmc
