@@ -1,21 +1,23 @@
 // The log's number format, printf's "%.9g", at a fraction of std::to_chars' cost.
 //
 // Why: a 500 Hz log row holds 250 to 370 numbers, and std::to_chars(general, 9) takes about 70 ns each
-// here -- a twentieth of the co-simulation's step. Most logged values are angles, rates, forces and
-// positions between 1e-4 and 1e9, which print in %g's fixed notation; for those the nine significant
-// digits come from one multiplication by an exact power of ten and one rounding to an integer.
+// here -- a twentieth of the co-simulation's step. For a value between 1e-14 and 1e31 (angles, rates,
+// forces, positions, and the small residues of a robot at rest: a ninth of a torque-controlled row is
+// below 1e-4) the nine significant digits come from one multiplication or division by an exact power of
+// ten and one rounding to an integer; %g prints them in fixed notation for decimal exponents -4 to 8 and
+// in exponential notation ("1.5e-05") outside.
 //
-// Exactness: 10^k is exact in a double for k <= 22, so the scaled value a * 10^k (or a / 10^-k) carries
-// at most half an ulp of error -- below 1.2e-7 for values under 2^31. Its rounding to an integer is
+// Exactness: 10^k is exact in a double for k <= 22, so the scaled value a * 10^k (or a / 10^-k), in
+// [1e8, 1e9), carries at most half an ulp of error -- below 6e-8. Its rounding to an integer is
 // therefore the correct rounding of the exact decimal value unless its fraction lies within 1e-6 of one
-// half; those near-ties, values outside the fixed range and non-finite values take std::to_chars
-// (test NumberFormat.MatchesPrintfOnMillionsOfValues holds the result to snprintf's, character for
-// character).
+// half; those near-ties, values outside the range and non-finite values take std::to_chars (test
+// NumberFormat.MatchesPrintfOnMillionsOfValues holds the result to snprintf's, character for character).
 #pragma once
 
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace dmc::sim {
 
@@ -26,20 +28,19 @@ inline double exactPow10(int k) {  // 10^k for 0 <= k <= 22, exact
   return table[k];
 }
 
-/// The nine significant digits of a (> 0) with decimal exponent x, or false where the fast path cannot
-/// guarantee printf's result (outside %g's fixed range, or a near-tie).
+/// The nine significant digits of a (> 0) and their decimal exponent x (a = digits 10^(x - 8), rounded),
+/// or false where the fast path cannot guarantee printf's result (outside [1e-14, 1e31), or a near-tie).
 inline bool nineDigits(double a, int& x, std::int64_t& digits) {
-  if (!(a >= 1e-4 && a < 1e9)) return false;
-  // An estimate of the decimal exponent, 10^x <= a < 10^(x+1); rounding in a * 10^-x near a power of ten
-  // can leave it one off, which the scaled value below shows and corrects.
-  x = a >= 1.0 ? 0 : -1;
-  if (a >= 1.0) {
-    while (x < 8 && a >= exactPow10(x + 1)) ++x;
-  } else {
-    while (x > -4 && a * exactPow10(-x) < 1.0) --x;
-  }
+  if (!(a >= 1e-14 && a < 1e31)) return false;
+  // The decimal exponent from the binary one (a normal double here): floor(e2 log10 2) is x or x - 1, and
+  // the scaled value below shows which and corrects it.
+  std::uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
+  x = (e2 * 78913) >> 18;  // floor(e2 log10 2) for |e2| < 2^12 (78913 / 2^18 = 0.301029...)
   for (int attempt = 0; attempt < 3; ++attempt) {
     const int k = 8 - x;  // digits = a * 10^k, in [1e8, 1e9) when x is right
+    if (k > 22 || k < -22) return false;
     const double scaled = k >= 0 ? a * exactPow10(k) : a / exactPow10(-k);
     if (scaled < 1e8) { --x; continue; }
     if (scaled >= 1e9) { ++x; continue; }
@@ -51,9 +52,17 @@ inline bool nineDigits(double a, int& x, std::int64_t& digits) {
       ++x;
       digits = 100000000;
     }
-    return x >= -4 && x < 9;  // %g's fixed range, on the rounded value's exponent
+    return true;
   }
   return false;
+}
+
+/// The nine digits d[0..8] with %g's trailing zeros dropped: the index of the last one kept, at least
+/// `keep` (the digits before the decimal point stay).
+inline int lastSignificant(const char* d, int keep) {
+  int last = 8;
+  while (last > keep && d[last] == '0') --last;
+  return last;
 }
 }  // namespace detail
 
@@ -70,17 +79,28 @@ inline char* formatG9(char* p, char* end, double v) {
   if (!detail::nineDigits(std::abs(v), x, digits)) return std::to_chars(p, end, v, std::chars_format::general, 9).ptr;
   char d[9];
   for (int i = 8; i >= 0; --i, digits /= 10) d[i] = static_cast<char>('0' + digits % 10);
-  int last = 8;  // %g drops trailing zeros of the fraction (and the point with them)
   if (v < 0) *p++ = '-';
-  if (x >= 0) {
-    while (last > x && d[last] == '0') --last;
+  if (x >= 9 || x < -4) {  // exponential: d.dddddddde+XX, trailing zeros (and a bare point) dropped
+    const int last = detail::lastSignificant(d, 0);
+    *p++ = d[0];
+    if (last > 0) {
+      *p++ = '.';
+      for (int i = 1; i <= last; ++i) *p++ = d[i];
+    }
+    const int e = x < 0 ? -x : x;  // two digits: |x| <= 30 here
+    *p++ = 'e';
+    *p++ = x < 0 ? '-' : '+';
+    *p++ = static_cast<char>('0' + e / 10);
+    *p++ = static_cast<char>('0' + e % 10);
+  } else if (x >= 0) {
+    const int last = detail::lastSignificant(d, x);
     for (int i = 0; i <= x; ++i) *p++ = d[i];
     if (last > x) {
       *p++ = '.';
       for (int i = x + 1; i <= last; ++i) *p++ = d[i];
     }
   } else {
-    while (d[last] == '0') --last;  // d[0] is not '0': the loop stops
+    const int last = detail::lastSignificant(d, 0);  // d[0] is not '0'
     *p++ = '0';
     *p++ = '.';
     for (int i = -1; i > x; --i) *p++ = '0';
