@@ -85,7 +85,10 @@ void BM_CosimStep(benchmark::State& st, const std::string& label, const std::str
   for (; profile.steps < kProfiledSteps && !sim.finished(); ++profile.steps) sim.step();
   sim.cosim().setProfile(nullptr);
   std::filesystem::remove_all(dir);
-  if (profile.steps < kProfiledSteps) st.SkipWithError("the scenario ended inside the profiled steps");
+  if (profile.steps < kProfiledSteps) {  // no table from a short profile
+    st.SkipWithError("the scenario ended inside the profiled steps");
+    return;
+  }
   const double h = s.cosim.ticksPerMechanicalStep / s.cosim.tickRate;
   st.counters["sim_s_per_step"] = h;
   // Simulated seconds per wall second: the real-time factor.

@@ -100,6 +100,7 @@ void BM_TreeSolve(benchmark::State& st, Fixture* f) {
   treeFactor(f->m, f->d, M);
   VecX x = f->a;
   for (auto _ : st) {
+    x = f->a;  // the same right side each time (solving in place again would grow x without bound)
     treeSolveInPlace(f->m, f->d, x);
     benchmark::DoNotOptimize(x.data());
   }

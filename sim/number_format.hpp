@@ -1,11 +1,11 @@
 // The log's number format, printf's "%.9g", at a fraction of std::to_chars' cost.
 //
 // Why: a 500 Hz log row holds 250 to 370 numbers, and std::to_chars(general, 9) takes about 70 ns each
-// here -- a twentieth of the co-simulation's step. For a value between 1e-14 and 1e31 (angles, rates,
-// forces, positions, and the small residues of a robot at rest: a ninth of a torque-controlled row is
-// below 1e-4) the nine significant digits come from one multiplication or division by an exact power of
-// ten and one rounding to an integer; %g prints them in fixed notation for decimal exponents -4 to 8 and
-// in exponential notation ("1.5e-05") outside.
+// here -- a twentieth of the co-simulation's step. For a value between 2^-46 (1.4e-14) and 1e31
+// (angles, rates, forces, positions, and the small residues of a robot at rest: a ninth of a
+// torque-controlled row is below 1e-4) the nine significant digits come from one multiplication or
+// division by an exact power of ten and one rounding to an integer; %g prints them in fixed notation for
+// decimal exponents -4 to 8 and in exponential notation ("1.5e-05") outside.
 //
 // Exactness: 10^k is exact in a double for k <= 22, so the scaled value a * 10^k (or a / 10^-k), in
 // [1e8, 1e9), carries at most half an ulp of error -- below 6e-8. Its rounding to an integer is
@@ -29,7 +29,8 @@ inline double exactPow10(int k) {  // 10^k for 0 <= k <= 22, exact
 }
 
 /// The nine significant digits of a (> 0) and their decimal exponent x (a = digits 10^(x - 8), rounded),
-/// or false where the fast path cannot guarantee printf's result (outside [1e-14, 1e31), or a near-tie).
+/// or false where the fast path cannot guarantee printf's result (outside [2^-46, 1e31): there 10^(8 - x)
+/// is no longer exact; or a near-tie).
 inline bool nineDigits(double a, int& x, std::int64_t& digits) {
   if (!(a >= 1e-14 && a < 1e31)) return false;
   // The decimal exponent from the binary one (a normal double here): floor(e2 log10 2) is x or x - 1, and
@@ -87,7 +88,7 @@ inline char* formatG9(char* p, char* end, double v) {
       *p++ = '.';
       for (int i = 1; i <= last; ++i) *p++ = d[i];
     }
-    const int e = x < 0 ? -x : x;  // two digits: |x| <= 30 here
+    const int e = x < 0 ? -x : x;  // two digits: |x| <= 31 here (30, rounded up)
     *p++ = 'e';
     *p++ = x < 0 ? '-' : '+';
     *p++ = static_cast<char>('0' + e / 10);

@@ -225,17 +225,20 @@ void Recorder::frame(const Frame& f) {
   sample_.frame = nullptr;  // the frame lives for this call only
   const auto n = static_cast<std::size_t>(p - row_.data());
   if (!file_) throw std::logic_error("Recorder::frame: the log " + path_ + " is closed");
-  if (std::fwrite(row_.data(), 1, n, file_.get()) != n)
-    throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(errno) + ")");
+  if (std::fwrite(row_.data(), 1, n, file_.get()) != n) {
+    const int error = errno;  // before anything else can set it
+    throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(error) + ")");
+  }
 }
 
 void Recorder::close() {
   std::FILE* f = file_.release();
   if (!f) return;
-  const bool flushed = std::fflush(f) == 0 && !std::ferror(f);
-  const int error = errno;
-  if (std::fclose(f) != 0 || !flushed)
-    throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(flushed ? errno : error) + ")");
+  int error = 0;
+  if (std::fflush(f) != 0) error = errno;
+  else if (std::ferror(f)) error = EIO;  // an earlier write failed
+  if (std::fclose(f) != 0 && error == 0) error = errno;
+  if (error != 0) throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(error) + ")");
 }
 
 void writeRunInputs(const std::string& dir, const PreparedRun& run) {
