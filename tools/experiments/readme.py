@@ -232,7 +232,7 @@ def estimation(s):
 
 PERF_COLUMNS = [("rnea_us", "RNEA"), ("crba_us", "CRBA"), ("gravity_us", "gravity"), ("joint_jacobians_us", "joint Jacobians"),
                 ("contact_frame_jacobians_us", "contact/sensor frame Jacobians"), ("com_jacobian_us", "CoM + Jacobian"),
-                ("fk_qva_us", "FK (q, v, a)")]
+                ("fk_qva_us", "FK (q, v, a)"), ("tree_factor_us", "tree factor"), ("tree_solve_us", "tree solve")]
 MODELS = [("dmc_jaxon", "dmc_jaxon"), ("jaxon_jvrc", "JAXON URDF")]
 DYNAMICS_MODELS = MODELS + [("talos", "TALOS URDF")]  # the Simbody check runs on every robot description
 

@@ -209,7 +209,9 @@ PERF = [("rnea_us", "RNEA", "RNEA"), ("crba_us", "CRBA", "CRBA (mass matrix)"), 
         ("joint_jacobians_us", "JointJacobians", "all joint Jacobians"),
         ("contact_frame_jacobians_us", "ContactFrameJacobians", "joint Jacobians + every contact and sensor frame's Jacobian"),
         ("com_jacobian_us", "CoMAndJacobian", "centre of mass and its Jacobian"),
-        ("fk_qva_us", "ForwardKinematicsQVA", "forward kinematics with q, v, a")]
+        ("fk_qva_us", "ForwardKinematicsQVA", "forward kinematics with q, v, a"),
+        ("tree_factor_us", "TreeFactor", "tree factor of M + a rotor diagonal (the plant's armature step)"),
+        ("tree_solve_us", "TreeSolve", "one solve with that factor")]
 
 
 def bench_dynamics(s, res):

@@ -199,6 +199,13 @@ def write_fake_robust_plan(res):
         "variables": VARIABLES, "search_evaluation": terms(2.4), "verification": terms(2.2, dy=-0.11)})
 
 
+# bench_dynamics' families and a plausible ns per call for the fake results.
+FAKE_DYNAMICS_NS = (("RNEA", 2250), ("CRBA", 2780), ("Gravity", 1430), ("ForwardKinematicsQ", 700),
+                    ("ForwardKinematicsQVA", 1650), ("JointJacobians", 1000), ("ContactFrameJacobians", 1690),
+                    ("EveryFrameJacobian", 5000), ("FrameJdotV", 400), ("CoMAndJacobian", 1770), ("TreeFactor", 1950),
+                    ("TreeSolve", 730))
+
+
 def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
@@ -250,9 +257,7 @@ def write_fake_results(res):
                                                        "max_rel_error_id": 3e-15, "tolerance": 1e-9})
     dyn = []
     for model, nv, scale in (("dmc_jaxon", 39, 1.0), ("jaxon", 44, 1.2)):
-        for family, ns in (("RNEA", 2250), ("CRBA", 2780), ("Gravity", 1430), ("ForwardKinematicsQ", 700),
-                           ("ForwardKinematicsQVA", 1650), ("JointJacobians", 1000), ("ContactFrameJacobians", 1690),
-                           ("EveryFrameJacobian", 5000), ("FrameJdotV", 400), ("CoMAndJacobian", 1770)):
+        for family, ns in FAKE_DYNAMICS_NS:
             counters = {"nv": float(nv)} if family in ("RNEA", "CRBA") else {"frames": 10.0} if family == "ContactFrameJacobians" else {}
             dyn += bench_entries("%s/%s_nv%d" % (family, model, nv), "ns", ns * scale, counters)
     write_json(res + "/bench/dynamics.json", {"context": {}, "benchmarks": dyn})
