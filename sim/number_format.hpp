@@ -32,9 +32,9 @@ inline double exactPow10(int k) {  // 10^k for 0 <= k <= 22, exact
 /// or false where the fast path cannot guarantee printf's result (outside [2^-46, 1e31): there 10^(8 - x)
 /// is no longer exact; or a near-tie).
 inline bool nineDigits(double a, int& x, std::int64_t& digits) {
-  if (!(a >= 1e-14 && a < 1e31)) return false;
-  // The decimal exponent from the binary one (a normal double here): floor(e2 log10 2) is x or x - 1, and
-  // the scaled value below shows which and corrects it.
+  // The decimal exponent from the binary one: floor(e2 log10 2) is x or x - 1, and the scaled value below
+  // shows which and corrects it. The range is the exact powers' (|8 - x| <= 22), which also turns away
+  // subnormals, infinities and NaN (their e2 is -1023 or 1024).
   std::uint64_t bits;
   std::memcpy(&bits, &a, sizeof bits);
   const int e2 = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
@@ -81,24 +81,15 @@ inline char* formatG9(char* p, char* end, double v) {
   char d[9];
   for (int i = 8; i >= 0; --i, digits /= 10) d[i] = static_cast<char>('0' + digits % 10);
   if (v < 0) *p++ = '-';
-  if (x >= 9 || x < -4) {  // exponential: d.dddddddde+XX, trailing zeros (and a bare point) dropped
-    const int last = detail::lastSignificant(d, 0);
-    *p++ = d[0];
-    if (last > 0) {
+  // %g's fixed notation for exponents -4 to 8; outside, one digit before the point and an exponent.
+  const bool exponential = x >= 9 || x < -4;
+  const int point = exponential ? 0 : x;  // digits before the point, less one
+  if (point >= 0) {
+    const int last = detail::lastSignificant(d, point);
+    for (int i = 0; i <= point; ++i) *p++ = d[i];
+    if (last > point) {
       *p++ = '.';
-      for (int i = 1; i <= last; ++i) *p++ = d[i];
-    }
-    const int e = x < 0 ? -x : x;  // two digits: |x| <= 31 here (30, rounded up)
-    *p++ = 'e';
-    *p++ = x < 0 ? '-' : '+';
-    *p++ = static_cast<char>('0' + e / 10);
-    *p++ = static_cast<char>('0' + e % 10);
-  } else if (x >= 0) {
-    const int last = detail::lastSignificant(d, x);
-    for (int i = 0; i <= x; ++i) *p++ = d[i];
-    if (last > x) {
-      *p++ = '.';
-      for (int i = x + 1; i <= last; ++i) *p++ = d[i];
+      for (int i = point + 1; i <= last; ++i) *p++ = d[i];
     }
   } else {
     const int last = detail::lastSignificant(d, 0);  // d[0] is not '0'
@@ -106,6 +97,13 @@ inline char* formatG9(char* p, char* end, double v) {
     *p++ = '.';
     for (int i = -1; i > x; --i) *p++ = '0';
     for (int i = 0; i <= last; ++i) *p++ = d[i];
+  }
+  if (exponential) {  // e+XX: two digits, |x| <= 31 here (30, rounded up)
+    const int e = x < 0 ? -x : x;
+    *p++ = 'e';
+    *p++ = x < 0 ? '-' : '+';
+    *p++ = static_cast<char>('0' + e / 10);
+    *p++ = static_cast<char>('0' + e % 10);
   }
   return p;
 }

@@ -202,6 +202,7 @@ Recorder::Recorder(Simulation& sim, const std::string& path)
 }
 
 void Recorder::frame(const Frame& f) {
+  if (!file_) throw std::logic_error("Recorder::frame: the log " + path_ + " is closed");
   sample_.frame = &f;
   sample_.zmp = trueZmp(m_, f.data, f.contacts);
   sample_.forceSensors = &plant_.forceSensorWrenches();
@@ -224,7 +225,6 @@ void Recorder::frame(const Frame& f) {
   *p++ = '\n';
   sample_.frame = nullptr;  // the frame lives for this call only
   const auto n = static_cast<std::size_t>(p - row_.data());
-  if (!file_) throw std::logic_error("Recorder::frame: the log " + path_ + " is closed");
   if (std::fwrite(row_.data(), 1, n, file_.get()) != n) {
     const int error = errno;  // before anything else can set it
     throw RuntimeError(path_ + ": writing the log failed (" + std::strerror(error) + ")");
