@@ -7,6 +7,7 @@
 #include <dmc/tree_cholesky.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -208,12 +209,26 @@ void Plant::addSite(const ContactSite& site, int group, Index dmcBody, int senso
   siteDmcBody_.push_back(dmcBody);
 }
 
+namespace {
+/// The named contact a sphere's force counts towards: the one on its body, or, when the body carries
+/// several (a heel and a toe, two patches of one thigh), the one whose frame origin is nearest the
+/// sphere's centre. contacts.size(): none ("other").
+int sphereContact(const Model& m, const ContactSphere& sp) {
+  int group = static_cast<int>(m.contacts.size());
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < m.contacts.size(); ++c) {
+    const Frame& fr = m.frames[m.contacts[c].frame];
+    const double d = (fr.placement.p - sp.center).norm();
+    if (fr.body == sp.body && d < best) { best = d; group = static_cast<int>(c); }
+  }
+  return group;
+}
+}  // namespace
+
 /// The model's contact spheres; those of a sensed contact load its sensor (and sit on its plate, if built).
 void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
   for (const ContactSphere& sp : model_.contactSpheres) {
-    int group = static_cast<int>(model_.contacts.size());  // "other" unless the body carries a named contact
-    for (std::size_t c = 0; c < model_.contacts.size(); ++c)
-      if (model_.frames[model_.contacts[c].frame].body == sp.body) group = static_cast<int>(c);
+    const int group = sphereContact(model_, sp);
     ContactSite site = siteOf(ContactSite::Robot, tree_->linkBody.at(model_.bodyNames[sp.body]), sp.center, sp.radius,
                               scene_.robotMaterial);
     int sensor = -1;

@@ -53,8 +53,7 @@ const NamedPosture& posture(const Model& m, const std::string& name) {
   return m.postures[m.id(Model::NameKind::Posture, name)];
 }
 
-VecX sittingConfiguration(const Model& m, const NamedPosture& p, const TableParams& table, double clearance,
-                          double kneeOverhang) {
+VecX sittingConfiguration(const Model& m, const NamedPosture& p, const TableParams& table, double clearance) {
   if (p.seatBodies.empty() || p.overhangFrame == kInvalidIndex)
     throw DescriptionError("model '" + m.name + "': posture '" + p.name +
                            "' is not a table posture (it needs `seat` and `overhang_link`)");
@@ -69,7 +68,7 @@ VecX sittingConfiguration(const Model& m, const NamedPosture& p, const TablePara
     throw DescriptionError("model '" + m.name + "': posture '" + p.name + "': no contact spheres on its seat links");
   updateFramePlacements(m, d);
   const double front = table.topCenter.x() + table.size.x() / 2;
-  q[0] += front + kneeOverhang - d.oMf[p.overhangFrame].p.x();
+  q[0] += front + p.overhang - d.oMf[p.overhangFrame].p.x();
   q[1] += table.topCenter.y() - q[1];
   q[2] += table.topCenter.z() + clearance - lowest;
   if (!p.reach.bodies.empty()) reachTable(m, p.reach, table.topCenter.z() + clearance, q);

@@ -20,7 +20,7 @@ if(DMC_BUILD_SIM)
   add_executable(dmc_simbody_tests test_dynamics_simbody.cpp test_plant.cpp test_cosim.cpp test_scenario.cpp
                                    test_sensors.cpp test_plan.cpp test_replay.cpp test_contact_force.cpp
                                    test_gaussian.cpp test_plant_errors.cpp test_contact_detection.cpp test_number_format.cpp)
-  target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim dmc_cosim_lib dmc_replay GTest::gtest_main dmc_warnings)
+  target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim dmc_cosim_lib dmc_replay yaml-cpp GTest::gtest_main dmc_warnings)
   target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)
 

@@ -215,6 +215,10 @@ TEST(SideFile, NamedPosturesCarryJointsSeatAndReach) {
   EXPECT_DOUBLE_EQ(p.joints[1].value, -0.25);
   EXPECT_EQ(p.seatBodies, std::vector<Index>{m.bodyId("link3")});
   EXPECT_EQ(p.overhangFrame, m.frameId("link2"));
+  EXPECT_DOUBLE_EQ(p.overhang, 0.03);  // the default: the knee 3 cm beyond the edge
+  const Model far = urdf::loadRobot(writeTemp("posture_far.yaml", replaced(sideFile() + kPosture, "overhang_link: link2",
+                                                                           "overhang_link: link2\n    overhang: 0.15")));
+  EXPECT_DOUBLE_EQ(far.postures[0].overhang, 0.15);
   EXPECT_EQ(p.reach.bodies, std::vector<Index>{m.bodyId("link3")});
   ASSERT_EQ(p.reach.joints.size(), 2u);
   EXPECT_EQ(p.reach.joints[0].body, m.jointId("joint1"));
@@ -236,8 +240,14 @@ TEST(SideFile, PostureMistakesNameFileAndKey) {
               {"postures.sitting.hands.range", "lo must be < hi"});
   expectError(writeTemp("posture_pair.yaml", replaced(s, "[-1, 0.1]", "[-1, 0.1, 3]")),
               {"postures.sitting.hands.joints.joint3", "[coefficient, offset]"});
-  expectError(writeTemp("posture_key.yaml", replaced(s, "overhang_link:", "overhang:")),
-              {"postures.sitting.overhang", "unknown key"});
+  expectError(writeTemp("posture_key.yaml", replaced(s, "overhang_link:", "overhang_frame:")),
+              {"postures.sitting.overhang_frame", "unknown key"});
+  const std::string overhang = "overhang_link: link2\n    overhang: ";
+  for (const char* far : {"2.0", "-1.5"})
+    expectError(writeTemp("posture_overhang.yaml", replaced(s, "overhang_link: link2", overhang + far)),
+                {"postures.sitting.overhang", "within [-1, 1]"});
+  expectError(writeTemp("posture_overhang_nan.yaml", replaced(s, "overhang_link: link2", overhang + ".nan")),
+              {"postures.sitting.overhang", "finite"});
 }
 
 TEST(BrokenUrdf, EveryDefectIsRejectedWithAClearMessage) {

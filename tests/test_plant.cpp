@@ -90,6 +90,39 @@ TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
   RecordProperty("weight_N", std::to_string(weight));
 }
 
+// A body may carry several named contacts (a heel and a toe; two patches of one thigh): each sphere's force
+// counts towards the contact whose frame is nearest it. Split dmc_jaxon's right thigh in two -- a second
+// contact at the knee end -- and the two share exactly what the one carried, each its own spheres.
+TEST(Plant, ASpheresForceCountsTowardsTheNearestContactOfItsBody) {
+  const Model& one = test::dmcJaxon();
+  Model two = one;
+  const Frame& back = two.frames[two.contacts[two.contactId("rleg_thigh_back")].frame];
+  Frame knee = back;
+  knee.name = "rleg_thigh_knee";
+  knee.placement.p = back.placement.p + 0.12 * back.placement.R.col(0);  // contact x: down the thigh
+  two.frames.push_back(knee);
+  ContactSurface c = two.contacts[two.contactId("rleg_thigh_back")];
+  c.name = knee.name;
+  c.frame = static_cast<Index>(two.frames.size() - 1);
+  two.contacts.push_back(c);
+  const sim::SceneParams scene;
+  auto settle = [&](const Model& m) {
+    auto p = std::make_unique<sim::Plant>(m, test::dmcJaxonUrdf(), scene, 5e-4);
+    p->setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+    p->lockJoints(true);
+    for (int k = 0; k < 1000; ++k) p->advance();
+    return p;
+  };
+  const auto a = settle(one), b = settle(two);
+  const double whole = a->contacts()[one.contactId("rleg_thigh_back")].force.z();
+  const auto& split = b->contacts();
+  const sim::ContactTruth &hip = split[two.contactId("rleg_thigh_back")], &end = split[two.contactId("rleg_thigh_knee")];
+  EXPECT_GT(whole, 100.0);
+  EXPECT_GT(hip.activePoints, 0);
+  EXPECT_GT(end.activePoints, 0);
+  EXPECT_NEAR(hip.force.z() + end.force.z(), whole, 1e-6 * whole);
+}
+
 // Simbody has no armature: the plant solves (M + D) udot = f itself (see plant.hpp). Check it against
 // Simbody's own mass matrix and accelerations at random states with random torques.
 TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {

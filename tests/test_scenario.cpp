@@ -10,6 +10,8 @@
 
 #include <dmc/forward_kinematics.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -304,6 +306,36 @@ TEST(Scenario, SharedJaxonSitsUnderTorqueControlOnItsWeight) {
 TEST(Scenario, TalosSitsUnderTorqueControlOnItsWeight) {
   DMC_REQUIRE_TALOS();
   expectSitsOnItsWeightUnderTorqueControl(test::talosSide(), "sit_torque_talos");
+}
+
+// TALOS's own scene for experiment C (tools/experiments/robots.yaml: its sideways.set edits, read from that
+// file so that the test checks the scene the main job runs): the low table, the posture sitting_feet_down.
+// Sitting still under torque control on its palms, thighs and both soles, it stands its soles on
+// the ground -- each carries at least a sixth of the weight, as the static plan shares it -- and nothing but
+// the planned contacts carries it (2 %).
+TEST(Scenario, TalosFeetDownSceneStandsItsSolesOnTheGround) {
+  DMC_REQUIRE_TALOS();
+  std::vector<std::string> edits;
+  for (const YAML::Node& r : YAML::LoadFile(test::sourcePath("tools/experiments/robots.yaml"))["robots"])
+    if (r["name"].as<std::string>() == "talos")
+      for (const YAML::Node& e : r["sideways"]["set"]) edits.push_back(e.as<std::string>());
+  ASSERT_FALSE(edits.empty()) << "robots.yaml gives TALOS no scene for C";
+  edits.push_back("controller.contacts=[rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back, rleg_sole, lleg_sole]");
+  edits.push_back("duration=3.0");
+  sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"), edits);
+  s.robot = test::talosSide();
+  const sim::RunSummary r = sim::runScenario(s, test::scratchDir("talos_feet_down"));
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.faults, 0u);
+  const double weight = urdf::loadRobot(test::talosSide()).totalMass() * 9.80665;
+  double sum = 0.0;
+  for (const auto& [contact, fz] : r.meanFz) sum += fz;
+  EXPECT_NEAR(sum, weight, 0.02 * weight);
+  for (const char* sole : {"rleg_sole", "lleg_sole"}) {
+    const auto it = std::find_if(r.meanFz.begin(), r.meanFz.end(), [&](const auto& c) { return c.first == sole; });
+    ASSERT_NE(it, r.meanFz.end()) << sole;
+    EXPECT_GT(it->second, weight / 6) << sole << " does not stand on the ground";
+  }
 }
 
 // The touchdown of TALOS's palms kicks its light wrists. The multi-rate coupling used to read each

@@ -107,7 +107,8 @@ struct NamedPosture {
   std::string name;
   std::vector<JointValue> joints;  ///< fixed joint values of the posture
   std::vector<Index> seatBodies;   ///< bodies whose contact spheres (and the root's) rest on the table top
-  Index overhangFrame = kInvalidIndex;  ///< frame placed the knee overhang beyond the table's front edge
+  Index overhangFrame = kInvalidIndex;  ///< frame placed `overhang` beyond the table's front edge (the knee)
+  double overhang = 0.03;  ///< m: how far beyond the front edge the overhang frame's origin is placed
   Reach reach;
 };
 

@@ -114,16 +114,17 @@ contacts:
   rleg_thigh_back: {link: leg_right_3_link, xyz: [-0.064, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
   lleg_thigh_back: {link: leg_left_3_link, xyz: [-0.064, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
 contact_geometry:
-  # right sole: 4 corner spheres touching the sole plane (z = 0 of the sole link)
-  - {link: right_sole_link, radius: 0.02, xyz: [0.0845, 0.045, 0.02]}
-  - {link: right_sole_link, radius: 0.02, xyz: [0.0845, -0.045, 0.02]}
-  - {link: right_sole_link, radius: 0.02, xyz: [-0.0955, 0.045, 0.02]}
-  - {link: right_sole_link, radius: 0.02, xyz: [-0.0955, -0.045, 0.02]}
+  # right sole: 4 spheres touching the sole plane (z = 0 of the sole link) at the corners of the contact
+  # rectangle (rleg_sole), so that the support the distribution plans is the one the plant gives
+  - {link: right_sole_link, radius: 0.02, xyz: [0.1045, 0.065, 0.02]}
+  - {link: right_sole_link, radius: 0.02, xyz: [0.1045, -0.065, 0.02]}
+  - {link: right_sole_link, radius: 0.02, xyz: [-0.1155, 0.065, 0.02]}
+  - {link: right_sole_link, radius: 0.02, xyz: [-0.1155, -0.065, 0.02]}
   # left sole
-  - {link: left_sole_link, radius: 0.02, xyz: [0.0845, 0.045, 0.02]}
-  - {link: left_sole_link, radius: 0.02, xyz: [0.0845, -0.045, 0.02]}
-  - {link: left_sole_link, radius: 0.02, xyz: [-0.0955, 0.045, 0.02]}
-  - {link: left_sole_link, radius: 0.02, xyz: [-0.0955, -0.045, 0.02]}
+  - {link: left_sole_link, radius: 0.02, xyz: [0.1045, 0.065, 0.02]}
+  - {link: left_sole_link, radius: 0.02, xyz: [0.1045, -0.065, 0.02]}
+  - {link: left_sole_link, radius: 0.02, xyz: [-0.1155, 0.065, 0.02]}
+  - {link: left_sole_link, radius: 0.02, xyz: [-0.1155, -0.065, 0.02]}
   # right gripper: 4 spheres (r = 3 cm) whose bottoms span the 6 cm palm square at z -0.15, so the palm
   # can carry a centre of pressure anywhere in it (two spheres in a line let the hand rock about it under
   # torque control, as the shared JAXON's did)
@@ -169,6 +170,34 @@ postures:
              leg_left_3_joint: -1.5707963267948966, leg_left_4_joint: 1.5707963267948966}
     seat: [leg_right_3_link, leg_left_3_link]
     overhang_link: leg_right_4_link
+    hands:
+      links: [gripper_right_base_link, gripper_left_base_link]
+      joints: {arm_right_2_joint: -0.5, arm_right_4_joint: -1.05, arm_right_6_joint: 0.58, arm_right_7_joint: 0.58,
+               arm_left_2_joint: 0.5, arm_left_4_joint: -1.05, arm_left_6_joint: -0.58, arm_left_7_joint: 0.58}
+      range: [0, 1.3]
+  # sitting_feet_down: experiment C's posture on TALOS (tools/experiments/robots.yaml says why), on a table
+  # whose top is low enough for the soles to stand on the ground (0.2612 m: the soles' spheres 1 mm above it,
+  # as the seat's are above the top):
+  # * the feet tucked back under the knees (knee leg_*_4 pi/2 + 0.8, ankle pitch leg_*_5 -0.8 keeps the
+  #   soles level), so that the heels' contact spheres come 5.9 cm behind the centre of mass and the feet
+  #   can carry it when the seat lifts; hanging straight down, the heels are 16 cm ahead of it;
+  # * the knees 17.5 cm beyond a 2 cm top's edge (overhang): the shank's back (the knee collision mesh, 6
+  #   cm behind the shank's axis) tilted 0.8 rad back then clears the top's front edge; the thighs' spheres
+  #   at 0.04 and 0.13 below the hip axis rest on the top, the ones at 0.22 and 0.31 are past the edge (the
+  #   contacts *_thigh_back still span all four: see motions/sideways_talos.yaml);
+  # * both feet 6 cm to the right (-y) of where they would stand (hip roll leg_*_2 -0.27, ankle roll
+  #   leg_*_6 +0.27 levels the soles; the soles rise 8 mm, which the table height includes): experiment C
+  #   moves the seat 12 cm right over its standing feet, which therefore end 6 cm to the left, and the hip
+  #   roll stays within -0.27 .. +0.27 of its +-0.52 rad range.
+  sitting_feet_down:
+    joints: {torso_2_joint: 0.35,
+             leg_right_2_joint: -0.27, leg_right_3_joint: -1.5707963267948966, leg_right_4_joint: 2.3707963267948966,
+             leg_right_5_joint: -0.8, leg_right_6_joint: 0.27,
+             leg_left_2_joint: -0.27, leg_left_3_joint: -1.5707963267948966, leg_left_4_joint: 2.3707963267948966,
+             leg_left_5_joint: -0.8, leg_left_6_joint: 0.27}
+    seat: [leg_right_3_link, leg_left_3_link]
+    overhang_link: leg_right_4_link
+    overhang: 0.175
     hands:
       links: [gripper_right_base_link, gripper_left_base_link]
       joints: {arm_right_2_joint: -0.5, arm_right_4_joint: -1.05, arm_right_6_joint: 0.58, arm_right_7_joint: 0.58,

@@ -398,7 +398,7 @@ std::vector<Index> readLinkBodies(const Model& m, const Yaml& y) {
 void readPostures(Model& m, const Yaml& top) {
   if (!top.has("postures")) return;
   top.child("postures").forEachMapItem([&](const std::string& n, const Yaml& y) {
-    y.allowOnly({"joints", "seat", "overhang_link", "hands"});
+    y.allowOnly({"joints", "seat", "overhang_link", "overhang", "hands"});
     NamedPosture p;
     p.name = n;
     if (y.has("joints")) p.joints = readJointValues(m, y.child("joints"));
@@ -406,6 +406,11 @@ void readPostures(Model& m, const Yaml& top) {
     if (y.has("overhang_link")) {
       const Yaml l = y.child("overhang_link");
       p.overhangFrame = m.find(Model::NameKind::Frame, linkFrame(m, l, l.str()).name);
+    }
+    if (y.has("overhang")) {
+      const Yaml o = y.child("overhang");
+      p.overhang = o.num();
+      if (std::abs(p.overhang) > 1.0) o.fail("must be a distance in m within [-1, 1]");  // num(): finite
     }
     if (y.has("hands")) {
       const Yaml h = y.child("hands");

@@ -9,7 +9,8 @@ file as `robot:`
   * sitting_push.yaml   experiment A: the same, pushed on the chest, the pushes scaled to the robot's weight
                         (force x its mass / the reference robot's mass) on the link and point the file names;
   * sitting_sideways.yaml experiment C, with the robot's own motion file (`sideways.motion`) as the plan's
-                        keyframes, when the file gives one;
+                        keyframes, when the file gives one, and its scene edits (`sideways.set`, --set
+                        KEY=VALUE: e.g. its own table and posture);
 and from each run's summary.json (statistics from the scenario's metrics.start_s on) and push.py:
   * fell, firmware faults, rejected frames;
   * the summed mean true f_z of the planned contacts against the weight (%; nothing else should carry it);
@@ -67,7 +68,7 @@ def load_robots(path):
         robots.append({"name": r["name"], "side_file": os.path.normpath(os.path.join(base, r["side_file"])),
                        "requires": os.path.normpath(os.path.join(base, r["requires"])) if "requires" in r else None,
                        "push": push, "contacts": planned_contacts(r, where), "motion": sideways_motion(r, base, where),
-                       "not_run": r.get("not_run", {})})
+                       "sideways_set": sideways_edits(r, where), "not_run": r.get("not_run", {})})
         if robots[-1]["motion"] and "C" in robots[-1]["not_run"]:
             raise BadInput("%s: gives a sideways motion and a reason not to run C" % where)
     names = [r["name"] for r in robots]
@@ -91,12 +92,23 @@ def sideways_motion(r, base, where):
     if "sideways" not in r:
         return None
     sw = r["sideways"]
-    if not isinstance(sw, dict) or set(sw) != {"motion"}:
-        raise BadInput("%s.sideways: needs exactly motion: FILE" % where)
+    if not isinstance(sw, dict) or "motion" not in sw or not set(sw) <= {"motion", "set"}:
+        raise BadInput("%s.sideways: needs motion: FILE (and optionally set: [KEY=VALUE, ...])" % where)
     path = os.path.normpath(os.path.join(base, sw["motion"]))
     if not os.path.isfile(path):
         raise BadInput("%s.sideways.motion: %s does not exist" % (where, path))
     return path
+
+
+def sideways_edits(r, where):
+    """C's scene edits for the robot (dmc-cosim --set KEY=VALUE, e.g. its own table), [] when it has none."""
+    edits = (r.get("sideways") or {}).get("set", [])
+    if not isinstance(edits, list) or not all(isinstance(e, str) and "=" in e and e.index("=") > 0 for e in edits):
+        raise BadInput("%s.sideways.set: needs a list of KEY=VALUE edits" % where)
+    for e in edits:
+        if e.split("=", 1)[0] in ("robot", "plan"):
+            raise BadInput("%s.sideways.set: %s is robots.py's own edit (side_file, sideways.motion)" % (where, e))
+    return edits
 
 
 def mass_kg(model_tool, side_file):
@@ -172,7 +184,7 @@ def robot_runs(a, pool, r, scale):
     more = {"sitting": [], "torque": planned, "push": push + planned}
     runs = RUNS + ([SIDEWAYS] if r["motion"] else [])
     if r["motion"]:
-        more[SIDEWAYS[0]] = ["plan=" + flow({"keyframes": r["motion"]})]
+        more[SIDEWAYS[0]] = ["plan=" + flow({"keyframes": r["motion"]})] + r["sideways_set"]
 
     def one(name, scenario):
         out = os.path.join(a.out, r["name"], name)
@@ -184,7 +196,8 @@ def robot_runs(a, pool, r, scale):
 def row(r, scale, futures):
     out = {"name": r["name"], "side_file": os.path.relpath(r["side_file"], ROOT), "mass_kg": r["mass_kg"],
            "push_scale": scale, "not_run": r["not_run"],
-           "sideways_motion": os.path.relpath(r["motion"], ROOT) if r["motion"] else None}
+           "sideways_motion": os.path.relpath(r["motion"], ROOT) if r["motion"] else None,
+           "sideways_set": r["sideways_set"]}
     for name, f in futures.items():
         fig, settle = f.result()
         out[name] = fig

@@ -37,20 +37,23 @@ robots:
     requires: ../../../shared/models/talos/robots/talos_reduced.urdf
     # torso_2_link is TALOS's chest (above the torso pitch joint); the same point as on JAXON's chest link
     push: {link: torso_2_link, point: [0.15, 0, 0.25]}
+    # C in its own scene. On the shared table the shuffle lifts the thighs and carries the robot on its
+    # hands: 443 N per palm, where TALOS's shoulder roll and elbow (22.3 and 17.9 Nm) hold about 170 N in
+    # this posture (its palms' max_normal_force is 80 N). With the table lowered to put its soles on the
+    # ground and the shanks hanging straight down, the heels are 16 cm ahead of the centre of mass: lifting
+    # the seat would need a sit-to-stand lean beyond the hip pitch's range (pelvis pitched 0.5 rad, torso
+    # 0.785: still 5.6 cm short; session 21, the URDF's kinematics). So its own scene: a 2 cm table top at
+    # 0.2612 m, on which the posture sitting_feet_down (robots/talos/robot.yaml) sits with the knees 17.5 cm
+    # beyond the edge, the feet tucked back under them (the heels' contact spheres 5.9 cm behind the centre
+    # of mass) and standing on the ground; the motion carries the robot on its feet and hands while the seat
+    # is up (motions/sideways_talos.yaml, which says why the feet never step).
+    sideways:
+      motion: ../../motions/sideways_talos.yaml
+      set: ["initial_posture=sitting_feet_down", "scene.table.top_center=[0.0, 0.0, 0.2612]",
+            "scene.table.size=[0.8, 1.2, 0.02]"]
     not_run:
       B: >-
         impact.yaml's arm posture and struck sensor are JAXON's (LARM_JOINT*, lhsensor). Tried: TALOS's left
         arm straight and abducted 90 degrees with wrist_left_ft struck (its plane faces within 10 degrees of
         the pendulum): the shoulder roll (arm_left_2, 22.3 Nm) trips on overcurrent holding the straight arm
         (14 Nm mean, 17 Nm peak at the start) before the strike. It needs an arm posture its shoulder holds
-      C: >-
-        the shuffle lifts the thighs and carries the robot on its hands: 443 N per palm, where TALOS's
-        shoulder roll and elbow (22.3 and 17.9 Nm) hold about 170 N in this posture (its palms'
-        max_normal_force is 80 N). The scene must change for it, and the obvious change is not enough
-        (session 18, the sitting posture's kinematics): with the table lowered to put its soles on the
-        ground (top at 0.37 m), lifting the seat leaves the feet (x 0.32 to 0.53 m) and palms (x 0.27 m, at
-        most 160 N together) to carry 886 N, which needs the centre of mass at about x 0.35 m; it sits at
-        0.16 m. The torso pitch's remaining range (0.35 to 0.785 rad) moves it about 4 cm; the rest needs the
-        pelvis pitched forward over flexed hips (a sit-to-stand), and keyframe motions give the root a
-        position, not an orientation. C on TALOS needs that motion (root orientation in the keyframes) or
-        hand supports at its straight arm's height (a second surface; the plant has one table)

@@ -489,6 +489,19 @@ class RobotsTest(unittest.TestCase):
                 self.r.load_robots(self.write(bad))
             self.assertIn(part, str(e.exception))
 
+    def test_a_robots_own_scene_for_c_is_a_list_of_edits(self):
+        open(os.path.join(self.dir, "m.yaml"), "w").close()
+        ok = ("format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]},"
+              " sideways: {motion: m.yaml, set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']}}\n")
+        robot = self.r.load_robots(self.write(ok))[1][0]
+        self.assertEqual(robot["sideways_set"], ["initial_posture=feet", "scene.table.size=[1, 1, 0.02]"])
+        for bad in ["set: feet", "set: ['feet']", "set: ['=1']", "set: ['robot=y.yaml']", "set: ['plan={}']"]:
+            with self.assertRaises(self.r.BadInput, msg=bad) as e:
+                self.r.load_robots(self.write(ok.replace("set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']", bad)))
+            self.assertIn("sideways.set", str(e.exception))
+        no_set = self.r.load_robots(self.write(ok.replace(", set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']", "")))
+        self.assertEqual(no_set[1][0]["sideways_set"], [])
+
     def test_pushes_move_to_the_robots_link_and_scale_with_its_mass(self):
         pushes = self.r.scaled_pushes({"link": "chest", "point": [0.1, 0, 0.2]}, 0.5)
         with open(os.path.join(ROOT, "scenarios", "sitting_push.yaml")) as f:
