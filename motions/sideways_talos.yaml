@@ -10,8 +10,8 @@
 # with the palm's orientation kept leaves it).
 # The feet never step: they stand where the posture put them, 6 cm right of neutral, and the seat passes
 # over them (the hip roll goes from -0.27 to +0.27 rad; the seat patches' normals tilt with it, up to 15
-# degrees). Why (session 21, nominal plant, seeds 1-3, % of the planned 12 cm; the first three with the
-# thigh contacts shortened to the part on the top, 0.04 .. 0.16 m below the hip axis):
+# degrees). Why (session 21, nominal plant, seeds 1-3, % of the planned 12 cm; unless said otherwise with
+# the thigh contacts shortened to the part on the top, 0.04 .. 0.16 m below the hip axis):
 #   * a foot's sideways step while seated turns its thigh about the hip roll axis, and the thigh's seat
 #     contact sticks: the seat is pushed back about 1 cm per cycle. Each foot stepping after the landing:
 #     82-95 %; both feet at once: 80-84 %; with that roll-back planned (0.71 cm, the thigh's contact depth

@@ -7,8 +7,8 @@
 #include <dmc/tree_cholesky.hpp>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -212,7 +212,7 @@ void Plant::addSite(const ContactSite& site, int group, Index dmcBody, int senso
 namespace {
 /// The named contact a sphere's force counts towards: the one on its body, or, when the body carries
 /// several (a heel and a toe, two patches of one thigh), the one whose frame origin is nearest the
-/// sphere's centre. contacts.size(): none ("other").
+/// sphere's centre (a tie: the first listed). contacts.size(): none ("other").
 int sphereContact(const Model& m, const ContactSphere& sp) {
   int group = static_cast<int>(m.contacts.size());
   double best = std::numeric_limits<double>::infinity();
@@ -223,19 +223,28 @@ int sphereContact(const Model& m, const ContactSphere& sp) {
   }
   return group;
 }
+
+/// The force sensor a sphere loads: that of a sensed contact on its body (the one it counts towards if
+/// that is sensed, else the first listed), whichever contact the sphere counts towards -- the sensor
+/// measures everything beyond it. -1: none.
+int sphereSensor(const Model& m, const ContactSphere& sp, int group) {
+  if (group < static_cast<int>(m.contacts.size()) && m.contacts[static_cast<std::size_t>(group)].sensed())
+    return static_cast<int>(m.contacts[static_cast<std::size_t>(group)].sensor);
+  for (const ContactSurface& c : m.contacts)
+    if (c.sensed() && m.frames[c.frame].body == sp.body) return static_cast<int>(c.sensor);
+  return -1;
+}
 }  // namespace
 
 /// The model's contact spheres; those of a sensed contact load its sensor (and sit on its plate, if built).
 void Plant::addRobotSpheres(const std::vector<bool>& planeOnSensor) {
   for (const ContactSphere& sp : model_.contactSpheres) {
-    const int group = sphereContact(model_, sp);
+    const int group = sphereContact(model_, sp), sensor = sphereSensor(model_, sp, group);
     ContactSite site = siteOf(ContactSite::Robot, tree_->linkBody.at(model_.bodyNames[sp.body]), sp.center, sp.radius,
                               scene_.robotMaterial);
-    int sensor = -1;
-    if (group < static_cast<int>(model_.contacts.size()) && model_.contacts[group].sensed()) {
-      const Index s = model_.contacts[group].sensor;
-      if (planeOnSensor[static_cast<std::size_t>(s)]) continue;  // the hand is removed: its plane only
-      sensor = static_cast<int>(s);
+    if (sensor >= 0) {
+      const auto s = static_cast<std::size_t>(sensor);
+      if (planeOnSensor[s]) continue;  // the hand is removed: its plane only
       if (scene_.sensorPlates) {
         site.body = plates_[s];
         site.station = model_.frames[model_.forceSensors[s].frame].placement.inverse().act(sp.center);
@@ -254,9 +263,9 @@ void Plant::addSensorPlanes(const SceneParams& scene) {
     const SE3& X = model_.frames[model_.forceSensors[s].frame].placement;
     const ContactSite site = siteOf(ContactSite::SensorPlane, sensorBody_[s], scene_.sensorPlates ? centre : X.act(centre),
                                     sp.radius, scene.robotMaterial);
-    // Its truth is that of the sensor's contact (or "other" when no contact names the sensor).
+    // Its truth is that of the sensor's contact, the first listed (or "other" when no contact names the sensor).
     int group = static_cast<int>(model_.contacts.size());
-    for (std::size_t c = 0; c < model_.contacts.size(); ++c)
+    for (std::size_t c = model_.contacts.size(); c-- > 0;)
       if (model_.contacts[c].sensor == static_cast<Index>(s)) group = static_cast<int>(c);
     addSite(site, group, kInvalidIndex, static_cast<int>(s));
   }

@@ -248,6 +248,8 @@ TEST(SideFile, PostureMistakesNameFileAndKey) {
                 {"postures.sitting.overhang", "within [-1, 1]"});
   expectError(writeTemp("posture_overhang_nan.yaml", replaced(s, "overhang_link: link2", overhang + ".nan")),
               {"postures.sitting.overhang", "finite"});
+  expectError(writeTemp("posture_overhang_alone.yaml", replaced(s, "overhang_link: link2", "overhang: 0.1")),
+              {"postures.sitting.overhang", "needs overhang_link"});
 }
 
 TEST(BrokenUrdf, EveryDefectIsRejectedWithAClearMessage) {

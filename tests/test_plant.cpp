@@ -92,7 +92,9 @@ TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
 
 // A body may carry several named contacts (a heel and a toe; two patches of one thigh): each sphere's force
 // counts towards the contact whose frame is nearest it. Split dmc_jaxon's right thigh in two -- a second
-// contact at the knee end -- and the two share exactly what the one carried, each its own spheres.
+// contact 0.12 m further down the thigh (0.295 m below the hip), where only the last of its four spheres
+// (0.04, 0.13, 0.22, 0.31 m) is nearer to it -- and the two share exactly what the one carried, three
+// spheres and one.
 TEST(Plant, ASpheresForceCountsTowardsTheNearestContactOfItsBody) {
   const Model& one = test::dmcJaxon();
   Model two = one;
@@ -118,8 +120,9 @@ TEST(Plant, ASpheresForceCountsTowardsTheNearestContactOfItsBody) {
   const auto& split = b->contacts();
   const sim::ContactTruth &hip = split[two.contactId("rleg_thigh_back")], &end = split[two.contactId("rleg_thigh_knee")];
   EXPECT_GT(whole, 100.0);
-  EXPECT_GT(hip.activePoints, 0);
-  EXPECT_GT(end.activePoints, 0);
+  ASSERT_EQ(a->contacts()[one.contactId("rleg_thigh_back")].activePoints, 4);
+  EXPECT_EQ(hip.activePoints, 3);
+  EXPECT_EQ(end.activePoints, 1);
   EXPECT_NEAR(hip.force.z() + end.force.z(), whole, 1e-6 * whole);
 }
 

@@ -176,11 +176,11 @@ postures:
                arm_left_2_joint: 0.5, arm_left_4_joint: -1.05, arm_left_6_joint: -0.58, arm_left_7_joint: 0.58}
       range: [0, 1.3]
   # sitting_feet_down: experiment C's posture on TALOS (tools/experiments/robots.yaml says why), on a table
-  # whose top is low enough for the soles to stand on the ground (0.2612 m: the soles' spheres 1 mm above it,
-  # as the seat's are above the top):
+  # whose top is low enough for the soles to stand on the ground (0.2612 m: with the seat's lowest sphere 1 mm
+  # above the top, the soles' spheres start 0.5 mm above the ground):
   # * the feet tucked back under the knees (knee leg_*_4 pi/2 + 0.8, ankle pitch leg_*_5 -0.8 keeps the
   #   soles level), so that the heels' contact spheres come 5.9 cm behind the centre of mass and the feet
-  #   can carry it when the seat lifts; hanging straight down, the heels are 16 cm ahead of it;
+  #   can carry it when the seat lifts; hanging straight down, the heels are about 15 cm ahead of it;
   # * the knees 17.5 cm beyond a 2 cm top's edge (overhang): the shank's back (the knee collision mesh, 6
   #   cm behind the shank's axis) tilted 0.8 rad back then clears the top's front edge; the thighs' spheres
   #   at 0.04 and 0.13 below the hip axis rest on the top, the ones at 0.22 and 0.31 are past the edge (the

@@ -409,6 +409,7 @@ void readPostures(Model& m, const Yaml& top) {
     }
     if (y.has("overhang")) {
       const Yaml o = y.child("overhang");
+      if (!y.has("overhang_link")) o.fail("needs overhang_link (the frame it places)");
       p.overhang = o.num();
       if (std::abs(p.overhang) > 1.0) o.fail("must be a distance in m within [-1, 1]");  // num(): finite
     }
