@@ -463,7 +463,8 @@ def robots(s):
             ["A: slowest push's settling (ZMP within 5 mm)"] +
             [s.f(r(n, "push.settling_max_s"), "%.2f", "s") if s.v(r(n, "push.settling_max_s")) is not None else "did not settle"
              for n in names],
-            ["B: pendulum strike"] + ["see experiment B" if n == ref else not_run(n, "B") or "not run" for n in names],
+            ["B: pendulum strike (nominal), held; peak force, compliance → torque control"] +
+            ["see experiment B" if n == ref else impact_cell(s, r(n, "impact.")) or not_run(n, "B") or "not run" for n in names],
             ["C: sideways shuffle, its own motion (%s of the plan)" % s.bound("robots.dmc_jaxon.sideways.achieved_pct")] +
             [sideways_cell(s, r(n, "sideways.")) or not_run(n, "C") or "not run" for n in names],
             ["C: the root's x drift"] + [s.f(r(n, "sideways.drift_x_m"), "%+.1f", "cm", 100) for n in names]]
@@ -472,6 +473,15 @@ def robots(s):
     skipped = s.v("robots.skipped")
     return out + ("\n\nNot run, and why:\n\n" + "\n".join(why) if why else "") + \
         ("\n\nSkipped here (description absent): %s." % skipped if skipped else "")
+
+
+def impact_cell(s, k):
+    """A robot's B: held (both modes) and the peaks, or None when B did not run on it."""
+    if s.v(k + "torque.peak_N") is None:
+        return None
+    state = "held" if not any(s.v(k + m + x) for m in ("compliance.", "torque.") for x in ("fell", "faults")) else "**fell or faulted**"
+    return "%s; %s → %s (%s)" % (state, s.f(k + "compliance.peak_N", "%.0f", "N"), s.f(k + "torque.peak_N", "%.0f", "N"),
+                                 s.f(k + "reduction_pct", "%+.0f", "%", -1))
 
 
 @renderer

@@ -8,6 +8,9 @@ file as `robot:`
                         planned contacts are the scenario's, or the robot's `contacts` when it gives them);
   * sitting_push.yaml   experiment A: the same, pushed on the chest, the pushes scaled to the robot's weight
                         (force x its mass / the reference robot's mass) on the link and point the file names;
+  * impact.yaml         experiment B at its nominal strike, compliance control and torque control (the
+                        modes of impact.py), with the robot's own arm posture and struck sensor (`impact`:
+                        sensor and set), for every robot but the reference (the main job's experiment B);
   * sitting_sideways.yaml experiment C, with the robot's own motion file (`sideways.motion`) as the plan's
                         keyframes, when the file gives one, and its scene edits (`sideways.set`, --set
                         KEY=VALUE: e.g. its own table and posture);
@@ -17,6 +20,7 @@ and from each run's summary.json (statistics from the scenario's metrics.start_s
   * the thighs' estimated f_z against the truth, RMS as % of the weight (issue 5's bounds: 5 % static,
     10 % pushed), the ZMP tracking RMS, the torque-limited fraction and the hand slip;
   * A: each push's settling time (push.py: the measured ZMP back within 5 mm of the modified one);
+  * B: per mode, fell and faults and the struck sensor's peak force (magnitude); torque control's reduction;
   * C: the planned and the achieved sideways distance (the root's y, truth) and the root's x drift.
 Experiments a robot does not run are listed with the file's reason (`not_run`). Writes OUT/robots.json and
 each run under OUT/<robot>/<run>/.
@@ -33,6 +37,7 @@ import sys
 import yaml
 
 import push
+from impact import MODES as IMPACT_MODES
 from runlog import sideways_distance
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -40,7 +45,9 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 G = 9.80665
 RUNS = [("sitting", "sitting.yaml"), ("torque", "sitting_torque.yaml"), ("push", "sitting_push.yaml")]
 SIDEWAYS = ("sideways", "sitting_sideways.yaml")
-ROBOT_KEYS = {"name", "side_file", "requires", "push", "contacts", "sideways", "not_run"}
+IMPACT = "impact.yaml"
+IMPACT_RUNS = ("compliance", "torque")  # impact.py's modes that B compares here
+ROBOT_KEYS = {"name", "side_file", "requires", "push", "contacts", "sideways", "impact", "not_run"}
 
 
 class BadInput(Exception):
@@ -68,14 +75,20 @@ def load_robots(path):
         robots.append({"name": r["name"], "side_file": os.path.normpath(os.path.join(base, r["side_file"])),
                        "requires": os.path.normpath(os.path.join(base, r["requires"])) if "requires" in r else None,
                        "push": push, "contacts": planned_contacts(r, where), "motion": sideways_motion(r, base, where),
-                       "sideways_set": sideways_edits(r, where), "not_run": r.get("not_run", {})})
+                       "sideways_set": sideways_edits(r, where), "impact": impact_spec(r, where),
+                       "not_run": r.get("not_run", {})})
         if robots[-1]["motion"] and "C" in robots[-1]["not_run"]:
             raise BadInput("%s: gives a sideways motion and a reason not to run C" % where)
+        if robots[-1]["impact"] and "B" in robots[-1]["not_run"]:
+            raise BadInput("%s: gives an impact setup and a reason not to run B" % where)
     names = [r["name"] for r in robots]
     if len(set(names)) != len(names):
         raise BadInput("%s: a robot name appears twice" % path)
     if doc.get("reference_robot") not in names:
         raise BadInput("%s: reference_robot must name one of the robots (%s)" % (path, ", ".join(names)))
+    for r in robots:
+        if r["name"] == doc["reference_robot"] and r["impact"]:
+            raise BadInput("%s: the reference robot's B is the main job's experiment B: no impact entry" % path)
     return doc["reference_robot"], robots
 
 
@@ -100,15 +113,29 @@ def sideways_motion(r, base, where):
     return path
 
 
-def sideways_edits(r, where):
-    """C's scene edits for the robot (dmc-cosim --set KEY=VALUE, e.g. its own table), [] when it has none."""
-    edits = (r.get("sideways") or {}).get("set", [])
+def edit_list(edits, where):
+    """A robot's scene edits (dmc-cosim --set KEY=VALUE), checked: never robots.py's own keys."""
     if not isinstance(edits, list) or not all(isinstance(e, str) and "=" in e and e.index("=") > 0 for e in edits):
-        raise BadInput("%s.sideways.set: needs a list of KEY=VALUE edits" % where)
+        raise BadInput("%s: needs a list of KEY=VALUE edits" % where)
     for e in edits:
-        if e.split("=", 1)[0] in ("robot", "plan"):
-            raise BadInput("%s.sideways.set: %s is robots.py's own edit (side_file, sideways.motion)" % (where, e))
+        if e.split("=", 1)[0].split(".")[0] in ("robot", "plan"):  # plan.keyframes=... too
+            raise BadInput("%s: %s is robots.py's own edit (side_file, sideways.motion)" % (where, e))
     return edits
+
+
+def sideways_edits(r, where):
+    """C's scene edits for the robot (e.g. its own table), [] when it has none."""
+    return edit_list((r.get("sideways") or {}).get("set", []), where + ".sideways.set")
+
+
+def impact_spec(r, where):
+    """B's setup for the robot: {"sensor": the struck F/T sensor, "set": its edits of impact.yaml}, or None."""
+    if "impact" not in r:
+        return None
+    im = r["impact"]
+    if not isinstance(im, dict) or not isinstance(im.get("sensor"), str) or not set(im) <= {"sensor", "set"}:
+        raise BadInput("%s.impact: needs sensor: NAME (and optionally set: [KEY=VALUE, ...])" % where)
+    return {"sensor": im["sensor"], "set": edit_list(im.get("set", []), where + ".impact.set")}
 
 
 def mass_kg(model_tool, side_file):
@@ -157,6 +184,21 @@ def figures(summary, weight):
             "hand_slip_m": summary["motion"]["hand_slip_m"], **sideways_figures(summary.get("plan"))}
 
 
+def impact_figures(summary, sensor):
+    """One B run's figures: fell, faults, the struck sensor's peak force (N; its magnitude: a robot's own
+    sensor plane may face along another of the sensor's axes than z)."""
+    if "failed" in summary:
+        return {"failed": summary["failed"], "fell": True, "faults": None, "peak_N": None}
+    peak = ((summary.get("force_sensors") or {}).get(sensor) or {}).get("peak_force_N")
+    return {"fell": summary["fell"], "faults": summary["firmware_faults"], "peak_N": peak}
+
+
+def impact_row(figs):
+    """B's figures of both modes, and torque control's reduction of the compliance peak (%)."""
+    c, t = figs["compliance"].get("peak_N"), figs["torque"].get("peak_N")
+    return dict(figs, reduction_pct=100.0 * (c - t) / c if c and t is not None else None)
+
+
 def sideways_figures(plan):
     """C's distance figures from a time-varying plan's summary (rightward positive), {} for a static plan."""
     return sideways_distance(plan) if plan and "planned_root_dy_m" in plan else {}
@@ -185,10 +227,16 @@ def robot_runs(a, pool, r, scale):
     runs = RUNS + ([SIDEWAYS] if r["motion"] else [])
     if r["motion"]:
         more[SIDEWAYS[0]] = ["plan=" + flow({"keyframes": r["motion"]})] + r["sideways_set"]
+    if r["impact"]:  # B: the modes' own edits (impact.py's), then the robot's arm posture and sensor
+        for mode in IMPACT_RUNS:
+            runs.append(("impact_" + mode, IMPACT))
+            more["impact_" + mode] = [x for x in IMPACT_MODES[mode] if x != "--set"] + r["impact"]["set"]
 
     def one(name, scenario):
         out = os.path.join(a.out, r["name"], name)
         s = run(a.cosim, scenario, out, edits + more[name])
+        if name.startswith("impact_"):
+            return impact_figures(s, r["impact"]["sensor"]), None
         return figures(s, weight), (settling(out) if name == "push" and "failed" not in s else None)
     return {name: pool.submit(one, name, scenario) for name, scenario in runs}
 
@@ -198,12 +246,18 @@ def row(r, scale, futures):
            "push_scale": scale, "not_run": r["not_run"],
            "sideways_motion": os.path.relpath(r["motion"], ROOT) if r["motion"] else None,
            "sideways_set": r["sideways_set"]}
+    impact = {}
     for name, f in futures.items():
         fig, settle = f.result()
+        if name.startswith("impact_"):
+            impact[name[len("impact_"):]] = fig
+            continue
         out[name] = fig
         if name == "push":
             fig["settling_s"] = settle
             fig["settled_within_1s"] = bool(settle) and all(s is not None and s <= 1.0 for s in settle)  # no push seen: not settled
+    if impact:
+        out["impact"] = dict(impact_row(impact), sensor=r["impact"]["sensor"], set=r["impact"]["set"])
     return out
 
 
@@ -235,6 +289,11 @@ def main(argv):
         print("%-11s %6.1f kg  torque: %s, thighs %s %% BW, sum %s %%;  A (x%.2f): %s, thighs %s %% BW, settling %s"
               % (x["name"], x["mass_kg"], state(t), num(t.get("thigh_fz_rms_pct_bw")), num(t.get("fz_sum_error_pct")),
                  x["push_scale"], state(p), num(p.get("thigh_fz_rms_pct_bw")), p.get("settling_s")), flush=True)
+        if "impact" in x:
+            b = x["impact"]
+            print("%-11s B (%s): compliance %s, %s N; torque %s, %s N (%s %% lower)" % (
+                x["name"], b["sensor"], state(b["compliance"]), num(b["compliance"].get("peak_N")), state(b["torque"]),
+                num(b["torque"].get("peak_N")), num(b.get("reduction_pct"))), flush=True)
         if "sideways" in x:
             c = x["sideways"]
             print("%-11s C (%s): %s, %s %% of %s m, x drift %s m" % (x["name"], x["sideways_motion"], state(c),

@@ -3,7 +3,8 @@
 # sitting_push.yaml) are written for the reference robot; another robot runs them with `robot:` set to its
 # side file and the differences below, each with its reason -- never with different targets. `contacts`
 # replaces the contacts the torque-controlled runs plan (controller.contacts); `sideways`
-# gives the motion file experiment C runs (sitting_sideways.yaml's plan); without it C is `not_run`.
+# gives the motion file experiment C runs (sitting_sideways.yaml's plan) and, in `set`, the robot's own scene
+# for it (dmc-cosim --set KEY=VALUE edits, each with its reason); without it C is `not_run`.
 # Paths are relative to this file.
 format: 1
 reference_robot: dmc_jaxon  # sitting_push.yaml's pushes are sized for it: each robot's scale by mass ratio
@@ -26,12 +27,15 @@ robots:
     # motions/sideways.yaml as it is leaves the shoulder roll's range at once (this URDF's zero is outside
     # it), and with the roll off its limit it rolls back onto its buttocks and falls off the table at 4 s.
     sideways: {motion: ../../motions/sideways_jaxon_jvrc.yaml}
-    not_run:
-      B: >-
-        impact.yaml's arm posture (initial_joints) is dmc_jaxon's: on this robot's sitting posture (chest
-        leaned 0.4 rad) the struck wrist sensor faces 23 degrees off the horizontal (the strike needs at most
-        10), and the arm postures that level it move the CoM behind the thighs (static plan infeasible with
-        the thighs alone); it needs its own arm posture
+    # B: impact.yaml's arms (dmc_jaxon's: the left arm straight out to the side, the wrist pitched so the
+    # sensor plane faces forward), its upper arm turned 0.4 rad about its own axis (LARM_JOINT3): with this
+    # robot's chest leaned 0.4 rad the plane faced 23 degrees off the horizontal (the strike wants at most 10),
+    # level with the turn (its URDF's kinematics; the centre of mass moves 0.1 mm); the buttocks planned as
+    # in its other torque-controlled runs
+    impact:
+      sensor: lhsensor
+      set: ["initial_joints={LARM_JOINT1: 0.0, LARM_JOINT2: 1.5708, LARM_JOINT3: 0.4, LARM_JOINT4: 0.0, LARM_JOINT7: -1.4, RARM_JOINT1: -0.6, RARM_JOINT4: -0.9708, RARM_JOINT7: 0.0}",
+            "controller.contacts=[rleg_thigh_back, lleg_thigh_back, pelvis_seat]"]
   - name: talos
     side_file: ../../robots/talos/robot.yaml
     requires: ../../../shared/models/talos/robots/talos_reduced.urdf
@@ -40,7 +44,7 @@ robots:
     # C in its own scene. On the shared table the shuffle lifts the thighs and carries the robot on its
     # hands: 443 N per palm, where TALOS's shoulder roll and elbow (22.3 and 17.9 Nm) hold about 170 N in
     # this posture (its palms' max_normal_force is 80 N). With the table lowered to put its soles on the
-    # ground and the shanks hanging straight down, the heels are 16 cm ahead of the centre of mass: lifting
+    # ground and the shanks hanging straight down, the heels are about 15 cm ahead of the centre of mass: lifting
     # the seat would need a sit-to-stand lean beyond the hip pitch's range (pelvis pitched 0.5 rad, torso
     # 0.785: still 5.6 cm short; session 21, the URDF's kinematics). So its own scene: a 2 cm table top at
     # 0.2612 m, on which the posture sitting_feet_down (robots/talos/robot.yaml) sits with the knees 17.5 cm
@@ -51,9 +55,20 @@ robots:
       motion: ../../motions/sideways_talos.yaml
       set: ["initial_posture=sitting_feet_down", "scene.table.top_center=[0.0, 0.0, 0.2612]",
             "scene.table.size=[0.8, 1.2, 0.02]"]
-    not_run:
-      B: >-
-        impact.yaml's arm posture and struck sensor are JAXON's (LARM_JOINT*, lhsensor). Tried: TALOS's left
-        arm straight and abducted 90 degrees with wrist_left_ft struck (its plane faces within 10 degrees of
-        the pendulum): the shoulder roll (arm_left_2, 22.3 Nm) trips on overcurrent holding the straight arm
-        (14 Nm mean, 17 Nm peak at the start) before the strike. It needs an arm posture its shoulder holds
+    # B: its own arm posture and struck sensor. JAXON's (the arm straight out to the side) trips TALOS's
+    # shoulder roll (arm_left_2, 22.3 Nm) on overcurrent before the strike (session 19: 14 Nm mean, 17 Nm
+    # peak holding it). Here the left upper arm hangs (roll 0.1 rad), turned a quarter turn about its axis
+    # (arm_left_3), and the elbow bent 1.5 rad, so the forearm points straight out to the left, level (the
+    # forearm's weight loads the shoulder roll and the elbow with about 4 Nm each); the forearm turned 0.35
+    # rad (arm_left_5) so that the wrist sensor's -x faces forward, level against the torso's lean: the
+    # weight strikes the wrist from the front, across the forearm, as it strikes dmc_jaxon's straight arm,
+    # and the struck plane is the sensor's x face (outward [-1, 0, 0]). Struck end-on instead (the plane
+    # facing left along the forearm), the arm cannot yield: 334 N under either control (session 21). The
+    # right arm hangs, its forearm level in front (as dmc_jaxon's). Both wrists straight; URDF kinematics.
+    # The gears' friction is TALOS's other runs' (2 N m coulomb, 1 N m s viscous): impact.yaml's 8 N m is a
+    # few percent of JAXON's 472 N m joints, above TALOS's wrist ratings (3 to 6.6 N m).
+    impact:
+      sensor: wrist_left_ft
+      set: ["initial_joints={arm_left_2_joint: 0.1, arm_left_3_joint: 1.5708, arm_left_4_joint: -1.5, arm_left_5_joint: 0.35, arm_left_6_joint: 0.0, arm_left_7_joint: 0.0, arm_right_2_joint: -0.1, arm_right_4_joint: -1.92, arm_right_6_joint: 0.0, arm_right_7_joint: 0.0}",
+            "scene.sensor_planes=[{sensor: wrist_left_ft, radius: 1.0, outward: [-1.0, 0.0, 0.0]}]", "bodies.0.aim=wrist_left_ft",
+            "actuators.coulomb_friction=2.0", "actuators.viscous_friction=1.0"]

@@ -309,7 +309,7 @@ targets:
     what: C with contact detection, no case falls
     comparison: false
 
-  # --- every robot (issue 15; robots.py, tools/experiments/robots.yaml): the sitting runs, A and C ---
+  # --- every robot (issue 15; robots.py, tools/experiments/robots.yaml): the sitting runs, A, B and C ---
   - key: robots.dmc_jaxon.sitting.fell
     what: "dmc_jaxon, default sitting (POSITION): no fall (issue 15: sitting_torque and A hold)"
     comparison: false
@@ -427,6 +427,38 @@ targets:
     comparison: "<="
     bound: 2
     unit: "%"
+  - key: robots.jaxon_jvrc.impact.compliance.fell
+    what: "jaxon_jvrc, B with its own arm posture (robots.yaml), compliance control, nominal strike: no fall"
+    comparison: false
+  - key: robots.jaxon_jvrc.impact.compliance.faults
+    what: "jaxon_jvrc, B with its own arm posture, compliance control: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.impact.torque.fell
+    what: "jaxon_jvrc, B with its own arm posture (robots.yaml), torque control, nominal strike: no fall"
+    comparison: false
+  - key: robots.jaxon_jvrc.impact.torque.faults
+    what: "jaxon_jvrc, B with its own arm posture, torque control: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.impact.compliance.fell
+    what: "talos, B with its own arm posture (robots.yaml), compliance control, nominal strike: no fall"
+    comparison: false
+  - key: robots.talos.impact.compliance.faults
+    what: "talos, B with its own arm posture, compliance control: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.impact.torque.fell
+    what: "talos, B with its own arm posture (robots.yaml), torque control, nominal strike: no fall"
+    comparison: false
+  - key: robots.talos.impact.torque.faults
+    what: "talos, B with its own arm posture, torque control: no firmware fault"
+    comparison: "<="
+    bound: 0
+    unit: ""
   - key: robots.dmc_jaxon.sideways.achieved_pct
     what: "dmc_jaxon, C with its own motion file (robots.yaml), nominal plant; issue 15: C >= 90 % of its planned distance on each robot (not run: not measured, a miss)"
     comparison: ">="

@@ -176,18 +176,20 @@ def write_fake_detection(res):
 
 
 def write_fake_robots(res):
-    """robots.py's output: three robots holding every run (C included) within the targets; B not run on two."""
+    """robots.py's output: three robots holding every run (B and C included) within the targets."""
     run = lambda thigh: {"fell": False, "faults": 0, "faulted_joints": {}, "frames_rejected": 0, "contact_fz_N": {},  # noqa: E731
                          "fz_sum_error_pct": -0.5, "fz_sum_abs_error_pct": 0.5, "thigh_fz_rms_pct_bw": thigh,
                          "zmp_tracking_rms_m": 0.004, "torque_limited_fraction": 0.0, "hand_slip_m": 0.005}
     rows = []
     for name, mass in (("dmc_jaxon", 119.9), ("jaxon_jvrc", 131.7), ("talos", 90.3)):
         push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True)
-        not_run = {} if name == "dmc_jaxon" else {"B": "its own arm posture"}
         sideways = dict(run(2.5), planned_m=0.12, achieved_m=0.118, achieved_pct=98.3, drift_x_m=0.01)
         rows.append({"name": name, "side_file": "robots/%s/robot.yaml" % name, "mass_kg": mass, "push_scale": mass / 119.9,
-                     "not_run": not_run, "sideways_motion": "motions/sideways.yaml", "sitting": run(None), "torque": run(1.5),
+                     "not_run": {}, "sideways_motion": "motions/sideways.yaml", "sitting": run(None), "torque": run(1.5),
                      "push": push, "sideways": sideways})
+        if name != "dmc_jaxon":  # the reference robot's B is the main job's experiment B
+            mode = lambda peak: {"fell": False, "faults": 0, "peak_N": peak}  # noqa: E731
+            rows[-1]["impact"] = {"compliance": mode(400.0), "torque": mode(300.0), "reduction_pct": 25.0, "sensor": "lhsensor", "set": []}
     write_json(res + "/robots/robots.json", {"reference_robot": "dmc_jaxon", "robots": rows, "skipped": []})
 
 
@@ -474,8 +476,10 @@ class RobotsTest(unittest.TestCase):
     def test_the_committed_file_loads_and_a_mistake_names_the_key(self):
         ref, robots = self.r.load_robots(os.path.join(HERE, "robots.yaml"))
         self.assertIn(ref, [x["name"] for x in robots])
-        for x in robots:  # C runs (its motion exists) or says why not, never both
+        for x in robots:  # C runs (its motion exists) or says why not, never both; B likewise but on the reference
             self.assertNotEqual(x["motion"] is None, "C" not in x["not_run"], x["name"])
+            if x["name"] != ref:
+                self.assertNotEqual(x["impact"] is None, "B" not in x["not_run"], x["name"])
         self.assertTrue(all(os.path.isabs(x["side_file"]) for x in robots))
         ok = "format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]}}\n"
         self.assertEqual(self.r.load_robots(self.write(ok))[0], "a")
@@ -495,12 +499,36 @@ class RobotsTest(unittest.TestCase):
               " sideways: {motion: m.yaml, set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']}}\n")
         robot = self.r.load_robots(self.write(ok))[1][0]
         self.assertEqual(robot["sideways_set"], ["initial_posture=feet", "scene.table.size=[1, 1, 0.02]"])
-        for bad in ["set: feet", "set: ['feet']", "set: ['=1']", "set: ['robot=y.yaml']", "set: ['plan={}']"]:
+        for bad in ["set: feet", "set: ['feet']", "set: ['=1']", "set: ['robot=y.yaml']", "set: ['plan={}']",
+                    "set: ['plan.keyframes=other.yaml']"]:
             with self.assertRaises(self.r.BadInput, msg=bad) as e:
                 self.r.load_robots(self.write(ok.replace("set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']", bad)))
             self.assertIn("sideways.set", str(e.exception))
         no_set = self.r.load_robots(self.write(ok.replace(", set: ['initial_posture=feet', 'scene.table.size=[1, 1, 0.02]']", "")))
         self.assertEqual(no_set[1][0]["sideways_set"], [])
+
+    def test_a_robots_own_b_names_its_sensor_and_never_runs_on_the_reference(self):
+        base = "format: 1\nreference_robot: a\nrobots:\n  - {name: a, side_file: x.yaml, push: {link: L, point: [0, 0, 0]}}\n"
+        b = "  - {name: b, side_file: y.yaml, push: {link: L, point: [0, 0, 0]}, impact: IMPACT}\n"
+        ok = base + b.replace("IMPACT", "{sensor: wrist, set: ['initial_joints={j: 1.0}']}")
+        robot = self.r.load_robots(self.write(ok))[1][1]
+        self.assertEqual(robot["impact"], {"sensor": "wrist", "set": ["initial_joints={j: 1.0}"]})
+        self.assertEqual(self.r.load_robots(self.write(base + b.replace("IMPACT", "{sensor: wrist}")))[1][1]["impact"]["set"], [])
+        for bad, part in [(base + b.replace("IMPACT", "{set: []}"), "impact"), (base + b.replace("IMPACT", "{sensor: w, arm: x}"), "impact"),
+                          (base + b.replace("IMPACT", "{sensor: w, set: ['robot=z.yaml']}"), "impact.set"),
+                          (base + b.replace("IMPACT", "{sensor: w}, not_run: {B: why}"), "reason not to run B"),
+                          (base.replace("}}\n", "}, impact: {sensor: w}}\n"), "reference robot")]:
+            with self.assertRaises(self.r.BadInput, msg=bad) as e:
+                self.r.load_robots(self.write(bad))
+            self.assertIn(part, str(e.exception))
+
+    def test_b_figures_take_the_struck_sensors_peak_and_the_reduction(self):
+        s = {"fell": False, "firmware_faults": 0, "force_sensors": {"wrist": {"peak_fz_N": 1.0, "peak_force_N": 240.0}}}
+        self.assertEqual(self.r.impact_figures(s, "wrist"), {"fell": False, "faults": 0, "peak_N": 240.0})
+        self.assertTrue(self.r.impact_figures({"failed": "boom"}, "wrist")["fell"])
+        row = self.r.impact_row({"compliance": {"peak_N": 400.0}, "torque": {"peak_N": 300.0}})
+        self.assertAlmostEqual(row["reduction_pct"], 25.0)
+        self.assertIsNone(self.r.impact_row({"compliance": {"peak_N": None}, "torque": {"peak_N": 300.0}})["reduction_pct"])
 
     def test_pushes_move_to_the_robots_link_and_scale_with_its_mass(self):
         pushes = self.r.scaled_pushes({"link": "chest", "point": [0.1, 0, 0.2]}, 0.5)
