@@ -115,7 +115,7 @@ echo "== robustness (issue 16): A and C under the error budget, each entry alone
 echo "== contact detection (issue 16): C with the detection on, three timing cases (~1 min)"
 "$py" tools/experiments/detection.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/detection"
 
-echo "== every robot (issue 15): the sitting runs, A, B and C on dmc_jaxon, the shared JAXON and TALOS (~2 min)"
+echo "== every robot (issue 15): the sitting runs, A and C on dmc_jaxon, the shared JAXON and TALOS, B on the last two (~2 min)"
 "$py" tools/experiments/robots.py build/release/sim/dmc-cosim build/release/tools/dmc-model "$res/robots"
 
 echo "== results/summary.md, the committed snapshot, the README's measured tables and its figures"

@@ -476,9 +476,11 @@ def robots(s):
 
 
 def impact_cell(s, k):
-    """A robot's B: held (both modes) and the peaks, or None when B did not run on it."""
-    if s.v(k + "torque.peak_N") is None:
+    """A robot's B: held (both modes) and the peaks, or None when B did not run on it (its sensor is null)."""
+    if s.v(k + "sensor") is None:
         return None
+    if any(s.v(k + m + ".peak_N") is None for m in ("compliance", "torque")):
+        return "**failed** (no peak in a mode)"
     state = "held" if not any(s.v(k + m + x) for m in ("compliance.", "torque.") for x in ("fell", "faults")) else "**fell or faulted**"
     return "%s; %s → %s (%s)" % (state, s.f(k + "compliance.peak_N", "%.0f", "N"), s.f(k + "torque.peak_N", "%.0f", "N"),
                                  s.f(k + "reduction_pct", "%+.0f", "%", -1))

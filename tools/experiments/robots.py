@@ -47,6 +47,8 @@ RUNS = [("sitting", "sitting.yaml"), ("torque", "sitting_torque.yaml"), ("push",
 SIDEWAYS = ("sideways", "sitting_sideways.yaml")
 IMPACT = "impact.yaml"
 IMPACT_RUNS = ("compliance", "torque")  # impact.py's modes that B compares here
+MODE_EDITS = {m: [x for x in IMPACT_MODES[m] if x != "--set"] for m in IMPACT_MODES}  # KEY=VALUE each
+MODE_KEYS = {e.split("=", 1)[0] for m in MODE_EDITS.values() for e in m}
 ROBOT_KEYS = {"name", "side_file", "requires", "push", "contacts", "sideways", "impact", "not_run"}
 
 
@@ -135,7 +137,13 @@ def impact_spec(r, where):
     im = r["impact"]
     if not isinstance(im, dict) or not isinstance(im.get("sensor"), str) or not set(im) <= {"sensor", "set"}:
         raise BadInput("%s.impact: needs sensor: NAME (and optionally set: [KEY=VALUE, ...])" % where)
-    return {"sensor": im["sensor"], "set": edit_list(im.get("set", []), where + ".impact.set")}
+    edits = edit_list(im.get("set", []), where + ".impact.set")
+    for e in edits:  # the modes B compares are impact.py's: a robot's edit must not make them one
+        key = e.split("=", 1)[0]
+        if key == "controller" or key in MODE_KEYS:
+            raise BadInput("%s.impact.set: %s would change what B compares (impact.py's modes set %s)" % (
+                where, e, ", ".join(sorted(MODE_KEYS))))
+    return {"sensor": im["sensor"], "set": edits}
 
 
 def mass_kg(model_tool, side_file):
@@ -189,8 +197,11 @@ def impact_figures(summary, sensor):
     sensor plane may face along another of the sensor's axes than z)."""
     if "failed" in summary:
         return {"failed": summary["failed"], "fell": True, "faults": None, "peak_N": None}
-    peak = ((summary.get("force_sensors") or {}).get(sensor) or {}).get("peak_force_N")
-    return {"fell": summary["fell"], "faults": summary["firmware_faults"], "peak_N": peak}
+    if sensor not in (summary.get("force_sensors") or {}):  # a misnamed sensor, or the plane not on it
+        return {"failed": "no peak for force sensor '%s' (the scenario's sensor_planes and aim must name it)" % sensor,
+                "fell": summary["fell"], "faults": summary["firmware_faults"], "peak_N": None}
+    return {"fell": summary["fell"], "faults": summary["firmware_faults"],
+            "peak_N": summary["force_sensors"][sensor]["peak_force_N"]}
 
 
 def impact_row(figs):
@@ -227,10 +238,10 @@ def robot_runs(a, pool, r, scale):
     runs = RUNS + ([SIDEWAYS] if r["motion"] else [])
     if r["motion"]:
         more[SIDEWAYS[0]] = ["plan=" + flow({"keyframes": r["motion"]})] + r["sideways_set"]
-    if r["impact"]:  # B: the modes' own edits (impact.py's), then the robot's arm posture and sensor
+    if r["impact"]:  # B: the robot's arm posture and sensor, then the mode's own edits (impact.py's)
         for mode in IMPACT_RUNS:
             runs.append(("impact_" + mode, IMPACT))
-            more["impact_" + mode] = [x for x in IMPACT_MODES[mode] if x != "--set"] + r["impact"]["set"]
+            more["impact_" + mode] = r["impact"]["set"] + MODE_EDITS[mode]
 
     def one(name, scenario):
         out = os.path.join(a.out, r["name"], name)

@@ -621,15 +621,16 @@ def robot_sideways(s, k, fig, name):
     s.put(k + "thigh_fz_rms_pct_bw", fig.get("thigh_fz_rms_pct_bw"), "%", what + ": unsensed contacts' estimate vs truth, RMS, % of the weight")
 
 
-def robot_impact(s, k, fig, name):
-    """One robot's experiment B at the nominal strike (robots.py); every key null when B is not run there."""
+def robot_impact(s, k, fig, name, reference):
+    """One robot's experiment B at the nominal strike (robots.py); every key null when B is not run there
+    (on the reference robot: the main job's experiment B stands for it)."""
     fig = fig or {}
-    what = "%s, B (its own arm posture, nominal strike)" % name
+    what = "%s, B (%s)" % (name, "null: the main job's experiment B" if reference else "its own arm posture, nominal strike")
     for mode in ("compliance", "torque"):
         m = fig.get(mode) or {}
         s.put(k + mode + ".fell", m.get("fell"), "", "%s, %s control: fell (or did not finish)" % (what, mode))
         s.put(k + mode + ".faults", m.get("faults"), "", "%s, %s control: firmware faults latched (bit mask)" % (what, mode))
-        s.put(k + mode + ".peak_N", m.get("peak_N"), "N", "%s, %s control: the struck sensor's peak normal force" % (what, mode))
+        s.put(k + mode + ".peak_N", m.get("peak_N"), "N", "%s, %s control: the struck sensor's peak force (magnitude)" % (what, mode))
     s.put(k + "reduction_pct", fig.get("reduction_pct"), "%", what + ": torque control's peak below compliance control's, %")
     s.put(k + "sensor", fig.get("sensor"), "", what + ": the struck force sensor")
 
@@ -648,7 +649,8 @@ def robots(s, res):
               "%s, A: the slowest push's settling time (measured ZMP within 5 mm of the modified one; null: one did not settle)" % x["name"])
         s.put(base + "push.settled_within_1s", r.get("robots", i, "push", "settled_within_1s"), "", "%s, A: every push settled within 1 s" % x["name"])
         robot_sideways(s, base + "sideways.", r.get("robots", i, "sideways", optional=True), x["name"])
-        robot_impact(s, base + "impact.", r.get("robots", i, "impact", optional=True), x["name"])
+        robot_impact(s, base + "impact.", r.get("robots", i, "impact", optional=True), x["name"],
+                     x["name"] == r.get("reference_robot"))
         for e in ("B", "C"):
             s.put(base + "not_run." + e, (x.get("not_run") or {}).get(e), "", "%s: why experiment %s is not run on it" % (x["name"], e))
     s.put("robots.skipped", ", ".join(r.get("skipped") or []) if r else None, "", "robots whose description is absent here")

@@ -459,6 +459,16 @@ targets:
     comparison: "<="
     bound: 0
     unit: ""
+  - key: robots.jaxon_jvrc.impact.reduction_pct
+    what: "jaxon_jvrc, B with its own arm posture, nominal strike: torque control's peak force below compliance control's (the paper's Fig. 7 claim; null: B did not run or a mode gave no peak, a miss)"
+    comparison: ">"
+    bound: 0
+    unit: "%"
+  - key: robots.talos.impact.reduction_pct
+    what: "talos, B with its own arm posture, nominal strike: torque control's peak force below compliance control's (the paper's Fig. 7 claim; null: B did not run or a mode gave no peak, a miss)"
+    comparison: ">"
+    bound: 0
+    unit: "%"
   - key: robots.dmc_jaxon.sideways.achieved_pct
     what: "dmc_jaxon, C with its own motion file (robots.yaml), nominal plant; issue 15: C >= 90 % of its planned distance on each robot (not run: not measured, a miss)"
     comparison: ">="

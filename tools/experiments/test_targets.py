@@ -341,6 +341,9 @@ class SummarizeTest(unittest.TestCase):
         self.assertAlmostEqual(value(self.s, "impact.side.friction_comp_gain_min_pct"), 2.0)  # 15.4 -> 17.4 and 14 -> 16
         self.assertAlmostEqual(value(self.s, "impact.side.height.3.torque_peak_N"), 360 * (1 - 0.154))
         self.assertEqual(value(self.s, "impact.reduction_pct"), value(self.s, "impact.side.mean_reduction_pct"))
+        self.assertEqual(value(self.s, "robots.talos.impact.torque.peak_N"), 300.0)  # robots.py's B, per robot
+        self.assertEqual(value(self.s, "robots.talos.impact.reduction_pct"), 25.0)
+        self.assertIsNone(value(self.s, "robots.dmc_jaxon.impact.sensor"))  # the reference: the main job's B
         self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
         self.assertAlmostEqual(value(self.s, "sideways.nominal.drift_x_abs_m"), 0.024)
         self.assertEqual(value(self.s, "sideways.other_cases_achieved_min_pct"), 69.0)
@@ -406,7 +409,7 @@ class SummarizeTest(unittest.TestCase):
         for expected in ("| `dmc_fw_tick` | 120.5 | 41 % |", "CURRENT_TORQUE + friction comp.", "**296**",
                          "| 25.0 cm | 380 N |", "| 20.0 cm (nominal) | 360 N |", "3.0e-15",
                          "ESCH 176 evaluations (population 16) + Sbplx 48", "4 of the 224 candidates fell",
-                         "(bisection to 1.2 N s)", "**0.16 / 0.25 s**"):
+                         "(bisection to 1.2 N s)", "**0.16 / 0.25 s**", "held; 400 N → 300 N (−25 %)"):
             self.assertIn(expected, text)
         rc, out = run("readme.py", os.path.join(self.res, "summary.json"), readme, "--check")
         self.assertEqual(rc, 0, out)
@@ -514,8 +517,10 @@ class RobotsTest(unittest.TestCase):
         robot = self.r.load_robots(self.write(ok))[1][1]
         self.assertEqual(robot["impact"], {"sensor": "wrist", "set": ["initial_joints={j: 1.0}"]})
         self.assertEqual(self.r.load_robots(self.write(base + b.replace("IMPACT", "{sensor: wrist}")))[1][1]["impact"]["set"], [])
-        for bad, part in [(base + b.replace("IMPACT", "{set: []}"), "impact"), (base + b.replace("IMPACT", "{sensor: w, arm: x}"), "impact"),
+        for bad, part in [(base + b.replace("IMPACT", "{set: []}"), "needs sensor"), (base + b.replace("IMPACT", "{sensor: w, arm: x}"), "needs sensor"),
                           (base + b.replace("IMPACT", "{sensor: w, set: ['robot=z.yaml']}"), "impact.set"),
+                          (base + b.replace("IMPACT", "{sensor: w, set: ['controller.mode=torque']}"), "would change what B compares"),
+                          (base + b.replace("IMPACT", "{sensor: w, set: ['controller={mode: torque}']}"), "would change what B compares"),
                           (base + b.replace("IMPACT", "{sensor: w}, not_run: {B: why}"), "reason not to run B"),
                           (base.replace("}}\n", "}, impact: {sensor: w}}\n"), "reference robot")]:
             with self.assertRaises(self.r.BadInput, msg=bad) as e:
@@ -526,6 +531,10 @@ class RobotsTest(unittest.TestCase):
         s = {"fell": False, "firmware_faults": 0, "force_sensors": {"wrist": {"peak_fz_N": 1.0, "peak_force_N": 240.0}}}
         self.assertEqual(self.r.impact_figures(s, "wrist"), {"fell": False, "faults": 0, "peak_N": 240.0})
         self.assertTrue(self.r.impact_figures({"failed": "boom"}, "wrist")["fell"])
+        misnamed = self.r.impact_figures(s, "hand")  # held, but no peak: a failure, not a silent null
+        self.assertIsNone(misnamed["peak_N"])
+        self.assertIn("hand", misnamed["failed"])
+        self.assertEqual(self.r.MODE_EDITS["compliance"][0], "controller.mode=compliance")  # impact.py's edits, flags gone
         row = self.r.impact_row({"compliance": {"peak_N": 400.0}, "torque": {"peak_N": 300.0}})
         self.assertAlmostEqual(row["reduction_pct"], 25.0)
         self.assertIsNone(self.r.impact_row({"compliance": {"peak_N": None}, "torque": {"peak_N": 300.0}})["reduction_pct"])
