@@ -65,7 +65,7 @@ Inertia editedLink(const Inertia& nominal, const LinkError& e, const std::vector
 
 Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& scene, double mechanicalStep,
              bool reflectedRotorInertia, const PlantErrors& errors)
-    : model_(model), h_(mechanicalStep), data_(model), scene_(scene) {
+    : model_(model), h_(mechanicalStep), data_(model), bias_(model), scene_(scene) {
   if (!(mechanicalStep > 0.0)) throw ConfigError("Plant: the mechanical step must be > 0");
   if (contactImplicit(scene.integrator) && scene.contactModel != ContactModel::Analytic)
     throw ConfigError("Plant: the contact-implicit integrators need the analytic contact (the mesh contact gives no damping)");
@@ -105,6 +105,7 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
       actuatedV_.push_back(model_.idxV[b]);
       armatureU_[actuatedU_.back()] = model_.motors[b].reflectedInertia();
     }
+  findBodyOwners();
   rhs_ = VecX::Zero(model_.nv);
   qd_ = VecX::Zero(model_.nq);
   vd_ = VecX::Zero(model_.nv);
@@ -122,6 +123,29 @@ Plant::Plant(const Model& model, const UrdfDocument& urdf, const SceneParams& sc
   implicitMatrix_ = implicitFactor_ = MatX::Zero(model_.nv, model_.nv);
   implicitV_ = VecX::Zero(model_.nv);
   setState(neutral(model_), VecX::Zero(model_.nv));
+}
+
+/// bodyOwner_: each Simbody body's dmc body. A body that is no dmc body's (a sensor's plate, a welded link)
+/// is part of its parent's; Simbody numbers a parent before its children.
+void Plant::findBodyOwners() {
+  const int nb = tree_->matter.getNumBodies();
+  bodyOwner_.assign(static_cast<std::size_t>(nb), kInvalidIndex);
+  ownBody_.assign(static_cast<std::size_t>(nb), false);
+  for (Index b = 0; b < model_.nbodies; ++b) {
+    const auto k = static_cast<std::size_t>(map_->mobod(b).getMobilizedBodyIndex());
+    bodyOwner_[k] = b;
+    ownBody_[k] = true;
+  }
+  for (int k = 1; k < nb; ++k) {
+    const SimTK::MobilizedBody& mb = tree_->matter.getMobilizedBody(SimTK::MobilizedBodyIndex(k));
+    Index& owner = bodyOwner_[static_cast<std::size_t>(k)];
+    if (owner == kInvalidIndex) owner = bodyOwner_[static_cast<std::size_t>(mb.getParentMobilizedBody().getMobilizedBodyIndex())];
+    const bool pendulum = std::find(pendulum_.begin(), pendulum_.end(), mb.getMobilizedBodyIndex()) != pendulum_.end();
+    if (owner == kInvalidIndex && !pendulum)
+      throw std::logic_error("Plant: Simbody body " + std::to_string(k) + " is part of no robot body");
+  }
+  bodyWrench_.assign(static_cast<std::size_t>(model_.nbodies), Force::Zero());
+  udotZeroInDmc_ = imuVdot_ = VecX::Zero(model_.nv);
 }
 
 /// Builds dyn_ if any link's inertia is edited: each dmc body with an edited link gets the sum of its links'
@@ -693,7 +717,8 @@ const std::vector<ContactTruth>& Plant::contacts() {
   return truth_;
 }
 
-/// The frame's sensed accelerations from Simbody's inverse dynamics rather than its forward dynamics: the
+/// The frame's sensed accelerations from the inverse dynamics (forcesLessBias) rather than Simbody's forward
+/// dynamics: the
 /// contact-implicit Euler's steps between frames solve the same system (plant_implicit.cpp), and the step
 /// that starts at the frame needs A = M + D factored at this state anyway.
 bool Plant::sensesFromForces() const {
@@ -745,8 +770,7 @@ void Plant::realizeAccelerations() {
   accelTime_ = s.getTime();
 }
 
-/// A T^T udot = T^T (f - c) (f - c from Simbody's inverse dynamics at zero acceleration, as the steps
-/// between frames take it) solved with A's tree factor: udot, the rotors' share included, in one solve --
+/// A T^T udot = T^T (f - c) (forcesLessBias, as the steps between frames take it) solved with A's tree factor: udot, the rotors' share included, in one solve --
 /// Simbody's forward dynamics plus the armature correction, to rounding (test
 /// Plant.TheSensorsReadTheSameFromTheInverseDynamics). T^T (f - c) is kept for the step that starts here.
 void Plant::senseFromForces() {
@@ -766,16 +790,12 @@ void Plant::senseFromForces() {
   ++framesSensedFromForces_;
   if (factoredSerial_ != serial_) factorArmature(s, true);
   treeSolveInPlace(dynamicsModel(), data_, rhs_);
-  if (sensedAccel_.size() != s.getNU()) sensedAccel_.resize(s.getNU());
-  toSimbodyU(rootRotation_, rhs_, sensedAccel_, false);
-  tree_->matter.calcBodyAccelerationFromUDot(s, sensedAccel_, bodyAccel_);
-  for (std::size_t k = 0; k < model_.imus.size(); ++k) {
-    const SimTK::MobilizedBody& mb = imuBody(k);
-    const SimTK::SpatialVec& A = bodyAccel_[mb.getMobilizedBodyIndex()];
-    const SimTK::Vec3 r = mb.getBodyRotation(s) * imuStation(k);  // the station from the origin, ground axes
-    const SimTK::Vec3 w = mb.getBodyAngularVelocity(s);
-    setImu(k, fromSim(A[1] + A[0] % r + w % (w % r)));  // the station's: origin's + alpha x r + w x (w x r)
-  }
+  // The IMUs' accelerations from dmc's forward pass at s with dmc's vdot = T^T udot - T^T Tdot v (Simbody's
+  // body accelerations from its udot allocate on every call).
+  imuVdot_ = rhs_ + udotZeroInDmc_;
+  forwardKinematics(dynamicsModel(), bias_, qd_, vd_, imuVdot_);
+  for (std::size_t k = 0; k < model_.imus.size(); ++k)
+    setImu(k, frameClassicalAcceleration(dynamicsModel(), bias_, model_.imus[k].frame, ReferenceFrame::WorldAligned).lin);
 }
 
 const SimTK::MobilizedBody& Plant::imuBody(std::size_t k) const {

@@ -9,9 +9,10 @@
 // itself (a fixed step on Simbody's state, Integrator below) with the accelerations of
 //   (M + D) udot = f,   D = diag(r^2 J_rotor) on the actuated joints,
 // obtained from Simbody's own udot_s = M^-1 f as udot = udot_s - (M + D)^-1 D udot_s, or -- the default
-// contact-implicit Euler between frames -- by solving (M + D + h K) with the right side f - c from
-// Simbody's inverse dynamics (plant_implicit.cpp), M the plant's own CRBA of its inertias. Kinematics,
-// contact, forces, velocity terms and udot_s are Simbody's. The neglected rotor terms are the gyroscopic
+// contact-implicit Euler between frames -- by solving (M + D + h K) with the right side f - c, the
+// inverse dynamics at zero acceleration: Simbody's applied forces less the plant's own RNEA of its
+// inertias (Simbody's inverse dynamics to rounding, without its allocations; plant_implicit.cpp), M the
+// plant's own CRBA. Kinematics, contact, forces and udot_s are Simbody's. The neglected rotor terms are the gyroscopic
 // and parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01 to 10).
 //
 // Frames: world z up, ground at z = scene.groundHeight. All wrenches are forces applied BY the environment
@@ -191,11 +192,11 @@ class Plant {
   /// Steps whose first derivatives came from the frame's sensed dynamics (startFromSensed, or the fused
   /// contact-implicit Euler's start from the frame's evaluation: startLinearlyImplicit).
   long startsFromSensed() const { return startsFromSensed_; }
-  /// Steps whose first derivatives came from Simbody's inverse dynamics at zero acceleration (f - c) and
+  /// Steps whose first derivatives came from the inverse dynamics at zero acceleration (f - c) and
   /// the plant's own solve, without Simbody's forward dynamics (the contact-implicit Euler on a robot
   /// alone: Plant::setImplicitRhsFromForces).
   long startsFromForces() const { return startsFromForces_; }
-  /// Whether the frame's sensors take their accelerations from Simbody's inverse dynamics (senseFromForces)
+  /// Whether the frame's sensors take their accelerations from the inverse dynamics (senseFromForces)
   /// rather than its forward dynamics: the fused contact-implicit Euler on a robot alone, without plates.
   bool sensesFromForces() const;
   /// Frames whose sensors took their accelerations from the inverse dynamics (senseFromForces).
@@ -209,6 +210,11 @@ class Plant {
   /// Lock every actuated joint at its current angle (tests: a rigid posture on a free-floating root). The
   /// armature does not act on locked joints (they do not accelerate).
   void lockJoints(bool locked);
+
+  /// T^T (f - c) at the current state, dmc coordinates: the applied forces (joint torques, contact, gravity,
+  /// pushes) less the velocity terms, as the contact-implicit Euler's step and the frames' sensors take them
+  /// (no pendulum).
+  VecX forcesLessBias();
 
   /// The generalized accelerations at the current state in Simbody's u order, armature included.
   const SimTK::Vector& udot();
@@ -253,6 +259,7 @@ class Plant {
 
  private:
   void applyMassErrors(const PlantErrors& e);
+  void findBodyOwners();
   void attachContactGeometry(const SceneParams& scene);
   // attachContactGeometry's steps.
   std::vector<bool> sensorsWithPlanes(const SceneParams& scene) const;
@@ -336,6 +343,7 @@ class Plant {
   /// sensed evaluation, `sensed`).
   void setImplicitRhs(const SimTK::Vector& udotS, bool sensed);
   void setImplicitRhsFromForces(SimTK::State& s);
+  void forcesLessBias(const SimTK::State& s, VecX& out);
   void advanceRosenbrock2(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
@@ -352,19 +360,23 @@ class Plant {
   // step that starts at that state (startFromSensed): Simbody's udot, the mobility forces then, and
   // whether a body force acted.
   SimTK::Vector sensedUdot_, sensedMobility_;
-  // Or, sensed from the inverse dynamics (senseFromForces): T^T (f - c) in dmc coordinates (sensedRhs_),
-  // the accelerations with the rotors (Simbody's u) and every body's spatial acceleration from them.
+  // Or, sensed from the inverse dynamics (senseFromForces): T^T (f - c) in dmc coordinates (sensedRhs_).
   bool sensedFromForces_ = false;
   VecX sensedRhs_;
-  SimTK::Vector sensedAccel_;
-  SimTK::Vector_<SimTK::SpatialVec> bodyAccel_;
+  VecX imuVdot_;  ///< dmc's vdot at the frame (the IMUs' accelerations)
   long sensedSerial_ = -1;
   bool sensedBodyForces_ = false, bodyForcesActive_ = false;
   long startsFromSensed_ = 0, startsFromForces_ = 0, framesSensedFromForces_ = 0;
   VecX qd_, vd_, rhs_;
   SimTK::Vector q0_, u0_, k1q_, k1u_, k2q_, k2u_, k3q_, k3u_, udot_;
-  SimTK::Vector residual_;  ///< Simbody's inverse dynamics at zero acceleration, c - f (setImplicitRhsFromForces)
-  SimTK::Vector noUdot_;    ///< empty: that inverse dynamics' zero acceleration
+  // forcesLessBias's: each Simbody body's dmc body (the one it is part of: a plate's or a welded link's
+  // parent's; kInvalidIndex for Ground and pendulums), the applied wrenches per dmc body (world axes, about
+  // its origin), Simbody's udot = 0 in dmc coordinates, and the RNEA's own data.
+  std::vector<Index> bodyOwner_;
+  std::vector<bool> ownBody_;       ///< per Simbody body: it is its dmc body's own (the same origin)
+  std::vector<Force> bodyWrench_;
+  VecX udotZeroInDmc_;
+  Data bias_;
   std::vector<ContactSite> sites_;  ///< every contact sphere (robot, sensor planes, pendulums)
   std::vector<int> siteGroup_;      ///< per site: its contact group (-1: not the robot's)
   std::vector<SimTK::MobilizedBodyIndex> groupBody_;  ///< per named contact: the body of its frame

@@ -22,9 +22,11 @@
 #include "plant.hpp"
 
 #include <dmc/errors.hpp>
+#include <dmc/rnea.hpp>
 #include <dmc/tree_cholesky.hpp>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace dmc::sim {
 
@@ -118,21 +120,62 @@ bool Plant::fusedImplicitEuler() const {
          model_.hasFreeFlyer();
 }
 
-/// rhs_ = T^T (f - c) from Simbody's inverse dynamics at zero acceleration: the applied forces (joint
-/// torques, contact, gravity, pushes: the Dynamics stage's sums) less the velocity terms, in dmc
-/// coordinates. With no pendulum, Simbody's tree is the robot's, and T^T (f - c) = T^T M udot_s = (M + D)
-/// T^T udot: the right side of the step's solve without Simbody's articulated-body forward dynamics.
+/// rhs_ = T^T (f - c) at s: the applied forces of Simbody's Dynamics stage (joint torques, contact, gravity,
+/// pushes) less the velocity terms, in dmc coordinates (forcesLessBias). With no pendulum, Simbody's tree is
+/// the robot's, and T^T (f - c) = T^T M udot_s = (M + D) T^T udot: the right side of the step's solve
+/// without Simbody's articulated-body forward dynamics.
 void Plant::setImplicitRhsFromForces(SimTK::State& s) {
   {
     StageScope f(profile_, StepProfile::Forces);
     tree_->system.realize(s, SimTK::Stage::Dynamics);
   }
   StageScope a(profile_, StepProfile::ForwardDynamics);
-  tree_->matter.calcResidualForceIgnoringConstraints(s, tree_->system.getMobilityForces(s, SimTK::Stage::Dynamics),
-                                                     tree_->system.getRigidBodyForces(s, SimTK::Stage::Dynamics),
-                                                     noUdot_, residual_);  // c - f (an empty udot: zero)
-  toDmcV(rootRotation_, residual_, rhs_);
-  rhs_ = -rhs_;
+  forcesLessBias(s, rhs_);
+}
+
+/// out = T^T (f - c) at s (realized to Dynamics; rootRotation_ its root's) from dmc's RNEA on the plant's
+/// own inertias, with every Simbody body's applied forces (gravity left to the RNEA) moved onto the dmc body
+/// it is part of. It is Simbody's inverse dynamics at zero acceleration (calcResidualForceIgnoringConstraints
+/// gives c - f to rounding: test Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on
+/// every call. Simbody's udot = 0 is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the
+/// root frame (Simbody's root u is in ground axes, dmc's in the root's), zero elsewhere.
+void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
+  if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
+  // Each body's [moment about its origin; force] in ground axes, 6 doubles a body (element access is an
+  // out-of-line call in Simbody).
+  const SimTK::Vector_<SimTK::SpatialVec>& F = tree_->system.getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  const SimTK::Vector_<SimTK::SpatialVec>& G = tree_->gravity->getBodyForces(s);
+  if (!F.hasContiguousData() || !G.hasContiguousData()) throw std::logic_error("Plant: Simbody's body forces are not contiguous");
+  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> f(F.getContiguousScalarData(), 6, F.size()),
+      g(G.getContiguousScalarData(), 6, G.size());
+  std::fill(bodyWrench_.begin(), bodyWrench_.end(), Force::Zero());
+  for (int k = 1; k < F.size(); ++k) {
+    const Index b = bodyOwner_[static_cast<std::size_t>(k)];
+    const Vec6 w = f.col(k) - g.col(k);
+    Force& sum = bodyWrench_[static_cast<std::size_t>(b)];  // about b's origin, world axes
+    sum.lin += w.tail<3>();
+    sum.ang += w.head<3>();
+    if (!ownBody_[static_cast<std::size_t>(k)]) {  // a plate or a welded link: its origin is not b's
+      const SimTK::MobilizedBodyIndex kb(k);
+      const Vec3 r = fromSim(tree_->matter.getMobilizedBody(kb).getBodyOriginLocation(s) - map_->mobod(b).getBodyOriginLocation(s));
+      sum.ang += r.cross(Vec3(w.tail<3>()));
+    }
+  }
+  map_->fromSimbody(s, qd_, vd_);
+  udotZeroInDmc_.setZero();
+  if (model_.hasFreeFlyer()) udotZeroInDmc_.head<3>() = -vd_.segment<3>(3).cross(vd_.head<3>());
+  rneaBodyWrenches(dynamicsModel(), bias_, qd_, vd_, udotZeroInDmc_, bodyWrench_.data(), ReferenceFrame::WorldAligned);
+  out.setZero();
+  toDmcV(rootRotation_, tree_->system.getMobilityForces(s, SimTK::Stage::Dynamics), out);
+  out -= bias_.tau;
+}
+
+VecX Plant::forcesLessBias() {
+  tree_->system.realize(state_, SimTK::Stage::Dynamics);
+  rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(state_));
+  VecX out(model_.nv);
+  forcesLessBias(state_, out);
+  return out;
 }
 
 void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
@@ -147,8 +190,8 @@ void Plant::setImplicitRhs(const SimTK::Vector& udotS, bool sensed) {
 /// k1 = W^-1 f(q0, u0) = T (A + h K)^-1 (A T^T udot) with A T^T udot from Simbody's udot_s (setImplicitRhs):
 /// the same k1 as derivatives() then solveContactImplicit(), to rounding, without factoring A itself
 /// (nothing touching: K = 0 and the solve is A's). The start takes the frame's sensed evaluation where it
-/// can, as startFromSensed does; elsewhere, on a robot alone, A T^T udot = T^T (f - c) straight from
-/// Simbody's inverse dynamics (setImplicitRhsFromForces: no forward dynamics at all).
+/// can, as startFromSensed does; elsewhere, on a robot alone, A T^T udot = T^T (f - c) straight from the
+/// inverse dynamics (setImplicitRhsFromForces: no forward dynamics at all).
 void Plant::startLinearlyImplicit(double h) {
   SimTK::State& s = state_;
   const bool sensed = canStartFromSensed(), fromForces = !sensed && pendulum_.empty() && scene_.inverseDynamicsStart;

@@ -259,6 +259,42 @@ TEST(Dynamics, ExternalWrenchEntersAsMinusJacobianTranspose) {
     }
 }
 
+// One wrench per body (a simulator's per-body force sums): each enters as minus its body's world Jacobian
+// transposed, all of them at once, in each of the three expressions (world origin; body origin in world
+// axes; body axes), and a zero array changes nothing.
+TEST(Dynamics, BodyWrenchesEnterAsMinusTheirBodiesJacobiansTransposed) {
+  const Model m = urdf::loadRobot(test::dmcJaxonSide());
+  Data d(m);
+  std::mt19937_64 rng(16);
+  const VecX q = randomConfiguration(m, rng), v = test::randomVector(m.nv, rng), a = test::randomVector(m.nv, rng);
+  const VecX tau0 = rnea(m, d, q, v, a);
+  const auto nb = static_cast<std::size_t>(m.nbodies);
+  std::vector<Force> world(nb), aligned(nb), local(nb);
+  EXPECT_LT((rneaBodyWrenches(m, d, q, v, a, world.data(), ReferenceFrame::World) - tau0).norm(), 1e-12 * (1 + tau0.norm()));
+  VecX expected = tau0;
+  computeJointJacobians(m, d, q);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    world[i] = Force::fromVector(test::randomVector(6, rng, 30.0));
+    const SE3& X = d.oMi[b];
+    aligned[i] = Force(world[i].lin, world[i].ang - X.p.cross(world[i].lin));
+    local[i] = Force(X.R.transpose() * aligned[i].lin, X.R.transpose() * aligned[i].ang);
+    // The body's world Jacobian: the columns of its joint and its ancestors' (zero elsewhere).
+    for (Index k = b; k >= 0; k = m.parent[k])
+      for (int c = 0; c < m.jointNv[static_cast<std::size_t>(k)]; ++c) {
+        const Index col = m.idxV[k] + c;
+        expected[col] -= world[i].dot(Motion::fromVector(d.J.col(col)));
+      }
+  }
+  const std::pair<ReferenceFrame, const std::vector<Force>*> cases[] = {
+      {ReferenceFrame::World, &world}, {ReferenceFrame::WorldAligned, &aligned}, {ReferenceFrame::Local, &local}};
+  for (const auto& [rf, w] : cases) {
+    const VecX tau = rneaBodyWrenches(m, d, q, v, a, w->data(), rf);
+    EXPECT_LT((tau - expected).norm(), 1e-10 * (1 + tau.norm())) << "rf " << static_cast<int>(rf);
+  }
+  EXPECT_GT((expected - tau0).norm(), 1.0);  // the wrenches moved it
+}
+
 TEST(Configuration, IntegrateAndDifferenceAreInverse) {
   for (const auto& [name, m] : Models::all()) {
     std::mt19937_64 rng(16);

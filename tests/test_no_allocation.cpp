@@ -59,6 +59,7 @@ void runAll(const Model& m) {
   for (const auto& c : m.contacts) fext.push_back({c.frame, Force(Vec3(1, 2, 300), Vec3(0.1, 0.2, 0.3)), ReferenceFrame::Local});
   if (fext.empty()) fext.push_back({0, Force(Vec3(1, 2, 3), Vec3::Zero()), ReferenceFrame::World});
   const Index f = fext.front().frame;
+  std::vector<Force> bodyWrenches(static_cast<std::size_t>(m.nbodies), Force(Vec3(1, 2, 30), Vec3(0.1, 0.2, 0.3)));
 
   // Sanity: the counter works (this allocation must be seen).
   const long before = g_allocations.load();
@@ -83,6 +84,7 @@ void runAll(const Model& m) {
   computeGeneralizedGravity(m, d, q);
   rnea(m, d, q, v, a);
   rnea(m, d, q, v, a, fext);
+  for (int r = 0; r < 3; ++r) rneaBodyWrenches(m, d, q, v, a, bodyWrenches.data(), static_cast<ReferenceFrame>(r));
   integrate(m, q, v, qn);
   difference(m, q, qn, dv);
   (void)kineticEnergy(m, d, q, v);

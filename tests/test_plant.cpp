@@ -230,6 +230,47 @@ TEST(Plant, TheSensorsReadTheSameFromTheInverseDynamics) {
   RecordProperty("imu_specific_force_rel", rel);
 }
 
+// The inverse dynamics at zero acceleration that the default step and the frames' sensors solve against
+// (the plant's own RNEA on Simbody's applied forces, Plant::forcesLessBias) is Simbody's own
+// calcResidualForceIgnoringConstraints, T^T (f - c), on the table (contacts, friction) with random rates
+// and torques: on the default tree, with a welded body per fixed link, with the force sensors' plates (a
+// plate's contact forces belong to its link), and with the plant's own inertias (link edits and payloads,
+// also on merged links).
+TEST(Plant, ItsForcesLessBiasAreSimbodysInverseDynamics) {
+  const auto loaded = sim::Robot::load(test::dmcJaxonSide());
+  const Model& m = loaded->model;
+  sim::PlantErrors errors;
+  errors.links.push_back({m.bodyNames[3], 1.2, Vec3(0.01, -0.02, 0.03), 1.5});
+  errors.links.push_back({"RARM_HAND", 1.3, Vec3(0.02, 0.01, -0.03), 0.8});
+  errors.payloads.push_back({"HEAD_CAMERA", 1.5, Vec3(0.05, 0.0, 0.02)});
+  std::mt19937_64 rng(29);
+  for (int variant = 0; variant < 4; ++variant) {
+    sim::SceneParams scene;
+    scene.mergeFixedLinks = variant != 1;
+    scene.sensorPlates = variant == 2;
+    sim::Plant p(m, loaded->urdf, scene, 5e-4, true, variant == 3 ? errors : sim::PlantErrors{});
+    const VecX q0 = sim::sittingConfiguration(m, scene.table);
+    double worst = 0.0, scale = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      VecX q = q0;
+      q.segment(7, m.nq - 7) += test::randomVector(m.nq - 7, rng, 0.05);
+      p.setState(q, test::randomVector(m.nv, rng, 0.5));
+      p.setJointTorques(test::randomVector(m.numActuated(), rng, 40.0));
+      const VecX mine = p.forcesLessBias();
+      const SimTK::State& s = p.state();
+      SimTK::Vector residual, none;  // c - f at zero acceleration, Simbody's u order
+      p.tree().matter.calcResidualForceIgnoringConstraints(s, p.tree().system.getMobilityForces(s, SimTK::Stage::Dynamics),
+                                                           p.tree().system.getRigidBodyForces(s, SimTK::Stage::Dynamics), none, residual);
+      const MatX T = sim::StateMap(m, p.tree()).velocityMap(q, s);
+      const VecX simbody = -(T.transpose() * Eigen::Map<const VecX>(&residual[0], residual.size()));
+      worst = std::max(worst, (mine - simbody).norm() / simbody.norm());
+      scale = std::max(scale, p.totalContactForce().z());
+    }
+    EXPECT_LT(worst, 1e-11) << "variant " << variant;
+    EXPECT_GT(scale, 100.0) << "variant " << variant << ": the contacts must carry the robot";
+  }
+}
+
 TEST(Plant, AStepStartedFromTheSensedDynamicsEqualsAFreshOne) {
   expectSensedStartEqualsFresh(*sim::Robot::load(test::dmcJaxonSide()));
 }

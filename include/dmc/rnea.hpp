@@ -75,6 +75,24 @@ inline const VecX& rnea(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, C
   return d.tau;
 }
 
+/// As above with one external wrench per body (an array of m.nbodies): w[b] acts on body b, expressed as
+/// `rf` says of the body's frame (Local: body axes, about its origin; WorldAligned: world axes, about its
+/// origin, as a simulator's per-body force sums come; World: world axes, about the world origin).
+inline const VecX& rneaBodyWrenches(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a,
+                                    const Force* w, ReferenceFrame rf) {
+  detail::rneaForward(m, d, q, v, a);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    const Mat3& R = d.oMi[b].R;
+    switch (rf) {
+      case ReferenceFrame::Local: d.f[b] -= w[b]; break;
+      case ReferenceFrame::WorldAligned: d.f[b] -= Force(R.transpose() * w[b].lin, R.transpose() * w[b].ang); break;
+      case ReferenceFrame::World: d.f[b] -= d.oMi[b].actInv(w[b]); break;
+    }
+  }
+  detail::rneaBackward(m, d);
+  return d.tau;
+}
+
 inline const VecX& rnea(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a,
                         const std::vector<FrameWrench>& fext) {
   return rnea(m, d, q, v, a, fext.data(), fext.size());

@@ -61,7 +61,20 @@ def sitting(cosim, out, scenario, duration, paths):
     for c in paths[1:]:  # each mesh against the analytic contact
         res[c + "_max_diff_pct_bw"] = max(100.0 * abs(v["analytic_fz_N"] - v[c + "_fz_N"]) / weight
                                           for v in res["contacts"].values())
+    if "mesh_fine" in paths:  # the 1 cm mesh against the 5 mm one: the reference's own discretization error
+        res["mesh_vs_fine_max_diff_pct_bw"] = max(100.0 * abs(v["mesh_fz_N"] - v["mesh_fine_fz_N"]) / weight
+                                                  for v in res["contacts"].values())
+    res["left_right_pct_bw"] = {c: left_right(res["contacts"], c, weight) for c in paths}
     return res
+
+
+def left_right(contacts, path, weight):
+    """The largest difference between a right contact's mean f_z and its left twin's (rarm_palm and larm_palm,
+    ...), % of the body weight: the sitting scenes are left-right symmetric, so what differs is the contact
+    model's own (a mesh's faces do not sit alike under both sides)."""
+    pairs = [(n, "l" + n[1:]) for n in contacts if n.startswith("r") and "l" + n[1:] in contacts]
+    return max((100.0 * abs(contacts[r][path + "_fz_N"] - contacts[l][path + "_fz_N"]) / weight for r, l in pairs),
+               default=None)
 
 
 def sideways(cosim, out):

@@ -275,8 +275,9 @@ def cosim(s):
         ["the same on the previous path: step / speed-up",
          s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
          s.bound("cosim.torque.speedup")],
-        ["heap allocations per step (every one inside Simbody: its inverse dynamics at every step and its body accelerations at frames; test `StepAllocations`)",
-         s.f("cosim.allocations_per_step", "%.2f"), ""],
+        ["heap allocations per step, sitting / torque-controlled (also test `StepAllocations`)",
+         s.f("cosim.allocations_per_step", "%.2f") + " / " + s.f("cosim.torque.allocations_per_step", "%.2f"),
+         s.bound("cosim.allocations_per_step")],
         ["against an all-40 kHz run (mechanics at 25 µs) of a 1 cm drop onto the table with a 150 N push on the chest "
          "(impacts, load shifting between hands and thighs, position loops): trajectories, largest deviation in % of "
          "their range (taken as at least 0.01 rad / 5 mm)", s.f("cosim.trajectory_max_pct", "%.1f", "%"),
@@ -287,6 +288,11 @@ def cosim(s):
          "body weight, against the 1 cm mesh / a 5 mm mesh",
          s.f("contact.sitting_diff_pct_bw", "%.2f", "%") + " / " + s.f("contact.sitting_fine_mesh_diff_pct_bw", "%.2f", "%"),
          s.bound("contact.sitting_diff_pct_bw")],
+        ["the 1 cm mesh's own error: against the 5 mm mesh, the same difference; and in this left-right symmetric "
+         "scene, the largest right-left difference of twin contacts (analytic / 1 cm / 5 mm mesh)",
+         s.f("contact.sitting_mesh_vs_fine_pct_bw", "%.2f", "%") + "; " +
+         " / ".join(s.f("contact.sitting_left_right_pct_bw." + p, "%.2f", "%") for p in ("analytic", "mesh", "mesh_fine")),
+         ""],
         ["the same, torque-controlled sitting (1 cm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
          s.bound("contact.sitting_torque_diff_pct_bw")],
         ["experiment B's peak force (torque control, nominal height): analytic / mesh, difference",

@@ -270,7 +270,7 @@ def cosim(s, res):
         s.put(key + ".speedup", b.time_us(old) / b.time_us(new) if ok else None, "x",
               "previous path's step time over the analytic path's, same run, %s" % label)
         s.put(key + ".allocations_per_step", b.counter(new, "allocations_per_step") if ok else None, "",
-              "heap allocations per mechanical step (all inside Simbody's forward and inverse dynamics), %s" % label)
+              "heap allocations per mechanical step (the bench's timed steps), %s" % label)
         for c in ("analytic", "mesh"):
             for st in STAGES:
                 name = "CosimStep/%s/%s" % (sc, c)
@@ -534,6 +534,12 @@ def contact(s, res):
           "sitting (POSITION): largest difference of a contact's mean f_z, analytic vs the 1 cm mesh, % of body weight")
     s.put("contact.sitting_fine_mesh_diff_pct_bw", c.get("sitting", "mesh_fine_max_diff_pct_bw"), "%",
           "the same against a 5 mm mesh")
+    s.put("contact.sitting_mesh_vs_fine_pct_bw", c.get("sitting", "mesh_vs_fine_max_diff_pct_bw"), "%",
+          "the same, the 1 cm mesh against the 5 mm mesh (the reference's own discretization)")
+    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh")):
+        s.put("contact.sitting_left_right_pct_bw.%s" % path, c.get("sitting", "left_right_pct_bw", path), "%",
+              "sitting (a left-right symmetric scene): largest right-left difference of twin contacts' mean f_z, "
+              "%% of body weight, %s" % what)
     s.put("contact.sitting_torque_diff_pct_bw", c.get("sitting_torque", "mesh_max_diff_pct_bw"), "%",
           "torque-controlled sitting: the same against the 1 cm mesh")
     s.put("contact.impact_peak_diff_pct", c.get("impact", "peak_diff_pct"), "%",

@@ -243,6 +243,16 @@ targets:
     comparison: ">="
     bound: 5.0
     unit: x
+  - key: cosim.allocations_per_step
+    what: the default sitting scenario's heap allocations per mechanical step, in the benchmark's timed steps (issue 17)
+    comparison: "=="
+    bound: 0
+    unit: ""
+  - key: cosim.torque.allocations_per_step
+    what: the same, torque-controlled sitting
+    comparison: "=="
+    bound: 0
+    unit: ""
   - key: contact.sitting_diff_pct_bw
     what: analytic vs mesh contact, sitting, each contact's mean f_z within 2 % of the body weight (issue 17)
     comparison: "<="

@@ -131,7 +131,8 @@ def terms(fitness, fall=0.0, dx=-0.006, dy=-0.113):
 def write_fake_contact(res):
     """contact_check.py's output: the analytic contact within its bounds of the mesh."""
     write_json(res + "/contact/contact.json", {
-        "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3},
+        "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3, "mesh_vs_fine_max_diff_pct_bw": 1.4,
+                    "left_right_pct_bw": {"analytic": 0.1, "mesh": 1.2, "mesh_fine": 0.2}},
         "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
         "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
         "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
@@ -274,7 +275,8 @@ def write_fake_results(res):
     cosim = []
     for scenario, path, us in (("sitting", "analytic", 90.0), ("sitting", "mesh", 480.0), ("sitting_torque", "analytic", 95.0),
                                ("sitting_torque", "mesh", 500.0)):
-        counters = {"sim_s_per_step": 0.0005, "real_time_factor": 500.0 / us, "allocations_per_step": 6.5}
+        counters = {"sim_s_per_step": 0.0005, "real_time_factor": 500.0 / us,
+                    "allocations_per_step": 0.0 if path == "analytic" else 1000.0}
         counters.update({"us_" + st: us / len(stages) for st in stages})
         cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
     write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
@@ -344,6 +346,8 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(value(self.s, "robots.talos.impact.torque.peak_N"), 300.0)  # robots.py's B, per robot
         self.assertEqual(value(self.s, "robots.talos.impact.reduction_pct"), 25.0)
         self.assertIsNone(value(self.s, "robots.dmc_jaxon.impact.sensor"))  # the reference: the main job's B
+        self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_vs_fine_pct_bw"), 1.4)
+        self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh"), 1.2)
         self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
         self.assertAlmostEqual(value(self.s, "sideways.nominal.drift_x_abs_m"), 0.024)
         self.assertEqual(value(self.s, "sideways.other_cases_achieved_min_pct"), 69.0)
@@ -460,6 +464,18 @@ class DetectionTest(unittest.TestCase):
         total, top = self.d.phantom(self.t, fz, det, est)
         self.assertAlmostEqual(total, 0.04)  # from the first to the last sample of the 5-sample stretch
         self.assertEqual(top, 300.0)         # the 1-sample stretch is below PHANTOM_MIN_S
+
+
+class ContactCheckTest(unittest.TestCase):
+    """contact_check.py's figures from hand-made runs' contacts."""
+
+    def test_twin_contacts_left_and_right(self):
+        import contact_check
+        contacts = {"rarm_palm": {"mesh_fz_N": 250.0}, "larm_palm": {"mesh_fz_N": 280.0},
+                    "rleg_thigh_back": {"mesh_fz_N": 330.0}, "lleg_thigh_back": {"mesh_fz_N": 300.0},
+                    "rleg_sole": {"mesh_fz_N": 0.0}, "head": {"mesh_fz_N": 10.0}}
+        self.assertAlmostEqual(contact_check.left_right(contacts, "mesh", 1000.0), 3.0)  # the palms' and the thighs' 30 N
+        self.assertIsNone(contact_check.left_right({"head": {"mesh_fz_N": 1.0}}, "mesh", 1000.0))  # no twins
 
 
 class RobotsTest(unittest.TestCase):
