@@ -306,7 +306,7 @@ STAGE_NAMES = ["firmware", "bus+sensors", "whole-body", "kinematics", "contact",
 STAGE_WHAT = {"firmware": "40 kHz: encoders, ADCs, firmware ticks, electrical model", "bus+sensors": "state frames, F/T and IMU sampling",
               "whole-body": "the controller layer, 500 Hz", "kinematics": "Simbody realize Position + Velocity",
               "contact": "contact forces; within forces on the mesh path", "forces": "Simbody's Dynamics stage",
-              "fwd dynamics": "Simbody realize Acceleration, or its inverse dynamics (the default: every step and every frame)",
+              "fwd dynamics": "Simbody realize Acceleration, or the inverse dynamics at zero acceleration (the default: every step and every frame)",
               "armature": "rotor-inertia and contact-implicit factors and solves, M + D (+ h K)",
               "integrator": "the integrator's updates, checks, step acceptance", "truth+metrics": "the simulator's truth for metrics and log",
               "log": "log.csv rows", "other": "the loop itself"}
