@@ -718,9 +718,8 @@ const std::vector<ContactTruth>& Plant::contacts() {
 }
 
 /// The frame's sensed accelerations from the inverse dynamics (forcesLessBias) rather than Simbody's forward
-/// dynamics: the
-/// contact-implicit Euler's steps between frames solve the same system (plant_implicit.cpp), and the step
-/// that starts at the frame needs A = M + D factored at this state anyway.
+/// dynamics: the contact-implicit Euler's steps between frames solve the same system (plant_implicit.cpp),
+/// and the step that starts at the frame needs A = M + D factored at this state anyway.
 bool Plant::sensesFromForces() const {
   return fusedImplicitEuler() && pendulum_.empty() && plates_.empty() && scene_.inverseDynamicsStart;
 }

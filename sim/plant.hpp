@@ -197,7 +197,7 @@ class Plant {
   /// alone: Plant::setImplicitRhsFromForces).
   long startsFromForces() const { return startsFromForces_; }
   /// Whether the frame's sensors take their accelerations from the inverse dynamics (senseFromForces)
-  /// rather than its forward dynamics: the fused contact-implicit Euler on a robot alone, without plates.
+  /// rather than Simbody's forward dynamics: the fused contact-implicit Euler on a robot alone, without plates.
   bool sensesFromForces() const;
   /// Frames whose sensors took their accelerations from the inverse dynamics (senseFromForces).
   long framesSensedFromForces() const { return framesSensedFromForces_; }
@@ -213,7 +213,7 @@ class Plant {
 
   /// T^T (f - c) at the current state, dmc coordinates: the applied forces (joint torques, contact, gravity,
   /// pushes) less the velocity terms, as the contact-implicit Euler's step and the frames' sensors take them
-  /// (no pendulum).
+  /// (no pendulum). For tests: it uses the step's own scratch, all recomputed from the current state.
   VecX forcesLessBias();
 
   /// The generalized accelerations at the current state in Simbody's u order, armature included.

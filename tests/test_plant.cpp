@@ -197,9 +197,10 @@ void expectSensedStartEqualsFresh(const sim::Robot& robot) {
 }
 }  // namespace
 
-// The frame's IMU readings from Simbody's inverse dynamics and one tree solve (the default,
-// Plant::sensesFromForces) are the forward dynamics' plus the armature correction (plant.inverse_dynamics
-// false): on the table with random rates and torques, and with the IMU's acceleration well away from g.
+// The frame's IMU readings from the inverse dynamics (the plant's RNEA on Simbody's forces), one tree solve
+// and the plant's forward pass (the default, Plant::sensesFromForces) are Simbody's forward dynamics' plus
+// the armature correction (plant.inverse_dynamics false): on the table with random rates and torques, and
+// with the IMU's acceleration well away from g.
 TEST(Plant, TheSensorsReadTheSameFromTheInverseDynamics) {
   const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(test::dmcJaxonSide());
   const Model& m = robot->model;
@@ -233,9 +234,10 @@ TEST(Plant, TheSensorsReadTheSameFromTheInverseDynamics) {
 // The inverse dynamics at zero acceleration that the default step and the frames' sensors solve against
 // (the plant's own RNEA on Simbody's applied forces, Plant::forcesLessBias) is Simbody's own
 // calcResidualForceIgnoringConstraints, T^T (f - c), on the table (contacts, friction) with random rates
-// and torques: on the default tree, with a welded body per fixed link, with the force sensors' plates (a
-// plate's contact forces belong to its link), and with the plant's own inertias (link edits and payloads,
-// also on merged links).
+// and torques and a push on a link that is merged into its parent's body by default: on the default tree,
+// with a welded body per fixed link (the push's moment moved to the parent's origin), with the force
+// sensors' plates (a plate's contact forces belong to its link), and with the plant's own inertias (link
+// edits and payloads, also on merged links). Each state is one step in, so the push acts.
 TEST(Plant, ItsForcesLessBiasAreSimbodysInverseDynamics) {
   const auto loaded = sim::Robot::load(test::dmcJaxonSide());
   const Model& m = loaded->model;
@@ -248,26 +250,33 @@ TEST(Plant, ItsForcesLessBiasAreSimbodysInverseDynamics) {
     sim::SceneParams scene;
     scene.mergeFixedLinks = variant != 1;
     scene.sensorPlates = variant == 2;
+    scene.disturbances.push_back({"RARM_HAND", Vec3(0.02, 0.01, -0.03), Vec3(30.0, -20.0, 50.0), 0.0, 10.0});
     sim::Plant p(m, loaded->urdf, scene, 5e-4, true, variant == 3 ? errors : sim::PlantErrors{});
     const VecX q0 = sim::sittingConfiguration(m, scene.table);
-    double worst = 0.0, scale = 0.0;
+    double worst = 0.0, scale = 0.0, plates = 0.0;
     for (int k = 0; k < 5; ++k) {
       VecX q = q0;
       q.segment(7, m.nq - 7) += test::randomVector(m.nq - 7, rng, 0.05);
-      p.setState(q, test::randomVector(m.nv, rng, 0.5));
+      p.setState(q, test::randomVector(m.nv, rng, 0.5), 0.01 * k);
       p.setJointTorques(test::randomVector(m.numActuated(), rng, 40.0));
+      p.advance();  // the push is applied in the step
+      ASSERT_GT(p.disturbanceForce().norm(), 1.0) << "variant " << variant << ": the push must act";
+      VecX qs, vs;
+      p.getState(qs, vs);
       const VecX mine = p.forcesLessBias();
       const SimTK::State& s = p.state();
       SimTK::Vector residual, none;  // c - f at zero acceleration, Simbody's u order
       p.tree().matter.calcResidualForceIgnoringConstraints(s, p.tree().system.getMobilityForces(s, SimTK::Stage::Dynamics),
                                                            p.tree().system.getRigidBodyForces(s, SimTK::Stage::Dynamics), none, residual);
-      const MatX T = sim::StateMap(m, p.tree()).velocityMap(q, s);
+      const MatX T = sim::StateMap(m, p.tree()).velocityMap(qs, s);
       const VecX simbody = -(T.transpose() * Eigen::Map<const VecX>(&residual[0], residual.size()));
       worst = std::max(worst, (mine - simbody).norm() / simbody.norm());
       scale = std::max(scale, p.totalContactForce().z());
+      for (const Vec6& w : p.forceSensorWrenches()) plates = std::max(plates, w.head<3>().norm());
     }
     EXPECT_LT(worst, 1e-11) << "variant " << variant;
     EXPECT_GT(scale, 100.0) << "variant " << variant << ": the contacts must carry the robot";
+    EXPECT_GT(plates, 50.0) << "variant " << variant << ": the palms must load their wrists' sensors";
   }
 }
 
