@@ -769,9 +769,10 @@ void Plant::realizeAccelerations() {
   accelTime_ = s.getTime();
 }
 
-/// A T^T udot = T^T (f - c) (forcesLessBias, as the steps between frames take it) solved with A's tree factor: udot, the rotors' share included, in one solve --
-/// Simbody's forward dynamics plus the armature correction, to rounding (test
-/// Plant.TheSensorsReadTheSameFromTheInverseDynamics). T^T (f - c) is kept for the step that starts here.
+/// A T^T udot = T^T (f - c) (forcesLessBias, as the steps between frames take it) solved with A's tree
+/// factor: udot, the rotors' share included, in one solve -- Simbody's forward dynamics plus the armature
+/// correction, to rounding (test Plant.TheSensorsReadTheSameFromTheInverseDynamics). T^T (f - c) is kept
+/// for the step that starts here.
 void Plant::senseFromForces() {
   SimTK::State& s = state_;
   {

@@ -12,8 +12,9 @@
 // contact-implicit Euler between frames -- by solving (M + D + h K) with the right side f - c, the
 // inverse dynamics at zero acceleration: Simbody's applied forces less the plant's own RNEA of its
 // inertias (Simbody's inverse dynamics to rounding, without its allocations; plant_implicit.cpp), M the
-// plant's own CRBA. Kinematics, contact, forces and udot_s are Simbody's. The neglected rotor terms are the gyroscopic
-// and parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01 to 10).
+// plant's own CRBA. Kinematics, contact, forces and udot_s are Simbody's. The neglected rotor terms are
+// the gyroscopic and parent-rate ones of order r J_rotor (about 3e-3 kg m^2 here, against links of 0.01
+// to 10).
 //
 // Frames: world z up, ground at z = scene.groundHeight. All wrenches are forces applied BY the environment
 // ON the robot, in world axes.

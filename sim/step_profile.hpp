@@ -21,7 +21,7 @@ class StepProfile {
     Kinematics,       ///< Simbody realize Position + Velocity (per Runge-Kutta stage)
     Contact,          ///< the contact force evaluation (analytic element, or Simbody's tracker + generators)
     Forces,           ///< the rest of Simbody's Dynamics stage (gravity, mobility forces)
-    ForwardDynamics,  ///< Simbody realize Acceleration (articulated-body solve), or the inverse dynamics at zero acceleration (forcesLessBias)
+    ForwardDynamics,  ///< Simbody realize Acceleration (articulated-body solve), or forcesLessBias (f - c)
     Armature,         ///< the reflected rotor inertia solve (mass matrix + Cholesky)
     Integrator,       ///< Runge-Kutta combination, state checks, step acceptance
     Truth,            ///< the simulator's truth for metrics and log: contacts, sensors, kinematics
