@@ -17,6 +17,7 @@ StateMap::StateMap(const Model& model, const SimbodyTree& tree) : model_(model),
       throw DescriptionError("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
     mob_[b] = it->second;
   }
+  for (Index b = 0; b < model.nbodies; ++b) mobods_.push_back(&tree.matter.getMobilizedBody(mob_[b]));
   const SimTK::State& s = tree.system.getDefaultState();
   for (Index b = 0; b < model.nbodies; ++b) {
     qIndex_.push_back(mobod(b).getFirstQIndex(s));
@@ -45,9 +46,9 @@ void StateMap::toSimbody(const VecX& q, const VecX& v, SimTK::State& s) const {
 void StateMap::fromSimbody(const SimTK::State& s, VecX& q, VecX& v) const {
   const Eigen::Map<const VecX> sq = view(s.getQ()), su = view(s.getU());
   for (Index b = 0; b < model_.nbodies; ++b) {
-    const SimTK::MobilizedBody& mb = mobod(b);
     const int iq = model_.idxQ[b], iv = model_.idxV[b];
     if (model_.jointType[b] == JointType::FreeFlyer) {
+      const SimTK::MobilizedBody& mb = mobod(b);
       const SimTK::Transform X = mb.getMobilizerTransform(s);
       const SimTK::Quaternion Qs = X.R().convertRotationToQuaternion();
       Quat Q(Qs[0], Qs[1], Qs[2], Qs[3]);

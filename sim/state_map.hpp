@@ -63,12 +63,15 @@ class StateMap {
   int uIndex(Index b, const SimTK::State&) const { return uIndex(b); }
   /// Simbody q index of body b's joint (free flyer: the first of its quaternion's 4, then the position's 3).
   int qIndex(Index b) const { return qIndex_[static_cast<std::size_t>(b)]; }
-  const SimTK::MobilizedBody& mobod(Index b) const { return tree_.matter.getMobilizedBody(mob_[b]); }
+  /// Body b's mobilized body (a handle cached at construction: the matter subsystem's lookup casts its
+  /// subsystem at every call, a few hundred instructions, and the plant asks for handles each step).
+  const SimTK::MobilizedBody& mobod(Index b) const { return *mobods_[static_cast<std::size_t>(b)]; }
 
  private:
   const Model& model_;
   const SimbodyTree& tree_;
   std::vector<SimTK::MobilizedBodyIndex> mob_;
+  std::vector<const SimTK::MobilizedBody*> mobods_;  ///< per dmc body; the tree owns them, and adds none later
   std::vector<int> qIndex_, uIndex_;  ///< per dmc body
 };
 

@@ -78,13 +78,24 @@ inline int subtreeVelocityEnd(const Model& m, Index b) {
   return e < m.nbodies ? m.idxV[e] : m.nv;
 }
 
-/// out = A * R_k(angle) for a rotation about coordinate axis k, by mixing two columns of A (out may be A).
-inline void rotateColumns(const Mat3& A, int k, double c, double s, Mat3& out) {
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
+/// out = A * R_k(angle) for a rotation about coordinate axis K, by mixing two columns of A (out may be A).
+template <int K>
+inline void rotateColumnsAbout(const Mat3& A, double c, double s, Mat3& out) {
+  constexpr int i = (K + 1) % 3, j = (K + 2) % 3;
   const Vec3 ai = A.col(i), aj = A.col(j);
-  out.col(k) = A.col(k);
+  out.col(K) = A.col(K);
   out.col(i) = c * ai + s * aj;
   out.col(j) = c * aj - s * ai;
+}
+/// The same for an axis k known at run time. Each axis is its own instantiation: with k a variable the
+/// columns were addressed at run time and the compiler kept the function out of line (the placements of
+/// dmc_jaxon took 0.90 us against 0.77 now, bench_dynamics ForwardKinematicsQ); the arithmetic is the same.
+inline void rotateColumns(const Mat3& A, int k, double c, double s, Mat3& out) {
+  switch (k) {
+    case 0: rotateColumnsAbout<0>(A, c, s, out); return;
+    case 1: rotateColumnsAbout<1>(A, c, s, out); return;
+    default: rotateColumnsAbout<2>(A, c, s, out); return;
+  }
 }
 
 /// Placement of body b in its parent (liMi) and in the world (oMi), exploiting axis-aligned joints and
