@@ -6,18 +6,17 @@
 
 namespace dmc::sim {
 
-StateMap::StateMap(const Model& model, const SimbodyTree& tree) : model_(model), tree_(tree), mob_(model.nbodies) {
+StateMap::StateMap(const Model& model, const SimbodyTree& tree) : model_(model) {
   for (Index b = 0; b < model.nbodies; ++b) {
-    if (b == 0) {
-      mob_[b] = tree.root;
-      continue;
+    SimTK::MobilizedBodyIndex mob = tree.root;
+    if (b > 0) {
+      const auto it = tree.jointBody.find(model.jointNames[b]);
+      if (it == tree.jointBody.end())
+        throw DescriptionError("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
+      mob = it->second;
     }
-    const auto it = tree.jointBody.find(model.jointNames[b]);
-    if (it == tree.jointBody.end())
-      throw DescriptionError("Simbody tree has no joint '" + model.jointNames[b] + "' of model '" + model.name + "'");
-    mob_[b] = it->second;
+    mobods_.push_back(&tree.matter.getMobilizedBody(mob));
   }
-  for (Index b = 0; b < model.nbodies; ++b) mobods_.push_back(&tree.matter.getMobilizedBody(mob_[b]));
   const SimTK::State& s = tree.system.getDefaultState();
   for (Index b = 0; b < model.nbodies; ++b) {
     qIndex_.push_back(mobod(b).getFirstQIndex(s));

@@ -69,8 +69,6 @@ class StateMap {
 
  private:
   const Model& model_;
-  const SimbodyTree& tree_;
-  std::vector<SimTK::MobilizedBodyIndex> mob_;
   std::vector<const SimTK::MobilizedBody*> mobods_;  ///< per dmc body; the tree owns them, and adds none later
   std::vector<int> qIndex_, uIndex_;  ///< per dmc body
 };
