@@ -73,8 +73,12 @@ class Actuator {
 
   /// Sensor samples at joint angle q (the encoder is on the motor shaft).
   std::uint16_t encoder(double q) const {
-    const double counts = std::floor(q * countsPerRad_);
-    return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
+    // floor(x) in integers: the truncation, one lower below a negative non-integer. std::floor is exact
+    // too, but on baseline x86-64 (no SSE4.1) it is a twenty-instruction sequence at every 40 kHz tick.
+    const double x = q * countsPerRad_;
+    auto counts = static_cast<std::int64_t>(x);
+    if (static_cast<double>(counts) > x) --counts;
+    return static_cast<std::uint16_t>(counts & 0xFFFF);
   }
   std::uint16_t currentAdc() {
     // Clamped, then rounded half up: the same as rounding first for a clamped value (>= 0), without the

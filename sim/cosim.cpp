@@ -234,27 +234,33 @@ void Cosim::step(WholeBodyLayer& wb) {
 /// `blend`: the weight of the read gap left at this tick (rigid joints); `elapsed`: since the step's start.
 void Cosim::tickJoints(double blend, double dt, double elapsed) {
   const std::size_t n = joints_.size();
+  // The per-joint arrays as plain pointers: a store through one Eigen vector would otherwise make the
+  // compiler reload every other vector's data pointer at each joint (a fifth of this loop's instructions).
+  const double* const qLink = qLink_.data();
+  const double* const dqLink = dqLink_.data();
+  const double* const gap = readGap_.data();
+  const double* const zero = zeroOffset_.data();
+  const double* const friction = friction_.data();
+  double* const lastRead = lastRead_.data();
+  double* const tauSum = tauSum_.data();
   for (std::size_t j = 0; j < n; ++j) {
-    const auto i = static_cast<Eigen::Index>(j);
-    ElasticDrive& e = drive_[j];
-    double read = e.angle;  // elastic: the encoder sits on the rotor
-    if (e.k == 0.0) {
+    double read = drive_[j].angle;  // elastic: the encoder sits on the rotor
+    if (drive_[j].k == 0.0) {
       // Rigid: the link's motion (extrapolated over the step), plus what is left of the gap to the last
       // reading's continuation. Without the blend the reading jumps at every step boundary by the step's
       // velocity change times h -- on a light link at an impact more than the firmware's encoder-jump
       // limit (2.5x the joint's rated speed per tick), a fault no real encoder would cause. The gap is
       // O(a h^2) and gone by the step's last tick; with one tick per step there is none (`blend` falls
       // from (n-1)/n to 0 over the step's n ticks).
-      read = lastRead_[i] = qLink_[i] + dqLink_[i] * elapsed + blend * readGap_[i];
+      read = lastRead[j] = qLink[j] + dqLink[j] * elapsed + blend * gap[j];
     }
-    fwIn_[j] = dmc_fw_inputs{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zeroOffset_[i])};
+    fwIn_[j] = dmc_fw_inputs{act_[j].currentAdc(), act_[j].vbusAdc(), act_[j].encoder(read + zero[j])};
   }
   for (std::size_t j = 0; j < n; ++j) dmc_fw_tick(&fw_[j], &cfg_[j], &fwIn_[j], &fwOut_[j]);
   for (std::size_t j = 0; j < n; ++j) {
-    const auto i = static_cast<Eigen::Index>(j);
-    const ElasticDrive& e = drive_[j];
-    act_[j].tick(fwOut_[j].pwm_enable != 0, dmc_fw_duty_to_si(fwOut_[j].duty_q15), e.k == 0.0 ? dqLink_[i] : e.rate, dt);
-    tauSum_[i] += e.k == 0.0 ? act_[j].motorTorque() - friction_[i] : rotorTick(j, dt, qLink_[i] + dqLink_[i] * elapsed);
+    const bool rigid = drive_[j].k == 0.0;
+    act_[j].tick(fwOut_[j].pwm_enable != 0, dmc_fw_duty_to_si(fwOut_[j].duty_q15), rigid ? dqLink[j] : drive_[j].rate, dt);
+    tauSum[j] += rigid ? act_[j].motorTorque() - friction[j] : rotorTick(j, dt, qLink[j] + dqLink[j] * elapsed);
   }
 }
 

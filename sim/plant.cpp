@@ -421,6 +421,7 @@ void Plant::factorArmature(const SimTK::State& s, bool stepState) {
 }
 
 void Plant::realizeDerivatives(SimTK::State& s) {
+  setSimbodyGravity(true);
   {
     StageScope k(profile_, StepProfile::Kinematics);
     tree_->system.realize(s, SimTK::Stage::Velocity);
@@ -733,6 +734,7 @@ void Plant::realizeAccelerations() {
     return;
   }
   sensedFromForces_ = false;
+  setSimbodyGravity(true);
   StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
   assign(sensedUdot_, s.getUDot());  // for the step that starts here (startFromSensed)
@@ -843,7 +845,32 @@ double Plant::energy() const {
   tree_->system.realize(s, SimTK::Stage::Dynamics);
   double rotors = 0.0;
   for (int iu : actuatedU_) rotors += 0.5 * armatureU_[iu] * s.getU()[iu] * s.getU()[iu];
-  return tree_->system.calcKineticEnergy(s) + tree_->system.calcPotentialEnergy(s) + rotors;
+  const double gravity = simbodyGravityOn_ ? 0.0 : gravityPotentialEnergy(s);  // else in Simbody's sum
+  return tree_->system.calcKineticEnergy(s) + tree_->system.calcPotentialEnergy(s) + gravity + rotors;
+}
+
+/// Simbody's gravity element adds every body's weight in the Dynamics stage. The inverse-dynamics paths
+/// (forcesLessBias: the default step and the frames' sensors) leave gravity to dmc's RNEA and would only
+/// subtract those weights again (3 % of the default step's instructions), so the element is at zero
+/// magnitude there, and at its own wherever Simbody turns forces into accelerations (its forward dynamics).
+/// The magnitude is a Dynamics-stage parameter: switching it keeps the realized kinematics.
+void Plant::setSimbodyGravity(bool on) {
+  if (on == simbodyGravityOn_) return;
+  tree_->gravity->setMagnitude(state_, on ? tree_->gravity->getDefaultMagnitude() : 0.0);
+  simbodyGravityOn_ = on;
+}
+
+/// Simbody's own sum (Force::Gravity, zero height 0): -m g . p_com over the bodies, in its order.
+double Plant::gravityPotentialEnergy(const SimTK::State& s) const {
+  const SimTK::Vec3 g = tree_->gravity->getDefaultGravityVector();
+  double pe = 0.0;
+  for (SimTK::MobilizedBodyIndex b(1); b < tree_->matter.getNumBodies(); ++b) {
+    const SimTK::MobilizedBody& mb = tree_->matter.getMobilizedBody(b);
+    const SimTK::MassProperties& mp = mb.getBodyMassProperties(s);
+    const SimTK::Transform& X = mb.getBodyTransform(s);
+    pe -= mp.getMass() * (~g * (X.p() + X.R() * mp.getMassCenter()));
+  }
+  return pe;
 }
 
 }  // namespace dmc::sim

@@ -256,7 +256,12 @@ class Plant {
     profile_ = p;
     if (analytic_) analytic_->setProfile(p);
   }
+  /// Simbody's state of the plant. Its gravity element is switched off while the step takes its dynamics
+  /// from the inverse dynamics (forcesLessBias: gravity is dmc's RNEA's there): a caller that asks Simbody
+  /// itself for forces or accelerations at it sets the element's magnitude on a copy first
+  /// (simbodyGravityOn() says which it is).
   const SimTK::State& state() const;
+  bool simbodyGravityOn() const { return simbodyGravityOn_; }
 
  private:
   void applyMassErrors(const PlantErrors& e);
@@ -345,12 +350,17 @@ class Plant {
   void setImplicitRhs(const SimTK::Vector& udotS, bool sensed);
   void setImplicitRhsFromForces(SimTK::State& s);
   void forcesLessBias(const SimTK::State& s, VecX& out);
+  /// Simbody's gravity element on or off in state_ (see setSimbodyGravity in plant.cpp).
+  void setSimbodyGravity(bool on);
+  /// Gravity's potential energy at s (realized to Position), as Simbody's gravity element defines it.
+  double gravityPotentialEnergy(const SimTK::State& s) const;
   void advanceRosenbrock2(double h);
   void normalizeRootQuaternion(SimTK::State& s) const;
 
   SimTK::State state_;
   double h_;
   bool locked_ = false;
+  bool simbodyGravityOn_ = true;  ///< state_'s gravity element at its magnitude (else at 0)
   SimTK::Vector armatureU_;  ///< per u
   std::vector<int> actuatedU_, actuatedV_;  ///< Simbody u index and dmc v index of each armature joint
   Data data_;  ///< dmc mass matrix and its tree factor for the armature solve (M verified against Simbody's to 1e-15)

@@ -120,11 +120,12 @@ bool Plant::fusedImplicitEuler() const {
          model_.hasFreeFlyer();
 }
 
-/// rhs_ = T^T (f - c) at s: the applied forces of Simbody's Dynamics stage (joint torques, contact, gravity,
-/// pushes) less the velocity terms, in dmc coordinates (forcesLessBias). With no pendulum, Simbody's tree is
+/// rhs_ = T^T (f - c) at s: the applied forces (joint torques, contact and pushes from Simbody's Dynamics
+/// stage, gravity from the RNEA) less the velocity terms, in dmc coordinates (forcesLessBias). With no pendulum, Simbody's tree is
 /// the robot's, and T^T (f - c) = T^T M udot_s = (M + D) T^T udot: the right side of the step's solve
 /// without Simbody's articulated-body forward dynamics.
 void Plant::setImplicitRhsFromForces(SimTK::State& s) {
+  setSimbodyGravity(false);  // the RNEA's
   {
     StageScope f(profile_, StepProfile::Forces);
     tree_->system.realize(s, SimTK::Stage::Dynamics);
@@ -133,25 +134,24 @@ void Plant::setImplicitRhsFromForces(SimTK::State& s) {
   forcesLessBias(s, rhs_);
 }
 
-/// out = T^T (f - c) at s (realized to Dynamics; rootRotation_ its root's) from dmc's RNEA on the plant's
-/// own inertias, with every Simbody body's applied forces (gravity left to the RNEA) moved onto the dmc body
-/// it is part of. It is Simbody's inverse dynamics at zero acceleration (calcResidualForceIgnoringConstraints
+/// out = T^T (f - c) at s (realized to Dynamics with Simbody's gravity off; rootRotation_ its root's) from
+/// dmc's RNEA on the plant's own inertias, with gravity, and every Simbody body's applied forces moved onto
+/// the dmc body it is part of. It is Simbody's inverse dynamics at zero acceleration (calcResidualForceIgnoringConstraints
 /// gives c - f to rounding: test Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on
 /// every call. Simbody's udot = 0 is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the
 /// root frame (Simbody's root u is in ground axes, dmc's in the root's), zero elsewhere.
 void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
   if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
+  if (simbodyGravityOn_) throw std::logic_error("Plant::forcesLessBias: Simbody's gravity must be off (the RNEA's)");
   // Each body's [moment about its origin; force] in ground axes, 6 doubles a body (element access is an
   // out-of-line call in Simbody).
   const SimTK::Vector_<SimTK::SpatialVec>& F = tree_->system.getRigidBodyForces(s, SimTK::Stage::Dynamics);
-  const SimTK::Vector_<SimTK::SpatialVec>& G = tree_->gravity->getBodyForces(s);
-  if (!F.hasContiguousData() || !G.hasContiguousData()) throw std::logic_error("Plant: Simbody's body forces are not contiguous");
-  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> f(F.getContiguousScalarData(), 6, F.size()),
-      g(G.getContiguousScalarData(), 6, G.size());
+  if (!F.hasContiguousData()) throw std::logic_error("Plant: Simbody's body forces are not contiguous");
+  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> f(F.getContiguousScalarData(), 6, F.size());
   std::fill(bodyWrench_.begin(), bodyWrench_.end(), Force::Zero());
   for (int k = 1; k < F.size(); ++k) {
     const Index b = bodyOwner_[static_cast<std::size_t>(k)];
-    const Vec6 w = f.col(k) - g.col(k);
+    const Vec6 w = f.col(k);
     Force& sum = bodyWrench_[static_cast<std::size_t>(b)];  // about b's origin, world axes
     sum.lin += w.tail<3>();
     sum.ang += w.head<3>();
@@ -171,6 +171,7 @@ void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
 }
 
 VecX Plant::forcesLessBias() {
+  setSimbodyGravity(false);
   tree_->system.realize(state_, SimTK::Stage::Dynamics);
   rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(state_));
   VecX out(model_.nv);

@@ -20,7 +20,7 @@ class StepProfile {
     WholeBody,        ///< the controller layer (online system, compliance or posture hold)
     Kinematics,       ///< Simbody realize Position + Velocity (per Runge-Kutta stage)
     Contact,          ///< the contact force evaluation (analytic element, or Simbody's tracker + generators)
-    Forces,           ///< the rest of Simbody's Dynamics stage (gravity, mobility forces)
+    Forces,           ///< the rest of Simbody's Dynamics stage (mobility forces; gravity on its forward-dynamics paths)
     ForwardDynamics,  ///< Simbody realize Acceleration (articulated-body solve), or forcesLessBias (f - c)
     Armature,         ///< the reflected rotor inertia solve (mass matrix + Cholesky)
     Integrator,       ///< Runge-Kutta combination, state checks, step acceptance

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 
 using namespace dmc;
 
@@ -44,6 +45,30 @@ TEST(Actuator, StallTorqueAndNoLoadSpeedMatchTheMotorData) {
   for (int k = 0; k < 400; ++k) c.tick(true, 0.1, 0.0, 25e-6);
   for (int k = 0; k < 400; ++k) c.tick(false, 0.0, 0.0, 25e-6);
   EXPECT_EQ(c.current(), 0.0);
+}
+
+// The encoder's count is floor(q * counts per rad) modulo 2^16, on either side of zero and at exact
+// multiples of a count (where floor and truncation part for negative angles).
+TEST(Actuator, TheEncoderCountsDownwardsBelowZero) {
+  sim::ActuatorParams p;
+  p.motor.gear_ratio = 100.0;
+  p.encoderCountsPerRev = 4096.0;
+  const sim::Actuator a(p, 1);
+  const double perRad = p.motor.gear_ratio / (2.0 * M_PI) * p.encoderCountsPerRev;
+  auto expected = [&](double q) { return static_cast<std::uint16_t>(static_cast<std::int64_t>(std::floor(q * perRad)) & 0xFFFF); };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-70.0, 70.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double q = angle(rng);
+    ASSERT_EQ(a.encoder(q), expected(q)) << q;
+  }
+  for (int c : {-65537, -65536, -4097, -2, -1, 0, 1, 2, 65535, 65536}) {
+    const double q = c / perRad;  // at (or a rounding off) count c
+    ASSERT_EQ(a.encoder(q), expected(q)) << c;
+    ASSERT_EQ(a.encoder(std::nextafter(q, -1e9)), expected(std::nextafter(q, -1e9))) << c;
+  }
+  EXPECT_EQ(a.encoder(-0.5 / perRad), 0xFFFF);  // half a count below zero is count -1
+  EXPECT_EQ(a.encoder(0.5 / perRad), 0);
 }
 
 TEST(Cosim, SittingPostureHoldsWithTheFirmwareInTheLoop) {

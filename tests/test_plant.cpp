@@ -61,6 +61,30 @@ TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
   RecordProperty("energy_drift_J", std::to_string(worst));
 }
 
+// The default step leaves gravity to dmc's RNEA and switches Simbody's gravity element off: the energy still
+// counts gravity's potential, as Simbody computes it with the element on.
+TEST(Plant, TheEnergyCountsGravityWithSimbodysElementOff) {
+  const Model& m = test::dmcJaxon();
+  const sim::SceneParams scene;  // the default path: contact-implicit Euler from the inverse dynamics
+  sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
+  VecX q = sim::sittingConfiguration(m, scene.table), v = VecX::Zero(m.nv);
+  q[2] += 0.3;  // above the table, falling
+  v[2] = -0.2;
+  p.setState(q, v);
+  p.advance();
+  ASSERT_FALSE(p.simbodyGravityOn()) << "the default step must take gravity from the RNEA";
+  SimTK::State s = p.state();
+  double rotors = 0.0;  // what Simbody does not model
+  for (int i = 0; i < s.getNU(); ++i) rotors += 0.5 * p.armature()[i] * s.getU()[i] * s.getU()[i];
+  p.tree().gravity->setMagnitude(s, p.tree().gravity->getDefaultMagnitude());
+  p.tree().system.realize(s, SimTK::Stage::Dynamics);
+  const double simbody = p.tree().system.calcKineticEnergy(s) + p.tree().system.calcPotentialEnergy(s) + rotors;
+  const double weight = m.totalMass() * 9.80665 * q[2];
+  EXPECT_GT(std::abs(simbody), 0.1 * weight);  // gravity's share is in it
+  EXPECT_NEAR(p.energy(), simbody, 1e-12 * weight);
+  EXPECT_FALSE(p.simbodyGravityOn());  // energy() left the element as it was
+}
+
 TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
   const Model& m = test::dmcJaxon();
   const sim::SceneParams scene;  // ground and table
@@ -264,7 +288,11 @@ TEST(Plant, ItsForcesLessBiasAreSimbodysInverseDynamics) {
       VecX qs, vs;
       p.getState(qs, vs);
       const VecX mine = p.forcesLessBias();
-      const SimTK::State& s = p.state();
+      // Simbody's inverse dynamics with its own gravity (the plant's state has it off for forcesLessBias).
+      ASSERT_FALSE(p.simbodyGravityOn());
+      SimTK::State s = p.state();
+      p.tree().gravity->setMagnitude(s, p.tree().gravity->getDefaultMagnitude());
+      p.tree().system.realize(s, SimTK::Stage::Dynamics);
       SimTK::Vector residual, none;  // c - f at zero acceleration, Simbody's u order
       p.tree().matter.calcResidualForceIgnoringConstraints(s, p.tree().system.getMobilityForces(s, SimTK::Stage::Dynamics),
                                                            p.tree().system.getRigidBodyForces(s, SimTK::Stage::Dynamics), none, residual);
