@@ -421,7 +421,7 @@ void Plant::factorArmature(const SimTK::State& s, bool stepState) {
 }
 
 void Plant::realizeDerivatives(SimTK::State& s) {
-  setSimbodyGravity(true);
+  setSimbodyGravity(s, true);
   {
     StageScope k(profile_, StepProfile::Kinematics);
     tree_->system.realize(s, SimTK::Stage::Velocity);
@@ -734,7 +734,7 @@ void Plant::realizeAccelerations() {
     return;
   }
   sensedFromForces_ = false;
-  setSimbodyGravity(true);
+  setSimbodyGravity(state_, true);
   StageScope scope(profile_, StepProfile::Truth);
   tree_->system.realize(s, SimTK::Stage::Acceleration);
   assign(sensedUdot_, s.getUDot());  // for the step that starts here (startFromSensed)
@@ -854,7 +854,9 @@ double Plant::energy() const {
 /// subtract those weights again (3 % of the default step's instructions), so the element is at zero
 /// magnitude there, and at its own wherever Simbody turns forces into accelerations (its forward dynamics).
 /// The magnitude is a Dynamics-stage parameter: switching it keeps the realized kinematics.
-void Plant::setSimbodyGravity(bool on) {
+void Plant::setSimbodyGravity(const SimTK::State& s, bool on) {
+  // The flag mirrors state_ alone: an evaluation on another state would get the other gravity silently.
+  if (&s != &state_) throw std::logic_error("Plant: Simbody's gravity switch acts on the plant's own state only");
   if (on == simbodyGravityOn_) return;
   tree_->gravity->setMagnitude(state_, on ? tree_->gravity->getDefaultMagnitude() : 0.0);
   simbodyGravityOn_ = on;

@@ -350,8 +350,8 @@ class Plant {
   void setImplicitRhs(const SimTK::Vector& udotS, bool sensed);
   void setImplicitRhsFromForces(SimTK::State& s);
   void forcesLessBias(const SimTK::State& s, VecX& out);
-  /// Simbody's gravity element on or off in state_ (see setSimbodyGravity in plant.cpp).
-  void setSimbodyGravity(bool on);
+  /// Simbody's gravity element on or off in state_, which s must be (see setSimbodyGravity in plant.cpp).
+  void setSimbodyGravity(const SimTK::State& s, bool on);
   /// Gravity's potential energy at s (realized to Position), as Simbody's gravity element defines it.
   double gravityPotentialEnergy(const SimTK::State& s) const;
   void advanceRosenbrock2(double h);

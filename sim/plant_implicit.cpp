@@ -125,7 +125,7 @@ bool Plant::fusedImplicitEuler() const {
 /// the robot's, and T^T (f - c) = T^T M udot_s = (M + D) T^T udot: the right side of the step's solve
 /// without Simbody's articulated-body forward dynamics.
 void Plant::setImplicitRhsFromForces(SimTK::State& s) {
-  setSimbodyGravity(false);  // the RNEA's
+  setSimbodyGravity(s, false);  // the RNEA's
   {
     StageScope f(profile_, StepProfile::Forces);
     tree_->system.realize(s, SimTK::Stage::Dynamics);
@@ -171,7 +171,8 @@ void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
 }
 
 VecX Plant::forcesLessBias() {
-  setSimbodyGravity(false);
+  if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
+  setSimbodyGravity(state_, false);
   tree_->system.realize(state_, SimTK::Stage::Dynamics);
   rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(state_));
   VecX out(model_.nv);
