@@ -4,7 +4,11 @@
 #include "test_support.hpp"
 
 #include "plant.hpp"
+#include "posture.hpp"
 #include "state_map.hpp"
+
+#include <memory>
+#include <string>
 
 namespace dmc::test {
 
@@ -20,6 +24,32 @@ inline MatX simbodyMassMatrixInDmc(const sim::Plant& p, const Model& m, const Ve
     for (int j = 0; j < Ms.ncol(); ++j) M(i, j) = Ms(i, j);
   const MatX T = sim::StateMap(m, p.tree()).velocityMap(q, s);
   return T.transpose() * M * T;
+}
+
+/// m with a second, unsensed contact `added` on the body of contact `name`: the same surface, its frame
+/// `offset` m along that contact's x axis (a sphere counts towards the nearer of the two frames).
+inline Model withSecondContact(const Model& m, const std::string& name, const std::string& added, double offset) {
+  Model two = m;
+  const ContactSurface& original = two.contacts[two.contactId(name)];
+  Frame frame = two.frames[original.frame];
+  frame.name = added;
+  frame.placement.p += offset * frame.placement.R.col(0);
+  ContactSurface c = original;
+  two.frames.push_back(frame);
+  c.name = added;
+  c.frame = static_cast<Index>(two.frames.size() - 1);
+  c.sensor = kInvalidIndex;
+  two.contacts.push_back(c);
+  return two;
+}
+
+/// The robot dropped onto the table of `scene` in its sitting posture, joints locked, 0.5 s later.
+inline std::unique_ptr<sim::Plant> settledSitting(const Model& m, const std::string& urdf, const sim::SceneParams& scene) {
+  auto p = std::make_unique<sim::Plant>(m, urdf, scene, 5e-4);
+  p->setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
+  p->lockJoints(true);
+  for (int k = 0; k < 1000; ++k) p->advance();
+  return p;
 }
 
 /// Nothing to touch: no ground, no table.

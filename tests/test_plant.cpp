@@ -121,25 +121,9 @@ TEST(Plant, SittingStillTheContactsCarryTheWholeWeight) {
 // spheres and one.
 TEST(Plant, ASpheresForceCountsTowardsTheNearestContactOfItsBody) {
   const Model& one = test::dmcJaxon();
-  Model two = one;
-  const Frame& back = two.frames[two.contacts[two.contactId("rleg_thigh_back")].frame];
-  Frame knee = back;
-  knee.name = "rleg_thigh_knee";
-  knee.placement.p = back.placement.p + 0.12 * back.placement.R.col(0);  // contact x: down the thigh
-  two.frames.push_back(knee);
-  ContactSurface c = two.contacts[two.contactId("rleg_thigh_back")];
-  c.name = knee.name;
-  c.frame = static_cast<Index>(two.frames.size() - 1);
-  two.contacts.push_back(c);
+  const Model two = test::withSecondContact(one, "rleg_thigh_back", "rleg_thigh_knee", 0.12);  // x: down the thigh
   const sim::SceneParams scene;
-  auto settle = [&](const Model& m) {
-    auto p = std::make_unique<sim::Plant>(m, test::dmcJaxonUrdf(), scene, 5e-4);
-    p->setState(sim::sittingConfiguration(m, scene.table), VecX::Zero(m.nv));
-    p->lockJoints(true);
-    for (int k = 0; k < 1000; ++k) p->advance();
-    return p;
-  };
-  const auto a = settle(one), b = settle(two);
+  const auto a = test::settledSitting(one, test::dmcJaxonUrdf(), scene), b = test::settledSitting(two, test::dmcJaxonUrdf(), scene);
   const double whole = a->contacts()[one.contactId("rleg_thigh_back")].force.z();
   const auto& split = b->contacts();
   const sim::ContactTruth &hip = split[two.contactId("rleg_thigh_back")], &end = split[two.contactId("rleg_thigh_knee")];

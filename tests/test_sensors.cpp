@@ -7,6 +7,8 @@
 #include "posture.hpp"
 #include "sensors.hpp"
 
+#include <memory>
+
 using namespace dmc;
 
 namespace {
@@ -87,6 +89,32 @@ TEST(ForceSensor, TheContactSumsEqualTheMasslessPlatesReaction) {
   EXPECT_LT(worst, 1e-9 * peak);
   RecordProperty("worst_difference", std::to_string(worst));
 }
+
+/// A sphere on a sensed body loads the body's sensor whichever contact it counts towards (the plant's
+/// sphereSensor rule: the sensor measures everything beyond it). Split dmc_jaxon's right palm in two -- a
+/// second, unsensed contact 4 cm forward along the hand, nearer to the palm's two front spheres (x = 0.03 m)
+/// than the palm's own frame -- and the wrist sensor reads what it read with one palm: as the contact sums,
+/// and as the reaction of the plate that the front spheres must then sit on too.
+class SplitPalm : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SplitPalm, TheSpheresOfAnUnsensedContactStillLoadTheirBodysSensor) {
+  const Model& one = test::dmcJaxon();
+  const Model two = test::withSecondContact(one, "rarm_palm", "rarm_palm_front", 0.04);
+  const Index palm = one.contactId("rarm_palm");
+  sim::SceneParams scene;
+  scene.sensorPlates = GetParam();
+  const auto a = test::settledSitting(one, test::dmcJaxonUrdf(), scene), b = test::settledSitting(two, test::dmcJaxonUrdf(), scene);
+  ASSERT_EQ(a->contacts()[palm].activePoints, 4);
+  EXPECT_EQ(b->contacts()[palm].activePoints, 2);
+  EXPECT_EQ(b->contacts()[two.contactId("rarm_palm_front")].activePoints, 2);
+  const Index s = one.contacts[palm].sensor;
+  const Vec6 whole = a->forceSensorWrenches()[s], split = b->forceSensorWrenches()[s];
+  EXPECT_GT(whole.head<3>().norm(), 20.0);  // the hand carries load
+  EXPECT_LT((split - whole).norm(), 1e-6 * whole.norm());
+}
+
+INSTANTIATE_TEST_SUITE_P(PlatesAndSums, SplitPalm, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "SimbodyPlateReaction" : "ContactSums"; });
 
 TEST(Imu, ReadsZeroInFreeFallAndGravityAtRest) {
   const Model& m = test::dmcJaxon();
