@@ -121,9 +121,9 @@ bool Plant::fusedImplicitEuler() const {
 }
 
 /// rhs_ = T^T (f - c) at s: the applied forces (joint torques, contact and pushes from Simbody's Dynamics
-/// stage, gravity from the RNEA) less the velocity terms, in dmc coordinates (forcesLessBias). With no pendulum, Simbody's tree is
-/// the robot's, and T^T (f - c) = T^T M udot_s = (M + D) T^T udot: the right side of the step's solve
-/// without Simbody's articulated-body forward dynamics.
+/// stage, gravity from the RNEA) less the velocity terms, in dmc coordinates (forcesLessBias). With no
+/// pendulum, Simbody's tree is the robot's, and T^T (f - c) = T^T M udot_s = (M + D) T^T udot: the right
+/// side of the step's solve without Simbody's articulated-body forward dynamics.
 void Plant::setImplicitRhsFromForces(SimTK::State& s) {
   setSimbodyGravity(s, false);  // the RNEA's
   {
@@ -136,9 +136,9 @@ void Plant::setImplicitRhsFromForces(SimTK::State& s) {
 
 /// out = T^T (f - c) at s (realized to Dynamics with Simbody's gravity off; rootRotation_ its root's) from
 /// dmc's RNEA on the plant's own inertias, with gravity, and every Simbody body's applied forces moved onto
-/// the dmc body it is part of. It is Simbody's inverse dynamics at zero acceleration (calcResidualForceIgnoringConstraints
-/// gives c - f to rounding: test Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on
-/// every call. Simbody's udot = 0 is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the
+/// the dmc body it is part of. It is Simbody's inverse dynamics at zero acceleration
+/// (calcResidualForceIgnoringConstraints gives c - f to rounding: test
+/// Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on every call. Simbody's udot = 0 is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the
 /// root frame (Simbody's root u is in ground axes, dmc's in the root's), zero elsewhere.
 void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
   if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
@@ -171,7 +171,6 @@ void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
 }
 
 VecX Plant::forcesLessBias() {
-  if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
   setSimbodyGravity(state_, false);
   tree_->system.realize(state_, SimTK::Stage::Dynamics);
   rootRotation_ = fromSim(map_->mobod(0).getBodyRotation(state_));
