@@ -31,6 +31,8 @@ AnalyticContact::AnalyticContact(const SimTK::SimbodyMatterSubsystem& matter, st
     siteBody_.push_back(static_cast<int>(it - bodies_.begin()));
     if (it == bodies_.end()) bodies_.push_back(site.body);
   }
+  for (std::size_t i = 0; i < sites_.size(); ++i)
+    if (sites_[i].kind == ContactSite::Free) freeSites_.push_back(static_cast<int>(i));
   motion_.resize(bodies_.size());
 }
 
@@ -151,12 +153,13 @@ void AnalyticContact::pairs(const SimTK::State& s, std::vector<SiteContact>& out
       c.other = -2;
       if (env_.table && table(a, ka, c, energy)) out.push_back(c);
     }
-    // Free bodies touch every sphere; the robot's and the planes' touch only free bodies.
-    for (int j = a.kind == ContactSite::Free ? i + 1 : 0; j < n; ++j) {
-      const ContactSite& b = sites_[static_cast<std::size_t>(j)];
-      if (j == i || b.kind != ContactSite::Free) continue;
+    // Free bodies touch every sphere; the robot's and the planes' touch only free bodies (a pair of free
+    // sites once, from its lower index). The list of free sites keeps the robot's many spheres from
+    // walking all the others at every evaluation.
+    for (const int j : freeSites_) {
+      if (a.kind == ContactSite::Free ? j <= i : j == i) continue;
       c.other = j;
-      if (sphere(a, ka, b, kin_[static_cast<std::size_t>(j)], c, energy)) out.push_back(c);
+      if (sphere(a, ka, sites_[static_cast<std::size_t>(j)], kin_[static_cast<std::size_t>(j)], c, energy)) out.push_back(c);
     }
   }
 }

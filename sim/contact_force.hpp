@@ -106,6 +106,7 @@ class AnalyticContact : public SimTK::Force::Custom::Implementation {
   mutable SimTK::ValueVersion scratchQ_ = -1, scratchU_ = -1;
   std::vector<SimTK::MobilizedBodyIndex> bodies_;  ///< the bodies that carry sites, once each
   std::vector<int> siteBody_;                      ///< per site: its entry in bodies_
+  std::vector<int> freeSites_;                     ///< the Free sites, in increasing order
   mutable std::vector<Kinematics> kin_;
   mutable std::vector<BodyMotion> motion_;
   StepProfile* profile_ = nullptr;

@@ -58,6 +58,21 @@ inline bool nineDigits(double a, int& x, std::int64_t& digits) {
   return false;
 }
 
+/// The nine decimal digits of n (< 10^9) into d[0..8], most significant first: two at a time from a
+/// table, in 32-bit arithmetic (five divisions by a constant instead of nine, each a multiply).
+inline void nineDigitChars(std::uint32_t n, char* d) {
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  for (int i = 7; i >= 1; i -= 2, n /= 100) {
+    const std::uint32_t r = 2 * (n % 100);
+    d[i] = kPairs[r];
+    d[i + 1] = kPairs[r + 1];
+  }
+  d[0] = static_cast<char>('0' + n);
+}
+
 /// The nine digits d[0..8] with %g's trailing zeros dropped: the index of the last one kept, at least
 /// `keep` (the digits before the decimal point stay).
 inline int lastSignificant(const char* d, int keep) {
@@ -79,7 +94,7 @@ inline char* formatG9(char* p, char* end, double v) {
   std::int64_t digits = 0;
   if (!detail::nineDigits(std::abs(v), x, digits)) return std::to_chars(p, end, v, std::chars_format::general, 9).ptr;
   char d[9];
-  for (int i = 8; i >= 0; --i, digits /= 10) d[i] = static_cast<char>('0' + digits % 10);
+  detail::nineDigitChars(static_cast<std::uint32_t>(digits), d);
   if (v < 0) *p++ = '-';
   // %g's fixed notation for exponents -4 to 8; outside, one digit before the point and an exponent.
   const bool exponential = x >= 9 || x < -4;

@@ -162,6 +162,42 @@ TEST(TreeCholesky, FactorsWithoutFillInAndSolvesLikeADenseCholesky) {
   }
 }
 
+TEST(TreeCholesky, TheFactorAndSolveAreThoseOfTheParentWalkToTheLastBit) {
+  // Featherstone's LTDL walking parents (RBDA sec. 6.5), with the factor's own operations per entry (a =
+  // H(i, k) / D(k) as a product with 1 / D(k)). The ancestor lists and their loop order must change no
+  // entry's arithmetic: the plant's trajectories are compared bit for bit across builds (on x86-64, whose
+  // baseline has no fused multiply-add for a compiler to contract either side into).
+  for (const auto& [name, m] : Models::all()) {
+    Data d(m);
+    std::mt19937_64 rng(29);
+    MatX M = crba(m, d, randomConfiguration(m, rng));
+    for (int i = 0; i < m.nv; ++i) M(i, i) += 0.05 * (i % 3);
+    ASSERT_TRUE(treeFactor(m, d, M)) << name;
+    MatX H = MatX::Zero(m.nv, m.nv);
+    for (int k = 0; k < m.nv; ++k)
+      for (int i = k; i >= 0; i = d.parentV[i]) H(i, k) = M(k, i);
+    for (int k = m.nv - 1; k >= 0; --k) {
+      const double inverse = 1.0 / H(k, k);
+      for (int i = d.parentV[k]; i >= 0; i = d.parentV[i]) {
+        const double a = H(i, k) * inverse;
+        for (int j = i; j >= 0; j = d.parentV[j]) H(j, i) -= a * H(j, k);
+        H(i, k) = a;
+      }
+    }
+    for (int k = 0; k < m.nv; ++k)
+      for (int i = k; i >= 0; i = d.parentV[i]) ASSERT_EQ(d.Mfactor(i, k), H(i, k)) << name << " (" << i << ", " << k << ")";
+    const VecX b = test::randomVector(m.nv, rng);
+    VecX x = b, y = b;
+    treeSolveInPlace(m, d, x);
+    for (int k = m.nv - 1; k >= 0; --k)
+      for (int i = d.parentV[k]; i >= 0; i = d.parentV[i]) y[i] -= H(i, k) * y[k];
+    for (int k = 0; k < m.nv; ++k) y[k] /= H(k, k);
+    for (int k = 0; k < m.nv; ++k)
+      for (int i = d.parentV[k]; i >= 0; i = d.parentV[i]) y[k] -= H(i, k) * y[i];
+    for (int k = 0; k < m.nv; ++k) ASSERT_EQ(x[k], y[k]) << name << " coordinate " << k;
+  }
+}
+
 TEST(TreeCholesky, RefusesAMatrixThatIsNotPositiveDefiniteAndAWrongSize) {
   const Model& m = Models::all().front().second;
   Data d(m);
