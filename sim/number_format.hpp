@@ -59,7 +59,7 @@ inline bool nineDigits(double a, int& x, std::int64_t& digits) {
 }
 
 /// The nine decimal digits of n (< 10^9) into d[0..8], most significant first: two at a time from a
-/// table, in 32-bit arithmetic (five divisions by a constant instead of nine, each a multiply).
+/// table, in 32-bit arithmetic (four divisions by a constant instead of nine, each a multiply).
 inline void nineDigitChars(std::uint32_t n, char* d) {
   static constexpr char kPairs[] =
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"

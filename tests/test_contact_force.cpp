@@ -263,17 +263,18 @@ TEST(AnalyticContact, ItsDampingIsTheForcesVelocityDerivative) {
 }
 
 TEST(AnalyticContact, PairsARobotSphereOnlyWithFreeSpheresAndEachPairOnce) {
-  // Six spheres in a row, each overlapping its neighbours by 1 cm: robot, free, free, robot, sensor plane,
-  // free. Robot and plane spheres touch free bodies only (the robot's self-contact and its planes' are not
-  // simulated); a pair of free spheres is reported once, on the lower index.
+  // Seven spheres in a row, each overlapping its neighbours by 1 cm (two apart they do not touch): robot,
+  // robot, free, free, robot, sensor plane, free. Robot and plane spheres touch free bodies only (the
+  // robot's self-contact and its planes' are not simulated); a pair of free spheres is reported once, on
+  // the lower index.
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
   SimTK::GeneralForceSubsystem forces(system);
   const double r = 0.05, pitch = 0.09;
-  const ContactSite::Kind kinds[] = {ContactSite::Robot, ContactSite::Free,        ContactSite::Free,
+  const ContactSite::Kind kinds[] = {ContactSite::Robot, ContactSite::Robot,       ContactSite::Free, ContactSite::Free,
                                      ContactSite::Robot, ContactSite::SensorPlane, ContactSite::Free};
   std::vector<ContactSite> sites;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < 7; ++i) {
     SimTK::Body::Rigid body(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::UnitInertia::sphere(r)));
     const SimTK::MobilizedBody::Free b(matter.updGround(), SimTK::Transform(SimTK::Vec3(pitch * i, 0, 1)), body,
                                        SimTK::Transform());
@@ -287,8 +288,8 @@ TEST(AnalyticContact, PairsARobotSphereOnlyWithFreeSpheresAndEachPairOnce) {
   analytic.evaluate(state, out);
   std::vector<std::pair<int, int>> pairs;
   for (const SiteContact& c : out) pairs.emplace_back(c.site, c.other);
-  // Not 3-4 (robot and plane); 1-2 once; 2-3 as 3-2, on the robot's sphere.
-  const std::vector<std::pair<int, int>> expected{{0, 1}, {1, 2}, {3, 2}, {4, 5}};
+  // Not 0-1 (two robot spheres) nor 4-5 (robot and plane); 2-3 once; 3-4 as 4-3, on the robot's sphere.
+  const std::vector<std::pair<int, int>> expected{{1, 2}, {2, 3}, {4, 3}, {5, 6}};
   EXPECT_EQ(pairs, expected);
   for (const SiteContact& c : out) EXPECT_GT(c.force.norm(), 0.0) << c.site << "-" << c.other;
 }
