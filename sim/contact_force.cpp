@@ -154,10 +154,10 @@ void AnalyticContact::pairs(const SimTK::State& s, std::vector<SiteContact>& out
       if (env_.table && table(a, ka, c, energy)) out.push_back(c);
     }
     // Free bodies touch every sphere; the robot's and the planes' touch only free bodies (a pair of free
-    // sites once, from its lower index). The list of free sites keeps the robot's many spheres from
-    // walking all the others at every evaluation.
+    // sites once, from its lower index; a site that is not free is never in the list). The list of free
+    // sites keeps the robot's many spheres from walking all the others at every evaluation.
     for (const int j : freeSites_) {
-      if (a.kind == ContactSite::Free ? j <= i : j == i) continue;
+      if (a.kind == ContactSite::Free && j <= i) continue;
       c.other = j;
       if (sphere(a, ka, sites_[static_cast<std::size_t>(j)], kin_[static_cast<std::size_t>(j)], c, energy)) out.push_back(c);
     }

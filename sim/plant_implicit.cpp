@@ -138,8 +138,9 @@ void Plant::setImplicitRhsFromForces(SimTK::State& s) {
 /// dmc's RNEA on the plant's own inertias, with gravity, and every Simbody body's applied forces moved onto
 /// the dmc body it is part of. It is Simbody's inverse dynamics at zero acceleration
 /// (calcResidualForceIgnoringConstraints gives c - f to rounding: test
-/// Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on every call. Simbody's udot = 0 is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the
-/// root frame (Simbody's root u is in ground axes, dmc's in the root's), zero elsewhere.
+/// Plant.ItsForcesLessBiasAreSimbodysInverseDynamics), which allocates on every call. Simbody's udot = 0
+/// is dmc's vdot = -T^T Tdot v: the root's linear acceleration -w x v in the root frame (Simbody's root u
+/// is in ground axes, dmc's in the root's), zero elsewhere.
 void Plant::forcesLessBias(const SimTK::State& s, VecX& out) {
   if (!pendulum_.empty()) throw std::logic_error("Plant::forcesLessBias: a pendulum is not the robot's");
   if (simbodyGravityOn_) throw std::logic_error("Plant::forcesLessBias: Simbody's gravity must be off (the RNEA's)");
