@@ -76,6 +76,10 @@ static const config_error_text config_error_texts[DMC_FW_CONFIG_ERROR_COUNT] = {
     CONFIG_ERROR(OVERCURRENT_TICKS, "overcurrent_ticks must be > 0"),
     CONFIG_ERROR(ADC_SATURATION_TICKS, "adc_saturation_ticks must be > 0"),
     CONFIG_ERROR(WATCHDOG_TICKS, "watchdog_ticks must be > 0"),
+    CONFIG_ERROR(ADC_OFFSET_NOMINAL, "adc_offset_nominal must be in (0, adc_max)"),
+    CONFIG_ERROR(ADC_MAX_16_BIT, "adc_max must be <= 65535 (a 16-bit ADC reading)"),
+    CONFIG_ERROR(ADC_OFFSET_TOLERANCE, "adc_offset_tolerance must be >= 0"),
+    CONFIG_ERROR(WATCHDOG_TICKS_MAX, "watchdog_ticks must be <= 2^31 (the watchdog counter must not wrap)"),
 };
 #undef CONFIG_ERROR
 
@@ -293,11 +297,12 @@ static void convert_bus_and_thermal(ctx_t* x, const dmc_fw_physical_config* p, d
 static void convert_timing(ctx_t* x, const dmc_fw_physical_config* p, dmc_fw_config* c) {
   const double rate = p->tick_rate_hz;
   c->inv_tick_rate_q32 = (int32_t)floor(ldexp(1.0 / rate, 32) + 0.5);
-  c->watchdog_ticks = ticks(x, "watchdog_s", p->watchdog_s, rate, 4.0e9);
+  c->watchdog_ticks = ticks(x, "watchdog_s", p->watchdog_s, rate, 2147483648.0); /* DMC_FW_CONFIG_WATCHDOG_TICKS_MAX */
   if (c->watchdog_ticks < 1) fail(x, "watchdog_s", "must cover at least one tick", p->watchdog_s);
-  c->extrapolation_ticks = (uint32_t)floor(rate / p->frame_rate_hz + 0.5);
-  if (c->extrapolation_ticks >= 4096u)
-    fail(x, "frame_rate_hz", "gives more than 4095 ticks per frame", p->frame_rate_hz);
+  /* Range first: a slow frame rate gives more ticks than uint32 holds, and that conversion is undefined. */
+  const double per_frame = floor(rate / p->frame_rate_hz + 0.5);
+  if (!(per_frame < 4096.0)) fail(x, "frame_rate_hz", "gives more than 4095 ticks per frame", p->frame_rate_hz);
+  else c->extrapolation_ticks = (uint32_t)per_frame;
   c->blend_ticks = ticks(x, "blend_s", p->blend_s, rate, 32767.0);
   c->overcurrent_ticks = persistence_ticks(x, "overcurrent_s", p->overcurrent_s, rate);
   c->adc_saturation_ticks = persistence_ticks(x, "adc_saturation_s", p->adc_saturation_s, rate);

@@ -11,7 +11,8 @@
  *   limit. Unlike back-calculation it needs no extra gain, and in fixed point it cannot overshoot its own
  *   bound; the R*i and back-EMF feed-forward terms carry most of the voltage anyway.
  * - Bumpless transfer: on a change between current-controlled modes the jump in the current reference is
- *   captured and removed linearly over blend_ticks; the PI integrator is kept.
+ *   captured and removed linearly over blend_ticks; the PI integrator is kept. Not on a fault's fallback:
+ *   that acts on the tripping tick, integrator cleared (a blend would keep driving the tripped current).
  * - Division appears only as 32-bit hardware division (Cortex-M3/M4 SDIV) and rounds toward zero.
  */
 #include "dmc_fw/joint_controller.h"
@@ -32,6 +33,11 @@ static void inc16(uint16_t* x) {
 static dmc_fw_config_error check_sensing(const dmc_fw_config* c) {
   if (c->tick_rate_hz <= 0) return DMC_FW_CONFIG_TICK_RATE;
   if (c->adc_max <= 0) return DMC_FW_CONFIG_ADC_MAX;
+  if (c->adc_max > 65535) return DMC_FW_CONFIG_ADC_MAX_16_BIT; /* the rail test compares a 16-bit reading */
+  /* The offset inside the ADC range keeps |adc - offset| < 2^16 (the current's bound below) and the
+   * calibration's deviation inside int32; a negative tolerance would fault every calibration. */
+  if (c->adc_offset_nominal <= 0 || c->adc_offset_nominal >= c->adc_max) return DMC_FW_CONFIG_ADC_OFFSET_NOMINAL;
+  if (c->adc_offset_tolerance < 0) return DMC_FW_CONFIG_ADC_OFFSET_TOLERANCE;
   if (c->adc_calibration_ticks < 0 || c->adc_calibration_ticks > 65535) return DMC_FW_CONFIG_ADC_CALIBRATION_TICKS;
   if (c->rad_per_count_q48 <= 0) return DMC_FW_CONFIG_RAD_PER_COUNT;
   if (c->vel_per_count_q32 <= 0) return DMC_FW_CONFIG_VEL_PER_COUNT;
@@ -94,6 +100,8 @@ static dmc_fw_config_error check_timing(const dmc_fw_config* c) {
   if (c->overcurrent_ticks == 0) return DMC_FW_CONFIG_OVERCURRENT_TICKS;
   if (c->adc_saturation_ticks == 0) return DMC_FW_CONFIG_ADC_SATURATION_TICKS;
   if (c->watchdog_ticks == 0) return DMC_FW_CONFIG_WATCHDOG_TICKS;
+  /* The watchdog counter stops one past the limit: at UINT32_MAX it would wrap and never fire. */
+  if (c->watchdog_ticks > 0x80000000u) return DMC_FW_CONFIG_WATCHDOG_TICKS_MAX;
   return DMC_FW_CONFIG_OK;
 }
 
@@ -237,11 +245,13 @@ static void protect(dmc_fw_state* s, const dmc_fw_config* c) {
 
 /* ---- control ---------------------------------------------------------------------------------------- */
 
+/* The commanded mode, or under a fault its fallback (joint_controller.h): a commanded OFF or BRAKE stays,
+ * DMC_FW_BRAKE_FAULTS short the windings, any other fault damps. */
 static uint8_t mode_in_force(const dmc_fw_state* s) {
   if (s->calibration_left != 0u) return DMC_FW_MODE_OFF;
   if (s->faults != 0u) {
-    if (s->cmd.mode == DMC_FW_MODE_OFF) return DMC_FW_MODE_OFF;
-    return (s->faults & DMC_FW_SENSOR_FAULTS) ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP;
+    if (s->cmd.mode == DMC_FW_MODE_OFF || s->cmd.mode == DMC_FW_MODE_BRAKE) return s->cmd.mode;
+    return (s->faults & DMC_FW_BRAKE_FAULTS) ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP;
   }
   return s->cmd.mode;
 }
@@ -265,19 +275,21 @@ static inline int32_t joint_law(dmc_fw_state* s, const dmc_fw_config* c, bool to
   /* |q_ref| <= 64 rad (config check) and |ext| < 2^27 (8 rad): the sum fits int32. */
   const int32_t ext = (int32_t)dmc_fw_round_shift((int64_t)s->q_step_q40 * (int32_t)t, 16);
   const int32_t q_ext = k->q_ref_q24 + ext;
-  int32_t q_ref;
-  if (q_ext > c->q_max_q24) {
+  /* At or beyond a limit the reference stops there, and so does its velocity: an outward dq_ref left in
+   * the D term would hold the joint kd dq_ref / kp past the limit. */
+  int32_t q_ref = q_ext, dq_ref = k->dq_ref_q16;
+  if (q_ext >= c->q_max_q24) {
     q_ref = c->q_max_q24;
-    *limits |= DMC_FW_LIMIT_POSITION;
-  } else if (q_ext < c->q_min_q24) {
+    if (q_ext > c->q_max_q24 || dq_ref > 0) *limits |= DMC_FW_LIMIT_POSITION;
+    if (dq_ref > 0) dq_ref = 0;
+  } else if (q_ext <= c->q_min_q24) {
     q_ref = c->q_min_q24;
-    *limits |= DMC_FW_LIMIT_POSITION;
-  } else {
-    q_ref = q_ext;
+    if (q_ext < c->q_min_q24 || dq_ref < 0) *limits |= DMC_FW_LIMIT_POSITION;
+    if (dq_ref < 0) dq_ref = 0;
   }
   /* Errors saturated to int32: every gain product is one 32x32 -> 64 multiply, below 2^62. */
   const int32_t e_q = dmc_fw_sat32((int64_t)q_ref - s->q_q24, arith);
-  const int32_t e_dq = k->dq_ref_q16 - s->dq_q16; /* |dq_ref| < 2^24, |dq| < 2^29 */
+  const int32_t e_dq = dq_ref - s->dq_q16; /* |dq_ref| < 2^24, |dq| < 2^29 */
   /* Q32 products summed, rounded once to Q16 (P * e_q is Q40: brought to Q32 first). */
   int64_t i32 = dmc_fw_round_shift((int64_t)k->kp_q16 * e_q, 8) + (int64_t)k->kd_q16 * e_dq;
   if (torque) {
@@ -332,9 +344,23 @@ static int32_t blend_step(dmc_fw_state* s, const dmc_fw_config* c, int32_t i_ref
   return dmc_fw_add(i_ref, off, arith);
 }
 
-/* Bumpless transfer (see the design note at the top): the mode change, then the blend while it lasts. */
-static inline int32_t bumpless_transfer(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, int32_t i_ref,
-                                        bool* arith) {
+/* A mode forced by a fault acts at once: a blend would keep driving the current that may have tripped
+ * (or, in progress, finish the commanded change), and the integrator holds the old mode's voltage. */
+static void cut_to_mode(dmc_fw_state* s, uint8_t mode) {
+  s->blend_left = 0;
+  s->blend_offset_q16 = 0;
+  s->integ_q16 = 0;
+  s->mode = mode;
+}
+
+/* Bumpless transfer (see the design note at the top): the mode change, then the blend while it lasts;
+ * under a fault (`forced`: the faults selected the mode) no blend at all. */
+static inline int32_t bumpless_transfer(dmc_fw_state* s, const dmc_fw_config* c, uint8_t mode, bool forced,
+                                        int32_t i_ref, bool* arith) {
+  if (forced) {
+    if (mode != s->mode || s->blend_left != 0u) cut_to_mode(s, mode);
+    return i_ref;
+  }
   if (mode != s->mode) change_mode(s, c, mode, i_ref, arith);
   if (s->blend_left != 0u) i_ref = blend_step(s, c, i_ref, arith);
   return i_ref;
@@ -455,7 +481,7 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
     case DMC_FW_MODE_DAMP: i_ref = reference_damp(s, c, &arith); break;
     default: i_ref = 0; break; /* OFF (bridge off) and BRAKE (windings shorted): no current loop */
   }
-  i_ref = bumpless_transfer(s, c, mode, i_ref, &arith);
+  i_ref = bumpless_transfer(s, c, mode, s->faults != 0u, i_ref, &arith);
   i_ref = limit_current(c, i_ref, s->derate != 0u, &limits);
   const int32_t duty = drive_current(s, c, mode, i_ref, &limits);
   if (arith) limits |= DMC_FW_LIMIT_ARITHMETIC;
@@ -465,12 +491,18 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
 
 /* ---- commands and state ----------------------------------------------------------------------------- */
 
+/* INT32_MIN / INT32_MAX: what a NaN or an out-of-range float gives in the sender's conversion (x86
+ * cvttsd2si: INT32_MIN; saturating converters: either rail). No real reference or gain reaches them, and
+ * clamped they would become full-scale commands. */
+static bool rail32(int32_t x) { return x == INT32_MIN || x == INT32_MAX; }
+
 /* What only the receiver can judge of a well-formed frame: that it is for this joint, newer than the
- * command in force, and inside what the joint accepts at all. */
+ * command in force (unless the watchdog expired: see dmc_fw_receive in joint_controller.h), and inside
+ * what the joint accepts at all. */
 static dmc_fw_rx_result validate_command(const dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k,
                                          uint8_t joint) {
   if (joint != c->joint_id) return DMC_FW_RX_WRONG_JOINT;
-  if (s->have_cmd) {
+  if (s->have_cmd && s->ticks_since_cmd <= c->watchdog_ticks) {
     const uint16_t d = (uint16_t)(k->seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
     if (d == 0u || d >= 0x8000u) return DMC_FW_RX_STALE;
   }
@@ -479,7 +511,9 @@ static dmc_fw_rx_result validate_command(const dmc_fw_state* s, const dmc_fw_con
   const bool bad_flags = (k->flags & (uint8_t)~DMC_FW_FLAGS_KNOWN) != 0u;
   const bool far = (int64_t)k->q_ref_q24 < (int64_t)c->q_min_q24 - c->q_margin_q24 ||
                    (int64_t)k->q_ref_q24 > (int64_t)c->q_max_q24 + c->q_margin_q24;
-  return bad_mode || bad_gain || bad_flags || far ? DMC_FW_RX_OUT_OF_RANGE : DMC_FW_RX_OK;
+  const bool garbage = rail32(k->q_ref_q24) || rail32(k->dq_ref_q16) || rail32(k->tau_ref_q16) ||
+                       rail32(k->kp_q16) || rail32(k->kd_q16);
+  return bad_mode || bad_gain || bad_flags || far || garbage ? DMC_FW_RX_OUT_OF_RANGE : DMC_FW_RX_OK;
 }
 
 /* A rejected frame is counted by its reason (and changes nothing else). */

@@ -14,6 +14,7 @@ extern "C" {
 #include <cmath>
 #include <cstring>
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <string>
@@ -51,6 +52,30 @@ inline dmc_fw_config makeConfig(const dmc_fw_physical_config& p) {
   const int rc = dmc_fw_config_from_physical(&p, &c, err, sizeof err);
   EXPECT_EQ(rc, 0) << err;
   return c;
+}
+
+/// The joint law's current reference before the current limit, in double precision from the physical
+/// configuration: the (extrapolated) position reference qExt clamped to [q_min, q_max], where the outward
+/// part of the velocity reference is dropped (at or beyond q_max no dq_ref > 0, at or below q_min no
+/// dq_ref < 0), then ff + kp (q_ref - q) + kd (dq_ref - dq); ff is the torque feed-forward in A.
+inline double lawCurrent(const dmc_fw_physical_config& p, double qExt, double dqRef, double q, double dq, double kp,
+                         double kd, double ff = 0.0) {
+  double qRef = qExt;
+  if (qExt >= p.q_max) {
+    qRef = p.q_max;
+    dqRef = std::min(dqRef, 0.0);
+  } else if (qExt <= p.q_min) {
+    qRef = p.q_min;
+    dqRef = std::max(dqRef, 0.0);
+  }
+  return ff + kp * (qRef - q) + kd * (dqRef - dq);
+}
+
+/// A command frame from raw fixed-point fields (for values the SI helper cannot express).
+inline std::vector<uint8_t> rawCommandFrame(const dmc_fw_command& c, uint8_t joint = 0) {
+  std::vector<uint8_t> b(DMC_FW_COMMAND_FRAME_SIZE);
+  EXPECT_EQ(dmc_fw_encode_command(&c, joint, b.data(), b.size()), b.size());
+  return b;
 }
 
 inline std::vector<uint8_t> commandFrame(uint16_t seq, uint8_t mode, double q, double dq, double tau, double kp,

@@ -35,6 +35,10 @@ TEST(Config, EveryUnrepresentableOrInconsistentValueIsAnErrorNamingTheField) {
       {"duty_max", [](auto& p) { p.duty_max = 1.5; }},
       {"vbus_max", [](auto& p) { p.vbus_max = 400.0; }},
       {"watchdog_s", [](auto& p) { p.watchdog_s = -1.0; }},
+      {"watchdog_s", [](auto& p) { p.watchdog_s = 60000.0; }},  // 2.4e9 ticks: past the 2^31 the counter holds
+      {"frame_rate_hz", [](auto& p) { p.frame_rate_hz = 1e-6; }},  // 4e10 ticks per frame: beyond uint32
+      // 2^32 + 80 ticks per frame: a conversion before the range check wraps it to 80 (x86-64) and passes.
+      {"frame_rate_hz", [](auto& p) { p.frame_rate_hz = p.tick_rate_hz / (4294967296.0 + 80.0); }},
       {"joint_id", [](auto& p) { p.joint_id = 300; }},
       {"encoder_max_speed", [](auto& p) { p.encoder_max_speed = 1e6; }},
       {"adc_amp_per_count", [](auto& p) { p.adc_amp_per_count = 1e6; }},
@@ -125,6 +129,10 @@ TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
       {CODE(OVERCURRENT_TICKS), [](auto& c) { c.overcurrent_ticks = 0; }},
       {CODE(ADC_SATURATION_TICKS), [](auto& c) { c.adc_saturation_ticks = 0; }},
       {CODE(WATCHDOG_TICKS), [](auto& c) { c.watchdog_ticks = 0; }},
+      {CODE(ADC_OFFSET_NOMINAL), [](auto& c) { c.adc_offset_nominal = c.adc_max; }},
+      {CODE(ADC_MAX_16_BIT), [](auto& c) { c.adc_max = 65536; }},
+      {CODE(ADC_OFFSET_TOLERANCE), [](auto& c) { c.adc_offset_tolerance = -1; }},
+      {CODE(WATCHDOG_TICKS_MAX), [](auto& c) { c.watchdog_ticks = 0x80000001u; }},  // UINT32_MAX never fires
   };
   const dmc_fw_config good = makeConfig(hipPitch());
   std::set<int> covered = {DMC_FW_CONFIG_NULL};
@@ -145,6 +153,31 @@ TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
   EXPECT_STREQ(dmc_fw_config_error_name(DMC_FW_CONFIG_OK), "DMC_FW_CONFIG_OK");
   EXPECT_STREQ(dmc_fw_config_error_name(static_cast<dmc_fw_config_error>(DMC_FW_CONFIG_ERROR_COUNT)), "?");
 #undef CODE
+}
+
+// The bounds of the new checks themselves: the last accepted value of each passes.
+TEST(Config, TheAdcAndWatchdogBoundsAcceptTheirLastValidValue) {
+  const dmc_fw_config good = makeConfig(hipPitch());
+  const std::vector<std::pair<const char*, std::function<void(dmc_fw_config&)>>> edits = {
+      {"adc_max 65535", [](auto& c) { c.adc_max = 65535; }},
+      {"adc_offset_nominal 1", [](auto& c) { c.adc_offset_nominal = 1; }},
+      {"adc_offset_nominal adc_max - 1", [](auto& c) { c.adc_offset_nominal = c.adc_max - 1; }},
+      {"adc_offset_tolerance 0", [](auto& c) { c.adc_offset_tolerance = 0; }},
+      {"watchdog_ticks 2^31", [](auto& c) { c.watchdog_ticks = 0x80000000u; }},
+  };
+  for (const auto& [what, edit] : edits) {
+    dmc_fw_config c = good;
+    edit(c);
+    EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_OK) << what;
+  }
+  dmc_fw_config c = good;
+  c.adc_offset_nominal = 0;
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_ADC_OFFSET_NOMINAL);
+  c.adc_offset_nominal = INT32_MIN;  // would overflow adc - offset in the tick
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_ADC_OFFSET_NOMINAL);
+  c = good;
+  c.watchdog_ticks = UINT32_MAX;
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_WATCHDOG_TICKS_MAX);
 }
 
 // A physical configuration that passes every physical check but not the target's: the host message says

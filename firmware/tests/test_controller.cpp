@@ -114,9 +114,9 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
       const double dq = q16(pre.dq_q16) + alpha * ((q - q24(pre.q_q24)) / dt - q16(pre.dq_q16));
       const double i = (b.adc - pre.adc_offset) * b.ampPerCount();
       const double t = std::min<double>(pre.ticks_since_cmd + 1, 80);
-      const double qref = std::clamp(q24(pre.cmd.q_ref_q24) + q16(pre.cmd.dq_ref_q16) * t * dt, b.phys.q_min, b.phys.q_max);
-      double iref = q16(pre.cmd.kp_q16) * (qref - q) + q16(pre.cmd.kd_q16) * (q16(pre.cmd.dq_ref_q16) - dq);
-      if (mode == DMC_FW_MODE_CURRENT_TORQUE) iref += q16(pre.cmd.tau_ref_q16) / ktr;
+      const double qext = q24(pre.cmd.q_ref_q24) + q16(pre.cmd.dq_ref_q16) * t * dt;
+      const double ff = mode == DMC_FW_MODE_CURRENT_TORQUE ? q16(pre.cmd.tau_ref_q16) / ktr : 0.0;
+      double iref = lawCurrent(b.phys, qext, q16(pre.cmd.dq_ref_q16), q, dq, q16(pre.cmd.kp_q16), q16(pre.cmd.kd_q16), ff);
       iref = std::clamp(iref, -b.phys.current_max, b.phys.current_max);
       const double vmax = 80.0 * b.phys.duty_max;
       const double vraw = b.phys.resistance * iref + ktr * dq + b.phys.inductance * w * (iref - i) + q16(pre.integ_q16);
@@ -350,21 +350,32 @@ TEST(Controller, I2tDeratesTheCurrentLimitThenTrips) {
 }
 
 TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
+  // Random sensor readings and frames (some corrupted, some with out-of-range fields) with the current
+  // loop running most of the time: every encoder step stays within encoder_max_step (a larger one latches
+  // the permanent ENCODER_JUMP fault and only BRAKE would be left to test; the jump itself is tested in
+  // EncoderJumpAndAdcRailAreSensorFaultsThatBrake), faults are rare and cleared often. The coverage counts
+  // at the end make sure that every current-controlled mode ran its PI for a large share of the ticks.
   Bench b;
   std::mt19937_64 rng(11);
+  const int maxStep = b.cfg.encoder_max_step;
   // Bus-voltage counts up to 65535 (1600 V): far beyond the rails, as a broken sensor could read.
-  std::uniform_int_distribution<int> adc(0, 4095), vb(1300, 4095), vbWild(0, 65535), step(-60, 60), byte(0, 255),
-      pct(0, 99);
+  std::uniform_int_distribution<int> adc(0, 4095), vb(1700, 3850), vbWild(0, 65535), step(-maxStep, maxStep),
+      slow(-20, 20), noise(-60, 60), byte(0, 255), pct(0, 99), permille(0, 999);
   std::uniform_real_distribution<double> u(-1, 1);
   const int32_t dutyMax = b.cfg.duty_max_q15;
-  for (int k = 0; k < 300000; ++k) {
-    b.adc = static_cast<uint16_t>(pct(rng) < 90 ? 2048 + step(rng) * 10 : adc(rng));
-    b.vbusAdc = static_cast<uint16_t>(pct(rng) < 97 ? vb(rng) : vbWild(rng));
-    b.enc = static_cast<uint16_t>(b.enc + (pct(rng) == 0 ? step(rng) * 50 : step(rng)));
+  int ticksIn[DMC_FW_MODE_COUNT] = {0};
+  const int n = 300000;
+  for (int k = 0; k < n; ++k) {
+    b.adc = static_cast<uint16_t>(permille(rng) < 995 ? 2048 + noise(rng) * 5 : adc(rng));
+    b.vbusAdc = static_cast<uint16_t>(permille(rng) < 999 ? vb(rng) : vbWild(rng));  // 41 .. 94 V, or wild
+    b.enc = static_cast<uint16_t>(b.enc + (pct(rng) == 0 ? step(rng) : slow(rng)));
     if (k % 80 == 0) {
-      auto f = commandFrame(b.seq++, static_cast<uint8_t>(pct(rng) % 6), 3 * u(rng), 30 * u(rng), 900 * u(rng),
-                            3000 * std::abs(u(rng)), 200 * std::abs(u(rng)), 0,
-                            static_cast<uint8_t>(pct(rng) < 5 ? DMC_FW_FLAG_CLEAR_FAULTS : 0));
+      // Mode 5 is invalid; BRAKE and OFF rarer, so that the current-controlled modes dominate.
+      const int m = pct(rng);
+      const uint8_t mode = m < 30 ? DMC_FW_MODE_POSITION : m < 60 ? DMC_FW_MODE_CURRENT_TORQUE : m < 90 ? DMC_FW_MODE_DAMP
+                         : m < 94 ? DMC_FW_MODE_BRAKE : m < 98 ? DMC_FW_MODE_OFF : 5;
+      auto f = commandFrame(b.seq++, mode, 3 * u(rng), 30 * u(rng), 900 * u(rng), 3000 * std::abs(u(rng)),
+                            200 * std::abs(u(rng)), 0, static_cast<uint8_t>(pct(rng) < 30 ? DMC_FW_FLAG_CLEAR_FAULTS : 0));
       if (pct(rng) < 10) f[static_cast<size_t>(byte(rng)) % f.size()] ^= static_cast<uint8_t>(byte(rng) | 1);
       dmc_fw_receive(&b.st, &b.cfg, f.data(), f.size());
     }
@@ -378,7 +389,204 @@ TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
       ASSERT_EQ(b.out.duty_q15, 0);
     }
     ASSERT_EQ(b.out.limits & DMC_FW_LIMIT_ARITHMETIC, 0) << k;  // no intermediate ever saturated
+    ASSERT_EQ(b.out.faults & DMC_FW_PERMANENT_FAULTS, 0) << k;  // nothing froze the run into BRAKE
+    if (b.out.pwm_enable) ++ticksIn[b.out.mode];
   }
+  for (uint8_t m : {DMC_FW_MODE_POSITION, DMC_FW_MODE_CURRENT_TORQUE, DMC_FW_MODE_DAMP})
+    EXPECT_GT(ticksIn[m], n / 10) << "ticks with the PI running in mode " << int(m);
+  EXPECT_GT(ticksIn[DMC_FW_MODE_BRAKE], 0);
+}
+
+namespace {
+
+// The DAMP tick that the fault forces, from the state after it (the same tick's sensed values): i_ref =
+// -damp_kd dq, then the current PI with its integrator cleared (R i_ref + Ke r dq + L w (i_ref - i)).
+void expectDampTickWithClearedIntegrator(const Bench& b) {
+  const double ktr = b.phys.torque_constant * b.phys.gear_ratio, w = 2 * M_PI * b.phys.current_bandwidth_hz;
+  const double dq = q16(b.st.dq_q16), i = q16(b.st.i_q16);
+  const double iref = -b.phys.damp_kd * dq;
+  const double vmax = 80.0 * b.phys.duty_max;
+  const double v = std::clamp(b.phys.resistance * iref + ktr * dq + b.phys.inductance * w * (iref - i), -vmax, vmax);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+  EXPECT_NEAR(q16(b.out.i_ref_q16), iref, 2e-3);
+  EXPECT_NEAR(q16(b.out.v_cmd_q16), v, 2e-2);
+  EXPECT_NEAR(dmc_fw_duty_to_si(b.out.duty_q15), v / 80.0, 1e-3);
+  EXPECT_EQ(b.st.blend_left, 0);
+}
+
+// Holds 35 A in POSITION (0.35 rad error, kp 100 A/rad) with the joint creeping, then measures a current
+// above the trip level until one tick before the overcurrent fault.
+void holdThirtyFiveAmpsThenApproachTheTrip(Bench& b, bool blendToDampFirst) {
+  b.calibrate();
+  ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.35, 0, 0, 100, 1), DMC_FW_RX_OK);
+  for (int k = 0; k < 60; ++k) {
+    b.enc = static_cast<uint16_t>(b.enc + 5);
+    b.tick();
+  }
+  ASSERT_GT(q16(b.out.i_ref_q16), 33.0);
+  if (blendToDampFirst) {
+    ASSERT_EQ(b.send(DMC_FW_MODE_DAMP, 0, 0, 0, 0, 0), DMC_FW_RX_OK);  // starts a blend
+  }
+  const int trip = static_cast<int>(std::ceil(b.phys.current_trip / b.ampPerCount())) + 5;
+  b.adc = static_cast<uint16_t>(2048 + std::min(trip, 2046));
+  for (int k = 0; k + 1 < b.cfg.overcurrent_ticks; ++k) {
+    b.enc = static_cast<uint16_t>(b.enc + 5);
+    b.tick();
+  }
+  ASSERT_EQ(b.out.faults, 0);
+  ASSERT_GT(q16(b.out.i_ref_q16), 30.0);  // still the stiff current (blending away, if to DAMP)
+}
+
+}  // namespace
+
+TEST(Controller, AFaultsFallbackActsOnTheTrippingTickWithoutABlend) {
+  for (bool blendFirst : {false, true}) {  // from POSITION; and cancelling a commanded POSITION -> DAMP blend
+    SCOPED_TRACE(blendFirst ? "blend to DAMP in progress" : "from POSITION");
+    Bench b;
+    holdThirtyFiveAmpsThenApproachTheTrip(b, blendFirst);
+    for (int k = 0; k < 5; ++k) {  // the tripping tick and the ones after: DAMP's value, no decay
+      b.enc = static_cast<uint16_t>(b.enc + 5);
+      b.tick();
+      ASSERT_TRUE(b.out.faults & DMC_FW_FAULT_OVERCURRENT);
+      if (k == 0) {
+        expectDampTickWithClearedIntegrator(b);
+      } else {
+        EXPECT_NEAR(q16(b.out.i_ref_q16), -b.phys.damp_kd * q16(b.st.dq_q16), 2e-3) << k;
+      }
+    }
+  }
+}
+
+TEST(Controller, ThePositionLimitDropsTheOutwardVelocityReference) {
+  // The joint at (and creeping past) a limit, the reference beyond it or extrapolated onto it with an
+  // outward dq_ref: the D term must not push outward (kd dq_ref would hold the joint kd dq_ref / kp past
+  // the limit). Compared tick by tick with the double-precision law (lawCurrent); inward dq_ref is kept.
+  struct Case { double q0, qRef, dqRef; int encStep; };
+  Bench proto;
+  const double qMax = proto.phys.q_max, qMin = proto.phys.q_min, dt = 1.0 / proto.phys.tick_rate_hz;
+  const Case cases[] = {{qMax, qMax + 0.1, 5.0, 0},        {qMax, qMax + 0.1, 5.0, 2},
+                        {qMax, qMax - 0.00105, 5.0, 1},    {qMin, qMin - 0.1, -5.0, -2},
+                        {qMax, qMax + 0.1, -5.0, 0},       {qMin, qMin - 0.1, 5.0, 0}};
+  const double kp = 100.0, kd = 5.0;
+  int outwardDropped = 0;
+  for (const Case& k : cases) {
+    Bench b;
+    dmc_fw_init(&b.st, &b.cfg, b.enc, toQ(k.q0, 24));
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, k.qRef, k.dqRef, 0, kp, kd), DMC_FW_RX_OK);
+    for (int t = 1; t <= 80; ++t) {
+      b.enc = static_cast<uint16_t>(b.enc + k.encStep);
+      b.tick();
+      const double q = q24(b.st.q_q24), dq = q16(b.st.dq_q16);
+      const double qExt = q24(b.st.cmd.q_ref_q24) + q16(b.st.cmd.dq_ref_q16) * t * dt;
+      const double iref = std::clamp(lawCurrent(b.phys, qExt, k.dqRef, q, dq, kp, kd), -b.phys.current_max, b.phys.current_max);
+      ASSERT_NEAR(q16(b.out.i_ref_q16), iref, 2e-3) << k.q0 << " " << k.qRef << " " << k.dqRef << " tick " << t;
+      const bool atMax = qExt >= qMax, atMin = qExt <= qMin;
+      if ((atMax && k.dqRef > 0) || (atMin && k.dqRef < 0)) {
+        ++outwardDropped;
+        EXPECT_TRUE(b.out.limits & DMC_FW_LIMIT_POSITION);
+        // Not outward: at most the spring back from where the joint already is, minus its damping.
+        if (atMax) {
+          EXPECT_LE(q16(b.out.i_ref_q16), kp * (qMax - q) - kd * dq + 2e-3) << t;
+        } else {
+          EXPECT_GE(q16(b.out.i_ref_q16), kp * (qMin - q) - kd * dq - 2e-3) << t;
+        }
+      }
+    }
+  }
+  EXPECT_GT(outwardDropped, 3 * 80);
+}
+
+TEST(Controller, ReferencesAtTheInt32RailsAreRejectedAndTheLastGoodCommandStays) {
+  // INT32_MIN is what x86 cvttsd2si makes of a NaN; INT32_MAX / INT32_MIN what a saturating conversion
+  // makes of an overflow. Accepted, they would be clamped into full-scale commands (-200 Nm).
+  Bench b;
+  b.calibrate();
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0.1, 0.5, 20.0, 10.0, 1.0), DMC_FW_RX_OK);
+  b.tick();
+  const dmc_fw_command good = b.st.cmd;
+  int rejected = 0;
+  for (int field = 0; field < 5; ++field) {
+    for (int32_t rail : {INT32_MIN, INT32_MAX}) {
+      dmc_fw_command k{b.seq++, DMC_FW_MODE_CURRENT_TORQUE, 0, toQ(0.2, 24), toQ(1.0, 16), toQ(30.0, 16),
+                       toQ(20.0, 16), toQ(2.0, 16)};
+      int32_t* f[] = {&k.q_ref_q24, &k.dq_ref_q16, &k.tau_ref_q16, &k.kp_q16, &k.kd_q16};
+      *f[field] = rail;
+      const auto frame = rawCommandFrame(k);
+      EXPECT_EQ(dmc_fw_receive(&b.st, &b.cfg, frame.data(), frame.size()), DMC_FW_RX_OUT_OF_RANGE)
+          << "field " << field << " = " << rail;
+      EXPECT_EQ(std::memcmp(&b.st.cmd, &good, sizeof good), 0) << "field " << field;
+      EXPECT_EQ(b.st.rx.out_of_range, ++rejected);
+    }
+  }
+  // One LSB inside the rails is an ordinary reference: accepted, and clamped as any other.
+  dmc_fw_command k{b.seq++, DMC_FW_MODE_CURRENT_TORQUE, 0, toQ(0.2, 24), INT32_MIN + 1, INT32_MAX - 1, toQ(20.0, 16),
+                   toQ(2.0, 16)};
+  const auto frame = rawCommandFrame(k);
+  ASSERT_EQ(dmc_fw_receive(&b.st, &b.cfg, frame.data(), frame.size()), DMC_FW_RX_OK);
+  EXPECT_EQ(b.st.cmd.dq_ref_q16, -b.cfg.dq_max_q16);
+  EXPECT_EQ(b.st.cmd.tau_ref_q16, b.cfg.torque_max_q16);
+}
+
+TEST(Controller, ACommandedBrakeStaysBrakeUnderAnyFaultAndOvervoltageBrakes) {
+  {  // watchdog (not a sensor fault) with BRAKE commanded: the windings stay shorted, not DAMP
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_BRAKE, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+    b.ticks(static_cast<int>(b.cfg.watchdog_ticks) + 1);
+    ASSERT_TRUE(b.out.faults & DMC_FW_FAULT_WATCHDOG);
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+    EXPECT_EQ(b.out.pwm_enable, 1);
+    EXPECT_EQ(b.out.duty_q15, 0);
+  }
+  for (double volts : {99.0, 30.0}) {  // over-voltage: BRAKE (DAMP would regenerate); under-voltage: DAMP
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.1, 0, 0, 100, 1), DMC_FW_RX_OK);
+    b.ticks(20);
+    ASSERT_EQ(b.out.mode, DMC_FW_MODE_POSITION);
+    b.vbusAdc = static_cast<uint16_t>(volts / (100.0 / 4096.0));
+    b.ticks(16);
+    const bool over = volts > 50;
+    ASSERT_TRUE(b.out.faults & (over ? DMC_FW_FAULT_OVERVOLTAGE : DMC_FW_FAULT_UNDERVOLTAGE)) << volts;
+    EXPECT_EQ(b.out.mode, over ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP) << volts;
+    EXPECT_EQ(b.out.pwm_enable, 1);
+    if (over) {
+      EXPECT_EQ(b.out.duty_q15, 0);
+    }
+  }
+  EXPECT_EQ(DMC_FW_BRAKE_FAULTS, DMC_FW_SENSOR_FAULTS | DMC_FW_FAULT_OVERVOLTAGE);
+  EXPECT_EQ(DMC_FW_SENSOR_FAULTS & DMC_FW_FAULT_OVERVOLTAGE, 0);  // still only the sensor faults
+}
+
+TEST(Controller, AfterTheWatchdogExpiresARestartedSenderIsAcceptedWhateverItsSequence) {
+  Bench b;
+  b.calibrate();
+  b.seq = 1000;
+  ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_OK);
+  b.seq = 1;  // the sender restarts
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);  // within the watchdog: replay
+  b.ticks(static_cast<int>(b.cfg.watchdog_ticks));
+  b.seq = 1;
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);  // not yet expired
+  b.tick();
+  ASSERT_TRUE(b.out.faults & DMC_FW_FAULT_WATCHDOG);
+  b.seq = 1;
+  ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1, DMC_FW_FLAG_CLEAR_FAULTS), DMC_FW_RX_OK);
+  EXPECT_EQ(b.st.cmd.seq, 1);
+  b.tick();
+  EXPECT_EQ(b.out.faults, 0);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_POSITION);
+  // Ordering is enforced again from the new sequence on.
+  b.seq = 1;
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_OK);  // seq 2
+  // Also with OFF commanded (the watchdog does not fault then, but its counter runs): accepted.
+  ASSERT_EQ(b.send(DMC_FW_MODE_OFF, 0.0, 0, 0, 0, 0), DMC_FW_RX_OK);  // seq 3
+  b.ticks(static_cast<int>(b.cfg.watchdog_ticks) + 1);
+  EXPECT_EQ(b.out.faults, 0);
+  b.seq = 2;
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_OK);
 }
 
 TEST(Controller, StateFitsItsBudget) {

@@ -29,7 +29,7 @@ typedef enum {
   DMC_FW_MODE_DAMP = 1,           /* safe state: i_ref = -damp_kd * dq */
   DMC_FW_MODE_POSITION = 2,       /* stiff PD, no torque feed-forward (the baseline a compliance loop drives) */
   DMC_FW_MODE_CURRENT_TORQUE = 3, /* the paper's current-based torque control with low P/D */
-  DMC_FW_MODE_BRAKE = 4,          /* bridge enabled at zero volts: windings shorted (sensor faults) */
+  DMC_FW_MODE_BRAKE = 4,          /* bridge enabled at zero volts: windings shorted (DMC_FW_BRAKE_FAULTS) */
   DMC_FW_MODE_COUNT = 5
 } dmc_fw_mode;
 
@@ -39,7 +39,8 @@ enum {
   DMC_FW_LIMIT_CURRENT = 1u << 1,    /* i_ref clamped to the current limit */
   DMC_FW_LIMIT_THERMAL = 1u << 2,    /* current limit derated to the continuous rating by I^2 t */
   DMC_FW_LIMIT_VOLTAGE = 1u << 3,    /* voltage command clamped to duty_max * V_bus */
-  DMC_FW_LIMIT_POSITION = 1u << 4,   /* position reference clamped to [q_min, q_max] */
+  DMC_FW_LIMIT_POSITION = 1u << 4,   /* position reference clamped to [q_min, q_max], or its outward
+                                        velocity reference dropped there */
   DMC_FW_LIMIT_VELOCITY = 1u << 5,   /* velocity reference clamped to +-dq_max */
   DMC_FW_LIMIT_GAIN = 1u << 6,       /* P or D clamped to kp_max / kd_max */
   DMC_FW_LIMIT_INTEGRATOR = 1u << 7, /* current-PI integrator frozen (anti-windup) */
@@ -47,8 +48,13 @@ enum {
   DMC_FW_LIMIT_FRICTION_COMP = 1u << 9 /* the friction feed-forward clamped to +-fc_max */
 };
 
-/* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE when the fault makes the
- * current or velocity measurement untrustworthy (encoder jump, ADC saturation, configuration, calibration).
+/* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE (DMC_FW_BRAKE_FAULTS) when
+ * the fault makes the current or velocity measurement untrustworthy (DMC_FW_SENSOR_FAULTS: encoder jump,
+ * ADC saturation, configuration, calibration) or when DAMP would make it worse (over-voltage: DAMP's
+ * current loop brakes by regenerating into the bus, shorted windings dissipate in the motor). A commanded
+ * BRAKE stays BRAKE under any fault (DAMP brakes far weaker than shorted windings), a commanded OFF stays
+ * OFF. The fault's mode acts at once: no bumpless blend (one in progress is cancelled) and the current-PI
+ * integrator is cleared, so a trip drops the current reference on the tripping tick.
  * Faults that leave the position or the current offset wrong (encoder jump, calibration, configuration)
  * are cleared only by dmc_fw_init (re-homing): clearing cannot make a wrong angle right. */
 enum {
@@ -64,6 +70,8 @@ enum {
 };
 #define DMC_FW_SENSOR_FAULTS \
   (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_ADC_SATURATION | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
+/* The faults that force BRAKE rather than DAMP (see above). */
+#define DMC_FW_BRAKE_FAULTS (DMC_FW_SENSOR_FAULTS | DMC_FW_FAULT_OVERVOLTAGE)
 #define DMC_FW_PERMANENT_FAULTS (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
 
 /* Fixed-point parameters. Build them with dmc_fw_config_from_physical() (host, config_host.h). */
@@ -164,8 +172,11 @@ typedef struct {
   uint16_t bad_header;   /* magic, version, type */
   uint16_t bad_crc;
   uint16_t wrong_joint;
-  uint16_t stale;        /* sequence number not newer than the last accepted (replay) */
-  uint16_t out_of_range; /* invalid mode, unknown flag bits, negative gain, position far outside the joint range */
+  uint16_t stale;        /* sequence number not newer than the last accepted (replay; not checked once the
+                            watchdog has expired: see dmc_fw_receive) */
+  uint16_t out_of_range; /* invalid mode, unknown flag bits, negative gain, position far outside the joint
+                            range, a reference or gain at INT32_MIN / INT32_MAX (a NaN or saturated float
+                            conversion at the sender) */
 } dmc_fw_rx_stats;
 
 typedef struct {
@@ -259,7 +270,11 @@ typedef enum {
   DMC_FW_CONFIG_OVERCURRENT_TICKS = 43,     /* overcurrent_ticks > 0 */
   DMC_FW_CONFIG_ADC_SATURATION_TICKS = 44,  /* adc_saturation_ticks > 0 */
   DMC_FW_CONFIG_WATCHDOG_TICKS = 45,        /* watchdog_ticks > 0 */
-  DMC_FW_CONFIG_ERROR_COUNT = 46            /* one past the last code */
+  DMC_FW_CONFIG_ADC_OFFSET_NOMINAL = 46,    /* 0 < adc_offset_nominal < adc_max (|adc - offset| < 2^16) */
+  DMC_FW_CONFIG_ADC_MAX_16_BIT = 47,        /* adc_max <= 65535 (above, the 16-bit ADC never reads a rail) */
+  DMC_FW_CONFIG_ADC_OFFSET_TOLERANCE = 48,  /* adc_offset_tolerance >= 0 (below, every calibration faults) */
+  DMC_FW_CONFIG_WATCHDOG_TICKS_MAX = 49,    /* watchdog_ticks <= 2^31 (its counter must not wrap) */
+  DMC_FW_CONFIG_ERROR_COUNT = 50            /* one past the last code */
 } dmc_fw_config_error;
 
 /* Cheap validation of a configuration, the only one (dmc_fw_init runs it and faults on anything but OK):
@@ -285,7 +300,10 @@ typedef enum {
 } dmc_fw_rx_result;
 
 /* Decode, validate and apply a command frame (protocol.h). A rejected frame changes nothing but the
- * statistics: the last good command stays in force. */
+ * statistics: the last good command stays in force. A frame is STALE unless its seq is 1 .. 32767 ahead of
+ * the command in force (replay protection), except once the watchdog has expired (no command for more
+ * than watchdog_ticks): then the next well-formed frame is accepted whatever its seq, so that a restarted
+ * sender is not locked out; no frame of the old sender can still be in flight that long. */
 dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len);
 
 /* Encode the state frame (protocol.h) into buf; returns its length, or 0 if cap is too small. */
