@@ -6,6 +6,8 @@
 #include <dmc/errors.hpp>
 #include <dmc/dmc.hpp>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -13,7 +15,16 @@ namespace dmc::sim {
 namespace {
 
 
+/// Raises `worst` to `e` keeping a NaN once seen (std::max(worst, NaN) returns worst: a NaN result would
+/// leave the error at 0 and pass).
+void keepWorst(double& worst, double e) {
+  if (!std::isnan(worst) && !(e <= worst)) worst = e;
+}
+
+/// |a - ref|_F / |ref|_F; NaN when either side is not finite (a finite-looking ratio of infinities must not
+/// pass).
 double relErr(const MatX& a, const MatX& ref) {
+  if (!a.allFinite() || !ref.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   const double n = ref.norm();
   return (a - ref).norm() / (n > 1e-300 ? n : 1.0);
 }
@@ -115,18 +126,18 @@ DynamicsCheckResult checkDynamicsAgainstSimbody(const Model& model, const std::s
     tree->system.realize(s, SimTK::Stage::Velocity);
 
     crba(model, d, q);
-    r.massMatrix = std::max(r.massMatrix, relErr(d.M, T.transpose() * simbodyMassMatrix(*tree, s, nu) * T));
+    keepWorst(r.massMatrix, relErr(d.M, T.transpose() * simbodyMassMatrix(*tree, s, nu) * T));
     // Inverse dynamics with gravity and external wrenches.
     forwardKinematics(model, d, q);
     const VecX tauRef = simbodyResidual(*tree, s, bodyForces(model, d, *tree, s, fext), udot);
     rnea(model, d, q, v, a, fext);
-    r.inverseDynamics = std::max(r.inverseDynamics, relErr(d.tau, T.transpose() * tauRef));
+    keepWorst(r.inverseDynamics, relErr(d.tau, T.transpose() * tauRef));
     // Generalized gravity: residual at rest with gravity only.
     s.updU() = 0.0;
     tree->system.realize(s, SimTK::Stage::Velocity);
     const VecX gRef = simbodyResidual(*tree, s, tree->gravity->getBodyForces(s), SimTK::Vector(nu, 0.0));
     computeGeneralizedGravity(model, d, q);
-    r.gravity = std::max(r.gravity, relErr(d.g, T.transpose() * gRef));
+    keepWorst(r.gravity, relErr(d.g, T.transpose() * gRef));
   }
   return r;
 }

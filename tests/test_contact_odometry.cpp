@@ -2,6 +2,8 @@
 // point contacts that step in turn, each landing off its plan. The reference is the truth itself; the
 // estimate anchored on the plan (what the online system uses) is checked to be wrong, so that the
 // odometry's agreement is not a coincidence of the scene.
+#include "test_support.hpp"
+
 #include <dmc/contact_odometry.hpp>
 
 #include <gtest/gtest.h>
@@ -53,7 +55,7 @@ TEST(ContactOdometry, FollowsTheTrueRootWhereThePlanAnchoredEstimateFallsBehind)
   auto period = [&] {
     const Vec3 est = w.planAnchored();
     feed(odo, w, est);
-    worstOdometry = std::max(worstOdometry, (est + odo.offset() - w.r).norm());
+    test::keepWorst(worstOdometry, (est + odo.offset() - w.r).norm());
     planLag = (est - w.r).norm();
   };
   period();

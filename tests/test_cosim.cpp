@@ -180,7 +180,8 @@ void expectMultiRateConverges(sim::Integrator integrator) {
       for (const auto& q : ref->qs) { lo = std::min(lo, q[i]); hi = std::max(hi, q[i]); }
       const double range = std::max(hi - lo, b == 0 ? 0.005 : 0.01);
       const double e = rmsDiff(fast->qs, ref->qs, [i](const VecX& q) { return q[i]; }) / range;
-      if (e > worstTraj) { worstTraj = e; worstName = b == 0 ? "root" : m.jointNames[b]; }
+      if (!(e <= worstTraj)) { worstTraj = e;  // a NaN error is the worst, not skipped
+        worstName = b == 0 ? "root" : m.jointNames[b]; }
     }
   }
   EXPECT_LT(worstTraj, 0.05) << worstName;
@@ -188,6 +189,7 @@ void expectMultiRateConverges(sim::Integrator integrator) {
   // transmits; the exact instant of a bounce within a window is not resolved at 0.5 ms), RMS difference
   // within 5 % of the reference's RMS. The instantaneous 500 Hz samples are reported too.
   double worstForce = 0.0, worstInstant = 0.0;
+  int compared = 0;
   const std::size_t window = 5;
   for (std::size_t c = 0; c < m.contacts.size(); ++c) {
     const auto get = [c](const VecX& f) { return f[static_cast<Eigen::Index>(c)]; };
@@ -202,15 +204,21 @@ void expectMultiRateConverges(sim::Integrator integrator) {
     for (const auto& f : wr) s += f[0] * f[0];
     for (const auto& f : ref->fz) si += get(f) * get(f);
     const double rms = std::sqrt(s / wr.size()), rmsi = std::sqrt(si / ref->fz.size());
-    if (rmsi < 10.0) continue;  // the soles: no load
+    if (rmsi < 10.0) {  // the soles: no load (the feet hang free of the floor)
+      EXPECT_NE(m.contacts[c].name.find("sole"), std::string::npos) << m.contacts[c].name << " carries no load";
+      continue;
+    }
+    ++compared;
     const double e = rmsDiff(wf, wr, [](const VecX& f) { return f[0]; }) / rms;
     const double ei = rmsDiff(fast->fz, ref->fz, get) / rmsi;
     std::printf("  %s: rms %.1f N, 10 ms impulses differ by %.2f %%, 2 ms samples by %.2f %%\n",
                 m.contacts[c].name.c_str(), rmsi, 100 * e, 100 * ei);
-    worstForce = std::max(worstForce, e);
-    worstInstant = std::max(worstInstant, ei);
+    test::keepWorst(worstForce, e);
+    test::keepWorst(worstInstant, ei);
   }
   EXPECT_LT(worstForce, 0.05);
+  // The sitting robot lands on both palms and both thighs: all four must have been compared.
+  EXPECT_EQ(compared, 4) << "loaded contacts compared";
   ::testing::Test::RecordProperty("worst_trajectory_error_of_range", std::to_string(worstTraj));
   ::testing::Test::RecordProperty("worst_contact_impulse_error_of_rms", std::to_string(worstForce));
   ::testing::Test::RecordProperty("worst_contact_sample_error_of_rms", std::to_string(worstInstant));

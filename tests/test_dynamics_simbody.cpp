@@ -5,6 +5,9 @@
 
 #include "dynamics_check.hpp"
 
+#include <cmath>
+#include <limits>
+
 using namespace dmc;
 
 namespace {
@@ -14,6 +17,7 @@ constexpr int kSamples = 100;
 void expectAgrees(const Model& m, const std::string& urdf) {
   const auto r = sim::checkDynamicsAgainstSimbody(m, urdf, kSamples, 42);
   EXPECT_EQ(r.samples, kSamples);
+  EXPECT_TRUE(r.finite());
   EXPECT_LE(r.massMatrix, kTol);
   EXPECT_LE(r.gravity, kTol);
   EXPECT_LE(r.inverseDynamics, kTol);
@@ -42,6 +46,26 @@ TEST(DynamicsVsSimbody, DetectsAWrongModel) {
   EXPECT_GT(r.massMatrix, 1e-5);
   EXPECT_GT(r.gravity, 1e-5);
   EXPECT_GT(r.inverseDynamics, 1e-5);
+}
+
+// A NaN must fail the check, not vanish: std::max(0, NaN) is 0, so a running max from 0 would report a
+// model with one NaN inertia as agreeing exactly (and `dmc-model check-dynamics` would print PASS).
+TEST(DynamicsVsSimbody, ANonFiniteModelFails) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  Model m = urdf::loadRobot(test::dmcJaxonSide());
+  m.inertia[m.bodyId("RLEG_LINK2")].mass = kNaN;
+  const auto r = sim::checkDynamicsAgainstSimbody(m, test::dmcJaxonUrdf(), 3, 1);
+  EXPECT_FALSE(r.finite());
+  EXPECT_TRUE(std::isnan(r.massMatrix));
+  EXPECT_TRUE(std::isnan(r.inverseDynamics));
+  EXPECT_FALSE(r.worst() <= kTol);  // the tool's PASS test
+  // One NaN figure fails the whole result, and a NaN among finite samples survives the running worst.
+  sim::DynamicsCheckResult one;
+  one.gravity = kNaN;
+  EXPECT_FALSE(one.worst() <= kTol);
+  double worst = 0.0;
+  for (double e : {1e-12, kNaN, 1e-13}) test::keepWorst(worst, e);
+  EXPECT_TRUE(std::isnan(worst));
 }
 
 // The loader's tolerance and the plant's agree (issue 15): massless moving bodies, a massless moving leaf

@@ -284,7 +284,11 @@ TEST(OnlineSystem, OnAPerfectStaticRobotEverythingAgreesWithThePlan) {
   EXPECT_LT((L.zmpMeas - L.zmpRef).norm(), 1e-4);
   EXPECT_LT((L.zmpModified - L.zmpRef).norm(), 1e-4);  // nothing to correct
   EXPECT_LT((L.qEstimate - plan.q).norm(), 1e-9);
-  // The torques of eq. 6 are those that hold the robot: what the perfect robot measures.
+  // The torques of eq. 6 are those that hold the robot: what the perfect robot measures. One command per
+  // actuated joint (an empty command list would pass the loop below vacuously).
+  ASSERT_NE(cmd, nullptr);
+  ASSERT_EQ(cmd->size(), static_cast<std::size_t>(m.numActuated()));
+  ASSERT_EQ(meas.tau.size(), m.numActuated());
   for (std::size_t j = 0; j < cmd->size(); ++j) EXPECT_NEAR((*cmd)[j].tauRef, meas.tau[static_cast<Eigen::Index>(j)], 1e-6);
 }
 

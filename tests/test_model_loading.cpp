@@ -327,14 +327,18 @@ TEST(DmcJaxon, FindsEveryKindOfName) {
   }
 }
 
-// The shared third-party robots load without error; under strict the load fails listing every warning
-// (what `dmc-model check --strict` prints).
+// The shared third-party robots load without error, each with exactly the warnings pinned here (by code,
+// what the loader reports today); under strict the load fails listing every warning (what `dmc-model check
+// --strict` prints), and loads when there is none.
 namespace {
-void expectStrictListsEveryWarning(const std::string& side) {
+void expectStrictListsEveryWarning(const std::string& side, std::multiset<std::string> expectedCodes) {
   urdf::LoadReport r;
   urdf::LoadOptions o;
   o.report = &r;
   urdf::loadRobot(side, o);
+  std::multiset<std::string> codes;
+  for (const auto& x : r.warnings) codes.insert(x.code);
+  EXPECT_EQ(codes, expectedCodes) << side;
   o.strict = true;
   if (r.warnings.empty()) {
     EXPECT_NO_THROW(urdf::loadRobot(side, o));
@@ -351,9 +355,10 @@ void expectStrictListsEveryWarning(const std::string& side) {
 }
 }  // namespace
 
+// JAXON's 78 meshes are package:// paths that nothing in the workplace resolves: one unresolved_mesh.
 TEST(SharedJaxon, StrictListsWhatItWouldReject) {
   DMC_REQUIRE_JAXON();
-  expectStrictListsEveryWarning(test::jaxonSide());
+  expectStrictListsEveryWarning(test::jaxonSide(), {"unresolved_mesh"});
 }
 
 TEST(Talos, LoadsWithItsSideFile) {
@@ -373,7 +378,9 @@ TEST(Talos, LoadsWithItsSideFile) {
   // Every mesh resolves through the side file's packages: map.
   ASSERT_FALSE(r.meshes.empty());
   for (const auto& f : r.meshes) EXPECT_FALSE(f.path.empty()) << f.uri;
-  expectStrictListsEveryWarning(test::talosSide());
+  // None: its side file resolves every mesh, and its mimic joints are fixed joints in the reduced URDF (a
+  // mimic_independent warning is for a moving mimic joint).
+  expectStrictListsEveryWarning(test::talosSide(), {});
 }
 
 TEST(Talos, InitProposesASkeletonThatIsRefusedUntilFilled) {

@@ -133,6 +133,7 @@ TEST(Keyframes, ThePlanIsDynamicallyConsistentAndPutsTheHandsWhereTheMotionSays)
   Data d(m);
   std::vector<FrameWrench> fext;
   double worstRoot = 0.0, worstHand = 0.0;
+  int handsChecked = 0;  // loaded, planted hands compared over the next 14 ms
   for (std::size_t k = 0; k < p.samples.size(); k += 7) {
     const PlanSample& s = p.samples[k];
     fext.clear();
@@ -146,9 +147,11 @@ TEST(Keyframes, ThePlanIsDynamicallyConsistentAndPutsTheHandsWhereTheMotionSays)
       weight += s.contacts[c].wrench[2];
       fext.push_back({m.contacts[c].frame, Force(s.contacts[c].wrench.head<3>(), s.contacts[c].wrench.tail<3>()), ReferenceFrame::Local});
     }
-    // The planned wrenches are what the motion needs: the root rows of ID - J^T w vanish.
+    // The planned wrenches are what the motion needs: the root rows of ID - J^T w vanish. Relative to the
+    // carried weight, which must be there (a zero or NaN weight would make the ratio meaningless).
+    ASSERT_GT(weight, 0.5 * m.totalMass() * m.gravity.norm()) << "sample " << k;
     const VecX& tau = rnea(m, d, s.q, s.v, s.a, fext);
-    worstRoot = std::max(worstRoot, tau.head<6>().norm() / weight);
+    test::keepWorst(worstRoot, tau.head<6>().norm() / weight);
     // Hands in contact stay where the motion put them (no sliding in the plan).
     forwardKinematics(m, d, s.q);
     updateFramePlacements(m, d);
@@ -161,13 +164,17 @@ TEST(Keyframes, ThePlanIsDynamicallyConsistentAndPutsTheHandsWhereTheMotionSays)
         forwardKinematics(m, d2, p.samples[k + 7].q);
         updateFramePlacements(m, d2);
         // Loaded contacts are still; a contact being placed (load ramping) may still be settling by the IK's tolerance.
-        if (s.contacts[c].fzMax > 4000) worstHand = std::max(worstHand, (d2.oMf[m.contacts[c].frame].p - now).norm());
+        if (s.contacts[c].fzMax > 4000) {
+          test::keepWorst(worstHand, (d2.oMf[m.contacts[c].frame].p - now).norm());
+          ++handsChecked;
+        }
       }
   }
   // Relative to the carried weight (N vs N, N m vs N): f_z, n_x, n_y are distributed exactly for the
   // motion's ZMP; the tangential forces and the yaw moment follow the load shares, a few N m off at most.
   EXPECT_LT(worstRoot, 1e-2);
   EXPECT_LT(worstHand, 2e-4);   // m over 14 ms
+  EXPECT_GT(handsChecked, 0) << "no loaded planted hand was compared";
   RecordProperty("root_residual_rel", std::to_string(worstRoot));
   RecordProperty("planted_hand_motion_m", std::to_string(worstHand));
 }

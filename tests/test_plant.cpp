@@ -50,7 +50,7 @@ TEST(Plant, EnergyIsConservedWithoutActuationOrFriction) {
   double worst = 0.0;
   for (int k = 0; k < 4000; ++k) {  // 1 s of tumbling with every joint swinging
     p.advance();
-    worst = std::max(worst, std::abs(p.energy() - e0));
+    test::keepWorst(worst, std::abs(p.energy() - e0));
   }
   VecX q1, v1;
   p.getState(q1, v1);
@@ -152,8 +152,8 @@ TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
     const SimTK::Vector f = M * udotSimbody;
     SimTK::Vector lhs = M * udot;
     for (int i = 0; i < lhs.size(); ++i) lhs[i] += p.armature()[i] * udot[i];
-    worst = std::max(worst, (lhs - f).norm() / f.norm());
-    effect = std::max(effect, (udot - udotSimbody).norm() / udotSimbody.norm());
+    test::keepWorst(worst, (lhs - f).norm() / f.norm());
+    test::keepWorst(effect, (udot - udotSimbody).norm() / udotSimbody.norm());
   }
   EXPECT_LT(worst, 1e-10);
   EXPECT_GT(effect, 0.1);  // the rotors matter: JAXON's reflected inertias dwarf most links
@@ -227,7 +227,7 @@ TEST(Plant, TheSensorsReadTheSameFromTheInverseDynamics) {
       p->setJointTorques(tau);
     }
     const sim::ImuTruth ta = a.imus().at(0), tb = b.imus().at(0);
-    worst = std::max(worst, (ta.specificForce - tb.specificForce).norm() / tb.specificForce.norm());
+    test::keepWorst(worst, (ta.specificForce - tb.specificForce).norm() / tb.specificForce.norm());
     EXPECT_LT((ta.angularVelocity - tb.angularVelocity).norm(), 1e-12 * (1.0 + tb.angularVelocity.norm()));
     EXPECT_LT((ta.velocity - tb.velocity).norm(), 1e-12 * (1.0 + tb.velocity.norm()));
     moved = std::max(moved, (tb.specificForce - tb.rotation.transpose() * -m.gravity).norm());
@@ -282,7 +282,7 @@ TEST(Plant, ItsForcesLessBiasAreSimbodysInverseDynamics) {
                                                            p.tree().system.getRigidBodyForces(s, SimTK::Stage::Dynamics), none, residual);
       const MatX T = sim::StateMap(m, p.tree()).velocityMap(qs, s);
       const VecX simbody = -(T.transpose() * Eigen::Map<const VecX>(&residual[0], residual.size()));
-      worst = std::max(worst, (mine - simbody).norm() / simbody.norm());
+      test::keepWorst(worst, (mine - simbody).norm() / simbody.norm());
       scale = std::max(scale, p.totalContactForce().z());
       for (const Vec6& w : p.forceSensorWrenches()) plates = std::max(plates, w.head<3>().norm());
     }
@@ -389,7 +389,7 @@ TEST(Plant, TheContactImplicitEulerStepIsItsDefinition) {
     VecX ud(nu), u0(nu);
     for (int i = 0; i < nu; ++i) { ud[i] = udot[i]; u0[i] = s.getU()[i]; }
     const VecX x = (A + h * K).lu().solve(A * ud);
-    implicitEffect = std::max(implicitEffect, (x - ud).norm() / ud.norm());
+    test::keepWorst(implicitEffect, (x - ud).norm() / ud.norm());
     p.advance();
     VecX u1(nu);
     for (int i = 0; i < nu; ++i) u1[i] = p.state().getU()[i];

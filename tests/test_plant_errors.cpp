@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 
 using namespace dmc;
@@ -188,6 +190,105 @@ TEST(PlantErrors, ThePlantsDynamicsModelIsSimbodysBody) {
       EXPECT_LT((test::simbodyMassMatrixInDmc(p, dyn, q) - d.M).norm(), 1e-10 * d.M.norm());
     }
     EXPECT_NE(dyn.totalMass(), m.totalMass());
+  }
+}
+
+namespace {
+/// Every <link>'s <inertial> of a URDF whose inertial origins have no rotation (dmc_jaxon's), read with a
+/// regular expression: an independent reading of the nominal mass properties, not the loader's or Simbody's.
+std::map<std::string, Inertia> urdfInertials(const std::string& path) {
+  const std::string text = test::readAll(path);
+  const std::regex link("<link name=\"([^\"]+)\">\\s*<inertial>\\s*<origin xyz=\"([^\"]+)\" rpy=\"0 0 0\"/>\\s*"
+                        "<mass value=\"([^\"]+)\"/>\\s*<inertia ixx=\"([^\"]+)\" ixy=\"([^\"]+)\" ixz=\"([^\"]+)\" "
+                        "iyy=\"([^\"]+)\" iyz=\"([^\"]+)\" izz=\"([^\"]+)\"/>");
+  std::map<std::string, Inertia> out;
+  for (std::sregex_iterator it(text.begin(), text.end(), link), end; it != end; ++it) {
+    const std::smatch& g = *it;
+    std::istringstream xyz(g[2].str());
+    Vec3 c;
+    xyz >> c.x() >> c.y() >> c.z();
+    auto v = [&](int i) { return std::stod(g[i].str()); };
+    Mat3 I;
+    I << v(4), v(5), v(6), v(5), v(7), v(8), v(6), v(8), v(9);
+    out[g[1].str()] = Inertia(v(3), c, I);
+  }
+  return out;
+}
+}  // namespace
+
+// The plant's edited mass properties against their closed form from the URDF's nominal inertials and the
+// error spec (mass m' = s_global s_link m, CoM c + offset, I' = s_global s_link s_inertia I about the CoM, a
+// payload a point mass): the total mass and the CoM of both the dynamics model and Simbody's tree, each
+// body's inertia of the model, and Simbody's mass matrix against the CRBA of the closed-form model.
+TEST(PlantErrors, TheEditedMassPropertiesAreTheClosedFormOfTheUrdfAndTheSpec) {
+  const Model& m = test::dmcJaxon();
+  const std::map<std::string, Inertia> nominal = urdfInertials(test::dmcJaxonUrdf());
+  ASSERT_EQ(nominal.size(), 37u);  // every link of dmc_jaxon.urdf has an inertial
+  const double global = 0.95;
+  std::map<std::string, Vec3> scales;  // per edited link: its mass scale, its inertia scale, 0
+  std::map<std::string, Vec3> offsets;
+  sim::PlantErrors e;
+  e.massScale = global;
+  for (const std::string& l : {m.bodyNames[1], m.bodyNames[4], std::string("RARM_HAND")}) {
+    e.links.push_back({l, 1.2, Vec3(0.01, -0.02, 0.03), 1.5});
+    scales[l] = Vec3(1.2, 1.5, 0);
+    offsets[l] = Vec3(0.01, -0.02, 0.03);
+  }
+  e.payloads.push_back({m.bodyNames[2], 3.0, Vec3(0.1, 0.0, 0.0)});
+  e.payloads.push_back({"HEAD_CAMERA", 1.5, Vec3(0.05, 0.0, 0.02)});
+  // The closed form, link by link, in each link's frame.
+  std::map<std::string, Inertia> edited;
+  double total = 0;
+  for (const auto& [name, in] : nominal) {
+    const Vec3 k = scales.count(name) ? scales[name] : Vec3(1, 1, 0);
+    const Vec3 off = offsets.count(name) ? offsets[name] : Vec3::Zero();
+    edited[name] = Inertia(global * k[0] * in.mass, in.com + off, global * k[0] * k[1] * in.Ic);
+    total += edited[name].mass;
+  }
+  for (const auto& pl : e.payloads) {
+    edited[pl.link] = edited[pl.link] + Inertia(pl.mass, pl.point, Mat3::Zero());
+    total += pl.mass;
+  }
+  // Per body: its links' edited inertias moved into the body frame.
+  Model expected = m;
+  for (Index b = 0; b < m.nbodies; ++b) expected.inertia[b] = Inertia::Zero();
+  int links = 0;
+  for (const Frame& f : m.frames)
+    if (f.type == FrameType::Link && edited.count(f.name)) {
+      expected.inertia[f.body] = expected.inertia[f.body] + edited[f.name].transformed(f.placement);
+      ++links;
+    }
+  ASSERT_EQ(links, 37) << "a URDF link without its frame in the model";
+  EXPECT_NEAR(expected.totalMass(), total, 1e-12 * total);
+  sim::Plant p(m, test::dmcJaxonUrdf(), sim::SceneParams{}, 5e-4, true, e);
+  const Model& dyn = p.dynamicsModel();
+  EXPECT_NEAR(dyn.totalMass(), total, 1e-12 * total);
+  for (Index b = 0; b < m.nbodies; ++b) {
+    const Inertia& a = dyn.inertia[b], &x = expected.inertia[b];
+    EXPECT_NEAR(a.mass, x.mass, 1e-12 * total) << m.bodyNames[b];
+    EXPECT_LT((a.com - x.com).norm(), 1e-12) << m.bodyNames[b];
+    EXPECT_LT((a.Ic - x.Ic).norm(), 1e-12 * (1 + x.Ic.norm())) << m.bodyNames[b];
+  }
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 3; ++k) {
+    const VecX q = randomConfiguration(m, rng);
+    p.setState(q, VecX::Zero(m.nv));
+    p.tree().system.realize(p.state(), SimTK::Stage::Position);
+    Data d(m);
+    forwardKinematics(m, d, q);
+    updateFramePlacements(m, d);
+    Vec3 com = Vec3::Zero();  // the closed form: the links' CoMs placed by dmc's kinematics
+    for (std::size_t i = 0; i < m.frames.size(); ++i) {
+      const Frame& f = m.frames[i];
+      if (f.type == FrameType::Link && edited.count(f.name))
+        com += edited[f.name].mass * d.oMf[static_cast<Index>(i)].act(edited[f.name].com) / total;
+    }
+    Data dd(dyn);
+    EXPECT_LT((centerOfMass(dyn, dd, q) - com).norm(), 1e-12);
+    EXPECT_NEAR(p.tree().matter.calcSystemMass(p.state()), total, 1e-12 * total);
+    EXPECT_LT((sim::fromSim(p.tree().matter.calcSystemMassCenterLocationInGround(p.state())) - com).norm(), 1e-12);
+    crba(expected, dd, q);
+    EXPECT_LT((test::simbodyMassMatrixInDmc(p, expected, q) - dd.M).norm(), 1e-10 * dd.M.norm());
   }
 }
 

@@ -563,6 +563,9 @@ TEST(Qp, WarmStartSameSolutionFewerIterations) {
       ASSERT_EQ(solve(warm, p, xw), QpStatus::Optimal);
       EXPECT_LE((xc - xw).lpNorm<Eigen::Infinity>(), 1e-9 * std::max(1.0, xc.lpNorm<Eigen::Infinity>()));
       EXPECT_LE(std::abs(cold.objective() - warm.objective()), 1e-9 * std::max(1.0, std::abs(cold.objective())));
+      // Agreeing is not enough (both could be wrong the same way): each must be optimal on its own.
+      expectKkt(p, cold, xc, 1e-8, "cold start");
+      expectKkt(p, warm, xw, 1e-8, "warm start");
       coldSeq += cold.iterations();
       warmSeq += warm.iterations();
       if (warm.iterations() > cold.iterations()) ++worseSolves;
@@ -708,5 +711,7 @@ TEST(Qp, VaryingSizesMatchAFreshSolver) {
     ASSERT_EQ(solve(shared, p, xs), QpStatus::Optimal);
     ASSERT_EQ(solve(fresh, p, xf), QpStatus::Optimal);
     EXPECT_LE((xs - xf).lpNorm<Eigen::Infinity>(), 1e-9 * std::max(1.0, xf.lpNorm<Eigen::Infinity>()));
+    expectKkt(p, shared, xs, 1e-8, "shared solver");
+    expectKkt(p, fresh, xf, 1e-8, "fresh solver");
   }
 }

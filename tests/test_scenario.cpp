@@ -534,6 +534,73 @@ TEST(Scenario, ImpactSettingsAreCheckedAgainstTheRobotNamingTheKey) {
   expectScenarioError("aim_and_pivot.yaml", replaced(text, "aim: lhsensor", "aim: lhsensor, pivot: [0, 0, 2]"), {"bodies[0]", "exactly one of"});
 }
 
+namespace {
+/// The impact log's F/T reading against the true contact wrench of the palm it senses, moved into the
+/// sensor's frame (moments about its origin) with dmc's kinematics at each row's logged state. Before the
+/// release, the plane (a 1 m sphere reaching through the table and the robot) carries nothing -- it touches
+/// only the weight; at the strike the sensor must read the plane's whole contact wrench. The log's 9
+/// significant digits (states and wrenches) bound the agreement: 1e-6 of the peak (0.3 mN, N m) is far
+/// above that rounding (1.3e-6 N, 2.7e-7 N m measured) and far below a misplaced reading (moving the lever
+/// arm by 1 mm gives 0.29 N m).
+void expectSensorReadsThePalmsContact(const Model& m, const std::string& log) {
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
+  std::vector<std::size_t> looked;
+  auto col = [&](const std::string& c) {
+    looked.push_back(static_cast<std::size_t>(std::find(head.begin(), head.end(), c) - head.begin()));
+    EXPECT_LT(looked.back(), head.size()) << log << ": no column " << c;
+    return looked.back();
+  };
+  const std::size_t t = col("t_s");
+  std::size_t sensor[6], palm[6], root[7];
+  const char* axes[6] = {"fx", "fy", "fz", "nx", "ny", "nz"};
+  for (int i = 0; i < 6; ++i) {
+    const std::string unit = i < 3 ? "_true_N" : "_true_Nm";
+    sensor[i] = col(std::string("lhsensor_") + axes[i] + unit);
+    palm[i] = col(std::string("larm_palm_") + axes[i] + unit);
+  }
+  for (int i = 0; i < 7; ++i) root[i] = col(i < 3 ? std::string("root_") + "xyz"[i] + "_m" : std::string("root_q") + "xyzw"[i - 3]);
+  std::vector<std::pair<Index, std::size_t>> joints;  // q index, column
+  for (Index b = 1; b < m.nbodies; ++b)
+    if (m.jointNv[b] == 1) joints.emplace_back(m.idxQ[b], col(m.jointNames[b] + "_q_true_rad"));
+  for (std::size_t c : looked) ASSERT_LT(c, head.size());
+  const Index sensorFrame = m.forceSensors[m.forceSensorId("lhsensor")].frame;
+  const Index palmFrame = m.contacts[m.contactId("larm_palm")].frame;
+  Data d(m);
+  VecX q = neutral(m);
+  double restMax = 0, strikeMax = 0, forceMismatch = 0, momentMismatch = 0;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::stod(line));
+    ASSERT_EQ(v.size(), head.size()) << log << ": row " << rows;
+    for (int i = 0; i < 7; ++i) q[i] = v[root[i]];
+    for (const auto& [iq, c] : joints) q[iq] = v[c];
+    forwardKinematics(m, d, q);
+    updateFramePlacements(m, d);
+    const SE3& S = d.oMf[sensorFrame];
+    const Vec3 f(v[palm[0]], v[palm[1]], v[palm[2]]), n(v[palm[3]], v[palm[4]], v[palm[5]]);
+    const Vec3 fs = S.R.transpose() * f, ns = S.R.transpose() * (n + (d.oMf[palmFrame].p - S.p).cross(f));
+    const Vec3 readF(v[sensor[0]], v[sensor[1]], v[sensor[2]]), readN(v[sensor[3]], v[sensor[4]], v[sensor[5]]);
+    if (v[t] < 1.5) test::keepWorst(restMax, readF.norm());
+    test::keepWorst(strikeMax, v[sensor[2]]);
+    test::keepWorst(forceMismatch, (readF - fs).norm());
+    test::keepWorst(momentMismatch, (readN - ns).norm());
+    ++rows;
+  }
+  EXPECT_GT(rows, 500);
+  EXPECT_LT(restMax, 1e-6);
+  EXPECT_GT(strikeMax, 200.0);
+  EXPECT_LT(forceMismatch, 1e-6 * strikeMax);
+  EXPECT_LT(momentMismatch, 1e-6 * strikeMax * 1.0);  // N m: the peak force at a 1 m lever bounds it
+  std::printf("impact: sensor vs palm contact, force %.3g N, moment %.3g N m (peak %.1f N)\n", forceMismatch,
+              momentMismatch, strikeMax);
+}
+}  // namespace
+
 TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/impact.yaml"), {"controller.mode=compliance"});
   const Model m = urdf::loadRobot(s.robot);
@@ -554,32 +621,13 @@ TEST(Scenario, AnAimedWeightMeetsTheSensorPlaneAtItsLowestPointAndOnlyThere) {
   EXPECT_GT(held.dot(n), 0.3 * p.length);
 
   s.duration = 2.3;
+  // The sensor as Simbody's reaction of a massless plate welded at it: a measurement independent of the
+  // contact sums the contact columns come from (the default reading would compare those sums with themselves).
+  s.scene.sensorPlates = true;
   const std::string out = test::scratchDir("impact_compliance");
   const sim::RunSummary run = sim::runScenario(s, out);
   EXPECT_FALSE(run.fell);
-  // The log: before the release, the plane (a 1 m sphere reaching through the table and the robot) carries
-  // nothing -- it touches only the weight; at the strike, the F/T sensor reads the plane's true contact.
-  std::ifstream in(out + "/log.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) head.push_back(line);
-  auto col = [&](const std::string& c) { return static_cast<std::size_t>(std::find(head.begin(), head.end(), c) - head.begin()); };
-  const std::size_t t = col("t_s"), fz = col("lhsensor_fz_true_N"), fx = col("lhsensor_fx_true_N"), fy = col("lhsensor_fy_true_N"),
-                    cx = col("larm_palm_fx_true_N"), cy = col("larm_palm_fy_true_N"), cz = col("larm_palm_fz_true_N");
-  ASSERT_LT(cz, head.size());
-  double restMax = 0, strikeMax = 0, mismatch = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::stod(line));
-    const double sensor = Vec3(v[fx], v[fy], v[fz]).norm(), truth = Vec3(v[cx], v[cy], v[cz]).norm();
-    if (v[t] < 1.5) restMax = std::max(restMax, sensor);
-    strikeMax = std::max(strikeMax, v[fz]);
-    mismatch = std::max(mismatch, std::abs(sensor - truth));
-  }
-  EXPECT_LT(restMax, 1e-6);
-  EXPECT_GT(strikeMax, 200.0);
-  EXPECT_LT(mismatch, 1e-6 * strikeMax + 1e-9);
+  expectSensorReadsThePalmsContact(m, out + "/log.csv");
   const std::string summary = test::readAll(out + "/summary.json");
   EXPECT_NE(summary.find("\"lhsensor\": {\"peak_fz_N\""), std::string::npos);
 }

@@ -50,7 +50,7 @@ TEST_P(ForceSensorReading, ReadsTheTrueContactWrenchAtASensedContact) {
       const Index s = m.contacts[c].sensor;
       const Vec6 expected = contactInSensorFrame(m, p, c, s);
       const Vec6 read = p.forceSensorWrenches()[s];
-      worst = std::max(worst, (read - expected).norm());
+      test::keepWorst(worst, (read - expected).norm());
       peak = std::max(peak, expected.head<3>().norm());
     }
   }
@@ -81,7 +81,7 @@ TEST(ForceSensor, TheContactSumsEqualTheMasslessPlatesReaction) {
     sums.getState(q, v);
     plates.setState(q, v, sums.time());
     for (std::size_t s = 0; s < m.forceSensors.size(); ++s) {
-      worst = std::max(worst, (sums.forceSensorWrenches()[s] - plates.forceSensorWrenches()[s]).norm());
+      test::keepWorst(worst, (sums.forceSensorWrenches()[s] - plates.forceSensorWrenches()[s]).norm());
       peak = std::max(peak, plates.forceSensorWrenches()[s].head<3>().norm());
     }
   }
@@ -179,7 +179,7 @@ TEST(Imu, ReadsTheAccelerationThePlantIntegratesWhileTheJointsAccelerate) {
     p.advance();
     const Vec3 v2 = p.imus()[0].velocity;
     const Vec3 fd = t.rotation.transpose() * ((v2 - v0) / (2 * h) - m.gravity);
-    worst = std::max(worst, (t.specificForce - fd).norm());
+    test::keepWorst(worst, (t.specificForce - fd).norm());
     largest = std::max(largest, t.specificForce.norm());
   }
   EXPECT_GT(largest, 0.5);           // the pelvis really accelerates (m/s^2)

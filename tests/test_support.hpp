@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,12 @@ inline std::string scratchDir(const std::string& name) {
   do {                                                                                       \
     if (!::dmc::test::haveTalos()) GTEST_SKIP() << "no " << ::dmc::test::talosUrdf();        \
   } while (0)
+
+/// Raises `worst` to `e`, keeping a NaN once seen: std::max(worst, NaN) returns worst, so a NaN error would
+/// leave the running worst at its start and pass any EXPECT_LT on it. With this a NaN fails the check.
+inline void keepWorst(double& worst, double e) {
+  if (!std::isnan(worst) && !(e <= worst)) worst = e;
+}
 
 inline VecX randomVector(int n, std::mt19937_64& rng, double scale = 1.0) {
   std::normal_distribution<double> d(0.0, scale);

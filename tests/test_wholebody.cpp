@@ -298,14 +298,43 @@ bool bruteForce(const BruteForce& p, VecX& best) {
 
 }  // namespace
 
+/// A KKT certificate of optimality for the brute-force QP min 1/2 x'Hx + g'x, A x = b, C x <= d at x: the
+/// rows within 1e-7 of their bound taken as active, multipliers for them and the equalities from the
+/// stationarity H x + g + A' mu + C_I' lambda = 0 (least squares; unique for independent active rows). The
+/// certificate holds when that residual is small and every lambda >= 0, relative to the gradient's scale.
+struct KktCertificate {
+  int active = 0;
+  double residual = 0, minLambda = 0;  // both relative to the scale of H x and g
+  bool holds() const { return residual < 1e-6 && minLambda > -1e-6; }
+};
+
+KktCertificate kktCertificate(const BruteForce& bf, const VecX& x) {
+  const VecX slack = bf.C * x - bf.d;
+  std::vector<int> act;
+  for (int i = 0; i < slack.size(); ++i)
+    if (slack[i] > -1e-7 * (1.0 + std::abs(bf.d[i]))) act.push_back(i);
+  const int ne = static_cast<int>(bf.A.rows()), na = static_cast<int>(act.size());
+  MatX J(x.size(), ne + na);
+  J.leftCols(ne) = bf.A.transpose();
+  for (int k = 0; k < na; ++k) J.col(ne + k) = bf.C.row(act[k]).transpose();
+  const VecX grad = bf.H * x + bf.g;
+  const VecX mult = Eigen::CompleteOrthogonalDecomposition<MatX>(J).solve(-grad);
+  const double scale = 1.0 + (bf.H * x).cwiseAbs().maxCoeff() + bf.g.cwiseAbs().maxCoeff();
+  KktCertificate c;
+  c.active = na;
+  c.residual = (grad + J * mult).cwiseAbs().maxCoeff() / scale;
+  c.minLambda = na ? mult.tail(na).minCoeff() / scale : 0.0;
+  return c;
+}
+
 TEST(WrenchDistribution, MatchesBruteForceAndKeepsEveryConstraint) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> U(-1, 1);
   WrenchDistributor dist(4);
-  int optimal = 0, checked = 0;
+  int optimal = 0, checked = 0, fourOptimal = 0, perturbations = 0, fourActive = 0, notCertified = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    // Brute force (about 1000 active sets) on two contacts; four contacts are checked for feasibility and
-    // against random feasible perturbations (none may lower the cost).
+    // Brute force (about 1000 active sets) on two contacts; four contacts are checked for feasibility, by a
+    // KKT certificate, and against random feasible perturbations (none may lower the cost).
     const int count = trial % 2 ? 2 : 4;
     std::vector<DistributionContact> cs(count);
     double ftot = 0;
@@ -341,6 +370,11 @@ TEST(WrenchDistribution, MatchesBruteForceAndKeepsEveryConstraint) {
       EXPECT_LT((x - ref).norm(), 1e-6 * (1 + ref.norm())) << trial;
     } else {
       if (st != DistributionStatus::Optimal) continue;
+      ++fourOptimal;
+      const KktCertificate kkt = kktCertificate(bf, x);
+      EXPECT_TRUE(kkt.holds()) << trial << ": residual " << kkt.residual << ", min lambda " << kkt.minLambda;
+      fourActive += kkt.active;
+      bool controlled = false;  // the certificate's negative control: a feasible point near x is not optimal
       // Perturb within the equality constraints' null space; feasible perturbations must not do better.
       const MatX N = Eigen::FullPivLU<MatX>(bf.A).kernel();
       const double cost = 0.5 * x.dot(bf.H * x) + bf.g.dot(x);
@@ -349,6 +383,12 @@ TEST(WrenchDistribution, MatchesBruteForceAndKeepsEveryConstraint) {
         for (int j = 0; j < dz.size(); ++j) dz[j] = U(rng);
         const VecX y = x + 1e-3 * (1 + x.norm()) * (N * dz).normalized() * std::abs(U(rng));
         if ((bf.C * y - bf.d).maxCoeff() > 0) continue;
+        ++perturbations;
+        if (!controlled) {
+          EXPECT_FALSE(kktCertificate(bf, y).holds()) << trial << ": a moved point certified optimal";
+          controlled = true;
+          ++notCertified;
+        }
         EXPECT_GE(0.5 * y.dot(bf.H * y) + bf.g.dot(y), cost - 1e-9 * (1 + std::abs(cost))) << trial;
       }
     }
@@ -363,6 +403,14 @@ TEST(WrenchDistribution, MatchesBruteForceAndKeepsEveryConstraint) {
     ++checked;
   }
   EXPECT_GT(optimal, 100);
+  // The four-contact half must be exercised on its own (a distributor failing every 4-contact solve would
+  // otherwise pass on the 2-contact half), with constraints active and perturbations actually tried.
+  EXPECT_GT(fourOptimal, 150);  // 186 of the 200 today
+  EXPECT_GT(fourActive, fourOptimal) << "active rows over the 4-contact optima";
+  EXPECT_GT(perturbations, 50 * fourOptimal) << "feasible perturbations tried";
+  EXPECT_GT(notCertified, fourOptimal / 2) << "moved points the certificate was shown to reject";
+  std::printf("4 contacts: %d optimal, %d active rows, %d feasible perturbations\n", fourOptimal, fourActive,
+              perturbations);
   RecordProperty("brute_force_checked", std::to_string(checked));
 }
 

@@ -5,8 +5,9 @@ figure changed must all fail).
 
 Usage: test_targets.py --work DIR [unittest arguments, e.g. TargetsTest]
 DIR is a scratch folder (emptied first). Run with /usr/bin/python3 (Debian's, with PyYAML). CTest runs the
-three classes as targets.negative_control (TargetsTest), readme.figures_match_snapshot (ReadmeTest: README.md
-against docs/measured/summary.json, readme.py --check) and figures.summarize_fake_results (SummarizeTest).
+classes as targets.negative_control (TargetsTest), readme.figures_match_snapshot (ReadmeTest: README.md
+against docs/measured/summary.json, readme.py --check) and figures.summarize_fake_results (the others); main()
+refuses to run when a TestCase class here is selected by no ctest entry of tests/CMakeLists.txt.
 """
 import copy
 import json
@@ -796,6 +797,38 @@ class ReadmeTest(unittest.TestCase):
         self.assertIn("unknown block 'cosimm'", out)
 
 
+CTEST_LISTS = os.path.join(ROOT, "tests", "CMakeLists.txt")
+
+
+def ctest_selected_classes(text):
+    """The TestCase classes the ctest entries of tests/CMakeLists.txt run: the arguments after `--work DIR` of
+    every add_test that calls ${dmc_figures_test} (a `Class.test_method` argument selects its class)."""
+    selected = set()
+    for m in re.finditer(r"\$\{dmc_figures_test\}\s+--work\s+\S+([^)]*)\)", text):
+        selected.update(arg.split(".")[0] for arg in m.group(1).split())
+    return selected
+
+
+def classes_without_ctest_entry():
+    """This module's TestCase classes no ctest entry selects: they would never run in the build's tests."""
+    with open(CTEST_LISTS, encoding="utf-8") as f:
+        selected = ctest_selected_classes(f.read())
+    mine = [n for n, c in globals().items()
+            if isinstance(c, type) and issubclass(c, unittest.TestCase) and c.__module__ == __name__]
+    return sorted(set(mine) - selected)
+
+
+class CtestCoverageTest(unittest.TestCase):
+    """The parser main() uses to require that ctest runs every class, on hand-made CMake text."""
+
+    def test_selected_classes_and_negative_control(self):
+        text = ("add_test(NAME a COMMAND ${dmc_figures_test} --work ${X}/a TargetsTest)\n"
+                "add_test(NAME b\n  COMMAND ${dmc_figures_test} --work ${X}/b SummarizeTest DetectionTest.test_x)\n"
+                "add_test(NAME c COMMAND ${other} --work ${X}/c ReadmeTest)\n")
+        self.assertEqual(ctest_selected_classes(text), {"TargetsTest", "SummarizeTest", "DetectionTest"})
+        self.assertEqual(classes_without_ctest_entry(), [])  # every class of this file runs in ctest
+
+
 def main():
     global WORK
     argv = sys.argv[1:]
@@ -806,6 +839,10 @@ def main():
     del argv[k:k + 2]
     shutil.rmtree(WORK, ignore_errors=True)
     os.makedirs(WORK)
+    orphans = classes_without_ctest_entry()
+    if orphans:  # a class no ctest entry selects passes nothing, it just never runs
+        sys.exit("test_targets.py: no ctest entry in %s runs %s; add it to an add_test there"
+                 % (CTEST_LISTS, ", ".join(orphans)))
     result = unittest.main(argv=[sys.argv[0]] + argv, verbosity=2, exit=False).result
     if not result.testsRun:
         sys.exit("test_targets.py: no test ran (a misspelt test name?)")  # Python 3.11 calls that OK
