@@ -18,10 +18,26 @@ extern "C" {
 #include <dmc/online_system.hpp>
 #include <dmc/static_plan.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace dmc::sim {
+
+/// `value` clamped to [lo, hi] and to what Q(fracBits) holds, into `out` (dmc_fw_to_q refuses what is out of
+/// its range and leaves `out` alone, which a zeroed command would send as 0); false (out untouched) when
+/// it is not finite. One count inside int32's rails: the firmware rejects a field at INT32_MIN / INT32_MAX
+/// as a sender's NaN, so an unbounded limit (an infinite URDF effort) must not saturate onto a rail.
+inline bool saturatedToQ(double value, double lo, double hi, int fracBits, int32_t& out) {
+  if (!std::isfinite(value)) return false;
+  const double top = std::ldexp(static_cast<double>(INT32_MAX - 1), -fracBits);
+  const double bottom = std::ldexp(static_cast<double>(INT32_MIN + 1), -fracBits);
+  const double v = std::min(top, std::max(bottom, std::min(hi, std::max(lo, value))));
+  return dmc_fw_to_q(v, fracBits, &out) == 0;
+}
 
 class OnlineLayer : public WholeBodyLayer {
  public:
@@ -39,6 +55,9 @@ class OnlineLayer : public WholeBodyLayer {
   }
 
   const OnlineSystem& system() const { return sys_; }
+  /// Commands that were not finite (NaN or infinite) since construction, each value counted: such a q_ref
+  /// is sent as the joint's last sent one, any other value as 0 (no rate, torque or gain).
+  long long conversionFailures() const { return conversionFailures_; }
   /// The plan sample in force (the static plan, or the trajectory's at the last update).
   const PlanSample& plan() const { return plan_; }
 
@@ -49,6 +68,13 @@ class OnlineLayer : public WholeBodyLayer {
         frictionCompensation_(c.frictionCompensation) {
     sys_.reset(q0);
     const int na = m.numActuated();
+    for (Index b : m.actuated) {
+      const double inf = std::numeric_limits<double>::infinity();
+      ranges_.push_back({m.lowerPositionLimit[m.idxQ[b]], m.upperPositionLimit[m.idxQ[b]], m.velocityLimit[m.idxV[b]],
+                         m.effortLimit[m.idxV[b]], inf});
+      lastQRef_.push_back(0);
+      toQ(q0[m.idxQ[b]], -inf, inf, 24, lastQRef_.back());  // until a q_ref is sent: the start posture
+    }
     meas_.q = VecX::Zero(na);
     meas_.dq = VecX::Zero(na);
     meas_.tau = VecX::Zero(na);
@@ -73,13 +99,22 @@ class OnlineLayer : public WholeBodyLayer {
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = DMC_FW_MODE_CURRENT_TORQUE;
       if (frictionCompensation_) cmd[j].flags = DMC_FW_FLAG_FRICTION_COMP;
-      // Out-of-range values saturate in the conversion; the firmware bounds them again.
-      dmc_fw_to_q(out[j].qRef, 24, &cmd[j].q_ref_q24);
-      dmc_fw_to_q(out[j].dqRef, 16, &cmd[j].dq_ref_q16);
-      dmc_fw_to_q(out[j].tauRef, 16, &cmd[j].tau_ref_q16);
-      dmc_fw_to_q(out[j].kp, 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(out[j].kd, 16, &cmd[j].kd_q16);
+      // Values beyond the joint's range (position, velocity and effort limits) saturate there before the
+      // conversion (the firmware bounds them again); a non-finite one is counted and never sent as 0 rad.
+      const Range& r = ranges_[j];
+      if (toQ(out[j].qRef, r.qLo, r.qHi, 24, cmd[j].q_ref_q24)) lastQRef_[j] = cmd[j].q_ref_q24;
+      else cmd[j].q_ref_q24 = lastQRef_[j];
+      toQ(out[j].dqRef, -r.dqMax, r.dqMax, 16, cmd[j].dq_ref_q16);
+      toQ(out[j].tauRef, -r.tauMax, r.tauMax, 16, cmd[j].tau_ref_q16);
+      toQ(out[j].kp, -r.any, r.any, 16, cmd[j].kp_q16);
+      toQ(out[j].kd, -r.any, r.any, 16, cmd[j].kd_q16);
     }
+  }
+
+  bool toQ(double value, double lo, double hi, int fracBits, int32_t& out) {
+    if (saturatedToQ(value, lo, hi, fracBits, out)) return true;
+    ++conversionFailures_;
+    return false;
   }
 
   static OnlineSystemConfig config(const Model& m, const VecX& q0, const ControllerSettings& c, bool stabilize) {
@@ -97,12 +132,19 @@ class OnlineLayer : public WholeBodyLayer {
     postureGains(m, q0, c, o.kp, o.kd);
     return o;
   }
+  /// An actuated joint's command bounds: position (rad or m), |rate|, |effort|; `any` unbounded (gains).
+  struct Range {
+    double qLo, qHi, dqMax, tauMax, any;
+  };
   PlanSample plan_;
   OnlineSystem sys_;
   const PlanTrajectory* traj_;
   double contactShift_;
   Measurement meas_;
   bool frictionCompensation_;
+  std::vector<Range> ranges_;        ///< actuated order
+  std::vector<int32_t> lastQRef_;    ///< the last q_ref sent per joint (Q24)
+  long long conversionFailures_ = 0;
 };
 
 }  // namespace dmc::sim

@@ -169,6 +169,10 @@ class PlanCsvReader {
       s.contacts[k].inContact = flag == 1.0;
       for (int i = 0; i < 6; ++i) s.contacts[k].wrench[i] = next();
       s.contacts[k].fzMax = next();
+      // A negative limit has no meaning and OnlineSystem refuses the sample (parseRow has the finiteness).
+      if (s.contacts[k].fzMax < 0)
+        fail("column '" + m_.contacts[k].name + "_fzmax_N': " + std::to_string(s.contacts[k].fzMax) +
+             " N is negative (a contact's f_max must be >= 0)");
     }
     if (ff && std::abs(s.q.segment<4>(3).norm() - 1.0) > 1e-6) fail("the root quaternion is not unit length");
     return s;

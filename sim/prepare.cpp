@@ -26,6 +26,10 @@ void checkNames(const Model& model, const Scenario& s) {
       if (c == kInvalidIndex) throw ConfigError(where + "the robot has no contact '" + (*list)[i] + "'");
       if (list == &s.controller.freeContacts && !model.contacts[static_cast<std::size_t>(c)].sensed())
         throw ConfigError(where + "'" + (*list)[i] + "' has no force sensor");
+      // A repeat would count the contact twice (the static plan's weight shares, the ZMP plane's mean).
+      for (std::size_t j = 0; j < i; ++j)
+        if ((*list)[j] == (*list)[i])
+          throw ConfigError(where + "'" + (*list)[i] + "' is named twice (also at [" + std::to_string(j) + "])");
     }
   for (std::size_t i = 0; i < s.scene.sensorPlanes.size(); ++i) {
     if (!model.has(Model::NameKind::ForceSensor, s.scene.sensorPlanes[i].sensor))

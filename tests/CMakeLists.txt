@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Host unit tests of the header library and the loader.
 add_executable(dmc_tests test_spatial.cpp test_model_loading.cpp test_dynamics_properties.cpp test_wholebody.cpp
-                         test_estimator.cpp test_qp.cpp test_loader_tolerance.cpp test_contact_odometry.cpp)
+                         test_estimator.cpp test_qp.cpp test_loader_tolerance.cpp test_contact_odometry.cpp test_bad_input.cpp)
 target_link_libraries(dmc_tests PRIVATE dmc dmc_urdf GTest::gtest_main dmc_warnings)
 target_compile_definitions(dmc_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(dmc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
@@ -19,7 +19,7 @@ gtest_discover_tests(dmc_noalloc_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOU
 if(DMC_BUILD_SIM)
   add_executable(dmc_simbody_tests test_dynamics_simbody.cpp test_plant.cpp test_cosim.cpp test_scenario.cpp
                                    test_sensors.cpp test_plan.cpp test_replay.cpp test_contact_force.cpp
-                                   test_gaussian.cpp test_plant_errors.cpp test_contact_detection.cpp test_number_format.cpp)
+                                   test_gaussian.cpp test_plant_errors.cpp test_contact_detection.cpp test_number_format.cpp test_bad_input_sim.cpp)
   target_link_libraries(dmc_simbody_tests PRIVATE dmc dmc_urdf dmc_sim dmc_cosim_lib dmc_replay yaml-cpp GTest::gtest_main dmc_warnings)
   target_compile_definitions(dmc_simbody_tests PRIVATE DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(dmc_simbody_tests PROPERTIES LABELS "core;simbody" DISCOVERY_TIMEOUT 60)

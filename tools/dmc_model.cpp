@@ -119,7 +119,9 @@ int runInit(const std::string& urdf, const std::string& out) {
   if (fs::exists(out)) throw dmc::RuntimeError(out + ": exists; init does not overwrite a side file");
   const fs::path outDir = fs::absolute(out).parent_path();
   const std::string rel = fs::relative(fs::absolute(urdf), outDir).generic_string();
-  const std::string text = dmc::urdf::sideFileSkeleton(urdf, rel);
+  std::vector<std::string> warnings;
+  const std::string text = dmc::urdf::sideFileSkeleton(urdf, rel, &warnings);
+  for (const auto& w : warnings) std::fprintf(stderr, "warning [imu_not_on_root] %s: %s\n", urdf.c_str(), w.c_str());
   std::ofstream f(out);
   f << text;
   if (!f) throw dmc::RuntimeError(out + ": cannot be written");

@@ -17,17 +17,31 @@ namespace dmc::detail {
                               std::to_string(expected));
 }
 
+[[noreturn]] inline void argumentIndexError(const char* what, long long index, long long count) {
+  throw std::invalid_argument(std::string(what) + " is " + std::to_string(index) + ", expected an index in [0, " +
+                              std::to_string(count) + ")");
+}
+
 }  // namespace dmc::detail
 
 #ifdef DMC_NO_ARGUMENT_CHECKS
 // Unevaluated (sizeof), so the arguments count as used and nothing runs.
 #define DMC_CHECK_ARGUMENT_SIZE(size, expected, what) \
   ((void)sizeof(static_cast<long long>(size) == static_cast<long long>(expected)), (void)sizeof(what))
+#define DMC_CHECK_ARGUMENT_INDEX(index, count, what) \
+  ((void)sizeof(static_cast<long long>(index) < static_cast<long long>(count)), (void)sizeof(what))
 #else
 /// Throws std::invalid_argument "<what> has size <size>, expected <expected>" when they differ.
 #define DMC_CHECK_ARGUMENT_SIZE(size, expected, what)                                              \
   do {                                                                                             \
     if (static_cast<long long>(size) != static_cast<long long>(expected))                          \
       ::dmc::detail::argumentSizeError((what), static_cast<long long>(size), static_cast<long long>(expected)); \
+  } while (false)
+/// Throws std::invalid_argument "<what> is <index>, expected an index in [0, <count>)" outside that range
+/// (kInvalidIndex, -1, included).
+#define DMC_CHECK_ARGUMENT_INDEX(index, count, what)                                                \
+  do {                                                                                              \
+    if (static_cast<long long>(index) < 0 || static_cast<long long>(index) >= static_cast<long long>(count)) \
+      ::dmc::detail::argumentIndexError((what), static_cast<long long>(index), static_cast<long long>(count)); \
   } while (false)
 #endif

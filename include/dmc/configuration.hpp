@@ -93,6 +93,7 @@ inline VecX difference(const Model& m, ConstVecRefQ q0, ConstVecRefQ q1) {
 
 /// Normalize the root quaternion in place.
 inline void normalize(const Model& m, Eigen::Ref<VecX> q) {
+  DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "normalize: q");
   if (m.hasFreeFlyer()) q.segment<4>(3).normalize();
 }
 

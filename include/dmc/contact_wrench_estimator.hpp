@@ -69,9 +69,11 @@ class ContactWrenchEstimator {
     c_.check();
     const int nc = static_cast<int>(contacts_.size());
     for (const auto& e : contacts_)
-      if (e.frame >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad contact frame");
+      if (e.frame < 0 || e.frame >= static_cast<Index>(m.frames.size()))
+        throw std::invalid_argument("ContactWrenchEstimator: bad contact frame " + std::to_string(e.frame));
     for (Index f : sensors_)
-      if (f >= static_cast<Index>(m.frames.size())) throw std::invalid_argument("ContactWrenchEstimator: bad sensor frame");
+      if (f < 0 || f >= static_cast<Index>(m.frames.size()))
+        throw std::invalid_argument("ContactWrenchEstimator: bad sensor frame " + std::to_string(f));
     offset_ = VecX::Zero(m.nv);
     b_ = VecX::Zero(m.nv);
     weq_ = VecX::Constant(m.nv, c_.jointWeight);
@@ -161,19 +163,41 @@ class ContactWrenchEstimator {
 
   /// Offset calibration: call while every estimated contact is free (in the air, or before contact), once
   /// per cycle with the same measurements as estimate(); finishOffsetCalibration() sets offset to the mean
-  /// residual. Returns the number of samples taken.
+  /// residual. Returns the number of samples taken. A sample whose residual is not finite (a NaN
+  /// measurement) is skipped and counted (offsetSamplesSkipped): one would make the mean, and so every later
+  /// estimate, NaN for good.
   int addOffsetSample(ConstVecRef q, ConstVecRef v, ConstVecRef qdd, ConstVecRef tau, const Vec6* sensorWrenches) {
     computeResidualBase(q, v, qdd, tau, sensorWrenches);
+    if (!b_.allFinite()) {
+      ++calibSkipped_;
+      return calibSamples_;
+    }
     calib_ += b_;
     calib_ -= offset_;  // the residual without the current offset
     return ++calibSamples_;
   }
-  void finishOffsetCalibration() {
-    if (calibSamples_ > 0) offset_ = -calib_ / calibSamples_;
+  /// Sets the offset to the samples' mean residual and returns true; with no sample (or a non-finite mean)
+  /// the offset is kept and it returns false. Either way the samples and the skipped count start again.
+  bool finishOffsetCalibration() {
+    bool set = false;
+    if (calibSamples_ > 0) {
+      const VecX mean = -calib_ / calibSamples_;
+      set = mean.allFinite();
+      if (set) offset_ = mean;
+    }
     calib_.setZero();
     calibSamples_ = 0;
+    calibSkipped_ = 0;
+    return set;
   }
-  void setOffset(const VecX& o) { offset_ = o; }
+  /// The samples addOffsetSample skipped since the last finishOffsetCalibration.
+  int offsetSamplesSkipped() const { return calibSkipped_; }
+  /// Size nv and finite, else std::invalid_argument.
+  void setOffset(const VecX& o) {
+    DMC_CHECK_ARGUMENT_SIZE(o.size(), m_.nv, "ContactWrenchEstimator::setOffset: offset");
+    if (!o.allFinite()) throw std::invalid_argument("ContactWrenchEstimator::setOffset: offset is not finite");
+    offset_ = o;
+  }
   /// The wrench the regularization pulls contact k towards (local frame; zero by default).
   void setPrior(int k, const Vec6& w) { prior_.at(static_cast<std::size_t>(k)) = w; }
   const VecX& offset() const { return offset_; }
@@ -221,7 +245,7 @@ class ContactWrenchEstimator {
   VecX offset_, b_, weq_, g_, x_, dvec_, eps_, calib_, zeroV_;
   Mat6X J_;
   MatX G_, WG_, H_, C_;
-  int calibSamples_ = 0;
+  int calibSamples_ = 0, calibSkipped_ = 0;
 };
 
 }  // namespace dmc

@@ -60,6 +60,7 @@ inline void updateFramePlacements(const Model& m, Data& d) {
 
 /// World placement of one frame (after any forwardKinematics); also stores it in data.oMf.
 inline const SE3& updateFramePlacement(const Model& m, Data& d, Index frame) {
+  DMC_CHECK_ARGUMENT_INDEX(frame, m.frames.size(), "updateFramePlacement: frame");
   const Frame& f = m.frames[frame];
   d.oMf[frame] = d.oMi[f.body] * f.placement;
   return d.oMf[frame];
@@ -79,6 +80,7 @@ inline Motion expressMotion(const SE3& oMf, const Motion& local, ReferenceFrame 
 
 /// Twist of a frame (after forwardKinematics with v).
 inline Motion frameVelocity(const Model& m, Data& d, Index frame, ReferenceFrame rf = ReferenceFrame::Local) {
+  DMC_CHECK_ARGUMENT_INDEX(frame, m.frames.size(), "frameVelocity: frame");
   const Frame& f = m.frames[frame];
   const Motion local = f.placement.actInv(d.v[f.body]);
   return detail::expressMotion(updateFramePlacement(m, d, frame), local, rf);
@@ -87,6 +89,7 @@ inline Motion frameVelocity(const Model& m, Data& d, Index frame, ReferenceFrame
 /// Spatial acceleration of a frame (after forwardKinematics with v and a): the time derivative of the frame
 /// twist expressed in `rf` (for Local: the body acceleration; for World: the spatial acceleration).
 inline Motion frameAcceleration(const Model& m, Data& d, Index frame, ReferenceFrame rf = ReferenceFrame::Local) {
+  DMC_CHECK_ARGUMENT_INDEX(frame, m.frames.size(), "frameAcceleration: frame");
   const Frame& f = m.frames[frame];
   const Motion local = f.placement.actInv(d.a[f.body]);
   return detail::expressMotion(updateFramePlacement(m, d, frame), local, rf);
@@ -96,6 +99,7 @@ inline Motion frameAcceleration(const Model& m, Data& d, Index frame, ReferenceF
 /// (WorldAligned, World); after forwardKinematics with v and a.
 inline Motion frameClassicalAcceleration(const Model& m, Data& d, Index frame,
                                          ReferenceFrame rf = ReferenceFrame::Local) {
+  DMC_CHECK_ARGUMENT_INDEX(frame, m.frames.size(), "frameClassicalAcceleration: frame");
   const Frame& f = m.frames[frame];
   const Motion vl = f.placement.actInv(d.v[f.body]);
   Motion al = f.placement.actInv(d.a[f.body]);

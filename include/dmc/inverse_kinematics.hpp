@@ -70,6 +70,8 @@ inline IkResult inverseKinematics(const Model& m, Data& d, IkWorkspace& w, VecX&
                                   const std::vector<Index>& dofs, int maxIterations = 100, double tolerance = 1e-7,
                                   double lambda = 1e-3, double maxStep = 0.2) {
   DMC_CHECK_ARGUMENT_SIZE(q.size(), m.nq, "inverseKinematics: q");
+  for (const IkTask& t : tasks) DMC_CHECK_ARGUMENT_INDEX(t.frame, m.frames.size(), "inverseKinematics: tasks[].frame");
+  for (Index dof : dofs) DMC_CHECK_ARGUMENT_INDEX(dof, m.nv, "inverseKinematics: dofs[]");
   IkResult r;
   if (dofs.empty() || tasks.empty()) return r;  // nothing to move, or nothing to reach
   w.fit(m, tasks.size(), dofs.size());

@@ -36,6 +36,7 @@ template <class Mat>
 inline void getFrameJacobian(const Model& m, Data& d, Index frame, ReferenceFrame rf, Eigen::MatrixBase<Mat>& J) {
   DMC_CHECK_ARGUMENT_SIZE(J.rows(), 6, "getFrameJacobian: J rows");
   DMC_CHECK_ARGUMENT_SIZE(J.cols(), m.nv, "getFrameJacobian: J columns");
+  DMC_CHECK_ARGUMENT_INDEX(frame, m.frames.size(), "getFrameJacobian: frame");
   const Frame& f = m.frames[frame];
   const SE3& oMf = updateFramePlacement(m, d, frame);
   J.derived().setZero();

@@ -75,8 +75,9 @@ struct ContactSurface {
   /// (a small robot's arm) is not given an equal share of the weight that its joints cannot hold.
   double maxNormalForce = std::numeric_limits<double>::infinity();
   bool sensed() const { return sensor != kInvalidIndex; }
-  /// A distribution's f_z upper bound for this contact: `planned`, capped by maxNormalForce.
-  double limitFz(double planned) const { return planned < maxNormalForce ? planned : maxNormalForce; }
+  /// A distribution's f_z upper bound for this contact: `planned`, capped by maxNormalForce. A NaN stays
+  /// NaN (the distribution refuses it) rather than becoming maxNormalForce.
+  double limitFz(double planned) const { return planned > maxNormalForce ? maxNormalForce : planned; }
 };
 
 /// Simulator contact geometry: a sphere fixed to a body.

@@ -180,6 +180,9 @@ struct OnlineSystemLog {
   Vec3 zmpRef = Vec3::Zero(), zmpMeas = Vec3::Zero(), zmpModified = Vec3::Zero();
   Vec3 comOffset = Vec3::Zero();  ///< the model-error estimate (ComOffsetConfig; x, y; z 0)
   bool zmpValid = false;
+  /// The plan's contacts carry at least minZmpForce, so zmpRef is theirs; false: zmpRef holds the last valid
+  /// one's x, y (before any, the reference CoM's) on this step's plane.
+  bool zmpRefValid = false;
   Vec3 com = Vec3::Zero(), comRef = Vec3::Zero(), comVel = Vec3::Zero();
   std::vector<Vec6> measured;     ///< per contact: sensed (from its sensor) or estimated, contact frame
   std::vector<Vec6> distributed;  ///< per contact: w_com (zero when not in the plan)
@@ -193,6 +196,10 @@ struct OnlineSystemLog {
   int heldJointSamples = 0;
   bool imuSkipped = false;
   int nonFiniteForceSensors = 0;
+  /// This step's plan sample was refused (a non-finite value, an f_max negative or not finite): the step
+  /// ran on the last accepted one (OnlineSystem::step). planRefusals counts them since construction.
+  bool planRefused = false;
+  long long planRefusals = 0;
   /// Per contact: carries load by the contact detection (ContactDetectionConfig; without it: the plan's).
   std::vector<int> detected;
   double tEstimate = 0, tEstimation = 0, tStabilizer = 0, tDistribution = 0, tTorque = 0, tTotal = 0;  ///< s
@@ -230,11 +237,16 @@ class OnlineSystem {
     tau_ = VecX::Zero(m.nv);
     dqPrev_ = VecX::Zero(na);
     log_.qEstimate = VecX::Zero(m.nq);
+    VecX q0 = VecX::Zero(m.nq);
+    if (m.hasFreeFlyer()) q0[6] = 1.0;  // the identity quaternion (x, y, z, w)
+    holdAtRest(q0);
   }
 
-  /// Starts from a known configuration (the plan's first sample).
+  /// Starts from a known configuration (the plan's first sample; size nq, else std::invalid_argument).
   void reset(const VecX& q0) {
+    DMC_CHECK_ARGUMENT_SIZE(q0.size(), m_.nq, "OnlineSystem::reset: q0");
     q_ = q0;
+    holdAtRest(q0);
     att_.reset(Quat(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
     qdd_.setZero();
     wdotStage_.setZero();
@@ -244,6 +256,7 @@ class OnlineSystem {
     detectionStarted_ = false;
     odom_.reset();
     comOffset_.setZero();
+    zmpRefHeldValid_ = false;
   }
 
   const OnlineSystemLog& log() const { return log_; }
@@ -258,15 +271,29 @@ class OnlineSystem {
   ContactWrenchEstimator& estimator() { return est_; }
   const OnlineSystemConfig& config() const { return c_; }
 
+ private:
+  /// The sample a refused plan sample is replaced by until one is accepted: q0 at rest, no contact.
+  void holdAtRest(const VecX& q0) {
+    held_.q = q0;
+    held_.v = VecX::Zero(m_.nv);
+    held_.a = VecX::Zero(m_.nv);
+    held_.tau = VecX::Zero(m_.numActuated());
+    held_.contacts.assign(m_.contacts.size(), PlanContact{});
+  }
+
+ public:
   /// One whole-body period. Returns the joint commands (actuated order).
   /// The plan's q, v, a, contacts (and tau if not empty) must have the model's sizes; the measurement's
   /// vectors the actuated count and model.forceSensors.size() (checked: a wrong size throws
   /// std::invalid_argument unless DMC_NO_ARGUMENT_CHECKS is defined; a NaN measurement keeps the filters'
-  /// last values where it would poison them; the log counts them).
-  const std::vector<JointCommand>& step(const PlanSample& plan, const Measurement& meas) {
-    checkSizes(plan, meas);
+  /// last values where it would poison them; the log counts them). A plan sample with a non-finite value
+  /// or an f_max that is negative or not finite is refused: the step runs on the last accepted sample
+  /// (before any, reset()'s q0 at rest with no contact) and log().planRefused says so.
+  const std::vector<JointCommand>& step(const PlanSample& sample, const Measurement& meas) {
+    checkSizes(sample, meas);
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
+    const PlanSample& plan = acceptedPlan(sample);
     referenceKinematics(plan);
     estimateState(plan, meas);
     const auto t1 = clock::now();
@@ -305,6 +332,13 @@ class OnlineSystem {
         throw ConfigError("OnlineSystemConfig.zmpHeightContacts: must be model.contacts indices (0.." +
                           std::to_string(m.contacts.size()) + "), got " + std::to_string(k));
     if (m.imus.empty()) throw DescriptionError("OnlineSystem: the robot '" + m.name + "' has no IMU");
+    // estimateRoot takes the IMU's placement in its body as its placement in the root: on any other body the
+    // joints between them would tilt the root estimate silently.
+    const Index imuBody = m.frames[m.imus[0].frame].body;
+    if (m.hasFreeFlyer() && imuBody != 0)
+      throw DescriptionError("OnlineSystem: the robot '" + m.name + "': IMU '" + m.imus[0].name + "' is on link '" +
+                             m.bodyNames[imuBody] + "', not on the root link '" + m.bodyNames[0] +
+                             "' (the root attitude is estimated from it)");
     return c;
   }
 
@@ -318,6 +352,26 @@ class OnlineSystem {
     std::vector<Index> f;
     for (const auto& s : m.forceSensors) f.push_back(s.frame);
     return f;
+  }
+
+  /// The plan sample this step runs on: `sample` when every value is finite and every f_max >= 0 (it is
+  /// kept: the same sizes, so no allocation), else the last one kept (log_.planRefused, planRefusals). A
+  /// NaN would reach the inverse dynamics and every joint's torque; a negative f_max the distribution.
+  const PlanSample& acceptedPlan(const PlanSample& sample) {
+    bool ok = sample.q.allFinite() && sample.v.allFinite() && sample.a.allFinite() && sample.tau.allFinite();
+    for (const PlanContact& pc : sample.contacts) ok = ok && pc.wrench.allFinite() && std::isfinite(pc.fzMax) && pc.fzMax >= 0;
+    log_.planRefused = !ok;
+    if (!ok) {
+      ++log_.planRefusals;
+      return held_;
+    }
+    held_.q = sample.q;
+    held_.v = sample.v;
+    held_.a = sample.a;
+    if (sample.tau.size()) held_.tau = sample.tau;
+    else held_.tau.setZero();  // the same torques: none planned adds zero
+    held_.contacts = sample.contacts;
+    return sample;
   }
 
   /// Wrong sizes are the caller's bug: std::invalid_argument naming the argument.
@@ -462,10 +516,23 @@ class OnlineSystem {
     }
     const double h = zmpPlaneHeight(m_, dref_, [&](std::size_t k) { return plan.contacts[k].inContact; },
                                     c_.zmpHeightContacts);
-    Vec3 zref(0, 0, h);
-    reference.zmp(h, c_.minZmpForce, zref);
-    log_.zmpRef = zref;
+    log_.zmpRef = referenceZmp(reference, h, plan);
     log_.zmpValid = measured.zmp(h, c_.minZmpForce, log_.zmpMeas);
+  }
+
+  /// The plan's ZMP on the plane z = h; when its contacts carry less than minZmpForce (no reference ZMP),
+  /// the last valid one's x, y (before any: the reference CoM's), so the stabilizer's target never jumps
+  /// to the world origin. log_.zmpRefValid says which. Reads plan.q (dref_'s CoM in that case only).
+  Vec3 referenceZmp(const ZmpAccumulator& reference, double h, const PlanSample& plan) {
+    Vec3 z(0, 0, h);
+    log_.zmpRefValid = reference.zmp(h, c_.minZmpForce, z);
+    if (log_.zmpRefValid) {
+      zmpRefHeld_ = z.head<2>();
+      zmpRefHeldValid_ = true;
+      return z;
+    }
+    if (!zmpRefHeldValid_) zmpRefHeld_ = centerOfMass(m_, dref_, plan.q).head<2>();
+    return Vec3(zmpRefHeld_.x(), zmpRefHeld_.y(), h);
   }
 
   /// Stage 3a. Reads each contact's normal force in log_.measured, its height above its last touchdown
@@ -634,12 +701,15 @@ class OnlineSystem {
   std::unique_ptr<bool[]> estActive_;
   std::vector<FrameWrench> fext_;
   OnlineSystemLog log_;
+  PlanSample held_;  ///< the last accepted plan sample (acceptedPlan), sized once
   VecX q_, v_, qdd_, tau_, dqPrev_;
   std::vector<int> detectCount_;  ///< per contact: consecutive samples arguing for a change of state
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
   Vec3 wdotStage_ = Vec3::Zero();  // the gyro derivative's first low-pass stage (gyroDerivativeStages 2)
   Vec3 comOffset_ = Vec3::Zero();  ///< the model-error estimate (ComOffsetConfig)
   int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
+  Eigen::Vector2d zmpRefHeld_ = Eigen::Vector2d::Zero();  ///< the last valid reference ZMP's x, y (referenceZmp)
+  bool zmpRefHeldValid_ = false;
   bool started_ = false, comPrevValid_ = false, detectionStarted_ = false;
 };
 

@@ -55,6 +55,7 @@ inline const VecX& rnea(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, C
 /// As above with external wrenches on frames (pointer + count, so callers keep their own storage).
 inline const VecX& rnea(const Model& m, Data& d, ConstVecRef q, ConstVecRef v, ConstVecRef a,
                         const FrameWrench* fext, std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) DMC_CHECK_ARGUMENT_INDEX(fext[k].frame, m.frames.size(), "rnea: fext[k].frame");
   detail::rneaForward(m, d, q, v, a);
   for (std::size_t k = 0; k < count; ++k) {
     const FrameWrench& w = fext[k];

@@ -57,6 +57,8 @@ inline PlanSample staticPlan(const Model& m, const VecX& q0, const std::vector<s
   std::vector<Index> ids;
   for (const auto& name : contacts) {
     const Index k = m.contactId(name);
+    // A repeat would get two shares of the weight that land on one contact's single wrench: weight lost.
+    if (p.contacts[k].inContact) throw ConfigError("static plan: contact '" + name + "' is named twice");
     DistributionContact c;
     c.placement = d.oMf[m.contacts[k].frame];
     c.sizeX = m.contacts[k].size_x;

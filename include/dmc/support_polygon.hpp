@@ -17,9 +17,11 @@ class SupportPolygon {
   void clear() { n_ = hull_ = 0; }
 
   /// Adds the four corners of a rectangle (full sides sx, sy in the x-y plane of `frame`). Returns false
-  /// when the capacity is full (the rectangle is then ignored).
+  /// when the capacity is full or a value is not finite (the rectangle is then ignored: a NaN corner would
+  /// leave the hull's sort undefined).
   bool addRectangle(const SE3& frame, double sx, double sy) {
-    if (n_ + 4 > MaxPoints) return false;
+    if (n_ + 4 > MaxPoints || !frame.p.allFinite() || !frame.R.allFinite() || !std::isfinite(sx) || !std::isfinite(sy))
+      return false;
     for (int i = 0; i < 4; ++i) {
       const Vec3 c = frame.act(Vec3((i & 1 ? 0.5 : -0.5) * sx, (i & 2 ? 0.5 : -0.5) * sy, 0.0));
       pts_[n_++] = {c.x(), c.y()};
@@ -28,7 +30,7 @@ class SupportPolygon {
     return true;
   }
   bool addPoint(double x, double y) {
-    if (n_ + 1 > MaxPoints) return false;
+    if (n_ + 1 > MaxPoints || !std::isfinite(x) || !std::isfinite(y)) return false;
     pts_[n_++] = {x, y};
     hull_ = -1;
     return true;
@@ -42,9 +44,10 @@ class SupportPolygon {
   }
   const std::array<double, 2>& vertex(int i) const { return h_[i]; }
 
+  /// Whether (x, y) is inside (a non-finite point is not).
   bool contains(double x, double y) {
     build();
-    if (hull_ < 3) return false;
+    if (hull_ < 3 || !std::isfinite(x) || !std::isfinite(y)) return false;
     for (int i = 0; i < hull_; ++i) {
       const auto& a = h_[i];
       const auto& b = h_[(i + 1) % hull_];
@@ -54,10 +57,10 @@ class SupportPolygon {
   }
 
   /// The nearest point of the region to (x, y), shrunk inwards by `margin` (m) where the region allows;
-  /// returns false (point unchanged) if there is no region.
+  /// returns false (point unchanged) if there is no region or the point is not finite.
   bool project(double& x, double& y, double margin = 0.0) {
     build();
-    if (hull_ == 0) return false;
+    if (hull_ == 0 || !std::isfinite(x) || !std::isfinite(y)) return false;
     if (contains(x, y) && distanceToBoundary(x, y) >= margin) return true;
     // The nearest boundary point, then pulled towards the centroid by the margin (bounded by the centroid).
     double bx = h_[0][0], by = h_[0][1], best = INFINITY;

@@ -78,7 +78,10 @@ std::string requireResource(const std::string& uri, const std::string& baseDir,
 /// to fill in (the loader refuses the placeholders until they are edited), force/torque and IMU frames
 /// proposed from link names and <sensor> elements, sole, palm and thigh-back contacts proposed from the
 /// leg and arm chains. `urdfRelative` is how the skeleton names the URDF (relative to where it is written).
-std::string sideFileSkeleton(const std::string& urdfPath, const std::string& urdfRelative);
+/// An IMU on a link other than the root is not proposed (written as a comment; OnlineSystem refuses it):
+/// each such one adds a message to `warnings` when given.
+std::string sideFileSkeleton(const std::string& urdfPath, const std::string& urdfRelative,
+                             std::vector<std::string>* warnings = nullptr);
 
 /// The placeholder sideFileSkeleton writes for every value a person must supply.
 inline constexpr const char* kFillIn = "FILL_IN";

@@ -94,13 +94,18 @@ class WrenchDistributor {
   int iterations() const { return qp_.iterations(); }
 
   /// Distributes. `out[k]` receives contact k's wrench in its frame (all six components). Never allocates.
+  /// InvalidInput (a non-finite target, a contact with a non-finite or negative field): `out` still gets
+  /// the Fallback's clipped references for every contact whose own fields are valid and zero for the others
+  /// (unless count is outside [0, maxContacts], when there is nothing to write), so a caller never reads a
+  /// previous step's wrenches.
   DistributionStatus solve(const DistributionContact* contacts, int count, const Vec3& zmpTarget, Vec6* out) {
-    if (count < 0 || count > maxContacts_ || !zmpTarget.allFinite()) return status_ = DistributionStatus::InvalidInput;
-    for (int k = 0; k < count; ++k)
-      if (!contacts[k].reference.allFinite() || !contacts[k].placement.p.allFinite() || !(contacts[k].fzMax >= 0) ||
-          !(contacts[k].friction >= 0) || !(contacts[k].sizeX >= 0) || !(contacts[k].sizeY >= 0) ||
-          !contacts[k].weight.allFinite() || !(contacts[k].weight.minCoeff() > 0))
-        return status_ = DistributionStatus::InvalidInput;
+    if (count < 0 || count > maxContacts_) return status_ = DistributionStatus::InvalidInput;
+    bool valid = zmpTarget.allFinite();
+    for (int k = 0; k < count; ++k) valid = valid && isValid(contacts[k]);
+    if (!valid) {
+      for (int k = 0; k < count; ++k) out[k] = isValid(contacts[k]) ? cone(contacts[k]).clip(contacts[k].reference) : Vec6::Zero();
+      return status_ = DistributionStatus::InvalidInput;
+    }
     if (count == 0) return status_ = DistributionStatus::Optimal;
     nv_ = perContact_ * count;
     build(contacts, count, zmpTarget);
@@ -140,6 +145,13 @@ class WrenchDistributor {
   DistributionStatus status() const { return status_; }
 
  private:
+  /// The fields solve() needs: finite reference and position, non-negative limits (NaN fails), positive
+  /// finite weights.
+  static bool isValid(const DistributionContact& c) {
+    return c.reference.allFinite() && c.placement.p.allFinite() && c.fzMax >= 0 && c.friction >= 0 && c.sizeX >= 0 &&
+           c.sizeY >= 0 && c.weight.allFinite() && c.weight.minCoeff() > 0;
+  }
+
   /// Contact c's limits (f_min taken as at least 0).
   static ContactWrenchCone cone(const DistributionContact& c) {
     return {c.friction, c.sizeX, c.sizeY, std::max(0.0, c.fzMin), c.fzMax};

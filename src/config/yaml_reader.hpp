@@ -112,10 +112,11 @@ class Yaml {
     if (!n_.IsSequence()) fail("must be a list");
     for (std::size_t i = 0; i < n_.size(); ++i) f(item(i));
   }
+  /// List item i, its errors naming the file and "<path>[i]".
+  Yaml item(std::size_t i) const { return at(n_[i], path_ + "[" + std::to_string(i) + "]"); }
 
  private:
   Yaml at(const YAML::Node& n, std::string path) const { return {n, file_, std::move(path), kind_}; }
-  Yaml item(std::size_t i) const { return at(n_[i], path_ + "[" + std::to_string(i) + "]"); }
   YAML::Node n_;
   std::string file_, path_;
   FileKind kind_;
@@ -134,7 +135,29 @@ inline std::string readTextFile(const std::string& path, FileKind kind = FileKin
   return ss.str();
 }
 
-/// Parse a YAML file; syntax errors name the file and the line.
+/// A mapping anywhere under `n` that has the same scalar key twice is an error naming the file, the key
+/// and both lines: yaml-cpp keeps both entries, Yaml::has/child would read the first and forEachMapItem
+/// visit both, so one of the two values would be lost without a word.
+inline void rejectDuplicateKeys(const YAML::Node& n, const std::string& path, FileKind kind) {
+  if (n.IsSequence())
+    for (const YAML::Node& c : n) rejectDuplicateKeys(c, path, kind);
+  if (!n.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;  // key, line (a load-time walk: small maps)
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar()) {
+      const std::string& k = kv.first.Scalar();
+      const int line = kv.first.Mark().line + 1;
+      for (const auto& [sk, sl] : seen)
+        if (sk == k)
+          raise(kind, path + ": line " + std::to_string(line) + ": key '" + k + "' appears twice in the same mapping (first at line " +
+                          std::to_string(sl) + ")");
+      seen.emplace_back(k, line);
+    }
+    rejectDuplicateKeys(kv.second, path, kind);
+  }
+}
+
+/// Parse a YAML file; syntax errors and duplicate keys name the file and the line.
 inline YAML::Node parseYamlFile(const std::string& path, const std::string& text, FileKind kind = FileKind::Description) {
   YAML::Node n;
   try {
@@ -143,6 +166,7 @@ inline YAML::Node parseYamlFile(const std::string& path, const std::string& text
     raise(kind, path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!n || n.IsNull()) raise(kind, path + ": the file is empty");
+  rejectDuplicateKeys(n, path, kind);
   return n;
 }
 
@@ -236,6 +260,7 @@ inline void applyEdits(YAML::Node root, const std::vector<std::string>& edits) {
     } catch (const YAML::Exception& e) {
       throw ConfigError("--set " + edit + ": the value is not YAML: " + e.msg);
     }
+    rejectDuplicateKeys(value, "--set " + edit, FileKind::Config);
     detail::setPath(root, keys, 0, value, edit);
   }
 }

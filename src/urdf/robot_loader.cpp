@@ -142,8 +142,9 @@ JointSpec jointSpecOf(const ::urdf::Joint& j, const std::string& source) {
       s.lower = j.limits->lower;
       s.upper = j.limits->upper;
     }
-    if (j.limits->velocity > 0.0) s.velocity = j.limits->velocity;
-    if (j.limits->effort > 0.0) s.effort = j.limits->effort;
+    // 0 is URDF's "no limit"; any other value is copied, so the builder rejects a negative one by name.
+    if (j.limits->velocity != 0.0) s.velocity = j.limits->velocity;
+    if (j.limits->effort != 0.0) s.effort = j.limits->effort;
     if (std::isnan(j.limits->velocity) || std::isnan(j.limits->effort)) s.velocity = std::nan("");
   }
   if (j.mimic) {
@@ -337,8 +338,8 @@ void readContacts(Model& m, const Yaml& top) {
     c.frame = static_cast<Index>(m.frames.size() - 1);
     const Yaml size = y.child("size");
     if (!size.node().IsSequence() || size.node().size() != 2) size.fail("must be a list of 2 numbers [x, y]");
-    c.size_x = Yaml(size.node()[0], "", "").num();
-    c.size_y = Yaml(size.node()[1], "", "").num();
+    c.size_x = size.item(0).num();
+    c.size_y = size.item(1).num();
     if (!(c.size_x > 0.0) || !(c.size_y > 0.0)) size.fail("sides must be > 0");
     if (y.has("max_normal_force")) {
       c.maxNormalForce = y.child("max_normal_force").num();
@@ -379,9 +380,15 @@ std::vector<NamedPosture::JointValue> readJointValues(const Model& m, const Yaml
     if (b == kInvalidIndex || !m.isActuated(b)) v.fail("no moving one-dof joint of that name in the URDF");
     if (withOffset && v.node().IsSequence()) {
       if (v.node().size() != 2) v.fail("must be a coefficient or [coefficient, offset]");
-      out.push_back({b, Yaml(v.node()[0], "", "").num(), Yaml(v.node()[1], "", "").num()});
-    } else {
+      out.push_back({b, v.item(0).num(), v.item(1).num()});
+    } else if (withOffset) {
       out.push_back({b, v.num(), 0.0});
+    } else {
+      // A posture's angle outside the joint's limits would be clamped later without a word (sim/posture).
+      const double q = v.num(), lo = m.lowerPositionLimit[m.idxQ[b]], hi = m.upperPositionLimit[m.idxQ[b]];
+      if (q < lo || q > hi)
+        v.fail(std::to_string(q) + " is outside the joint's limits [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out.push_back({b, q, 0.0});
     }
   });
   return out;
@@ -420,8 +427,8 @@ void readPostures(Model& m, const Yaml& top) {
       p.reach.joints = readJointValues(m, h.child("joints"), true);
       const Yaml r = h.child("range");
       if (!r.node().IsSequence() || r.node().size() != 2) r.fail("must be a list of 2 numbers [lo, hi]");
-      p.reach.lo = Yaml(r.node()[0], "", "").num();
-      p.reach.hi = Yaml(r.node()[1], "", "").num();
+      p.reach.lo = r.item(0).num();
+      p.reach.hi = r.item(1).num();
       if (!(p.reach.lo < p.reach.hi)) r.fail("lo must be < hi");
     }
     m.postures.push_back(std::move(p));

@@ -206,9 +206,33 @@ void writeContacts(std::ostringstream& y, const Model& m, const Proposal& p) {
   y << "contact_geometry: []        # simulator contact spheres: {link, radius, xyz} per sphere\n";
 }
 
+/// The IMUs: only those on the root body are proposed (the online system estimates the root attitude from
+/// the first IMU as if it sat on the root, and refuses any other); one on another link is written as a
+/// comment and reported in `warnings`. Without a root IMU, one at the root link's origin.
+void writeImus(std::ostringstream& y, const Model& m, const Proposal& p, std::vector<std::string>* warnings) {
+  y << "imus:\n";
+  bool onRoot = false;
+  for (const auto& [n, link] : p.imus) {
+    const std::string entry = n + ": {link: " + link + ", xyz: [0, 0, 0], rpy: [0, 0, 0]}";
+    const Index f = m.find(Model::NameKind::Frame, link);
+    if (f != kInvalidIndex && m.frames[f].body == 0) {
+      y << "  " << entry << "\n";
+      onRoot = true;
+      continue;
+    }
+    const std::string why = "IMU '" + n + "' on link '" + link + "' is not on the root link '" + m.bodyNames[0] +
+                            "': not proposed (the online system needs the IMU on the root link)";
+    y << "  # " << entry << "  # " << why << "\n";
+    if (warnings) warnings->push_back(why);
+  }
+  if (!onRoot)  // none on the root: the root link, where humanoids carry it (check)
+    y << "  imu: {link: " << m.bodyNames[0] << ", xyz: [0, 0, 0], rpy: [0, 0, 0]}  # no IMU named on the root in the URDF: in the root\n";
+}
+
 }  // namespace
 
-std::string sideFileSkeleton(const std::string& urdfPath, const std::string& urdfRelative) {
+std::string sideFileSkeleton(const std::string& urdfPath, const std::string& urdfRelative,
+                             std::vector<std::string>* warnings) {
   LoadReport report;
   LoadOptions options;
   options.report = &report;
@@ -222,10 +246,7 @@ std::string sideFileSkeleton(const std::string& urdfPath, const std::string& urd
   y << "force_sensors:              # proposed from link names / <sensor> elements\n";
   for (const auto& [n, link] : p.forceSensors) y << "  " << n << ": {link: " << link << ", xyz: [0, 0, 0], rpy: [0, 0, 0]}\n";
   if (p.forceSensors.empty()) y << "  {}\n";
-  y << "imus:\n";
-  for (const auto& [n, link] : p.imus) y << "  " << n << ": {link: " << link << ", xyz: [0, 0, 0], rpy: [0, 0, 0]}\n";
-  if (p.imus.empty())  // none named: the root link, where humanoids carry it (check)
-    y << "  imu: {link: " << m.bodyNames[0] << ", xyz: [0, 0, 0], rpy: [0, 0, 0]}  # no IMU named in the URDF: in the root\n";
+  writeImus(y, m, p, warnings);
   writeContacts(y, m, p);
   return y.str();
 }

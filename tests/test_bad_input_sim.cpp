@@ -1,0 +1,122 @@
+// Bad input in the simulator's layers (test_bad_input.cpp has the library's): a plan file's negative f_max,
+// a scenario's repeated contact, and commands beyond a joint's range.
+#include "test_support.hpp"
+
+#include "online_layer.hpp"
+#include "plan.hpp"
+#include "robot.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+#include "sitting_fixture.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+using namespace dmc;
+
+// 2. A negative f_max in a plan file is refused naming the file, the line and the column.
+TEST(BadInputSim, APlanFilesNegativeFzMaxNamesLineAndColumn) {
+  const Model& m = test::dmcJaxon();
+  sim::PlanTrajectory plan;
+  plan.dt = 0.01;
+  plan.samples.assign(3, staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts()));
+  const Index k = m.contactId("lleg_thigh_back");
+  plan.samples[2].contacts[k].fzMax = -1.0;
+  const std::string p = test::scratchDir("bad_input_sim") + "/neg_fzmax.csv";
+  sim::writePlanCsv(m, plan, p);
+  const std::string text = test::readAll(p);
+  const int lastLine = static_cast<int>(std::count(text.begin(), text.end(), '\n'));  // the file ends with one
+  try {
+    sim::readPlanCsv(m, p);
+    ADD_FAILURE() << "read";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const std::string& part : {std::string("neg_fzmax.csv: line ") + std::to_string(lastLine), std::string("lleg_thigh_back_fzmax_N"),
+                                   std::string("negative")})
+      EXPECT_NE(msg.find(part), std::string::npos) << part << " not in: " << msg;
+  }
+  plan.samples[2].contacts[k].fzMax = 0.0;  // a released contact's limit: fine
+  sim::writePlanCsv(m, plan, p);
+  EXPECT_NO_THROW(sim::readPlanCsv(m, p));
+}
+
+// 4. A contact named twice in controller.contacts is refused before the run.
+TEST(BadInputSim, AScenarioContactNamedTwiceIsRefused) {
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"),
+                                            {"controller.contacts=[rarm_palm, larm_palm, rarm_palm, lleg_thigh_back]"});
+  const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(s.robot);
+  try {
+    sim::prepareRun(*robot, s);
+    ADD_FAILURE() << "prepared";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.contacts[2]: 'rarm_palm' is named twice (also at [0])"), std::string::npos)
+        << e.what();
+  }
+}
+
+// 11. Commands beyond a joint's range saturate at it (they were sent as 0 when the fixed-point conversion
+// failed): torque at the effort limit, q_ref at the position limit, the rate at the velocity limit.
+TEST(BadInputSim, TheOnlineLayerSaturatesCommandsAtTheJointsRange) {
+  const Model& m = test::dmcJaxon();
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
+  sim::PlanTrajectory plan;
+  plan.dt = 0.01;
+  PlanSample p = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const Index b0 = m.actuated[0], b1 = m.actuated[1], b2 = m.actuated[2];
+  p.tau = VecX::Zero(m.numActuated());
+  p.tau[0] = 1e6;                                          // beyond Q16's 32768 N m
+  p.q[m.idxQ[b1]] = m.upperPositionLimit[m.idxQ[b1]] + 0.5;  // beyond the joint's range
+  p.v[m.idxV[b2]] = -1e3;
+  plan.samples.assign(2, p);
+  plan.samples[0].q[m.idxQ[b1]] = m.upperPositionLimit[m.idxQ[b1]];  // q0 in range
+  plan.samples[0].v[m.idxV[b2]] = 0.0;
+  sim::OnlineLayer layer(m, s.controller, plan);
+  std::vector<dmc_fw_state_frame> joints(static_cast<std::size_t>(m.numActuated()));
+  sim::SensorReadings r;
+  r.forceSensors.assign(m.forceSensors.size(), Vec6::Zero());
+  std::vector<dmc_fw_command> cmd(joints.size());
+  layer.update(plan.duration(), joints, r, cmd);
+  auto q16 = [](double v) {
+    int32_t out = 0;
+    EXPECT_EQ(dmc_fw_to_q(v, 16, &out), 0);
+    return out;
+  };
+  int32_t q24 = 0;
+  ASSERT_EQ(dmc_fw_to_q(m.upperPositionLimit[m.idxQ[b1]], 24, &q24), 0);
+  ASSERT_TRUE(std::isfinite(m.effortLimit[m.idxV[b0]]));
+  EXPECT_EQ(cmd[0].tau_ref_q16, q16(m.effortLimit[m.idxV[b0]]));
+  EXPECT_EQ(cmd[1].q_ref_q24, q24);
+  EXPECT_EQ(cmd[2].dq_ref_q16, q16(-m.velocityLimit[m.idxV[b2]]));
+  EXPECT_EQ(layer.conversionFailures(), 0);
+}
+
+// An unbounded limit saturates one count inside int32's rails: the firmware rejects a field on a rail as a
+// sender's NaN (so the joint would keep its last command), and a non-finite value is refused untouched.
+TEST(BadInputSim, AnUnboundedCommandSaturatesOneCountInsideTheRails) {
+  const double inf = std::numeric_limits<double>::infinity();
+  int32_t out = 7;
+  ASSERT_TRUE(sim::saturatedToQ(1e300, -inf, inf, 16, out));
+  EXPECT_EQ(out, INT32_MAX - 1);
+  ASSERT_TRUE(sim::saturatedToQ(-1e300, -inf, inf, 16, out));
+  EXPECT_EQ(out, INT32_MIN + 1);
+  ASSERT_TRUE(sim::saturatedToQ(2.5, -1.0, 1.0, 24, out));
+  EXPECT_EQ(out, 1 << 24);
+  out = 7;
+  EXPECT_FALSE(sim::saturatedToQ(std::nan(""), -inf, inf, 16, out));
+  EXPECT_EQ(out, 7);
+}
+
+// 3. A --set edit whose value repeats a key is refused like a file's, naming the edit and the key.
+TEST(BadInputSim, ASetEditWithADuplicateKeyIsRefused) {
+  try {
+    sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"), {"scene={table: true, table: false}"});
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("--set scene={table: true, table: false}: line 1: key 'table' appears twice"), std::string::npos) << msg;
+  }
+}
