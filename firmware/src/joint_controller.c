@@ -245,15 +245,19 @@ static void protect(dmc_fw_state* s, const dmc_fw_config* c) {
 
 /* ---- control ---------------------------------------------------------------------------------------- */
 
-/* The commanded mode, or under a fault its fallback (joint_controller.h): a commanded OFF or BRAKE stays,
- * DMC_FW_BRAKE_FAULTS short the windings, any other fault damps. */
+/* The commanded mode, or under a fault its fallback, in this order (joint_controller.h): a commanded OFF
+ * stays; a sensor fault shorts the windings (DAMP needs the current and the velocity); a current fault
+ * damps (only the current loop bounds the current: shorted windings carry the back-EMF's, uncontrolled);
+ * a commanded BRAKE stays, over-voltage shorts the windings (DAMP would regenerate into the bus); any other
+ * fault damps. */
 static uint8_t mode_in_force(const dmc_fw_state* s) {
   if (s->calibration_left != 0u) return DMC_FW_MODE_OFF;
-  if (s->faults != 0u) {
-    if (s->cmd.mode == DMC_FW_MODE_OFF || s->cmd.mode == DMC_FW_MODE_BRAKE) return s->cmd.mode;
-    return (s->faults & DMC_FW_BRAKE_FAULTS) ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP;
-  }
-  return s->cmd.mode;
+  const uint16_t f = s->faults;
+  if (f == 0u) return s->cmd.mode;
+  if (s->cmd.mode == DMC_FW_MODE_OFF) return DMC_FW_MODE_OFF;
+  if (f & DMC_FW_SENSOR_FAULTS) return DMC_FW_MODE_BRAKE;
+  if (f & DMC_FW_CURRENT_FAULTS) return DMC_FW_MODE_DAMP;
+  return (s->cmd.mode == DMC_FW_MODE_BRAKE || (f & DMC_FW_FAULT_OVERVOLTAGE)) ? DMC_FW_MODE_BRAKE : DMC_FW_MODE_DAMP;
 }
 
 /* DAMP, POSITION and CURRENT_TORQUE control the winding current (the PI loop runs); OFF and BRAKE do not. */
@@ -491,18 +495,22 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
 
 /* ---- commands and state ----------------------------------------------------------------------------- */
 
-/* INT32_MIN / INT32_MAX: what a NaN or an out-of-range float gives in the sender's conversion (x86
- * cvttsd2si: INT32_MIN; saturating converters: either rail). No real reference or gain reaches them, and
- * clamped they would become full-scale commands. */
+/* INT32_MIN / INT32_MAX: what an out-of-range float gives in a sender's saturating conversion, and a NaN
+ * on x86 (cvttsd2si: INT32_MIN; ARM's VCVT gives 0 for a NaN, which no receiver can tell from a real 0).
+ * No real reference or gain reaches them, and clamped they would become full-scale commands. */
 static bool rail32(int32_t x) { return x == INT32_MIN || x == INT32_MAX; }
 
 /* What only the receiver can judge of a well-formed frame: that it is for this joint, newer than the
- * command in force (unless the watchdog expired: see dmc_fw_receive in joint_controller.h), and inside
- * what the joint accepts at all. */
+ * command in force (unless it is a restart: see dmc_fw_receive in joint_controller.h), and inside what
+ * the joint accepts at all. */
 static dmc_fw_rx_result validate_command(const dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_command* k,
                                          uint8_t joint) {
   if (joint != c->joint_id) return DMC_FW_RX_WRONG_JOINT;
-  if (s->have_cmd && s->ticks_since_cmd <= c->watchdog_ticks) {
+  /* An explicit restart passes the replay check: once the watchdog has expired, a frame that clears the
+   * faults is accepted whatever its seq (a restarted sender counts from 1 again). Any other old frame
+   * arriving that late is still stale. */
+  const bool restart = s->ticks_since_cmd > c->watchdog_ticks && (k->flags & DMC_FW_FLAG_CLEAR_FAULTS) != 0u;
+  if (s->have_cmd && !restart) {
     const uint16_t d = (uint16_t)(k->seq - s->cmd.seq); /* newer modulo 2^16: 1 .. 32767 ahead */
     if (d == 0u || d >= 0x8000u) return DMC_FW_RX_STALE;
   }

@@ -559,7 +559,44 @@ TEST(Controller, ACommandedBrakeStaysBrakeUnderAnyFaultAndOvervoltageBrakes) {
   EXPECT_EQ(DMC_FW_SENSOR_FAULTS & DMC_FW_FAULT_OVERVOLTAGE, 0);  // still only the sensor faults
 }
 
-TEST(Controller, AfterTheWatchdogExpiresARestartedSenderIsAcceptedWhateverItsSequence) {
+// A current fault under a commanded BRAKE damps: shorted windings would carry the back-EMF's current
+// uncontrolled, DAMP's stays inside the current limit. A sensor fault still shorts them (DAMP needs a
+// trustworthy current and velocity), and a commanded OFF stays OFF.
+TEST(Controller, ACurrentFaultUnderACommandedBrakeDampsWithinTheCurrentLimit) {
+  for (uint8_t commanded : {uint8_t{DMC_FW_MODE_BRAKE}, uint8_t{DMC_FW_MODE_OFF}}) {
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(commanded, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+    b.ticks(10);
+    b.st.faults |= DMC_FW_FAULT_OVERCURRENT;  // as latched by protect(): the mapping is what is tested
+    for (int k = 0; k < 200; ++k) {           // the joint backdriven, 5 counts a tick
+      b.enc = static_cast<uint16_t>(b.enc + 5);
+      b.tick();
+    }
+    if (commanded == DMC_FW_MODE_OFF) {
+      EXPECT_EQ(b.out.mode, DMC_FW_MODE_OFF);
+      EXPECT_EQ(b.out.pwm_enable, 0);
+      continue;
+    }
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+    EXPECT_LE(std::abs(b.out.i_ref_q16), b.cfg.current_max_q16);
+    EXPECT_LT(b.out.i_ref_q16, 0);  // damping: against the motion
+    b.st.faults |= DMC_FW_FAULT_ENCODER_JUMP;
+    b.tick();
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+  }
+  {  // I^2 t likewise
+    Bench b;
+    b.calibrate();
+    ASSERT_EQ(b.send(DMC_FW_MODE_BRAKE, 0, 0, 0, 0, 0), DMC_FW_RX_OK);
+    b.st.faults |= DMC_FW_FAULT_THERMAL;
+    b.tick();
+    EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
+  }
+  EXPECT_EQ(DMC_FW_CURRENT_FAULTS, DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_THERMAL);
+}
+
+TEST(Controller, AfterTheWatchdogExpiresARestartedSendersClearingFrameIsAcceptedWhateverItsSequence) {
   Bench b;
   b.calibrate();
   b.seq = 1000;
@@ -571,6 +608,8 @@ TEST(Controller, AfterTheWatchdogExpiresARestartedSenderIsAcceptedWhateverItsSeq
   EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);  // not yet expired
   b.tick();
   ASSERT_TRUE(b.out.faults & DMC_FW_FAULT_WATCHDOG);
+  b.seq = 1;  // a late old frame that is no restart (it clears nothing) is still a replay
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);
   b.seq = 1;
   ASSERT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1, DMC_FW_FLAG_CLEAR_FAULTS), DMC_FW_RX_OK);
   EXPECT_EQ(b.st.cmd.seq, 1);
@@ -586,7 +625,9 @@ TEST(Controller, AfterTheWatchdogExpiresARestartedSenderIsAcceptedWhateverItsSeq
   b.ticks(static_cast<int>(b.cfg.watchdog_ticks) + 1);
   EXPECT_EQ(b.out.faults, 0);
   b.seq = 2;
-  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_OK);
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1), DMC_FW_RX_STALE);
+  b.seq = 2;
+  EXPECT_EQ(b.send(DMC_FW_MODE_POSITION, 0.0, 0, 0, 50, 1, DMC_FW_FLAG_CLEAR_FAULTS), DMC_FW_RX_OK);
 }
 
 TEST(Controller, StateFitsItsBudget) {

@@ -48,13 +48,18 @@ enum {
   DMC_FW_LIMIT_FRICTION_COMP = 1u << 9 /* the friction feed-forward clamped to +-fc_max */
 };
 
-/* Faults: latched until dmc_fw_clear_faults(). Any fault forces DAMP, or BRAKE (DMC_FW_BRAKE_FAULTS) when
- * the fault makes the current or velocity measurement untrustworthy (DMC_FW_SENSOR_FAULTS: encoder jump,
- * ADC saturation, configuration, calibration) or when DAMP would make it worse (over-voltage: DAMP's
- * current loop brakes by regenerating into the bus, shorted windings dissipate in the motor). A commanded
- * BRAKE stays BRAKE under any fault (DAMP brakes far weaker than shorted windings), a commanded OFF stays
- * OFF. The fault's mode acts at once: no bumpless blend (one in progress is cancelled) and the current-PI
- * integrator is cleared, so a trip drops the current reference on the tripping tick.
+/* Faults: latched until dmc_fw_clear_faults(). The mode under a fault, the first rule that applies:
+ * - a commanded OFF stays OFF (a configuration fault, though, shorts the windings whatever the command);
+ * - BRAKE after a fault that makes the current or velocity measurement untrustworthy
+ *   (DMC_FW_SENSOR_FAULTS: encoder jump, ADC saturation, configuration, calibration): DAMP needs both;
+ * - DAMP after a current fault (DMC_FW_CURRENT_FAULTS: over-current, I^2 t), even with BRAKE commanded:
+ *   only the current loop bounds the current, shorted windings carry the back-EMF's uncontrolled;
+ * - BRAKE when BRAKE is commanded (DAMP brakes about 12x weaker than shorted windings) or after
+ *   over-voltage (DAMP's current loop brakes by regenerating into the bus; shorted windings dissipate in
+ *   the motor): DMC_FW_BRAKE_FAULTS are the faults that pick BRAKE by themselves;
+ * - DAMP otherwise.
+ * A fault's mode acts at once: no bumpless blend (one in progress is cancelled), and on a change of mode
+ * the current-PI integrator is cleared, so a trip drops the current reference on the tripping tick.
  * Faults that leave the position or the current offset wrong (encoder jump, calibration, configuration)
  * are cleared only by dmc_fw_init (re-homing): clearing cannot make a wrong angle right. */
 enum {
@@ -72,6 +77,8 @@ enum {
   (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_ADC_SATURATION | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
 /* The faults that force BRAKE rather than DAMP (see above). */
 #define DMC_FW_BRAKE_FAULTS (DMC_FW_SENSOR_FAULTS | DMC_FW_FAULT_OVERVOLTAGE)
+/* The faults under which only the current loop may drive the windings (see above). */
+#define DMC_FW_CURRENT_FAULTS (DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_THERMAL)
 #define DMC_FW_PERMANENT_FAULTS (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
 
 /* Fixed-point parameters. Build them with dmc_fw_config_from_physical() (host, config_host.h). */
@@ -172,11 +179,11 @@ typedef struct {
   uint16_t bad_header;   /* magic, version, type */
   uint16_t bad_crc;
   uint16_t wrong_joint;
-  uint16_t stale;        /* sequence number not newer than the last accepted (replay; not checked once the
-                            watchdog has expired: see dmc_fw_receive) */
+  uint16_t stale;        /* sequence number not newer than the last accepted (replay; a restart, a fault-
+                            clearing frame after the watchdog expired, passes: see dmc_fw_receive) */
   uint16_t out_of_range; /* invalid mode, unknown flag bits, negative gain, position far outside the joint
-                            range, a reference or gain at INT32_MIN / INT32_MAX (a NaN or saturated float
-                            conversion at the sender) */
+                            range, a reference or gain at INT32_MIN / INT32_MAX (a saturated float conversion
+                            at the sender, or an x86 NaN) */
 } dmc_fw_rx_stats;
 
 typedef struct {
@@ -301,9 +308,9 @@ typedef enum {
 
 /* Decode, validate and apply a command frame (protocol.h). A rejected frame changes nothing but the
  * statistics: the last good command stays in force. A frame is STALE unless its seq is 1 .. 32767 ahead of
- * the command in force (replay protection), except once the watchdog has expired (no command for more
- * than watchdog_ticks): then the next well-formed frame is accepted whatever its seq, so that a restarted
- * sender is not locked out; no frame of the old sender can still be in flight that long. */
+ * the command in force (replay protection), except an explicit restart: once the watchdog has expired (no
+ * command for more than watchdog_ticks), a frame with DMC_FW_FLAG_CLEAR_FAULTS is accepted whatever its
+ * seq, so that a restarted sender is not locked out; any other frame arriving that late is still stale. */
 dmc_fw_rx_result dmc_fw_receive(dmc_fw_state* s, const dmc_fw_config* c, const uint8_t* frame, size_t len);
 
 /* Encode the state frame (protocol.h) into buf; returns its length, or 0 if cap is too small. */
