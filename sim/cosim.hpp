@@ -16,7 +16,10 @@ extern "C" {
 #include "dmc_fw/protocol.h"
 }
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace dmc::sim {
@@ -39,6 +42,18 @@ struct CosimParams {
   /// How the plant, its sensors and the bus differ from the model (drawn: see drawPlantErrors); default none.
   PlantErrors errors;
 };
+
+/// `value` clamped to [lo, hi] and to what Q(fracBits) holds, into `out` (dmc_fw_to_q refuses what is out of
+/// its range and leaves `out` alone, which a zeroed command would send as 0); false (out untouched) when
+/// it is not finite. One count inside int32's rails: the firmware rejects a field at INT32_MIN / INT32_MAX
+/// as a sender's NaN, so an unbounded limit (an infinite URDF effort) must not saturate onto a rail.
+inline bool saturatedToQ(double value, double lo, double hi, int fracBits, int32_t& out) {
+  if (!std::isfinite(value)) return false;
+  const double top = std::ldexp(static_cast<double>(INT32_MAX - 1), -fracBits);
+  const double bottom = std::ldexp(static_cast<double>(INT32_MIN + 1), -fracBits);
+  const double v = std::min(top, std::max(bottom, std::min(hi, std::max(lo, value))));
+  return dmc_fw_to_q(v, fracBits, &out) == 0;
+}
 
 /// The whole-body layer's side of the loop, called once per frame.
 class WholeBodyLayer {

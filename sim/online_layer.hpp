@@ -27,18 +27,6 @@ extern "C" {
 
 namespace dmc::sim {
 
-/// `value` clamped to [lo, hi] and to what Q(fracBits) holds, into `out` (dmc_fw_to_q refuses what is out of
-/// its range and leaves `out` alone, which a zeroed command would send as 0); false (out untouched) when
-/// it is not finite. One count inside int32's rails: the firmware rejects a field at INT32_MIN / INT32_MAX
-/// as a sender's NaN, so an unbounded limit (an infinite URDF effort) must not saturate onto a rail.
-inline bool saturatedToQ(double value, double lo, double hi, int fracBits, int32_t& out) {
-  if (!std::isfinite(value)) return false;
-  const double top = std::ldexp(static_cast<double>(INT32_MAX - 1), -fracBits);
-  const double bottom = std::ldexp(static_cast<double>(INT32_MIN + 1), -fracBits);
-  const double v = std::min(top, std::max(bottom, std::min(hi, std::max(lo, value))));
-  return dmc_fw_to_q(v, fracBits, &out) == 0;
-}
-
 class OnlineLayer : public WholeBodyLayer {
  public:
   OnlineLayer(const Model& m, const VecX& q0, const ControllerSettings& c, const std::vector<std::string>& contacts,
@@ -189,9 +177,12 @@ class ComplianceLayer : public WholeBodyLayer {
       if (!m_.isActuated(b)) continue;
       cmd[j] = dmc_fw_command{};
       cmd[j].mode = DMC_FW_MODE_POSITION;
-      dmc_fw_to_q(qref_[m_.idxQ[b]], 24, &cmd[j].q_ref_q24);
-      dmc_fw_to_q(kp_[j], 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(kd_[j], 16, &cmd[j].kd_q16);
+      // A non-finite reference (a NaN force reading through the damping law) holds the posture, never 0 rad.
+      const double inf = std::numeric_limits<double>::infinity();
+      if (!saturatedToQ(qref_[m_.idxQ[b]], -inf, inf, 24, cmd[j].q_ref_q24))
+        saturatedToQ(q0_[m_.idxQ[b]], -inf, inf, 24, cmd[j].q_ref_q24);
+      saturatedToQ(kp_[j], -inf, inf, 16, cmd[j].kp_q16);
+      saturatedToQ(kd_[j], -inf, inf, 16, cmd[j].kd_q16);
       ++j;
     }
   }

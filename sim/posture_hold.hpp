@@ -6,6 +6,8 @@
 
 #include <dmc/crba.hpp>
 
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace dmc::sim {
@@ -32,25 +34,30 @@ inline void postureGains(const Model& m, const VecX& q0, const ControllerSetting
 /// Every joint holds the initial posture in one firmware mode (the default scenario's controller).
 class PostureHold : public WholeBodyLayer {
  public:
-  PostureHold(const Model& m, const VecX& q0, const ControllerSettings& c) : c_(c) {
-    postureGains(m, q0, c, kp_, kd_);
-    for (Index b = 1; b < m.nbodies; ++b)
-      if (m.isActuated(b)) q0_.push_back(q0[m.idxQ[b]]);
+  /// The commands are made once, here: a posture or gain that is not finite is a ConfigError (a zeroed
+  /// field would command 0 rad), one beyond Q's range saturates one count inside it (saturatedToQ).
+  PostureHold(const Model& m, const VecX& q0, const ControllerSettings& c) {
+    std::vector<double> kp, kd;
+    postureGains(m, q0, c, kp, kd);
+    const double inf = std::numeric_limits<double>::infinity();
+    for (Index b = 1; b < m.nbodies; ++b) {
+      if (!m.isActuated(b)) continue;
+      const std::size_t j = cmd_.size();
+      dmc_fw_command k{};
+      k.mode = static_cast<uint8_t>(c.mode);
+      if (!saturatedToQ(q0[m.idxQ[b]], -inf, inf, 24, k.q_ref_q24) || !saturatedToQ(kp[j], -inf, inf, 16, k.kp_q16) ||
+          !saturatedToQ(kd[j], -inf, inf, 16, k.kd_q16))
+        throw ConfigError("posture hold: joint '" + m.jointNames[b] + "': its posture angle or gains are not finite");
+      cmd_.push_back(k);
+    }
   }
   void update(double, const std::vector<dmc_fw_state_frame>&, const SensorReadings&,
               std::vector<dmc_fw_command>& cmd) override {
-    for (std::size_t j = 0; j < cmd.size(); ++j) {
-      cmd[j] = dmc_fw_command{};
-      cmd[j].mode = static_cast<uint8_t>(c_.mode);
-      dmc_fw_to_q(q0_[j], 24, &cmd[j].q_ref_q24);
-      dmc_fw_to_q(kp_[j], 16, &cmd[j].kp_q16);
-      dmc_fw_to_q(kd_[j], 16, &cmd[j].kd_q16);
-    }
+    for (std::size_t j = 0; j < cmd.size(); ++j) cmd[j] = cmd_.at(j);
   }
 
  private:
-  ControllerSettings c_;
-  std::vector<double> q0_, kp_, kd_;
+  std::vector<dmc_fw_command> cmd_;  ///< actuated order
 };
 
 }  // namespace dmc::sim

@@ -342,6 +342,23 @@ TEST(BadInput, DuplicateYamlKeysAreRefusedWithTheirLine) {
   EXPECT_NO_THROW(urdf::loadRobot(writeBeside("ok.yaml", s)));
 }
 
+// An alias makes a YAML document a graph: the duplicate-key walk visits each collection once, so a cycle
+// (x: &a [*a]) does not overflow the stack and an alias bomb (10^9 leaves) does not run for hours, and the
+// duplicate after them is still found.
+TEST(BadInput, TheDuplicateKeyWalkEndsOnACyclicAliasAndAnAliasBomb) {
+  const std::string s = tinyArmSide();
+  std::string bomb = "bomb0: &b0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    bomb += "bomb" + std::to_string(i) + ": &b" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *b" : "*b") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  for (const std::string& extra : {std::string("cycle: &a [*a]\n"), bomb}) {
+    const std::string msg = loadError(writeBeside("alias.yaml", s + extra + "format: 1\n"));
+    expectAll(msg, {"alias.yaml", "'format'", "appears twice"});
+  }
+}
+
 // 5. A negative URDF effort or velocity limit is refused by name (it became "unbounded"); 0 is still URDF's
 // "no limit".
 TEST(BadInput, NegativeUrdfLimitsAreRefusedAndZeroMeansNone) {

@@ -338,3 +338,26 @@ TEST(NoAllocation, OnlineSystemStepWithTheDistributionFallingBack) {
   EXPECT_EQ(c.allocations, 0) << "heap allocations inside OnlineSystem::step on the distribution's fallback";
   EXPECT_EQ(c.withStatus, 100);
 }
+
+// A refused plan sample (a NaN joint rate) every other step, the last accepted one held; and a plan whose
+// contacts carry no force (no reference ZMP: the last valid one held, or at first the reference CoM's).
+TEST(NoAllocation, OnlineSystemStepWithRefusedAndUnloadedPlans) {
+  SittingSystem s;
+  PlanSample bad = s.plan;
+  bad.v[6] = std::numeric_limits<double>::quiet_NaN();  // a joint rate
+  PlanSample unloaded = s.plan;
+  for (PlanContact& c : unloaded.contacts) c.wrench.setZero();
+  int refused = 0, held = 0;
+  NoMalloc guard;
+  for (int k = 0; k < 100; ++k) {
+    s.meas.tau[(k * 7) % s.meas.tau.size()] += 0.5;
+    const bool isBad = k % 2 == 0;
+    s.sys.step(isBad ? bad : (k % 4 == 1 ? unloaded : s.plan), s.meas);
+    refused += isBad && s.sys.log().planRefused;
+    held += k % 4 == 1 && !s.sys.log().zmpRefValid;
+  }
+  EXPECT_EQ(guard.count(), 0) << "heap allocations inside OnlineSystem::step on refused or unloaded plans";
+  EXPECT_EQ(refused, 50);
+  EXPECT_EQ(held, 25);
+  EXPECT_EQ(s.sys.log().planRefusals, 50);
+}

@@ -381,7 +381,10 @@ TEST(WrenchDistribution, MatchesBruteForceAndKeepsEveryConstraint) {
       for (int i = 0; i < 200; ++i) {
         VecX dz(N.cols());
         for (int j = 0; j < dz.size(); ++j) dz[j] = U(rng);
-        const VecX y = x + 1e-3 * (1 + x.norm()) * (N * dz).normalized() * std::abs(U(rng));
+        // The control's point a full step away (a random fraction of it could lie inside the certificate's
+        // tolerance); the others anywhere up to it.
+        const double step = controlled ? std::abs(U(rng)) : 1.0;
+        const VecX y = x + 1e-3 * (1 + x.norm()) * (N * dz).normalized() * step;
         if ((bf.C * y - bf.d).maxCoeff() > 0) continue;
         ++perturbations;
         if (!controlled) {

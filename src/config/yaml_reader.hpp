@@ -137,10 +137,17 @@ inline std::string readTextFile(const std::string& path, FileKind kind = FileKin
 
 /// A mapping anywhere under `n` that has the same scalar key twice is an error naming the file, the key
 /// and both lines: yaml-cpp keeps both entries, Yaml::has/child would read the first and forEachMapItem
-/// visit both, so one of the two values would be lost without a word.
-inline void rejectDuplicateKeys(const YAML::Node& n, const std::string& path, FileKind kind) {
+/// visit both, so one of the two values would be lost without a word. Each collection is walked once
+/// (`visited`, by node identity): an alias makes the document a graph, `x: &a [*a]` a cycle, and nested
+/// aliases grow the tree exponentially; a shared node's keys are the same wherever it is used.
+inline void rejectDuplicateKeys(const YAML::Node& n, const std::string& path, FileKind kind,
+                                std::vector<YAML::Node>& visited) {
+  if (!n.IsSequence() && !n.IsMap()) return;
+  for (const YAML::Node& v : visited)
+    if (v.is(n)) return;
+  visited.push_back(n);
   if (n.IsSequence())
-    for (const YAML::Node& c : n) rejectDuplicateKeys(c, path, kind);
+    for (const YAML::Node& c : n) rejectDuplicateKeys(c, path, kind, visited);
   if (!n.IsMap()) return;
   std::vector<std::pair<std::string, int>> seen;  // key, line (a load-time walk: small maps)
   for (const auto& kv : n) {
@@ -153,8 +160,13 @@ inline void rejectDuplicateKeys(const YAML::Node& n, const std::string& path, Fi
                           std::to_string(sl) + ")");
       seen.emplace_back(k, line);
     }
-    rejectDuplicateKeys(kv.second, path, kind);
+    rejectDuplicateKeys(kv.second, path, kind, visited);
   }
+}
+
+inline void rejectDuplicateKeys(const YAML::Node& n, const std::string& path, FileKind kind) {
+  std::vector<YAML::Node> visited;  // a load-time walk
+  rejectDuplicateKeys(n, path, kind, visited);
 }
 
 /// Parse a YAML file; syntax errors and duplicate keys name the file and the line.
