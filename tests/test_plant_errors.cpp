@@ -17,7 +17,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 using namespace dmc;
@@ -194,23 +193,39 @@ TEST(PlantErrors, ThePlantsDynamicsModelIsSimbodysBody) {
 }
 
 namespace {
+/// The value of attribute `name` of the first `<tag ...>` element in `block` ("" when there is none).
+std::string attribute(const std::string& block, const std::string& tag, const std::string& name) {
+  const std::size_t t = block.find("<" + tag + " ");
+  if (t == std::string::npos) return "";
+  const std::size_t close = block.find('>', t), at = block.find(" " + name + "=\"", t);
+  if (at == std::string::npos || at > close) return "";
+  const std::size_t v = at + name.size() + 3;
+  return block.substr(v, block.find('"', v) - v);
+}
+
 /// Every <link>'s <inertial> of a URDF whose inertial origins have no rotation (dmc_jaxon's), read with a
-/// regular expression: an independent reading of the nominal mass properties, not the loader's or Simbody's.
+/// plain text scan (not std::regex: GCC 12 warns inside it under the sanitizers, and -Werror stops the
+/// build): an independent reading of the nominal mass properties, not the loader's or Simbody's.
 std::map<std::string, Inertia> urdfInertials(const std::string& path) {
   const std::string text = test::readAll(path);
-  const std::regex link("<link name=\"([^\"]+)\">\\s*<inertial>\\s*<origin xyz=\"([^\"]+)\" rpy=\"0 0 0\"/>\\s*"
-                        "<mass value=\"([^\"]+)\"/>\\s*<inertia ixx=\"([^\"]+)\" ixy=\"([^\"]+)\" ixz=\"([^\"]+)\" "
-                        "iyy=\"([^\"]+)\" iyz=\"([^\"]+)\" izz=\"([^\"]+)\"/>");
   std::map<std::string, Inertia> out;
-  for (std::sregex_iterator it(text.begin(), text.end(), link), end; it != end; ++it) {
-    const std::smatch& g = *it;
-    std::istringstream xyz(g[2].str());
-    Vec3 c;
-    xyz >> c.x() >> c.y() >> c.z();
-    auto v = [&](int i) { return std::stod(g[i].str()); };
-    Mat3 I;
-    I << v(4), v(5), v(6), v(5), v(7), v(8), v(6), v(8), v(9);
-    out[g[1].str()] = Inertia(v(3), c, I);
+  const std::string open = "<link name=\"";
+  for (std::size_t p = text.find(open); p != std::string::npos;) {
+    const std::size_t next = text.find(open, p + 1), n = p + open.size();
+    const std::string name = text.substr(n, text.find('"', n) - n);
+    const std::size_t i0 = text.find("<inertial>", p);
+    if (i0 != std::string::npos && i0 < next) {  // this link's own inertial
+      const std::string block = text.substr(i0, text.find("</inertial>", i0) - i0);
+      EXPECT_EQ(attribute(block, "origin", "rpy"), "0 0 0") << name;  // the closed form assumes CoM axes
+      std::istringstream xyz(attribute(block, "origin", "xyz"));
+      Vec3 c;
+      xyz >> c.x() >> c.y() >> c.z();
+      auto v = [&](const char* a) { return std::stod(attribute(block, "inertia", a)); };
+      Mat3 I;
+      I << v("ixx"), v("ixy"), v("ixz"), v("ixy"), v("iyy"), v("iyz"), v("ixz"), v("iyz"), v("izz");
+      out[name] = Inertia(std::stod(attribute(block, "mass", "value")), c, I);
+    }
+    p = next;
   }
   return out;
 }
