@@ -1,6 +1,7 @@
 // Bad input gets a clear error or a defined safe fallback, never a crash, a silent wrap or lost data: one
 // test per defect of the session-26 review, each failing without its fix.
 #include "test_support.hpp"
+#include "tiny_arm_files.hpp"
 
 #include <dmc/contact_wrench_estimator.hpp>
 #include <dmc/inverse_kinematics.hpp>
@@ -19,11 +20,7 @@ namespace {
 /// `text` as `name` in a scratch folder that also holds tiny_arm.urdf (the side files' URDF).
 std::string writeBeside(const std::string& name, const std::string& text) {
   static const std::string dir = test::scratchDir("bad_input");
-  std::filesystem::copy_file(test::sourcePath("tests/data/tiny_arm.urdf"), dir + "/tiny_arm.urdf",
-                             std::filesystem::copy_options::overwrite_existing);
-  const std::string p = dir + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return test::writeBesideTinyArm(dir, name, text);
 }
 
 std::string tinyArmSide() { return test::readAll(test::sourcePath("tests/data/tiny_arm.yaml")); }

@@ -1,6 +1,7 @@
 // The robot descriptions: the project's JAXON-class model, the shared JAXON, side-file validation and the
 // rejection of broken URDFs.
 #include "test_support.hpp"
+#include "tiny_arm_files.hpp"
 
 #include <fstream>
 #include <limits>
@@ -112,11 +113,7 @@ TEST(SharedJaxon, LoadsWithItsSideFile) {
 namespace {
 std::string writeTemp(const std::string& name, const std::string& text) {
   static const std::string dir = test::scratchDir("side_files");
-  std::filesystem::copy_file(test::sourcePath("tests/data/tiny_arm.urdf"), dir + "/tiny_arm.urdf",
-                             std::filesystem::copy_options::overwrite_existing);
-  const std::string p = dir + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return test::writeBesideTinyArm(dir, name, text);
 }
 
 std::string sideFile() {
