@@ -124,12 +124,30 @@ void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int3
   s->cmd.mode = DMC_FW_MODE_OFF;
   s->cmd.q_ref_q24 = q_init_q24;
   s->mode = DMC_FW_MODE_OFF;
-  if (dmc_fw_config_check(c) != DMC_FW_CONFIG_OK) {
+  s->config_error = (uint8_t)dmc_fw_config_check(c);
+  if (s->config_error != DMC_FW_CONFIG_OK) {
     s->faults = DMC_FW_FAULT_CONFIG;
     return;
   }
   s->adc_offset = c->adc_offset_nominal;
   s->calibration_left = (uint16_t)c->adc_calibration_ticks;
+}
+
+void dmc_fw_rehome(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24) {
+  const int64_t i2t = s->i2t_q16;
+  const dmc_fw_rx_stats rx = s->rx;
+  const uint32_t tick = s->tick;
+  dmc_fw_init(s, c, encoder, q_init_q24);
+  s->rx = rx;
+  s->tick = tick;
+  if (s->faults & DMC_FW_FAULT_CONFIG) { /* the joint stays shorted; the estimate waits for a good config */
+    s->i2t_q16 = i2t < 0 ? 0 : i2t;
+    return;
+  }
+  /* The bounds of supervise(): [0, 2 trip] of this (possibly new) configuration. */
+  s->i2t_q16 = i2t < 0 ? 0 : (i2t > 2 * c->i2t_trip_q16 ? 2 * c->i2t_trip_q16 : i2t);
+  if (s->i2t_q16 > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
+  s->derate = s->i2t_q16 > c->i2t_limit_q16;
 }
 
 void dmc_fw_clear_faults(dmc_fw_state* s) {
@@ -590,6 +608,7 @@ size_t dmc_fw_write_state(const dmc_fw_state* s, const dmc_fw_config* c, uint8_t
   f.joint_id = c->joint_id;
   f.seq = s->cmd.seq;
   f.mode = s->mode;
+  f.config_error = s->config_error;
   f.limits = s->limits;
   f.faults = s->faults;
   f.rejected = (uint16_t)(rejected > 0xFFFFu ? 0xFFFFu : rejected);

@@ -111,7 +111,7 @@ size_t dmc_fw_encode_state(const dmc_fw_state_frame* s, uint8_t* b, size_t cap) 
   b[3] = s->joint_id;
   put16(b + 4, s->seq);
   b[6] = s->mode;
-  b[7] = 0;
+  b[7] = s->config_error;
   put32(b + 8, as_u32(s->q_q24));
   put32(b + 12, as_u32(s->dq_q16));
   put32(b + 16, as_u32(s->i_q16));
@@ -130,6 +130,7 @@ dmc_fw_rx_result dmc_fw_decode_state(const uint8_t* f, size_t len, dmc_fw_state_
   s->joint_id = f[3];
   s->seq = get16(f + 4);
   s->mode = f[6];
+  s->config_error = f[7];
   s->q_q24 = as_i32(get32(f + 8));
   s->dq_q16 = as_i32(get32(f + 12));
   s->i_q16 = as_i32(get32(f + 16));

@@ -74,6 +74,22 @@ TEST(Config, TheTargetCheckRejectsACorruptedConfiguration) {
   EXPECT_TRUE(s.faults & DMC_FW_FAULT_CONFIG);  // not clearable
 }
 
+namespace {
+/// dmc_fw_init with `c` latches CONFIG (unless `code` is OK), and the state frame reports `code` (byte 7):
+/// a board can say which check failed.
+void expectInitReports(const dmc_fw_config& c, dmc_fw_config_error code, const char* name) {
+  dmc_fw_state s;
+  dmc_fw_init(&s, &c, 0, 0);
+  EXPECT_EQ(s.faults, code == DMC_FW_CONFIG_OK ? 0 : DMC_FW_FAULT_CONFIG) << name;
+  uint8_t frame[DMC_FW_STATE_FRAME_SIZE];
+  dmc_fw_state_frame st;
+  ASSERT_EQ(dmc_fw_write_state(&s, &c, frame, sizeof frame), sizeof frame);
+  ASSERT_EQ(dmc_fw_decode_state(frame, sizeof frame, &st), DMC_FW_RX_OK);
+  EXPECT_EQ(st.config_error, code) << name;
+  EXPECT_EQ(st.faults, s.faults) << name;
+}
+}  // namespace
+
 // Every dmc_fw_config_error code: a valid configuration edited so that exactly that check fails (where a
 // field bounds another, the other is moved out of the way), the code returned, and its name and
 // description on the host. A code added without a case here fails the coverage check at the end.
@@ -145,10 +161,9 @@ TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
     EXPECT_STREQ(dmc_fw_config_error_name(k.code), k.name);
     EXPECT_STRNE(dmc_fw_config_error_description(k.code), "?") << k.name;
     EXPECT_TRUE(covered.insert(k.code).second) << k.name << " twice";
-    dmc_fw_state s;  // dmc_fw_init runs the same check
-    dmc_fw_init(&s, &c, 0, 0);
-    EXPECT_EQ(s.faults, DMC_FW_FAULT_CONFIG) << k.name;
+    expectInitReports(c, k.code, k.name);  // dmc_fw_init runs the same check
   }
+  expectInitReports(good, DMC_FW_CONFIG_OK, "DMC_FW_CONFIG_OK");
   for (int code = 1; code < DMC_FW_CONFIG_ERROR_COUNT; ++code) EXPECT_EQ(covered.count(code), 1u) << "code " << code;
   EXPECT_STREQ(dmc_fw_config_error_name(DMC_FW_CONFIG_OK), "DMC_FW_CONFIG_OK");
   EXPECT_STREQ(dmc_fw_config_error_name(static_cast<dmc_fw_config_error>(DMC_FW_CONFIG_ERROR_COUNT)), "?");

@@ -349,6 +349,62 @@ TEST(Controller, I2tDeratesTheCurrentLimitThenTrips) {
   EXPECT_EQ(b.out.mode, DMC_FW_MODE_DAMP);
 }
 
+// Re-homing a hot joint keeps its I^2 t: the thermal fault and the derating come back at once (a fresh
+// budget would give the hot winding the peak current again for the whole trip time), while power-up
+// (dmc_fw_init) starts cold. The receive statistics and the tick counter carry over; the re-homed angle
+// and a cleared encoder fault do not depend on the old state.
+TEST(Controller, RehomingKeepsTheThermalBudgetAndTheStatistics) {
+  Bench b;
+  b.calibrate();
+  b.adc = static_cast<uint16_t>(2048 + std::lround(60.0 / b.ampPerCount()));  // the stall of the test above
+  ASSERT_EQ(b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 400, 0, 0), DMC_FW_RX_OK);
+  for (int k = 0; k < 80000 && !(b.out.faults & DMC_FW_FAULT_THERMAL); ++k) {
+    if (k % 80 == 79) b.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, 400, 0, 0);
+    b.tick();
+  }
+  ASSERT_TRUE(b.out.faults & DMC_FW_FAULT_THERMAL);
+  b.st.faults |= DMC_FW_FAULT_ENCODER_JUMP;  // what re-homing is for
+  const uint8_t junk[3] = {1, 2, 3};
+  dmc_fw_receive(&b.st, &b.cfg, junk, sizeof junk);  // one rejected frame in the statistics
+  ASSERT_EQ(b.st.rx.bad_length, 1);
+  const int64_t hot = b.st.i2t_q16;
+  const dmc_fw_rx_stats rx = b.st.rx;
+  const uint32_t tick = b.st.tick;
+  ASSERT_GT(hot, b.cfg.i2t_trip_q16);
+
+  dmc_fw_rehome(&b.st, &b.cfg, 555, toQ(0.25, 24));
+  EXPECT_EQ(b.st.i2t_q16, hot);
+  EXPECT_EQ(b.st.faults, DMC_FW_FAULT_THERMAL);  // the encoder fault cleared, the thermal one re-derived
+  EXPECT_EQ(b.st.derate, 1);
+  EXPECT_EQ(std::memcmp(&b.st.rx, &rx, sizeof rx), 0);
+  EXPECT_EQ(b.st.tick, tick);
+  EXPECT_EQ(b.st.q_q24, toQ(0.25, 24));
+  EXPECT_EQ(b.st.calibration_left, b.cfg.adc_calibration_ticks);  // the offset is calibrated again
+
+  // A budget past the new configuration's range is bounded to it (2 trip, as supervise() bounds it).
+  b.st.i2t_q16 = 5 * b.cfg.i2t_trip_q16;
+  dmc_fw_rehome(&b.st, &b.cfg, 555, 0);
+  EXPECT_EQ(b.st.i2t_q16, 2 * b.cfg.i2t_trip_q16);
+  // A re-homing with a broken configuration (the joint shorted) does not cool the winding either: the
+  // next one, with the good configuration, finds it as hot.
+  dmc_fw_config broken = b.cfg;
+  broken.magic ^= 1u;
+  b.st.i2t_q16 = hot;
+  dmc_fw_rehome(&b.st, &broken, 555, 0);
+  EXPECT_EQ(b.st.faults, DMC_FW_FAULT_CONFIG);
+  dmc_fw_rehome(&b.st, &b.cfg, 555, 0);
+  EXPECT_EQ(b.st.i2t_q16, hot);
+  EXPECT_EQ(b.st.faults, DMC_FW_FAULT_THERMAL);
+  // Below the derating level nothing is latched; at power-up the estimate starts from zero.
+  b.st.i2t_q16 = b.cfg.i2t_limit_q16 / 2;
+  dmc_fw_rehome(&b.st, &b.cfg, 555, 0);
+  EXPECT_EQ(b.st.faults, 0);
+  EXPECT_EQ(b.st.derate, 0);
+  dmc_fw_init(&b.st, &b.cfg, 555, 0);
+  EXPECT_EQ(b.st.i2t_q16, 0);
+  EXPECT_EQ(b.st.rx.accepted, 0);
+}
+
 TEST(Controller, RandomInputsAndFramesKeepEveryOutputInsideItsLimits) {
   // Random sensor readings and frames (some corrupted, some with out-of-range fields) with the current
   // loop running most of the time: every encoder step stays within encoder_max_step (a larger one latches

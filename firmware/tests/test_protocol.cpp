@@ -45,7 +45,8 @@ TEST(Protocol, CommandAndStateRoundTrip) {
   EXPECT_EQ(std::memcmp(&c, &d, sizeof c), 0);
   EXPECT_EQ(dmc_fw_encode_command(&c, 9, b, sizeof b - 1), 0u);  // too small a buffer
 
-  const dmc_fw_state_frame s{3, 77, 2, 0x12, 0x34, 5, 0xDEADBEEF, -1, INT32_MIN, INT32_MAX, 42};
+  const dmc_fw_state_frame s{3, 77, 2, DMC_FW_CONFIG_WATCHDOG_TICKS_MAX, 0x12, 0x34, 5, 0xDEADBEEF, -1,
+                             INT32_MIN, INT32_MAX, 42};
   uint8_t sb[DMC_FW_STATE_FRAME_SIZE];
   ASSERT_EQ(dmc_fw_encode_state(&s, sb, sizeof sb), sizeof sb);
   dmc_fw_state_frame t;
@@ -55,6 +56,8 @@ TEST(Protocol, CommandAndStateRoundTrip) {
   EXPECT_EQ(t.i_q16, INT32_MAX);
   EXPECT_EQ(t.tick, 0xDEADBEEFu);
   EXPECT_EQ(t.faults, 0x34);
+  EXPECT_EQ(t.config_error, DMC_FW_CONFIG_WATCHDOG_TICKS_MAX);  // byte 7
+  EXPECT_EQ(sb[7], DMC_FW_CONFIG_WATCHDOG_TICKS_MAX);
 }
 
 TEST(Protocol, EverySingleBitFlipIsRejected) {

@@ -61,7 +61,8 @@ enum {
  * A fault's mode acts at once: no bumpless blend (one in progress is cancelled), and on a change of mode
  * the current-PI integrator is cleared, so a trip drops the current reference on the tripping tick.
  * Faults that leave the position or the current offset wrong (encoder jump, calibration, configuration)
- * are cleared only by dmc_fw_init (re-homing): clearing cannot make a wrong angle right. */
+ * are cleared only by re-homing (dmc_fw_rehome, or dmc_fw_init at power-up): clearing cannot make a wrong
+ * angle right. */
 enum {
   DMC_FW_FAULT_OVERCURRENT = 1u << 0,    /* |i| > current_trip for overcurrent_ticks */
   DMC_FW_FAULT_ENCODER_JUMP = 1u << 1,   /* encoder moved more than encoder_max_step in one tick */
@@ -70,7 +71,8 @@ enum {
   DMC_FW_FAULT_WATCHDOG = 1u << 4,       /* no valid command for watchdog_ticks while active */
   DMC_FW_FAULT_UNDERVOLTAGE = 1u << 5,
   DMC_FW_FAULT_OVERVOLTAGE = 1u << 6,
-  DMC_FW_FAULT_CONFIG = 1u << 7,         /* the configuration failed dmc_fw_config_check() (not clearable) */
+  DMC_FW_FAULT_CONFIG = 1u << 7,         /* the configuration failed dmc_fw_config_check() (not clearable;
+                                            which check: dmc_fw_state.config_error, state frame byte 7) */
   DMC_FW_FAULT_CALIBRATION = 1u << 8     /* start-up ADC offset outside nominal +- tolerance */
 };
 #define DMC_FW_SENSOR_FAULTS \
@@ -208,6 +210,7 @@ typedef struct {
   uint32_t ticks_since_cmd;
   uint8_t have_cmd;
   uint8_t mode;          /* mode in force (commanded mode, overridden by faults) */
+  uint8_t config_error;  /* dmc_fw_config_error of the configuration at init (DMC_FW_FAULT_CONFIG's reason) */
   uint16_t faults;
   uint16_t limits;
   uint16_t blend_left;
@@ -289,8 +292,17 @@ typedef enum {
 dmc_fw_config_error dmc_fw_config_check(const dmc_fw_config* c);
 
 /* Start in OFF with the ADC-offset calibration running. `encoder` is the raw counter now and q_init_q24
- * the absolute joint angle now (from an absolute encoder or the simulator). */
+ * the absolute joint angle now (from an absolute encoder or the simulator). For power-up: every state
+ * field starts from zero, the I^2 t estimate too (a cold motor). */
 void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24);
+
+/* Re-homing of a running joint (after an encoder jump, a calibration or configuration fault, or a new
+ * configuration): dmc_fw_init, except that the I^2 t estimate (bounded to the configuration's range; its
+ * thermal fault and derating follow from it at once; under a configuration that fails its check it is
+ * kept unbounded for the next re-homing, the joint shorted meanwhile), the receive statistics and the tick
+ * counter are kept. The winding does not cool because the controller restarted: a fresh I^2 t budget would let a
+ * hot motor take the peak current again for the whole trip time. */
+void dmc_fw_rehome(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24);
 
 /* One current-loop period. */
 void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* in, dmc_fw_outputs* out);

@@ -10,7 +10,7 @@
  *   bits must be 0 (out of range otherwise).
  * State frame (joint -> whole-body layer), 36 bytes:
  *   0 magic 0xD3 | 1 version 1 | 2 type 0x02 | 3 joint id | 4-5 echoed seq of the command in force
- *   6 mode in force | 7 reserved 0 | 8-11 q (Q8.24) | 12-15 dq (Q16.16) | 16-19 i measured (Q16.16 A)
+ *   6 mode in force | 7 configuration error (dmc_fw_config_error, 0: OK) | 8-11 q (Q8.24) | 12-15 dq (Q16.16) | 16-19 i measured (Q16.16 A)
  *   20-23 tau estimate Kt r i (Q16.16 Nm) | 24-25 active limits | 26-27 faults
  *   28-29 rejected-frame count | 30-33 tick counter | 34-35 CRC
  */
@@ -40,6 +40,8 @@ typedef struct {
   uint8_t joint_id;
   uint16_t seq;
   uint8_t mode;
+  uint8_t config_error; /* why DMC_FW_FAULT_CONFIG latched (dmc_fw_config_error; was reserved 0: old
+                           senders read as OK) */
   uint16_t limits;
   uint16_t faults;
   uint16_t rejected;
