@@ -54,7 +54,7 @@ class OnlineLayer : public WholeBodyLayer {
               const PlanTrajectory* traj, bool stabilize)
       : plan_(first), sys_(m, config(m, q0, c, stabilize)), traj_(traj), contactShift_(c.contactTimingOffset),
         frictionCompensation_(c.frictionCompensation) {
-    sys_.reset(q0);
+    sys_.reset(first);  // first.q is q0; a refused sample before any accepted one keeps its supports
     const int na = m.numActuated();
     for (Index b : m.actuated) {
       const double inf = std::numeric_limits<double>::infinity();

@@ -32,6 +32,17 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   return p == std::string::npos ? s : s.replace(p, from.size(), to);
 }
 
+/// `f` throws std::invalid_argument whose message holds `what`.
+template <class F>
+void expectArgument(F&& f, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << what << ": accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
 /// The message of the DescriptionError that loading `path` throws ("" and a failure when it loads).
 std::string loadError(const std::string& path) {
   try {
@@ -69,6 +80,23 @@ TEST(BadInput, OnlineSystemRefusesAnImuOffTheRootNamingItAndItsLink) {
     ADD_FAILURE() << "an IMU on " << m.bodyNames[chest] << " was accepted";
   } catch (const DescriptionError& e) {
     expectAll(e.what(), {m.imus[0].name, m.bodyNames[chest], "root"});
+  }
+}
+
+// 1b. The support region has room for every contact's rectangle at once: a model with more contacts than
+// that is refused at construction (its extra rectangles would otherwise be dropped from the support region
+// without a word), one with exactly that many runs.
+TEST(BadInput, OnlineSystemRefusesMoreContactsThanItsSupportRegionHolds) {
+  Model m = test::dmcJaxon();
+  const ContactSurface extra = m.contacts.back();
+  while (m.contacts.size() < static_cast<std::size_t>(OnlineSystem::kMaxContacts)) m.contacts.push_back(extra);
+  EXPECT_NO_THROW(OnlineSystem(m, OnlineSystemConfig{}));
+  m.contacts.push_back(extra);
+  try {
+    OnlineSystem sys(m, OnlineSystemConfig{});
+    ADD_FAILURE() << m.contacts.size() << " contacts were accepted";
+  } catch (const DescriptionError& e) {
+    expectAll(e.what(), {std::to_string(m.contacts.size()) + " contacts", "kMaxContacts"});
   }
 }
 
@@ -165,6 +193,81 @@ TEST(BadInput, ARefusedFirstPlanSampleHoldsTheResetPosture) {
     EXPECT_TRUE(std::isfinite(cmd[j].tauRef)) << j;
   }
   for (const auto& w : sys.log().distributed) EXPECT_EQ(w, Vec6::Zero());
+}
+
+// 7b. Reset with the plan's first sample, a refused first step keeps that sample's supports: the same
+// distribution and commands as the first sample itself gives (it is at rest), not a robot without contacts.
+// A first sample that would itself be refused is not held, and wrong sizes are the caller's bug.
+TEST(BadInput, ARefusedFirstPlanSampleAfterAResetWithTheFirstSampleKeepsItsSupports) {
+  const Model& m = test::dmcJaxon();
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const Measurement meas = test::perfectMeasurement(m, plan);
+  OnlineSystem good(m, OnlineSystemConfig{});
+  good.reset(plan);
+  const std::vector<JointCommand> goodCmd = good.step(plan, meas);
+  const std::vector<Vec6> goodW = good.log().distributed;
+  OnlineSystem sys(m, OnlineSystemConfig{});
+  sys.reset(plan);
+  PlanSample bad = plan;
+  bad.v[8] = NAN;
+  const std::vector<JointCommand>& cmd = sys.step(bad, meas);
+  ASSERT_TRUE(sys.log().planRefused);
+  const double weight = m.totalMass() * 9.80665;
+  double carried = 0;
+  for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+    EXPECT_LT((sys.log().distributed[k] - goodW[k]).norm(), 1e-9 * weight) << m.contacts[k].name;
+    carried += sys.log().distributed[k][2];
+  }
+  EXPECT_GT(carried, 0.5 * weight);  // it is the supports that carry the robot
+  for (std::size_t j = 0; j < cmd.size(); ++j) EXPECT_NEAR(cmd[j].tauRef, goodCmd[j].tauRef, 1e-9 * weight) << j;
+
+  OnlineSystem refusedFirst(m, OnlineSystemConfig{});
+  refusedFirst.reset(bad);  // not held: q0 at rest, no contact
+  refusedFirst.step(bad, meas);
+  for (const auto& w : refusedFirst.log().distributed) EXPECT_EQ(w, Vec6::Zero());
+  PlanSample wrong = plan;
+  wrong.contacts.pop_back();
+  expectArgument([&] { sys.reset(wrong); }, "OnlineSystem::reset: first.contacts has size");
+}
+
+// 7c. A rate (a joint's dq, the gyro) that was not finite for a few periods is differentiated over the
+// whole gap, and the first good sample after reset() has no derivative (none from the zero the filter
+// started from): after the gap the acceleration estimate is the uninterrupted ramp's. Differentiating the
+// gap's end over one period would read 6x the slope; the first sample against zero, 0.1 / dt.
+TEST(BadInput, ARateGapIsDifferentiatedOverItsLength) {
+  const Model& m = test::dmcJaxon();
+  const PlanSample plan = staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts());
+  const OnlineSystemConfig cfg;
+  const double dt = cfg.dt, slope = 2.0;  // rad/s^2, on one joint and about the root's y axis
+  const int j = 3;
+  const Index iv = m.idxV[m.actuated[j]];
+  auto run = [&](bool gap, std::vector<double>& joint, std::vector<Vec3>& root) {
+    OnlineSystem sys(m, cfg);
+    sys.reset(plan);
+    Measurement meas = test::perfectMeasurement(m, plan);
+    const Vec3 gyro0 = meas.gyro;
+    for (int k = 0; k < 260; ++k) {
+      meas.dq[j] = 0.1 + slope * dt * k;
+      meas.gyro = gyro0 + Vec3(0, 0.1 + slope * dt * k, 0);
+      const bool hole = gap && (k == 0 || (k >= 200 && k < 205));
+      if (hole) meas.dq[j] = NAN;
+      if (hole) meas.gyro.y() = NAN;
+      sys.step(plan, meas);
+      joint.push_back(sys.estimatedAcceleration()[iv]);
+      root.push_back(sys.estimatedAcceleration().segment<3>(3));  // the root's angular acceleration
+    }
+  };
+  std::vector<double> ja, jg;
+  std::vector<Vec3> ra, rg;
+  run(false, ja, ra);
+  run(true, jg, rg);
+  EXPECT_EQ(jg[1], 0.0);  // the first good sample: no derivative yet
+  EXPECT_NEAR(ja[199], slope, 1e-9);
+  EXPECT_NEAR(ra[199].norm(), slope, 1e-6);
+  for (int k = 205; k < 260; ++k) {
+    EXPECT_NEAR(jg[k], ja[k], 1e-9) << k;
+    EXPECT_LT((rg[k] - ra[k]).norm(), 1e-6) << k;
+  }
 }
 
 // 12. A plan whose contacts carry less than minZmpForce has no reference ZMP: the last valid one is held
@@ -272,16 +375,11 @@ TEST(BadInput, EntryChecksRefuseWrongSizesAndIndices) {
   const Model& m = test::dmcJaxon();
   Data d(m);
   const VecX q = test::sittingLikeConfiguration(m), zero = VecX::Zero(m.nv);
-  auto expectArgument = [](auto&& f, const std::string& what) {
-    try {
-      f();
-      ADD_FAILURE() << what << ": accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
   OnlineSystem sys(m, OnlineSystemConfig{});
   expectArgument([&] { sys.reset(VecX::Zero(3)); }, "OnlineSystem::reset: q0 has size 3");
+  VecX nanQ = q;
+  nanQ[9] = NAN;  // the posture a refused sample would fall back to
+  expectArgument([&] { sys.reset(nanQ); }, "OnlineSystem::reset: q0 is not finite");
   VecX shortQ = VecX::Zero(5);
   expectArgument([&] { normalize(m, shortQ); }, "normalize: q has size 5");
   forwardKinematics(m, d, q, zero, zero);

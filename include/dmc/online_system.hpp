@@ -30,6 +30,7 @@
 #include "wrench_distribution.hpp"
 #include "zmp.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -210,8 +211,13 @@ struct OnlineSystemLog {
 
 class OnlineSystem {
  public:
+  /// The most contacts a model may have: the support region holds every contact's rectangle at once
+  /// (fixed capacity, no heap in step()); a model with more is refused at construction.
+  static constexpr int kMaxContacts = 32;
+
   /// Throws ConfigError for a bad config (c.check(), and kp, kd, zmpHeightContacts against the model) and
-  /// DescriptionError for a robot without an IMU.
+  /// DescriptionError for a robot without an IMU, with its IMU off the root link, or with more than
+  /// kMaxContacts contacts.
   OnlineSystem(const Model& m, const OnlineSystemConfig& c)
       : m_(m), c_(checked(m, c).withOneDt()), d_(m), dref_(m), stab_(c_.stabilizer), att_(c.attitudeGain),
         dist_(static_cast<int>(m.contacts.size()), c.distribution),
@@ -236,21 +242,25 @@ class OnlineSystem {
     qdd_ = VecX::Zero(m.nv);
     tau_ = VecX::Zero(m.nv);
     dqPrev_ = VecX::Zero(na);
+    dqAge_.assign(static_cast<std::size_t>(na), 0);
     log_.qEstimate = VecX::Zero(m.nq);
     VecX q0 = VecX::Zero(m.nq);
     if (m.hasFreeFlyer()) q0[6] = 1.0;  // the identity quaternion (x, y, z, w)
     holdAtRest(q0);
   }
 
-  /// Starts from a known configuration (the plan's first sample; size nq, else std::invalid_argument).
+  /// Starts from a known configuration (the plan's first sample; size nq and finite, else
+  /// std::invalid_argument: a NaN here would be the posture every refused sample falls back to).
   void reset(const VecX& q0) {
     DMC_CHECK_ARGUMENT_SIZE(q0.size(), m_.nq, "OnlineSystem::reset: q0");
+    if (!q0.allFinite()) throw std::invalid_argument("OnlineSystem::reset: q0 is not finite");
     q_ = q0;
     holdAtRest(q0);
     att_.reset(Quat(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
     qdd_.setZero();
     wdotStage_.setZero();
-    started_ = false;
+    std::fill(dqAge_.begin(), dqAge_.end(), 0);
+    wAge_ = 0;
     stab_.reset();
     comPrevValid_ = false;
     detectionStarted_ = false;
@@ -258,11 +268,28 @@ class OnlineSystem {
     comOffset_.setZero();
     zmpRefHeldValid_ = false;
   }
+  /// Starts from the plan's first sample: reset(first.q), and until step() accepts a sample, a refused one
+  /// is replaced by `first` at rest (its contacts, wrenches and torques; v = a = 0) rather than by q0 with
+  /// no contact, so that a robot that starts on its supports keeps them. Sizes and a finite q are checked
+  /// (std::invalid_argument); a `first` step() would refuse otherwise (a NaN rate, wrench or torque, a bad
+  /// f_max) is not held: first.q at rest, no contact.
+  void reset(const PlanSample& first) {
+    DMC_CHECK_ARGUMENT_SIZE(first.q.size(), m_.nq, "OnlineSystem::reset: first.q");
+    DMC_CHECK_ARGUMENT_SIZE(first.contacts.size(), m_.contacts.size(), "OnlineSystem::reset: first.contacts");
+    if (first.tau.size() != 0) DMC_CHECK_ARGUMENT_SIZE(first.tau.size(), m_.numActuated(), "OnlineSystem::reset: first.tau");
+    reset(first.q);
+    if (!acceptable(first)) return;
+    held_.contacts = first.contacts;
+    if (first.tau.size()) held_.tau = first.tau;
+  }
 
   const OnlineSystemLog& log() const { return log_; }
   /// The configuration estimated at the last step (joints from the measurement, the root from the IMU
   /// and the planted contacts; see estimateRoot).
   const VecX& estimatedConfiguration() const { return q_; }
+  /// The accelerations estimated at the last step (nv): the filtered derivatives of the joint rates and of
+  /// the gyro, the root's linear one from the IMU (what the contact-wrench estimation's eq. 9 uses).
+  const VecX& estimatedAcceleration() const { return qdd_; }
   /// The root position by contact odometry at the last step (m): estimatedConfiguration()'s, moved so that
   /// the contacts sit where they touched down rather than where the plan put them. What a task-level
   /// feedback should measure the distance travelled with (sim/cycle_feedback.hpp).
@@ -272,7 +299,8 @@ class OnlineSystem {
   const OnlineSystemConfig& config() const { return c_; }
 
  private:
-  /// The sample a refused plan sample is replaced by until one is accepted: q0 at rest, no contact.
+  /// The sample a refused plan sample is replaced by until one is accepted: q0 at rest, no contact (the
+  /// plan's first sample's contacts after reset(const PlanSample&)).
   void holdAtRest(const VecX& q0) {
     held_.q = q0;
     held_.v = VecX::Zero(m_.nv);
@@ -288,7 +316,8 @@ class OnlineSystem {
   /// std::invalid_argument unless DMC_NO_ARGUMENT_CHECKS is defined; a NaN measurement keeps the filters'
   /// last values where it would poison them; the log counts them). A plan sample with a non-finite value
   /// or an f_max that is negative or not finite is refused: the step runs on the last accepted sample
-  /// (before any, reset()'s q0 at rest with no contact) and log().planRefused says so.
+  /// (before any, reset(first)'s first sample at rest with its supports, or reset(q0)'s q0 at rest with no
+  /// contact) and log().planRefused says so.
   const std::vector<JointCommand>& step(const PlanSample& sample, const Measurement& meas) {
     checkSizes(sample, meas);
     using clock = std::chrono::steady_clock;
@@ -332,6 +361,10 @@ class OnlineSystem {
         throw ConfigError("OnlineSystemConfig.zmpHeightContacts: must be model.contacts indices (0.." +
                           std::to_string(m.contacts.size()) + "), got " + std::to_string(k));
     if (m.imus.empty()) throw DescriptionError("OnlineSystem: the robot '" + m.name + "' has no IMU");
+    if (m.contacts.size() > static_cast<std::size_t>(kMaxContacts))
+      throw DescriptionError("OnlineSystem: the robot '" + m.name + "' has " + std::to_string(m.contacts.size()) +
+                             " contacts; the support region holds at most " + std::to_string(kMaxContacts) +
+                             " (OnlineSystem::kMaxContacts)");
     // estimateRoot takes the IMU's placement in its body as its placement in the root: on any other body the
     // joints between them would tilt the root estimate silently.
     const Index imuBody = m.frames[m.imus[0].frame].body;
@@ -357,9 +390,13 @@ class OnlineSystem {
   /// The plan sample this step runs on: `sample` when every value is finite and every f_max >= 0 (it is
   /// kept: the same sizes, so no allocation), else the last one kept (log_.planRefused, planRefusals). A
   /// NaN would reach the inverse dynamics and every joint's torque; a negative f_max the distribution.
-  const PlanSample& acceptedPlan(const PlanSample& sample) {
+  static bool acceptable(const PlanSample& sample) {
     bool ok = sample.q.allFinite() && sample.v.allFinite() && sample.a.allFinite() && sample.tau.allFinite();
     for (const PlanContact& pc : sample.contacts) ok = ok && pc.wrench.allFinite() && std::isfinite(pc.fzMax) && pc.fzMax >= 0;
+    return ok;
+  }
+  const PlanSample& acceptedPlan(const PlanSample& sample) {
+    const bool ok = acceptable(sample);
     log_.planRefused = !ok;
     if (!ok) {
       ++log_.planRefusals;
@@ -403,9 +440,18 @@ class OnlineSystem {
     log_.imuSkipped = false;
     estimateJoints(meas, alpha);
     if (m_.hasFreeFlyer()) estimateRoot(plan, meas, alpha);
-    started_ = true;
     log_.nonFiniteForceSensors = 0;
     for (const Vec6& r : meas.forceSensors) log_.nonFiniteForceSensors += r.allFinite() ? 0 : 1;
+  }
+
+  /// The derivative of a rate whose previous good sample is `age` periods old (0: none yet, so none).
+  /// Non-finite samples in between are held, not sampled: the difference spans the whole gap.
+  static double rateDerivative(double now, double prev, int age, double dt) {
+    return age > 0 ? (now - prev) / (age * dt) : 0.0;
+  }
+  /// One more period since a rate's last good sample (none yet stays none; bounded far above any gap).
+  static void ageOneStep(int& age) {
+    if (age > 0 && age < (1 << 30)) ++age;
   }
 
   /// Joint angles, rates and torques from the measurement; joint accelerations by filtered differentiation.
@@ -421,12 +467,14 @@ class OnlineSystem {
       else ++log_.heldJointSamples;
       if (!std::isfinite(meas.dq[jj])) {
         ++log_.heldJointSamples;
+        ageOneStep(dqAge_[j]);
         continue;
       }
       v_[m_.idxV[b]] = meas.dq[jj];
-      const double acc = started_ ? (meas.dq[jj] - dqPrev_[jj]) / c_.dt : 0.0;
+      const double acc = rateDerivative(meas.dq[jj], dqPrev_[jj], dqAge_[j], c_.dt);
       qdd_[m_.idxV[b]] += alpha * (acc - qdd_[m_.idxV[b]]);
       dqPrev_[jj] = meas.dq[jj];
+      dqAge_[j] = 1;
     }
   }
 
@@ -457,11 +505,14 @@ class OnlineSystem {
     // IMU's specific force (the root's own velocity is not needed: eq. 9 has no velocity term).
     if (!meas.gyro.allFinite() || !meas.accel.allFinite()) {
       log_.imuSkipped = true;
+      ageOneStep(wAge_);
       return;
     }
     const Vec3 w = Rimu * meas.gyro;
-    const Vec3 wdot = started_ ? Vec3((w - wPrev_) / dt) : Vec3::Zero();
+    Vec3 wdot;
+    for (int i = 0; i < 3; ++i) wdot[i] = rateDerivative(w[i], wPrev_[i], wAge_, dt);
     wPrev_ = w;
+    wAge_ = 1;
     v_.segment<3>(3) = w;
     v_.head<3>().setZero();
     const double beta = 1.0 - std::exp(-2.0 * M_PI * c_.gyroDerivativeCutoffHz * dt);
@@ -693,7 +744,7 @@ class OnlineSystem {
   WrenchDistributor dist_;
   ContactWrenchEstimator est_;
   ContactOdometry odom_;
-  SupportPolygon<64> support_;
+  SupportPolygon<4 * kMaxContacts> support_;  ///< four corners per contact
   std::vector<int> unsensed_, dcIndex_;
   std::vector<JointCommand> cmd_;
   std::vector<DistributionContact> dc_;
@@ -703,6 +754,9 @@ class OnlineSystem {
   OnlineSystemLog log_;
   PlanSample held_;  ///< the last accepted plan sample (acceptedPlan), sized once
   VecX q_, v_, qdd_, tau_, dqPrev_;
+  /// Periods since each joint's last finite dq (dqPrev_), and the gyro's (wPrev_); 0: none since reset().
+  std::vector<int> dqAge_;
+  int wAge_ = 0;
   std::vector<int> detectCount_;  ///< per contact: consecutive samples arguing for a change of state
   Vec3 wPrev_ = Vec3::Zero(), comPrev_ = Vec3::Zero();
   Vec3 wdotStage_ = Vec3::Zero();  // the gyro derivative's first low-pass stage (gyroDerivativeStages 2)
@@ -710,7 +764,7 @@ class OnlineSystem {
   int nDistributed_ = 0;  ///< contacts in this step's distribution (stage 5 to 6)
   Eigen::Vector2d zmpRefHeld_ = Eigen::Vector2d::Zero();  ///< the last valid reference ZMP's x, y (referenceZmp)
   bool zmpRefHeldValid_ = false;
-  bool started_ = false, comPrevValid_ = false, detectionStarted_ = false;
+  bool comPrevValid_ = false, detectionStarted_ = false;
 };
 
 }  // namespace dmc

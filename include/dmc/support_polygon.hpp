@@ -106,7 +106,8 @@ class SupportPolygon {
   /// Andrew's monotone chain on a sorted copy.
   void build() {
     if (hull_ >= 0) return;
-    std::array<P, MaxPoints> s = pts_;
+    std::array<P, MaxPoints> s;  // the n_ points only: the capacity may be far larger than the contacts
+    std::copy_n(pts_.begin(), n_, s.begin());
     for (int i = 1; i < n_; ++i)  // insertion sort: at most MaxPoints points, no library threshold games
       for (int j = i; j > 0 && s[j] < s[j - 1]; --j) std::swap(s[j], s[j - 1]);
     int k = 0;
