@@ -68,12 +68,14 @@ TEST(DynamicsVsSimbody, ANonFiniteModelFails) {
   EXPECT_TRUE(std::isnan(worst));
 }
 
-// The loader's tolerance and the plant's agree (issue 15): massless moving bodies, a massless moving leaf
-// held fixed (a Weld at q = 0 in Simbody), clamped inertia rounding, dropped zero-mass inertias, mimic
+// The loader's tolerance and the plant's agree (issue 15): massless moving bodies, a massless or an
+// inertialess moving leaf held fixed (a Weld at q = 0 in Simbody), clamped inertia rounding, dropped zero-mass inertias, mimic
 // joints as independent joints — floating and fixed base.
 TEST(DynamicsVsSimbody, LoaderQuirkFixtures) {
   for (const char* f : {"massless_frames.urdf", "inertia_without_mass.urdf", "massless_moving_body.urdf",
-                        "zero_mass_moving_body.urdf", "massless_moving_leaf.urdf", "inertia_rounding.urdf",
+                        "zero_mass_moving_body.urdf", "massless_moving_leaf.urdf", "inertialess_moving_leaf.urdf",
+                        "inertialess_leaf_massless_child.urdf",
+                        "inertia_rounding.urdf",
                         "mimic.urdf", "unnamed_robot.urdf", "no_limits.urdf"}) {
     SCOPED_TRACE(f);
     const std::string p = test::sourcePath(std::string("tests/data/quirks/") + f);

@@ -88,6 +88,31 @@ TEST(LoaderTolerance, MasslessMovingLeafIsHeldFixed) {
   expectStrictRejects(quirk("massless_moving_leaf.urdf"), {"massless_moving_leaf"});
 }
 
+// The same rule for a leaf with mass but no moment about its joint's axis (point masses on it): a zero
+// diagonal of M otherwise. Given a moment (the same leaf off the axis), the joint moves.
+TEST(LoaderTolerance, InertialessMovingLeafIsHeldFixed) {
+  Model m;
+  EXPECT_EQ(codesOf(quirk("inertialess_moving_leaf.urdf"), &m), Codes{"inertialess_moving_leaf"});
+  EXPECT_EQ(m.nv, 6 + 1);
+  EXPECT_EQ(m.find(Model::NameKind::Joint, "laser_joint"), kInvalidIndex);
+  EXPECT_EQ(m.frames[m.frameId("lens_link")].body, m.bodyId("link1"));
+  EXPECT_NEAR(m.totalMass(), 2.25, 1e-12);  // its mass stays, on link1
+  Data d(m);
+  crba(m, d, neutral(m));
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(d.M).eigenvalues().minCoeff(), 0.0);
+  expectStrictRejects(quirk("inertialess_moving_leaf.urdf"), {"inertialess_moving_leaf"});
+  std::string offAxis = test::readAll(quirk("inertialess_moving_leaf.urdf"));
+  const std::string lens = R"(<origin xyz="0 0 0.04" rpy="0 0 0"/>)";
+  offAxis.replace(offAxis.find(lens), lens.size(), R"(<origin xyz="0.01 0 0.04" rpy="0 0 0"/>)");
+  const Model moving = urdf::loadUrdfString(offAxis, "off_axis.urdf");
+  EXPECT_EQ(moving.nv, 6 + 2);  // 0.05 kg at 1 cm: 5e-6 kg m^2 about the axis
+  // A massless moving child is held fixed, so it does not make the leaf's subtree any less rigid.
+  Model both;
+  EXPECT_EQ(codesOf(quirk("inertialess_leaf_massless_child.urdf"), &both),
+            (Codes{"inertialess_moving_leaf", "massless_moving_leaf"}));
+  EXPECT_EQ(both.nv, 6 + 1);
+}
+
 TEST(LoaderTolerance, InertiaRoundingIsClampedWithinTheTolerance) {
   Model m;
   EXPECT_EQ(codesOf(quirk("inertia_rounding.urdf"), &m), (Codes{"inertia_fixed_up", "inertia_fixed_up"}));

@@ -9,7 +9,9 @@
 //   * principal moments >= -eps*s and the triangle inequality within eps*s, s = max(largest principal
 //     moment, mass * (1 mm)^2), eps = inertiaTolerance (1e-6): the rounding is clamped (negative moments to
 //     0, the largest moment down to the sum of the other two) and warned about;
-//   * a moving joint whose child subtree carries no mass (a massless moving leaf) is held fixed at q = 0;
+//   * a moving joint whose child subtree carries no mass (a massless moving leaf) is held fixed at q = 0,
+//     and so is a revolute one whose rigid subtree has no moment of inertia about its axis (an
+//     inertialess moving leaf: point masses on the axis);
 //   * a moving body without mass whose subtree carries mass is kept (warning);
 //   * a mimic joint is an independent joint of its own (warning).
 #pragma once
@@ -29,8 +31,8 @@ namespace dmc {
 /// A tolerated defect of a description: accepted (possibly fixed up) and reported.
 struct DescriptionWarning {
   std::string code;     ///< the kind: inertia_fixed_up, inertia_without_mass, massless_moving_body,
-                        ///< massless_moving_leaf, joint_without_limits, mimic_independent, unnamed_robot,
-                        ///< unresolved_mesh
+                        ///< massless_moving_leaf, inertialess_moving_leaf, joint_without_limits,
+                        ///< mimic_independent, unnamed_robot, unresolved_mesh
   std::string element;  ///< "link 'x'", "joint 'y'", "robot"
   std::string message;  ///< "<source>: <element>: <reason>", printable as it is
 };
@@ -201,6 +203,36 @@ class ModelBuilder {
       for (int j : tree.childJoints[link]) mass += subtreeMass(linkIdx.at(b.joints_[j].child));
       return mass;
     }
+    /// The inertia of the link and every link below it, at q = 0, in the frame whose placement of the link
+    /// is `inFrame`.
+    Inertia subtreeInertia(int link, const SE3& inFrame) const {
+      Inertia I = b.effective_[link] ? b.effective_[link]->transformed(inFrame) : Inertia::Zero();
+      for (int j : tree.childJoints[link])
+        I = I + subtreeInertia(linkIdx.at(b.joints_[j].child), inFrame * b.joints_[j].origin);
+      return I;
+    }
+    /// True when every joint below the link is fixed or held fixed: its subtree is rigid, so its inertia
+    /// about an axis is the same at every configuration.
+    bool rigidSubtree(int link) const {
+      for (int j : tree.childJoints[link]) {
+        const JointSpec& cj = b.joints_[j];
+        const int c = linkIdx.at(cj.child);
+        if ((cj.type != JointSpecType::Fixed && !heldAtZero(cj, c)) || !rigidSubtree(c)) return false;
+      }
+      return true;
+    }
+    /// The moving joints the model holds fixed at q = 0 (massless or inertialess moving leaves).
+    bool heldAtZero(const JointSpec& js, int child) const {
+      return js.type != JointSpecType::Fixed && (!(subtreeMass(child) > 0.0) || inertialessAboutAxis(js, child));
+    }
+    /// A revolute joint whose rigid subtree has mass but no moment of inertia about the joint's axis (point
+    /// masses on it): the joint's diagonal of M is zero, so ABA divides by zero and M is singular.
+    /// 1e-12 kg m^2 is a gram at 30 micrometres: no real part is that small.
+    bool inertialessAboutAxis(const JointSpec& js, int child) const {
+      if (js.type == JointSpecType::Prismatic || !rigidSubtree(child)) return false;
+      const Vec3 a = js.axis.normalized();
+      return !(a.dot(subtreeInertia(child, SE3::Identity()).inertiaAtOrigin() * a) > 1e-12);
+    }
     void visit(int link, Index body, const SE3& inBody) {
       visited[link] = true;
       bodyLinks[body].push_back(link);
@@ -219,6 +251,14 @@ class ModelBuilder {
           b.warn("massless_moving_leaf", "joint '" + js.name + "'",
                  "moves link '" + js.child + "' whose subtree has no mass: held fixed at q = 0 (no coordinate; "
                  "a zero row of the mass matrix otherwise)");
+          visit(child, body, X);
+          continue;
+        }
+        if (inertialessAboutAxis(js, child)) {  // the same rule: no coordinate that nothing resists
+          b.warn("inertialess_moving_leaf", "joint '" + js.name + "'",
+                 "moves link '" + js.child + "' whose subtree (" + std::to_string(subtreeMass(child)) +
+                 " kg, rigid) has no moment of inertia about the joint's axis: held fixed at q = 0 (no "
+                 "coordinate; a zero row of the mass matrix otherwise)");
           visit(child, body, X);
           continue;
         }

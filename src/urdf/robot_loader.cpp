@@ -284,11 +284,12 @@ std::map<std::string, MotorData> readMotorTypes(const Yaml& top) {
   return motorTypes;
 }
 
-/// True when the loader held joint `n` fixed (a massless moving leaf).
-bool heldFixed(const LoadReport& report, const std::string& n) {
+/// The warning under which the loader held joint `n` fixed (a massless or inertialess moving leaf), or "".
+std::string heldFixed(const LoadReport& report, const std::string& n) {
   for (const auto& w : report.warnings)
-    if (w.code == "massless_moving_leaf" && w.element == "joint '" + n + "'") return true;
-  return false;
+    if ((w.code == "massless_moving_leaf" || w.code == "inertialess_moving_leaf") && w.element == "joint '" + n + "'")
+      return w.code;
+  return "";
 }
 
 /// joints: one entry per moving joint of the URDF, its motor type and gear ratio.
@@ -300,8 +301,10 @@ void readJointMotors(Model& m, const Yaml& top, const std::map<std::string, Moto
     Index b = kInvalidIndex;
     for (Index i = 1; i < m.nbodies; ++i)  // the moving joints (body 0's "root_joint" is not one)
       if (m.jointNames[i] == n) b = i;
-    if (b == kInvalidIndex && heldFixed(report, n))
-      y.fail("the loader holds this joint fixed (it moves no mass: warning massless_moving_leaf); remove the entry");
+    const std::string held = b == kInvalidIndex ? heldFixed(report, n) : "";
+    if (!held.empty())
+      y.fail("the loader holds this joint fixed (it moves no " + std::string(held == "massless_moving_leaf" ? "mass" : "moment of inertia about its axis") +
+             ": warning " + held + "); remove the entry");
     if (b == kInvalidIndex) y.fail("no moving joint of that name in the URDF");
     const std::string type = y.child("motor").str();
     auto it = motorTypes.find(type);
