@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
                 r.faults, out.c_str());
     for (const auto& [name, fz] : r.meanFz) std::printf("  %-18s mean true fz %8.1f N\n", name.c_str(), fz);
     for (const auto& [joint, f] : r.faultedJoints) std::printf("  fault 0x%x latched on %s\n", f, joint.c_str());
+    for (const auto& [name, count] : r.online.mustBeZero())  // a healthy run prints none (summary.json has all)
+      if (count != 0) std::printf("  online layer: %s %lld\n", name, count);
     if (replay) writeReplayPage(out);
     return 0;
   } catch (const std::exception& e) {

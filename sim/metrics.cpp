@@ -18,7 +18,10 @@ Metrics::Metrics(const Model& m, const std::vector<Index>& jointBodies, bool onl
 
 void Metrics::frame(const Frame& f) {
   for (std::size_t k = 0; k < m_.contacts.size() && k < f.contacts.size(); ++k) fzSum_[k] += f.contacts[k].force.z();
-  if (online_) estimationErrors(f);
+  if (online_) {
+    estimationErrors(f);
+    onlineHealth(f);
+  }
   contactFigures(f);
   jointFigures(f);
   ++frames_;
@@ -39,6 +42,23 @@ void Metrics::estimationErrors(const Frame& f) {
     if (f.t - madeAt_[k] <= o_.landingWindow) landing_.add(e);
   }
   if (L.zmpValid && f.t >= o_.start) zmp_.addSquared((L.zmpMeas - L.zmpModified).head<2>().squaredNorm());
+}
+
+/// The whole-body layer's refusals and fallbacks of this period (the cumulative ones: their latest count).
+void Metrics::onlineHealth(const Frame& f) {
+  const OnlineSystemLog& L = f.online->system().log();
+  OnlineHealth& h = health_;
+  ++h.periods;
+  h.planRefusals = L.planRefusals;
+  h.zmpRefHeld += L.zmpRefValid ? 0 : 1;
+  h.heldJointSamples += L.heldJointSamples;
+  h.imuSkipped += L.imuSkipped ? 1 : 0;
+  h.nonFiniteForceSensors += L.nonFiniteForceSensors;
+  const bool fallback = L.distribution == DistributionStatus::Fallback || L.distribution == DistributionStatus::InvalidInput;
+  h.distributionNotOptimal += L.distribution != DistributionStatus::Optimal ? 1 : 0;
+  h.distributionFallback += fallback ? 1 : 0;
+  h.estimationNotOptimal += L.estimation != QpStatus::Optimal ? 1 : 0;
+  h.commandConversionFailures = f.online->conversionFailures();
 }
 
 /// Peak forces of every contact, and the slip of the loaded sensed ones.
@@ -96,6 +116,7 @@ MotionMetrics Metrics::values() const {
   r.landingThighFzRms = landing_.value();
   r.landingSamples = landing_.n;
   r.zmpTrackingRms = zmp_.value();
+  r.online = health_;
   for (std::size_t c = 0; c < fzSum_.size(); ++c)
     r.meanFz.emplace_back(m_.contacts[c].name, fzSum_[c] / static_cast<double>(std::max(1L, frames_)));
   if (o_.sensorPeaks)

@@ -43,6 +43,35 @@ struct SensorPeak {
   double force = 0.0;  ///< largest force magnitude
 };
 
+/// Online runs: the whole-body layer's refusals and fallbacks over the run, every whole-body period counted
+/// (summary.json's "online"; OnlineSystemLog says what each one means). Zero in a healthy run: the
+/// refusals, held samples, skipped IMU samples, non-finite readings, distribution fallbacks and non-finite
+/// commands. The others can be non-zero by design: a moment-relaxed distribution (the ZMP outside what the
+/// limits allow), an estimation at its iteration cap, a reference ZMP held while the plan's contacts carry
+/// too little.
+struct OnlineHealth {
+  long periods = 0;                      ///< whole-body periods seen
+  long long planRefusals = 0;            ///< plan samples refused (the last accepted one held)
+  long zmpRefHeld = 0;                   ///< periods whose reference ZMP was held (the plan's carried too little)
+  long long heldJointSamples = 0;        ///< non-finite q, dq or tau entries held at their last good value
+  long imuSkipped = 0;                   ///< periods whose IMU sample was not finite
+  long long nonFiniteForceSensors = 0;   ///< non-finite force-sensor readings
+  long distributionNotOptimal = 0;       ///< periods whose wrench distribution was not Optimal...
+  long distributionFallback = 0;         ///< ...of them the clipped-reference fallback or invalid input
+  long estimationNotOptimal = 0;         ///< periods whose contact-wrench estimation QP was not Optimal
+  long long commandConversionFailures = 0;  ///< non-finite commands replaced before sending (OnlineLayer)
+
+  /// The counters that are zero in a healthy run, with their summary.json names (the one list of them).
+  std::vector<std::pair<const char*, long long>> mustBeZero() const {
+    return {{"plan_refusals", planRefusals},
+            {"held_joint_samples", heldJointSamples},
+            {"imu_skipped", imuSkipped},
+            {"non_finite_force_sensors", nonFiniteForceSensors},
+            {"distribution_fallback", distributionFallback},
+            {"command_conversion_failures", commandConversionFailures}};
+  }
+};
+
 struct MotionMetrics {
   std::vector<std::pair<std::string, double>> meanFz;  ///< per named contact: mean true normal force, N
   /// Online runs, from MetricsOptions::start on: RMS of estimated - true normal force over the unsensed
@@ -67,6 +96,7 @@ struct MotionMetrics {
   /// With MetricsOptions::sensorPeaks: per force sensor, its peak at every mechanical step (the 500 Hz
   /// frames would cut the top off a peak a few milliseconds wide); empty otherwise.
   std::vector<SensorPeak> forceSensorPeaks;
+  OnlineHealth online;  ///< online runs only (zero otherwise)
 };
 
 struct MetricsOptions {
@@ -90,6 +120,7 @@ class Metrics {
 
  private:
   void estimationErrors(const Frame& f);
+  void onlineHealth(const Frame& f);
   void contactFigures(const Frame& f);
   void jointFigures(const Frame& f);
 
@@ -115,6 +146,7 @@ class Metrics {
   long frames_ = 0, limitedFrames_ = 0;
   double velocityRatioMax_ = 0.0, effortSum_ = 0.0;
   std::vector<double> peakFz_, peakF_;  ///< per force sensor
+  OnlineHealth health_;
 };
 
 }  // namespace dmc::sim

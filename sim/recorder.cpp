@@ -174,6 +174,9 @@ void onlineColumns(Table& t, const Model& m, const std::vector<Index>& bodies) {
   // Appended too: the model-error estimate (controller.com_offset; zero when off).
   for (int i = 0; i < 2; ++i)
     t.add(std::string("com_offset_") + "xy"[i], "m", [i](const LogSample& s) { return logOf(s).comOffset[i]; });
+  // Appended too: this period's plan sample refused (the last accepted one held), its reference ZMP valid.
+  t.add("plan_refused", "", [](const LogSample& s) { return logOf(s).planRefused ? 1.0 : 0.0; });
+  t.add("zmp_ref_valid", "", [](const LogSample& s) { return logOf(s).zmpRefValid ? 1.0 : 0.0; });
 }
 
 }  // namespace
@@ -278,6 +281,15 @@ void writeSummaryJson(const std::string& path, const PreparedRun& run, const Run
     w.key("estimation").beginObject().member("thigh_fz_rms_N", r.estimationThighFzRms);
     w.member("landing_thigh_fz_rms_N", r.landingThighFzRms).member("landing_samples", r.landingSamples).end();
     w.key("zmp").beginObject().member("tracking_rms_m", r.zmpTrackingRms).end();
+  }
+  if (r.online.periods > 0) {  // the whole-body layer's refusals and fallbacks (sim/metrics.hpp OnlineHealth)
+    const OnlineHealth& h = r.online;
+    w.key("online").beginObject().member("periods", h.periods).member("plan_refusals", h.planRefusals);
+    w.member("zmp_ref_held", h.zmpRefHeld).member("held_joint_samples", h.heldJointSamples);
+    w.member("imu_skipped", h.imuSkipped).member("non_finite_force_sensors", h.nonFiniteForceSensors);
+    w.member("distribution_not_optimal", h.distributionNotOptimal).member("distribution_fallback", h.distributionFallback);
+    w.member("estimation_not_optimal", h.estimationNotOptimal);
+    w.member("command_conversion_failures", h.commandConversionFailures).end();
   }
   w.key("motion").beginObject().member("hand_slip_m", r.handSlip).member("hand_slip_contact", r.handSlipContact);
   w.member("peak_contact_force_N", r.peakContactForce).member("peak_contact_force_contact", r.peakContactForceContact);

@@ -2,6 +2,7 @@
 // a scenario's repeated contact, and commands beyond a joint's range.
 #include "test_support.hpp"
 
+#include "metrics.hpp"
 #include "online_layer.hpp"
 #include "plan.hpp"
 #include "robot.hpp"
@@ -92,6 +93,40 @@ TEST(BadInputSim, TheOnlineLayerSaturatesCommandsAtTheJointsRange) {
   EXPECT_EQ(cmd[1].q_ref_q24, q24);
   EXPECT_EQ(cmd[2].dq_ref_q16, q16(-m.velocityLimit[m.idxV[b2]]));
   EXPECT_EQ(layer.conversionFailures(), 0);
+}
+
+// 7. A refused plan sample in a run is counted where an engineer reads the run (summary.json's "online",
+// from sim::Metrics): one refused period of four, nothing else held or failed.
+TEST(BadInputSim, ARunCountsTheOnlineLayersRefusals) {
+  const Model& m = test::dmcJaxon();
+  const sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
+  sim::PlanTrajectory plan;
+  plan.dt = 0.01;
+  plan.samples.assign(6, staticPlan(m, test::sittingLikeConfiguration(m), test::sittingContacts()));
+  plan.samples[2].q[m.idxQ[m.actuated[4]]] = NAN;  // every instant between samples 1 and 3 is refused
+  sim::OnlineLayer layer(m, s.controller, plan);
+  std::vector<dmc_fw_state_frame> joints(static_cast<std::size_t>(m.numActuated()));
+  sim::SensorReadings r;
+  r.forceSensors.assign(m.forceSensors.size(), Vec6::Zero());
+  r.imus.assign(m.imus.size(), sim::ImuReading{Vec3(0, 0, 9.80665), Vec3::Zero()});  // at rest, upright
+  std::vector<dmc_fw_command> cmd(joints.size());
+  const VecX q = plan.samples[0].q, v = VecX::Zero(m.nv), tau = VecX::Zero(m.numActuated());
+  Data d(m);
+  forwardKinematics(m, d, q);
+  updateFramePlacements(m, d);
+  const std::vector<sim::ContactTruth> truth;
+  sim::Metrics metrics(m, m.actuated, true, sim::MetricsOptions{});
+  for (double t : {0.0, 0.005, 0.025, 0.045}) {
+    layer.update(t, joints, r, cmd);
+    metrics.frame(sim::Frame{t, joints, r, q, v, d, truth, tau, &layer});
+    EXPECT_EQ(layer.system().log().planRefused, t == 0.025) << t;
+  }
+  const sim::OnlineHealth h = metrics.values().online;
+  EXPECT_EQ(h.periods, 4);
+  EXPECT_EQ(h.planRefusals, 1);
+  EXPECT_EQ(h.heldJointSamples, 0);
+  EXPECT_EQ(h.nonFiniteForceSensors, 0);
+  EXPECT_EQ(h.commandConversionFailures, 0);
 }
 
 // An unbounded limit saturates one count inside int32's rails: the firmware rejects a field on a rail as a

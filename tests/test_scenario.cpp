@@ -266,6 +266,9 @@ sim::RunSummary runTorqueScenario(const std::string& file, const std::string& ou
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_EQ(r.framesRejected, 0);
+  // The whole-body layer ran every period and nothing in it was refused, held or replaced.
+  EXPECT_EQ(r.online.periods, std::lround(r.duration * s.cosim.tickRate / s.cosim.ticksPerFrame));
+  for (const auto& [name, count] : r.online.mustBeZero()) EXPECT_EQ(count, 0) << name;
   return r;
 }
 double bodyWeight() {
