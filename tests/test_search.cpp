@@ -1,10 +1,11 @@
 // The planner's search engine (tools/planner/search.hpp) on analytic objectives: the replayed, batched
-// search is the exact NLopt search for any batch size and evaluation order, resumes from a journal cut
+// search is the exact NLopt search (against NLopt called directly) for any batch size and evaluation order, resumes from a journal cut
 // anywhere (even mid-line) to the same result, finds known minima, and rejects broken journals.
 #include "search.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlopt.h>
 
 #include <algorithm>
 #include <atomic>
@@ -50,6 +51,61 @@ SearchProblem problem(const std::string& algorithm, int evals, int population = 
   return p;
 }
 
+/// The independent reference: the stages run by NLopt itself, one after the other from x0, every
+/// evaluation in the order NLopt asks for it (repeats included). A stage that fails after evaluating ends
+/// with its best point, as SearchProblem documents. Returns the evaluated points; x, f and each stage's
+/// NLopt result get the search's.
+std::vector<std::vector<double>> directNlopt(const SearchProblem& p, std::vector<double>& x, double& fBest,
+                                             std::vector<int>& codes) {
+  struct Log {
+    std::vector<std::vector<double>> points;
+    std::vector<double> f;
+  } log;
+  auto f = [](unsigned n, const double* xs, double*, void* data) {
+    auto* l = static_cast<Log*>(data);
+    l->points.emplace_back(xs, xs + n);
+    l->f.push_back(objective(l->points.back())[0]);
+    return l->f.back();
+  };
+  const std::pair<const char*, nlopt_algorithm> ids[] = {
+      {"isres", NLOPT_GN_ISRES}, {"esch", NLOPT_GN_ESCH}, {"crs2", NLOPT_GN_CRS2_LM},
+      {"sbplx", NLOPT_LN_SBPLX}, {"neldermead", NLOPT_LN_NELDERMEAD}};
+  nlopt_srand(static_cast<unsigned long>(p.seed));
+  x = p.x0;
+  for (const Stage& s : p.stages) {
+    nlopt_algorithm id = NLOPT_NUM_ALGORITHMS;
+    for (const auto& [name, a] : ids)
+      if (s.algorithm == name) id = a;
+    if (id == NLOPT_NUM_ALGORITHMS) {
+      ADD_FAILURE() << "the reference does not know " << s.algorithm;
+      return {};
+    }
+    nlopt_opt o = nlopt_create(id, static_cast<unsigned>(x.size()));
+    nlopt_set_lower_bounds(o, p.lower.data());
+    nlopt_set_upper_bounds(o, p.upper.data());
+    nlopt_set_maxeval(o, s.evaluations);
+    if (s.population > 0) nlopt_set_population(o, static_cast<unsigned>(s.population));
+    nlopt_set_min_objective(o, f, &log);
+    const std::size_t start = log.points.size();
+    const nlopt_result code = nlopt_optimize(o, x.data(), &fBest);
+    nlopt_destroy(o);
+    codes.push_back(code);
+    if (code < 0 && log.points.size() == start) {
+      ADD_FAILURE() << s.algorithm << " failed before evaluating";
+      return {};
+    }
+    if (code < 0) {  // the stage's first minimal point (strict <, as the search takes it)
+      fBest = HUGE_VAL;
+      for (std::size_t k = start; k < log.points.size(); ++k)
+        if (log.f[k] < fBest) {
+          fBest = log.f[k];
+          x = log.points[k];
+        }
+    }
+  }
+  return log.points;
+}
+
 std::size_t distinct(const Journal& j) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -72,6 +128,11 @@ TEST(Search, SameSearchForEveryBatchSize) {
   for (const char* alg : {"isres", "esch", "crs2"}) {
     SearchProblem p = problem(alg, 120, 10);
     p.stages.push_back(Stage{"sbplx", 30, 0});
+    std::vector<double> direct;
+    double fDirect = 0;
+    std::vector<int> codes;
+    const std::vector<std::vector<double>> nloptPoints = directNlopt(p, direct, fDirect, codes);
+    ASSERT_EQ(nloptPoints.size(), 150u) << alg;
     std::vector<Record> reference;
     std::vector<double> bestRef;
     for (std::size_t batch : {1, 2, 5, 13}) {
@@ -83,6 +144,11 @@ TEST(Search, SameSearchForEveryBatchSize) {
       EXPECT_GE(static_cast<std::size_t>(calls), distinct(j)) << alg;
       EXPECT_LE(static_cast<std::size_t>(calls), distinct(j) + r.discarded) << alg;
       if (reference.empty()) {
+        // Batch 1 against NLopt itself: the same points in the same order, the same result.
+        for (std::size_t i = 0; i < j.size(); ++i) ASSERT_EQ(j.records()[i].x, nloptPoints[i]) << alg << " record " << i;
+        EXPECT_EQ(r.x, direct) << alg;
+        EXPECT_EQ(r.f, fDirect) << alg;
+        EXPECT_EQ(r.nloptResult, codes) << alg;
         reference = j.records();
         bestRef = r.x;
         EXPECT_EQ(r.discarded, 0u) << alg << ": batch 1 never speculates";
