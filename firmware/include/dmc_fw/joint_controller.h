@@ -210,7 +210,6 @@ typedef struct {
   uint32_t ticks_since_cmd;
   uint8_t have_cmd;
   uint8_t mode;          /* mode in force (commanded mode, overridden by faults) */
-  uint8_t config_error;  /* dmc_fw_config_error of the configuration at init (DMC_FW_FAULT_CONFIG's reason) */
   uint16_t faults;
   uint16_t limits;
   uint16_t blend_left;
@@ -223,6 +222,8 @@ typedef struct {
   int32_t fc_i_q16;      /* gear-friction feed-forward (2.5 kHz), used while the command asks for it */
   uint8_t derate;        /* I^2 t above its limit: current limit derated */
   uint8_t fc_clamped;    /* fc_i_q16 was clamped to +-fc_max */
+  uint8_t config_error;  /* dmc_fw_config_error of the configuration at init (DMC_FW_FAULT_CONFIG's reason;
+                            here, it fills what was padding on the target) */
   uint16_t overcurrent_count;
   uint16_t adc_rail_count;
   uint32_t tick;
