@@ -56,24 +56,28 @@ double subtreeMass(const ::urdf::ModelInterface& u, const ::urdf::Link& l) {
 }
 
 /// The link's subtree's mass properties in the link's frame (at q = 0; Simbody's inertia about that frame's
-/// origin), or false when a moving joint lies below it (its inertia then depends on the configuration).
+/// origin), or false when a joint that moves lies below it (its inertia then depends on the configuration).
 bool rigidSubtreeMassProperties(const ::urdf::ModelInterface& u, const ::urdf::Link& l, SimTK::MassProperties& out);
-bool inertialessAboutAxis(const ::urdf::ModelInterface& u, const ::urdf::Joint& j, const ::urdf::Link& child);
+
+/// A pin whose child subtree `mp` (in the child's frame, the joint's) has no moment about its axis: 1e-12
+/// kg m^2, the loader's bound.
+bool noMomentAboutAxis(const ::urdf::Joint& j, const SimTK::MassProperties& mp) {
+  if (j.type != ::urdf::Joint::REVOLUTE && j.type != ::urdf::Joint::CONTINUOUS) return false;
+  const SimTK::Vec3 a = SimTK::UnitVec3(SimTK::Vec3(j.axis.x, j.axis.y, j.axis.z)).asVec3();
+  return !(SimTK::dot(a, mp.getInertia() * a) > 1e-12);
+}
+
+/// A revolute joint that moves a rigid subtree with mass but no moment about its axis (point masses on
+/// it) is welded at q = 0, as the loader holds it fixed (inertialess_moving_leaf): a pin nothing resists
+/// is a singular mass matrix.
+bool inertialessAboutAxis(const ::urdf::ModelInterface& u, const ::urdf::Joint& j, const ::urdf::Link& child) {
+  SimTK::MassProperties mp;
+  return rigidSubtreeMassProperties(u, child, mp) && noMomentAboutAxis(j, mp);
+}
 
 /// A fixed joint, or a moving one welded at q = 0 (it moves no mass, or no moment about its axis).
 bool welded(const ::urdf::ModelInterface& u, const ::urdf::Joint& j, const ::urdf::Link& child) {
   return j.type == ::urdf::Joint::FIXED || !(subtreeMass(u, child) > 0.0) || inertialessAboutAxis(u, j, child);
-}
-
-/// A revolute joint that moves a rigid subtree with mass but no moment about its axis (point masses on
-/// it) is welded at q = 0, as the loader holds it fixed (inertialess_moving_leaf; 1e-12 kg m^2, the
-/// loader's bound): a pin nothing resists is a singular mass matrix.
-bool inertialessAboutAxis(const ::urdf::ModelInterface& u, const ::urdf::Joint& j, const ::urdf::Link& child) {
-  if (j.type != ::urdf::Joint::REVOLUTE && j.type != ::urdf::Joint::CONTINUOUS) return false;
-  SimTK::MassProperties mp;
-  if (!rigidSubtreeMassProperties(u, child, mp)) return false;
-  const SimTK::Vec3 a = SimTK::UnitVec3(SimTK::Vec3(j.axis.x, j.axis.y, j.axis.z)).asVec3();
-  return !(SimTK::dot(a, mp.getInertia() * a) > 1e-12);
 }
 
 }  // namespace
@@ -90,8 +94,9 @@ bool rigidSubtreeMassProperties(const ::urdf::ModelInterface& u, const ::urdf::L
   out = bodyOf(l).getDefaultRigidBodyMassProperties();
   for (const auto& j : l.child_joints) {
     SimTK::MassProperties c;
-    const ::urdf::Link& child = *u.getLink(j->child_link_name);
-    if (!welded(u, *j, child) || !rigidSubtreeMassProperties(u, child, c)) return false;
+    // The child's subtree first, then whether its joint moves (welded ones do not): each level once.
+    if (!rigidSubtreeMassProperties(u, *u.getLink(j->child_link_name), c)) return false;
+    if (j->type != ::urdf::Joint::FIXED && c.getMass() > 0.0 && !noMomentAboutAxis(*j, c)) return false;
     // The child's frame is the joint's: X_LC is the joint origin; expressed in L with X_CL.
     out = sumMassProperties(out, c.calcTransformedMassProps(~toTransform(j->parent_to_joint_origin_transform)));
   }

@@ -74,7 +74,7 @@ TEST(DynamicsVsSimbody, ANonFiniteModelFails) {
 TEST(DynamicsVsSimbody, LoaderQuirkFixtures) {
   for (const char* f : {"massless_frames.urdf", "inertia_without_mass.urdf", "massless_moving_body.urdf",
                         "zero_mass_moving_body.urdf", "massless_moving_leaf.urdf", "inertialess_moving_leaf.urdf",
-                        "inertialess_leaf_massless_child.urdf",
+                        "inertialess_leaf_massless_child.urdf", "inertialess_variants.urdf",
                         "inertia_rounding.urdf",
                         "mimic.urdf", "unnamed_robot.urdf", "no_limits.urdf"}) {
     SCOPED_TRACE(f);

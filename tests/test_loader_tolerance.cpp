@@ -111,6 +111,14 @@ TEST(LoaderTolerance, InertialessMovingLeafIsHeldFixed) {
   EXPECT_EQ(codesOf(quirk("inertialess_leaf_massless_child.urdf"), &both),
             (Codes{"inertialess_moving_leaf", "massless_moving_leaf"}));
   EXPECT_EQ(both.nv, 6 + 1);
+  // A continuous joint on a rotated, unnormalized axis, a held pin below it, and a slider (whose point
+  // mass is its inertia: it moves).
+  Model variants;
+  EXPECT_EQ(codesOf(quirk("inertialess_variants.urdf"), &variants),
+            (Codes{"inertialess_moving_leaf", "inertialess_moving_leaf"}));
+  EXPECT_EQ(variants.nv, 6 + 2);
+  EXPECT_NE(variants.find(Model::NameKind::Joint, "slide_joint"), kInvalidIndex);
+  EXPECT_EQ(variants.frames[variants.frameId("twist_link")].body, variants.bodyId("link1"));
 }
 
 TEST(LoaderTolerance, InertiaRoundingIsClampedWithinTheTolerance) {

@@ -211,27 +211,30 @@ class ModelBuilder {
         I = I + subtreeInertia(linkIdx.at(b.joints_[j].child), inFrame * b.joints_[j].origin);
       return I;
     }
-    /// True when every joint below the link is fixed or held fixed: its subtree is rigid, so its inertia
-    /// about an axis is the same at every configuration.
+    /// True when every joint below the link is fixed or held fixed (massless, or inertialess about its
+    /// axis): its subtree is rigid, so its inertia about an axis is the same at every configuration. Each
+    /// level is visited once (the child's rigidity first, then whether its joint moves), so a chain of
+    /// held joints costs its length, not twice as much per level.
     bool rigidSubtree(int link) const {
       for (int j : tree.childJoints[link]) {
         const JointSpec& cj = b.joints_[j];
         const int c = linkIdx.at(cj.child);
-        if ((cj.type != JointSpecType::Fixed && !heldAtZero(cj, c)) || !rigidSubtree(c)) return false;
+        if (!rigidSubtree(c)) return false;
+        if (cj.type != JointSpecType::Fixed && subtreeMass(c) > 0.0 && !noMomentAboutAxis(cj, c)) return false;
       }
       return true;
     }
-    /// The moving joints the model holds fixed at q = 0 (massless or inertialess moving leaves).
-    bool heldAtZero(const JointSpec& js, int child) const {
-      return js.type != JointSpecType::Fixed && (!(subtreeMass(child) > 0.0) || inertialessAboutAxis(js, child));
+    /// A revolute or continuous joint about whose axis the child's subtree (at q = 0) has no moment of
+    /// inertia: 1e-12 kg m^2 is a gram at 30 micrometres, no real part is that small.
+    bool noMomentAboutAxis(const JointSpec& js, int child) const {
+      if (js.type == JointSpecType::Prismatic) return false;
+      const Vec3 a = js.axis.normalized();
+      return !(a.dot(subtreeInertia(child, SE3::Identity()).inertiaAtOrigin() * a) > 1e-12);
     }
     /// A revolute joint whose rigid subtree has mass but no moment of inertia about the joint's axis (point
     /// masses on it): the joint's diagonal of M is zero, so ABA divides by zero and M is singular.
-    /// 1e-12 kg m^2 is a gram at 30 micrometres: no real part is that small.
     bool inertialessAboutAxis(const JointSpec& js, int child) const {
-      if (js.type == JointSpecType::Prismatic || !rigidSubtree(child)) return false;
-      const Vec3 a = js.axis.normalized();
-      return !(a.dot(subtreeInertia(child, SE3::Identity()).inertiaAtOrigin() * a) > 1e-12);
+      return rigidSubtree(child) && noMomentAboutAxis(js, child);
     }
     void visit(int link, Index body, const SE3& inBody) {
       visited[link] = true;
