@@ -80,6 +80,8 @@ static const config_error_text config_error_texts[DMC_FW_CONFIG_ERROR_COUNT] = {
     CONFIG_ERROR(ADC_MAX_16_BIT, "adc_max must be <= 65535 (a 16-bit ADC reading)"),
     CONFIG_ERROR(ADC_OFFSET_TOLERANCE, "adc_offset_tolerance must be >= 0"),
     CONFIG_ERROR(WATCHDOG_TICKS_MAX, "watchdog_ticks must be <= 2^31 (the watchdog counter must not wrap)"),
+    CONFIG_ERROR(OFFSET_TOLERANCE_TRIP, "adc_offset_tolerance * amp_per_count must be below current_trip (an offset "
+                                        "inside its tolerance must not read as an over-current before it is calibrated)"),
 };
 #undef CONFIG_ERROR
 

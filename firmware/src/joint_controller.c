@@ -64,6 +64,10 @@ static dmc_fw_config_error check_limits(const dmc_fw_config* c) {
   if (c->current_continuous_q16 <= 0 || c->current_continuous_q16 > c->current_max_q16)
     return DMC_FW_CONFIG_CURRENT_CONTINUOUS;
   if (c->current_trip_q16 < c->current_max_q16) return DMC_FW_CONFIG_CURRENT_TRIP;
+  /* Until the offset is calibrated the current reads with the nominal one: an offset at the edge of its
+   * tolerance must still read below the trip, so that an over-current then means a real current. */
+  if (dmc_fw_round_shift((int64_t)c->adc_offset_tolerance * c->amp_per_count_q24, 8) >= c->current_trip_q16)
+    return DMC_FW_CONFIG_OFFSET_TOLERANCE_TRIP;
   if (c->i2_continuous_q16 != dmc_fw_round_shift((int64_t)c->current_continuous_q16 * c->current_continuous_q16, 16))
     return DMC_FW_CONFIG_I2_CONTINUOUS;
   if (c->torque_max_q16 <= 0) return DMC_FW_CONFIG_TORQUE_MAX;
@@ -251,7 +255,11 @@ static void protect(dmc_fw_state* s, const dmc_fw_config* c) {
   const uint32_t trip = (uint32_t)c->current_trip_q16; /* > 0 (config check) */
   if ((uint32_t)s->i_q16 + trip > 2u * trip) {          /* |i| > trip in one compare */
     inc16(&s->overcurrent_count);
-    if (s->overcurrent_count >= c->overcurrent_ticks) s->faults |= DMC_FW_FAULT_OVERCURRENT;
+    /* While the offset is calibrated the bridge is off: a current above the trip (which an offset inside
+     * its tolerance cannot fake, config check) flows through the diodes of a back-driven motor, and the
+     * offset averaged over it is wrong. Only the permanent calibration fault keeps it from being used. */
+    if (s->overcurrent_count >= c->overcurrent_ticks)
+      s->faults |= s->calibration_left != 0u ? (DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_CALIBRATION) : DMC_FW_FAULT_OVERCURRENT;
   } else {
     s->overcurrent_count = 0;
   }

@@ -149,6 +149,9 @@ TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
       {CODE(ADC_MAX_16_BIT), [](auto& c) { c.adc_max = 65536; }},
       {CODE(ADC_OFFSET_TOLERANCE), [](auto& c) { c.adc_offset_tolerance = -1; }},
       {CODE(WATCHDOG_TICKS_MAX), [](auto& c) { c.watchdog_ticks = 0x80000001u; }},  // UINT32_MAX never fires
+      {CODE(OFFSET_TOLERANCE_TRIP), [](auto& c) {  // the tolerance's current one count at or above the trip
+         c.adc_offset_tolerance = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24) + 1;
+       }},
   };
   const dmc_fw_config good = makeConfig(hipPitch());
   std::set<int> covered = {DMC_FW_CONFIG_NULL};
@@ -171,7 +174,7 @@ TEST(Config, EachConfigErrorCodeIsReturnedForItsOwnViolationAndNamed) {
 }
 
 // The bounds of the new checks themselves: the last accepted value of each passes.
-TEST(Config, TheAdcAndWatchdogBoundsAcceptTheirLastValidValue) {
+TEST(Config, TheAdcWatchdogAndToleranceBoundsAcceptTheirLastValidValue) {
   const dmc_fw_config good = makeConfig(hipPitch());
   const std::vector<std::pair<const char*, std::function<void(dmc_fw_config&)>>> edits = {
       {"adc_max 65535", [](auto& c) { c.adc_max = 65535; }},
@@ -179,6 +182,9 @@ TEST(Config, TheAdcAndWatchdogBoundsAcceptTheirLastValidValue) {
       {"adc_offset_nominal adc_max - 1", [](auto& c) { c.adc_offset_nominal = c.adc_max - 1; }},
       {"adc_offset_tolerance 0", [](auto& c) { c.adc_offset_tolerance = 0; }},
       {"watchdog_ticks 2^31", [](auto& c) { c.watchdog_ticks = 0x80000000u; }},
+      {"adc_offset_tolerance's current one count below the trip", [](auto& c) {
+         c.adc_offset_tolerance = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24) - 1;
+       }},
   };
   for (const auto& [what, edit] : edits) {
     dmc_fw_config c = good;

@@ -86,6 +86,40 @@ TEST(Controller, CalibrationOutsideToleranceIsASensorFault) {
   EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
 }
 
+// The bridge is off while the offset is calibrated: a current above the trip then is a back-driven motor's
+// through the diodes (no offset inside its tolerance reads as one: config code 50), and the offset averaged
+// over it is wrong. It latches the permanent calibration fault beside the over-current: clearing the faults
+// must not bring the joint back under control with that offset.
+TEST(Controller, AnOvercurrentWhileTheOffsetIsCalibratedIsAPermanentCalibrationFault) {
+  Bench b;
+  ASSERT_GT(b.cfg.adc_calibration_ticks, static_cast<int32_t>(b.cfg.overcurrent_ticks) + 10);
+  const int trip = static_cast<int>(std::ceil(b.phys.current_trip / b.ampPerCount())) + 5;
+  b.adc = static_cast<uint16_t>(2048 + std::min(trip, 2046));
+  b.ticks(b.cfg.overcurrent_ticks);
+  EXPECT_EQ(b.st.faults, DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_CALIBRATION);
+  b.adc = 2048;
+  b.calibrate();  // the rest of the calibration and beyond, at zero current
+  EXPECT_EQ(b.st.calibration_left, 0);
+  dmc_fw_clear_faults(&b.st);
+  b.send(DMC_FW_MODE_POSITION, 0, 0, 0, 100, 1);
+  b.tick();
+  EXPECT_EQ(b.out.faults, DMC_FW_FAULT_CALIBRATION);
+  EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
+
+  // The negative control: an offset at the edge of its tolerance calibrates without a fault and the joint
+  // follows its command; a current at the trip after the calibration is an ordinary, clearable over-current.
+  Bench c;
+  c.adc = static_cast<uint16_t>(2048 + c.cfg.adc_offset_tolerance);
+  c.calibrate();
+  EXPECT_EQ(c.st.faults, 0);
+  c.send(DMC_FW_MODE_POSITION, 0, 0, 0, 100, 1);
+  c.tick();
+  EXPECT_EQ(c.out.mode, DMC_FW_MODE_POSITION);
+  c.adc = static_cast<uint16_t>(2048 + c.cfg.adc_offset_tolerance + std::min(trip, 1900));
+  c.ticks(c.cfg.overcurrent_ticks);
+  EXPECT_EQ(c.st.faults, DMC_FW_FAULT_OVERCURRENT);
+}
+
 TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
   // From the controller's own state before each tick, a double-precision model computes i_ref and v from
   // the physical parameters; the fixed-point tick must agree within its quantization.

@@ -73,7 +73,8 @@ enum {
   DMC_FW_FAULT_OVERVOLTAGE = 1u << 6,
   DMC_FW_FAULT_CONFIG = 1u << 7,         /* the configuration failed dmc_fw_config_check() (not clearable;
                                             which check: dmc_fw_state.config_error, state frame byte 7) */
-  DMC_FW_FAULT_CALIBRATION = 1u << 8     /* start-up ADC offset outside nominal +- tolerance */
+  DMC_FW_FAULT_CALIBRATION = 1u << 8     /* start-up ADC offset outside nominal +- tolerance, or an
+                                            over-current measured while it was calibrated */
 };
 #define DMC_FW_SENSOR_FAULTS \
   (DMC_FW_FAULT_ENCODER_JUMP | DMC_FW_FAULT_ADC_SATURATION | DMC_FW_FAULT_CONFIG | DMC_FW_FAULT_CALIBRATION)
@@ -285,7 +286,10 @@ typedef enum {
   DMC_FW_CONFIG_ADC_MAX_16_BIT = 47,        /* adc_max <= 65535 (above, the 16-bit ADC never reads a rail) */
   DMC_FW_CONFIG_ADC_OFFSET_TOLERANCE = 48,  /* adc_offset_tolerance >= 0 (below, every calibration faults) */
   DMC_FW_CONFIG_WATCHDOG_TICKS_MAX = 49,    /* watchdog_ticks <= 2^31 (its counter must not wrap) */
-  DMC_FW_CONFIG_ERROR_COUNT = 50            /* one past the last code */
+  DMC_FW_CONFIG_OFFSET_TOLERANCE_TRIP = 50, /* adc_offset_tolerance * amp_per_count < current_trip (an offset
+                                               inside its tolerance never reads as an over-current while it
+                                               is calibrated, see DMC_FW_FAULT_CALIBRATION) */
+  DMC_FW_CONFIG_ERROR_COUNT = 51            /* one past the last code */
 } dmc_fw_config_error;
 
 /* Cheap validation of a configuration, the only one (dmc_fw_init runs it and faults on anything but OK):
