@@ -289,7 +289,10 @@ void writeSummaryJson(const std::string& path, const PreparedRun& run, const Run
     w.member("imu_skipped", h.imuSkipped).member("non_finite_force_sensors", h.nonFiniteForceSensors);
     w.member("distribution_not_optimal", h.distributionNotOptimal).member("distribution_fallback", h.distributionFallback);
     w.member("estimation_not_optimal", h.estimationNotOptimal);
-    w.member("command_conversion_failures", h.commandConversionFailures).end();
+    w.member("command_conversion_failures", h.commandConversionFailures);
+    long long mustBeZero = 0;  // the healthy run's zero counters' sum: the one figure the experiments check
+    for (const auto& counter : h.mustBeZero()) mustBeZero += counter.second;
+    w.member("must_be_zero_total", mustBeZero).end();
   }
   w.key("motion").beginObject().member("hand_slip_m", r.handSlip).member("hand_slip_contact", r.handSlipContact);
   w.member("peak_contact_force_N", r.peakContactForce).member("peak_contact_force_contact", r.peakContactForceContact);

@@ -5,6 +5,8 @@
 #include "metrics.hpp"
 #include "online_layer.hpp"
 #include "plan.hpp"
+#include "recorder.hpp"
+#include "run.hpp"
 #include "robot.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -127,6 +129,15 @@ TEST(BadInputSim, ARunCountsTheOnlineLayersRefusals) {
   EXPECT_EQ(h.heldJointSamples, 0);
   EXPECT_EQ(h.nonFiniteForceSensors, 0);
   EXPECT_EQ(h.commandConversionFailures, 0);
+  // summary.json carries the counters and their must-be-zero sum (what the experiments check).
+  sim::RunSummary summary;
+  static_cast<sim::MotionMetrics&>(summary) = metrics.values();
+  const std::shared_ptr<const sim::Robot> robot = sim::Robot::load(s.robot);
+  const std::string path = test::scratchDir("online_refusal_summary") + "/summary.json";
+  sim::writeSummaryJson(path, sim::prepareRun(*robot, s), summary);
+  const std::string js = test::readAll(path);
+  for (const char* key : {"\"periods\": 4", "\"plan_refusals\": 1", "\"held_joint_samples\": 0", "\"must_be_zero_total\": 1"})
+    EXPECT_NE(js.find(key), std::string::npos) << key << " in " << js;
 }
 
 // An unbounded limit saturates one count inside int32's rails: the firmware rejects a field on a rail as a

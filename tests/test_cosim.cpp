@@ -320,7 +320,8 @@ TEST(Run, MetricsAreTheSameWhetherOrNotALogIsWritten) {
   EXPECT_TRUE(std::isnan(logged.landingThighFzRms));
   const std::string js = test::readAll(dir + "/summary.json");
   for (const char* key : {"\"robot\": {\"name\": \"dmc_jaxon\", \"mass_kg\": ", "\"thigh_fz_rms_N\": ",
-                          "\"landing_thigh_fz_rms_N\": null", "\"tracking_rms_m\": "})
+                          "\"landing_thigh_fz_rms_N\": null", "\"tracking_rms_m\": ",
+                          "\"must_be_zero_total\": 0"})
     EXPECT_NE(js.find(key), std::string::npos) << key;
 }
 

@@ -15,7 +15,8 @@ file as `robot:`
                         keyframes, when the file gives one, and its scene edits (`sideways.set`, --set
                         KEY=VALUE: e.g. its own table and posture);
 and from each run's summary.json (statistics from the scenario's metrics.start_s on) and push.py:
-  * fell, firmware faults, rejected frames;
+  * fell, firmware faults, rejected frames, and under the online system its must-be-zero counters' sum
+    (summary.json online.must_be_zero_total: refusals, held samples, fallbacks);
   * the summed mean true f_z of the planned contacts against the weight (%; nothing else should carry it);
   * the thighs' estimated f_z against the truth, RMS as % of the weight (issue 5's bounds: 5 % static,
     10 % pushed), the ZMP tracking RMS, the torque-limited fraction and the hand slip;
@@ -38,7 +39,7 @@ import yaml
 
 import push
 from impact import MODES as IMPACT_MODES
-from runlog import sideways_distance
+from runlog import online_must_be_zero, sideways_distance
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -189,7 +190,8 @@ def figures(summary, weight):
             "fz_sum_error_pct": pct(sum(fz.values()) - weight), "fz_sum_abs_error_pct": pct(abs(sum(fz.values()) - weight)),
             "thigh_fz_rms_pct_bw": pct(est.get("thigh_fz_rms_N")), "zmp_tracking_rms_m": (summary.get("zmp") or {}).get("tracking_rms_m"),
             "torque_limited_fraction": summary["motion"]["torque_limited_fraction"],
-            "hand_slip_m": summary["motion"]["hand_slip_m"], **sideways_figures(summary.get("plan"))}
+            "hand_slip_m": summary["motion"]["hand_slip_m"], "online_must_be_zero": online_must_be_zero(summary),
+            **sideways_figures(summary.get("plan"))}
 
 
 def impact_figures(summary, sensor):
@@ -201,7 +203,7 @@ def impact_figures(summary, sensor):
         return {"failed": "no peak for force sensor '%s' (the scenario's sensor_planes and aim must name it)" % sensor,
                 "fell": summary["fell"], "faults": summary["firmware_faults"], "peak_N": None}
     return {"fell": summary["fell"], "faults": summary["firmware_faults"],
-            "peak_N": summary["force_sensors"][sensor]["peak_force_N"]}
+            "peak_N": summary["force_sensors"][sensor]["peak_force_N"], "online_must_be_zero": online_must_be_zero(summary)}
 
 
 def impact_row(figs):

@@ -30,7 +30,7 @@ import sys
 import yaml
 
 import push
-from runlog import read_log, sideways_distance
+from runlog import online_must_be_zero, read_log, sideways_distance
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 BODY_WEIGHT_KEY = ("robot", "mass_kg")
@@ -99,7 +99,8 @@ def run(cosim, scenario, out, edits):
 
 FAILED_RUN = {"achieved_pct": 0.0, "drift_x_m": 0.0, "fell": True, "faults": 1, "thigh_fz_rms_pct_bw": float("nan"),
               "zmp_tracking_rms_m": float("nan"), "thigh_loaded_err_median_pct_bw": float("nan"),
-              "thigh_loaded_err_p90_pct_bw": float("nan"), "max_pitch_rad": float("nan"), "tipped": False, "failed": True}
+              "thigh_loaded_err_p90_pct_bw": float("nan"), "max_pitch_rad": float("nan"), "tipped": False, "failed": True,
+              "online_must_be_zero": None}
 
 
 # Loaded thighs: their true summed f_z above this share of the body weight (the estimation phases,
@@ -146,7 +147,8 @@ def c_log_figures(log_path, weight_N, start_s=1.0):
 def c_row(s, run_dir):
     weight = s["robot"]["mass_kg"] * 9.80665
     row = dict(sideways_distance(s["plan"]), fell=s["fell"], faults=s["firmware_faults"],
-               thigh_fz_rms_pct_bw=100 * s["estimation"]["thigh_fz_rms_N"] / weight)
+               thigh_fz_rms_pct_bw=100 * s["estimation"]["thigh_fz_rms_N"] / weight,
+               online_must_be_zero=online_must_be_zero(s))
     row.update(c_log_figures(os.path.join(run_dir, "log.csv"), weight))
     return row
 
@@ -172,7 +174,8 @@ def a_log_figures(run_dir, weight_N):
 def a_row(s, run_dir):
     weight = s["robot"]["mass_kg"] * 9.80665
     row = {"fell": s["fell"], "faults": s["firmware_faults"], "zmp_tracking_rms_m": s["zmp"]["tracking_rms_m"],
-           "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / weight}
+           "thigh_fz_rms_pct_bw": 100 * s["estimation"]["thigh_fz_rms_N"] / weight,
+           "online_must_be_zero": online_must_be_zero(s)}
     row.update(a_log_figures(run_dir, weight))
     return row
 
@@ -254,6 +257,9 @@ def summarize(conds, c_key):
         # Draws (and single entries) where a push was not followed by the ZMP's return within 1 s (a failed run too).
         "A_unsettled": sum(not c["A"].get("settled_within_1s", False) for c in draws + singles),
         "A_settling_max_s": max((x for c in draws + singles for x in c["A"].get("settling_s") or [] if x is not None), default=None),
+        # Runs of C (this arm) and A, draws and single entries, whose online layer refused a sample, held one,
+        # fell back or replaced a command (must_be_zero_total > 0), or that left no summary (a failed run).
+        "online_unhealthy_runs": sum(c[k].get("online_must_be_zero") != 0 for c in draws + singles for k in (c_key, "A")),
     }
 
 

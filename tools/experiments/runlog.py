@@ -31,6 +31,12 @@ def sideways_distance(plan):
             "achieved_pct": 100 * achieved / planned if planned else None}
 
 
+def online_must_be_zero(summary):
+    """The online layer's refusals, held and non-finite samples, fallbacks and replaced commands of a run's
+    summary.json, summed (dmc-cosim's must_be_zero_total: 0 in a healthy run); None without the online system."""
+    return (summary.get("online") or {}).get("must_be_zero_total")
+
+
 def replay_tool(cosim=None, given=None):
     """dmc-replay: `given`, else beside dmc-cosim in the same build tree (build/<preset>/tools/)."""
     if given:

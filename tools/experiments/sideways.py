@@ -23,7 +23,7 @@ import re
 import subprocess
 import sys
 
-from runlog import contact_phases, read_log, replay_tool, sideways_distance, snapshot_strip
+from runlog import contact_phases, online_must_be_zero, read_log, replay_tool, sideways_distance, snapshot_strip
 
 CASES = {
     "nominal": ("planning friction", 1.0, 0.0),
@@ -150,14 +150,18 @@ def main(argv):
                **sideways_distance(s["plan"]), "fell": s["fell"],
                "thigh_fz_rms_N": s["estimation"]["thigh_fz_rms_N"],
                # the estimation error while the thighs land (0.5 s after each planned make; dmc-cosim)
-               "landing_thigh_fz_rms_N": s["estimation"]["landing_thigh_fz_rms_N"]}
+               "landing_thigh_fz_rms_N": s["estimation"]["landing_thigh_fz_rms_N"],
+               "online_must_be_zero": online_must_be_zero(s)}
         rows.append(row)
         print("%-22s planned %.3f m, achieved %.3f m (%.0f %%), x drift %+.3f m, %s" %
               (label, row["planned_m"], row["achieved_m"], row["achieved_pct"], row["drift_x_m"],
                "FELL" if row["fell"] else "no fall"), flush=True)
     nominal = rows[names.index("nominal")]
     result = {"cases": rows, "planned_m": nominal["planned_m"], "achieved_m": nominal["achieved_m"],
-              "achieved_pct": nominal["achieved_pct"], "any_fall": any(r["fell"] for r in rows)}
+              "achieved_pct": nominal["achieved_pct"], "any_fall": any(r["fell"] for r in rows),
+              # every case's online refusals and fallbacks (None: a case ran without the online system)
+              "online_must_be_zero_total": None if any(r["online_must_be_zero"] is None for r in rows)
+              else sum(r["online_must_be_zero"] for r in rows)}
     with open(os.path.join(a.out, "sideways.json"), "w") as f:
         json.dump(result, f, indent=2)
     with open(os.path.join(a.out, "table.md"), "w") as f:

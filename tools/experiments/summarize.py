@@ -116,6 +116,10 @@ def min_or_none(values):
 
 # --- the runs and the robot -------------------------------------------------------------------------------
 
+# The figure every online run reports (summary.json online.must_be_zero_total, sim/metrics.hpp OnlineHealth).
+ONLINE_WHAT = "the online layer's refused plan samples, held and non-finite samples, distribution fallbacks and replaced commands, summed"
+
+
 def runs(s, res):
     found = [r for r in (Source(res, d + "/summary.json") for d in ("sitting_push", "sitting_torque", "sitting")) if r]
     robot = next((r for r in found if r.get("robot", optional=True)), None)
@@ -131,6 +135,8 @@ def runs(s, res):
         s.put(name + ".fell", run.get("fell"), "", what[name] + ": the robot fell")
         s.put(name + ".frames_rejected", run.get("frames_rejected"), "", what[name] + ": frames the firmware rejected")
         s.put(name + ".firmware_faults", run.get("firmware_faults"), "", what[name] + ": firmware fault bits, all joints")
+        if name != "sitting":  # the default run has no online system
+            s.put(name + ".online_must_be_zero", run.get("online", "must_be_zero_total"), "", what[name] + ": " + ONLINE_WHAT)
 
 
 # --- firmware, dynamics, benchmarks -------------------------------------------------------------------------
@@ -381,6 +387,7 @@ def sideways(s, res, run, rel, title):
     for i in range(len(src.get("cases") or [])):
         row = {f: src.get("cases", i, f) for f in ("case", "what", "planned_m", "achieved_m", "achieved_pct", "drift_x_m", "fell")}
         row["landing_thigh_fz_rms_N"] = src.get("cases", i, "landing_thigh_fz_rms_N", optional=True)
+        row["online_must_be_zero"] = src.get("cases", i, "online_must_be_zero", optional=True)
         by_case[row["case"]] = row
     names = list(SIDEWAYS_CASES) + [c for c in by_case if c not in SIDEWAYS_CASES]
     for name in names:
@@ -391,7 +398,8 @@ def sideways(s, res, run, rel, title):
         for field, unit, what in (("planned_m", "m", "planned sideways distance"), ("achieved_m", "m", "achieved distance"),
                                   ("achieved_pct", "%", "achieved / planned"), ("drift_x_m", "m", "x drift (+ forward)"),
                                   ("fell", "", "the robot fell"),
-                                  ("landing_thigh_fz_rms_N", "N", "thigh f_z estimation error, RMS over the landings")):
+                                  ("landing_thigh_fz_rms_N", "N", "thigh f_z estimation error, RMS over the landings"),
+                                  ("online_must_be_zero", "", ONLINE_WHAT)):
             s.put(k + field, c.get(field), unit, "C, %s, %s: %s" % (title, label, what))
     nominal = by_case.get("nominal", {})
     drift = nominal.get("drift_x_m")
@@ -402,6 +410,8 @@ def sideways(s, res, run, rel, title):
     s.put(run + ".other_cases_achieved_min_pct", min_or_none(others), "%", "C, %s: worst achieved / planned off nominal" % title)
     s.put(run + ".other_cases_achieved_max_pct", max(others) if None not in others else None, "%",
           "C, %s: best achieved / planned off nominal" % title)
+    s.put(run + ".online_must_be_zero_total", src.get("online_must_be_zero_total", optional=True), "",
+          "C, %s, the five cases: %s" % (title, ONLINE_WHAT))
     fell = [by_case.get(n, {}).get("fell") for n in SIDEWAYS_CASES]
     s.put(run + ".any_fall", True if True in fell else (None if None in fell else False), "",
           "C, %s: any of the five cases fell" % title)
@@ -613,6 +623,7 @@ def robot_run(s, k, fig, what):
     s.put(k + "zmp_tracking_rms_m", fig.get("zmp_tracking_rms_m"), "m", what + ": measured vs modified ZMP, RMS")
     s.put(k + "torque_limited_fraction", fig.get("torque_limited_fraction"), "", what + ": fraction of frames with a torque or current limit acting")
     s.put(k + "hand_slip_m", fig.get("hand_slip_m"), "m", what + ": largest sensed-contact slip")
+    s.put(k + "online_must_be_zero", fig.get("online_must_be_zero"), "", what + ": " + ONLINE_WHAT + " (null: no online system)")
 
 
 def robot_sideways(s, k, fig, name):
@@ -625,6 +636,7 @@ def robot_sideways(s, k, fig, name):
     s.put(k + "achieved_pct", fig.get("achieved_pct"), "%", what + ": achieved distance, % of the planned")
     s.put(k + "drift_x_m", fig.get("drift_x_m"), "m", what + ": the root's x drift")
     s.put(k + "thigh_fz_rms_pct_bw", fig.get("thigh_fz_rms_pct_bw"), "%", what + ": unsensed contacts' estimate vs truth, RMS, % of the weight")
+    s.put(k + "online_must_be_zero", fig.get("online_must_be_zero"), "", what + ": " + ONLINE_WHAT)
 
 
 def robot_impact(s, k, fig, name, reference):
@@ -637,6 +649,8 @@ def robot_impact(s, k, fig, name, reference):
         s.put(k + mode + ".fell", m.get("fell"), "", "%s, %s control: fell (or did not finish)" % (what, mode))
         s.put(k + mode + ".faults", m.get("faults"), "", "%s, %s control: firmware faults latched (bit mask)" % (what, mode))
         s.put(k + mode + ".peak_N", m.get("peak_N"), "N", "%s, %s control: the struck sensor's peak force (magnitude)" % (what, mode))
+        s.put(k + mode + ".online_must_be_zero", m.get("online_must_be_zero"), "",
+              "%s, %s control: %s (null: no online system)" % (what, mode, ONLINE_WHAT))
     s.put(k + "reduction_pct", fig.get("reduction_pct"), "%", what + ": torque control's peak below compliance control's, %")
     s.put(k + "sensor", fig.get("sensor"), "", what + ": the struck force sensor")
 
@@ -689,6 +703,8 @@ def robustness(s, res):
     s.put("robustness.A.unsettled", g("A_unsettled"), "",
           "A: draws and single entries with a push after which the measured ZMP was not back within 5 mm of the modified one within 1 s")
     s.put("robustness.A.settling_max_s", g("A_settling_max_s"), "s", "A: the slowest settling that did come, over draws and single entries")
+    s.put("robustness.online_unhealthy_runs", g("online_unhealthy_runs"), "",
+          "runs of C hand-made and A, draws and single entries, with a nonzero online must-be-zero sum (%s) or no summary" % ONLINE_WHAT)
     b = lambda k: r.get("baseline", k)  # noqa: E731
     s.put("robustness.baseline.C.median_pct", b("C_median_pct"), "%", "the same, C's open-loop baseline (no cycle feedback): median")
     s.put("robustness.baseline.C.worst_pct", b("C_worst_pct"), "%", "C's open-loop baseline: worst")

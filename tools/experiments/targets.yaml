@@ -581,6 +581,89 @@ targets:
     bound: 0
     unit: ""
 
+  # --- the online layer's health on every online run (summary.json online, sim/metrics.hpp OnlineHealth): in a
+  # healthy run it refuses nothing and never falls back; a moment-relaxed distribution can be by design ---
+  - key: sitting_torque.online_must_be_zero
+    what: "the torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: sitting_push.online_must_be_zero
+    what: "experiment A's run: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: sideways.online_must_be_zero_total
+    what: "C hand-made, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: sideways_planned.online_must_be_zero_total
+    what: "C on the planner's plan, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robustness.online_unhealthy_runs
+    what: "A and C hand-made under the error budget, draws and single entries: no run with an online refusal or fallback, or without a summary"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.torque.online_must_be_zero
+    what: "dmc_jaxon, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.push.online_must_be_zero
+    what: "dmc_jaxon, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.dmc_jaxon.sideways.online_must_be_zero
+    what: "dmc_jaxon, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.torque.online_must_be_zero
+    what: "jaxon_jvrc, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.push.online_must_be_zero
+    what: "jaxon_jvrc, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.sideways.online_must_be_zero
+    what: "jaxon_jvrc, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.torque.online_must_be_zero
+    what: "talos, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.push.online_must_be_zero
+    what: "talos, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.sideways.online_must_be_zero
+    what: "talos, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.jaxon_jvrc.impact.torque.online_must_be_zero
+    what: "jaxon_jvrc, B with its own arm posture, torque control: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: robots.talos.impact.torque.online_must_be_zero
+    what: "talos, B with its own arm posture, torque control: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+
   # --- the replay page (issue 18) ---
   - key: replay.page_MB
     what: the replay page of a 22 s run stays small enough to open and mail (three.js and 50 frames/s inlined)

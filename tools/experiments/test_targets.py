@@ -88,10 +88,16 @@ def cosim_run(extra=None):
     return run_
 
 
+# dmc-cosim's summary.json "online" of a healthy run (sim/recorder.cpp)
+ONLINE = {"periods": 5000, "plan_refusals": 0, "zmp_ref_held": 0, "held_joint_samples": 0, "imu_skipped": 0,
+          "non_finite_force_sensors": 0, "distribution_not_optimal": 3, "distribution_fallback": 0,
+          "estimation_not_optimal": 0, "command_conversion_failures": 0, "must_be_zero_total": 0}
+
+
 def case(name, what, achieved_pct, drift, landing=30.0):
     return {"case": name, "what": what, "friction_scale": 1.0, "contact_timing_offset_s": 0.0, "planned_m": 0.12,
             "achieved_m": 0.12 * achieved_pct / 100, "achieved_pct": achieved_pct, "drift_x_m": drift, "fell": False,
-            "thigh_fz_rms_N": 25.0, "landing_thigh_fz_rms_N": landing}
+            "thigh_fz_rms_N": 25.0, "landing_thigh_fz_rms_N": landing, "online_must_be_zero": 0}
 
 
 CASES = [("nominal", "planning friction", 104.0, -0.024), ("friction-40", "friction -40 %", 101.0, -0.029),
@@ -161,11 +167,11 @@ def write_fake_robustness(res):
         "summary": {"draws": 20, "C_median_pct": 97.0, "C_worst_pct": 88.0, "C_drift_abs_median_m": 0.02, "C_falls": 0,
                     "C_faults": 0, "C_single_min_pct": 93.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
                     "A_thigh_fz_rms_median_pct_bw": 2.0, "A_static_thigh_fz_rms_median_pct_bw": 1.5, "A_unsettled": 0, "A_settling_max_s": 0.4, "C_tipped": 0, "C_thigh_loaded_err_median_pct_bw": 2.5,
-                    "C_thigh_loaded_err_p90_pct_bw": 7.0},
+                    "C_thigh_loaded_err_p90_pct_bw": 7.0, "online_unhealthy_runs": 0},
         "baseline": {"draws": 20, "C_median_pct": 76.0, "C_worst_pct": 3.0, "C_drift_abs_median_m": 0.13, "C_falls": 0,
                      "C_faults": 0, "C_single_min_pct": 60.0, "C_single_worst": "bus", "C_single_falls": 0, "A_falls": 0,
                      "A_thigh_fz_rms_median_pct_bw": 2.0, "A_static_thigh_fz_rms_median_pct_bw": 1.5, "A_unsettled": 0, "A_settling_max_s": 0.4, "C_tipped": 6, "C_thigh_loaded_err_median_pct_bw": 6.0,
-                     "C_thigh_loaded_err_p90_pct_bw": 19.0}})
+                     "C_thigh_loaded_err_p90_pct_bw": 19.0, "online_unhealthy_runs": 0}})
 
 
 def write_fake_detection(res):
@@ -181,7 +187,8 @@ def write_fake_robots(res):
     """robots.py's output: three robots holding every run (B and C included) within the targets."""
     run = lambda thigh: {"fell": False, "faults": 0, "faulted_joints": {}, "frames_rejected": 0, "contact_fz_N": {},  # noqa: E731
                          "fz_sum_error_pct": -0.5, "fz_sum_abs_error_pct": 0.5, "thigh_fz_rms_pct_bw": thigh,
-                         "zmp_tracking_rms_m": 0.004, "torque_limited_fraction": 0.0, "hand_slip_m": 0.005}
+                         "zmp_tracking_rms_m": 0.004, "torque_limited_fraction": 0.0, "hand_slip_m": 0.005,
+                         "online_must_be_zero": None if thigh is None else 0}  # the POSITION run has no online system
     rows = []
     for name, mass in (("dmc_jaxon", 119.9), ("jaxon_jvrc", 131.7), ("talos", 90.3)):
         push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True)
@@ -190,7 +197,7 @@ def write_fake_robots(res):
                      "not_run": {}, "sideways_motion": "motions/sideways.yaml", "sitting": run(None), "torque": run(1.5),
                      "push": push, "sideways": sideways})
         if name != "dmc_jaxon":  # the reference robot's B is the main job's experiment B
-            mode = lambda peak: {"fell": False, "faults": 0, "peak_N": peak}  # noqa: E731
+            mode = lambda peak: {"fell": False, "faults": 0, "peak_N": peak, "online_must_be_zero": 0}  # noqa: E731
             rows[-1]["impact"] = {"compliance": mode(400.0), "torque": mode(300.0), "reduction_pct": 25.0, "sensor": "lhsensor", "set": []}
     write_json(res + "/robots/robots.json", {"reference_robot": "dmc_jaxon", "robots": rows, "skipped": []})
 
@@ -214,9 +221,9 @@ def write_fake_results(res):
     """Every source summarize.py reads, in its writer's format, with figures that meet every target."""
     write_json(res + "/sitting/summary.json", cosim_run())
     write_json(res + "/sitting_torque/summary.json", cosim_run({"estimation": {"thigh_fz_rms_N": 15.0},
-                                                                "zmp": {"tracking_rms_m": 0.003}}))
+                                                                "zmp": {"tracking_rms_m": 0.003}, "online": ONLINE}))
     write_json(res + "/sitting_push/summary.json", cosim_run({"estimation": {"thigh_fz_rms_N": 22.0},
-                                                              "zmp": {"tracking_rms_m": 0.006}}))
+                                                              "zmp": {"tracking_rms_m": 0.006}, "online": ONLINE}))
     write_json(res + "/sitting_push/push.json", {"pushes": [
         {"start_s": 2.5, "impulse_Ns": 12.0, "settling_time_s": 0.16, "settling_band_m": 0.005},
         {"start_s": 8.5, "impulse_Ns": 16.0, "settling_time_s": 0.25, "settling_band_m": 0.0062}]})
@@ -228,7 +235,8 @@ def write_fake_results(res):
     for d in ("sideways", "sideways_planned"):
         cases = [case(*c) for c in CASES]
         write_json(res + "/%s/sideways.json" % d, {"cases": cases, "planned_m": 0.12, "achieved_m": cases[0]["achieved_m"],
-                                                   "achieved_pct": cases[0]["achieved_pct"], "any_fall": False})
+                                                   "achieved_pct": cases[0]["achieved_pct"], "any_fall": False,
+                                                   "online_must_be_zero_total": 0})
         write_json(res + "/%s/nominal/summary.json" % d, cosim_run())
         write_json(res + "/%s/nominal/replay.json" % d, {"page_bytes": 2400000, "write_s": 0.9, "frames": 1101})
     plan = res + "/plan/sideways"
@@ -395,6 +403,24 @@ class SummarizeTest(unittest.TestCase):
         write_json(p, d)
         self.assertIs(value(summarize(res), "sideways.any_fall"), True)  # a fall is a fall, whatever is missing
 
+    def test_an_online_refusal_anywhere_is_a_miss_named_by_its_run(self):
+        res = scratch("online_refusal")
+        write_fake_results(res)
+        edit_json(res + "/sitting_push/summary.json", lambda d: d["online"].update(plan_refusals=2, must_be_zero_total=2))
+        p = res + "/robots/robots.json"
+        edit_json(p, lambda d: d["robots"][2]["impact"]["torque"].update(online_must_be_zero=1))
+        edit_json(res + "/robustness/robustness.json", lambda d: d["summary"].update(online_unhealthy_runs=1))
+        s = summarize(res)
+        self.assertEqual(value(s, "sitting_push.online_must_be_zero"), 2)
+        self.assertEqual(value(s, "robots.talos.impact.torque.online_must_be_zero"), 1)
+        self.assertIsNone(value(s, "robots.talos.sitting.online_must_be_zero"))  # POSITION: no online system
+        rc, out = run("check_targets.py", res)
+        self.assertEqual(rc, 1, out)
+        for key in ("sitting_push.online_must_be_zero", "robots.talos.impact.torque.online_must_be_zero",
+                    "robustness.online_unhealthy_runs"):
+            self.assertRegex(out, r"\| %s +\|.*MISS" % key.replace(".", r"\."))
+        self.assertNotRegex(out, r"\| sitting_torque\.online_must_be_zero +\|.*MISS")
+
     def test_a_present_source_without_a_promised_field_is_an_error(self):
         res = scratch("broken_source")
         write_fake_results(res)
@@ -546,7 +572,9 @@ class RobotsTest(unittest.TestCase):
 
     def test_b_figures_take_the_struck_sensors_peak_and_the_reduction(self):
         s = {"fell": False, "firmware_faults": 0, "force_sensors": {"wrist": {"peak_fz_N": 1.0, "peak_force_N": 240.0}}}
-        self.assertEqual(self.r.impact_figures(s, "wrist"), {"fell": False, "faults": 0, "peak_N": 240.0})
+        self.assertEqual(self.r.impact_figures(s, "wrist"), {"fell": False, "faults": 0, "peak_N": 240.0, "online_must_be_zero": None})
+        s["online"] = dict(ONLINE, must_be_zero_total=3)  # an online run's refusals and fallbacks, summed by dmc-cosim
+        self.assertEqual(self.r.impact_figures(s, "wrist")["online_must_be_zero"], 3)
         self.assertTrue(self.r.impact_figures({"failed": "boom"}, "wrist")["fell"])
         misnamed = self.r.impact_figures(s, "hand")  # held, but no peak: a failure, not a silent null
         self.assertIsNone(misnamed["peak_N"])
