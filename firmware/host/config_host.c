@@ -253,6 +253,10 @@ static void convert_limits(ctx_t* x, const dmc_fw_physical_config* p, dmc_fw_con
   c->current_max_q16 = conv(x, "current_max", p->current_max, 16, 1e-3, 8000.0);
   c->current_continuous_q16 = conv(x, "current_continuous", p->current_continuous, 16, 1e-3, p->current_max);
   c->current_trip_q16 = conv(x, "current_trip", p->current_trip, 16, p->current_max, 10000.0);
+  /* DMC_FW_CONFIG_OFFSET_TOLERANCE_TRIP, named by its physical fields */
+  if (!(floor(p->adc_offset_tolerance_counts + 0.5) * p->adc_amp_per_count < p->current_trip))
+    fail(x, "adc_offset_tolerance_counts", "times adc_amp_per_count must be below current_trip (an offset inside its "
+         "tolerance must not read as an over-current before it is calibrated)", p->adc_offset_tolerance_counts);
   c->torque_max_q16 = conv(x, "torque_max", p->torque_max, 16, 1e-3, 30000.0);
   c->q_min_q24 = conv(x, "q_min", p->q_min, 24, -64.0, 64.0);
   c->q_max_q24 = conv(x, "q_max", p->q_max, 24, -64.0, 64.0);

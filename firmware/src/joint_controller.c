@@ -250,18 +250,22 @@ static void supervise(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inpu
   update_friction_compensation(s, c);
 }
 
-/* Every tick: over-current and the watchdog. */
-static void protect(dmc_fw_state* s, const dmc_fw_config* c) {
+/* Every tick: over-current and the watchdog. `calibrating`: this tick's current sample went into the
+ * offset's average (read before sense() counted the calibration down). */
+static void protect(dmc_fw_state* s, const dmc_fw_config* c, bool calibrating) {
   const uint32_t trip = (uint32_t)c->current_trip_q16; /* > 0 (config check) */
   if ((uint32_t)s->i_q16 + trip > 2u * trip) {          /* |i| > trip in one compare */
     inc16(&s->overcurrent_count);
     /* While the offset is calibrated the bridge is off: a current above the trip (which an offset inside
      * its tolerance cannot fake, config check) flows through the diodes of a back-driven motor, and the
-     * offset averaged over it is wrong. Only the permanent calibration fault keeps it from being used. */
+     * offset averaged over it is wrong. A run that had such a sample, whenever it trips, latches the
+     * permanent calibration fault too, so that clearing the faults cannot bring that offset into use. */
+    s->overcurrent_calibrating |= (uint8_t)calibrating;
     if (s->overcurrent_count >= c->overcurrent_ticks)
-      s->faults |= s->calibration_left != 0u ? (DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_CALIBRATION) : DMC_FW_FAULT_OVERCURRENT;
+      s->faults |= s->overcurrent_calibrating ? (DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_CALIBRATION) : DMC_FW_FAULT_OVERCURRENT;
   } else {
     s->overcurrent_count = 0;
+    s->overcurrent_calibrating = 0;
   }
   /* Watchdog: the counter stops one past the limit; only an active command arms it. */
   if (s->ticks_since_cmd <= c->watchdog_ticks) ++s->ticks_since_cmd;
@@ -500,9 +504,10 @@ void dmc_fw_tick(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inputs* i
   }
   bool arith = false;
   uint16_t limits = 0;
+  const bool calibrating = s->calibration_left != 0u;
   sense(s, c, in, &arith);
   if ((s->tick & 15u) == 0u) supervise(s, c, in);
-  protect(s, c);
+  protect(s, c, calibrating);
   const uint8_t mode = mode_in_force(s);
   int32_t i_ref;
   switch (mode) {

@@ -42,6 +42,7 @@ TEST(Config, EveryUnrepresentableOrInconsistentValueIsAnErrorNamingTheField) {
       {"joint_id", [](auto& p) { p.joint_id = 300; }},
       {"encoder_max_speed", [](auto& p) { p.encoder_max_speed = 1e6; }},
       {"adc_amp_per_count", [](auto& p) { p.adc_amp_per_count = 1e6; }},
+      {"adc_offset_tolerance_counts", [](auto& p) { p.adc_offset_tolerance_counts = 2000.0; }},  // 117 A > the 110 A trip
       {"i2t_limit", [](auto& p) { p.i2t_trip = p.i2t_limit / 2; }},
       {"friction_comp_coulomb", [](auto& p) { p.friction_comp_coulomb = -1.0; }},
       {"friction_comp_band", [](auto& p) { p.friction_comp_coulomb = 5.0; p.friction_comp_max = 10.0; p.friction_comp_band = 0.0; }},
@@ -182,8 +183,8 @@ TEST(Config, TheAdcWatchdogAndToleranceBoundsAcceptTheirLastValidValue) {
       {"adc_offset_nominal adc_max - 1", [](auto& c) { c.adc_offset_nominal = c.adc_max - 1; }},
       {"adc_offset_tolerance 0", [](auto& c) { c.adc_offset_tolerance = 0; }},
       {"watchdog_ticks 2^31", [](auto& c) { c.watchdog_ticks = 0x80000000u; }},
-      {"adc_offset_tolerance's current one count below the trip", [](auto& c) {
-         c.adc_offset_tolerance = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24) - 1;
+      {"adc_offset_tolerance: the last count whose current is below the trip", [](auto& c) {
+         c.adc_offset_tolerance = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24);
        }},
   };
   for (const auto& [what, edit] : edits) {
@@ -199,6 +200,15 @@ TEST(Config, TheAdcWatchdogAndToleranceBoundsAcceptTheirLastValidValue) {
   c = good;
   c.watchdog_ticks = UINT32_MAX;
   EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_WATCHDOG_TICKS_MAX);
+  // The tolerance's current exactly at the trip is refused (the tick trips above it: no margin left for the
+  // noise), one Q16 step above it passes.
+  c = good;
+  c.adc_offset_tolerance = 1877;
+  c.current_trip_q16 = static_cast<int32_t>(dmc_fw_round_shift(int64_t{1877} * c.amp_per_count_q24, 8));
+  ASSERT_GE(c.current_trip_q16, c.current_max_q16);
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_OFFSET_TOLERANCE_TRIP);
+  c.current_trip_q16 += 1;
+  EXPECT_EQ(dmc_fw_config_check(&c), DMC_FW_CONFIG_OK);
 }
 
 // A physical configuration that passes every physical check but not the target's: the host message says

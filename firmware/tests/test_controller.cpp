@@ -106,6 +106,16 @@ TEST(Controller, AnOvercurrentWhileTheOffsetIsCalibratedIsAPermanentCalibrationF
   EXPECT_EQ(b.out.faults, DMC_FW_FAULT_CALIBRATION);
   EXPECT_EQ(b.out.mode, DMC_FW_MODE_BRAKE);
 
+  // A run that starts in the calibration's last tick and trips after it: its first sample was averaged
+  // into the offset, so it latches the calibration fault too.
+  Bench e;
+  e.ticks(e.cfg.adc_calibration_ticks - 1);
+  e.adc = static_cast<uint16_t>(2048 + std::min(trip, 2046));
+  e.tick();
+  EXPECT_EQ(e.st.calibration_left, 0);
+  e.ticks(e.cfg.overcurrent_ticks - 1);
+  EXPECT_EQ(e.st.faults, DMC_FW_FAULT_OVERCURRENT | DMC_FW_FAULT_CALIBRATION);
+
   // The negative control: an offset at the edge of its tolerance calibrates without a fault and the joint
   // follows its command; a current at the trip after the calibration is an ordinary, clearable over-current.
   Bench c;

@@ -225,6 +225,8 @@ typedef struct {
   uint8_t fc_clamped;    /* fc_i_q16 was clamped to +-fc_max */
   uint8_t config_error;  /* dmc_fw_config_error of the configuration at init (DMC_FW_FAULT_CONFIG's reason;
                             here, it fills what was padding on the target) */
+  uint8_t overcurrent_calibrating; /* the over-current run in progress had a sample while the offset was
+                                      calibrated (the last padding byte before overcurrent_count) */
   uint16_t overcurrent_count;
   uint16_t adc_rail_count;
   uint32_t tick;
