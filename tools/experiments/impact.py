@@ -28,7 +28,7 @@ import re
 import subprocess
 import sys
 
-from runlog import read_log, replay_tool, snapshot_strip
+from runlog import online_must_be_zero, read_log, replay_tool, snapshot_strip
 
 MODES = {
     "compliance": ["--set", "controller.mode=compliance", "--set", "controller.bandwidth_hz=20",
@@ -58,6 +58,12 @@ def run(cosim, scenario, out_dir, angle, mode, duration, edits):
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out_dir, "summary.json")) as f:
         return json.load(f)
+
+
+def online_total(values):
+    """The sum of the runs' must-be-zero counts over the runs under the online system; None when there is none."""
+    online = [v for v in values if v is not None]
+    return sum(online) if online else None
 
 
 def main(argv):
@@ -90,6 +96,7 @@ def main(argv):
             s = run(a.cosim, a.scenario, os.path.join(a.out, "angle_%.3f" % angle, mode), angle, mode, a.duration, a.set)
             row[mode + "_peak_N"] = s["force_sensors"][a.sensor]["peak_fz_N"]
             row[mode + "_fell"] = s["fell"]
+            row[mode + "_online_must_be_zero"] = online_must_be_zero(s)  # None: compliance control has no online system
         c = row["compliance_peak_N"]
         row["reduction_pct"] = 100 * (c - row["torque_peak_N"]) / c
         row["reduction_with_friction_comp_pct"] = 100 * (c - row["torque_fc_peak_N"]) / c
@@ -113,6 +120,8 @@ def main(argv):
         "torque_lower_at_every_height": all(r["torque_peak_N"] < r["compliance_peak_N"] for r in heights),
         "friction_comp_lower_at_every_height": all(r["torque_fc_peak_N"] < r["torque_peak_N"] for r in heights),
         "any_fall": any(r[m + "_fell"] for r in heights for m in MODES),
+        # the torque-controlled runs' online refusals and fallbacks, summed (None: no run had the online system)
+        "online_must_be_zero_total": online_total([r[m + "_online_must_be_zero"] for r in heights for m in MODES]),
     }
     with open(os.path.join(a.out, "impact.json"), "w") as f:
         json.dump(result, f, indent=2)

@@ -158,10 +158,7 @@ def main(argv):
                "FELL" if row["fell"] else "no fall"), flush=True)
     nominal = rows[names.index("nominal")]
     result = {"cases": rows, "planned_m": nominal["planned_m"], "achieved_m": nominal["achieved_m"],
-              "achieved_pct": nominal["achieved_pct"], "any_fall": any(r["fell"] for r in rows),
-              # every case's online refusals and fallbacks (None: a case ran without the online system)
-              "online_must_be_zero_total": None if any(r["online_must_be_zero"] is None for r in rows)
-              else sum(r["online_must_be_zero"] for r in rows)}
+              "achieved_pct": nominal["achieved_pct"], "any_fall": any(r["fell"] for r in rows)}
     with open(os.path.join(a.out, "sideways.json"), "w") as f:
         json.dump(result, f, indent=2)
     with open(os.path.join(a.out, "table.md"), "w") as f:

@@ -117,7 +117,8 @@ def min_or_none(values):
 # --- the runs and the robot -------------------------------------------------------------------------------
 
 # The figure every online run reports (summary.json online.must_be_zero_total, sim/metrics.hpp OnlineHealth).
-ONLINE_WHAT = "the online layer's refused plan samples, held and non-finite samples, distribution fallbacks and replaced commands, summed"
+ONLINE_WHAT = ("the online layer's refused plan samples, held joint samples, skipped IMU samples, non-finite force "
+               "readings, distribution fallbacks and replaced commands, summed")
 
 
 def runs(s, res):
@@ -370,6 +371,8 @@ def impact(s, res, posture, rel, where):
     s.put(p + "friction_comp_gain_min_pct", min_or_none(gains) if heights else None, "%",
           "B, %s: smallest extra reduction by friction compensation (> 0: better at every height)" % where)
     s.put(p + "any_fall", src.get("any_fall"), "", "B, %s: a fall in any run" % where)
+    s.put(p + "online_must_be_zero_total", src.get("online_must_be_zero_total"), "",
+          "B, %s, the torque-controlled runs at every height: %s" % (where, ONLINE_WHAT))
     for i, h in enumerate(heights):
         k = "%sheight.%d." % (p, i)
         s.put(k + "drop_m", h["drop_height_m"], "m", "B, %s: drop height %d" % (where, i + 1))
@@ -410,7 +413,9 @@ def sideways(s, res, run, rel, title):
     s.put(run + ".other_cases_achieved_min_pct", min_or_none(others), "%", "C, %s: worst achieved / planned off nominal" % title)
     s.put(run + ".other_cases_achieved_max_pct", max(others) if None not in others else None, "%",
           "C, %s: best achieved / planned off nominal" % title)
-    s.put(run + ".online_must_be_zero_total", src.get("online_must_be_zero_total", optional=True), "",
+    # Over the five cases: with one missing (or run without the online system) it is not measured.
+    online = [by_case.get(n, {}).get("online_must_be_zero") for n in SIDEWAYS_CASES]
+    s.put(run + ".online_must_be_zero_total", None if None in online else sum(online), "",
           "C, %s, the five cases: %s" % (title, ONLINE_WHAT))
     fell = [by_case.get(n, {}).get("fell") for n in SIDEWAYS_CASES]
     s.put(run + ".any_fall", True if True in fell else (None if None in fell else False), "",

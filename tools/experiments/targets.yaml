@@ -593,6 +593,16 @@ targets:
     comparison: "<="
     bound: 0
     unit: ""
+  - key: impact.side.online_must_be_zero_total
+    what: "B, arm out to the side, the torque-controlled runs at every height: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: impact.front.online_must_be_zero_total
+    what: "B, forearm in front, the torque-controlled runs at every height: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    comparison: "<="
+    bound: 0
+    unit: ""
   - key: sideways.online_must_be_zero_total
     what: "C hand-made, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="

@@ -117,7 +117,7 @@ def impact_result(reductions):
     nominal = heights[3]
     return {"sensor": "lhsensor", "heights": heights, "nominal_release_angle_rad": nominal["release_angle_rad"],
             "peak_compliance_N": nominal["compliance_peak_N"], "peak_torque_N": nominal["torque_peak_N"],
-            "peak_torque_fc_N": nominal["torque_fc_peak_N"], "mean_reduction_pct": mean("reduction_pct"),
+            "peak_torque_fc_N": nominal["torque_fc_peak_N"], "mean_reduction_pct": mean("reduction_pct"), "online_must_be_zero_total": 0,
             "mean_reduction_with_friction_comp_pct": mean("reduction_with_friction_comp_pct"),
             "torque_lower_at_every_height": True, "friction_comp_lower_at_every_height": True, "any_fall": False}
 
@@ -235,8 +235,7 @@ def write_fake_results(res):
     for d in ("sideways", "sideways_planned"):
         cases = [case(*c) for c in CASES]
         write_json(res + "/%s/sideways.json" % d, {"cases": cases, "planned_m": 0.12, "achieved_m": cases[0]["achieved_m"],
-                                                   "achieved_pct": cases[0]["achieved_pct"], "any_fall": False,
-                                                   "online_must_be_zero_total": 0})
+                                                   "achieved_pct": cases[0]["achieved_pct"], "any_fall": False})
         write_json(res + "/%s/nominal/summary.json" % d, cosim_run())
         write_json(res + "/%s/nominal/replay.json" % d, {"page_bytes": 2400000, "write_s": 0.9, "frames": 1101})
     plan = res + "/plan/sideways"
@@ -399,6 +398,8 @@ class SummarizeTest(unittest.TestCase):
         s = summarize(res)
         self.assertIsNone(value(s, "sideways.other_cases_achieved_min_pct"))
         self.assertIsNone(value(s, "sideways.any_fall"))
+        self.assertIsNone(value(s, "sideways.online_must_be_zero_total"))  # four healthy cases are not five
+        self.assertEqual(value(s, "sideways_planned.online_must_be_zero_total"), 0)
         d["cases"][2]["fell"] = True
         write_json(p, d)
         self.assertIs(value(summarize(res), "sideways.any_fall"), True)  # a fall is a fall, whatever is missing
@@ -410,14 +411,18 @@ class SummarizeTest(unittest.TestCase):
         p = res + "/robots/robots.json"
         edit_json(p, lambda d: d["robots"][2]["impact"]["torque"].update(online_must_be_zero=1))
         edit_json(res + "/robustness/robustness.json", lambda d: d["summary"].update(online_unhealthy_runs=1))
+        edit_json(res + "/sideways_planned/sideways.json", lambda d: d["cases"][4].update(online_must_be_zero=4))
+        edit_json(res + "/impact_front/impact.json", lambda d: d.update(online_must_be_zero_total=1))
         s = summarize(res)
         self.assertEqual(value(s, "sitting_push.online_must_be_zero"), 2)
         self.assertEqual(value(s, "robots.talos.impact.torque.online_must_be_zero"), 1)
         self.assertIsNone(value(s, "robots.talos.sitting.online_must_be_zero"))  # POSITION: no online system
         rc, out = run("check_targets.py", res)
         self.assertEqual(rc, 1, out)
+        self.assertEqual(value(s, "sideways_planned.online_must_be_zero_total"), 4)
         for key in ("sitting_push.online_must_be_zero", "robots.talos.impact.torque.online_must_be_zero",
-                    "robustness.online_unhealthy_runs"):
+                    "robustness.online_unhealthy_runs", "sideways_planned.online_must_be_zero_total",
+                    "impact.front.online_must_be_zero_total"):
             self.assertRegex(out, r"\| %s +\|.*MISS" % key.replace(".", r"\."))
         self.assertNotRegex(out, r"\| sitting_torque\.online_must_be_zero +\|.*MISS")
 
