@@ -24,7 +24,7 @@ import statistics
 import subprocess
 import sys
 
-from runlog import read_log, sideways_distance
+from runlog import online_must_be_zero, read_log, sideways_distance
 
 ON_N, OFF_N, QUIET_S, START_S, PHANTOM_MIN_S = 40.0, 15.0, 0.05, 0.5, 0.02
 CASES = [("nominal", "planning timing", 0.0), ("contacts-50ms-early", "contacts 50 ms early", 0.05),
@@ -108,7 +108,8 @@ def run_case(a, name, offset):
     with open(os.path.join(d, "summary.json")) as f:
         s = json.load(f)
     dist = sideways_distance(s["plan"])
-    row = {"achieved_pct": dist["achieved_pct"], "drift_x_m": dist["drift_x_m"], "fell": s["fell"]}
+    row = {"achieved_pct": dist["achieved_pct"], "drift_x_m": dist["drift_x_m"], "fell": s["fell"],
+           "online_must_be_zero": online_must_be_zero(s)}
     row.update(analyse(read_log(os.path.join(d, "log.csv"))))
     return row
 

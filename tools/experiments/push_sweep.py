@@ -17,6 +17,14 @@ import re
 import subprocess
 import sys
 
+from runlog import online_must_be_zero
+
+
+def online_of(run_dir):
+    """The trial's online must-be-zero sum (summary.json; runlog.online_must_be_zero)."""
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        return online_must_be_zero(json.load(f))
+
 
 def survived(run_dir, contacts):
     with open(os.path.join(run_dir, "summary.json")) as f:
@@ -72,7 +80,7 @@ def main(argv):
         subprocess.run([a.cosim, path, "--out", d, "--duration", str(a.length), "--no-replay"], check=True,
                        stdout=subprocess.DEVNULL)
         ok = survived(d, contacts)
-        trials.append({"impulse_Ns": impulse, "survived": ok})
+        trials.append({"impulse_Ns": impulse, "survived": ok, "online_must_be_zero": online_of(d)})
         print("push %.1f N s: %s" % (impulse, "survived" if ok else "failed"), flush=True)
         return ok
 

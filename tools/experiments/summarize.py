@@ -344,6 +344,9 @@ def push(s, res):
     s.put("push.max_impulse_Ns", best, "N s", "A: largest push impulse survived (0.2 s push on the chest; not in the paper)")
     s.put("push.max_impulse_resolution_Ns", min(above) - best if above else None, "N s",
           "A: the bisection's resolution (smallest failed impulse above it, minus it)")
+    online = [sweep.get("trials", i, "online_must_be_zero") for i in trials if sweep.get("trials", i, "survived")]
+    s.put("push_sweep.survived_online_must_be_zero_total", None if not online or None in online else sum(online), "",
+          "A's push sweep, the survived pushes: " + ONLINE_WHAT)
 
 
 def impact(s, res, posture, rel, where):
@@ -600,6 +603,9 @@ def detection(s, res):
           "C with contact detection: the largest estimated f_z in those stretches")
     s.put("detection.achieved_min_pct", d.get("achieved_min_pct"), "%", "C with contact detection: the worst case's distance achieved / planned")
     s.put("detection.any_fall", d.get("any_fall"), "", "C with contact detection: a case fell")
+    online = [d.get("cases", i, "online_must_be_zero") for i in range(len(d.get("cases") or []))]
+    s.put("detection.online_must_be_zero_total", None if not online or None in online else sum(online), "",
+          "C with contact detection, every case: " + ONLINE_WHAT)
     for i, c in enumerate(d.get("cases") or []):
         k = "detection.case.%s." % c["case"]
         g = lambda f: d.get("cases", i, f)  # noqa: E731

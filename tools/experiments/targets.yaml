@@ -603,6 +603,16 @@ targets:
     comparison: "<="
     bound: 0
     unit: ""
+  - key: push_sweep.survived_online_must_be_zero_total
+    what: "A's push sweep, the pushes survived: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (the failed ones fall: not checked)"
+    comparison: "<="
+    bound: 0
+    unit: ""
+  - key: detection.online_must_be_zero_total
+    what: "C with the contact detection on, every timing case: no refused plan sample, held or non-finite sample, distribution fallback or replaced command"
+    comparison: "<="
+    bound: 0
+    unit: ""
   - key: sideways.online_must_be_zero_total
     what: "C hand-made, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="

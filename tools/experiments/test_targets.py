@@ -177,7 +177,8 @@ def write_fake_robustness(res):
 def write_fake_detection(res):
     """detection.py's output: every touchdown detected within the target."""
     case_ = lambda n, lat: {"case": n, "what": n, "touchdowns": 19, "touchdowns_before_plan": 16, "latency_median_ms": 4.0,  # noqa: E731
-                            "latency_max_ms": lat, "phantom_s": 1.0, "achieved_pct": 104.0, "drift_x_m": 0.017}
+                            "latency_max_ms": lat, "phantom_s": 1.0, "achieved_pct": 104.0, "drift_x_m": 0.017,
+                            "online_must_be_zero": 0}
     write_json(res + "/detection/detection.json", {"cases": [case_("nominal", 14.0), case_("contacts-50ms-late", 18.0)],
                                                   "latency_max_ms": 18.0, "phantom_s_max": 1.0, "phantom_fz_max_N": 330.0,
                                                   "achieved_min_pct": 104.0, "any_fall": False})
@@ -228,8 +229,8 @@ def write_fake_results(res):
         {"start_s": 2.5, "impulse_Ns": 12.0, "settling_time_s": 0.16, "settling_band_m": 0.005},
         {"start_s": 8.5, "impulse_Ns": 16.0, "settling_time_s": 0.25, "settling_band_m": 0.0062}]})
     write_json(res + "/push_sweep/sweep.json", {"push_duration_s": 0.2, "max_impulse_Ns": 51.9, "trials": [
-        {"impulse_Ns": 5.0, "survived": True}, {"impulse_Ns": 80.0, "survived": False}, {"impulse_Ns": 53.1, "survived": False},
-        {"impulse_Ns": 51.9, "survived": True}]})
+        {"impulse_Ns": 5.0, "survived": True, "online_must_be_zero": 0}, {"impulse_Ns": 80.0, "survived": False, "online_must_be_zero": 7},
+        {"impulse_Ns": 53.1, "survived": False, "online_must_be_zero": 2}, {"impulse_Ns": 51.9, "survived": True, "online_must_be_zero": 0}]})
     write_json(res + "/impact/impact.json", impact_result([(11.8, 14.7), (14.0, 16.0), (16.0, 18.1), (15.4, 17.4), (23.3, 25.8)]))
     write_json(res + "/impact_front/impact.json", impact_result([(4.0, 5.0), (5.5, 6.0), (6.2, 7.0), (6.8, 7.9), (7.1, 8.0)]))
     for d in ("sideways", "sideways_planned"):
@@ -357,6 +358,7 @@ class SummarizeTest(unittest.TestCase):
         self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_vs_fine_pct_bw"), 1.4)
         self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh"), 1.2)
         self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
+        self.assertEqual(value(self.s, "push_sweep.survived_online_must_be_zero_total"), 0)  # the failed pushes' 7 and 2 not counted
         self.assertAlmostEqual(value(self.s, "sideways.nominal.drift_x_abs_m"), 0.024)
         self.assertEqual(value(self.s, "sideways.other_cases_achieved_min_pct"), 69.0)
         self.assertIs(value(self.s, "sideways.any_fall"), False)
@@ -413,6 +415,8 @@ class SummarizeTest(unittest.TestCase):
         edit_json(res + "/robustness/robustness.json", lambda d: d["summary"].update(online_unhealthy_runs=1))
         edit_json(res + "/sideways_planned/sideways.json", lambda d: d["cases"][4].update(online_must_be_zero=4))
         edit_json(res + "/impact_front/impact.json", lambda d: d.update(online_must_be_zero_total=1))
+        edit_json(res + "/push_sweep/sweep.json", lambda d: d["trials"][3].update(online_must_be_zero=1))
+        edit_json(res + "/detection/detection.json", lambda d: d["cases"][1].update(online_must_be_zero=5))
         s = summarize(res)
         self.assertEqual(value(s, "sitting_push.online_must_be_zero"), 2)
         self.assertEqual(value(s, "robots.talos.impact.torque.online_must_be_zero"), 1)
@@ -422,7 +426,8 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(value(s, "sideways_planned.online_must_be_zero_total"), 4)
         for key in ("sitting_push.online_must_be_zero", "robots.talos.impact.torque.online_must_be_zero",
                     "robustness.online_unhealthy_runs", "sideways_planned.online_must_be_zero_total",
-                    "impact.front.online_must_be_zero_total"):
+                    "impact.front.online_must_be_zero_total", "push_sweep.survived_online_must_be_zero_total",
+                    "detection.online_must_be_zero_total"):
             self.assertRegex(out, r"\| %s +\|.*MISS" % key.replace(".", r"\."))
         self.assertNotRegex(out, r"\| sitting_torque\.online_must_be_zero +\|.*MISS")
 
