@@ -184,7 +184,9 @@ TEST(Config, TheAdcWatchdogAndToleranceBoundsAcceptTheirLastValidValue) {
       {"adc_offset_tolerance 0", [](auto& c) { c.adc_offset_tolerance = 0; }},
       {"watchdog_ticks 2^31", [](auto& c) { c.watchdog_ticks = 0x80000000u; }},
       {"adc_offset_tolerance: the last count whose current is below the trip", [](auto& c) {
-         c.adc_offset_tolerance = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24);
+         int32_t t = static_cast<int32_t>((int64_t{c.current_trip_q16} << 8) / c.amp_per_count_q24) + 1;
+         while (dmc_fw_round_shift(int64_t{t} * c.amp_per_count_q24, 8) >= c.current_trip_q16) --t;  // the tick's rounding
+         c.adc_offset_tolerance = t;
        }},
   };
   for (const auto& [what, edit] : edits) {

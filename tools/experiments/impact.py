@@ -60,10 +60,13 @@ def run(cosim, scenario, out_dir, angle, mode, duration, edits):
         return json.load(f)
 
 
-def online_total(values):
-    """The sum of the runs' must-be-zero counts over the runs under the online system; None when there is none."""
-    online = [v for v in values if v is not None]
-    return sum(online) if online else None
+ONLINE_MODES = ("torque", "torque_fc")  # the modes under the online system (compliance control has none)
+
+
+def online_total(heights):
+    """The online modes' must-be-zero counts summed over every height; None (not measured) when one lacks it."""
+    values = [r[m + "_online_must_be_zero"] for r in heights for m in ONLINE_MODES]
+    return None if not values or None in values else sum(values)
 
 
 def main(argv):
@@ -121,7 +124,7 @@ def main(argv):
         "friction_comp_lower_at_every_height": all(r["torque_fc_peak_N"] < r["torque_peak_N"] for r in heights),
         "any_fall": any(r[m + "_fell"] for r in heights for m in MODES),
         # the torque-controlled runs' online refusals and fallbacks, summed (None: no run had the online system)
-        "online_must_be_zero_total": online_total([r[m + "_online_must_be_zero"] for r in heights for m in MODES]),
+        "online_must_be_zero_total": online_total(heights),
     }
     with open(os.path.join(a.out, "impact.json"), "w") as f:
         json.dump(result, f, indent=2)

@@ -67,6 +67,7 @@ class View:
         self.targets = {}
         for t in targets:
             self.targets.setdefault(t["key"], []).append(t)
+        self.values = {k: r["dmc"] for k, r in summary.items()}
 
     def v(self, key):
         if key not in self.rows:
@@ -112,6 +113,13 @@ class View:
                 text = re.sub(r"e([+-])0*(\d)", r"e\1\2", "%g" % b) + UNITS.get(u, " " + u)  # 1e-09 -> 1e-9
             out.append(check_targets.SYMBOL[t["comparison"]] + " " + text)
         return " and ".join(out)
+
+    def target(self, key, unit=None):
+        """bound() for a table's target column, marked when this summary's figure misses it (check_targets'
+        own evaluation), so that a rounded figure beside its bound never reads as met."""
+        text = self.bound(key, unit)
+        missed = any(not check_targets.evaluate(t, self.values)[0] for t in self.targets.get(key, []))
+        return text + " — **missed**" if text and missed else text
 
 
 def table(head, rows):
@@ -162,12 +170,12 @@ def firmware_cost(s):
     return table(["measured (Cortex-M4, gcc 12 -O2)", "value", "budget"], [
         ["instructions per joint per tick, worst steady mode (%s; tick + 500 Hz frame decoding, CRC, validation)"
          % mode_name(s.v("firmware.insn_worst_steady_mode")), bold(s.f("firmware.insn_worst_steady", "%.4g")),
-         s.bound("firmware.insn_worst_steady", "")],
+         s.target("firmware.insn_worst_steady", "")],
         ["same, per mode: " + " / ".join(mode_name(m) for m in modes),
          join([s.f("firmware.insn." + m, "%.4g") for m in modes]), ""],
         ["instructions per joint per tick, randomized scenario average", s.f("firmware.insn_scenario_avg", "%.4g"), ""],
         ["controller flash (`joint_controller.o` + `protocol.o` text)", s.f("firmware.flash_bytes", "%,d", "B"),
-         s.bound("firmware.flash_bytes")],
+         s.target("firmware.flash_bytes")],
         ["RAM per joint (`dmc_fw_state`) / configuration per joint (`dmc_fw_config`) / static data / `dmc_fw_tick` stack",
          join([s.f("firmware." + k, "%,d", "B") for k in ("state_bytes", "config_bytes", "static_ram_bytes", "tick_stack_bytes")]),
          " / ".join(s.bound("firmware." + k) or "—" for k in ("state_bytes", "config_bytes", "static_ram_bytes"))],
@@ -195,13 +203,13 @@ def online_step(s):
                   "target"], [
         ["the whole 500 Hz step, median / 99th percentile",
          bold(join([s.f("online.step_p50_us", "%.0f", "us"), s.f("online.step_p99_us", "%.0f", "us")])),
-         join([s.bound("online.step_p50_us"), s.bound("online.step_p99_us")])],
+         join([s.target("online.step_p50_us"), s.bound("online.step_p99_us")])],
         ["its stages: state / estimation / ZMP + stabilizer / distribution / torques",
          join([s.f("online." + k, "%.1f") for k in stages], unit=" µs"), ""],
         ["the distribution QP alone (%s variables)" % s.f("online.qp_variables", "%d"), bold(s.f("online.qp_us", "%.1f", "us")), ""],
         ["the estimation alone", s.f("online.estimation_alone_us", "%.1f", "us"), ""],
         ["heap allocations per step (also a test, with Eigen's malloc check on)", s.f("online.allocations_per_step", "%.3g"),
-         s.bound("online.allocations_per_step")],
+         s.target("online.allocations_per_step")],
     ])
 
 
@@ -218,13 +226,13 @@ def estimation(s):
     return table(["estimated vs true normal force at the backs of the thighs, RMS (co-simulation)", "value", "target"], [
         ["sitting still in CURRENT_TORQUE (`sitting_torque.yaml`)",
          force_and_weight(s, "estimation.static_thigh_fz_rms_N", "estimation.static_thigh_fz_rms_pct_bw", True),
-         s.bound("estimation.static_thigh_fz_rms_pct_bw")],
+         s.target("estimation.static_thigh_fz_rms_pct_bw")],
         ["from the first push on (`sitting_push.yaml`, experiment A)",
          force_and_weight(s, "estimation.thigh_fz_rms_N", "estimation.push_thigh_fz_rms_pct_bw", False),
-         s.bound("estimation.push_thigh_fz_rms_pct_bw")],
+         s.target("estimation.push_thigh_fz_rms_pct_bw")],
         ["over the thigh landings of experiment C (hand-made motion, planning friction)",
          force_and_weight(s, "estimation.sideways_landing_thigh_fz_rms_N", "estimation.sideways_landing_thigh_fz_rms_pct_bw", False),
-         s.bound("estimation.sideways_landing_thigh_fz_rms_pct_bw")],
+         s.target("estimation.sideways_landing_thigh_fz_rms_pct_bw")],
         ["measured vs modified ZMP, RMS: sitting still / pushed",
          join([s.f("zmp.static_tracking_rms_m", "%.1f", "mm", 1000), s.f("zmp.tracking_rms_m", "%.1f", "mm", 1000)]), ""],
     ])
@@ -257,7 +265,7 @@ def dynamics_agreement(s):
         p = "dynamics.%s." % robot
         rows.append([label, s.f(p + "samples", "%,d")] + [s.f(p + k, "%.1e") for k in ("max_rel_error_M", "max_rel_error_g",
                                                                                      "max_rel_error_id")] +
-                    [bold(s.f(p + "max_rel_error", "%.1e")), s.bound(p + "max_rel_error")])
+                    [bold(s.f(p + "max_rel_error", "%.1e")), s.target(p + "max_rel_error")])
     return table(["model", "random states", "M", "g", "ID with external wrenches", "largest", "bound"], rows)
 
 
@@ -266,38 +274,38 @@ def cosim(s):
     return table(["measured", "value", "target"], [
         ["`bench/dmc_bench_cosim`, the default scenario (POSITION sitting, with its log): wall time per 0.5 ms "
          "mechanical step", bold(s.f("cosim.step_us", "%.0f", "us")), ""],
-        ["real-time factor, one core", bold(s.f("cosim.real_time_factor", "%.2f", "x")), s.bound("cosim.real_time_factor")],
+        ["real-time factor, one core", bold(s.f("cosim.real_time_factor", "%.2f", "x")), s.target("cosim.real_time_factor")],
         ["the same on the previous path (Simbody's mesh contact, armature per stage, rk3, F/T plates and fixed links welded), same run: step / speed-up",
-         s.f("cosim.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.speedup", "%.2f", "x")), s.bound("cosim.speedup")],
+         s.f("cosim.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.speedup", "%.2f", "x")), s.target("cosim.speedup")],
         ["torque-controlled sitting (the online system): step / real-time factor",
          s.f("cosim.torque.step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.real_time_factor", "%.2f", "x")),
-         s.bound("cosim.torque.real_time_factor")],
+         s.target("cosim.torque.real_time_factor")],
         ["the same on the previous path: step / speed-up",
          s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
-         s.bound("cosim.torque.speedup")],
+         s.target("cosim.torque.speedup")],
         ["heap allocations per step, sitting / torque-controlled (also test `StepAllocations`)",
          s.f("cosim.allocations_per_step", "%.2f") + " / " + s.f("cosim.torque.allocations_per_step", "%.2f"),
-         s.bound("cosim.allocations_per_step")],
+         s.target("cosim.allocations_per_step")],
         ["against an all-40 kHz run (mechanics at 25 µs) of a 1 cm drop onto the table with a 150 N push on the chest "
          "(impacts, load shifting between hands and thighs, position loops): trajectories, largest deviation in % of "
          "their range (taken as at least 0.01 rad / 5 mm)", s.f("cosim.trajectory_max_pct", "%.1f", "%"),
-         s.bound("cosim.trajectory_max_pct")],
-        ["the same, 10 ms contact impulses", s.f("cosim.impulse_max_pct", "%.1f", "%"), s.bound("cosim.impulse_max_pct")],
-        ["the same, single 2 ms samples", s.f("cosim.sample_max_pct", "%.1f", "%"), s.bound("cosim.sample_max_pct")],
+         s.target("cosim.trajectory_max_pct")],
+        ["the same, 10 ms contact impulses", s.f("cosim.impulse_max_pct", "%.1f", "%"), s.target("cosim.impulse_max_pct")],
+        ["the same, single 2 ms samples", s.f("cosim.sample_max_pct", "%.1f", "%"), s.target("cosim.sample_max_pct")],
         ["analytic vs mesh contact (`contact_check.py`), sitting: largest difference of a contact's mean f_z, % of the "
          "body weight, against the 1 cm mesh / a 5 mm mesh",
          s.f("contact.sitting_diff_pct_bw", "%.2f", "%") + " / " + s.f("contact.sitting_fine_mesh_diff_pct_bw", "%.2f", "%"),
-         s.bound("contact.sitting_diff_pct_bw")],
+         s.target("contact.sitting_diff_pct_bw")],
         ["the 1 cm mesh's own error: against the 5 mm mesh, the same difference; and in this left-right symmetric "
          "scene, the largest right-left difference of twin contacts (analytic / 1 cm / 5 mm mesh)",
          s.f("contact.sitting_mesh_vs_fine_pct_bw", "%.2f", "%") + "; " +
          " / ".join(s.f("contact.sitting_left_right_pct_bw." + p, "%.2f", "%") for p in ("analytic", "mesh", "mesh_fine")),
          ""],
         ["the same, torque-controlled sitting (1 cm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
-         s.bound("contact.sitting_torque_diff_pct_bw")],
+         s.target("contact.sitting_torque_diff_pct_bw")],
         ["experiment B's peak force (torque control, nominal height): analytic / mesh, difference",
          s.f("contact.impact_peak_N", "%.0f", "N") + " / " + s.f("contact.impact_peak_mesh_N", "%.0f", "N") + ", " +
-         s.f("contact.impact_peak_diff_pct", "%.2f", "%"), s.bound("contact.impact_peak_diff_pct")],
+         s.f("contact.impact_peak_diff_pct", "%.2f", "%"), s.target("contact.impact_peak_diff_pct")],
     ])
 
 
@@ -341,7 +349,7 @@ def integrators(s):
                                  ("B_peak", "B_peak_N", "B: largest true contact force")):
         ref = s.f("integrator.reference.%s" % value_key, "%.0f", "N") if value_key else "—"
         rows.append([what] + [cell(v, key, value_key) for v, _ in INTEGRATORS] + [ref] +
-                    [s.bound("integrator.implicit_euler.%s_diff_pct" % key)])
+                    [s.target("integrator.implicit_euler.%s_diff_pct" % key)])
     return table(["at 0.5 ms: value (difference from the reference)"] + [name for _, name in INTEGRATORS] +
                  ["reference: rk3 at 0.125 ms", "target (default)"], rows)
 
@@ -360,10 +368,10 @@ def push(s):
          join([s.bound("push.%s.settling_time_s" % i) for i in pushes]) +
          ("" if paper is None else " (paper: about %s s)" % trimmed(paper, 2))],
         ["largest survived 0.2 s push on the chest%s" % ("" if resolution == "—" else " (bisection to %s)" % resolution),
-         bold(s.f("push.max_impulse_Ns", "%.1f", "N s")), s.bound("push.max_impulse_Ns")],
+         bold(s.f("push.max_impulse_Ns", "%.1f", "N s")), s.target("push.max_impulse_Ns")],
         ["estimated vs true thigh normal force, RMS from the first push on",
          force_and_weight(s, "estimation.thigh_fz_rms_N", "estimation.push_thigh_fz_rms_pct_bw", True),
-         s.bound("estimation.push_thigh_fz_rms_pct_bw")],
+         s.target("estimation.push_thigh_fz_rms_pct_bw")],
         ["measured vs modified ZMP, RMS from the first push on", s.f("zmp.tracking_rms_m", "%.1f", "mm", 1000), ""],
     ])
 

@@ -584,42 +584,42 @@ targets:
   # --- the online layer's health on every online run (summary.json online, sim/metrics.hpp OnlineHealth): in a
   # healthy run it refuses nothing and never falls back; a moment-relaxed distribution can be by design ---
   - key: sitting_torque.online_must_be_zero
-    what: "the torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "the torque-controlled sitting: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: sitting_push.online_must_be_zero
-    what: "experiment A's run: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "experiment A's run: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: impact.side.online_must_be_zero_total
-    what: "B, arm out to the side, the torque-controlled runs at every height: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "B, arm out to the side, the torque-controlled runs at every height: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: impact.front.online_must_be_zero_total
-    what: "B, forearm in front, the torque-controlled runs at every height: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "B, forearm in front, the torque-controlled runs at every height: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: push_sweep.survived_online_must_be_zero_total
-    what: "A's push sweep, the pushes survived: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (the failed ones fall: not checked)"
+    what: "A's push sweep, the pushes survived: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (the failed ones fall: not checked)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: detection.online_must_be_zero_total
-    what: "C with the contact detection on, every timing case: no refused plan sample, held or non-finite sample, distribution fallback or replaced command"
+    what: "C with the contact detection on, every timing case: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command"
     comparison: "<="
     bound: 0
     unit: ""
   - key: sideways.online_must_be_zero_total
-    what: "C hand-made, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "C hand-made, the five cases summed: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: sideways_planned.online_must_be_zero_total
-    what: "C on the planner's plan, the five cases summed: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "C on the planner's plan, the five cases summed: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
@@ -629,57 +629,57 @@ targets:
     bound: 0
     unit: ""
   - key: robots.dmc_jaxon.torque.online_must_be_zero
-    what: "dmc_jaxon, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "dmc_jaxon, torque-controlled sitting: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.dmc_jaxon.push.online_must_be_zero
-    what: "dmc_jaxon, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "dmc_jaxon, A, pushes scaled to the weight: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.dmc_jaxon.sideways.online_must_be_zero
-    what: "dmc_jaxon, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "dmc_jaxon, C with its own motion file: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.jaxon_jvrc.torque.online_must_be_zero
-    what: "jaxon_jvrc, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "jaxon_jvrc, torque-controlled sitting: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.jaxon_jvrc.push.online_must_be_zero
-    what: "jaxon_jvrc, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "jaxon_jvrc, A, pushes scaled to the weight: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.jaxon_jvrc.sideways.online_must_be_zero
-    what: "jaxon_jvrc, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "jaxon_jvrc, C with its own motion file: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.talos.torque.online_must_be_zero
-    what: "talos, torque-controlled sitting: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "talos, torque-controlled sitting: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.talos.push.online_must_be_zero
-    what: "talos, A, pushes scaled to the weight: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "talos, A, pushes scaled to the weight: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.talos.sideways.online_must_be_zero
-    what: "talos, C with its own motion file: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "talos, C with its own motion file: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.jaxon_jvrc.impact.torque.online_must_be_zero
-    what: "jaxon_jvrc, B with its own arm posture, torque control: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "jaxon_jvrc, B with its own arm posture, torque control: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""
   - key: robots.talos.impact.torque.online_must_be_zero
-    what: "talos, B with its own arm posture, torque control: no refused plan sample, held or non-finite sample, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
+    what: "talos, B with its own arm posture, torque control: no refused plan sample, held joint sample, skipped IMU sample, non-finite force reading, distribution fallback or replaced command (summary.json online.must_be_zero_total)"
     comparison: "<="
     bound: 0
     unit: ""

@@ -454,6 +454,23 @@ class SummarizeTest(unittest.TestCase):
             self.assertIn(expected, text)
         rc, out = run("readme.py", os.path.join(self.res, "summary.json"), readme, "--check")
         self.assertEqual(rc, 0, out)
+        self.assertNotIn("**missed**", text)  # every fake figure meets its target
+
+    def test_a_table_marks_a_figure_that_misses_its_target(self):
+        # 4.996 prints as 5.00 beside "≥ 5×": the target column says it is missed (check_targets' rule).
+        summary = os.path.join(WORK, "missed_summary.json")
+        with open(os.path.join(self.res, "summary.json")) as f:
+            d = json.load(f)
+        d["cosim.torque.speedup"]["dmc"] = 4.996
+        write_json(summary, d)
+        readme = os.path.join(WORK, "missed_README.md")
+        shutil.copy(README, readme)
+        rc, out = run("readme.py", summary, readme)
+        self.assertEqual(rc, 0, out)
+        with open(readme, encoding="utf-8") as f:
+            text = f.read()
+        self.assertIn("/ **5.00×** | ≥ 5× — **missed** |", text)
+        self.assertEqual(text.count("**missed**"), 1, "only the missed figure is marked")
 
 
 class FeedbackSweepTest(unittest.TestCase):
