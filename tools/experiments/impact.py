@@ -28,7 +28,7 @@ import re
 import subprocess
 import sys
 
-from runlog import online_must_be_zero, read_log, replay_tool, snapshot_strip
+from runlog import online_must_be_zero, read_log, replay_tool, snapshot_strip, sum_or_none
 
 MODES = {
     "compliance": ["--set", "controller.mode=compliance", "--set", "controller.bandwidth_hz=20",
@@ -65,8 +65,7 @@ ONLINE_MODES = ("torque", "torque_fc")  # the modes under the online system (com
 
 def online_total(heights):
     """The online modes' must-be-zero counts summed over every height; None (not measured) when one lacks it."""
-    values = [r[m + "_online_must_be_zero"] for r in heights for m in ONLINE_MODES]
-    return None if not values or None in values else sum(values)
+    return sum_or_none([r[m + "_online_must_be_zero"] for r in heights for m in ONLINE_MODES])
 
 
 def main(argv):

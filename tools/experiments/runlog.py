@@ -37,6 +37,11 @@ def online_must_be_zero(summary):
     return (summary.get("online") or {}).get("must_be_zero_total")
 
 
+def sum_or_none(values):
+    """The sum, or None (not measured) when there is no value or one is missing (a figure over several runs)."""
+    return sum(values) if values and None not in values else None
+
+
 def replay_tool(cosim=None, given=None):
     """dmc-replay: `given`, else beside dmc-cosim in the same build tree (build/<preset>/tools/)."""
     if given:

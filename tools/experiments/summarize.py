@@ -39,6 +39,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from runlog import sum_or_none  # noqa: E402
 from sideways import CASES as SIDEWAYS_CASES  # noqa: E402  (C's conditions, in Table I's order)
 
 G = 9.81  # m/s^2: the README states estimation errors in % of the body weight, mass_kg * G
@@ -345,7 +346,7 @@ def push(s, res):
     s.put("push.max_impulse_resolution_Ns", min(above) - best if above else None, "N s",
           "A: the bisection's resolution (smallest failed impulse above it, minus it)")
     online = [sweep.get("trials", i, "online_must_be_zero") for i in trials if sweep.get("trials", i, "survived")]
-    s.put("push_sweep.survived_online_must_be_zero_total", None if not online or None in online else sum(online), "",
+    s.put("push_sweep.survived_online_must_be_zero_total", sum_or_none(online), "",
           "A's push sweep, the survived pushes: " + ONLINE_WHAT)
 
 
@@ -418,7 +419,7 @@ def sideways(s, res, run, rel, title):
           "C, %s: best achieved / planned off nominal" % title)
     # Over the five cases: with one missing (or run without the online system) it is not measured.
     online = [by_case.get(n, {}).get("online_must_be_zero") for n in SIDEWAYS_CASES]
-    s.put(run + ".online_must_be_zero_total", None if None in online else sum(online), "",
+    s.put(run + ".online_must_be_zero_total", sum_or_none(online), "",
           "C, %s, the five cases: %s" % (title, ONLINE_WHAT))
     fell = [by_case.get(n, {}).get("fell") for n in SIDEWAYS_CASES]
     s.put(run + ".any_fall", True if True in fell else (None if None in fell else False), "",
@@ -604,7 +605,7 @@ def detection(s, res):
     s.put("detection.achieved_min_pct", d.get("achieved_min_pct"), "%", "C with contact detection: the worst case's distance achieved / planned")
     s.put("detection.any_fall", d.get("any_fall"), "", "C with contact detection: a case fell")
     online = [d.get("cases", i, "online_must_be_zero") for i in range(len(d.get("cases") or []))]
-    s.put("detection.online_must_be_zero_total", None if not online or None in online else sum(online), "",
+    s.put("detection.online_must_be_zero_total", sum_or_none(online), "",
           "C with contact detection, every case: " + ONLINE_WHAT)
     for i, c in enumerate(d.get("cases") or []):
         k = "detection.case.%s." % c["case"]
