@@ -137,6 +137,16 @@ void dmc_fw_init(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int3
   s->calibration_left = (uint16_t)c->adc_calibration_ticks;
 }
 
+/* The I^2 t estimate bounded to [0, 2 trip], its trip fault and the derating it implies (supervise() and
+ * re-homing). */
+static void set_i2t(dmc_fw_state* s, const dmc_fw_config* c, int64_t acc) {
+  if (acc < 0) acc = 0;
+  if (acc > 2 * c->i2t_trip_q16) acc = 2 * c->i2t_trip_q16;
+  s->i2t_q16 = acc;
+  if (acc > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
+  s->derate = acc > c->i2t_limit_q16;
+}
+
 void dmc_fw_rehome(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, int32_t q_init_q24) {
   const int64_t i2t = s->i2t_q16;
   const dmc_fw_rx_stats rx = s->rx;
@@ -148,10 +158,7 @@ void dmc_fw_rehome(dmc_fw_state* s, const dmc_fw_config* c, uint16_t encoder, in
     s->i2t_q16 = i2t < 0 ? 0 : i2t;
     return;
   }
-  /* The bounds of supervise(): [0, 2 trip] of this (possibly new) configuration. */
-  s->i2t_q16 = i2t < 0 ? 0 : (i2t > 2 * c->i2t_trip_q16 ? 2 * c->i2t_trip_q16 : i2t);
-  if (s->i2t_q16 > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
-  s->derate = s->i2t_q16 > c->i2t_limit_q16;
+  set_i2t(s, c, i2t); /* bounded to this (possibly new) configuration's range */
 }
 
 void dmc_fw_clear_faults(dmc_fw_state* s) {
@@ -241,12 +248,7 @@ static void supervise(dmc_fw_state* s, const dmc_fw_config* c, const dmc_fw_inpu
     if (s->vbus_q16 > c->vbus_max_q16) s->faults |= DMC_FW_FAULT_OVERVOLTAGE;
   }
   const int64_t i2 = dmc_fw_round_shift((int64_t)s->i_q16 * s->i_q16, 16);
-  int64_t acc = s->i2t_q16 + (i2 - c->i2_continuous_q16) * 16;
-  if (acc < 0) acc = 0;
-  if (acc > 2 * c->i2t_trip_q16) acc = 2 * c->i2t_trip_q16;
-  s->i2t_q16 = acc;
-  if (acc > c->i2t_trip_q16) s->faults |= DMC_FW_FAULT_THERMAL;
-  s->derate = acc > c->i2t_limit_q16;
+  set_i2t(s, c, s->i2t_q16 + (i2 - c->i2_continuous_q16) * 16);
   update_friction_compensation(s, c);
 }
 
