@@ -61,14 +61,29 @@ struct OnlineHealth {
   long estimationNotOptimal = 0;         ///< periods whose contact-wrench estimation QP was not Optimal
   long long commandConversionFailures = 0;  ///< non-finite commands replaced before sending (OnlineLayer)
 
-  /// The counters that are zero in a healthy run, with their summary.json names (the one list of them).
+  struct Counter {
+    const char* name;  ///< its summary.json name
+    long long value;
+    bool mustBeZero;   ///< zero in a healthy run
+  };
+  /// Every counter but `periods`, in summary.json's order (the one list of them).
+  std::vector<Counter> counters() const {
+    return {{"plan_refusals", planRefusals, true},
+            {"zmp_ref_held", zmpRefHeld, false},
+            {"held_joint_samples", heldJointSamples, true},
+            {"imu_skipped", imuSkipped, true},
+            {"non_finite_force_sensors", nonFiniteForceSensors, true},
+            {"distribution_not_optimal", distributionNotOptimal, false},
+            {"distribution_fallback", distributionFallback, true},
+            {"estimation_not_optimal", estimationNotOptimal, false},
+            {"command_conversion_failures", commandConversionFailures, true}};
+  }
+  /// The counters that are zero in a healthy run, with their summary.json names.
   std::vector<std::pair<const char*, long long>> mustBeZero() const {
-    return {{"plan_refusals", planRefusals},
-            {"held_joint_samples", heldJointSamples},
-            {"imu_skipped", imuSkipped},
-            {"non_finite_force_sensors", nonFiniteForceSensors},
-            {"distribution_fallback", distributionFallback},
-            {"command_conversion_failures", commandConversionFailures}};
+    std::vector<std::pair<const char*, long long>> out;
+    for (const Counter& c : counters())
+      if (c.mustBeZero) out.emplace_back(c.name, c.value);
+    return out;
   }
 };
 

@@ -284,14 +284,12 @@ void writeSummaryJson(const std::string& path, const PreparedRun& run, const Run
   }
   if (r.online.periods > 0) {  // the whole-body layer's refusals and fallbacks (sim/metrics.hpp OnlineHealth)
     const OnlineHealth& h = r.online;
-    w.key("online").beginObject().member("periods", h.periods).member("plan_refusals", h.planRefusals);
-    w.member("zmp_ref_held", h.zmpRefHeld).member("held_joint_samples", h.heldJointSamples);
-    w.member("imu_skipped", h.imuSkipped).member("non_finite_force_sensors", h.nonFiniteForceSensors);
-    w.member("distribution_not_optimal", h.distributionNotOptimal).member("distribution_fallback", h.distributionFallback);
-    w.member("estimation_not_optimal", h.estimationNotOptimal);
-    w.member("command_conversion_failures", h.commandConversionFailures);
+    w.key("online").beginObject().member("periods", h.periods);
     long long mustBeZero = 0;  // the healthy run's zero counters' sum: the one figure the experiments check
-    for (const auto& counter : h.mustBeZero()) mustBeZero += counter.second;
+    for (const OnlineHealth::Counter& c : h.counters()) {
+      w.member(c.name, c.value);
+      if (c.mustBeZero) mustBeZero += c.value;
+    }
     w.member("must_be_zero_total", mustBeZero).end();
   }
   w.key("motion").beginObject().member("hand_slip_m", r.handSlip).member("hand_slip_contact", r.handSlipContact);
