@@ -203,38 +203,33 @@ class ModelBuilder {
       for (int j : tree.childJoints[link]) mass += subtreeMass(linkIdx.at(b.joints_[j].child));
       return mass;
     }
-    /// The inertia of the link and every link below it, at q = 0, in the frame whose placement of the link
-    /// is `inFrame`.
-    Inertia subtreeInertia(int link, const SE3& inFrame) const {
-      Inertia I = b.effective_[link] ? b.effective_[link]->transformed(inFrame) : Inertia::Zero();
-      for (int j : tree.childJoints[link])
-        I = I + subtreeInertia(linkIdx.at(b.joints_[j].child), inFrame * b.joints_[j].origin);
-      return I;
-    }
-    /// True when every joint below the link is fixed or held fixed (massless, or inertialess about its
-    /// axis): its subtree is rigid, so its inertia about an axis is the same at every configuration. Each
-    /// level is visited once (the child's rigidity first, then whether its joint moves), so a chain of
-    /// held joints costs its length, not twice as much per level.
-    bool rigidSubtree(int link) const {
+    /// The inertia at q = 0 of the link and every link below it, in the link's frame; none when a joint
+    /// below it moves (only fixed joints and held ones, massless or inertialess about their axes, keep it
+    /// rigid, with one inertia about an axis at every configuration). One pass: each level sums its
+    /// children's results, so a chain costs its length.
+    std::optional<Inertia> rigidSubtreeInertia(int link) const {
+      Inertia I = b.effective_[link] ? *b.effective_[link] : Inertia::Zero();
       for (int j : tree.childJoints[link]) {
         const JointSpec& cj = b.joints_[j];
-        const int c = linkIdx.at(cj.child);
-        if (!rigidSubtree(c)) return false;
-        if (cj.type != JointSpecType::Fixed && subtreeMass(c) > 0.0 && !noMomentAboutAxis(cj, c)) return false;
+        const std::optional<Inertia> c = rigidSubtreeInertia(linkIdx.at(cj.child));
+        if (!c) return std::nullopt;
+        if (cj.type != JointSpecType::Fixed && c->mass > 0.0 && !noMomentAboutAxis(cj, *c)) return std::nullopt;
+        I = I + c->transformed(cj.origin);
       }
-      return true;
+      return I;
     }
-    /// A revolute or continuous joint about whose axis the child's subtree (at q = 0) has no moment of
-    /// inertia: 1e-12 kg m^2 is a gram at 30 micrometres, no real part is that small.
-    bool noMomentAboutAxis(const JointSpec& js, int child) const {
+    /// A revolute or continuous joint about whose axis the child's subtree inertia (in the child's frame,
+    /// the joint's) has no moment: 1e-12 kg m^2 is a gram at 30 micrometres, no real part is that small.
+    static bool noMomentAboutAxis(const JointSpec& js, const Inertia& child) {
       if (js.type == JointSpecType::Prismatic) return false;
       const Vec3 a = js.axis.normalized();
-      return !(a.dot(subtreeInertia(child, SE3::Identity()).inertiaAtOrigin() * a) > 1e-12);
+      return !(a.dot(child.inertiaAtOrigin() * a) > 1e-12);
     }
     /// A revolute joint whose rigid subtree has mass but no moment of inertia about the joint's axis (point
     /// masses on it): the joint's diagonal of M is zero, so ABA divides by zero and M is singular.
     bool inertialessAboutAxis(const JointSpec& js, int child) const {
-      return rigidSubtree(child) && noMomentAboutAxis(js, child);
+      const std::optional<Inertia> I = rigidSubtreeInertia(child);
+      return I && noMomentAboutAxis(js, *I);
     }
     void visit(int link, Index body, const SE3& inBody) {
       visited[link] = true;
