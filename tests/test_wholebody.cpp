@@ -428,18 +428,27 @@ TEST(WrenchDistribution, InfeasibleTargetsRelaxTheMomentAndKeepTheLimits) {
   ASSERT_EQ(dist.solve(cs.data(), 2, Vec3(0, 0, 0.6), out.data()), DistributionStatus::Optimal);
   EXPECT_NEAR(out[0][2], 300, 1e-6);
   EXPECT_NEAR(out[1][2], 300, 1e-6);
-  // Far outside: relaxed, still within the per-contact limits and keeping the total force as well as it can.
+  // Far outside: relaxed, still within the per-contact limits and keeping the total force.
   ASSERT_EQ(dist.solve(cs.data(), 2, Vec3(0, 1.0, 0.6), out.data()), DistributionStatus::MomentRelaxed);
   for (int k = 0; k < 2; ++k) {
     EXPECT_GE(out[k][2], 10 - 1e-9);
     EXPECT_LE(std::abs(out[k][3]), 0.05 * out[k][2] + 1e-9);
   }
   EXPECT_LT(out[1][2], out[0][2]);  // shifted towards the target side as far as allowed
+  EXPECT_NEAR(out[0][2] + out[1][2], 600, 1e-6);  // the moment gives, the total force does not
   // A contact that is breaking (f_max ramps to 0) sheds its load to the other.
   cs[1].fzMin = 0;
   cs[1].fzMax = 20;
   ASSERT_NE(dist.solve(cs.data(), 2, Vec3(0, 0, 0.6), out.data()), DistributionStatus::InvalidInput);
+  EXPECT_EQ(dist.status(), DistributionStatus::MomentRelaxed);
   EXPECT_LE(out[1][2], 20 + 1e-9);
+  EXPECT_NEAR(out[0][2] + out[1][2], 600, 1e-6);  // the other takes the rest, whatever the ZMP
+  // Both at a 200 N ceiling under a 600 N plan: the force itself gives way, each contact at its limit.
+  cs[0].fzMax = cs[1].fzMax = 200;
+  cs[1].fzMin = 10;
+  ASSERT_EQ(dist.solve(cs.data(), 2, Vec3(0, 0, 0.6), out.data()), DistributionStatus::ForceRelaxed);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(out[k][2], 200, 1e-6) << k;
+  EXPECT_STREQ(toString(DistributionStatus::ForceRelaxed), "force-relaxed");
   // Bad input is refused.
   cs[0].reference[2] = NAN;
   EXPECT_EQ(dist.solve(cs.data(), 2, Vec3(0, 0, 0.6), out.data()), DistributionStatus::InvalidInput);
@@ -528,9 +537,12 @@ TEST(AttitudeEstimator, IntegratesTheGyroAndConvergesToTheTiltOfGravity) {
   const Mat3 truth = Eigen::AngleAxisd(0.1, Vec3::UnitY()).toRotationMatrix();
   est.reset(Eigen::AngleAxisd(0.2, Vec3::UnitX()).toRotationMatrix() * truth);
   const Vec3 f = truth.transpose() * Vec3(0, 0, 9.80665);  // specific force at rest, root = IMU frame
-  for (int k = 0; k < 5000; ++k) est.update(Vec3::Zero(), f, Mat3::Identity(), 0.002);  // 10 s
-  const Vec3 up = est.rotation().transpose() * Vec3::UnitZ();
-  EXPECT_LT((up - f.normalized()).norm(), 1e-3);
+  auto tiltError = [&] { return std::acos(std::min(1.0, (est.rotation().transpose() * Vec3::UnitZ()).dot(f.normalized()))); };
+  EXPECT_NEAR(tiltError(), 0.2, 1e-12);
+  for (int k = 0; k < 500; ++k) est.update(Vec3::Zero(), f, Mat3::Identity(), 0.002);  // 1 s: one time constant
+  EXPECT_NEAR(tiltError(), 0.2 * std::exp(-1.0), 0.02 * 0.2 * std::exp(-1.0));
+  for (int k = 0; k < 4500; ++k) est.update(Vec3::Zero(), f, Mat3::Identity(), 0.002);  // 10 s in all
+  EXPECT_LT(tiltError(), 0.2 * std::exp(-9.0));
   // Pure rotation, gravity gate closed (an impact-like accelerometer): the gyro alone is integrated exactly.
   AttitudeEstimator gyro(1.0);
   gyro.reset(Mat3::Identity());

@@ -13,9 +13,12 @@
 // A contact that is about to break gets a falling f_max from the plan (and f_min = 0), so the QP sheds its
 // load smoothly instead of dropping it in one cycle.
 //
-// If the constraints cannot all hold (the modified ZMP outside what the contacts can realize, a contact
-// forced above its f_max), the moment rows move into the objective with a large weight and the QP is solved
-// again; if that fails too (a contact's own limits contradict each other or its fixed components, e.g. a
+// If the constraints cannot all hold, they give way in order of what matters to the body. The modified ZMP
+// outside what the contacts can realize: the moment rows move into the objective with a large weight and
+// the QP is solved again with the total force still an equality -- the weight is carried, and the ZMP comes
+// as close as the limits allow (trading force for moment would let the body sink to move the ZMP). The total
+// force beyond what the limits allow (a contact forced above its f_max): the force rows join the objective
+// too. If that fails (a contact's own limits contradict each other or its fixed components, e.g. a
 // planned tangential force beyond mu f_max), the output is the reference wrenches clipped to each contact's
 // limits: f_z into [f_min, f_max], then f_x, f_y, n_x, n_y, n_z into the friction pyramid, CoP rectangle
 // and torsion bound that f_z allows (all six components: a fallback wrench must be one the contact can
@@ -44,7 +47,9 @@ struct DistributionContact {
 
 enum class DistributionStatus {
   Optimal,        ///< every constraint holds
-  MomentRelaxed,  ///< the ZMP rows could not hold with the limits: best moment in the least-squares sense
+  MomentRelaxed,  ///< the ZMP rows could not hold with the limits: the total force held, the best moment
+                  ///< in the least-squares sense
+  ForceRelaxed,   ///< the total force could not hold with the limits either: force and moment both least squares
   Fallback,       ///< no QP solution: reference wrenches clipped to the limits
   InvalidInput,
 };
@@ -53,6 +58,7 @@ inline const char* toString(DistributionStatus s) {
   switch (s) {
     case DistributionStatus::Optimal: return "optimal";
     case DistributionStatus::MomentRelaxed: return "moment-relaxed";
+    case DistributionStatus::ForceRelaxed: return "force-relaxed";
     case DistributionStatus::Fallback: return "fallback";
     case DistributionStatus::InvalidInput: return "invalid-input";
   }
@@ -63,7 +69,7 @@ struct DistributionConfig {
   std::array<bool, 6> components{false, false, true, true, true, false};  ///< decision components per contact
   std::array<bool, 3> forceRows{false, false, true};   ///< S_f: world x, y, z
   std::array<bool, 3> momentRows{true, true, false};   ///< S_m: world x, y, z about p*_zmp
-  double relaxedMomentWeight = 1e6;                    ///< per (N m)^2, when the moment rows are relaxed
+  double relaxedMomentWeight = 1e6;                    ///< per (N m)^2 (and per N^2 for relaxed force rows)
   bool warmStart = true;
 
   /// Throws ConfigError naming the first bad field, its rule, unit and value.
@@ -116,17 +122,13 @@ class WrenchDistributor {
     auto b = beq_.head(neq_);
     auto C = Cin_.topLeftCorner(nin_, nv_);
     auto d = din_.head(nin_);
-    QpStatus st = qp_.solve(H, g, A, b, C, d, x);
     status_ = DistributionStatus::Optimal;
-    if (st != QpStatus::Optimal) {
-      // Relax: the moment rows (and the force rows) become penalties; only the per-contact limits remain.
-      for (int r = 0; r < neq_; ++r) {
-        const double w = c_.relaxedMomentWeight;
-        H.noalias() += 2.0 * w * A.row(r).transpose() * A.row(r);
-        g.noalias() -= 2.0 * w * b[r] * A.row(r).transpose();
+    if (qp_.solve(H, g, A, b, C, d, x) != QpStatus::Optimal) {
+      status_ = DistributionStatus::MomentRelaxed;
+      if (relaxRows(nforce_, neq_) != QpStatus::Optimal) {
+        status_ = DistributionStatus::ForceRelaxed;
+        if (relaxRows(0, nforce_) != QpStatus::Optimal) status_ = DistributionStatus::Fallback;
       }
-      st = qp_.solve(H, g, Aeq_.topLeftCorner(0, nv_), beq_.head(0), C, d, x);
-      status_ = st == QpStatus::Optimal ? DistributionStatus::MomentRelaxed : DistributionStatus::Fallback;
     }
     for (int k = 0; k < count; ++k) {
       Vec6 w = contacts[k].reference;
@@ -145,6 +147,21 @@ class WrenchDistributor {
   DistributionStatus status() const { return status_; }
 
  private:
+  /// Equality rows [from, to) join the objective as penalties (relaxedMomentWeight); the QP is solved again
+  /// with the rows before `from` still equalities (the rows from `to` on are penalties already). Rows are
+  /// the force rows first, then the moment rows (build()).
+  QpStatus relaxRows(int from, int to) {
+    auto H = H_.topLeftCorner(nv_, nv_);
+    auto g = g_.head(nv_);
+    const auto A = Aeq_.topLeftCorner(neq_, nv_);
+    for (int r = from; r < to; ++r) {
+      H.noalias() += 2.0 * c_.relaxedMomentWeight * A.row(r).transpose() * A.row(r);
+      g.noalias() -= 2.0 * c_.relaxedMomentWeight * beq_[r] * A.row(r).transpose();
+    }
+    auto x = x_.head(nv_);
+    return qp_.solve(H, g, Aeq_.topLeftCorner(from, nv_), beq_.head(from), Cin_.topLeftCorner(nin_, nv_), din_.head(nin_), x);
+  }
+
   /// The fields solve() needs: finite reference and position, non-negative limits (NaN fails), positive
   /// finite weights.
   static bool isValid(const DistributionContact& c) {
@@ -181,7 +198,7 @@ class WrenchDistributor {
       }
     // Equalities, world axes. Total force row r: sum_k (R_k f_k)_r = sum_k (R_k f_ref,k)_r. Moment row r:
     // sum_k ((p_k - p) x R_k f_k + R_k n_k)_r = 0. Fixed (non-variable) components go to the right side.
-    neq_ = 0;
+    neq_ = nforce_ = 0;
     for (int pass = 0; pass < 2; ++pass)
       for (int r = 0; r < 3; ++r) {
         if (!(pass == 0 ? c_.forceRows[r] : c_.momentRows[r])) continue;
@@ -201,6 +218,7 @@ class WrenchDistributor {
           if (pass == 0) rhs += row.dot(cs[k].reference);  // S_f sum f_ref
         }
         beq_[neq_++] = rhs;
+        if (pass == 0) nforce_ = neq_;
       }
     // Per-contact limits in the contact frame: each row a^T w <= d of the contact's cone, on the full local
     // wrench, with the fixed components moved to the right side.
@@ -222,7 +240,7 @@ class WrenchDistributor {
   }
 
   DistributionConfig c_;
-  int maxContacts_, nv_, perContact_ = 0, neq_ = 0, nin_ = 0;
+  int maxContacts_, nv_, perContact_ = 0, neq_ = 0, nforce_ = 0, nin_ = 0;  ///< nforce_: the force rows, first
   QpSolver qp_;
   MatX H_, Aeq_, Cin_;
   VecX g_, x_, beq_, din_;
