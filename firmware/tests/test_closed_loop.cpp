@@ -26,6 +26,31 @@ TEST(ClosedLoop, CurrentLoopTracksAStepWithinAMillisecond) {
   RecordProperty("current_rise_time_us", std::to_string(rise * 25));
 }
 
+TEST(ClosedLoop, TheCurrentIntegratorRemovesAWindingResistanceError) {
+  // A winding 30 % above its configured resistance (about 75 K warmer copper): the feed-forward R i_ref
+  // falls short. The proportional term alone would settle where (R_cfg + Kp) i_ref = (R + Kp) i; the
+  // integrator takes the rest out. The same loop with Ki = 0 lands on that analytic current (the check
+  // that the plant really is off the configured R).
+  const dmc_fw_physical_config phys = hipPitch();
+  const double kp = phys.inductance * 2 * M_PI * phys.current_bandwidth_hz, target = 20.0;
+  const double proportionalOnly = (phys.resistance + kp) * target / (1.3 * phys.resistance + kp);
+  ASSERT_LT(proportionalOnly, target - 0.5);
+  for (const bool integrator : {true, false}) {
+    dmc_fw_config cfg = makeConfig(phys);
+    if (!integrator) cfg.pi_ki_q16 = 0;
+    Loop l(cfg);
+    l.plant.R = 1.3 * phys.resistance;
+    l.plant.Jload = 1e4;  // effectively locked: no back-EMF
+    l.calibrate();
+    for (int f = 0; f < 10; ++f) {  // 20 ms at 500 Hz: 80 of the PI's time constants (its zero at L / R)
+      ASSERT_EQ(l.send(DMC_FW_MODE_CURRENT_TORQUE, 0, 0, target * kKtr, 0, 0), DMC_FW_RX_OK);
+      l.run(80 / 40000.0);
+    }
+    EXPECT_EQ(l.out.limits & (DMC_FW_LIMIT_VOLTAGE | DMC_FW_LIMIT_INTEGRATOR), 0) << integrator;
+    EXPECT_NEAR(l.plant.i, integrator ? target : proportionalOnly, 0.1) << integrator;
+  }
+}
+
 TEST(ClosedLoop, PositionModeTracksAMovingReference) {
   Loop l(makeConfig(hipPitch()));
   l.plant.coulomb = 5.0;  // some gear friction

@@ -141,10 +141,10 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
   const double alpha = 1.0 - std::exp(-2 * M_PI * b.phys.velocity_cutoff_hz * dt);
   const double radPerCount = 2 * M_PI / (b.phys.encoder_counts_per_rev * b.phys.gear_ratio);
   const double w = 2 * M_PI * b.phys.current_bandwidth_hz;
-  int compared = 0;
+  int compared = 0, heldHigh = 0, heldLow = 0, integrated = 0;
   for (int frame = 0; frame < 300; ++frame) {
     const uint8_t mode = (frame / 50) % 2 ? DMC_FW_MODE_CURRENT_TORQUE : DMC_FW_MODE_POSITION;
-    const double qr = -0.8 + 0.5 * u(rng), dqr = 2.0 * u(rng), tau = 150 * u(rng), kp = 60 + 50 * u(rng), kd = 3 + 2 * u(rng);
+    const double qr = -0.8 + 1.5 * u(rng), dqr = 2.0 * u(rng), tau = 150 * u(rng), kp = 60 + 50 * u(rng), kd = 3 + 2 * u(rng);
     ASSERT_EQ(b.send(mode, qr, dqr, tau, kp, kd), DMC_FW_RX_OK);
     for (int k = 0; k < 80; ++k) {
       const dmc_fw_state pre = b.st;
@@ -170,9 +170,27 @@ TEST(Controller, OneTickOfTheLawMatchesTheDoublePrecisionModel) {
       ASSERT_NEAR(q16(b.out.v_cmd_q16), v, 2e-2) << frame << ":" << k;  // Ke r dq amplifies the dq LSBs
       ASSERT_NEAR(dmc_fw_duty_to_si(b.out.duty_q15), v / 80.0, 1e-3);
       ++compared;
+      // The integrator: += Ki e (Ki = R w dt, V/A per tick) unless the voltage saturates with the error
+      // pushing further into it (anti-windup: it holds), bounded by the voltage limit; either limit flags
+      // DMC_FW_LIMIT_INTEGRATOR. At a limit's edge the quantized and the exact sums may decide apart.
+      const double di = b.phys.resistance * w * dt * (iref - i), sum = q16(pre.integ_q16) + di;
+      const double vbusMax = b.vbusAdc * b.phys.vbus_volt_per_count * b.phys.duty_max;  // the bus as sampled
+      if (std::abs(std::abs(vraw) - vbusMax) < 2e-2 || std::abs(std::abs(sum) - vbusMax) < 1e-3) continue;
+      const bool hold = (vraw > vbusMax && di > 0) || (vraw < -vbusMax && di <= 0);
+      // Within Ki e's quantization: Ki's Q16 (half an LSB per A of error), i_ref's 2e-3 A, the sum's LSB.
+      const double tol = std::ldexp(1.0, -17) * std::abs(iref - i) + b.phys.resistance * w * dt * 2e-3 + 2e-5;
+      ASSERT_NEAR(q16(b.st.integ_q16), hold ? q16(pre.integ_q16) : std::clamp(sum, -vbusMax, vbusMax), tol)
+          << frame << ":" << k;
+      ASSERT_EQ((b.out.limits & DMC_FW_LIMIT_INTEGRATOR) != 0, hold || std::abs(sum) > vbusMax) << frame << ":" << k;
+      (hold ? (vraw > 0 ? heldHigh : heldLow) : integrated) += 1;
     }
   }
   EXPECT_GT(compared, 20000);
+  EXPECT_GT(heldHigh, 100);  // every branch ran, the hold at both rails
+  EXPECT_GT(heldLow, 100);
+  EXPECT_GT(integrated, 1000);
+  RecordProperty("integrator_held_high_low_integrated",
+                 std::to_string(heldHigh) + " " + std::to_string(heldLow) + " " + std::to_string(integrated));
 }
 
 TEST(Controller, FrictionCompensationMatchesTheDoublePrecisionModelAndReportsItsLimit) {
