@@ -86,7 +86,7 @@ TEST(Cosim, SittingPostureHoldsWithTheFirmwareInTheLoop) {
   cs.plant().getState(q, v);
   EXPECT_LT((q.head<3>() - q0.head<3>()).norm(), 0.02);  // the pelvis stays put (m)
   double worstJoint = 0.0;
-  for (Index b = 1; b < m.nbodies; ++b) worstJoint = std::max(worstJoint, std::abs(q[m.idxQ[b]] - q0[m.idxQ[b]]));
+  for (Index b = 1; b < m.nbodies; ++b) test::keepWorst(worstJoint, std::abs(q[m.idxQ[b]] - q0[m.idxQ[b]]));
   EXPECT_LT(worstJoint, 0.05);  // rad: stiff position control against gravity and friction
   for (const auto& s : cs.firmware()) {
     EXPECT_EQ(s.faults, 0);

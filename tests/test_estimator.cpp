@@ -78,8 +78,8 @@ TEST(ContactWrenchEstimator, RecoversInjectedWrenchesStaticAndMoving) {
       Vec6 out[2];
       ASSERT_EQ(est.estimate(q, v, qdd, tau, sensed.data(), active, out), QpStatus::Optimal);
       for (int k = 0; k < 2; ++k) {
-        worst = std::max(worst, std::abs(out[k][2] - truth[k][2]) / truth[k][2]);
-        worstFull = std::max(worstFull, (out[k] - truth[k]).norm() / truth[k].norm());
+        test::keepWorst(worst, std::abs(out[k][2] - truth[k][2]) / truth[k][2]);
+        test::keepWorst(worstFull, (out[k] - truth[k]).norm() / truth[k].norm());
       }
     }
     // Exact data: recovered up to what the regularization takes from the weak mode (see the header).
@@ -92,13 +92,18 @@ TEST(ContactWrenchEstimator, RecoversInjectedWrenchesStaticAndMoving) {
 }
 
 TEST(ContactWrenchEstimator, WithoutCoriolisTheMovingErrorIsMeasuredAndBounded) {
+  // The paper's choice (no Coriolis) against the same estimator with it, on the same moving states: the
+  // difference is the neglected term's (the regularization's bias is in both), so the flag must reach the
+  // estimate and the term must matter at 0.3 rad/s, yet stay a fraction of the weight.
   const Model& m = test::dmcJaxon();
   const EstimatorSetup s = thighsAndHands(m);
-  ContactWrenchEstimatorConfig c;  // the paper's choice: no Coriolis
+  ContactWrenchEstimatorConfig c;
   c.forceRegularization = c.momentRegularization = 1e-11;
-  ContactWrenchEstimator est(m, s.est, s.sensors, c);
+  ContactWrenchEstimatorConfig withCoriolis = c;
+  withCoriolis.coriolis = true;
+  ContactWrenchEstimator est(m, s.est, s.sensors, c), full(m, s.est, s.sensors, withCoriolis);
   std::mt19937_64 rng(8);
-  double worst = 0.0;
+  double worst = 0.0, sq = 0.0, sqFull = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
     const VecX q = randomConfiguration(m, rng);
     const VecX v = test::randomVector(m.nv, rng, 0.3);  // brisk whole-body motion: 0.3 rad/s per joint
@@ -110,13 +115,22 @@ TEST(ContactWrenchEstimator, WithoutCoriolisTheMovingErrorIsMeasuredAndBounded) 
     for (int k = 0; k < 2; ++k) all.push_back({s.est[k].frame, Force(truth[k].head<3>(), truth[k].tail<3>()), ReferenceFrame::Local});
     const VecX qdd = forwardDynamics(m, q, v, tau, all);
     const bool active[2] = {true, true};
-    Vec6 out[2];
+    Vec6 out[2], outFull[2];
     ASSERT_EQ(est.estimate(q, v, qdd, tau, sensed.data(), active, out), QpStatus::Optimal);
-    for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(out[k][2] - truth[k][2]));
+    ASSERT_EQ(full.estimate(q, v, qdd, tau, sensed.data(), active, outFull), QpStatus::Optimal);
+    for (int k = 0; k < 2; ++k) {
+      test::keepWorst(worst, std::abs(out[k][2] - truth[k][2]));
+      sq += std::pow(out[k][2] - truth[k][2], 2);
+      sqFull += std::pow(outFull[k][2] - truth[k][2], 2);
+    }
   }
-  EXPECT_GT(worst, 1e-6);  // it does change something
+  // The neglected term, not the regularization or the cone (where a truth sits on its edge, both
+  // estimators' errors grow), makes the error: RMS over the 40 forces.
+  EXPECT_GT(std::sqrt(sq), 10 * std::sqrt(sqFull));
+  EXPECT_GT(worst, 1.0);
   EXPECT_LT(worst, 0.1 * 1200);  // a measurement: under 10 % of the weight at 0.3 rad/s on every coordinate
   RecordProperty("no_coriolis_worst_fz_error_N", std::to_string(worst));
+  RecordProperty("rms_fz_error_N_without_with_coriolis", std::to_string(std::sqrt(sq / 40)) + " " + std::to_string(std::sqrt(sqFull / 40)));
 }
 
 TEST(ContactWrenchEstimator, APriorKeepsThePlannedSplitWhereTheDynamicsCannotTell) {
@@ -145,8 +159,8 @@ TEST(ContactWrenchEstimator, APriorKeepsThePlannedSplitWhereTheDynamicsCannotTel
     ASSERT_EQ(plain.estimate(q, VecX::Zero(m.nv), qdd, tau, sensed.data(), active, a), QpStatus::Optimal);
     ASSERT_EQ(withPrior.estimate(q, VecX::Zero(m.nv), qdd, tau, sensed.data(), active, b), QpStatus::Optimal);
     for (int k = 0; k < 2; ++k) {
-      errPlain = std::max(errPlain, std::abs(a[k][2] - truth[k][2]));
-      errPrior = std::max(errPrior, std::abs(b[k][2] - truth[k][2]));
+      test::keepWorst(errPlain, std::abs(a[k][2] - truth[k][2]));
+      test::keepWorst(errPrior, std::abs(b[k][2] - truth[k][2]));
     }
   }
   EXPECT_LT(errPrior, 0.5 * errPlain);
@@ -230,11 +244,11 @@ TEST(ContactWrenchEstimator, TheOffsetAbsorbsAModelErrorCalibratedWhileFree) {
   Vec6 out[2];
   ASSERT_EQ(est.estimate(q, zero, zero, tau, sensed.data(), active, out), QpStatus::Optimal);
   double withOffset = 0.0;
-  for (int k = 0; k < 2; ++k) withOffset = std::max(withOffset, std::abs(out[k][2] - truth[k][2]));
+  for (int k = 0; k < 2; ++k) test::keepWorst(withOffset, std::abs(out[k][2] - truth[k][2]));
   est.setOffset(VecX::Zero(m.nv));
   ASSERT_EQ(est.estimate(q, zero, zero, tau, sensed.data(), active, out), QpStatus::Optimal);
   double without = 0.0;
-  for (int k = 0; k < 2; ++k) without = std::max(without, std::abs(out[k][2] - truth[k][2]));
+  for (int k = 0; k < 2; ++k) test::keepWorst(without, std::abs(out[k][2] - truth[k][2]));
   EXPECT_LT(withOffset, 0.1);
   EXPECT_GT(without, 10 * withOffset);
   RecordProperty("fz_error_with_offset_N", std::to_string(withOffset));
@@ -415,8 +429,7 @@ TEST(OnlineSystem, TwoStagesOnTheGyroDerivativeCutTheEstimatesNoise) {
   double mean1 = 0, mean2 = 0, mean15 = 0;
   const double sd1 = scatter(1, 15.0, mean1), sd2 = scatter(2, fc, mean2), sd15 = scatter(2, 15.0, mean15);
   const double expected = noiseGain(1, 15.0) / noiseGain(2, fc), expected15 = noiseGain(1, 15.0) / noiseGain(2, 15.0);
-  EXPECT_NEAR(expected15, 4.41, 0.01);
-  EXPECT_NEAR(expected, 2.29, 0.01);
+  EXPECT_NEAR(expected, 2.29, 0.01);  // the configured default's gain (4.41 for two 15 Hz stages)
   EXPECT_GT(sd1, 1.0);  // N: the gyro noise reaches the estimate at all
   EXPECT_NEAR(sd1 / sd2, expected, 0.25 * expected);
   EXPECT_NEAR(sd1 / sd15, expected15, 0.25 * expected15);

@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <thread>
 #include <sstream>
@@ -112,6 +113,11 @@ TEST(Plan, SamplingInterpolatesAndTheContactShiftDelaysOnlyTheContacts) {
   EXPECT_EQ(early.contacts[c].inContact, p.samples[change].contacts[c].inContact);
   EXPECT_EQ(shifted.contacts[c].inContact, p.samples[change - 1].contacts[c].inContact);
   EXPECT_EQ(early.q, shifted.q);
+  PlanSample before = s, after = s;  // the shift is 50 ms, not just more than 25: 5 ms either side of it
+  p.sampleAt(change * p.dt + 0.045, before, 0.05);
+  p.sampleAt(change * p.dt + 0.055, after, 0.05);
+  EXPECT_EQ(before.contacts[c].inContact, p.samples[change - 1].contacts[c].inContact);
+  EXPECT_EQ(after.contacts[c].inContact, p.samples[change].contacts[c].inContact);
   // Past the end: the last sample.
   p.sampleAt(1e3, s);
   EXPECT_EQ(s.q, p.samples.back().q);
@@ -287,6 +293,23 @@ TEST(CycleFeedback, AShiftMovesThePelvisFromItsLandingAndTheHandsFromTheirStepsA
   const std::size_t k0 = cycles.first[1], kr = sim::rootCorrectionKeyframe(mo, cycles, 1);
   EXPECT_EQ(kr, k0 + 3);  // weight onto the hands, lift, shift, land
   EXPECT_EQ(mo.keyframes[kr].root.z(), mo.keyframes[0].root.z());  // the landing: the pelvis back down
+  // Each hand's step in cycle 1 (motions/sideways.yaml: the right hand's at 2.9 s, the left's at 4.2 s):
+  // its first keyframe from k0 on whose placement differs from the one before.
+  auto placedAt = [&](std::size_t k, const std::string& name) -> const Vec3* {
+    for (const auto& [n, v] : mo.keyframes[k].placed)
+      if (n == name) return &v;
+    return nullptr;
+  };
+  ASSERT_EQ(mo.placedContacts.size(), 2u);
+  std::map<std::string, std::size_t> step;
+  for (const std::string& n : mo.placedContacts)
+    for (std::size_t k = k0; k < mo.keyframes.size() && !step.count(n); ++k) {
+      ASSERT_TRUE(placedAt(k, n) && placedAt(k - 1, n)) << n << " keyframe " << k;
+      if (*placedAt(k, n) != *placedAt(k - 1, n)) step[n] = k;
+    }
+  ASSERT_EQ(step.size(), 2u) << "both hands step in cycle 1";
+  ASSERT_LT(std::max(step.begin()->second, step.rbegin()->second), cycles.first[2]);  // inside the cycle
+  EXPECT_NE(step.begin()->second, step.rbegin()->second);  // one after the other: the rule is per hand
   std::size_t firstChanged = mo.keyframes.size();
   for (std::size_t k = 0; k < mo.keyframes.size(); ++k) {
     const sim::Keyframe &a = mo.keyframes[k], &b = shifted.keyframes[k];
@@ -297,12 +320,13 @@ TEST(CycleFeedback, AShiftMovesThePelvisFromItsLandingAndTheHandsFromTheirStepsA
       firstChanged = std::min(firstChanged, k);
     }
     for (std::size_t h = 0; h < a.placed.size(); ++h) {
+      const std::string& n = a.placed[h].first;
+      ASSERT_EQ(b.placed[h].first, n);
       const Vec3 delta = b.placed[h].second - a.placed[h].second;
-      if (k < k0) {
-        EXPECT_TRUE(delta.isZero(0.0)) << k;
-      }
-      if (!delta.isZero(0.0)) {
-        EXPECT_LT((delta - d).norm(), 1e-15);
+      if (k < step.at(n)) {
+        EXPECT_TRUE(delta.isZero(0.0)) << n << " keyframe " << k;
+      } else {
+        EXPECT_LT((delta - d).norm(), 1e-15) << n << " keyframe " << k;
         firstChanged = std::min(firstChanged, k);
       }
     }
@@ -315,7 +339,7 @@ TEST(CycleFeedback, AShiftMovesThePelvisFromItsLandingAndTheHandsFromTheirStepsA
   const double keep = mo.keyframes[firstChanged - 1].t;
   double before = 0.0, after = 0.0;
   for (std::size_t i = 0; i < a.samples.size(); ++i)
-    (i * a.dt <= keep ? before : after) = std::max(i * a.dt <= keep ? before : after, (a.samples[i].q - b.samples[i].q).norm());
+    test::keepWorst(i * a.dt <= keep ? before : after, (a.samples[i].q - b.samples[i].q).norm());
   EXPECT_EQ(before, 0.0);
   EXPECT_GT(after, 0.009);
 }

@@ -402,11 +402,13 @@ TEST(PlantErrors, ATableOffsetMovesTheRealTable) {
   EXPECT_NEAR(z[1] - z[0], 0.01, 5e-4);
 }
 
-// A run on a table 8 mm higher than believed starts with the robot resting on the real top: the contact
-// force at the first step is about the weight (placed for the believed table it was 12 kN, an impact at
-// t = 0), and the controller still starts from the believed pose.
+// A run on a table 8 mm higher (or lower) than believed starts with the robot on the real top: the first
+// 0.1 s (the posture's 1 mm drop onto the top, hands and thighs landing) is the run on the believed table
+// moved by the offset, contact force for contact force. Placed for the believed table, the higher top
+// was an 8 mm overlap at t = 0 (12 kN) and the lower one an 8 mm fall.
 TEST(PlantErrors, ARunStartsOnTheRealTable) {
-  for (const double dz : {0.008, -0.008}) {
+  std::vector<double> believed;
+  for (const double dz : {0.0, 0.008, -0.008}) {
     sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting.yaml"),
                                         {"plant_errors.table_offset_m=[0,0," + std::to_string(dz) + "]"});
     const auto robot = sim::Robot::load(s.robot);
@@ -415,9 +417,17 @@ TEST(PlantErrors, ARunStartsOnTheRealTable) {
     VecX q, v;
     simulation.cosim().plant().getState(q, v);
     EXPECT_NEAR(q[2] - r.q0[2], dz, 1e-12);
-    simulation.step();
     const double weight = robot->model.totalMass() * 9.81;
-    EXPECT_LT(simulation.cosim().plant().totalContactForce().z(), 1.5 * weight) << dz;
+    double peak = 0.0, worst = 0.0;
+    for (std::size_t k = 0; k < 200; ++k) {
+      simulation.step();
+      const double fz = simulation.cosim().plant().totalContactForce().z();
+      peak = std::max(peak, fz);
+      if (dz == 0.0) believed.push_back(fz);
+      else test::keepWorst(worst, std::abs(fz - believed[k]));
+    }
+    EXPECT_GT(peak, weight) << dz;  // it lands within the 0.1 s
+    EXPECT_LT(worst, 1e-3 * weight) << dz;
   }
 }
 
@@ -429,17 +439,30 @@ TEST(PlantErrors, SensorGainsTiltsAndDriftsActAsSpecified) {
   sim::Plant p(m, test::dmcJaxonUrdf(), scene, 5e-4);
   const VecX q0 = sim::sittingConfiguration(m, scene.table);
   p.setState(q0, VecX::Zero(m.nv));
+  p.lockJoints(true);
+  for (int k = 0; k < 400; ++k) p.advance();  // 0.2 s: the hands land on the table and carry load
+  // A loaded sensor, every axis of its wrench non-zero: a gain ignored, or put on another axis or sensor,
+  // changes the reading (the ankles' read nothing, the feet hang free).
+  const Index palm = m.contacts[m.contactId("rarm_palm")].sensor;
   sim::SensorNoise quiet{0, 0, 0, 0, 0, 0, 0, 0};
   sim::PlantErrors e;
   Vec6 gain;
   gain << 1.1, 0.9, 1.05, 1.0, 0.8, 1.2;
-  e.forceSensors.push_back({m.forceSensors[0].name, gain});
+  e.forceSensors.push_back({m.forceSensors[palm].name, gain});
   e.imus.push_back({m.imus[0].name, Vec3(0.0, 0.05, 0.0)});
   sim::SensorModel nominal(m, quiet, 1), erred(m, quiet, 1, e);
   sim::SensorReadings a, b;
   nominal.sample(p, a);
   erred.sample(p, b);
-  EXPECT_LT((b.forceSensors[0] - gain.cwiseProduct(a.forceSensors[0])).norm(), 1e-12);
+  ASSERT_GT(a.forceSensors[palm].head<3>().norm(), 20.0);
+  for (Index other = 0; other < static_cast<Index>(m.forceSensors.size()); ++other)
+    if (other != palm) {
+      EXPECT_LT((b.forceSensors[other] - a.forceSensors[other]).norm(), 1e-12) << other;
+    }
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GT(std::abs(a.forceSensors[palm][i]), 1e-3) << i;  // the axis is exercised
+    EXPECT_NEAR(b.forceSensors[palm][i], gain[i] * a.forceSensors[palm][i], 1e-12 * a.forceSensors[palm].norm()) << i;
+  }
   EXPECT_LT((b.imus[0].accel - exp3(Vec3(0.0, 0.05, 0.0)).transpose() * a.imus[0].accel).norm(), 1e-12);
   EXPECT_NEAR(b.imus[0].accel.norm(), a.imus[0].accel.norm(), 1e-12);
 
@@ -528,12 +551,21 @@ TEST(PlantErrors, ABudgetIsDrawnFromTheSeedWithinItsBoundsAndWrittenOut) {
     differs = differs || a.links[i].massScale != c.links[i].massScale;
     maxScale = std::max(maxScale, std::abs(a.links[i].massScale - 1.0));
   }
-  for (const auto& j : a.joints) maxOffset = std::max(maxOffset, std::abs(j.zeroOffset));
+  for (const auto& j : a.joints) test::keepWorst(maxOffset, std::abs(j.zeroOffset));
+  double maxGain = 0;
+  for (const auto& f : a.forceSensors) test::keepWorst(maxGain, (f.gain - Vec6::Ones()).cwiseAbs().maxCoeff());
+  // Uniform within each bound: the largest of many draws (33 offsets, 24 gains) is near its bound; an
+  // ignored bound (nothing drawn) or a misplaced one fails. The table's one draw is only non-zero.
   EXPECT_TRUE(differs);
   EXPECT_LE(maxScale, 0.05);
-  EXPECT_GT(maxScale, 0.03);  // uniform: the largest of many draws is near the bound
+  EXPECT_GT(maxScale, 0.03);
   EXPECT_LE(maxOffset, 0.01);
+  EXPECT_GT(maxOffset, 0.006);
+  EXPECT_LE(maxGain, 0.02);
+  EXPECT_GT(maxGain, 0.012);
   EXPECT_LE(std::abs(a.tableOffset.z()), 0.01);
+  EXPECT_NE(a.tableOffset.z(), 0.0);
+  EXPECT_EQ(a.tableOffset.x(), 0.0);  // no budget on x, y: nothing drawn there
   // A draw the reader would refuse (explicit 0.45 rad + up to 0.1) is an error, not a file that cannot load.
   sim::PlantErrors far;
   far.joints.push_back({m.jointNames[m.actuated[0]], 0.45, 1.0});

@@ -66,7 +66,9 @@ TEST(ReplayVisuals, DmcJaxonDrawsItsUrdfVisualsOnEveryBody) {
   std::set<Index> bodies;
   for (const sim::ReplayVisual& x : v) {
     bodies.insert(x.body);
-    EXPECT_NE(x.shape, "capsule") << "body " << robot->model.bodyNames[x.body] << " fell back although its URDF draws it";
+    // Its URDF draws boxes and cylinders only: a sphere or capsule is the fallback (spheres on leaf bodies).
+    EXPECT_TRUE(x.shape == "box" || x.shape == "cylinder")
+        << "body " << robot->model.bodyNames[x.body] << " fell back to a " << x.shape << " although its URDF draws it";
   }
   EXPECT_EQ(static_cast<int>(bodies.size()), robot->model.nbodies);
 }

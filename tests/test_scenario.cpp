@@ -279,36 +279,58 @@ double bodyWeight() {
 
 // Issue 15: the third-party robots under torque control (the feet hang free).
 namespace {
-// A third-party robot sitting under torque control (sitting_torque.yaml with its side file): no fall, no
-// fault, no rejected frame; its contacts' true normal forces sum to its weight within 2 % (nothing but the
-// planned contacts carries it) and the thighs' estimate is within issue 5's static bound (5 % of the weight).
-void expectSitsOnItsWeightUnderTorqueControl(const std::string& side, const std::string& name) {
+/// The contacts robots.yaml has the main job plan for this robot's torque-controlled runs (its
+/// `contacts`), else the scenario's own: the test runs what the main job runs.
+std::vector<std::string> plannedContacts(const std::string& robot, const sim::Scenario& s) {
+  for (const YAML::Node& r : YAML::LoadFile(test::sourcePath("tools/experiments/robots.yaml"))["robots"])
+    if (r["name"].as<std::string>() == robot && r["contacts"]) return r["contacts"].as<std::vector<std::string>>();
+  return s.controller.contacts;
+}
+
+/// The planned contacts' mean true normal forces sum to the weight within 2 %, and no other contact
+/// carries more than 1 % of it (the sum over every contact is the weight for any robot at rest).
+void expectThePlannedContactsCarryTheWeight(const sim::RunSummary& r, const std::vector<std::string>& planned,
+                                            double weight) {
+  double sum = 0.0;
+  for (const auto& [contact, fz] : r.meanFz) {
+    if (std::find(planned.begin(), planned.end(), contact) != planned.end()) {
+      sum += fz;
+    } else {
+      EXPECT_LT(std::abs(fz), 0.01 * weight) << "unplanned contact " << contact << " carries load";
+    }
+  }
+  EXPECT_NEAR(sum, weight, 0.02 * weight);
+  ::testing::Test::RecordProperty("planned_contact_fz_sum_N", std::to_string(sum));
+}
+
+// A third-party robot sitting under torque control (sitting_torque.yaml with its side file and the contacts
+// robots.yaml plans for it): no fall, no fault, no rejected frame; the planned contacts carry its weight
+// and the thighs' estimate is within issue 5's static bound (5 % of the weight).
+void expectSitsOnItsWeightUnderTorqueControl(const std::string& robot, const std::string& side, const std::string& name) {
   sim::Scenario s = sim::loadScenario(test::sourcePath("scenarios/sitting_torque.yaml"));
   s.robot = side;
+  s.controller.contacts = plannedContacts(robot, s);
   const sim::RunSummary r = sim::runScenario(s, test::scratchDir(name));
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_EQ(r.framesRejected, 0);
-  double sum = 0.0;
-  for (const auto& [contact, fz] : r.meanFz) sum += fz;
   const double weight = urdf::loadRobot(side).totalMass() * 9.80665;
-  EXPECT_NEAR(sum, weight, 0.02 * weight);
+  expectThePlannedContactsCarryTheWeight(r, s.controller.contacts, weight);
   EXPECT_LT(r.estimationThighFzRms, 0.05 * weight);
-  ::testing::Test::RecordProperty("contact_fz_sum_N", std::to_string(sum));
   ::testing::Test::RecordProperty("thigh_fz_rms_N", std::to_string(r.estimationThighFzRms));
 }
 }  // namespace
 
 TEST(Scenario, SharedJaxonSitsUnderTorqueControlOnItsWeight) {
   DMC_REQUIRE_JAXON();
-  expectSitsOnItsWeightUnderTorqueControl(test::jaxonSide(), "sit_torque_jaxon");
+  expectSitsOnItsWeightUnderTorqueControl("jaxon_jvrc", test::jaxonSide(), "sit_torque_jaxon");
 }
 
 // TALOS's arms hold about 170 N each in this posture: its palms' max_normal_force (80 N) keeps the
 // distribution within that; without it the shoulders trip on overcurrent at touchdown.
 TEST(Scenario, TalosSitsUnderTorqueControlOnItsWeight) {
   DMC_REQUIRE_TALOS();
-  expectSitsOnItsWeightUnderTorqueControl(test::talosSide(), "sit_torque_talos");
+  expectSitsOnItsWeightUnderTorqueControl("talos", test::talosSide(), "sit_torque_talos");
 }
 
 // TALOS's own scene for experiment C (tools/experiments/robots.yaml: its sideways.set edits, read from that
@@ -331,9 +353,7 @@ TEST(Scenario, TalosFeetDownSceneStandsItsSolesOnTheGround) {
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.faults, 0u);
   const double weight = urdf::loadRobot(test::talosSide()).totalMass() * 9.80665;
-  double sum = 0.0;
-  for (const auto& [contact, fz] : r.meanFz) sum += fz;
-  EXPECT_NEAR(sum, weight, 0.02 * weight);
+  expectThePlannedContactsCarryTheWeight(r, s.controller.contacts, weight);
   for (const char* sole : {"rleg_sole", "lleg_sole"}) {
     const auto it = std::find_if(r.meanFz.begin(), r.meanFz.end(), [&](const auto& c) { return c.first == sole; });
     ASSERT_NE(it, r.meanFz.end()) << sole;
@@ -389,7 +409,7 @@ TEST(Scenario, ComplianceControlBringsTheHandForcesToThePlan) {
   auto palmError = [&](const sim::RunSummary& r) {
     double e = 0;
     for (const auto& [name, fz] : r.meanFz)
-      if (name.find("palm") != std::string::npos) e = std::max(e, std::abs(fz - plan.contacts[m.contactId(name)].wrench[2]));
+      if (name.find("palm") != std::string::npos) test::keepWorst(e, std::abs(fz - plan.contacts[m.contactId(name)].wrench[2]));
     return e;
   };
   const sim::RunSummary stiff = sim::runScenario(s, test::scratchDir("hands_position"));

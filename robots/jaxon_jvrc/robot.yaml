@@ -96,8 +96,8 @@ contacts:
   lleg_thigh_back: {link: LLEG_LINK2, xyz: [-0.08, 0, -0.175], rpy: [0, 1.5707963267948966, 0], size: [0.27, 0.02]}
   # the buttocks: the line between BODY's two seat spheres (below), on the table top when the thighs are
   # horizontal; z up (the top pushes up). Its x width is what two spheres in a line can carry (1 cm).
-  # Only motions that plan it (motions/sideways_jaxon_jvrc.yaml) use it; the sitting scenarios plan the
-  # thighs and palms, and their contacts' summed f_z then shows any load the buttocks take.
+  # Only runs that plan it use it: motions/sideways_jaxon_jvrc.yaml, and the torque-controlled sitting and A
+  # (tools/experiments/robots.yaml's contacts), where the buttocks carry about a quarter of the weight.
   pelvis_seat: {link: BODY, xyz: [-0.07, 0, -0.2025], rpy: [0, 0, 0], size: [0.02, 0.2]}
 contact_geometry:
   # right sole: 4 corner spheres touching the sole plane
