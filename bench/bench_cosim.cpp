@@ -20,7 +20,8 @@
 // Counters: real_time_factor (simulated s per wall s, timed without the profile), us_<stage> (exclusive wall
 // time per step of each stage of sim/step_profile.hpp, over the 2,000 steps that follow the timed ones),
 // allocations_per_step (every heap allocation inside the timed steps). The per-stage table is printed
-// after the benchmarks.
+// after the benchmarks. --timed_steps=N times exactly N steps a benchmark in one run (for callgrind's
+// instruction counts, tools/experiments/step_instructions.py), instead of at least 2 s.
 #include "heap_counter.hpp"
 #include "recorder.hpp"
 #include "run.hpp"
@@ -29,6 +30,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -58,6 +60,10 @@ std::vector<std::string> pathEdits(const std::string& path) {
 
 constexpr long kProfiledSteps = 2000;  ///< 1 s of simulated time for the per-stage table
 
+/// One timed step: a function of its own, so that callgrind can count the timed steps' instructions alone
+/// (tools/experiments/step_instructions.py toggles its collection on this name).
+[[gnu::noinline]] void timedStep(dmc::sim::Simulation& sim) { sim.step(); }
+
 void BM_CosimStep(benchmark::State& st, const std::string& label, const std::string& scenario, const std::string& path) {
   std::vector<std::string> edits = pathEdits(path);
   edits.push_back("duration=60");
@@ -74,7 +80,7 @@ void BM_CosimStep(benchmark::State& st, const std::string& label, const std::str
   const long alloc0 = dmc::bench::heapAllocations();
   for (auto _ : st) {  // the step as dmc-cosim runs it: no profile
     if (sim.finished()) st.SkipWithError("the scenario ended inside the timing");
-    sim.step();
+    timedStep(sim);
   }
   const long allocs = dmc::bench::heapAllocations() - alloc0;
   // Then the per-stage table from the next second of the same run. Its scopes read the clock about 70
@@ -121,16 +127,42 @@ void printTable() {
   std::printf("\n");
 }
 
+/// --timed_steps=N (taken out of argv): exactly N timed steps a benchmark, in one run of it, instead of
+/// google-benchmark's 2 s (which runs the setup, settle and profile once per trial count it tries). For
+/// counting instructions under callgrind (step_instructions.py), where time means nothing. 0: not given.
+long takeTimedSteps(int& argc, char** argv) {
+  long steps = 0;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i], flag = "--timed_steps=";
+    if (a.compare(0, flag.size(), flag) != 0) {
+      argv[out++] = argv[i];
+      continue;
+    }
+    char* end = nullptr;
+    steps = std::strtol(a.c_str() + flag.size(), &end, 10);
+    if (*end != '\0' || steps <= 0) {
+      std::fprintf(stderr, "dmc_bench_cosim: %s: the number of timed steps must be a positive integer\n", a.c_str());
+      std::exit(2);
+    }
+  }
+  argc = out;
+  return steps;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const long timedSteps = takeTimedSteps(argc, argv);
   const std::string dir = std::string(DMC_SOURCE_DIR) + "/scenarios/";
   for (const char* scenario : {"sitting", "sitting_torque"})
-    for (const char* contact : {"analytic", "mesh", "ros2", "rk3"})
-      benchmark::RegisterBenchmark((std::string("CosimStep/") + scenario + "/" + contact).c_str(), BM_CosimStep,
-                                   std::string(scenario) + "/" + contact, dir + scenario + ".yaml", std::string(contact))
-          ->Unit(benchmark::kMicrosecond)
-          ->MinTime(2.0);
+    for (const char* contact : {"analytic", "mesh", "ros2", "rk3"}) {
+      auto* b = benchmark::RegisterBenchmark((std::string("CosimStep/") + scenario + "/" + contact).c_str(), BM_CosimStep,
+                                             std::string(scenario) + "/" + contact, dir + scenario + ".yaml", std::string(contact))
+                    ->Unit(benchmark::kMicrosecond);
+      if (timedSteps > 0) b->Iterations(timedSteps);
+      else b->MinTime(2.0);
+    }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

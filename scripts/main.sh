@@ -3,7 +3,8 @@
 #  1. measurements: the robots' dynamics against Simbody (results/dynamics/), the firmware's cost on
 #     Cortex-M4 (results/firmware/: instructions per joint tick and their profile, sizes, bit-exactness)
 #     and a bounded fuzz run, the benchmarks (results/bench/: dynamics, the 500 Hz online step, the
-#     co-simulation's real-time factor and per-stage table), the co-simulation's multi-rate convergence
+#     co-simulation's real-time factor and per-stage table; its instructions per step under callgrind), the
+#     co-simulation's multi-rate convergence
 #     (results/cosim/), its analytic contact against Simbody's mesh contact (results/contact/) and its
 #     integrators against a quarter step on C and B (results/integrators/);
 #  2. runs: the default co-simulation (10 s sitting, firmware in the loop) into results/sitting/, the
@@ -55,6 +56,8 @@ bench_json build/release/bench/dmc_bench_online "$res/bench/online.json"
 # The speed-ups are ratios of two paths measured in one run; their five repetitions interleaved at random,
 # so that this shared VM's drift over the minutes of the run (often 20-40 %) falls on both paths alike.
 bench_json build/release/bench/dmc_bench_cosim "$res/bench/cosim.json" --benchmark_enable_random_interleaving=true
+echo "== co-simulation: instructions per timed step under callgrind, both paths (a count the VM does not move)"
+"$py" tools/experiments/step_instructions.py build/release/bench/dmc_bench_cosim "$res/bench/instructions.json"
 
 echo "== co-simulation: multi-rate mechanics against the all-40 kHz reference"
 build/release/tests/dmc_simbody_tests --gtest_filter='Cosim.MultiRateMechanicsConvergesToTheAll40kHzReference' \
@@ -84,7 +87,7 @@ echo "== experiment B (paper Fig. 7): impact absorption, compliance vs torque co
   --set "initial_joints={LARM_JOINT1: -0.6, LARM_JOINT4: -0.9708, LARM_JOINT7: 0.0, RARM_JOINT1: -0.6, RARM_JOINT4: -0.9708, RARM_JOINT7: 0.0}"
 echo "== experiment C (paper Fig. 9, Table I): sideways locomotion while sitting, five conditions"
 "$py" tools/experiments/sideways.py build/release/sim/dmc-cosim scenarios/sitting_sideways.yaml "$res/sideways"
-echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~7 min on 2 cores)"
+echo "== planner (issue 7): evolutionary search for C's shuffle, every candidate in the co-simulation (~5 min on 2 cores)"
 # An earlier (or interrupted) search is continued only from the same sources: its journal's fitness values
 # came from the co-simulation that was built then.
 source_state() { { git rev-parse HEAD; git diff HEAD -- . ':(exclude)docs' ':(exclude)README.md'; } 2>/dev/null | sha1sum | cut -c1-16; }

@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev                                     # libFuzzer for the frame decoder
   python3-matplotlib python3-yaml                              # the experiments' figures and target checks (/usr/bin/python3)
   universal-ctags                                              # the function-length check (tools/check_function_length.py)
+  valgrind                                                     # the co-simulation's instructions per step (main job)
   libjs-three chromium                                         # the replay page (three.js inlined) and its browser test, snapshots
 )
 missing=()

@@ -27,11 +27,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_targets  # noqa: E402  (the targets file's reader)
 
 MINUS = "\u2212"
+MISSED = " — **missed**"  # after a target, or a value whose target sits in its row's label
 # Families of keys that summarize.py writes only when their source is there (one key per row of a table whose
-# rows come from the results); a figure of one that is missing reads "—". Any other missing key is an error.
+# rows come from the results; a robot's keys when its description is there); a figure of one that is missing
+# reads "—". Any other missing key is an error.
 ROWS_FROM_RESULTS = ("planner.variables.", "planner.template.", "planner.stage.", "impact.side.height.",
-                     "impact.front.height.", "firmware.profile.")
-UNITS = {"us": " µs", "x": "×", "%": " %", "": ""}  # the README's spelling of a unit after a number
+                     "impact.front.height.", "firmware.profile.", "robots.")
+UNITS = {"us": " µs", "x": "×", "%": " %", "k": " k", "": ""}  # the README's spelling of a unit after a number
 
 
 class BadInput(Exception):
@@ -114,12 +116,19 @@ class View:
             out.append(check_targets.SYMBOL[t["comparison"]] + " " + text)
         return " and ".join(out)
 
+    def missed(self, key):
+        """True when this summary's figure misses any of its targets (check_targets' own evaluation)."""
+        return any(not check_targets.evaluate(t, self.values)[0] for t in self.targets.get(key, []))
+
     def target(self, key, unit=None):
-        """bound() for a table's target column, marked when this summary's figure misses it (check_targets'
-        own evaluation), so that a rounded figure beside its bound never reads as met."""
+        """bound() for a table's target column, marked when this summary's figure misses it, so that a
+        rounded figure beside its bound never reads as met."""
         text = self.bound(key, unit)
-        missed = any(not check_targets.evaluate(t, self.values)[0] for t in self.targets.get(key, []))
-        return text + " — **missed**" if text and missed else text
+        return text + MISSED if text and self.missed(key) else text
+
+    def checked(self, key, text):
+        """A value cell marked as target() marks its bound: for the tables whose bound sits in the label."""
+        return text + MISSED if self.missed(key) else text
 
 
 def table(head, rows):
@@ -178,7 +187,7 @@ def firmware_cost(s):
          s.target("firmware.flash_bytes")],
         ["RAM per joint (`dmc_fw_state`) / configuration per joint (`dmc_fw_config`) / static data / `dmc_fw_tick` stack",
          join([s.f("firmware." + k, "%,d", "B") for k in ("state_bytes", "config_bytes", "static_ram_bytes", "tick_stack_bytes")]),
-         " / ".join(s.bound("firmware." + k) or "—" for k in ("state_bytes", "config_bytes", "static_ram_bytes"))],
+         " / ".join(s.target("firmware." + k) or "—" for k in ("state_bytes", "config_bytes", "static_ram_bytes"))],
         ["host vs M3 vs M4 outputs", exact_text, "bit-exact" if s.bound("firmware.bit_exact") == "true" else ""],
     ])
 
@@ -203,7 +212,7 @@ def online_step(s):
                   "target"], [
         ["the whole 500 Hz step, median / 99th percentile",
          bold(join([s.f("online.step_p50_us", "%.0f", "us"), s.f("online.step_p99_us", "%.0f", "us")])),
-         join([s.target("online.step_p50_us"), s.bound("online.step_p99_us")])],
+         join([s.target("online.step_p50_us"), s.target("online.step_p99_us")])],
         ["its stages: state / estimation / ZMP + stabilizer / distribution / torques",
          join([s.f("online." + k, "%.1f") for k in stages], unit=" µs"), ""],
         ["the distribution QP alone (%s variables)" % s.f("online.qp_variables", "%d"), bold(s.f("online.qp_us", "%.1f", "us")), ""],
@@ -283,6 +292,13 @@ def cosim(s):
         ["the same on the previous path: step / speed-up",
          s.f("cosim.torque.mesh_step_us", "%.0f", "us") + " / " + bold(s.f("cosim.torque.speedup", "%.2f", "x")),
          s.target("cosim.torque.speedup")],
+        ["instructions per step (callgrind over the same benchmarks' timed steps, `step_instructions.py`: a count "
+         "this VM does not move, though a ratio of counts is not one of times), default path / previous path, ratio: "
+         "sitting; torque-controlled",
+         "%s / %s, %s; %s / %s, %s" % (s.f("cosim.insn_per_step", "%.0f", "k", 1e-3), s.f("cosim.mesh_insn_per_step", "%.0f", "k", 1e-3),
+                                     s.f("cosim.insn_ratio", "%.2f", "x"), s.f("cosim.torque.insn_per_step", "%.0f", "k", 1e-3),
+                                     s.f("cosim.torque.mesh_insn_per_step", "%.0f", "k", 1e-3), s.f("cosim.torque.insn_ratio", "%.2f", "x")),
+         ""],
         ["heap allocations per step, sitting / torque-controlled (also test `StepAllocations`)",
          s.f("cosim.allocations_per_step", "%.2f") + " / " + s.f("cosim.torque.allocations_per_step", "%.2f"),
          s.target("cosim.allocations_per_step")],
@@ -365,7 +381,7 @@ def push(s):
     return table(["measured (`results/sitting_push/`, `results/push_sweep/`)", "value", "target"], [
         ["settling time of the measured ZMP after %s%s" % (impulses, band),
          bold(join([s.f("push.%s.settling_time_s" % i, "%.2f") for i in pushes], unit=" s")),
-         join([s.bound("push.%s.settling_time_s" % i) for i in pushes]) +
+         join([s.target("push.%s.settling_time_s" % i) for i in pushes]) +
          ("" if paper is None else " (paper: about %s s)" % trimmed(paper, 2))],
         ["largest survived 0.2 s push on the chest%s" % ("" if resolution == "—" else " (bisection to %s)" % resolution),
          bold(s.f("push.max_impulse_Ns", "%.1f", "N s")), s.target("push.max_impulse_Ns")],
@@ -466,14 +482,14 @@ def robots(s):
             ["default sitting (POSITION), 10 s"] + [robot_state(s, r(n, "sitting.")) for n in names],
             ["torque-controlled sitting, 10 s"] + [robot_state(s, r(n, "torque.")) for n in names],
             ["torque: thighs' f_z estimate, RMS (%s of the weight)" % s.bound("robots.dmc_jaxon.torque.thigh_fz_rms_pct_bw")] +
-            [bold(s.f(r(n, "torque.thigh_fz_rms_pct_bw"), "%.1f", "%")) for n in names],
+            [s.checked(r(n, "torque.thigh_fz_rms_pct_bw"), bold(s.f(r(n, "torque.thigh_fz_rms_pct_bw"), "%.1f", "%"))) for n in names],
             ["torque: contacts' summed f_z − weight (%s)" % s.bound("robots.dmc_jaxon.torque.fz_sum_abs_error_pct")] +
-            [s.f(r(n, "torque.fz_sum_error_pct"), "%+.2f", "%") for n in names],
+            [s.checked(r(n, "torque.fz_sum_abs_error_pct"), s.f(r(n, "torque.fz_sum_error_pct"), "%+.2f", "%")) for n in names],
             ["torque: ZMP tracking, RMS"] + [s.f(r(n, "torque.zmp_tracking_rms_m"), "%.1f", "mm", 1000) for n in names],
             ["A: two pushes on the chest, scaled by weight"] +
             ["%s (×%s)" % (robot_state(s, r(n, "push.")), s.f(r(n, "push_scale"), "%.2f")) for n in names],
             ["A: thighs' f_z estimate, RMS (%s of the weight)" % s.bound("robots.dmc_jaxon.push.thigh_fz_rms_pct_bw")] +
-            [bold(s.f(r(n, "push.thigh_fz_rms_pct_bw"), "%.1f", "%")) for n in names],
+            [s.checked(r(n, "push.thigh_fz_rms_pct_bw"), bold(s.f(r(n, "push.thigh_fz_rms_pct_bw"), "%.1f", "%"))) for n in names],
             ["A: slowest push's settling (ZMP within 5 mm)"] +
             [s.f(r(n, "push.settling_max_s"), "%.2f", "s") if s.v(r(n, "push.settling_max_s")) is not None else "did not settle"
              for n in names],

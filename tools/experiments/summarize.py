@@ -284,6 +284,15 @@ def cosim(s, res):
                 name = "CosimStep/%s/%s" % (sc, c)
                 s.put("cosim.stage.%s.%s.%s" % (sc, c, st), b.counter(name, "us_" + st) if ok else None, "us",
                       "per-stage wall time of one step: %s, %s, %s" % (sc, c, st))
+    # Instructions per timed step under callgrind (step_instructions.py; absent: not measured).
+    ins = Source(res, "bench/instructions.json")
+    for sc, label in (("sitting", "default sitting scenario"), ("sitting_torque", "torque-controlled sitting")):
+        key = "cosim" if sc == "sitting" else "cosim.torque"
+        new, old = (ins.get("runs", "%s/%s" % (sc, c), "per_step") for c in ("analytic", "mesh"))
+        s.put(key + ".insn_per_step", new, "", "instructions per mechanical step, callgrind, the bench's timed steps, %s" % label)
+        s.put(key + ".mesh_insn_per_step", old, "", "the same on the previous path, %s" % label)
+        s.put(key + ".insn_ratio", old / new if ins else None, "x",
+              "previous path's instructions per step over the analytic path's, %s" % label)
     # The other integrators on the analytic path, the same run (optional: a bench from before session 15 has none).
     for path, what in (("ros2", "second-order Rosenbrock, two evaluations"), ("rk3", "Kutta's explicit third order, three")):
         for sc in ("sitting", "sitting_torque"):

@@ -456,21 +456,39 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(rc, 0, out)
         self.assertNotIn("**missed**", text)  # every fake figure meets its target
 
-    def test_a_table_marks_a_figure_that_misses_its_target(self):
-        # 4.996 prints as 5.00 beside "≥ 5×": the target column says it is missed (check_targets' rule).
-        summary = os.path.join(WORK, "missed_summary.json")
+    def readme_with(self, name, figures):
+        """The README rendered from the fake summary with these figures changed."""
+        summary = os.path.join(WORK, name + "_summary.json")
         with open(os.path.join(self.res, "summary.json")) as f:
             d = json.load(f)
-        d["cosim.torque.speedup"]["dmc"] = 4.996
+        for key, v in figures.items():
+            self.assertIn(key, d, "the fake summary carries %s" % key)
+            d[key]["dmc"] = v
         write_json(summary, d)
-        readme = os.path.join(WORK, "missed_README.md")
+        readme = os.path.join(WORK, name + "_README.md")
         shutil.copy(README, readme)
         rc, out = run("readme.py", summary, readme)
         self.assertEqual(rc, 0, out)
         with open(readme, encoding="utf-8") as f:
-            text = f.read()
+            return f.read()
+
+    def test_a_table_marks_a_figure_that_misses_its_target(self):
+        # 4.996 prints as 5.00 beside "≥ 5×": the target column says it is missed (check_targets' rule).
+        text = self.readme_with("missed", {"cosim.torque.speedup": 4.996})
         self.assertIn("/ **5.00×** | ≥ 5× — **missed** |", text)
         self.assertEqual(text.count("**missed**"), 1, "only the missed figure is marked")
+
+    def test_every_kind_of_cell_marks_its_own_miss(self):
+        # A bound among several in one cell (struct sizes, the online step's p50/p99, push settling) and a
+        # value whose bound sits in its row's label (the robots' table): each marks the one that misses.
+        misses = {"firmware.config_bytes": 300, "online.step_p99_us": 150.0, "push.1.settling_time_s": 1.5,
+                  "robots.dmc_jaxon.torque.thigh_fz_rms_pct_bw": 7.5}
+        text = self.readme_with("missed_cells", misses)
+        self.assertIn("/ ≤ 256 B — **missed** /", text)  # config, not state or static data
+        self.assertIn("≤ 100 µs — **missed** |", text)  # p99, not p50
+        self.assertIn("≤ 1 s / ≤ 1 s — **missed**", text)  # the second push, not the first
+        self.assertIn("**7.5 %** — **missed** |", text)
+        self.assertEqual(text.count("**missed**"), len(misses), "only the missed figures are marked")
 
 
 class FeedbackSweepTest(unittest.TestCase):
