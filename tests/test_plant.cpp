@@ -158,6 +158,26 @@ TEST(Plant, ArmatureAccelerationsSolveMassPlusRotorInertia) {
   EXPECT_LT(worst, 1e-10);
   EXPECT_GT(effect, 0.1);  // the rotors matter: JAXON's reflected inertias dwarf most links
   RecordProperty("armature_residual_rel", std::to_string(worst));
+  // The armature itself, from the model's motors rather than the plant: each actuated joint's Simbody
+  // coordinate (found by moving that joint alone through setState's map) carries r^2 J_rotor, the root's
+  // none, so a wrong magnitude or index fails here although the solve above stays self-consistent.
+  double sum = 0.0;
+  for (const Index b : m.actuated) {
+    VecX v = VecX::Zero(m.nv);
+    v[m.idxV[b]] = 1.0;
+    p.setState(sim::sittingConfiguration(m, sim::TableParams{}), v);
+    const SimTK::Vector& u = p.state().getU();
+    int moved = -1, count = 0;
+    for (int i = 0; i < u.size(); ++i)
+      if (std::abs(u[i]) > 1e-12) { moved = i; ++count; }
+    ASSERT_EQ(count, 1) << m.jointNames[b];
+    EXPECT_NEAR(p.armature()[moved], m.motors[b].reflectedInertia(), 1e-12 * m.motors[b].reflectedInertia()) << m.jointNames[b];
+    EXPECT_GT(m.motors[b].reflectedInertia(), 0.0) << m.jointNames[b];
+  }
+  for (int i = 0; i < p.armature().size(); ++i) sum += p.armature()[i];
+  double expected = 0.0;
+  for (const Index b : m.actuated) expected += m.motors[b].reflectedInertia();
+  EXPECT_NEAR(sum, expected, 1e-12 * expected);  // and nothing on the root's six
 }
 
 // A step that starts where the frame's sensors evaluated the dynamics reuses that evaluation, corrected
