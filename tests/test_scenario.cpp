@@ -279,12 +279,18 @@ double bodyWeight() {
 
 // Issue 15: the third-party robots under torque control (the feet hang free).
 namespace {
+/// The robot's entry in tools/experiments/robots.yaml (what the main job runs it with); null when none.
+YAML::Node robotsYamlEntry(const std::string& robot) {
+  for (const YAML::Node& r : YAML::LoadFile(test::sourcePath("tools/experiments/robots.yaml"))["robots"])
+    if (r["name"].as<std::string>() == robot) return r;
+  return YAML::Node();
+}
+
 /// The contacts robots.yaml has the main job plan for this robot's torque-controlled runs (its
 /// `contacts`), else the scenario's own: the test runs what the main job runs.
 std::vector<std::string> plannedContacts(const std::string& robot, const sim::Scenario& s) {
-  for (const YAML::Node& r : YAML::LoadFile(test::sourcePath("tools/experiments/robots.yaml"))["robots"])
-    if (r["name"].as<std::string>() == robot && r["contacts"]) return r["contacts"].as<std::vector<std::string>>();
-  return s.controller.contacts;
+  const YAML::Node r = robotsYamlEntry(robot);
+  return r && r["contacts"] ? r["contacts"].as<std::vector<std::string>>() : s.controller.contacts;
 }
 
 /// The planned contacts' mean true normal forces sum to the weight within 2 %, and no other contact
@@ -341,9 +347,8 @@ TEST(Scenario, TalosSitsUnderTorqueControlOnItsWeight) {
 TEST(Scenario, TalosFeetDownSceneStandsItsSolesOnTheGround) {
   DMC_REQUIRE_TALOS();
   std::vector<std::string> edits;
-  for (const YAML::Node& r : YAML::LoadFile(test::sourcePath("tools/experiments/robots.yaml"))["robots"])
-    if (r["name"].as<std::string>() == "talos")
-      for (const YAML::Node& e : r["sideways"]["set"]) edits.push_back(e.as<std::string>());
+  if (const YAML::Node talos = robotsYamlEntry("talos"))
+    for (const YAML::Node& e : talos["sideways"]["set"]) edits.push_back(e.as<std::string>());
   ASSERT_FALSE(edits.empty()) << "robots.yaml gives TALOS no scene for C";
   edits.push_back("controller.contacts=[rarm_palm, larm_palm, rleg_thigh_back, lleg_thigh_back, rleg_sole, lleg_sole]");
   edits.push_back("duration=3.0");

@@ -263,7 +263,7 @@ STAGES = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "conta
 
 
 def cosim(s, res):
-    b = Bench(res, "bench/cosim.json")
+    b, ins = Bench(res, "bench/cosim.json"), Source(res, "bench/instructions.json")
     names = ["CosimStep/%s/%s" % (sc, c) for sc in ("sitting", "sitting_torque") for c in ("analytic", "mesh")]
     ok = b.group(names)
     for sc, label in (("sitting", "default sitting scenario"), ("sitting_torque", "torque-controlled sitting")):
@@ -279,20 +279,17 @@ def cosim(s, res):
               "previous path's step time over the analytic path's, same run, %s" % label)
         s.put(key + ".allocations_per_step", b.counter(new, "allocations_per_step") if ok else None, "",
               "heap allocations per mechanical step (the bench's timed steps), %s" % label)
+        # Instructions per timed step under callgrind (step_instructions.py; absent: not measured).
+        n_new, n_old = (ins.get("runs", "%s/%s" % (sc, c), "per_step") for c in ("analytic", "mesh"))
+        s.put(key + ".insn_per_step", n_new, "", "instructions per mechanical step, callgrind, the bench's timed steps, %s" % label)
+        s.put(key + ".mesh_insn_per_step", n_old, "", "the same on the previous path, %s" % label)
+        s.put(key + ".insn_ratio", n_old / n_new if ins else None, "x",
+              "previous path's instructions per step over the analytic path's, %s" % label)
         for c in ("analytic", "mesh"):
             for st in STAGES:
                 name = "CosimStep/%s/%s" % (sc, c)
                 s.put("cosim.stage.%s.%s.%s" % (sc, c, st), b.counter(name, "us_" + st) if ok else None, "us",
                       "per-stage wall time of one step: %s, %s, %s" % (sc, c, st))
-    # Instructions per timed step under callgrind (step_instructions.py; absent: not measured).
-    ins = Source(res, "bench/instructions.json")
-    for sc, label in (("sitting", "default sitting scenario"), ("sitting_torque", "torque-controlled sitting")):
-        key = "cosim" if sc == "sitting" else "cosim.torque"
-        new, old = (ins.get("runs", "%s/%s" % (sc, c), "per_step") for c in ("analytic", "mesh"))
-        s.put(key + ".insn_per_step", new, "", "instructions per mechanical step, callgrind, the bench's timed steps, %s" % label)
-        s.put(key + ".mesh_insn_per_step", old, "", "the same on the previous path, %s" % label)
-        s.put(key + ".insn_ratio", old / new if ins else None, "x",
-              "previous path's instructions per step over the analytic path's, %s" % label)
     # The other integrators on the analytic path, the same run (optional: a bench from before session 15 has none).
     for path, what in (("ros2", "second-order Rosenbrock, two evaluations"), ("rk3", "Kutta's explicit third order, three")):
         for sc in ("sitting", "sitting_torque"):
