@@ -45,6 +45,7 @@ bash firmware/tests/run_fuzz.sh clang firmware "$res/firmware/fuzz" 20 | tail -n
 cp "$res/firmware/fuzz/fuzz.json" "$res/firmware/fuzz.json"
 
 echo "== benchmarks (medians of 5 repetitions)"
+"$py" tools/experiments/machine.py "$res/bench/machine.json"  # the timings' machine
 bench_json() { # bench_json BINARY OUT [args...]
   local bin=$1 out=$2
   shift 2

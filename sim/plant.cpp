@@ -345,8 +345,7 @@ void Plant::addEnvironment(const SceneParams& scene) {
   if (scene.table.enabled) {
     // Simbody 3.7 has no sphere-brick tracker: the table is a triangle mesh of a brick.
     const Vec3 half = scene.table.size / 2.0;
-    const int resolution = static_cast<int>(half.maxCoeff() / scene.table.meshEdgeLength + 0.5);
-    const SimTK::PolygonalMesh mesh = SimTK::PolygonalMesh::createBrickMesh(toSim(half), resolution);
+    const SimTK::PolygonalMesh mesh = brickMesh(half, scene.table.meshEdgeLength, scene.table.meshTriangulation);
     const Vec3 centre = scene.table.topCenter - Vec3(0, 0, half.z());
     SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(mesh), envMat, scene.table.layerThickness);
     top.joinClique(environmentClique_);

@@ -24,6 +24,7 @@
 #include "plant_errors.hpp"
 #include "state_map.hpp"
 #include "step_profile.hpp"
+#include "table_mesh.hpp"
 #include "urdf_simbody.hpp"
 
 #include <dmc/data.hpp>
@@ -54,6 +55,8 @@ struct TableParams {
   /// Edge length of the brick mesh's faces, m. Sphere-mesh contact is an elastic foundation with one spring
   /// per face, so faces must be much smaller than the contact spheres.
   double meshEdgeLength = 0.01;
+  /// The mesh's quads split along one diagonal (Simbody's way, the previous path) or around their centres.
+  MeshTriangulation meshTriangulation = MeshTriangulation::Diagonal;
   double layerThickness = 0.02;          ///< m: sphere-mesh contact is an elastic foundation of this depth
 };
 

@@ -141,7 +141,7 @@ void writeSensorPlane(std::ostream& o, const SensorPlane& p) {
 }
 
 void readTable(const Yaml& t, TableParams& table) {
-  t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "layer_thickness"});
+  t.allowOnly({"enabled", "top_center", "size", "mesh_edge_length", "mesh_triangulation", "layer_thickness"});
   if (t.has("enabled")) table.enabled = t.child("enabled").boolean();
   if (t.has("top_center")) table.topCenter = t.child("top_center").vec3();
   if (t.has("size")) {
@@ -149,6 +149,12 @@ void readTable(const Yaml& t, TableParams& table) {
     if (!(table.size.minCoeff() > 0)) t.child("size").fail("every side must be > 0");
   }
   if (t.has("mesh_edge_length")) table.meshEdgeLength = t.child("mesh_edge_length").positive();
+  if (t.has("mesh_triangulation")) {
+    const std::string m = t.child("mesh_triangulation").str();
+    if (m == "diagonal") table.meshTriangulation = MeshTriangulation::Diagonal;
+    else if (m == "centroid") table.meshTriangulation = MeshTriangulation::Centroid;
+    else t.child("mesh_triangulation").fail("must be diagonal or centroid");
+  }
   if (t.has("layer_thickness")) table.layerThickness = t.child("layer_thickness").positive();
 }
 
@@ -157,7 +163,9 @@ void writeTable(std::ostream& o, const TableParams& t) {
   writeVec3(o, t.topCenter);
   o << ", size: ";
   writeVec3(o, t.size);
-  o << ", mesh_edge_length: " << t.meshEdgeLength << ", layer_thickness: " << t.layerThickness << "}";
+  o << ", mesh_edge_length: " << t.meshEdgeLength
+    << ", mesh_triangulation: " << (t.meshTriangulation == MeshTriangulation::Diagonal ? "diagonal" : "centroid")
+    << ", layer_thickness: " << t.layerThickness << "}";
 }
 
 void readScene(const Yaml& sc, SceneParams& scene) {

@@ -116,7 +116,7 @@ add_test(NAME readme.figures_match_snapshot
          COMMAND ${dmc_figures_test} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_check ReadmeTest)
 add_test(NAME figures.summarize_fake_results
          COMMAND ${dmc_figures_test} --work ${CMAKE_CURRENT_BINARY_DIR}/summarize_check SummarizeTest FeedbackSweepTest DetectionTest
-                 ContactCheckTest RobotsTest CtestCoverageTest)
+                 ContactCheckTest PushSettlingTest MachineTest RobotsTest CtestCoverageTest)
 set_tests_properties(targets.negative_control readme.figures_match_snapshot figures.summarize_fake_results
                      PROPERTIES LABELS "figures;python" TIMEOUT 120)
 

@@ -4,6 +4,7 @@
 // continuum limit, so they agree to the mesh's discretization); and the laws' energies against their forces.
 #include "contact_force.hpp"
 #include "state_map.hpp"
+#include "table_mesh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 using namespace dmc;
@@ -44,7 +46,7 @@ struct Scene {
   double r = 0.04;
 
   enum Ground { HalfSpace, Brick, Sphere };
-  Scene(Ground g, double meshEdge = 0.002, bool friction = true) {
+  Scene(Ground g, double meshEdge = 0.002, bool friction = true, MeshTriangulation split = MeshTriangulation::Diagonal) {
     const contact::Material robot = friction ? kRobot : frictionless(kRobot);
     const contact::Material environment = friction ? kEnvironment : frictionless(kEnvironment);
     contact.setTransitionVelocity(0.01);
@@ -61,8 +63,7 @@ struct Scene {
       env.ground = true;
     } else if (g == Brick) {
       const SimTK::Vec3 half(0.1, 0.1, 0.05);
-      const int resolution = static_cast<int>(0.1 / meshEdge + 0.5);
-      SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(SimTK::PolygonalMesh::createBrickMesh(half, resolution)),
+      SimTK::ContactSurface top(SimTK::ContactGeometry::TriangleMesh(brickMesh(fromSim(half), meshEdge, split)),
                                 simbodyMaterial(environment), 0.02);
       ground.addContactSurface(SimTK::Transform(SimTK::Vec3(0, 0, -0.05)), top);
       env.table = true;
@@ -190,6 +191,35 @@ TEST(AnalyticContact, SphereOnAFineBrickMeshIsTheElasticFoundationsContinuumLimi
     EXPECT_NEAR(ta.norm(), ts.norm(), 0.02 * ts.norm() + 0.01 * fs.z()) << "depth " << c.depth;
     EXPECT_GT(ta.normalized().dot(ts.normalized()), 0.999);
   }
+}
+
+// Simbody splits every quad of the brick along the same diagonal, so the mesh is not its own mirror image:
+// a sphere pressed in at (x, y) and at (x, -y), where the 1 cm grid is symmetric, meets springs at different
+// places. Split around the quads' centres, the same faces are mirror symmetric, and the mirrored contact
+// gets the mirrored force. At either split the continuum limit holds on fine faces (the test above, and
+// here the centroid split on 2 mm faces against the analytic force).
+TEST(MeshContact, OnlyTheCentroidSplitIsMirrorSymmetric) {
+  const double depth = 0.002;  // a patch of 12.6 mm radius over 1 cm faces
+  auto asymmetry = [&](MeshTriangulation split) {
+    Scene s(Scene::Brick, 0.01, /*friction=*/false, split);
+    Vec3 f[2], p, m;
+    for (int k = 0; k < 2; ++k) {
+      s.place(Vec3(0.003, k == 0 ? 0.0037 : -0.0037, s.r - depth), Vec3::Zero(), Vec3::Zero());
+      EXPECT_TRUE(s.simbodyForce(f[k], p, m));
+    }
+    const Vec3 mirrored(f[1].x(), -f[1].y(), f[1].z());
+    return (f[0] - mirrored).norm() / f[0].norm();
+  };
+  const double diagonal = asymmetry(MeshTriangulation::Diagonal), centroid = asymmetry(MeshTriangulation::Centroid);
+  EXPECT_LT(centroid, 1e-9);
+  EXPECT_GT(diagonal, 1e-3) << "Simbody's split: the mirrored contact's force differs";
+  Scene fine(Scene::Brick, 0.002, /*friction=*/false, MeshTriangulation::Centroid);
+  fine.place(Vec3(0.003, -0.004, fine.r - depth), Vec3::Zero(), Vec3::Zero());
+  Vec3 fs, ps, ms, fa, pa;
+  ASSERT_TRUE(fine.simbodyForce(fs, ps, ms));
+  ASSERT_TRUE(fine.analyticForce(fa, pa));
+  EXPECT_NEAR(fa.z(), fs.z(), 0.02 * fs.z());
+  std::printf("mirror asymmetry of a 1 cm mesh's force: diagonal split %.2e, centroid split %.2e\n", diagonal, centroid);
 }
 
 TEST(AnalyticContact, TheLawsEnergiesAreTheirForcesIntegrals) {

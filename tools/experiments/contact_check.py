@@ -7,7 +7,9 @@ integrator, since the mesh contact gives no damping for the default contact-impl
 so the contact model is what differs; everything else equal, the same seed):
   sitting         scenarios/sitting.yaml (POSITION posture hold), SITTING_S simulated; also against a mesh of
                   5 mm faces (mesh_fine; the scenarios' 1 cm faces span only 2 or 3 per patch radius, and the
-                  stiff posture hold's load sharing between the four contacts follows their discretization);
+                  stiff posture hold's load sharing between the four contacts follows their discretization), and
+                  against the 1 cm mesh moved sideways by half a face (mesh_shifted: its grid's phase) and split
+                  into mirror-symmetric triangles (mesh_centroid: what Simbody's one-diagonal split decides);
   sitting_torque  scenarios/sitting_torque.yaml (the online system), SITTING_S simulated;
   impact          scenarios/impact.yaml (experiment B's torque-controlled run at its nominal height);
   sideways        experiment C's hand-made motion, nominal case (sideways.py), also on the 5 mm mesh.
@@ -30,20 +32,36 @@ G = 9.80665
 
 
 FINE_MESH_M = 0.005  # the finer mesh's face edge (the scenarios' is 0.01)
+GRID_SHIFT_M = 0.005  # mesh_shifted: the table moved sideways by half a 1 cm face
 
 
-def plant_edits(contact):
-    """--set arguments of one contact path: analytic, mesh (the previous path) or mesh_fine."""
+def table_center(scenario):
+    """The scenario's scene.table.top_center [x, y, z] (m)."""
+    import yaml
+    with open(os.path.join(ROOT, "scenarios", scenario)) as f:
+        return [float(v) for v in yaml.safe_load(f)["scene"]["table"]["top_center"]]
+
+
+def plant_edits(contact, scenario=None):
+    """--set arguments of one contact path: analytic, mesh (the previous path), mesh_fine, mesh_centroid (the
+    1 cm mesh with its quads split around their centres, not along Simbody's one diagonal: table_mesh.hpp),
+    or mesh_shifted (the 1 cm mesh with the table moved sideways by half a face: the same flat top for the
+    analytic contact, its faces' grid at the other phase under the contacts; needs the scenario)."""
     mesh = contact != "analytic"
     edits = ["plant.contact=" + ("mesh" if mesh else "analytic"), "plant.armature_solve=" + ("stage" if mesh else "step"),
              "plant.integrator=rk3"]
     if contact == "mesh_fine":
         edits.append("scene.table.mesh_edge_length=%g" % FINE_MESH_M)
+    if contact == "mesh_centroid":
+        edits.append("scene.table.mesh_triangulation=centroid")
+    if contact == "mesh_shifted":
+        x, y, z = table_center(scenario)
+        edits.append("scene.table.top_center=[%r, %r, %r]" % (x, y + GRID_SHIFT_M, z))
     return [a for e in edits for a in ("--set", e)]
 
 
 def run(cosim, scenario, out, contact, duration=None):
-    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay"] + plant_edits(contact)
+    cmd = [cosim, os.path.join(ROOT, "scenarios", scenario), "--out", out, "--no-replay"] + plant_edits(contact, scenario)
     if duration:
         cmd += ["--duration", str(duration)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -64,6 +82,9 @@ def sitting(cosim, out, scenario, duration, paths):
     if "mesh_fine" in paths:  # the 1 cm mesh against the 5 mm one: the reference's own discretization error
         res["mesh_vs_fine_max_diff_pct_bw"] = max(100.0 * abs(v["mesh_fz_N"] - v["mesh_fine_fz_N"]) / weight
                                                   for v in res["contacts"].values())
+    if "mesh_shifted" in paths:  # the 1 cm mesh at the other grid phase: does where its faces fall decide it?
+        res["mesh_shift_max_diff_pct_bw"] = max(100.0 * abs(v["mesh_fz_N"] - v["mesh_shifted_fz_N"]) / weight
+                                                for v in res["contacts"].values())
     res["left_right_pct_bw"] = {c: left_right(res["contacts"], c, weight) for c in paths}
     return res
 
@@ -106,7 +127,7 @@ def main():
     ap.add_argument("--sitting-s", type=float, default=4.0)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    res = {"sitting": sitting(a.cosim, a.out, "sitting", a.sitting_s, ["analytic", "mesh", "mesh_fine"]),
+    res = {"sitting": sitting(a.cosim, a.out, "sitting", a.sitting_s, ["analytic", "mesh", "mesh_fine", "mesh_centroid", "mesh_shifted"]),
            "sitting_torque": sitting(a.cosim, a.out, "sitting_torque", a.sitting_s, ["analytic", "mesh"]),
            "impact": impact(a.cosim, a.out),
            "sideways": sideways(a.cosim, a.out)}

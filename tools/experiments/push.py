@@ -59,41 +59,67 @@ def smooth(x, n):
 SETTLING_BAND_M = 0.005  # the measured ZMP within 5 mm of the modified one (smoothed over 50 ms)
 
 
-def settling_time(t, err, t_from, t_to):
-    """Time after t_from until the ZMP tracking error err (measured - modified, horizontal distance, m),
-    smoothed over 50 ms, is within SETTLING_BAND_M and stays there until t_to; None if it is still out in
-    the last 0.5 s before t_to (not settled before the next push or the end)."""
+def band_exit(t, err, t_from, t_to):
+    """(when the ZMP tracking error err (measured - modified, horizontal distance, m), smoothed over 50 ms,
+    was last outside SETTLING_BAND_M, s after t_from: None if never; how long after t_from it is observed)
+    over [t_from, t_to - 50 ms); None with fewer than 10 samples there."""
     e = smooth(err, 25)  # 50 ms at 500 Hz
     t_to -= 0.05  # the smoothing window must not reach into the next push
     idx = [i for i, ti in enumerate(t) if t_from <= ti < t_to and not math.isnan(e[i])]
     if len(idx) < 10:
         return None
-    last_out = None
-    for i in idx:
-        if e[i] > SETTLING_BAND_M:
-            last_out = t[i]
+    out = [t[i] for i in idx if e[i] > SETTLING_BAND_M]
+    return (out[-1] - t_from if out else None), t_to - t_from
+
+
+def settling_time(t, err, t_from, t_to):
+    """Time after t_from until the smoothed ZMP tracking error (band_exit) is within SETTLING_BAND_M and stays
+    there until t_to; None if it is still out in the last 0.5 s before t_to (not settled before the next push
+    or the end)."""
+    b = band_exit(t, err, t_from, t_to)
+    if b is None:
+        return None
+    last_out, observed = b
     if last_out is None:
         return 0.0
-    if last_out >= t_to - 0.5:
-        return None
-    return last_out - t_from
+    return last_out if last_out < observed - 0.5 else None
 
 
-def settling_times(log, pushes):
-    """Each push's settling time (settling_time: from the push's end until the next push's start or the end of
-    the log) from a run's log (zmp_meas_*, zmp_mod_*); the pushes as read_pushes gives them, inside the log."""
+def push_windows(log, pushes):
+    """(t, tracking error, [(end of push, start of the next or the log's end)]) of a run's log (zmp_meas_*,
+    zmp_mod_*); the pushes as read_pushes gives them, inside the log."""
     t = log["t_s"]
     ends = [p["start"] + p["duration"] for p in pushes]
     nexts = [p["start"] for p in pushes[1:]] + [t[-1]]
     err = [math.hypot(mx - dx, my - dy) for mx, dx, my, dy in
            zip(log["zmp_meas_x_m"], log["zmp_mod_x_m"], log["zmp_meas_y_m"], log["zmp_mod_y_m"])]
-    return [settling_time(t, err, e, n) for e, n in zip(ends, nexts)]
+    return t, err, list(zip(ends, nexts))
 
 
-def run_settling_times(run_dir):
-    """settling_times of a run folder (its log.csv and its resolved scenario's pushes inside the log)."""
+def settling_times(log, pushes):
+    """Each push's settling time (settling_time: from the push's end until the next push's start or the end of
+    the log)."""
+    t, err, windows = push_windows(log, pushes)
+    return [settling_time(t, err, e, n) for e, n in windows]
+
+
+def band_exits(log, pushes):
+    """Each push's band_exit, settled or not: [{"last_exit_s" (0: never out), "observed_s"}] (None: too short
+    to see)."""
+    t, err, windows = push_windows(log, pushes)
+    out = []
+    for e, n in windows:
+        b = band_exit(t, err, e, n)
+        out.append(None if b is None else {"last_exit_s": b[0] or 0.0, "observed_s": b[1]})
+    return out
+
+
+def run_settling(run_dir):
+    """(settling_times, band_exits) of a run folder (its log.csv and its resolved scenario's pushes inside the
+    log)."""
     log = read_log(os.path.join(run_dir, "log.csv"), ["t_s", "zmp_meas_x_m", "zmp_mod_x_m", "zmp_meas_y_m", "zmp_mod_y_m"])
-    return settling_times(log, [p for p in read_pushes(run_dir) if p["start"] < log["t_s"][-1]])
+    pushes = [p for p in read_pushes(run_dir) if p["start"] < log["t_s"][-1]]
+    return settling_times(log, pushes), band_exits(log, pushes)
 
 
 def snapshot_instants(t, zmp_x, pushes, settle):

@@ -317,6 +317,13 @@ def cosim(s):
          s.f("contact.sitting_mesh_vs_fine_pct_bw", "%.2f", "%") + "; " +
          " / ".join(s.f("contact.sitting_left_right_pct_bw." + p, "%.2f", "%") for p in ("analytic", "mesh", "mesh_fine")),
          ""],
+        ["what decides the 1 cm mesh's error: the same 1 cm faces with each quad split into four triangles around "
+         "its centre (mirror symmetric; Simbody splits every quad along one diagonal), against the analytic contact, "
+         "and their right-left difference; the 1 cm mesh against itself with the table moved sideways by half a face "
+         "(where the grid falls)",
+         s.f("contact.sitting_centroid_mesh_diff_pct_bw", "%.2f", "%") + ", " +
+         s.f("contact.sitting_left_right_pct_bw.mesh_centroid", "%.2f", "%") + "; " +
+         s.f("contact.sitting_mesh_shift_pct_bw", "%.2f", "%"), ""],
         ["the same, torque-controlled sitting (1 cm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
          s.target("contact.sitting_torque_diff_pct_bw")],
         ["experiment B's peak force (torque control, nominal height): analytic / mesh, difference",

@@ -218,11 +218,12 @@ def sideways_figures(plan):
 
 
 def settling(run_dir):
-    """push.py's settling times of A's pushes (s; None: did not settle), or None when the run left no log."""
+    """push.py's (settling times, band exits) of A's pushes (s; a settling of None: did not settle), or None
+    when the run left no log."""
     if not os.path.exists(os.path.join(run_dir, "log.csv")):
         return None
     try:
-        return push.run_settling_times(run_dir)
+        return push.run_settling(run_dir)
     except (KeyError, ValueError, OSError) as e:  # the push run's figures stay; its settling is not measured
         print("robots.py: no settling for %s: %s" % (run_dir, e), file=sys.stderr)
         return None
@@ -261,13 +262,15 @@ def row(r, scale, futures):
            "sideways_set": r["sideways_set"]}
     impact = {}
     for name, f in futures.items():
-        fig, settle = f.result()
+        fig, settling = f.result()
         if name.startswith("impact_"):
             impact[name[len("impact_"):]] = fig
             continue
         out[name] = fig
         if name == "push":
+            settle, exits = settling or (None, None)
             fig["settling_s"] = settle
+            fig["band_exits"] = exits  # each push's last exit from the band, settled or not
             fig["settled_within_1s"] = bool(settle) and all(s is not None and s <= 1.0 for s in settle)  # no push seen: not settled
     if impact:
         out["impact"] = dict(impact_row(impact), sensor=r["impact"]["sensor"], set=r["impact"]["set"])

@@ -262,6 +262,21 @@ STAGES = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "conta
           "armature", "integrator", "truth+metrics", "log"]  # sim/step_profile.hpp's stages, its order
 
 
+def machine(s, res):
+    """The machine of the timings: machine.py's CPU, and the co-simulation benchmark's own context (its clock,
+    caches and the load average as it started)."""
+    m, ctx = Source(res, "bench/machine.json"), Source(res, "bench/cosim.json").get("context", optional=True) or {}
+    caches = {(c.get("type"), c.get("level")): c.get("size") for c in ctx.get("caches") or []}
+    l2, l3 = caches.get(("Unified", 2)), caches.get(("Unified", 3))
+    load = ctx.get("load_avg") or [None]
+    s.put("bench.machine.cpu", m.get("cpu"), "", "the CPU of the timings (/proc/cpuinfo)")
+    s.put("bench.machine.logical_cpus", m.get("logical_cpus"), "", "its logical CPUs")
+    s.put("bench.machine.mhz", ctx.get("mhz_per_cpu"), "MHz", "its clock, as google-benchmark read it")
+    s.put("bench.machine.l2_kib", l2 / 1024 if l2 else None, "KiB", "its L2 cache per core")
+    s.put("bench.machine.l3_mib", l3 / 2 ** 20 if l3 else None, "MiB", "its L3 cache")
+    s.put("bench.machine.load_avg_1min", load[0], "", "the 1-minute load average as the co-simulation benchmark started")
+
+
 def cosim(s, res):
     b, ins = Bench(res, "bench/cosim.json"), Source(res, "bench/instructions.json")
     names = ["CosimStep/%s/%s" % (sc, c) for sc in ("sitting", "sitting_torque") for c in ("analytic", "mesh")]
@@ -561,7 +576,13 @@ def contact(s, res):
           "the same against a 5 mm mesh")
     s.put("contact.sitting_mesh_vs_fine_pct_bw", c.get("sitting", "mesh_vs_fine_max_diff_pct_bw"), "%",
           "the same, the 1 cm mesh against the 5 mm mesh (the reference's own discretization)")
-    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh")):
+    s.put("contact.sitting_centroid_mesh_diff_pct_bw", c.get("sitting", "mesh_centroid_max_diff_pct_bw"), "%",
+          "the same against the 1 cm mesh with its quads split around their centres (mirror symmetric), not along "
+          "Simbody's one diagonal")
+    s.put("contact.sitting_mesh_shift_pct_bw", c.get("sitting", "mesh_shift_max_diff_pct_bw"), "%",
+          "the same, the 1 cm mesh against itself with the table moved sideways by half a face (its grid's phase)")
+    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh"),
+                       ("mesh_centroid", "1 cm mesh split around the quads' centres")):
         s.put("contact.sitting_left_right_pct_bw.%s" % path, c.get("sitting", "left_right_pct_bw", path), "%",
               "sitting (a left-right symmetric scene): largest right-left difference of twin contacts' mean f_z, "
               "%% of body weight, %s" % what)
@@ -673,6 +694,18 @@ def robot_impact(s, k, fig, name, reference):
     s.put(k + "sensor", fig.get("sensor"), "", what + ": the struck force sensor")
 
 
+def robot_push_exits(s, k, settle, exits, name):
+    """A's first settling, and the last push's last exit from the band (settled or not) and how long after
+    that push the run goes on (null: no push or no log)."""
+    last = exits[-1] if exits else None
+    s.put(k + "first_settling_s", settle[0] if settle else None, "s",
+          "%s, A: the first push's settling time (null: it did not settle)" % name)
+    s.put(k + "last_exit_s", last["last_exit_s"] if last else None, "s",
+          "%s, A: after the last push, when the smoothed measured ZMP last left the 5 mm band, settled or not" % name)
+    s.put(k + "last_observed_s", last["observed_s"] if last else None, "s",
+          "%s, A: how long after the last push the settling rule sees the run (to 50 ms before its end)" % name)
+
+
 def robots(s, res):
     """The sitting runs, A, B and C on every robot (robots.py), keyed by robot."""
     r = Source(res, "robots/robots.json")
@@ -686,6 +719,7 @@ def robots(s, res):
         s.put(base + "push.settling_max_s", None if not settle or None in settle else max(settle), "s",
               "%s, A: the slowest push's settling time (measured ZMP within 5 mm of the modified one; null: one did not settle)" % x["name"])
         s.put(base + "push.settled_within_1s", r.get("robots", i, "push", "settled_within_1s"), "", "%s, A: every push settled within 1 s" % x["name"])
+        robot_push_exits(s, base + "push.", settle, r.get("robots", i, "push", "band_exits", optional=True), x["name"])
         robot_sideways(s, base + "sideways.", r.get("robots", i, "sideways", optional=True), x["name"])
         robot_impact(s, base + "impact.", r.get("robots", i, "impact", optional=True), x["name"],
                      x["name"] == r.get("reference_robot"))
@@ -782,6 +816,7 @@ def collect(res):
     sideways(s, res, "sideways", "sideways/sideways.json", "hand-made motion")
     sideways(s, res, "sideways_planned", "sideways_planned/sideways.json", "the planner's plan")
     planner(s, res)
+    machine(s, res)
     cosim(s, res)
     replay(s, res)
     contact(s, res)

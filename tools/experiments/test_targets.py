@@ -139,7 +139,8 @@ def write_fake_contact(res):
     """contact_check.py's output: the analytic contact within its bounds of the mesh."""
     write_json(res + "/contact/contact.json", {
         "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3, "mesh_vs_fine_max_diff_pct_bw": 1.4,
-                    "left_right_pct_bw": {"analytic": 0.1, "mesh": 1.2, "mesh_fine": 0.2}},
+                    "mesh_shift_max_diff_pct_bw": 0.05, "mesh_centroid_max_diff_pct_bw": 0.4,
+                    "left_right_pct_bw": {"analytic": 0.1, "mesh": 1.2, "mesh_fine": 0.2, "mesh_centroid": 0.15}},
         "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
         "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
         "sideways": {c: {"achieved_pct": 95.0, "drift_x_m": -0.01, "fell": False, "thigh_fz_rms_N": 150.0}
@@ -192,7 +193,8 @@ def write_fake_robots(res):
                          "online_must_be_zero": None if thigh is None else 0}  # the POSITION run has no online system
     rows = []
     for name, mass in (("dmc_jaxon", 119.9), ("jaxon_jvrc", 131.7), ("talos", 90.3)):
-        push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True)
+        push = dict(run(2.0), settling_s=[0.2, 0.3], settled_within_1s=True,
+                    band_exits=[{"last_exit_s": 0.2, "observed_s": 5.75}, {"last_exit_s": 0.3, "observed_s": 1.25}])
         sideways = dict(run(2.5), planned_m=0.12, achieved_m=0.118, achieved_pct=98.3, drift_x_m=0.01)
         rows.append({"name": name, "side_file": "robots/%s/robot.yaml" % name, "mass_kg": mass, "push_scale": mass / 119.9,
                      "not_run": {}, "sideways_motion": "motions/sideways.yaml", "sitting": run(None), "torque": run(1.5),
@@ -216,6 +218,25 @@ FAKE_DYNAMICS_NS = (("RNEA", 2250), ("CRBA", 2780), ("Gravity", 1430), ("Forward
                     ("ForwardKinematicsQVA", 1650), ("JointJacobians", 1000), ("ContactFrameJacobians", 1690),
                     ("EveryFrameJacobian", 5000), ("FrameJdotV", 400), ("CoMAndJacobian", 1770), ("TreeFactor", 1950),
                     ("TreeSolve", 730))
+
+
+def write_fake_cosim_bench(res):
+    """bench/dmc_bench_cosim's JSON (both paths of both scenarios, the per-stage counters, its context) and
+    machine.py's output."""
+    stages = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics",
+              "armature", "integrator", "truth+metrics", "log"]
+    cosim = []
+    for scenario, path, us in (("sitting", "analytic", 90.0), ("sitting", "mesh", 480.0), ("sitting_torque", "analytic", 95.0),
+                               ("sitting_torque", "mesh", 500.0)):
+        counters = {"sim_s_per_step": 0.0005, "real_time_factor": 500.0 / us,
+                    "allocations_per_step": 0.0 if path == "analytic" else 1000.0}
+        counters.update({"us_" + st: us / len(stages) for st in stages})
+        cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
+    context = {"mhz_per_cpu": 2596, "load_avg": [0.6, 1.2, 1.7], "caches": [
+        {"type": "Data", "level": 1, "size": 49152}, {"type": "Unified", "level": 2, "size": 1048576},
+        {"type": "Unified", "level": 3, "size": 33554432}]}
+    write_json(res + "/bench/cosim.json", {"context": context, "benchmarks": cosim})
+    write_json(res + "/bench/machine.json", {"format": 1, "cpu": "AMD EPYC (family 26, model 2)", "logical_cpus": 2})
 
 
 def write_fake_results(res):
@@ -279,16 +300,7 @@ def write_fake_results(res):
                                                     "allocations_per_step": 0.0}) +
         bench_entries("BM_DistributionQp", "us", 3.6, {"variables": 12.0, "iterations": 3.0}) +
         bench_entries("BM_Estimation", "us", 6.8, {})})
-    stages = ["other", "firmware", "bus+sensors", "whole-body", "kinematics", "contact", "forces", "fwd dynamics",
-              "armature", "integrator", "truth+metrics", "log"]
-    cosim = []
-    for scenario, path, us in (("sitting", "analytic", 90.0), ("sitting", "mesh", 480.0), ("sitting_torque", "analytic", 95.0),
-                               ("sitting_torque", "mesh", 500.0)):
-        counters = {"sim_s_per_step": 0.0005, "real_time_factor": 500.0 / us,
-                    "allocations_per_step": 0.0 if path == "analytic" else 1000.0}
-        counters.update({"us_" + st: us / len(stages) for st in stages})
-        cosim += bench_entries("CosimStep/%s/%s/min_time:2.000" % (scenario, path), "us", us, counters)
-    write_json(res + "/bench/cosim.json", {"context": {}, "benchmarks": cosim})
+    write_fake_cosim_bench(res)
     write_fake_contact(res)
     write_fake_integrators(res)
     write_fake_robustness(res)
@@ -355,7 +367,16 @@ class SummarizeTest(unittest.TestCase):
         self.assertEqual(value(self.s, "robots.talos.impact.torque.peak_N"), 300.0)  # robots.py's B, per robot
         self.assertEqual(value(self.s, "robots.talos.impact.reduction_pct"), 25.0)
         self.assertIsNone(value(self.s, "robots.dmc_jaxon.impact.sensor"))  # the reference: the main job's B
+        self.assertEqual(value(self.s, "bench.machine.cpu"), "AMD EPYC (family 26, model 2)")
+        self.assertEqual((value(self.s, "bench.machine.l2_kib"), value(self.s, "bench.machine.l3_mib")), (1024, 32))
+        self.assertEqual(value(self.s, "bench.machine.load_avg_1min"), 0.6)  # as the co-simulation benchmark started
+        self.assertEqual(value(self.s, "robots.talos.push.first_settling_s"), 0.2)  # A's first push
+        self.assertEqual(value(self.s, "robots.talos.push.last_exit_s"), 0.3)  # the last push's, settled or not
+        self.assertEqual(value(self.s, "robots.talos.push.last_observed_s"), 1.25)
         self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_vs_fine_pct_bw"), 1.4)
+        self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_shift_pct_bw"), 0.05)
+        self.assertAlmostEqual(value(self.s, "contact.sitting_centroid_mesh_diff_pct_bw"), 0.4)
+        self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh_centroid"), 0.15)
         self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh"), 1.2)
         self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
         self.assertEqual(value(self.s, "push_sweep.survived_online_must_be_zero_total"), 0)  # the failed pushes' 7 and 2 not counted
@@ -548,6 +569,52 @@ class ContactCheckTest(unittest.TestCase):
                     "rleg_sole": {"mesh_fz_N": 0.0}, "head": {"mesh_fz_N": 10.0}}
         self.assertAlmostEqual(contact_check.left_right(contacts, "mesh", 1000.0), 3.0)  # the palms' and the thighs' 30 N
         self.assertIsNone(contact_check.left_right({"head": {"mesh_fz_N": 1.0}}, "mesh", 1000.0))  # no twins
+
+
+class PushSettlingTest(unittest.TestCase):
+    """push.py's settling rule and band exits on a hand-made 500 Hz tracking error."""
+
+    def series(self, out_until, length):
+        """t from 0 (the push's end) over `length` s; the error 10 mm until out_until, 1 mm after it."""
+        t = [i / 500.0 for i in range(int(length * 500))]
+        return t, [0.010 if ti < out_until else 0.001 for ti in t]
+
+    def test_a_return_well_before_the_end_settles_at_its_last_exit(self):
+        import push
+        t, err = self.series(0.3, 2.0)
+        last, observed = push.band_exit(t, err, 0.0, 2.0)
+        self.assertAlmostEqual(observed, 1.95)  # to 50 ms before the end: the smoothing's window
+        self.assertTrue(0.3 <= last <= 0.3 + 0.05, last)  # the 50 ms average falls through 5 mm after the step
+        self.assertEqual(push.settling_time(t, err, 0.0, 2.0), last)
+
+    def test_a_return_inside_the_last_half_second_is_no_settling_but_keeps_its_exit(self):
+        import push
+        t, err = self.series(0.9, 1.3)
+        last, observed = push.band_exit(t, err, 0.0, 1.3)
+        self.assertAlmostEqual(observed, 1.25)
+        self.assertTrue(0.9 <= last <= 0.95, last)
+        self.assertIsNone(push.settling_time(t, err, 0.0, 1.3))  # 0.9 s is within 0.5 s of the window's end
+
+    def test_never_out_settles_at_once_and_too_short_is_unseen(self):
+        import push
+        t, err = self.series(-1.0, 2.0)
+        self.assertEqual(push.band_exit(t, err, 0.0, 2.0), (None, 1.95))
+        self.assertEqual(push.settling_time(t, err, 0.0, 2.0), 0.0)
+        self.assertIsNone(push.band_exit(t, err, 0.0, 0.06))  # 10 ms seen: fewer than 10 samples
+        self.assertIsNone(push.settling_time(t, err, 0.0, 0.06))
+
+
+class MachineTest(unittest.TestCase):
+    """machine.py's CPU from /proc/cpuinfo's text."""
+
+    def test_x86_model_with_its_generation_and_arm_hardware(self):
+        import machine
+        x86 = "processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 26\nmodel\t\t: 2\nmodel name\t: AMD EPYC\n\n" \
+              "processor\t: 1\ncpu family\t: 26\nmodel\t\t: 2\nmodel name\t: AMD EPYC\n"
+        self.assertEqual(machine.describe(x86), {"cpu": "AMD EPYC (family 26, model 2)", "logical_cpus": 2})
+        arm = "processor\t: 0\nCPU part\t: 0xd0c\nHardware\t: BCM2711\n"
+        self.assertEqual(machine.describe(arm), {"cpu": "BCM2711", "logical_cpus": 1})
+        self.assertEqual(machine.describe(""), {"cpu": "unknown", "logical_cpus": None})
 
 
 class RobotsTest(unittest.TestCase):

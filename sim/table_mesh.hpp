@@ -1,0 +1,30 @@
+// The table of the mesh contact path (ContactModel::SimbodyMesh) as a triangle mesh of a brick. Simbody 3.7
+// has no sphere-brick tracker, so the previous path meshes the table; its contact is an elastic foundation
+// with one spring per triangle, at the triangle's centroid.
+#pragma once
+
+#include <dmc/spatial.hpp>
+
+#include <SimTKcommon.h>
+
+namespace dmc::sim {
+
+/// How the brick's quadrilateral faces become triangles.
+enum class MeshTriangulation {
+  /// Simbody's own split (ContactGeometry::TriangleMesh from a PolygonalMesh): every quad along its v0-v2
+  /// diagonal, the same way round on the whole face, so the mesh is not mirror symmetric: the triangles'
+  /// centroids, where the springs sit, fall differently under a contact and under its mirror image.
+  Diagonal,
+  /// Each quad into four triangles around a vertex at its centre: the same faces, with the brick's mirror
+  /// symmetries (a diagnostic of what the diagonal split decides).
+  Centroid,
+};
+
+/// The most faces along the brick's longest half side (ConfigError beyond it, naming the edge length).
+constexpr int kMaxMeshResolution = 300;
+
+/// A brick of half extents `half` (m) in faces of about `edgeLength` (m) along its longest side
+/// (PolygonalMesh::createBrickMesh's resolution rule), split into triangles as `t` says.
+SimTK::PolygonalMesh brickMesh(const Vec3& half, double edgeLength, MeshTriangulation t);
+
+}  // namespace dmc::sim
