@@ -1,5 +1,6 @@
 // dmc-cosim [SCENARIO] [--out DIR] [--seed N] [--duration S] [--set KEY=VALUE ...] [--no-replay]: run a
 // co-simulation scenario.
+#include "cli_number.hpp"
 #include "replay.hpp"
 #include "run.hpp"
 
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -68,12 +70,12 @@ int main(int argc, char** argv) {
       else if (a == "--out") out = value();
       else if (a == "--set") sets.push_back(value());
       else if (a == "--no-replay") replay = false;
-      else if (a == "--seed") { seed = std::stoll(value()); if (seed < 0) throw std::invalid_argument("seed"); }
-      else if (a == "--duration") { duration = std::stod(value()); if (!(duration > 0)) throw std::invalid_argument("duration"); }
+      else if (a == "--seed") seed = dmc::sim::cli::whole(value(), 0, std::numeric_limits<long long>::max());
+      else if (a == "--duration") duration = dmc::sim::cli::number(value(), 1e-9, 1e9);
       else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "dmc-cosim: unknown option '%s'\n", a.c_str()); return usage(stderr); }
       else scenario = a;
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "dmc-cosim: bad value for %s\n", a.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dmc-cosim: bad value for %s: %s\n", a.c_str(), e.what());
       return 2;
     }
   }

@@ -42,7 +42,12 @@ RawKeyframe readKeyframe(const Yaml& y, const std::string& where) {
   if (y.has("tau")) y.child("tau").forEachMapItem([&](const std::string& n, const Yaml& v) { k.tau[n] = v.num(); });
   if (y.has("contacts")) {
     k.hasContacts = true;
-    y.child("contacts").forEachListItem([&](const Yaml& v) { k.contacts.push_back(v.str()); });
+    y.child("contacts").forEachListItem([&](const Yaml& v) {
+      // Named twice, a contact would get two shares of the weight on one wrench (as in a static plan).
+      if (std::find(k.contacts.begin(), k.contacts.end(), v.str()) != k.contacts.end())
+        v.fail("contact '" + v.str() + "' is named twice");
+      k.contacts.push_back(v.str());
+    });
   }
   return k;
 }

@@ -109,13 +109,30 @@ std::vector<std::string> pageColumns(const ReplayRun& r, const std::vector<std::
   return required;
 }
 
-/// The rows kept: every `stride`-th, the last, and the one nearest each snapshot instant.
+/// A field of a log row as a number: the whole field must parse (a NaN or infinity does); `line` and `column`
+/// name it in the error.
+double field(const char* p, const char* end, const std::string& path, std::size_t line, const std::string& column) {
+  char* stop = nullptr;
+  const double v = std::strtod(p, &stop);
+  const char* fieldEnd = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+  if (stop == p || stop != (fieldEnd ? fieldEnd : end))
+    throw RuntimeError(path + ": line " + std::to_string(line) + ", column '" + column + "': not a number");
+  return v;
+}
+
+/// The rows kept: every `stride`-th, the last, and the one nearest each snapshot instant. The time column
+/// must be finite and increase on every row (a log's rows are its frames in order).
 std::vector<std::size_t> keptRows(const CsvLines& c, const ReplayOptions& o, const std::string& path) {
   std::vector<double> t(c.rows.size());
-  for (std::size_t i = 0; i < t.size(); ++i) t[i] = std::strtod(c.rows[i].first, nullptr);
-  const double dt = t.size() > 1 ? t[1] - t[0] : 1.0;
-  if (!(dt > 0)) throw RuntimeError(path + ": the time column does not increase (line 3)");
-  const auto stride = static_cast<std::size_t>(std::max(1.0, std::floor(1.0 / (dt * o.minFps) + 1e-9)));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    t[i] = field(c.rows[i].first, c.rows[i].second, path, i + 2, "t_s");
+    if (!std::isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1])))
+      throw RuntimeError(path + ": line " + std::to_string(i + 2) + ": the time column does not increase");
+  }
+  const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
+  // In double, then bounded: a tiny step or frame rate gives a stride beyond any size_t.
+  const double every = std::floor(1.0 / (dt * o.minFps) + 1e-9);
+  const auto stride = static_cast<std::size_t>(std::clamp(every, 1.0, static_cast<double>(std::max<std::size_t>(t.size(), 1))));
   std::set<std::size_t> keep;
   for (std::size_t i = 0; i < t.size(); i += stride) keep.insert(i);
   keep.insert(t.size() - 1);
@@ -133,6 +150,8 @@ void readLog(ReplayRun& r, const std::string& path, const ReplayOptions& o) {
   const CsvLines c = splitCsv(text, path);
   checkJoints(r.robot->model, c.header, path, r.robot->sideFile);
   r.channels = pageColumns(r, c.header, path);
+  // The pose (time, root, joints: pageColumns' first channels) must be finite; estimates may be NaN.
+  const std::size_t posed = 8 + r.robot->model.actuated.size();
   // Field index in the row -> channel (or none): the rows are walked once, left to right.
   std::vector<int> channelOf(c.header.size(), -1);
   for (std::size_t k = 0; k < r.channels.size(); ++k)
@@ -143,10 +162,16 @@ void readLog(ReplayRun& r, const std::string& path, const ReplayOptions& o) {
   r.frames = rows.size();
   r.data.assign(r.frames * r.channels.size(), 0.0f);
   for (std::size_t f = 0; f < rows.size(); ++f) {
-    const char* p = c.rows[rows[f]].first;
+    const char *p = c.rows[rows[f]].first, *end = c.rows[rows[f]].second;
     for (std::size_t i = 0; i < channelOf.size(); ++i) {
-      if (channelOf[i] >= 0) r.data[f * r.channels.size() + static_cast<std::size_t>(channelOf[i])] = std::strtof(p, nullptr);
-      p = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(c.rows[rows[f]].second - p)));
+      const int k = channelOf[i];
+      if (k >= 0) {
+        const double v = field(p, end, path, rows[f] + 2, c.header[i]);
+        if (static_cast<std::size_t>(k) < posed && !std::isfinite(v))
+          throw RuntimeError(path + ": line " + std::to_string(rows[f] + 2) + ", column '" + c.header[i] + "': not finite");
+        r.data[f * r.channels.size() + static_cast<std::size_t>(k)] = static_cast<float>(v);
+      }
+      p = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
       if (!p) break;
       ++p;
     }

@@ -347,7 +347,7 @@ void readTiming(const Yaml& t, CosimParams& c) {
   if (t.has("ticks_per_frame")) c.ticksPerFrame = positiveInt(t.child("ticks_per_frame"));
   if (t.has("command_latency_ticks")) {
     const double v = t.child("command_latency_ticks").num();
-    if (v < 0 || v != std::floor(v)) t.child("command_latency_ticks").fail("must be a whole number >= 0");
+    if (v < 0 || v != std::floor(v) || v > 1e9) t.child("command_latency_ticks").fail("must be a whole number in [0, 1e9]");
     c.commandLatencyTicks = static_cast<int>(v);
   }
 }

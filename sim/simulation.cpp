@@ -4,6 +4,7 @@
 #include "online_layer.hpp"
 #include "posture_hold.hpp"
 
+#include <dmc/errors.hpp>
 #include <dmc/forward_kinematics.hpp>
 
 #include <cmath>
@@ -57,7 +58,14 @@ Simulation::Simulation(const PreparedRun& run, const MetricsOptions& metrics, bo
       stopOnFall_(stopOnFall) {
   const Scenario& s = run.scenario;
   cs_.reset(plantStart(m_, s, run.q0), VecX::Zero(m_.nv));
-  steps_ = static_cast<long>(std::llround(s.duration * s.cosim.tickRate / s.cosim.ticksPerMechanicalStep));
+  // In double first: a duration beyond long's range (1e300) made llround's result undefined, and a run
+  // shorter than one step would end with an empty log and a "did not fall".
+  const double steps = std::round(s.duration * s.cosim.tickRate / s.cosim.ticksPerMechanicalStep);
+  if (!(steps >= 1.0) || steps > 1e10)
+    throw ConfigError("duration: " + std::to_string(s.duration) + " s is " + std::to_string(steps) +
+                      " mechanical steps of " + std::to_string(s.cosim.ticksPerMechanicalStep / s.cosim.tickRate) +
+                      " s: a run needs 1 to 1e10 of them");
+  steps_ = static_cast<long>(steps);
 }
 
 Simulation::~Simulation() = default;

@@ -93,7 +93,18 @@ if(DMC_BUILD_SIM)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "unknown option" $<TARGET_FILE:dmc-cosim> --fast)
   add_test(NAME cosim.missing_scenario
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 1 "error: .*nowhere.yaml" $<TARGET_FILE:dmc-cosim> nowhere.yaml)
-  set_tests_properties(cosim.default_short cosim.help cosim.bad_option cosim.missing_scenario PROPERTIES LABELS "cosim;cli")
+  # Numbers are whole arguments (std::stod took "0.05abc" as 0.05), and a run is at least one step long.
+  add_test(NAME cosim.bad_number
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "bad value for --duration: '0.05abc'" $<TARGET_FILE:dmc-cosim>
+                   --duration 0.05abc)
+  add_test(NAME cosim.shorter_than_a_step
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 1 "error: duration: .* a run needs 1 to 1e10 of them"
+                   $<TARGET_FILE:dmc-cosim> --duration 1e-5 --no-replay --out ${CMAKE_CURRENT_BINARY_DIR}/cosim_too_short)
+  add_test(NAME inspector.bad_seed
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "bad value for --seed: '-1'" $<TARGET_FILE:dmc-model>
+                   check-dynamics ${PROJECT_SOURCE_DIR}/robots/dmc_jaxon/robot.yaml --seed -1)
+  set_tests_properties(cosim.default_short cosim.help cosim.bad_option cosim.missing_scenario cosim.bad_number
+                       cosim.shorter_than_a_step inspector.bad_seed PROPERTIES LABELS "cosim;cli")
 
   # The replay page in headless Chromium (Debian's), no network: loads, renders the robot, follows the
   # slider, poses the robot where the log has it; bad run folders are errors naming the file; snapshots.
@@ -102,7 +113,9 @@ if(DMC_BUILD_SIM)
                    ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_check.py $<TARGET_FILE:dmc-cosim> $<TARGET_FILE:dmc-replay>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_check)
   add_test(NAME replay.usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "usage" $<TARGET_FILE:dmc-replay>)
-  set_tests_properties(replay.browser replay.usage PROPERTIES LABELS "replay;cli" TIMEOUT 300)
+  add_test(NAME replay.bad_fps  # a frame rate of 1e-300 once gave an endless frame loop
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "bad value for --fps" $<TARGET_FILE:dmc-replay> run --fps 1e-300)
+  set_tests_properties(replay.browser replay.usage replay.bad_fps PROPERTIES LABELS "replay;cli" TIMEOUT 300)
 endif()
 
 # The measured figures (issue 13): every target as data, checked with negative controls (a lowered budget, a

@@ -491,3 +491,42 @@ TEST(BadInput, ListItemErrorsNameTheFileAndKey) {
   expectAll(msg, {"size_item.yaml: contacts.tool_tip.size[0]: 'abc' is not a number"});
   EXPECT_EQ(msg.find("(top level)"), std::string::npos) << msg;
 }
+
+// 7. Inputs whose parsing recursed once per level, to a stack overflow (SIGSEGV): elements nested 50,000
+// deep (TinyXML's element parser) and a chain of 30,000 links (the builder's walk into bodies). Both are
+// refused by a count before the recursion; elements inside a comment do not count, and a
+// chain at the limit's scale loads.
+TEST(BadInput, DeepNestsAndDeepChainsAreRefusedBeforeTheyRecurse) {
+  std::string nest = "<?xml version=\"1.0\"?>\n<robot name=\"x\">";
+  for (int i = 0; i < 50000; ++i) nest += "<a>";
+  for (int i = 0; i < 50000; ++i) nest += "</a>";
+  nest += "</robot>\n";
+  auto error = [](const std::string& xml, const std::string& source) {
+    try {
+      urdf::loadUrdfString(xml, source);
+      ADD_FAILURE() << source << " loaded";
+    } catch (const DescriptionError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  expectAll(error(nest, "deep_nest.urdf"), {"deep_nest.urdf", "nest more than 100 deep"});
+  auto chain = [](int n) {
+    std::string u = "<?xml version=\"1.0\"?>\n<robot name=\"chain\">\n";
+    for (int i = 0; i <= n; ++i)
+      u += "<link name=\"l" + std::to_string(i) + "\"><inertial><mass value=\"1\"/>"
+           "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n";
+    for (int i = 0; i < n; ++i)
+      u += "<joint name=\"j" + std::to_string(i) + "\" type=\"revolute\"><parent link=\"l" + std::to_string(i) +
+           "\"/><child link=\"l" + std::to_string(i + 1) + "\"/><origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/>"
+           "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/></joint>\n";
+    return u + "</robot>\n";
+  };
+  expectAll(error(chain(30000), "deep_chain.urdf"), {"deep_chain.urdf", "link 'l1001'", "1001 joints below its root", "at most 1000"});
+  EXPECT_EQ(urdf::loadUrdfString(chain(1000), "chain_1000.urdf").nv, 1000 + 6);
+  std::string commented = tinyArmUrdf();
+  std::string deepComment = "<!--";
+  for (int i = 0; i < 500; ++i) deepComment += "<a>";
+  commented = replaced(commented, "<link", deepComment + " --><link");
+  EXPECT_NO_THROW(urdf::loadUrdfString(commented, "commented.urdf"));
+}

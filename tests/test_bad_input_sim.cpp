@@ -10,6 +10,8 @@
 #include "robot.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
+#include "keyframes.hpp"
+#include "table_mesh.hpp"
 
 #include "sitting_fixture.hpp"
 
@@ -165,4 +167,33 @@ TEST(BadInputSim, ASetEditWithADuplicateKeyIsRefused) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("--set scene={table: true, table: false}: line 1: key 'table' appears twice"), std::string::npos) << msg;
   }
+}
+
+// 5. Sizes that hung or overflowed instead of being refused: a table mesh of 3e-4 m faces (setup did not end
+// in 90 s; 1e-6 exhausted memory), a command latency of 3e9 ticks (cast to int, undefined; its message said
+// "must be positive"), and a motion keyframe naming a contact twice (two shares of the weight on one
+// wrench, as the static plan and the scenario refuse).
+TEST(BadInputSim, MeshSizeLatencyAndRepeatedKeyframeContactsAreRefused) {
+  auto expectConfigError = [](auto&& f, const std::vector<std::string>& parts) {
+    try {
+      f();
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      for (const std::string& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << p << " not in: " << e.what();
+    }
+  };
+  const Vec3 half(0.4, 0.6, 0.05);  // the scenarios' table
+  expectConfigError([&] { sim::brickMesh(half, 3e-4, sim::MeshTriangulation::Diagonal); },
+                    {"scene.table.mesh_edge_length", "2000 faces", "at most 300"});
+  EXPECT_GT(sim::brickMesh(half, 0.002, sim::MeshTriangulation::Centroid).getNumFaces(), 0);  // at the bound
+  const std::string sitting = test::sourcePath("scenarios/sitting.yaml");
+  expectConfigError([&] { sim::loadScenario(sitting, {"timing.command_latency_ticks=3e9"}); },
+                    {"command_latency_ticks", "must be a whole number in [0, 1e9]"});
+  std::string motion = test::readAll(test::sourcePath("tests/data/motion_tiny.yaml"));
+  const std::string once = "contacts: [rarm_palm, larm_palm,", twice = "contacts: [rarm_palm, larm_palm, rarm_palm,";
+  ASSERT_NE(motion.find(once), std::string::npos);
+  motion.replace(motion.find(once), once.size(), twice);
+  const std::string path = test::scratchDir("bad_input_sim") + "/motion_twice.yaml";
+  std::ofstream(path) << motion;
+  expectConfigError([&] { sim::loadKeyframeMotion(path); }, {"motion_twice.yaml", "contact 'rarm_palm' is named twice"});
 }

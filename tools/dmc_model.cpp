@@ -8,6 +8,7 @@
 #include <dmc/dmc.hpp>
 #include <dmc/urdf.hpp>
 
+#include "cli_number.hpp"
 #include "dynamics_check.hpp"
 
 #include "../src/config/json.hpp"
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -166,9 +168,9 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--samples") samples = std::stoi(value("--samples"));
-      else if (a == "--tolerance") tol = std::stod(value("--tolerance"));
-      else if (a == "--seed") seed = std::stoull(value("--seed"));
+      if (a == "--samples") samples = static_cast<int>(dmc::sim::cli::whole(value("--samples"), 1, 10000000));
+      else if (a == "--tolerance") tol = dmc::sim::cli::number(value("--tolerance"), 1e-300, 1.0);
+      else if (a == "--seed") seed = static_cast<unsigned long long>(dmc::sim::cli::whole(value("--seed"), 0, std::numeric_limits<long long>::max()));
       else if (a == "--json") jsonOut = value("--json");
       else if (a == "--out") out = value("--out");
       else if (a == "--strict") strict = true;
@@ -176,8 +178,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "dmc-model: unknown option '%s'\n", a.c_str());
         return usage(stderr);
       }
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "dmc-model: bad value for %s\n", a.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dmc-model: bad value for %s: %s\n", a.c_str(), e.what());
       return 2;
     }
   }

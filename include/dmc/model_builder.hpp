@@ -146,6 +146,7 @@ class ModelBuilder {
     if (links_.empty()) fail("the robot has no links");
     const std::map<std::string, int> linkIdx = checkLinks();
     const Tree tree = checkJoints(linkIdx);
+    checkDepth(tree, linkIdx);
     const int rootIdx = findRoot(linkIdx, tree, rootLink);
     Model m;
     m.name = name_;
@@ -340,6 +341,30 @@ class ModelBuilder {
   }
 
   /// The given root link (which must have no parent joint), else the unique link without one.
+  /// The walk into bodies recurses once per level of the tree: a chain deeper than kMaxTreeDepth links is
+  /// refused here, before its recursion could overflow the stack (a humanoid is about 10 deep). Iterative,
+  /// each link's depth found once; a loop (no root above it) stops its count and is reported by build().
+  static constexpr int kMaxTreeDepth = 1000;
+  void checkDepth(const Tree& tree, const std::map<std::string, int>& linkIdx) const {
+    const int n = static_cast<int>(links_.size());
+    std::vector<int> depth(n, -1), path;
+    for (int i = 0; i < n; ++i) {
+      path.clear();
+      int l = i;
+      while (l >= 0 && depth[l] < 0 && static_cast<int>(path.size()) <= n) {
+        path.push_back(l);
+        const int pj = tree.parentJoint[l];
+        l = pj < 0 ? -1 : linkIdx.at(joints_[pj].parent);
+      }
+      if (static_cast<int>(path.size()) > n) continue;  // a loop
+      int d = l < 0 ? 0 : depth[l] + 1;
+      for (auto it = path.rbegin(); it != path.rend(); ++it) depth[*it] = d++;
+      if (d - 1 > kMaxTreeDepth)
+        fail("link '" + links_[i].name + "' is " + std::to_string(d - 1) + " joints below its root: at most " +
+             std::to_string(kMaxTreeDepth) + " (the walk into bodies recurses once per level)");
+    }
+  }
+
   int findRoot(const std::map<std::string, int>& linkIdx, const Tree& tree, const std::string& rootLink) const {
     int rootIdx = -1;
     if (!rootLink.empty()) {

@@ -9,9 +9,11 @@
 
 #include "../config/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -66,6 +68,33 @@ std::vector<std::string> declarationOrder(const std::string& xml, const std::str
   return names;
 }
 
+/// The deepest nesting of elements in an XML text (a plain scan: comments, CDATA, declarations and quoted
+/// attribute values skipped). TinyXML parses an element by recursion, and a deep enough nest overflows the
+/// stack; a URDF is about 5 deep.
+std::size_t xmlElementDepth(const std::string& x) {
+  std::size_t depth = 0, deepest = 0;
+  auto skipTo = [&](std::size_t from, const char* end) {
+    const std::size_t e = x.find(end, from);
+    return e == std::string::npos ? x.size() : e + std::strlen(end);
+  };
+  for (std::size_t i = x.find('<'); i < x.size(); i = x.find('<', i)) {
+    if (x.compare(i, 4, "<!--") == 0) { i = skipTo(i + 4, "-->"); continue; }
+    if (x.compare(i, 9, "<![CDATA[") == 0) { i = skipTo(i + 9, "]]>"); continue; }
+    if (x.compare(i, 2, "<?") == 0 || x.compare(i, 2, "<!") == 0) { i = skipTo(i + 2, ">"); continue; }
+    const bool closing = x.compare(i, 2, "</") == 0;
+    std::size_t j = i + 1;
+    for (char quote = 0; j < x.size() && (quote || x[j] != '>'); ++j)
+      if (x[j] == '"' || x[j] == '\'') quote = quote == x[j] ? 0 : (quote ? quote : x[j]);
+    const bool selfClosing = j < x.size() && x[j - 1] == '/';
+    if (closing) depth -= depth > 0 ? 1 : 0;
+    else if (!selfClosing) deepest = std::max(deepest, ++depth);
+    i = j;
+  }
+  return deepest;
+}
+
+constexpr std::size_t kMaxXmlDepth = 100;
+
 SE3 toSE3(const ::urdf::Pose& p) {
   const Quat Q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
   return {Q.normalized().toRotationMatrix(), Vec3(p.position.x, p.position.y, p.position.z)};
@@ -76,6 +105,9 @@ SE3 toSE3(const ::urdf::Pose& p) {
 ::urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& text, const std::string& source,
                                           std::vector<LoadWarning>& warnings) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw ModelError(source + ": the file is empty");
+  if (xmlElementDepth(text) > kMaxXmlDepth)
+    throw ModelError(source + ": not a valid URDF: its elements nest more than " + std::to_string(kMaxXmlDepth) +
+                     " deep (a URDF is about 5; the XML parser recurses once per level)");
   bool renamed = false;
   const std::string xml = parsableUrdfText(text, fs::path(source).stem().string(), &renamed);
   if (renamed)

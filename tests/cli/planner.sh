@@ -3,7 +3,8 @@
 #  - one thread, two threads and `mpirun -np 2` give byte-identical journals and plans;
 #  - a search killed (SIGKILL) mid-way and resumed gives the uninterrupted journal and plan;
 #  - dmc-cosim runs the planner's plan file to the planner's own verification figures;
-#  - a planning-file typo, an occupied folder and a changed planning file are errors that say so.
+#  - a planning-file typo, an occupied folder, a search without one valid evaluation and a changed planning
+#    file are errors that say so.
 set -euo pipefail
 plan=$1; cosim=$2; src=$3; work=$4
 rm -rf "$work"; mkdir -p "$work"
@@ -73,6 +74,9 @@ sed -e "s|^scenario: .*|scenario: $src/scenarios/sitting_sideways.yaml|" -e "s|^
     -e 's/  seed: 3/  seeed: 3/' "$P" > "$work/planning_typo.yaml"
 out=$("$plan" "$work/planning_typo.yaml" --out "$work/typo" 2>&1) && fail "a typo was accepted"
 grep -q "planning_typo.yaml: search.*seeed" <<< "$out" || fail "the typo's message does not name the file and key: $out"
+out=$("$plan" "$P" --out "$work/invalid" --workers 1 --no-verify --set 'variables.0.keys={cycle.0.tau.NOPE: 1}' 2>&1) \
+  && fail "a search without one valid evaluation exited 0: $out"
+grep -q "none of the 16 evaluations was valid" <<< "$out" || fail "no message for a search without a valid evaluation: $out"
 cp -r "$work/w1" "$work/changed"
 echo "# edited" >> "$work/changed/planning.yaml"
 out=$("$plan" --resume "$work/changed" 2>&1) && fail "a changed planning file was resumed"

@@ -115,6 +115,42 @@ def check_bad_input(replay, run, work):
     with open(os.path.join(cut, "log.csv"), "w") as f:
         f.write(text[:-25])  # the last line cut mid-row
     expect_rejected(replay, cut, "truncated log", os.path.join(cut, "log.csv") + ": line")
+    check_bad_values(replay, run, work)
+
+
+def edited_log(run, work, name, edit):
+    """A copy of the run whose log.csv rows (a list of lists of fields, header first) went through edit."""
+    d = os.path.join(work, name)
+    shutil.copytree(run, d, dirs_exist_ok=True)
+    with open(os.path.join(run, "log.csv")) as f:
+        rows = [line.rstrip("\n").split(",") for line in f]
+    edit(rows)
+    with open(os.path.join(d, "log.csv"), "w") as f:
+        f.write("".join(",".join(r) + "\n" for r in rows))
+    return d
+
+
+def check_bad_values(replay, run, work):
+    """A time going back on a later line, a field that is not a number, a NaN pose (in a row the page keeps):
+    errors naming the line and column. A second time a hair above the first (the frame stride was once cast from 1/(1e-30 fps)
+    to size_t, an endless loop) loads within the timeout."""
+    def back(rows):
+        rows[6][0] = rows[2][0]
+    expect_rejected(replay, edited_log(run, work, "time_back", back), "time going back", "line 7: the time column does not increase")
+
+    def column(rows, name, value, line):
+        rows[line - 1][rows[0].index(name)] = value
+    # The first and the last row are always among the frames the page keeps.
+    d = edited_log(run, work, "garbage", lambda rows: column(rows, "root_z_m", "garbage", 2))
+    expect_rejected(replay, d, "a field that is not a number", "line 2, column 'root_z_m': not a number")
+    with open(os.path.join(run, "log.csv")) as f:
+        lines = sum(1 for _ in f)
+    d = edited_log(run, work, "nan_pose", lambda rows: column(rows, "root_qw", "nan", lines))
+    expect_rejected(replay, d, "a NaN pose", "line %d, column 'root_qw': not finite" % lines)
+    d = edited_log(run, work, "tiny_step", lambda rows: column(rows, "t_s", "1e-30", 3))
+    p = subprocess.run([replay, d], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, ("a tiny first step", p.returncode, p.stderr)
+    print("a first step of 1e-30 s: the page is written")
 
 
 def check_snapshots(replay, run, work):

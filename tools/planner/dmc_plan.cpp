@@ -360,6 +360,17 @@ void printResult(const dmc::plan::BestReport& r, const std::string& out) {
               out.c_str());
 }
 
+/// True (and says so on stderr) when no evaluation of the search was valid: a misnamed joint or contact, a
+/// scenario that cannot run a plan. Its "best" is then the invalid weight at whatever point the search
+/// ended on, not a result; the files stay for the diagnosis.
+bool allInvalid(const dmc::plan::Journal& journal, const dmc::plan::BestReport& best) {
+  for (const auto& r : journal.records())
+    if (r.values[dmc::plan::kInvalid] == 0.0) return false;
+  std::fprintf(stderr, "dmc-plan: error: none of the %zu evaluations was valid%s%s\n", journal.size(),
+               best.verificationFailure.empty() ? "" : "; the best candidate's: ", best.verificationFailure.c_str());
+  return true;
+}
+
 /// The search and its result files: journal.txt, convergence.csv, motion.yaml, verify/ and plan.csv (the
 /// full run of the best candidate), best.json.
 int searchAndReport(const Arguments& a, const Planning& p, const dmc::plan::EvaluationInputs& in, const Evaluator& evaluate,
@@ -390,7 +401,7 @@ int searchAndReport(const Arguments& a, const Planning& p, const dmc::plan::Eval
   }
   dmc::plan::writeBestJson(a.out + "/best.json", best);
   printResult(best, a.out);
-  return 0;
+  return allInvalid(journal, best) ? 1 : 0;
 }
 
 int run(int argc, char** argv, int rank, int size, bool mpi) {

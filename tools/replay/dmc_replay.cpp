@@ -1,5 +1,6 @@
 // dmc-replay RUN_DIR [RUN_DIR ...] [--out FILE] [--snapshots T[:LABEL],...] [--labels A,B] [--fps N]
 //            [--tile WxH]: the replay page of run folders, or a strip of snapshots rendered by headless Chromium.
+#include "cli_number.hpp"
 #include "replay.hpp"
 
 #include <cstdio>
@@ -40,7 +41,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 void parseSnapshots(const std::string& arg, dmc::sim::ReplayOptions& o) {
   for (const std::string& item : split(arg, ',')) {
     const std::size_t colon = item.find(':');
-    o.snapshots.push_back(std::stod(item.substr(0, colon)));
+    o.snapshots.push_back(dmc::sim::cli::number(item.substr(0, colon), 0.0, 1e9));
     o.snapshotLabels.push_back(colon == std::string::npos ? "" : item.substr(colon + 1));
   }
 }
@@ -111,18 +112,17 @@ int main(int argc, char** argv) {
       else if (a == "--out") out = value();
       else if (a == "--snapshots") parseSnapshots(value(), o);
       else if (a == "--labels") o.runLabels = split(value(), ',');
-      else if (a == "--fps") { o.minFps = std::stod(value()); if (!(o.minFps > 0)) throw std::invalid_argument("fps"); }
+      else if (a == "--fps") o.minFps = dmc::sim::cli::number(value(), 1e-3, 1e4);
       else if (a == "--tile") {
         const std::vector<std::string> wh = split(value(), 'x');
         if (wh.size() != 2) throw std::invalid_argument("tile");
-        o.tileWidth = std::stoi(wh[0]);
-        o.tileHeight = std::stoi(wh[1]);
-        if (o.tileWidth < 64 || o.tileHeight < 64) throw std::invalid_argument("tile");
+        o.tileWidth = static_cast<int>(dmc::sim::cli::whole(wh[0], 64, 8192));
+        o.tileHeight = static_cast<int>(dmc::sim::cli::whole(wh[1], 64, 8192));
       }
       else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "dmc-replay: unknown option '%s'\n", a.c_str()); return usage(stderr); }
       else dirs.push_back(a);
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "dmc-replay: bad value for %s\n", a.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dmc-replay: bad value for %s: %s\n", a.c_str(), e.what());
       return 2;
     }
   }
