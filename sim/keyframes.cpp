@@ -326,10 +326,17 @@ std::vector<Placed> placedContacts(const Model& m, const KeyframeMotion& mo, con
   return placed;
 }
 
+constexpr double kMaxPlanSamples = 1e6;
+
 /// Samples of the plan (one every dt, both ends included), empty.
 PlanTrajectory emptyPlan(const KeyframeMotion& mo) {
   const double T = mo.keyframes.back().t;
   const double steps = T / mo.dt;
+  // Each sample holds every contact's plan and a posture: a million (half an hour at 2 ms) is far beyond any
+  // motion, and a dt of 1e-9 s or a keyframe at 1e7 s asked for more memory than the machine has.
+  if (!(steps <= kMaxPlanSamples))
+    throw ConfigError(mo.path + ": dt: the motion's length (" + std::to_string(T) + " s) is " + std::to_string(steps) +
+                      " samples of dt (" + std::to_string(mo.dt) + " s): at most 1e6");
   if (steps < 1.0 || std::abs(steps - std::round(steps)) > 1e-6)
     throw ConfigError(mo.path + ": dt: the motion's length (" + std::to_string(T) + " s) must be a whole number (>= 1) of dt (" +
                       std::to_string(mo.dt) + " s)");

@@ -172,7 +172,7 @@ TEST(BadInputSim, ASetEditWithADuplicateKeyIsRefused) {
 // 5. Sizes that hung or overflowed instead of being refused: a table mesh of 3e-4 m faces (setup did not end
 // in 90 s; 1e-6 exhausted memory), a command latency of 3e9 ticks (cast to int, undefined; its message said
 // "must be positive"), and a motion keyframe naming a contact twice (two shares of the weight on one
-// wrench, as the static plan and the scenario refuse).
+// wrench, as the static plan and the scenario refuse), and a plan of half a billion samples.
 TEST(BadInputSim, MeshSizeLatencyAndRepeatedKeyframeContactsAreRefused) {
   auto expectConfigError = [](auto&& f, const std::vector<std::string>& parts) {
     try {
@@ -196,4 +196,8 @@ TEST(BadInputSim, MeshSizeLatencyAndRepeatedKeyframeContactsAreRefused) {
   const std::string path = test::scratchDir("bad_input_sim") + "/motion_twice.yaml";
   std::ofstream(path) << motion;
   expectConfigError([&] { sim::loadKeyframeMotion(path); }, {"motion_twice.yaml", "contact 'rarm_palm' is named twice"});
+  // A dt of 1e-9 s asked for half a billion samples (bad_alloc, no key named): at most a million.
+  const Model& m = test::dmcJaxon();
+  const sim::KeyframeMotion fine = sim::loadKeyframeMotion(test::sourcePath("tests/data/motion_tiny.yaml"), {"dt=1.0e-9"});
+  expectConfigError([&] { sim::planFromKeyframes(m, fine, test::sittingLikeConfiguration(m)); }, {"motion_tiny.yaml", "dt", "at most 1e6"});
 }
