@@ -4,11 +4,19 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace dmc::sim::cli {
+
+/// "'text' is not a <what> in [lo, hi]", the bounds as %g (std::to_string prints 1e-9 as 0.000000).
+inline std::invalid_argument outOfRange(const std::string& text, const char* what, double lo, double hi) {
+  char range[64];
+  std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+  return std::invalid_argument("'" + text + "' is not " + what + " in " + range);
+}
 
 /// The whole of `text` as a finite number in [lo, hi]; std::invalid_argument otherwise.
 inline double number(const std::string& text, double lo, double hi) {
@@ -16,7 +24,7 @@ inline double number(const std::string& text, double lo, double hi) {
   char* end = nullptr;
   const double v = std::strtod(b, &end);
   if (end == b || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
-    throw std::invalid_argument("'" + text + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw outOfRange(text, "a number", lo, hi);
   return v;
 }
 
@@ -27,7 +35,7 @@ inline long long whole(const std::string& text, long long lo, long long hi) {
   errno = 0;
   const long long v = std::strtoll(b, &end, 10);
   if (end == b || *end != '\0' || errno == ERANGE || v < lo || v > hi)
-    throw std::invalid_argument("'" + text + "' is not a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw outOfRange(text, "a whole number", static_cast<double>(lo), static_cast<double>(hi));
   return v;
 }
 

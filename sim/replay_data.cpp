@@ -126,7 +126,8 @@ std::vector<std::size_t> keptRows(const CsvLines& c, const ReplayOptions& o, con
   std::vector<double> t(c.rows.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     t[i] = field(c.rows[i].first, c.rows[i].second, path, i + 2, "t_s");
-    if (!std::isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1])))
+    if (!std::isfinite(t[i])) throw RuntimeError(path + ": line " + std::to_string(i + 2) + ", column 't_s': not finite");
+    if (i > 0 && !(t[i] > t[i - 1]))
       throw RuntimeError(path + ": line " + std::to_string(i + 2) + ": the time column does not increase");
   }
   const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;

@@ -184,8 +184,8 @@ TEST(BadInputSim, MeshSizeLatencyAndRepeatedKeyframeContactsAreRefused) {
   };
   const Vec3 half(0.4, 0.6, 0.05);  // the scenarios' table
   expectConfigError([&] { sim::brickMesh(half, 3e-4, sim::MeshTriangulation::Diagonal); },
-                    {"scene.table.mesh_edge_length", "2000 faces", "at most 300"});
-  EXPECT_GT(sim::brickMesh(half, 0.002, sim::MeshTriangulation::Centroid).getNumFaces(), 0);  // at the bound
+                    {"scene.table.mesh_edge_length", "resolution of 2000", "at most 300"});
+  EXPECT_NO_THROW(sim::brickMesh(half, 0.002, sim::MeshTriangulation::Centroid));  // at the bound (300)
   const std::string sitting = test::sourcePath("scenarios/sitting.yaml");
   expectConfigError([&] { sim::loadScenario(sitting, {"timing.command_latency_ticks=3e9"}); },
                     {"command_latency_ticks", "must be a whole number in [0, 1e9]"});

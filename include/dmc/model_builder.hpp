@@ -340,23 +340,28 @@ class ModelBuilder {
          "with a coordinate of its own (mimic policy 'independent': the coupling is not modelled)");
   }
 
-  /// The given root link (which must have no parent joint), else the unique link without one.
   /// The walk into bodies recurses once per level of the tree: a chain deeper than kMaxTreeDepth links is
   /// refused here, before its recursion could overflow the stack (a humanoid is about 10 deep). Iterative,
-  /// each link's depth found once; a loop (no root above it) stops its count and is reported by build().
+  /// each link visited once: a walk up marks its path, and one that closes on itself (a loop, no root above
+  /// it; build() reports it) marks its links as such, so no later walk climbs it again.
   static constexpr int kMaxTreeDepth = 1000;
   void checkDepth(const Tree& tree, const std::map<std::string, int>& linkIdx) const {
+    constexpr int kUnknown = -1, kOnPath = -2, kInLoop = -3;
     const int n = static_cast<int>(links_.size());
-    std::vector<int> depth(n, -1), path;
+    std::vector<int> depth(n, kUnknown), path;
     for (int i = 0; i < n; ++i) {
       path.clear();
       int l = i;
-      while (l >= 0 && depth[l] < 0 && static_cast<int>(path.size()) <= n) {
+      while (l >= 0 && depth[l] == kUnknown) {
+        depth[l] = kOnPath;
         path.push_back(l);
         const int pj = tree.parentJoint[l];
         l = pj < 0 ? -1 : linkIdx.at(joints_[pj].parent);
       }
-      if (static_cast<int>(path.size()) > n) continue;  // a loop
+      if (l >= 0 && depth[l] < 0) {  // closed on this path (a loop) or reached one
+        for (int p : path) depth[p] = kInLoop;
+        continue;
+      }
       int d = l < 0 ? 0 : depth[l] + 1;
       for (auto it = path.rbegin(); it != path.rend(); ++it) depth[*it] = d++;
       if (d - 1 > kMaxTreeDepth)
@@ -365,6 +370,7 @@ class ModelBuilder {
     }
   }
 
+  /// The given root link (which must have no parent joint), else the unique link without one.
   int findRoot(const std::map<std::string, int>& linkIdx, const Tree& tree, const std::string& rootLink) const {
     int rootIdx = -1;
     if (!rootLink.empty()) {
