@@ -8,8 +8,9 @@ seed: 1
 initial_posture: sitting
 scene:
   ground: true
-  # mesh_edge_length and mesh_triangulation (diagonal: Simbody's split of each quad, the default; centroid:
-  # four triangles around its centre, mirror symmetric) shape the table's mesh on plant.contact: mesh only.
+  # mesh_edge_length (the resolution: faces of about twice it, 19.7 mm here, sim/plant.hpp) and
+  # mesh_triangulation (diagonal: Simbody's split of each quad, the default; centroid: four triangles around
+  # its centre, mirror symmetric) shape the table's mesh on plant.contact: mesh only.
   table: {top_center: [0.0, 0.0, 0.6], size: [0.8, 1.2, 0.1], mesh_edge_length: 0.01, layer_thickness: 0.02}
   robot_material: {stiffness: 1.0e7, dissipation: 1.0, static_friction: 0.8, dynamic_friction: 0.6, viscous_friction: 0.0}
   environment_material: {stiffness: 5.0e7, dissipation: 1.0, static_friction: 0.8, dynamic_friction: 0.6, viscous_friction: 0.0}

@@ -52,8 +52,10 @@ struct TableParams {
   bool enabled = true;
   Vec3 topCenter = Vec3(0.0, 0.0, 0.6);  ///< world position of the centre of the table top
   Vec3 size = Vec3(0.8, 1.2, 0.1);       ///< x, y extent and thickness, m
-  /// Edge length of the brick mesh's faces, m. Sphere-mesh contact is an elastic foundation with one spring
-  /// per face, so faces must be much smaller than the contact spheres.
+  /// The brick mesh's resolution, m: max(size)/2 over it is the number of extra vertices Simbody's
+  /// createBrickMesh puts on the whole longest edge, so the faces come out about twice this (0.01 on the
+  /// 1.2 m table: 19.7 mm; table_mesh.cpp). Sphere-mesh contact is an elastic foundation with one spring
+  /// per triangle, so faces must be much smaller than the contact patches.
   double meshEdgeLength = 0.01;
   /// The mesh's quads split along one diagonal (Simbody's way, the previous path) or around their centres.
   MeshTriangulation meshTriangulation = MeshTriangulation::Diagonal;

@@ -12,14 +12,14 @@ namespace dmc::sim {
 SimTK::PolygonalMesh brickMesh(const Vec3& half, double edgeLength, MeshTriangulation t) {
   if (!(edgeLength > 0.0) || !(half.minCoeff() > 0.0))
     throw std::invalid_argument("brickMesh: the half extents and the edge length must be > 0");
-  // Faces along the longest half side: the triangles grow with its square, and Simbody builds a tree over
-  // them and searches it in every step (600, 1 mm faces on the 1.2 m table, took 26 s to set up; 2000 did
-  // not finish in 90 s). 300 is 2 mm faces on that table.
+  // The resolution: the triangles grow with its square, and Simbody builds a tree over them and searches it
+  // in every step (600, mesh_edge_length 1 mm on the 1.2 m table, took 26 s to set up; 2000 did not finish
+  // in 90 s). 300 is 4 mm faces on that table.
   const double faces = std::floor(half.maxCoeff() / edgeLength + 0.5);
   if (!(faces <= kMaxMeshResolution)) {
     char what[200];
-    std::snprintf(what, sizeof what, "scene.table.mesh_edge_length: %g m gives %.0f faces along the table's longest "
-                  "half side: at most %d", edgeLength, faces, kMaxMeshResolution);
+    std::snprintf(what, sizeof what, "scene.table.mesh_edge_length: %g m gives the table's mesh a resolution of %.0f "
+                  "(extra vertices on its longest edge): at most %d", edgeLength, faces, kMaxMeshResolution);
     throw ConfigError(what);
   }
   const int resolution = static_cast<int>(faces);

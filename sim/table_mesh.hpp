@@ -20,11 +20,14 @@ enum class MeshTriangulation {
   Centroid,
 };
 
-/// The most faces along the brick's longest half side (ConfigError beyond it, naming the edge length).
+/// The largest resolution (ConfigError beyond it, naming the edge length): the extra vertices on the
+/// brick's longest edge.
 constexpr int kMaxMeshResolution = 300;
 
-/// A brick of half extents `half` (m) in faces of about `edgeLength` (m) along its longest side
-/// (PolygonalMesh::createBrickMesh's resolution rule), split into triangles as `t` says.
+/// A brick of half extents `half` (m) at resolution max(half) / edgeLength (the rule Simbody's documentation
+/// of PolygonalMesh::createBrickMesh gives for faces of edgeLength; createBrickMesh spreads those extra
+/// vertices over the whole longest edge, so the faces come out about twice edgeLength), split into
+/// triangles as `t` says.
 SimTK::PolygonalMesh brickMesh(const Vec3& half, double edgeLength, MeshTriangulation t);
 
 }  // namespace dmc::sim

@@ -161,7 +161,8 @@ TEST(AnalyticContact, SphereAgainstASphereIsSimbodysHertzContact) {
 }
 
 TEST(AnalyticContact, SphereOnAFineBrickMeshIsTheElasticFoundationsContinuumLimit) {
-  // 2 mm faces under a patch of 6 to 12 mm radius: the mesh's force is the face sum of the law the
+  // 3.9 mm faces (mesh_edge_length 0.002; createBrickMesh's resolution 50 over the 0.2 m edge) under a patch
+  // of 6 to 12 mm radius: the mesh's force is the face sum of the law the
   // analytic element integrates. Springs, dissipation and their integral first, without friction.
   {
     Scene s(Scene::Brick, 0.002, /*friction=*/false);
@@ -197,9 +198,11 @@ TEST(AnalyticContact, SphereOnAFineBrickMeshIsTheElasticFoundationsContinuumLimi
 // a sphere pressed in at (x, y) and at (x, -y), where the 1 cm grid is symmetric, meets springs at different
 // places. Split around the quads' centres, the same faces are mirror symmetric, and the mirrored contact
 // gets the mirrored force. At either split the continuum limit holds on fine faces (the test above, and
-// here the centroid split on 2 mm faces against the analytic force).
+// here the centroid split on 3.9 mm faces against the analytic force).
 TEST(MeshContact, OnlyTheCentroidSplitIsMirrorSymmetric) {
-  const double depth = 0.002;  // a patch of 12.6 mm radius over 1 cm faces
+  // mesh_edge_length 0.01 on this 0.2 m brick: 18 mm faces (createBrickMesh spreads resolution 10 over the
+  // whole edge), as coarse as the scenarios' 19.7 mm; a patch of 12.6 mm radius.
+  const double depth = 0.002;
   auto asymmetry = [&](MeshTriangulation split) {
     Scene s(Scene::Brick, 0.01, /*friction=*/false, split);
     Vec3 f[2], p, m;
@@ -212,14 +215,14 @@ TEST(MeshContact, OnlyTheCentroidSplitIsMirrorSymmetric) {
   };
   const double diagonal = asymmetry(MeshTriangulation::Diagonal), centroid = asymmetry(MeshTriangulation::Centroid);
   EXPECT_LT(centroid, 1e-9);
-  EXPECT_GT(diagonal, 1e-3) << "Simbody's split: the mirrored contact's force differs";
+  EXPECT_GT(diagonal, 0.05) << "Simbody's split: the mirrored contact's force differs";  // measured 0.114
   Scene fine(Scene::Brick, 0.002, /*friction=*/false, MeshTriangulation::Centroid);
   fine.place(Vec3(0.003, -0.004, fine.r - depth), Vec3::Zero(), Vec3::Zero());
   Vec3 fs, ps, ms, fa, pa;
   ASSERT_TRUE(fine.simbodyForce(fs, ps, ms));
   ASSERT_TRUE(fine.analyticForce(fa, pa));
   EXPECT_NEAR(fa.z(), fs.z(), 0.02 * fs.z());
-  std::printf("mirror asymmetry of a 1 cm mesh's force: diagonal split %.2e, centroid split %.2e\n", diagonal, centroid);
+  std::printf("mirror asymmetry of an 18 mm mesh's force: diagonal split %.2e, centroid split %.2e\n", diagonal, centroid);
 }
 
 TEST(AnalyticContact, TheLawsEnergiesAreTheirForcesIntegrals) {

@@ -6,13 +6,14 @@ mesh path also factors the armature at every stage, as before; both run Kutta's 
 integrator, since the mesh contact gives no damping for the default contact-implicit one to be implicit in,
 so the contact model is what differs; everything else equal, the same seed):
   sitting         scenarios/sitting.yaml (POSITION posture hold), SITTING_S simulated; also against a mesh of
-                  5 mm faces (mesh_fine; the scenarios' 1 cm faces span only 2 or 3 per patch radius, and the
-                  stiff posture hold's load sharing between the four contacts follows their discretization), and
-                  against the 1 cm mesh moved sideways by half a face (mesh_shifted: its grid's phase) and split
-                  into mirror-symmetric triangles (mesh_centroid: what Simbody's one-diagonal split decides);
+                  mesh_edge_length 0.005 (mesh_fine: 9.9 mm faces; the scenarios' 0.01 gives 19.7 mm faces, as
+                  Simbody's createBrickMesh counts the resolution along the whole longest edge, and the stiff
+                  posture hold's load sharing between the four contacts follows their discretization), and
+                  against the scenarios' mesh moved sideways by half a face (mesh_shifted: its grid's phase) and
+                  split into mirror-symmetric triangles (mesh_centroid: what Simbody's one-diagonal split decides);
   sitting_torque  scenarios/sitting_torque.yaml (the online system), SITTING_S simulated;
   impact          scenarios/impact.yaml (experiment B's torque-controlled run at its nominal height);
-  sideways        experiment C's hand-made motion, nominal case (sideways.py), also on the 5 mm mesh.
+  sideways        experiment C's hand-made motion, nominal case (sideways.py), also on the fine mesh.
 Compares the named contacts' mean f_z (summary.json, from metrics.start_s on) in % of the body weight, and
 the struck sensor's peak force in % of the mesh path's, C's distance and drift; also the runs' real-time
 factors. Writes
@@ -31,22 +32,30 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 G = 9.80665
 
 
-FINE_MESH_M = 0.005  # the finer mesh's face edge (the scenarios' is 0.01)
-GRID_SHIFT_M = 0.005  # mesh_shifted: the table moved sideways by half a 1 cm face
+FINE_MESH_M = 0.005  # the finer mesh's mesh_edge_length (the scenarios' is 0.01)
 
 
-def table_center(scenario):
-    """The scenario's scene.table.top_center [x, y, z] (m)."""
+def table(scenario):
+    """The scenario's scene.table mapping."""
     import yaml
     with open(os.path.join(ROOT, "scenarios", scenario)) as f:
-        return [float(v) for v in yaml.safe_load(f)["scene"]["table"]["top_center"]]
+        return yaml.safe_load(f)["scene"]["table"]
+
+
+def face_edge(t):
+    """The table mesh's face edge (m) along its longest side: sim/table_mesh.cpp's resolution (extra vertices)
+    from mesh_edge_length and the half extent, then Simbody's createBrickMesh divides the whole side by
+    resolution + 1."""
+    longest = max(float(v) for v in t["size"])
+    return longest / (int(longest / 2 / float(t["mesh_edge_length"]) + 0.5) + 1)
 
 
 def plant_edits(contact, scenario=None):
     """--set arguments of one contact path: analytic, mesh (the previous path), mesh_fine, mesh_centroid (the
-    1 cm mesh with its quads split around their centres, not along Simbody's one diagonal: table_mesh.hpp),
-    or mesh_shifted (the 1 cm mesh with the table moved sideways by half a face: the same flat top for the
-    analytic contact, its faces' grid at the other phase under the contacts; needs the scenario)."""
+    scenarios' mesh with its quads split around their centres, not along Simbody's one diagonal:
+    table_mesh.hpp), or mesh_shifted (the scenarios' mesh with the table moved sideways by half a face: the
+    same flat top for the analytic contact, its faces' grid at the other phase under the contacts; needs the
+    scenario)."""
     mesh = contact != "analytic"
     edits = ["plant.contact=" + ("mesh" if mesh else "analytic"), "plant.armature_solve=" + ("stage" if mesh else "step"),
              "plant.integrator=rk3"]
@@ -55,8 +64,9 @@ def plant_edits(contact, scenario=None):
     if contact == "mesh_centroid":
         edits.append("scene.table.mesh_triangulation=centroid")
     if contact == "mesh_shifted":
-        x, y, z = table_center(scenario)
-        edits.append("scene.table.top_center=[%r, %r, %r]" % (x, y + GRID_SHIFT_M, z))
+        t = table(scenario)
+        x, y, z = (float(v) for v in t["top_center"])
+        edits.append("scene.table.top_center=[%r, %r, %r]" % (x, y + face_edge(t) / 2, z))
     return [a for e in edits for a in ("--set", e)]
 
 
@@ -79,13 +89,15 @@ def sitting(cosim, out, scenario, duration, paths):
     for c in paths[1:]:  # each mesh against the analytic contact
         res[c + "_max_diff_pct_bw"] = max(100.0 * abs(v["analytic_fz_N"] - v[c + "_fz_N"]) / weight
                                           for v in res["contacts"].values())
-    if "mesh_fine" in paths:  # the 1 cm mesh against the 5 mm one: the reference's own discretization error
+    if "mesh_fine" in paths:  # the 20 mm mesh against the 10 mm one: the reference's own discretization error
         res["mesh_vs_fine_max_diff_pct_bw"] = max(100.0 * abs(v["mesh_fz_N"] - v["mesh_fine_fz_N"]) / weight
                                                   for v in res["contacts"].values())
-    if "mesh_shifted" in paths:  # the 1 cm mesh at the other grid phase: does where its faces fall decide it?
+    if "mesh_shifted" in paths:  # the mesh at the other grid phase: does where its faces fall decide it?
         res["mesh_shift_max_diff_pct_bw"] = max(100.0 * abs(v["mesh_fz_N"] - v["mesh_shifted_fz_N"]) / weight
                                                 for v in res["contacts"].values())
     res["left_right_pct_bw"] = {c: left_right(res["contacts"], c, weight) for c in paths}
+    res["face_edge_m"] = {"mesh": face_edge(table(scenario + ".yaml")),
+                          "mesh_fine": face_edge(dict(table(scenario + ".yaml"), mesh_edge_length=FINE_MESH_M))}
     return res
 
 

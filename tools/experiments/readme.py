@@ -309,22 +309,22 @@ def cosim(s):
         ["the same, 10 ms contact impulses", s.f("cosim.impulse_max_pct", "%.1f", "%"), s.target("cosim.impulse_max_pct")],
         ["the same, single 2 ms samples", s.f("cosim.sample_max_pct", "%.1f", "%"), s.target("cosim.sample_max_pct")],
         ["analytic vs mesh contact (`contact_check.py`), sitting: largest difference of a contact's mean f_z, % of the "
-         "body weight, against the 1 cm mesh / a 5 mm mesh",
+         "body weight, against the scenarios' mesh (20 mm faces) / a 10 mm mesh",
          s.f("contact.sitting_diff_pct_bw", "%.2f", "%") + " / " + s.f("contact.sitting_fine_mesh_diff_pct_bw", "%.2f", "%"),
          s.target("contact.sitting_diff_pct_bw")],
-        ["the 1 cm mesh's own error: against the 5 mm mesh, the same difference; and in this left-right symmetric "
-         "scene, the largest right-left difference of twin contacts (analytic / 1 cm / 5 mm mesh)",
+        ["the 20 mm mesh's own error: against the 10 mm mesh, the same difference; and in this left-right symmetric "
+         "scene, the largest right-left difference of twin contacts (analytic / 20 mm / 10 mm mesh)",
          s.f("contact.sitting_mesh_vs_fine_pct_bw", "%.2f", "%") + "; " +
          " / ".join(s.f("contact.sitting_left_right_pct_bw." + p, "%.2f", "%") for p in ("analytic", "mesh", "mesh_fine")),
          ""],
-        ["what decides the 1 cm mesh's error: the same 1 cm faces with each quad split into four triangles around "
+        ["what decides the 20 mm mesh's error: the same 20 mm faces with each quad split into four triangles around "
          "its centre (mirror symmetric; Simbody splits every quad along one diagonal), against the analytic contact, "
-         "and their right-left difference; the 1 cm mesh against itself with the table moved sideways by half a face "
+         "and their right-left difference; the 20 mm mesh against itself with the table moved sideways by half a face "
          "(where the grid falls)",
          s.f("contact.sitting_centroid_mesh_diff_pct_bw", "%.2f", "%") + ", " +
          s.f("contact.sitting_left_right_pct_bw.mesh_centroid", "%.2f", "%") + "; " +
          s.f("contact.sitting_mesh_shift_pct_bw", "%.2f", "%"), ""],
-        ["the same, torque-controlled sitting (1 cm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
+        ["the same, torque-controlled sitting (20 mm mesh)", s.f("contact.sitting_torque_diff_pct_bw", "%.2f", "%"),
          s.target("contact.sitting_torque_diff_pct_bw")],
         ["experiment B's peak force (torque control, nominal height): analytic / mesh, difference",
          s.f("contact.impact_peak_N", "%.0f", "N") + " / " + s.f("contact.impact_peak_mesh_N", "%.0f", "N") + ", " +

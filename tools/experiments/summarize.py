@@ -571,28 +571,32 @@ def contact(s, res):
     """The analytic contact against Simbody's mesh contact on the same scenes (contact_check.py)."""
     c = Source(res, "contact/contact.json")
     s.put("contact.sitting_diff_pct_bw", c.get("sitting", "mesh_max_diff_pct_bw"), "%",
-          "sitting (POSITION): largest difference of a contact's mean f_z, analytic vs the 1 cm mesh, % of body weight")
+          "sitting (POSITION): largest difference of a contact's mean f_z, analytic vs the scenarios' mesh (mesh_edge_length 0.01: 19.7 mm faces), % of body weight")
     s.put("contact.sitting_fine_mesh_diff_pct_bw", c.get("sitting", "mesh_fine_max_diff_pct_bw"), "%",
-          "the same against a 5 mm mesh")
+          "the same against the mesh of mesh_edge_length 0.005 (9.9 mm faces)")
     s.put("contact.sitting_mesh_vs_fine_pct_bw", c.get("sitting", "mesh_vs_fine_max_diff_pct_bw"), "%",
-          "the same, the 1 cm mesh against the 5 mm mesh (the reference's own discretization)")
+          "the same, the 20 mm mesh against the 10 mm mesh (the reference's own discretization)")
+    for path, what in (("mesh", "the scenarios' mesh (mesh_edge_length 0.01)"), ("mesh_fine", "the fine mesh (0.005)")):
+        e = c.get("sitting", "face_edge_m", path)
+        s.put("contact.face_edge_mm.%s" % path, 1e3 * e if e is not None else None, "mm",
+              "%s: its faces' edge along the table's longest side (Simbody's createBrickMesh)" % what)
     s.put("contact.sitting_centroid_mesh_diff_pct_bw", c.get("sitting", "mesh_centroid_max_diff_pct_bw"), "%",
-          "the same against the 1 cm mesh with its quads split around their centres (mirror symmetric), not along "
+          "the same against the 20 mm mesh with its quads split around their centres (mirror symmetric), not along "
           "Simbody's one diagonal")
     s.put("contact.sitting_mesh_shift_pct_bw", c.get("sitting", "mesh_shift_max_diff_pct_bw"), "%",
-          "the same, the 1 cm mesh against itself with the table moved sideways by half a face (its grid's phase)")
-    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh"),
-                       ("mesh_centroid", "1 cm mesh split around the quads' centres")):
+          "the same, the 20 mm mesh against itself with the table moved sideways by half a face (its grid's phase)")
+    for path, what in (("analytic", "analytic contact"), ("mesh", "20 mm mesh"), ("mesh_fine", "10 mm mesh"),
+                       ("mesh_centroid", "20 mm mesh split around the quads' centres")):
         s.put("contact.sitting_left_right_pct_bw.%s" % path, c.get("sitting", "left_right_pct_bw", path), "%",
               "sitting (a left-right symmetric scene): largest right-left difference of twin contacts' mean f_z, "
               "%% of body weight, %s" % what)
     s.put("contact.sitting_torque_diff_pct_bw", c.get("sitting_torque", "mesh_max_diff_pct_bw"), "%",
-          "torque-controlled sitting: the same against the 1 cm mesh")
+          "torque-controlled sitting: the same against the 20 mm mesh")
     s.put("contact.impact_peak_diff_pct", c.get("impact", "peak_diff_pct"), "%",
           "experiment B (torque control, nominal height): struck sensor's peak force, analytic vs mesh, % of the mesh's")
     s.put("contact.impact_peak_N", c.get("impact", "peak_force_N", "analytic"), "N", "that peak, analytic contact")
     s.put("contact.impact_peak_mesh_N", c.get("impact", "peak_force_N", "mesh"), "N", "that peak, mesh contact")
-    for path, what in (("analytic", "analytic contact"), ("mesh", "1 cm mesh"), ("mesh_fine", "5 mm mesh")):
+    for path, what in (("analytic", "analytic contact"), ("mesh", "20 mm mesh"), ("mesh_fine", "10 mm mesh")):
         s.put("contact.sideways.%s.achieved_pct" % path, c.get("sideways", path, "achieved_pct"), "%",
               "C's hand-made motion, nominal: distance achieved, %% of the plan, %s" % what)
         s.put("contact.sideways.%s.drift_x_m" % path, c.get("sideways", path, "drift_x_m"), "m",

@@ -259,12 +259,12 @@ targets:
     bound: 2
     unit: "%"
   - key: contact.sitting_fine_mesh_diff_pct_bw
-    what: the same against a mesh of 5 mm faces (the mesh's own discretization halved)
+    what: the same against the mesh of mesh_edge_length 0.005, 9.9 mm faces (the scenarios' 19.7 mm halved)
     comparison: "<="
     bound: 2
     unit: "%"
   - key: contact.sitting_torque_diff_pct_bw
-    what: the same, torque-controlled sitting, against the 1 cm mesh
+    what: the same, torque-controlled sitting, against the scenarios' mesh (19.7 mm faces)
     comparison: "<="
     bound: 2
     unit: "%"

@@ -140,6 +140,7 @@ def write_fake_contact(res):
     write_json(res + "/contact/contact.json", {
         "sitting": {"mesh_max_diff_pct_bw": 1.5, "mesh_fine_max_diff_pct_bw": 0.3, "mesh_vs_fine_max_diff_pct_bw": 1.4,
                     "mesh_shift_max_diff_pct_bw": 0.05, "mesh_centroid_max_diff_pct_bw": 0.4,
+                    "face_edge_m": {"mesh": 0.0197, "mesh_fine": 0.0099},
                     "left_right_pct_bw": {"analytic": 0.1, "mesh": 1.2, "mesh_fine": 0.2, "mesh_centroid": 0.15}},
         "sitting_torque": {"mesh_max_diff_pct_bw": 0.9},
         "impact": {"peak_force_N": {"analytic": 296.0, "mesh": 298.0}, "peak_diff_pct": 0.67},
@@ -376,6 +377,7 @@ class SummarizeTest(unittest.TestCase):
         self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_vs_fine_pct_bw"), 1.4)
         self.assertAlmostEqual(value(self.s, "contact.sitting_mesh_shift_pct_bw"), 0.05)
         self.assertAlmostEqual(value(self.s, "contact.sitting_centroid_mesh_diff_pct_bw"), 0.4)
+        self.assertAlmostEqual(value(self.s, "contact.face_edge_mm.mesh"), 19.7)
         self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh_centroid"), 0.15)
         self.assertAlmostEqual(value(self.s, "contact.sitting_left_right_pct_bw.mesh"), 1.2)
         self.assertAlmostEqual(value(self.s, "push.max_impulse_resolution_Ns"), 53.1 - 51.9)
