@@ -115,7 +115,10 @@ if(DMC_BUILD_SIM)
   add_test(NAME replay.usage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "usage" $<TARGET_FILE:dmc-replay>)
   add_test(NAME replay.bad_fps  # a frame rate of 1e-300 once gave an endless frame loop
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "bad value for --fps" $<TARGET_FILE:dmc-replay> run --fps 1e-300)
-  set_tests_properties(replay.browser replay.usage replay.bad_fps PROPERTIES LABELS "replay;cli" TIMEOUT 300)
+  add_test(NAME replay.label_count
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh 2 "--labels gives 2 labels for 1 run folders" $<TARGET_FILE:dmc-replay>
+                   run --labels a,b)
+  set_tests_properties(replay.browser replay.usage replay.bad_fps replay.label_count PROPERTIES LABELS "replay;cli" TIMEOUT 300)
 endif()
 
 # The measured figures (issue 13): every target as data, checked with negative controls (a lowered budget, a

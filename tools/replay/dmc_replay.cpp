@@ -127,6 +127,10 @@ int main(int argc, char** argv) {
     }
   }
   if (dirs.empty()) return usage(stderr);
+  if (!o.runLabels.empty() && o.runLabels.size() != dirs.size()) {  // a label per run folder, in their order
+    std::fprintf(stderr, "dmc-replay: --labels gives %zu labels for %zu run folders\n", o.runLabels.size(), dirs.size());
+    return 2;
+  }
   if (out.empty() && dirs.size() > 1) { std::fprintf(stderr, "dmc-replay: several run folders need --out\n"); return 2; }
   if (out.empty()) out = (fs::path(dirs[0]) / "replay.html").string();
   const bool png = fs::path(out).extension() == ".png";
