@@ -109,14 +109,18 @@ std::vector<std::string> pageColumns(const ReplayRun& r, const std::vector<std::
   return required;
 }
 
+/// "PATH: line N, column 'C': WHAT", the error of one field of the log.
+RuntimeError fieldError(const std::string& path, std::size_t line, const std::string& column, const char* what) {
+  return RuntimeError(path + ": line " + std::to_string(line) + ", column '" + column + "': " + what);
+}
+
 /// A field of a log row as a number: the whole field must parse (a NaN or infinity does); `line` and `column`
 /// name it in the error.
 double field(const char* p, const char* end, const std::string& path, std::size_t line, const std::string& column) {
   char* stop = nullptr;
   const double v = std::strtod(p, &stop);
   const char* fieldEnd = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-  if (stop == p || stop != (fieldEnd ? fieldEnd : end))
-    throw RuntimeError(path + ": line " + std::to_string(line) + ", column '" + column + "': not a number");
+  if (stop == p || stop != (fieldEnd ? fieldEnd : end)) throw fieldError(path, line, column, "not a number");
   return v;
 }
 
@@ -126,7 +130,7 @@ std::vector<std::size_t> keptRows(const CsvLines& c, const ReplayOptions& o, con
   std::vector<double> t(c.rows.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     t[i] = field(c.rows[i].first, c.rows[i].second, path, i + 2, "t_s");
-    if (!std::isfinite(t[i])) throw RuntimeError(path + ": line " + std::to_string(i + 2) + ", column 't_s': not finite");
+    if (!std::isfinite(t[i])) throw fieldError(path, i + 2, "t_s", "not finite");
     if (i > 0 && !(t[i] > t[i - 1]))
       throw RuntimeError(path + ": line " + std::to_string(i + 2) + ": the time column does not increase");
   }
@@ -168,8 +172,7 @@ void readLog(ReplayRun& r, const std::string& path, const ReplayOptions& o) {
       const int k = channelOf[i];
       if (k >= 0) {
         const double v = field(p, end, path, rows[f] + 2, c.header[i]);
-        if (static_cast<std::size_t>(k) < posed && !std::isfinite(v))
-          throw RuntimeError(path + ": line " + std::to_string(rows[f] + 2) + ", column '" + c.header[i] + "': not finite");
+        if (static_cast<std::size_t>(k) < posed && !std::isfinite(v)) throw fieldError(path, rows[f] + 2, c.header[i], "not finite");
         r.data[f * r.channels.size() + static_cast<std::size_t>(k)] = static_cast<float>(v);
       }
       p = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));

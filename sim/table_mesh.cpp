@@ -15,15 +15,15 @@ SimTK::PolygonalMesh brickMesh(const Vec3& half, double edgeLength, MeshTriangul
   // The resolution: the triangles grow with its square, and Simbody builds a tree over them and searches it
   // in every step (600, mesh_edge_length 1 mm on the 1.2 m table, took 26 s to set up; 2000 did not finish
   // in 90 s). 300 is 4 mm faces on that table.
-  const double faces = std::floor(half.maxCoeff() / edgeLength + 0.5);
-  if (!(faces <= kMaxMeshResolution)) {
+  const double resolution = std::floor(half.maxCoeff() / edgeLength + 0.5);
+  if (!(resolution <= kMaxMeshResolution)) {
     char what[200];
     std::snprintf(what, sizeof what, "scene.table.mesh_edge_length: %g m gives the table's mesh a resolution of %.0f "
-                  "(extra vertices on its longest edge): at most %d", edgeLength, faces, kMaxMeshResolution);
+                  "(extra vertices on its longest edge): at most %d", edgeLength, resolution, kMaxMeshResolution);
     throw ConfigError(what);
   }
-  const int resolution = static_cast<int>(faces);
-  SimTK::PolygonalMesh quads = SimTK::PolygonalMesh::createBrickMesh(SimTK::Vec3(half.x(), half.y(), half.z()), resolution);
+  SimTK::PolygonalMesh quads =
+      SimTK::PolygonalMesh::createBrickMesh(SimTK::Vec3(half.x(), half.y(), half.z()), static_cast<int>(resolution));
   if (t == MeshTriangulation::Diagonal) return quads;  // Simbody's TriangleMesh splits the quads itself
   SimTK::PolygonalMesh out;
   for (int v = 0; v < quads.getNumVertices(); ++v) out.addVertex(quads.getVertexPosition(v));

@@ -76,13 +76,22 @@ def settling_time(t, err, t_from, t_to):
     """Time after t_from until the smoothed ZMP tracking error (band_exit) is within SETTLING_BAND_M and stays
     there until t_to; None if it is still out in the last 0.5 s before t_to (not settled before the next push
     or the end)."""
-    b = band_exit(t, err, t_from, t_to)
+    return settling_of(band_exit(t, err, t_from, t_to))
+
+
+def settling_of(b):
+    """The settling time that a band_exit result means (None: not settled, or too short to see)."""
     if b is None:
         return None
     last_out, observed = b
     if last_out is None:
         return 0.0
     return last_out if last_out < observed - 0.5 else None
+
+
+def exit_figures(b):
+    """A band_exit result as band_exits reports it."""
+    return None if b is None else {"last_exit_s": b[0] or 0.0, "observed_s": b[1]}
 
 
 def push_windows(log, pushes):
@@ -107,19 +116,16 @@ def band_exits(log, pushes):
     """Each push's band_exit, settled or not: [{"last_exit_s" (0: never out), "observed_s"}] (None: too short
     to see)."""
     t, err, windows = push_windows(log, pushes)
-    out = []
-    for e, n in windows:
-        b = band_exit(t, err, e, n)
-        out.append(None if b is None else {"last_exit_s": b[0] or 0.0, "observed_s": b[1]})
-    return out
+    return [exit_figures(band_exit(t, err, e, n)) for e, n in windows]
 
 
 def run_settling(run_dir):
     """(settling_times, band_exits) of a run folder (its log.csv and its resolved scenario's pushes inside the
     log)."""
     log = read_log(os.path.join(run_dir, "log.csv"), ["t_s", "zmp_meas_x_m", "zmp_mod_x_m", "zmp_meas_y_m", "zmp_mod_y_m"])
-    pushes = [p for p in read_pushes(run_dir) if p["start"] < log["t_s"][-1]]
-    return settling_times(log, pushes), band_exits(log, pushes)
+    t, err, windows = push_windows(log, [p for p in read_pushes(run_dir) if p["start"] < log["t_s"][-1]])
+    exits = [band_exit(t, err, e, n) for e, n in windows]  # once per push: both figures read it
+    return [settling_of(b) for b in exits], [exit_figures(b) for b in exits]
 
 
 def snapshot_instants(t, zmp_x, pushes, settle):

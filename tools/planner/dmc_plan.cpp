@@ -4,6 +4,7 @@
 // Evaluations run on `--workers` threads (default: every core). Under mpirun every rank runs the same
 // binary: rank 0 searches, every rank (rank 0 too) evaluates its share of each batch on its threads. The
 // journal makes the result independent of how the batch is shared out.
+#include "cli_number.hpp"
 #include "planning.hpp"
 #include "report.hpp"
 
@@ -214,11 +215,11 @@ Arguments parseArguments(int argc, char** argv) {
       return argv[++i];
     };
     auto count = [&](long lo) {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || n < lo || n > 100000) throw std::invalid_argument("bad value for " + a + ": '" + v + "'");
-      return n;
+      try {
+        return static_cast<long>(dmc::sim::cli::whole(value(), lo, 100000));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("bad value for " + a + ": " + e.what());
+      }
     };
     if (a == "--help" || a == "-h") r.help = true;
     else if (a == "--out") r.out = value();
